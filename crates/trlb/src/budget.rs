@@ -1,0 +1,106 @@
+//! Limits passed into every search: a wall-clock deadline and an expansion cap.
+//!
+//! The library reads the clock only through a [`Budget`], so a caller (or a test) decides what
+//! time means; a budget without a deadline never expires on time.
+
+use std::cell::Cell;
+use std::time::{Duration, Instant};
+
+/// Time and work limits of one planning call.
+///
+/// ```
+/// use std::time::Duration;
+/// let b = trlb::Budget::with_time_limit(Duration::from_millis(10));
+/// assert!(!b.expired());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Budget {
+    started: Instant,
+    deadline: Option<Instant>,
+    /// Maximum number of search-tree expansions (or one-shot attempts); `None` for no cap.
+    pub max_expansions: Option<u64>,
+    /// Polled `expired()` calls; the clock is read only every [`Budget::POLL`] calls.
+    polls: Cell<u32>,
+    hit: Cell<bool>,
+}
+
+impl Budget {
+    /// How many `expired()` calls share one clock read (hot loops poll often).
+    pub const POLL: u32 = 64;
+
+    /// A budget without any limit.
+    pub fn unlimited() -> Self {
+        Budget {
+            started: Instant::now(),
+            deadline: None,
+            max_expansions: None,
+            polls: Cell::new(0),
+            hit: Cell::new(false),
+        }
+    }
+
+    /// A budget that expires `limit` after now.
+    pub fn with_time_limit(limit: Duration) -> Self {
+        let started = Instant::now();
+        Budget {
+            started,
+            deadline: started.checked_add(limit),
+            max_expansions: None,
+            polls: Cell::new(0),
+            hit: Cell::new(false),
+        }
+    }
+
+    /// Sets the expansion cap.
+    pub fn with_max_expansions(mut self, cap: u64) -> Self {
+        self.max_expansions = Some(cap);
+        self
+    }
+
+    /// Time since the budget was created.
+    pub fn elapsed(&self) -> Duration {
+        self.started.elapsed()
+    }
+
+    /// True once the deadline has passed; cheap enough for inner loops (reads the clock every
+    /// [`Budget::POLL`] calls) and sticky once true.
+    pub fn expired(&self) -> bool {
+        if self.hit.get() {
+            return true;
+        }
+        let Some(deadline) = self.deadline else {
+            return false;
+        };
+        let p = self.polls.get().wrapping_add(1);
+        self.polls.set(p);
+        if p % Self::POLL != 0 {
+            return false;
+        }
+        self.expired_now(deadline)
+    }
+
+    /// Like [`Budget::expired`] but always reads the clock (for outer loops).
+    pub fn expired_precise(&self) -> bool {
+        if self.hit.get() {
+            return true;
+        }
+        match self.deadline {
+            Some(d) => self.expired_now(d),
+            None => false,
+        }
+    }
+
+    fn expired_now(&self, deadline: Instant) -> bool {
+        if Instant::now() >= deadline {
+            self.hit.set(true);
+            true
+        } else {
+            false
+        }
+    }
+
+    /// True when `expansions` has reached the expansion cap.
+    pub fn expansions_exhausted(&self, expansions: u64) -> bool {
+        self.max_expansions.is_some_and(|cap| expansions >= cap)
+    }
+}

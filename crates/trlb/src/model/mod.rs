@@ -1,0 +1,402 @@
+//! The problem: a rectangular workspace, objects with a shape, a start and a goal pose.
+//!
+//! An [`Instance`] is validated completely when it is built; one that exists is a feasible
+//! TORO instance (every footprint inside the workspace, no two start or two goal footprints
+//! overlapping), so nothing downstream re-checks it.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use crate::geometry::{self, Footprint, ShapeGeometry};
+
+/// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Workspace {
+    /// Extent along x, in the user's length unit.
+    pub width: f64,
+    /// Extent along y, in the user's length unit.
+    pub height: f64,
+}
+
+impl Workspace {
+    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see formats.md).
+    /// Overlaps and excursions up to this depth count as touching.
+    pub fn tolerance(&self) -> f64 {
+        1e-7 * self.width.max(self.height)
+    }
+
+    /// Area of the workspace.
+    pub fn area(&self) -> f64 {
+        self.width * self.height
+    }
+}
+
+/// An SE(2) pose: the shape's reference point at `(x, y)`, turned counter-clockwise by `theta`
+/// radians about it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// x of the reference point.
+    pub x: f64,
+    /// y of the reference point.
+    pub y: f64,
+    /// Counter-clockwise rotation in radians (any range).
+    pub theta: f64,
+}
+
+/// Angle tolerance for "same orientation" (formats.md: 1e-9 rad, modulo 2 pi).
+pub const ANGLE_TOLERANCE: f64 = 1e-9;
+
+impl Pose {
+    /// A pose from its three numbers.
+    pub const fn new(x: f64, y: f64, theta: f64) -> Self {
+        Pose { x, y, theta }
+    }
+
+    /// True when all three numbers are finite.
+    pub fn is_finite(&self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
+    }
+
+    /// Same placement within `tol` in position and [`ANGLE_TOLERANCE`] in angle (modulo 2 pi).
+    /// Rotational symmetry of the shape is deliberately ignored: a checker cannot know it.
+    pub fn approx_eq(&self, other: &Pose, tol: f64) -> bool {
+        (self.x - other.x).abs() <= tol
+            && (self.y - other.y).abs() <= tol
+            && angle_distance(self.theta, other.theta) <= ANGLE_TOLERANCE
+    }
+}
+
+/// Distance between two angles on the circle, in `[0, pi]`.
+pub fn angle_distance(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d)
+}
+
+/// An object's footprint in its own frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A disc centred at the origin.
+    Disc {
+        /// Radius.
+        radius: f64,
+    },
+    /// A rectangle centred at the origin.
+    Rectangle {
+        /// Side along the object's x axis.
+        length: f64,
+        /// Side along the object's y axis.
+        width: f64,
+    },
+    /// An ellipse centred at the origin.
+    Ellipse {
+        /// Full axis along the object's x axis.
+        length: f64,
+        /// Full axis along the object's y axis.
+        width: f64,
+    },
+    /// A simple polygon (convex or concave), vertices in order, either orientation.
+    Polygon {
+        /// At least three vertices in the object's frame.
+        points: Vec<[f64; 2]>,
+    },
+}
+
+impl Shape {
+    /// The kind's name as written in files (`disc`, `rectangle`, `ellipse`, `polygon`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Disc { .. } => "disc",
+            Shape::Rectangle { .. } => "rectangle",
+            Shape::Ellipse { .. } => "ellipse",
+            Shape::Polygon { .. } => "polygon",
+        }
+    }
+}
+
+/// One object of an instance, as given by the user.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectSpec {
+    /// User-visible id, unique in the instance.
+    pub id: u64,
+    /// Footprint in the object's frame.
+    pub shape: Shape,
+    /// Pose in the start arrangement.
+    pub start: Pose,
+    /// Pose in the goal arrangement.
+    pub goal: Pose,
+}
+
+/// Which of the two given arrangements an error is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The start arrangement.
+    Start,
+    /// The goal arrangement.
+    Goal,
+}
+
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Side::Start => "start",
+            Side::Goal => "goal",
+        })
+    }
+}
+
+/// The largest instance accepted; larger ones are refused rather than planned for hours.
+pub const MAX_OBJECTS: usize = 20_000;
+
+/// Why an instance is not a valid TORO instance. Every variant names the object(s).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InstanceError {
+    /// Workspace sides must be finite and positive.
+    #[error("workspace {width} x {height} is invalid: sides must be finite and positive")]
+    BadWorkspace {
+        /// Given width.
+        width: f64,
+        /// Given height.
+        height: f64,
+    },
+    /// No objects at all.
+    #[error("instance has no objects")]
+    Empty,
+    /// More objects than [`MAX_OBJECTS`].
+    #[error("instance has {count} objects; the limit is {limit}")]
+    TooLarge {
+        /// Objects given.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// Two objects share an id.
+    #[error("duplicate object id {id}")]
+    DuplicateId {
+        /// The repeated id.
+        id: u64,
+    },
+    /// A pose holds NaN or an infinity.
+    #[error("object {id}: {side} pose has a non-finite number")]
+    NonFinitePose {
+        /// Object id.
+        id: u64,
+        /// Which pose.
+        side: Side,
+    },
+    /// The shape is unusable (non-finite or non-positive size, bad polygon).
+    #[error("object {id}: invalid {kind}: {reason}")]
+    BadShape {
+        /// Object id.
+        id: u64,
+        /// Shape kind.
+        kind: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A footprint leaves the workspace.
+    #[error("object {id}: {side} footprint sticks out of the workspace by {by:.6}")]
+    Outside {
+        /// Object id.
+        id: u64,
+        /// Which arrangement.
+        side: Side,
+        /// How far it sticks out, in length units.
+        by: f64,
+    },
+    /// Two footprints of one arrangement overlap.
+    #[error("objects {a} and {b} overlap in the {side} arrangement (penetration depth {depth:.6})")]
+    Overlap {
+        /// First object id.
+        a: u64,
+        /// Second object id.
+        b: u64,
+        /// Which arrangement.
+        side: Side,
+        /// Penetration depth in length units.
+        depth: f64,
+    },
+}
+
+/// A validated TORO instance. Objects are addressed by their index `0..len()` inside the
+/// library and by their id in files and messages.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    name: Option<String>,
+    workspace: Workspace,
+    objects: Vec<ObjectSpec>,
+    geometry: Vec<Arc<ShapeGeometry>>,
+}
+
+impl Instance {
+    /// Validates and builds an instance.
+    ///
+    /// Checks, in this order: workspace, object count, ids, finite poses, shapes, containment of
+    /// every start and goal footprint, pairwise overlaps in the start and in the goal
+    /// arrangement. The first failure is returned.
+    ///
+    /// ```
+    /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+    /// let disc = |id, sx, gx| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
+    ///     start: Pose::new(sx, 2.0, 0.0), goal: Pose::new(gx, 2.0, 0.0) };
+    /// let ws = Workspace { width: 10.0, height: 4.0 };
+    /// assert!(Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 5.0, 8.0)]).is_ok());
+    /// assert!(Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 2.5, 8.0)]).is_err());
+    /// ```
+    pub fn new(
+        name: Option<String>,
+        workspace: Workspace,
+        objects: Vec<ObjectSpec>,
+    ) -> Result<Instance, InstanceError> {
+        let Workspace { width, height } = workspace;
+        if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
+            return Err(InstanceError::BadWorkspace { width, height });
+        }
+        if objects.is_empty() {
+            return Err(InstanceError::Empty);
+        }
+        if objects.len() > MAX_OBJECTS {
+            return Err(InstanceError::TooLarge {
+                count: objects.len(),
+                limit: MAX_OBJECTS,
+            });
+        }
+        let mut ids: Vec<u64> = objects.iter().map(|o| o.id).collect();
+        ids.sort_unstable();
+        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+            return Err(InstanceError::DuplicateId { id: w[0] });
+        }
+        let mut geometry = Vec::with_capacity(objects.len());
+        for o in &objects {
+            for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
+                if !p.is_finite() {
+                    return Err(InstanceError::NonFinitePose { id: o.id, side });
+                }
+            }
+            let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
+                id: o.id,
+                kind: o.shape.kind(),
+                reason: e.to_string(),
+            })?;
+            geometry.push(Arc::new(g));
+        }
+        let inst = Instance {
+            name,
+            workspace,
+            objects,
+            geometry,
+        };
+        let tol = workspace.tolerance();
+        for side in [Side::Start, Side::Goal] {
+            let fps = inst.footprints(side);
+            for (i, f) in fps.iter().enumerate() {
+                let by = geometry::outside_by(f, &workspace);
+                if by > tol {
+                    return Err(InstanceError::Outside {
+                        id: inst.objects[i].id,
+                        side,
+                        by,
+                    });
+                }
+            }
+            let (pairs, _) = geometry::all_pairs(&fps, tol);
+            if let Some(&(a, b)) = pairs.iter().min() {
+                return Err(InstanceError::Overlap {
+                    a: inst.objects[a].id,
+                    b: inst.objects[b].id,
+                    side,
+                    depth: geometry::overlap_depth(&fps[a], &fps[b]),
+                });
+            }
+        }
+        Ok(inst)
+    }
+
+    /// Optional free-text name.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// The workspace.
+    pub fn workspace(&self) -> Workspace {
+        self.workspace
+    }
+
+    /// The objects, in index order.
+    pub fn objects(&self) -> &[ObjectSpec] {
+        &self.objects
+    }
+
+    /// Number of objects.
+    pub fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// Always false: an instance has at least one object.
+    pub fn is_empty(&self) -> bool {
+        self.objects.is_empty()
+    }
+
+    /// Index of the object with user id `id`.
+    pub fn index_of(&self, id: u64) -> Option<usize> {
+        self.objects.iter().position(|o| o.id == id)
+    }
+
+    /// Precomputed geometry (convex parts, area) of object `index`'s shape.
+    pub fn shape_geometry(&self, index: usize) -> &ShapeGeometry {
+        &self.geometry[index]
+    }
+
+    /// Footprint of object `index` placed at `pose`.
+    pub fn footprint(&self, index: usize, pose: Pose) -> Footprint {
+        Footprint::new(&self.geometry[index], pose)
+    }
+
+    /// The start (or goal) arrangement.
+    pub fn arrangement(&self, side: Side) -> Arrangement {
+        Arrangement(
+            self.objects
+                .iter()
+                .map(|o| match side {
+                    Side::Start => o.start,
+                    Side::Goal => o.goal,
+                })
+                .collect(),
+        )
+    }
+
+    /// Footprints of every object in the start (or goal) arrangement.
+    pub fn footprints(&self, side: Side) -> Vec<Footprint> {
+        let arr = self.arrangement(side);
+        arr.0
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| self.footprint(i, p))
+            .collect()
+    }
+
+    /// Density: total footprint area over workspace area.
+    pub fn density(&self) -> f64 {
+        self.geometry.iter().map(|g| g.area()).sum::<f64>() / self.workspace.area()
+    }
+}
+
+/// One pose per object, indexed like the instance's objects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arrangement(pub Vec<Pose>);
+
+impl Arrangement {
+    /// Pose of object `index`.
+    pub fn pose(&self, index: usize) -> Pose {
+        self.0[index]
+    }
+
+    /// Number of poses.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// True when there are no poses.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
