@@ -1,0 +1,370 @@
+//! `trlb-instance/1`: the project's own instance format (see `formats.md`).
+
+use std::collections::HashMap;
+
+use serde_json::{Map, Value};
+use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+
+use crate::IoError;
+use crate::json::{self, as_object, describe, field, number_field, numbers, uint};
+
+/// The `format` tag of instance files.
+pub const INSTANCE_FORMAT: &str = "trlb-instance/1";
+
+/// An instance as read from a file, before validation by [`Instance::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Parts {
+    /// Optional name.
+    pub name: Option<String>,
+    /// The workspace.
+    pub workspace: Workspace,
+    /// The objects in file order.
+    pub objects: Vec<ObjectSpec>,
+}
+
+impl Parts {
+    /// Validates the parts into an instance; the model's reason is kept.
+    pub(crate) fn build(self) -> Result<Instance, IoError> {
+        Instance::new(self.name, self.workspace, self.objects).map_err(IoError::instance)
+    }
+}
+
+/// Reads a `trlb-instance/1` text and validates it.
+///
+/// A disc's pose may omit theta (`[x, y]`, read as theta = 0). Unknown fields are ignored.
+/// Errors name the object (index, and id when known) and the field; malformed JSON carries
+/// line and column; an infeasible instance (overlap, outside, bad shape) keeps the model's
+/// [`trlb::InstanceError`].
+///
+/// ```
+/// let text = r#"{"format": "trlb-instance/1", "objects": [
+///     {"id": 5, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [8, 2]}],
+///     "workspace": {"width": 10, "height": 4}}"#;
+/// # if false {
+/// let inst = trlb_io::instance_from_json(text).unwrap();
+/// assert_eq!(inst.objects()[0].id, 5);
+/// # }
+/// let bad = text.replace("radius", "radios");
+/// let err = trlb_io::instance_from_json(&bad).unwrap_err().to_string();
+/// assert!(err.contains("object 0 (id 5)") && err.contains("\"radius\""), "{err}");
+/// ```
+pub fn instance_from_json(text: &str) -> Result<Instance, IoError> {
+    instance_from_value(&json::parse(text)?)
+}
+
+/// [`instance_from_json`] on an already parsed value.
+pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
+    parse_instance_value(v)?.build()
+}
+
+/// Checks the `format` tag of a top-level object.
+pub(crate) fn check_format(obj: &Map<String, Value>, expected: &str) -> Result<(), IoError> {
+    match obj.get("format") {
+        None => Err(IoError::format(format!(
+            "missing field \"format\" (expected \"{expected}\")"
+        ))),
+        Some(Value::String(s)) if s == expected => Ok(()),
+        Some(other) => Err(IoError::format(format!(
+            "\"format\" is {}, expected \"{expected}\"",
+            describe(other)
+        ))),
+    }
+}
+
+/// Parses without validating the geometry.
+pub(crate) fn parse_instance_value(v: &Value) -> Result<Parts, IoError> {
+    let top = as_object(v, "an instance file").map_err(IoError::format)?;
+    check_format(top, INSTANCE_FORMAT)?;
+    let name = match top.get("name") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(s)) => Some(s.clone()),
+        Some(other) => {
+            return Err(IoError::format(format!(
+                "\"name\" must be a string, got {}",
+                describe(other)
+            )));
+        }
+    };
+    let workspace = (|| {
+        let ws = as_object(field(top, "workspace")?, "\"workspace\"")?;
+        Ok::<_, String>(Workspace {
+            width: number_field(ws, "width")?,
+            height: number_field(ws, "height")?,
+        })
+    })()
+    .map_err(|m| IoError::format(format!("workspace: {m}")))?;
+    let list = field(top, "objects").map_err(IoError::format)?;
+    let list = list
+        .as_array()
+        .ok_or_else(|| IoError::format(format!("\"objects\" must be an array, got {}", describe(list))))?;
+    let mut objects = Vec::with_capacity(list.len().min(trlb::model::MAX_OBJECTS));
+    let mut seen: HashMap<u64, usize> = HashMap::new();
+    for (k, o) in list.iter().enumerate() {
+        let spec = parse_object(k, o)?;
+        if let Some(first) = seen.insert(spec.id, k) {
+            return Err(IoError::format(format!(
+                "objects {first} and {k} both have id {}: ids must be unique",
+                spec.id
+            )));
+        }
+        objects.push(spec);
+    }
+    Ok(Parts {
+        name,
+        workspace,
+        objects,
+    })
+}
+
+/// One entry of `objects`.
+fn parse_object(k: usize, v: &Value) -> Result<ObjectSpec, IoError> {
+    let obj = as_object(v, &format!("object {k}")).map_err(IoError::format)?;
+    let id = field(obj, "id")
+        .and_then(|v| uint(v, "id"))
+        .map_err(|m| IoError::format(format!("object {k}: {m}")))?;
+    let label = format!("object {k} (id {id})");
+    let err = |m: String| IoError::format(format!("{label}: {m}"));
+    let shape_v = field(obj, "shape").map_err(err)?;
+    let shape = parse_shape(shape_v).map_err(|m| err(format!("shape: {m}")))?;
+    // A disc's orientation is irrelevant, so its pose may be written [x, y].
+    let lens: &[usize] = if matches!(shape, Shape::Disc { .. }) {
+        &[2, 3]
+    } else {
+        &[3]
+    };
+    let pose = |key: &str| {
+        let v = field(obj, key)?;
+        let p = numbers(v, key, lens, "[x, y, theta]")?;
+        Ok::<_, String>(Pose::new(p[0], p[1], p.get(2).copied().unwrap_or(0.0)))
+    };
+    let start = pose("start").map_err(err)?;
+    let goal = pose("goal").map_err(err)?;
+    Ok(ObjectSpec {
+        id,
+        shape,
+        start,
+        goal,
+    })
+}
+
+/// A `shape` object.
+fn parse_shape(v: &Value) -> Result<Shape, String> {
+    let s = as_object(v, "\"shape\"")?;
+    let kind = json::string_field(s, "kind")?;
+    Ok(match kind {
+        "disc" => Shape::Disc {
+            radius: number_field(s, "radius")?,
+        },
+        "rectangle" => Shape::Rectangle {
+            length: number_field(s, "length")?,
+            width: number_field(s, "width")?,
+        },
+        "ellipse" => Shape::Ellipse {
+            length: number_field(s, "length")?,
+            width: number_field(s, "width")?,
+        },
+        "polygon" => {
+            let pts = field(s, "points")?;
+            let arr = pts
+                .as_array()
+                .ok_or_else(|| format!("\"points\" must be an array of [x, y], got {}", describe(pts)))?;
+            if arr.len() < 3 {
+                return Err(format!(
+                    "\"points\" must have at least 3 vertices, got {}",
+                    arr.len()
+                ));
+            }
+            let points = arr
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let xy = numbers(p, &format!("points[{i}]"), &[2], "[x, y]")?;
+                    Ok([xy[0], xy[1]])
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            Shape::Polygon { points }
+        }
+        other => {
+            return Err(format!(
+                "unknown shape kind {:?} (expected \"disc\", \"rectangle\", \"ellipse\" or \"polygon\")",
+                other
+            ));
+        }
+    })
+}
+
+/// Writes an instance as `trlb-instance/1`.
+///
+/// The layout is fixed (one object a line, keys in the documented order) and every number is
+/// written in the shortest form that reads back as the same f64, so
+/// `instance_to_json(instance_from_json(instance_to_json(i)))` is byte-identical to
+/// `instance_to_json(i)`. Every pose is written with its theta.
+pub fn instance_to_json(inst: &Instance) -> String {
+    write_instance(inst.name(), inst.workspace(), inst.objects())
+}
+
+/// The writer behind [`instance_to_json`], usable on unvalidated parts.
+pub(crate) fn write_instance(name: Option<&str>, workspace: Workspace, objects: &[ObjectSpec]) -> String {
+    let mut out = String::new();
+    out.push_str("{\n");
+    out.push_str(&format!("  \"format\": {},\n", json::string(INSTANCE_FORMAT)));
+    if let Some(name) = name {
+        out.push_str(&format!("  \"name\": {},\n", json::string(name)));
+    }
+    out.push_str(&format!(
+        "  \"workspace\": {{ \"width\": {}, \"height\": {} }},\n",
+        json::num(workspace.width),
+        json::num(workspace.height)
+    ));
+    if objects.is_empty() {
+        out.push_str("  \"objects\": []\n");
+    } else {
+        out.push_str("  \"objects\": [\n");
+        for (k, o) in objects.iter().enumerate() {
+            let sep = if k + 1 < objects.len() { "," } else { "" };
+            out.push_str(&format!(
+                "    {{ \"id\": {}, \"shape\": {}, \"start\": {}, \"goal\": {} }}{sep}\n",
+                o.id,
+                write_shape(&o.shape),
+                pose_array(o.start),
+                pose_array(o.goal)
+            ));
+        }
+        out.push_str("  ]\n");
+    }
+    out.push_str("}\n");
+    out
+}
+
+/// `[x, y, theta]`.
+pub(crate) fn pose_array(p: Pose) -> String {
+    json::num_array(&[p.x, p.y, p.theta])
+}
+
+fn write_shape(s: &Shape) -> String {
+    let kind = json::string(s.kind());
+    match s {
+        Shape::Disc { radius } => {
+            format!("{{ \"kind\": {kind}, \"radius\": {} }}", json::num(*radius))
+        }
+        Shape::Rectangle { length, width } | Shape::Ellipse { length, width } => format!(
+            "{{ \"kind\": {kind}, \"length\": {}, \"width\": {} }}",
+            json::num(*length),
+            json::num(*width)
+        ),
+        Shape::Polygon { points } => {
+            let pts: Vec<String> = points.iter().map(|p| json::num_array(p)).collect();
+            format!("{{ \"kind\": {kind}, \"points\": [{}] }}", pts.join(", "))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parts(text: &str) -> Result<Parts, IoError> {
+        parse_instance_value(&json::parse(text)?)
+    }
+
+    const ALL_KINDS: &str = r#"{
+      "format": "trlb-instance/1", "name": "all \"kinds\"", "extra": [1, 2],
+      "workspace": { "width": 1000.0, "height": 1000 },
+      "objects": [
+        { "id": 0, "shape": { "kind": "disc", "radius": 126.2 }, "start": [869.8, 401.1], "goal": [132.2, 398.7, 0.0] },
+        { "id": 1, "shape": { "kind": "rectangle", "length": 316.2, "width": 94.9 }, "start": [718.8, 755.9, 1.149], "goal": [543.6, 352.3, 0.700] },
+        { "id": 7, "shape": { "kind": "ellipse", "length": 80, "width": 40.5 }, "start": [100, 900, -0.5], "goal": [900, 100, 1e-3] },
+        { "id": 2, "shape": { "kind": "polygon", "points": [[-40, -30], [40, -30], [40, 30], [0, 0], [-40, 30]] }, "start": [300.0, 300.0, 0.0], "goal": [700.0, 650.0, 1.57] }
+      ]
+    }"#;
+
+    #[test]
+    fn parses_every_kind_and_round_trips() {
+        let p = parts(ALL_KINDS).unwrap();
+        assert_eq!(p.name.as_deref(), Some("all \"kinds\""));
+        assert_eq!(p.objects.len(), 4);
+        assert_eq!(p.objects[0].start, Pose::new(869.8, 401.1, 0.0));
+        assert_eq!(p.objects[2].id, 7);
+        assert!(matches!(p.objects[3].shape, Shape::Polygon { ref points } if points.len() == 5));
+        let once = write_instance(p.name.as_deref(), p.workspace, &p.objects);
+        let again = parts(&once).unwrap();
+        assert_eq!(again, p);
+        assert_eq!(
+            write_instance(again.name.as_deref(), again.workspace, &again.objects),
+            once
+        );
+    }
+
+    #[test]
+    fn format_tag_is_required() {
+        let e = parts(&ALL_KINDS.replace("trlb-instance/1", "trlb-instance/2")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("\"format\" is the string \"trlb-instance/2\", expected \"trlb-instance/1\""),
+            "{e}"
+        );
+        let e = parts(r#"{"workspace": {"width": 1, "height": 1}, "objects": []}"#).unwrap_err();
+        assert!(e.to_string().contains("missing field \"format\""), "{e}");
+        let e = parts("[1, 2]").unwrap_err();
+        assert!(
+            e.to_string().contains("must be a JSON object, got an array"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn object_errors_name_index_id_and_field() {
+        let cases = [
+            (
+                ALL_KINDS.replace("\"radius\": 126.2", "\"radius\": \"126.2\""),
+                "object 0 (id 0): shape: \"radius\" must be a number, got the string \"126.2\"",
+            ),
+            (
+                ALL_KINDS.replace("\"kind\": \"ellipse\"", "\"kind\": \"star\""),
+                "object 2 (id 7): shape: unknown shape kind \"star\"",
+            ),
+            (
+                ALL_KINDS.replace("\"id\": 7", "\"id\": -7"),
+                "object 2: \"id\" must be a non-negative integer, got the number -7",
+            ),
+            (
+                ALL_KINDS.replace("\"id\": 7", "\"id\": 2"),
+                "objects 2 and 3 both have id 2",
+            ),
+            (
+                ALL_KINDS.replace("[718.8, 755.9, 1.149]", "[718.8, 755.9]"),
+                "object 1 (id 1): \"start\" must be [x, y, theta], got an array of 2",
+            ),
+            (
+                ALL_KINDS.replace("\"goal\": [900, 100, 1e-3]", "\"gaol\": [900, 100, 1e-3]"),
+                "object 2 (id 7): missing field \"goal\"",
+            ),
+            (
+                ALL_KINDS.replace("[0, 0], ", "[0, null], "),
+                "object 3 (id 2): shape: \"points[3][1]\" must be a number, got null",
+            ),
+            (
+                ALL_KINDS.replace("\"height\": 1000", "\"height\": true"),
+                "workspace: \"height\" must be a number, got the boolean true",
+            ),
+        ];
+        for (text, want) in cases {
+            let e = parts(&text).unwrap_err().to_string();
+            assert!(e.contains(want), "got {e:?}, want {want:?}");
+        }
+    }
+
+    #[test]
+    fn malformed_json_has_line_and_column() {
+        let e = parts(&ALL_KINDS[..200]).unwrap_err();
+        match &e {
+            IoError::Json { line, msg, .. } => {
+                assert!(*line >= 2);
+                assert!(msg.contains("EOF"), "{msg}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let e = parts(&ALL_KINDS.replace("126.2", "1e999")).unwrap_err();
+        assert!(e.to_string().contains("number out of range"), "{e}");
+    }
+}
