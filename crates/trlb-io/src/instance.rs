@@ -40,10 +40,9 @@ impl Parts {
 /// let text = r#"{"format": "trlb-instance/1", "objects": [
 ///     {"id": 5, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [8, 2]}],
 ///     "workspace": {"width": 10, "height": 4}}"#;
-/// # if false {
 /// let inst = trlb_io::instance_from_json(text).unwrap();
 /// assert_eq!(inst.objects()[0].id, 5);
-/// # }
+/// assert_eq!(inst.objects()[0].start, trlb::Pose::new(2.0, 2.0, 0.0));
 /// let bad = text.replace("radius", "radios");
 /// let err = trlb_io::instance_from_json(&bad).unwrap_err().to_string();
 /// assert!(err.contains("object 0 (id 5)") && err.contains("\"radius\""), "{err}");
