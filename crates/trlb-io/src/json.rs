@@ -116,6 +116,18 @@ mod tests {
             let back: f64 = serde_json::from_str(&s).unwrap();
             assert_eq!(back.to_bits(), x.to_bits(), "{x} -> {s}");
         }
+        // Needs serde_json's float_roundtrip: the default parser misreads some of these by an ulp.
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let x = (state >> 11) as f64 / (1u64 << 53) as f64 * 2000.0 - 500.0;
+            let back: f64 = serde_json::from_str(&num(x)).unwrap();
+            assert_eq!(back.to_bits(), x.to_bits(), "{x}");
+        }
+        let x = 92.000_007_629_394_53_f64;
+        assert_eq!(parse(&num(x)).unwrap().as_f64().unwrap().to_bits(), x.to_bits());
         assert_eq!(num(1000.0), "1000.0");
         assert_eq!(num(f64::NAN), "null");
     }

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use trlb::InstanceError;
-use trlb_io::{IoError, load_instance};
+use trlb_io::{IoError, instance_from_json, instance_to_json, load_instance};
 
 use crate::common::{benchmarks, entries, json_files};
 
@@ -37,6 +37,15 @@ fn arrangement(cell: &Path, id: usize) -> PathBuf {
     let n = name(cell, "n=");
     let d = name(cell.parent().unwrap(), "D=");
     cell.join(format!("{id}_{n}_{d}.json"))
+}
+
+/// Converting an imported instance to trlb-instance/1 and back changes nothing.
+fn assert_round_trip(inst: &trlb::Instance, what: &str) {
+    let text = instance_to_json(inst);
+    let back = instance_from_json(&text).unwrap_or_else(|e| panic!("{what}: converted file rejected: {e}"));
+    assert_eq!(back.objects(), inst.objects(), "{what}");
+    assert_eq!(back.name(), inst.name(), "{what}");
+    assert_eq!(instance_to_json(&back), text, "{what}");
 }
 
 #[test]
@@ -147,6 +156,7 @@ fn every_hetetoro_file_imports_or_is_rejected_with_a_reason() {
                 Ok(inst) => {
                     t.accepted += 1;
                     assert!(inst.name().unwrap().starts_with(&format!("hetetoro:{class}/")));
+                    assert_round_trip(&inst, arg);
                     continue;
                 }
                 Err(e) => e,
