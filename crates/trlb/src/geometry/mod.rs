@@ -12,7 +12,47 @@
 //! - [`all_pairs`], [`cross_pairs`]: broad phase (sort and sweep) + narrow phase, returning the
 //!   overlapping pairs and the number of narrow-phase tests made.
 
+//!
+//! ## Conventions
+//!
+//! - Lengths are in the user's unit; the *object frame* has the shape's reference point at the
+//!   origin, the *world frame* is the workspace's. A pose places the reference point at `(x, y)`
+//!   and turns the shape counter-clockwise by `theta`.
+//! - Every footprint is a union of convex *parts* (one for discs, rectangles, ellipses and
+//!   convex polygons; an exact convex partition for concave polygons). The depth of two
+//!   footprints is the **largest depth over pairs of parts**, where the depth of two convex
+//!   parts P, Q is `min over unit u of h_P(u) + h_Q(-u)` (`h` = support function): the length of
+//!   the shortest translation separating them. "Overlap" therefore means *some pair of convex
+//!   parts overlaps by more than `tol`*.
+//! - Exactness: disc/disc, disc/polygon, polygon/polygon depths are exact (up to rounding) when
+//!   positive. Pairs involving an ellipse minimise over directions numerically; as every
+//!   evaluated direction gives an upper bound, the result can only *over*-estimate the depth
+//!   (it may report a touching pair as overlapping by a hair, never miss an overlap). Measured
+//!   margin: see [`overlap_depth`].
+//! - Negative depths: `-g` means the footprints are at least `g` apart (exact gap for pairs
+//!   involving a disc; a lower bound of the gap otherwise).
+
+use std::sync::Arc;
+
 use crate::model::{Pose, Shape, Workspace};
+
+mod kernels;
+mod shape;
+#[cfg(test)]
+mod tests;
+mod vec;
+
+use kernels::{Ell, Part, RectW, depth_disc_disc, depth_parts};
+use shape::Local;
+use vec::rot;
+
+/// Smallest accepted size (radius, side, axis, polygon extent), in absolute length units.
+/// Anything smaller is almost certainly a unit error, and relative rounding would dominate.
+pub const MIN_SIZE: f64 = 1e-9;
+
+/// Convex polygons with at most this many vertices are stored inline in a [`Footprint`]
+/// (no heap allocation when placing them).
+const SMALL: usize = 8;
 
 /// Axis-aligned bounding box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,75 +63,486 @@ pub struct Aabb {
     pub max: [f64; 2],
 }
 
+impl Aabb {
+    /// `min(x overlap, y overlap)` of two boxes: an upper bound of the depth of anything inside
+    /// them (negative = separated by at least that much along an axis).
+    #[inline(always)]
+    fn overlap(&self, o: &Aabb) -> f64 {
+        let x = self.max[0].min(o.max[0]) - self.min[0].max(o.min[0]);
+        let y = self.max[1].min(o.max[1]) - self.min[1].max(o.min[1]);
+        x.min(y)
+    }
+
+    fn of_points(v: &[[f64; 2]]) -> Aabb {
+        let mut b = Aabb {
+            min: [f64::INFINITY; 2],
+            max: [f64::NEG_INFINITY; 2],
+        };
+        for p in v {
+            b.min = [b.min[0].min(p[0]), b.min[1].min(p[1])];
+            b.max = [b.max[0].max(p[0]), b.max[1].max(p[1])];
+        }
+        b
+    }
+
+    fn around(c: [f64; 2], h: [f64; 2]) -> Aabb {
+        Aabb {
+            min: [c[0] - h[0], c[1] - h[1]],
+            max: [c[0] + h[0], c[1] + h[1]],
+        }
+    }
+
+    fn shifted(&self, dx: f64, dy: f64) -> Aabb {
+        Aabb {
+            min: [self.min[0] + dx, self.min[1] + dy],
+            max: [self.max[0] + dx, self.max[1] + dy],
+        }
+    }
+}
+
 /// Why a shape is unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
 pub struct ShapeError(pub String);
 
-/// A shape with its precomputed convex parts, area and bounding radius.
+/// A shape with its precomputed convex parts, area and bounding radius (object frame).
+///
+/// Validation rules (see [`ShapeGeometry::new`]) make every accepted shape safe for the
+/// kernels: finite, sizes at least [`MIN_SIZE`], polygons simple with positive area.
 #[derive(Debug, Clone)]
 pub struct ShapeGeometry {
-    _todo: (),
+    local: Local,
+    /// Polygon outline, CCW, collinear vertices removed; empty for other kinds.
+    outline: Vec<[f64; 2]>,
+    area: f64,
+    radius: f64,
 }
 
 impl ShapeGeometry {
-    /// Validates `shape` and precomputes its geometry.
-    pub fn new(_shape: &Shape) -> Result<Self, ShapeError> {
-        todo!("geometry helper")
+    /// Validates `shape` and precomputes its geometry. Once per shape: O(m^2) for an
+    /// m-vertex polygon (simplicity check, triangulation and merging).
+    ///
+    /// Rules: sizes finite, positive and at least [`MIN_SIZE`]; a polygon has at least 3
+    /// finite vertices, no two consecutive vertices equal (a closing vertex repeating the first
+    /// is rejected too), no edge folding back onto the previous one, positive area, and no two
+    /// non-adjacent edges meeting (crossing or touching). Vertices whose edges continue in a
+    /// straight line (|sin angle| <= 1e-12) are **removed** silently: they do not change the
+    /// region. An ellipse with `length == width` becomes a disc. The error message names the
+    /// offending field, vertices or edges (vertex numbers from 0, as given).
+    pub fn new(shape: &Shape) -> Result<Self, ShapeError> {
+        use shape::check_size;
+        let (local, outline, area, radius) = match *shape {
+            Shape::Disc { radius } => {
+                let r = check_size("radius", radius)?;
+                (Local::Disc { r }, Vec::new(), std::f64::consts::PI * r * r, r)
+            }
+            Shape::Rectangle { length, width } => {
+                let (l, w) = (check_size("length", length)?, check_size("width", width)?);
+                let (hx, hy) = (l / 2.0, w / 2.0);
+                (Local::Rect { hx, hy }, Vec::new(), l * w, hx.hypot(hy))
+            }
+            Shape::Ellipse { length, width } => {
+                let (l, w) = (check_size("length", length)?, check_size("width", width)?);
+                let (a, b) = (l / 2.0, w / 2.0);
+                let local = if a == b {
+                    Local::Disc { r: a }
+                } else {
+                    Local::Ellipse { a, b }
+                };
+                (local, Vec::new(), std::f64::consts::PI * a * b, a.max(b))
+            }
+            Shape::Polygon { ref points } => {
+                let g = shape::polygon(points)?;
+                let radius = g.outline.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+                (g.local, g.outline, g.area, radius)
+            }
+        };
+        Ok(ShapeGeometry {
+            local,
+            outline,
+            area,
+            radius,
+        })
     }
-    /// Footprint area.
+
+    /// Footprint area (exact: `pi r^2`, `l w`, `pi a b`, shoelace).
     pub fn area(&self) -> f64 {
-        todo!()
+        self.area
     }
+
     /// Largest distance from the reference point to the footprint.
     pub fn bounding_radius(&self) -> f64 {
-        todo!()
+        self.radius
+    }
+
+    /// Number of convex parts (1 unless the shape is a concave polygon).
+    pub fn num_parts(&self) -> usize {
+        match &self.local {
+            Local::Concave { parts, .. } => parts.len(),
+            _ => 1,
+        }
+    }
+
+    /// Exact extents `[min_x, max_x, min_y, max_y]` of the shape turned by `theta`, relative to
+    /// the reference point: a pose `(x, y, theta)` is inside `[0, W] x [0, H]` iff
+    /// `-min_x <= x <= W - max_x` and `-min_y <= y <= H - max_y`. O(1), O(m) for polygons.
+    pub fn extents(&self, theta: f64) -> [f64; 4] {
+        let (s, c) = theta.sin_cos();
+        let sym = |h: [f64; 2]| [-h[0], h[0], -h[1], h[1]];
+        match &self.local {
+            Local::Disc { r } => [-r, *r, -r, *r],
+            Local::Rect { hx, hy } => sym(RectW::new([0.0; 2], *hx, *hy, c, s).half_extents()),
+            Local::Ellipse { a, b } => sym(Ell::new([0.0; 2], *a, *b, c, s).half_extents()),
+            Local::Convex { .. } | Local::Concave { .. } => {
+                let mut e = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+                for &p in &self.outline {
+                    let q = rot(p, c, s);
+                    e = [e[0].min(q[0]), e[1].max(q[0]), e[2].min(q[1]), e[3].max(q[1])];
+                }
+                e
+            }
+        }
     }
 }
 
-/// A shape placed at a pose, in the world frame.
+/// World-frame body of a footprint.
+#[derive(Debug, Clone)]
+enum Body {
+    Disc {
+        c: [f64; 2],
+        r: f64,
+    },
+    Ellipse(Ell),
+    Rect(RectW),
+    /// Convex polygon with at most [`SMALL`] vertices, inline.
+    Small {
+        len: u8,
+        v: [[f64; 2]; SMALL],
+        n: [[f64; 2]; SMALL],
+    },
+    /// Larger convex polygon.
+    Poly {
+        v: Vec<[f64; 2]>,
+        n: Vec<[f64; 2]>,
+    },
+    /// Concave polygon: convex parts (ranges into `v`/`n`) with their boxes.
+    Multi {
+        v: Vec<[f64; 2]>,
+        n: Vec<[f64; 2]>,
+        parts: Arc<[(u32, u32)]>,
+        boxes: Vec<Aabb>,
+    },
+}
+
+/// A shape placed at a pose, in the world frame: its convex parts and bounding box.
+///
+/// Cheap to build: no heap allocation for discs, ellipses, rectangles and convex polygons of
+/// up to 8 vertices; concave polygons allocate three vectors.
 #[derive(Debug, Clone)]
 pub struct Footprint {
-    _todo: (),
+    aabb: Aabb,
+    body: Body,
 }
 
 impl Footprint {
-    /// Places `geometry` at `pose`.
-    pub fn new(_geometry: &ShapeGeometry, _pose: Pose) -> Self {
-        todo!()
+    /// Places `geometry` at `pose`. O(m) for m vertices, O(1) otherwise.
+    pub fn new(geometry: &ShapeGeometry, pose: Pose) -> Self {
+        let (s, c) = pose.theta.sin_cos();
+        let t = [pose.x, pose.y];
+        let place = |p: [f64; 2]| {
+            let q = rot(p, c, s);
+            [q[0] + t[0], q[1] + t[1]]
+        };
+        match &geometry.local {
+            Local::Disc { r } => Footprint {
+                aabb: Aabb::around(t, [*r, *r]),
+                body: Body::Disc { c: t, r: *r },
+            },
+            Local::Ellipse { a, b } => {
+                let e = Ell::new(t, *a, *b, c, s);
+                Footprint {
+                    aabb: Aabb::around(t, e.half_extents()),
+                    body: Body::Ellipse(e),
+                }
+            }
+            Local::Rect { hx, hy } => {
+                let r = RectW::new(t, *hx, *hy, c, s);
+                Footprint {
+                    aabb: Aabb::around(t, r.half_extents()),
+                    body: Body::Rect(r),
+                }
+            }
+            Local::Convex { v, n } if v.len() <= SMALL => {
+                let mut sv = [[0.0; 2]; SMALL];
+                let mut sn = [[0.0; 2]; SMALL];
+                for i in 0..v.len() {
+                    sv[i] = place(v[i]);
+                    sn[i] = rot(n[i], c, s);
+                }
+                Footprint {
+                    aabb: Aabb::of_points(&sv[..v.len()]),
+                    body: Body::Small {
+                        len: v.len() as u8,
+                        v: sv,
+                        n: sn,
+                    },
+                }
+            }
+            Local::Convex { v, n } => {
+                let v: Vec<_> = v.iter().map(|&p| place(p)).collect();
+                Footprint {
+                    aabb: Aabb::of_points(&v),
+                    body: Body::Poly {
+                        v,
+                        n: n.iter().map(|&p| rot(p, c, s)).collect(),
+                    },
+                }
+            }
+            Local::Concave { v, n, parts } => {
+                let v: Vec<_> = v.iter().map(|&p| place(p)).collect();
+                let boxes: Vec<Aabb> = parts
+                    .iter()
+                    .map(|&(a, b)| Aabb::of_points(&v[a as usize..b as usize]))
+                    .collect();
+                let aabb = boxes.iter().fold(boxes[0], |acc, b| Aabb {
+                    min: [acc.min[0].min(b.min[0]), acc.min[1].min(b.min[1])],
+                    max: [acc.max[0].max(b.max[0]), acc.max[1].max(b.max[1])],
+                });
+                Footprint {
+                    aabb,
+                    body: Body::Multi {
+                        v,
+                        n: n.iter().map(|&p| rot(p, c, s)).collect(),
+                        parts: parts.clone(),
+                        boxes,
+                    },
+                }
+            }
+        }
     }
-    /// Bounding box.
+
+    /// Exact (tight) axis-aligned bounding box, world frame.
     pub fn aabb(&self) -> Aabb {
-        todo!()
+        self.aabb
+    }
+
+    /// The same footprint moved by `(dx, dy)`. No allocation except for concave polygons
+    /// (which clone their vertex lists). O(m).
+    pub fn translated(&self, dx: f64, dy: f64) -> Footprint {
+        let sh = |p: [f64; 2]| [p[0] + dx, p[1] + dy];
+        let body = match &self.body {
+            Body::Disc { c, r } => Body::Disc { c: sh(*c), r: *r },
+            Body::Ellipse(e) => Body::Ellipse(Ell { c: sh(e.c), ..*e }),
+            Body::Rect(r) => Body::Rect(RectW {
+                c: sh(r.c),
+                v: r.v.map(sh),
+                ..*r
+            }),
+            Body::Small { len, v, n } => Body::Small {
+                len: *len,
+                v: v.map(sh),
+                n: *n,
+            },
+            Body::Poly { v, n } => Body::Poly {
+                v: v.iter().map(|&p| sh(p)).collect(),
+                n: n.clone(),
+            },
+            Body::Multi { v, n, parts, boxes } => Body::Multi {
+                v: v.iter().map(|&p| sh(p)).collect(),
+                n: n.clone(),
+                parts: parts.clone(),
+                boxes: boxes.iter().map(|b| b.shifted(dx, dy)).collect(),
+            },
+        };
+        Footprint {
+            aabb: self.aabb.shifted(dx, dy),
+            body,
+        }
+    }
+
+    /// The single convex part, or `None` for multi-part footprints.
+    #[inline(always)]
+    fn single(&self) -> Option<Part<'_>> {
+        Some(match &self.body {
+            Body::Disc { c, r } => Part::Disc { c: *c, r: *r },
+            Body::Ellipse(e) => Part::Ellipse(e),
+            Body::Rect(r) => Part::Rect(r),
+            Body::Small { len, v, n } => Part::Poly {
+                v: &v[..*len as usize],
+                n: &n[..*len as usize],
+            },
+            Body::Poly { v, n } => Part::Poly { v, n },
+            Body::Multi { .. } => return None,
+        })
+    }
+
+    /// Number of parts and access to part `i` with its box.
+    fn part(&self, i: usize) -> (Part<'_>, Aabb) {
+        match &self.body {
+            Body::Multi { v, n, parts, boxes } => {
+                let (a, b) = (parts[i].0 as usize, parts[i].1 as usize);
+                (
+                    Part::Poly {
+                        v: &v[a..b],
+                        n: &n[a..b],
+                    },
+                    boxes[i],
+                )
+            }
+            _ => (self.single().expect("single part"), self.aabb),
+        }
+    }
+
+    fn num_parts(&self) -> usize {
+        match &self.body {
+            Body::Multi { parts, .. } => parts.len(),
+            _ => 1,
+        }
     }
 }
 
-/// Penetration depth of two footprints (> 0 overlap, <= 0 apart or touching).
-pub fn overlap_depth(_a: &Footprint, _b: &Footprint) -> f64 {
-    todo!()
+/// Depth and direction (from `a` to `b`) of the deepest part pair. `stop`: the caller does not
+/// care about values `<= stop` (allows early exits). Part pairs whose boxes prove them no
+/// deeper than the current best are skipped; their box bound stands in for their value, which
+/// keeps the result an upper bound of the true depth.
+fn depth_dir(a: &Footprint, b: &Footprint, stop: f64) -> (f64, [f64; 2]) {
+    if let (Some(pa), Some(pb)) = (a.single(), b.single()) {
+        return depth_parts(pa, pb, stop);
+    }
+    let mut best = (f64::NEG_INFINITY, [1.0, 0.0]);
+    for i in 0..a.num_parts() {
+        let (pa, ba) = a.part(i);
+        for j in 0..b.num_parts() {
+            let (pb, bb) = b.part(j);
+            let bound = ba.overlap(&bb);
+            if bound <= best.0.max(stop) {
+                if bound > best.0 {
+                    best.0 = bound;
+                }
+                continue;
+            }
+            let r = depth_parts(pa, pb, best.0.max(stop));
+            if r.0 > best.0 {
+                best = r;
+            }
+        }
+    }
+    best
 }
 
-/// True when the interiors of `a` and `b` intersect by more than `tol`.
-pub fn overlaps(_a: &Footprint, _b: &Footprint, _tol: f64) -> bool {
-    todo!()
+/// Penetration depth of two footprints, in length units: the largest, over pairs of convex
+/// parts, of the length of the shortest translation separating the pair (> 0 overlap,
+/// <= 0 apart or touching; a negative value `-g` means they are at least `g` apart).
+///
+/// Exact for discs, rectangles and polygons. With an ellipse the minimising direction is found
+/// numerically (64 sampled directions plus candidates, golden-section refinement), so the value
+/// can only over-estimate the depth; measured over-estimate at most ~1e-9 x size against a
+/// 2^18-direction reference (see the tests). Cost: a few ns (discs), ~10-20 ns (rectangles),
+/// O(m1 m2) for polygons, ~1-3 us with an ellipse.
+pub fn overlap_depth(a: &Footprint, b: &Footprint) -> f64 {
+    depth_dir(a, b, f64::NEG_INFINITY).0
 }
 
-/// Minimum translation moving `b` out of `a`: `Some((depth, unit direction))` when they overlap.
-pub fn push_out(_a: &Footprint, _b: &Footprint) -> Option<(f64, [f64; 2])> {
-    todo!()
+/// True when the interiors of `a` and `b` intersect by more than `tol` (see [`overlap_depth`]).
+///
+/// The boxes are tested first: a depth above `tol` needs both box overlaps above `tol` (the
+/// axis directions are among those minimised over), so this reject is exact, not a heuristic.
+/// One call = one narrow-phase test.
+#[inline]
+pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
+    if a.aabb.overlap(&b.aabb) <= tol {
+        return false;
+    }
+    if let (Body::Disc { c: ca, r: ra }, Body::Disc { c: cb, r: rb }) = (&a.body, &b.body) {
+        // r1 + r2 - d > tol  <=>  s > 0 and s^2 > d^2, without a square root.
+        let s = ra + rb - tol;
+        let (dx, dy) = (cb[0] - ca[0], cb[1] - ca[1]);
+        return s > 0.0 && s * s > dx * dx + dy * dy;
+    }
+    depth_dir(a, b, tol).0 > tol
 }
 
-/// How far `f` sticks out of the workspace (largest excursion; <= 0 when inside).
-pub fn outside_by(_f: &Footprint, _ws: &Workspace) -> f64 {
-    todo!()
+/// Minimum translation moving `b` out of `a`: `Some((depth, u))` when they overlap
+/// (depth > 0), where `u` is the unit direction (from `a` towards `b`) along which translating
+/// `b` by `depth` separates the pair of convex parts that overlap most. Other part pairs may
+/// still overlap after the move (concave shapes): iterate.
+pub fn push_out(a: &Footprint, b: &Footprint) -> Option<(f64, [f64; 2])> {
+    let (d, u) = match (&a.body, &b.body) {
+        (Body::Disc { c: ca, r: ra }, Body::Disc { c: cb, r: rb }) => depth_disc_disc(*ca, *ra, *cb, *rb),
+        _ => depth_dir(a, b, 0.0),
+    };
+    (d > 0.0).then_some((d, u))
 }
 
-/// All overlapping pairs `(i, j)`, `i < j`, and the number of narrow-phase tests made.
-pub fn all_pairs(_fs: &[Footprint], _tol: f64) -> (Vec<(usize, usize)>, u64) {
-    todo!()
+/// How far `f` sticks out of the workspace `[0, W] x [0, H]`: the largest excursion of the
+/// footprint beyond any of the four sides (<= 0 when inside; `-m` = margin `m` to the nearest
+/// side). Exact for every shape (the bounding box is tight). O(1).
+pub fn outside_by(f: &Footprint, ws: &Workspace) -> f64 {
+    let b = &f.aabb;
+    (-b.min[0])
+        .max(-b.min[1])
+        .max(b.max[0] - ws.width)
+        .max(b.max[1] - ws.height)
 }
 
-/// All overlapping pairs `(i in a, j in b)` and the number of narrow-phase tests made.
-pub fn cross_pairs(_a: &[Footprint], _b: &[Footprint], _tol: f64) -> (Vec<(usize, usize)>, u64) {
-    todo!()
+/// All overlapping pairs `(i, j)`, `i < j`, sorted, and the number of narrow-phase tests made.
+///
+/// Sort and sweep on the boxes' x intervals: O(n log n + k) for k pairs whose boxes overlap by
+/// more than `tol` in both x and y; only those k are tested narrowly (k <= n(n-1)/2).
+pub fn all_pairs(fs: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
+    let mut order: Vec<usize> = (0..fs.len()).collect();
+    order.sort_unstable_by(|&i, &j| fs[i].aabb.min[0].total_cmp(&fs[j].aabb.min[0]));
+    let mut out = Vec::new();
+    let mut tests = 0u64;
+    for (k, &i) in order.iter().enumerate() {
+        let bi = fs[i].aabb;
+        for &j in &order[k + 1..] {
+            // Sorted by min x: once min x passes max_x(i) - tol, no later box overlaps enough.
+            if fs[j].aabb.min[0] >= bi.max[0] - tol {
+                break;
+            }
+            if bi.overlap(&fs[j].aabb) <= tol {
+                continue;
+            }
+            tests += 1;
+            if overlaps(&fs[i], &fs[j], tol) {
+                out.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    out.sort_unstable();
+    (out, tests)
+}
+
+/// All overlapping pairs `(i in a, j in b)`, sorted, and the number of narrow-phase tests made.
+///
+/// One sort and sweep over both lists together; only cross pairs whose boxes overlap by more
+/// than `tol` are tested narrowly. O((n + m) log(n + m) + sweep candidates).
+pub fn cross_pairs(a: &[Footprint], b: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
+    let fp = |s: bool, i: usize| if s { &b[i] } else { &a[i] };
+    let mut order: Vec<(bool, usize)> = (0..a.len())
+        .map(|i| (false, i))
+        .chain((0..b.len()).map(|j| (true, j)))
+        .collect();
+    order.sort_unstable_by(|&(s, i), &(t, j)| fp(s, i).aabb.min[0].total_cmp(&fp(t, j).aabb.min[0]));
+    let mut out = Vec::new();
+    let mut tests = 0u64;
+    for (k, &(s, i)) in order.iter().enumerate() {
+        let fi = fp(s, i);
+        for &(t, j) in &order[k + 1..] {
+            let fj = fp(t, j);
+            if fj.aabb.min[0] >= fi.aabb.max[0] - tol {
+                break;
+            }
+            if s == t || fi.aabb.overlap(&fj.aabb) <= tol {
+                continue;
+            }
+            tests += 1;
+            if overlaps(fi, fj, tol) {
+                out.push(if s { (j, i) } else { (i, j) });
+            }
+        }
+    }
+    out.sort_unstable();
+    (out, tests)
 }

@@ -1,0 +1,339 @@
+//! Shape validation and the once-per-shape precomputation (convex partition, normals).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use super::vec::{cross, dot, norm, sub};
+use super::{MIN_SIZE, ShapeError};
+
+/// Precomputed local-frame geometry of a shape.
+#[derive(Debug, Clone)]
+pub(crate) enum Local {
+    /// Disc of radius `r` centred at the origin.
+    Disc { r: f64 },
+    /// Ellipse with semi-axes `a` (along x) and `b` (along y), `a != b`.
+    Ellipse { a: f64, b: f64 },
+    /// Rectangle with half sides `hx`, `hy`.
+    Rect { hx: f64, hy: f64 },
+    /// Convex polygon: CCW vertices and their outward unit edge normals
+    /// (`n[i]` is the normal of edge `v[i] -> v[i+1]`).
+    Convex { v: Vec<[f64; 2]>, n: Vec<[f64; 2]> },
+    /// Concave polygon: the convex parts' CCW vertices concatenated, their normals, and the
+    /// `(start, end)` range of each part in `v` / `n`.
+    Concave {
+        v: Vec<[f64; 2]>,
+        n: Vec<[f64; 2]>,
+        parts: Arc<[(u32, u32)]>,
+    },
+}
+
+/// Validates a size (radius, side, axis).
+pub(crate) fn check_size(name: &str, x: f64) -> Result<f64, ShapeError> {
+    if !(x.is_finite() && x > 0.0) {
+        return Err(ShapeError(format!("{name} must be positive and finite, got {x}")));
+    }
+    if x < MIN_SIZE {
+        return Err(ShapeError(format!(
+            "{name} {x} is below the smallest supported size {MIN_SIZE}"
+        )));
+    }
+    Ok(x)
+}
+
+/// Outward unit normal of the CCW edge `p -> q`.
+pub(crate) fn edge_normal(p: [f64; 2], q: [f64; 2]) -> [f64; 2] {
+    let e = sub(q, p);
+    let l = norm(e);
+    [e[1] / l, -e[0] / l]
+}
+
+fn normals_of(v: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    (0..v.len())
+        .map(|i| edge_normal(v[i], v[(i + 1) % v.len()]))
+        .collect()
+}
+
+/// Twice the signed area (positive for CCW).
+pub(crate) fn signed_area2(v: &[[f64; 2]]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..v.len() {
+        let p = v[i];
+        let q = v[(i + 1) % v.len()];
+        s += p[0] * q[1] - p[1] * q[0];
+    }
+    s
+}
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    cross(sub(b, a), sub(c, a))
+}
+
+fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
+    p[0] >= a[0].min(b[0]) && p[0] <= a[0].max(b[0]) && p[1] >= a[1].min(b[1]) && p[1] <= a[1].max(b[1])
+}
+
+/// `Some("cross")` / `Some("touch")` when the closed segments `ab` and `cd` share a point.
+fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Option<&'static str> {
+    let o1 = orient(a, b, c);
+    let o2 = orient(a, b, d);
+    let o3 = orient(c, d, a);
+    let o4 = orient(c, d, b);
+    if ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0))
+        && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0))
+    {
+        return Some("cross");
+    }
+    if (o1 == 0.0 && on_segment(a, b, c))
+        || (o2 == 0.0 && on_segment(a, b, d))
+        || (o3 == 0.0 && on_segment(c, d, a))
+        || (o4 == 0.0 && on_segment(c, d, b))
+    {
+        return Some("touch");
+    }
+    None
+}
+
+/// Result of polygon validation: CCW cleaned outline and its precomputed parts.
+pub(crate) struct PolygonGeometry {
+    pub outline: Vec<[f64; 2]>,
+    pub local: Local,
+    pub area: f64,
+}
+
+/// Validates a polygon and computes its exact convex partition.
+///
+/// Policy: repeated consecutive vertices (including a last vertex equal to the first) are
+/// rejected; vertices whose two edges are collinear (|sin angle| <= 1e-12) and continue in the
+/// same direction are removed (they do not change the region); an edge folding straight back
+/// onto the previous one is rejected.
+pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError> {
+    let m = points.len();
+    if m < 3 {
+        return Err(ShapeError(format!("polygon needs at least 3 vertices, got {m}")));
+    }
+    for (i, p) in points.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(ShapeError(format!(
+                "polygon vertex {i} is not finite: [{}, {}]",
+                p[0], p[1]
+            )));
+        }
+    }
+    for i in 0..m {
+        let j = (i + 1) % m;
+        if points[i] == points[j] {
+            let hint = if j == 0 {
+                " (do not repeat the first vertex at the end)"
+            } else {
+                ""
+            };
+            return Err(ShapeError(format!(
+                "polygon vertices {i} and {j} are equal ([{}, {}]){hint}",
+                points[i][0], points[i][1]
+            )));
+        }
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    if extent < MIN_SIZE {
+        return Err(ShapeError(format!(
+            "polygon extent {extent} is below the smallest supported size {MIN_SIZE}"
+        )));
+    }
+    // All on one line: say so rather than report the first fold.
+    let p0 = points[0];
+    let far = points
+        .iter()
+        .copied()
+        .max_by(|p, q| norm(sub(*p, p0)).total_cmp(&norm(sub(*q, p0))))
+        .expect("non-empty");
+    let axis = sub(far, p0);
+    if points
+        .iter()
+        .all(|&p| cross(axis, sub(p, p0)).abs() <= 1e-12 * norm(axis) * norm(sub(p, p0)))
+    {
+        return Err(ShapeError(
+            "polygon has zero area: all vertices are collinear".into(),
+        ));
+    }
+    // Remove collinear middle vertices (keep original indices for messages).
+    let mut idx: Vec<usize> = (0..m).collect();
+    loop {
+        let k = idx.len();
+        if k < 3 {
+            break;
+        }
+        let mut removed = false;
+        for t in 0..k {
+            let a = points[idx[(t + k - 1) % k]];
+            let b = points[idx[t]];
+            let c = points[idx[(t + 1) % k]];
+            let (e1, e2) = (sub(b, a), sub(c, b));
+            if cross(e1, e2).abs() <= 1e-12 * norm(e1) * norm(e2) {
+                if dot(e1, e2) < 0.0 {
+                    return Err(ShapeError(format!(
+                        "polygon folds back on itself at vertex {} (edges {}-{} and {}-{} overlap)",
+                        idx[t],
+                        idx[(t + k - 1) % k],
+                        idx[t],
+                        idx[t],
+                        idx[(t + 1) % k]
+                    )));
+                }
+                idx.remove(t);
+                removed = true;
+                break;
+            }
+        }
+        if !removed {
+            break;
+        }
+    }
+    if idx.len() < 3 {
+        return Err(ShapeError(
+            "polygon has zero area: all vertices are collinear".into(),
+        ));
+    }
+    let mut v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
+    let k = v.len();
+    // Simplicity: no two non-adjacent edges may share a point.
+    for i in 0..k {
+        for j in i + 2..k {
+            if i == 0 && j == k - 1 {
+                continue; // adjacent through the closing edge
+            }
+            let (a, b) = (v[i], v[(i + 1) % k]);
+            let (c, d) = (v[j], v[(j + 1) % k]);
+            if let Some(how) = segments_meet(a, b, c, d) {
+                return Err(ShapeError(format!(
+                    "polygon edges {}-{} and {}-{} {how}",
+                    idx[i],
+                    idx[(i + 1) % k],
+                    idx[j],
+                    idx[(j + 1) % k]
+                )));
+            }
+        }
+    }
+    let mut a2 = signed_area2(&v);
+    if a2.abs() <= 1e-14 * extent * extent {
+        return Err(ShapeError(format!(
+            "polygon has (almost) zero area {}",
+            a2.abs() / 2.0
+        )));
+    }
+    if a2 < 0.0 {
+        v.reverse();
+        a2 = -a2;
+    }
+    let area = a2 / 2.0;
+    let convex = (0..k).all(|i| orient(v[(i + k - 1) % k], v[i], v[(i + 1) % k]) > 0.0);
+    let local = if convex {
+        Local::Convex {
+            n: normals_of(&v),
+            v: v.clone(),
+        }
+    } else {
+        let pieces = convex_partition(&v, area)?;
+        let mut pv = Vec::new();
+        let mut pn = Vec::new();
+        let mut parts = Vec::new();
+        for piece in pieces {
+            let poly: Vec<[f64; 2]> = piece.iter().map(|&i| v[i]).collect();
+            let s = pv.len() as u32;
+            pn.extend(normals_of(&poly));
+            pv.extend(poly);
+            parts.push((s, pv.len() as u32));
+        }
+        Local::Concave {
+            v: pv,
+            n: pn,
+            parts: parts.into(),
+        }
+    };
+    Ok(PolygonGeometry {
+        outline: v,
+        local,
+        area,
+    })
+}
+
+/// Exact convex partition of the simple CCW polygon `v`: ear-clipping triangulation
+/// (`earcut`), then Hertel–Mehlhorn merging (a diagonal is removed when the two pieces it
+/// separates stay strictly convex at both of its ends). At most 4x the optimal piece count.
+/// Returns CCW index lists into `v`.
+fn convex_partition(v: &[[f64; 2]], area: f64) -> Result<Vec<Vec<usize>>, ShapeError> {
+    let mut tris: Vec<u32> = Vec::new();
+    earcut::Earcut::new().earcut(v.iter().copied(), &[] as &[u32], &mut tris);
+    let k = v.len();
+    let mut pieces: Vec<Option<Vec<usize>>> = Vec::new();
+    let mut sum = 0.0;
+    for t in tris.chunks_exact(3) {
+        let mut tri = [t[0] as usize, t[1] as usize, t[2] as usize];
+        let a2 = orient(v[tri[0]], v[tri[1]], v[tri[2]]);
+        if a2 < 0.0 {
+            tri.swap(1, 2);
+        }
+        sum += a2.abs() / 2.0;
+        pieces.push(Some(tri.to_vec()));
+    }
+    // A valid triangulation of a simple polygon has k-2 triangles covering its area exactly.
+    if pieces.len() != k - 2 || (sum - area).abs() > 1e-9 * area {
+        return Err(ShapeError(format!(
+            "polygon could not be triangulated ({} triangles of total area {sum} for area {area})",
+            pieces.len()
+        )));
+    }
+    let mut owner: HashMap<(usize, usize), usize> = HashMap::new();
+    for (p, piece) in pieces.iter().enumerate() {
+        let piece = piece.as_ref().expect("fresh");
+        for i in 0..piece.len() {
+            owner.insert((piece[i], piece[(i + 1) % piece.len()]), p);
+        }
+    }
+    let mut diagonals: Vec<(usize, usize)> = owner
+        .keys()
+        .filter(|&&(a, b)| a < b && owner.contains_key(&(b, a)))
+        .copied()
+        .collect();
+    diagonals.sort_unstable(); // deterministic merge order
+    for (a, b) in diagonals {
+        let (Some(&p), Some(&q)) = (owner.get(&(a, b)), owner.get(&(b, a))) else {
+            continue;
+        };
+        if p == q {
+            continue;
+        }
+        let pp = pieces[p].as_ref().expect("live");
+        let qq = pieces[q].as_ref().expect("live");
+        // p contains a -> b; walk p from b forward to a, then q from a forward to b.
+        let ib = pp.iter().position(|&x| x == b).expect("b in p");
+        let path_p: Vec<usize> = (0..pp.len()).map(|t| pp[(ib + t) % pp.len()]).collect();
+        let ia = qq.iter().position(|&x| x == a).expect("a in q");
+        let path_q: Vec<usize> = (0..qq.len()).map(|t| qq[(ia + t) % qq.len()]).collect();
+        // path_p = [b, ..., a], path_q = [a, ..., b].
+        let mut merged = path_p.clone();
+        merged.extend_from_slice(&path_q[1..path_q.len() - 1]);
+        let n = merged.len();
+        let convex_at =
+            |t: usize| orient(v[merged[(t + n - 1) % n]], v[merged[t]], v[merged[(t + 1) % n]]) > 0.0;
+        let ta = path_p.len() - 1;
+        if !(convex_at(0) && convex_at(ta)) {
+            continue;
+        }
+        owner.remove(&(a, b));
+        owner.remove(&(b, a));
+        for t in 0..n {
+            owner.insert((merged[t], merged[(t + 1) % n]), p);
+        }
+        pieces[q] = None;
+        pieces[p] = Some(merged);
+    }
+    Ok(pieces.into_iter().flatten().collect())
+}
