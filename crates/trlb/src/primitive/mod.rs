@@ -1,1 +1,409 @@
 //! Primitive plans (paper §IV-A.1): orders of the dependency graph with external buffers.
+//!
+//! A primitive plan assumes unlimited free space outside the objects' poses: every object is
+//! moved to its goal exactly once, either straight from its start or after one visit to a
+//! buffer. Three planners compute them per strongly connected component, in dependency order:
+//! [`PrimitiveKind::Rbm`] (minimum running buffer), [`PrimitiveKind::Tbm`] (minimum total
+//! buffer, i.e. minimum feedback vertex set) and [`PrimitiveKind::Ro`] (random order).
+//!
+//! ```
+//! use trlb::{Budget, rng_from_seed};
+//! use trlb::graph::Digraph;
+//! use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner, check_primitive_plan};
+//! // Objects 0 and 1 swap places: one of them must wait in a buffer.
+//! let g = Digraph::from_edges(2, &[(0, 1), (1, 0)]);
+//! let mut planner = PrimitivePlanner::new(PrimitiveKind::Rbm, PrimitiveOptions::default());
+//! let plan = planner.plan(&g, &mut rng_from_seed(7), &Budget::unlimited());
+//! assert_eq!((plan.running_buffer, plan.total_buffers, plan.actions.len()), (1, 1, 3));
+//! assert!(plan.optimal);
+//! check_primitive_plan(&g, &plan.actions).unwrap();
+//! ```
+
+mod bits;
+mod rbm;
+#[cfg(test)]
+mod tests;
+
+use crate::budget::Budget;
+use crate::graph::{Digraph, feedback_vertex_set_with_limit, strongly_connected_components};
+use crate::rng::Rng;
+use rand::RngExt;
+use rand::seq::SliceRandom;
+use std::fmt;
+use std::str::FromStr;
+
+/// Which primitive planner to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PrimitiveKind {
+    /// Running-buffer minimisation: fewest objects in buffers at the same time (exact).
+    Rbm,
+    /// Total-buffer minimisation: fewest buffer visits (minimum feedback vertex set).
+    Tbm,
+    /// A uniformly random order of all objects.
+    Ro,
+}
+
+impl fmt::Display for PrimitiveKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            PrimitiveKind::Rbm => "RBM",
+            PrimitiveKind::Tbm => "TBM",
+            PrimitiveKind::Ro => "RO",
+        })
+    }
+}
+
+/// Error of parsing a [`PrimitiveKind`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown primitive planner {0:?} (expected RBM, TBM or RO)")]
+pub struct ParsePrimitiveKindError(pub String);
+
+impl FromStr for PrimitiveKind {
+    type Err = ParsePrimitiveKindError;
+
+    /// Parses `RBM`, `TBM` or `RO`, ignoring case.
+    ///
+    /// ```
+    /// use trlb::primitive::PrimitiveKind;
+    /// assert_eq!("tbm".parse::<PrimitiveKind>().unwrap(), PrimitiveKind::Tbm);
+    /// assert_eq!(PrimitiveKind::Rbm.to_string(), "RBM");
+    /// assert!("x".parse::<PrimitiveKind>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_uppercase().as_str() {
+            "RBM" => Ok(PrimitiveKind::Rbm),
+            "TBM" => Ok(PrimitiveKind::Tbm),
+            "RO" => Ok(PrimitiveKind::Ro),
+            _ => Err(ParsePrimitiveKindError(s.to_string())),
+        }
+    }
+}
+
+/// One primitive move of an object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PrimitiveMove {
+    /// From the start pose to a buffer (`s -> b`).
+    StartToBuffer,
+    /// From its buffer to the goal pose (`b -> g`).
+    BufferToGoal,
+    /// From the start pose straight to the goal pose (`s -> g`).
+    StartToGoal,
+}
+
+/// A primitive action: `vertex` (an object of the dependency graph) makes `movement`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PrimitiveAction {
+    /// The object (vertex of the dependency graph).
+    pub vertex: usize,
+    /// Its move.
+    pub movement: PrimitiveMove,
+}
+
+/// A primitive plan with its costs.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct PrimitivePlan {
+    /// The actions in execution order.
+    pub actions: Vec<PrimitiveAction>,
+    /// Largest number of objects in buffers at the same time (see [`running_buffer`]).
+    pub running_buffer: usize,
+    /// Number of buffer visits (`StartToBuffer` actions).
+    pub total_buffers: usize,
+    /// True when the planner proved its objective optimal (RBM: running buffer; TBM: total
+    /// buffers). Always false for RO and for [`plan_from_order`].
+    pub optimal: bool,
+}
+
+/// Effort limits of a [`PrimitivePlanner`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PrimitiveOptions {
+    /// Per-call effort cap: search states (RBM) or branch-and-bound nodes (TBM).
+    pub max_states: usize,
+}
+
+impl Default for PrimitiveOptions {
+    fn default() -> Self {
+        PrimitiveOptions { max_states: 200_000 }
+    }
+}
+
+/// A primitive planner; keeps memory (solved components) across calls.
+pub struct PrimitivePlanner {
+    kind: PrimitiveKind,
+    options: PrimitiveOptions,
+    cache: rbm::RbmCache,
+}
+
+impl fmt::Debug for PrimitivePlanner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("PrimitivePlanner")
+            .field("kind", &self.kind)
+            .field("options", &self.options)
+            .field("cached_components", &self.cache.len())
+            .finish()
+    }
+}
+
+impl PrimitivePlanner {
+    /// A planner of the given kind.
+    pub fn new(kind: PrimitiveKind, options: PrimitiveOptions) -> Self {
+        PrimitivePlanner {
+            kind,
+            options,
+            cache: rbm::RbmCache::default(),
+        }
+    }
+
+    /// The planner's kind.
+    pub fn kind(&self) -> PrimitiveKind {
+        self.kind
+    }
+
+    /// A primitive plan for the dependency graph `g` (never fails).
+    ///
+    /// Components are solved in dependency order (sinks first) and concatenated; buffers are
+    /// empty between components. The plan is exact (`optimal`) when every component was solved
+    /// within `max_states` and the budget; otherwise the best plan found is returned. RBM and TBM
+    /// break ties randomly from `rng` (the same seed gives the same plan); RO is a uniformly
+    /// random order.
+    pub fn plan(&mut self, g: &Digraph, rng: &mut Rng, budget: &Budget) -> PrimitivePlan {
+        let n = g.len();
+        let mut order = Vec::with_capacity(n);
+        let mut optimal = true;
+        let mut rb = 0;
+        let mut states_left = self.options.max_states;
+        match self.kind {
+            PrimitiveKind::Ro => {
+                order.extend(0..n);
+                order.shuffle(rng);
+                optimal = false;
+            }
+            PrimitiveKind::Rbm => {
+                for comp in strongly_connected_components(g) {
+                    if comp.len() == 1 {
+                        order.push(comp[0]);
+                        continue;
+                    }
+                    let local = g.induced(&comp);
+                    let r = rbm::solve_scc(&local, rng, budget, states_left, &mut self.cache);
+                    states_left = states_left.saturating_sub(r.states);
+                    optimal &= r.optimal;
+                    rb = rb.max(r.value);
+                    order.extend(r.order.iter().map(|&v| comp[v]));
+                }
+            }
+            PrimitiveKind::Tbm => {
+                for comp in strongly_connected_components(g) {
+                    if comp.len() == 1 {
+                        order.push(comp[0]);
+                        continue;
+                    }
+                    let local = g.induced(&comp);
+                    let f = feedback_vertex_set_with_limit(&local, budget, states_left as u64);
+                    optimal &= f.exact;
+                    let local_order = order_around_fvs(&local, &f.vertices, rng);
+                    order.extend(local_order.iter().map(|&v| comp[v]));
+                }
+            }
+        }
+        let mut plan = plan_from_order(g, &order);
+        plan.optimal = optimal;
+        debug_assert!(self.kind != PrimitiveKind::Rbm || plan.running_buffer == rb);
+        plan
+    }
+}
+
+/// An order in which only vertices of the feedback vertex set `fvs` get buffered: the rest in
+/// a random topological order of `g - fvs` with sinks first; a vertex of `fvs` is placed as soon
+/// as none of its successors is still at its start, the remaining ones at the end.
+fn order_around_fvs(g: &Digraph, fvs: &[usize], rng: &mut Rng) -> Vec<usize> {
+    let n = g.len();
+    let mut in_f = vec![false; n];
+    for &v in fvs {
+        in_f[v] = true;
+    }
+    let mut pred = vec![Vec::new(); n];
+    for (i, j) in g.edges() {
+        pred[j].push(i);
+    }
+    // Successors still at their start, and (outside the FVS) successors outside it not placed.
+    let mut at_start_succ: Vec<usize> = (0..n).map(|v| g.successors(v).len()).collect();
+    let mut unplaced_succ: Vec<usize> = (0..n)
+        .map(|v| g.successors(v).iter().filter(|&&w| !in_f[w]).count())
+        .collect();
+    let mut at_start = vec![true; n];
+    let mut placed = vec![false; n];
+    let mut ready: Vec<usize> = (0..n).filter(|&v| !in_f[v] && unplaced_succ[v] == 0).collect();
+    let mut free_f: Vec<usize> = (0..n).filter(|&v| in_f[v] && at_start_succ[v] == 0).collect();
+    let mut order = Vec::with_capacity(n);
+    let mut rest: Vec<usize> = fvs.to_vec();
+    rest.shuffle(rng);
+    let mut rest = rest.into_iter();
+    loop {
+        let v = if let Some(f) = free_f.pop() {
+            if placed[f] {
+                continue;
+            }
+            f
+        } else if !ready.is_empty() {
+            let i = rng.random_range(0..ready.len());
+            ready.swap_remove(i)
+        } else {
+            match rest.by_ref().find(|&f| !placed[f]) {
+                Some(f) => f,
+                None => break,
+            }
+        };
+        order.push(v);
+        placed[v] = true;
+        let mut leaving: Vec<usize> = g.successors(v).iter().copied().filter(|&w| at_start[w]).collect();
+        if at_start[v] {
+            leaving.push(v);
+        }
+        for y in leaving {
+            at_start[y] = false;
+            for &p in &pred[y] {
+                at_start_succ[p] -= 1;
+                if in_f[p] && !placed[p] && at_start_succ[p] == 0 {
+                    free_f.push(p);
+                }
+            }
+        }
+        if !in_f[v] {
+            for &p in &pred[v] {
+                if !in_f[p] {
+                    unplaced_succ[p] -= 1;
+                    if unplaced_succ[p] == 0 {
+                        ready.push(p);
+                    }
+                }
+            }
+        }
+    }
+    debug_assert_eq!(order.len(), n);
+    order
+}
+
+/// The primitive plan of an order of all vertices, with the fewest buffer visits it allows: when
+/// `x` is next, every successor of `x` still at its start goes to a buffer, then `x` goes to its
+/// goal. `optimal` is false. Panics unless `order` is a permutation of `0..g.len()`.
+///
+/// ```
+/// use trlb::graph::Digraph;
+/// use trlb::primitive::{PrimitiveAction, PrimitiveMove, plan_from_order};
+/// let g = Digraph::from_edges(2, &[(0, 1), (1, 0)]);
+/// let p = plan_from_order(&g, &[0, 1]);
+/// assert_eq!(p.actions[0], PrimitiveAction { vertex: 1, movement: PrimitiveMove::StartToBuffer });
+/// assert_eq!((p.running_buffer, p.total_buffers), (1, 1));
+/// ```
+pub fn plan_from_order(g: &Digraph, order: &[usize]) -> PrimitivePlan {
+    let n = g.len();
+    assert_eq!(order.len(), n, "order must list every vertex once");
+    let mut seen = vec![false; n];
+    let mut buffered = vec![false; n];
+    let mut actions = Vec::with_capacity(2 * n);
+    let mut total = 0;
+    for &x in order {
+        assert!(x < n && !seen[x], "order must list every vertex once");
+        for &y in g.successors(x) {
+            if !seen[y] && !buffered[y] {
+                buffered[y] = true;
+                total += 1;
+                actions.push(PrimitiveAction {
+                    vertex: y,
+                    movement: PrimitiveMove::StartToBuffer,
+                });
+            }
+        }
+        seen[x] = true;
+        actions.push(PrimitiveAction {
+            vertex: x,
+            movement: if buffered[x] {
+                PrimitiveMove::BufferToGoal
+            } else {
+                PrimitiveMove::StartToGoal
+            },
+        });
+    }
+    PrimitivePlan {
+        running_buffer: running_buffer(g, &actions),
+        total_buffers: total,
+        actions,
+        optimal: false,
+    }
+}
+
+/// Checks that `actions` is a valid primitive plan for `g`: every vertex has exactly one goal
+/// action, at most one earlier `StartToBuffer` (and `BufferToGoal` exactly when it has one), and
+/// when a vertex goes to its goal every successor has left its start.
+///
+/// ```
+/// use trlb::graph::Digraph;
+/// use trlb::primitive::{PrimitiveAction, PrimitiveMove, check_primitive_plan};
+/// let g = Digraph::from_edges(2, &[(0, 1)]);
+/// let go = |v| PrimitiveAction { vertex: v, movement: PrimitiveMove::StartToGoal };
+/// assert!(check_primitive_plan(&g, &[go(1), go(0)]).is_ok());
+/// assert!(check_primitive_plan(&g, &[go(0), go(1)]).is_err());
+/// ```
+pub fn check_primitive_plan(g: &Digraph, actions: &[PrimitiveAction]) -> Result<(), String> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum At {
+        Start,
+        Buffer,
+        Goal,
+    }
+    let n = g.len();
+    let mut at = vec![At::Start; n];
+    for (t, a) in actions.iter().enumerate() {
+        let v = a.vertex;
+        if v >= n {
+            return Err(format!("action {t}: vertex {v} out of range (n = {n})"));
+        }
+        match (a.movement, at[v]) {
+            (PrimitiveMove::StartToBuffer, At::Start) => at[v] = At::Buffer,
+            (PrimitiveMove::StartToBuffer, _) => {
+                return Err(format!("action {t}: vertex {v} is not at its start"));
+            }
+            (PrimitiveMove::StartToGoal, At::Start) | (PrimitiveMove::BufferToGoal, At::Buffer) => {
+                if let Some(&w) = g.successors(v).iter().find(|&&w| at[w] == At::Start) {
+                    return Err(format!(
+                        "action {t}: vertex {v} goes to its goal while {w} still blocks it"
+                    ));
+                }
+                at[v] = At::Goal;
+            }
+            (m, _) => return Err(format!("action {t}: {m:?} of vertex {v} from the wrong place")),
+        }
+    }
+    match at.iter().position(|&p| p != At::Goal) {
+        Some(v) => Err(format!("vertex {v} never reaches its goal")),
+        None => Ok(()),
+    }
+}
+
+/// Largest number of objects in buffers at the same time while executing `actions` (an object
+/// moving from a buffer to its goal counts until that move, so it still counts while its
+/// blockers move out).
+///
+/// ```
+/// use trlb::graph::Digraph;
+/// use trlb::primitive::{plan_from_order, running_buffer};
+/// // Complete digraph on 3 vertices: the first object placed needs both others out.
+/// let g = Digraph::from_edges(3, &[(0, 1), (1, 0), (0, 2), (2, 0), (1, 2), (2, 1)]);
+/// assert_eq!(running_buffer(&g, &plan_from_order(&g, &[0, 1, 2]).actions), 2);
+/// ```
+pub fn running_buffer(g: &Digraph, actions: &[PrimitiveAction]) -> usize {
+    let mut now = 0usize;
+    let mut peak = 0;
+    for a in actions {
+        debug_assert!(a.vertex < g.len());
+        match a.movement {
+            PrimitiveMove::StartToBuffer => {
+                now += 1;
+                peak = peak.max(now);
+            }
+            PrimitiveMove::BufferToGoal => now = now.saturating_sub(1),
+            PrimitiveMove::StartToGoal => {}
+        }
+    }
+    peak
+}

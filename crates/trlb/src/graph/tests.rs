@@ -1,0 +1,134 @@
+use super::*;
+use crate::budget::Budget;
+use proptest::prelude::*;
+
+fn graph_strategy(max_n: usize) -> impl Strategy<Value = Digraph> {
+    (1..=max_n, 0.05f64..0.6).prop_flat_map(|(n, p)| {
+        proptest::collection::vec(proptest::bool::weighted(p), n * n).prop_map(move |bits| {
+            let mut g = Digraph::new(n);
+            for i in 0..n {
+                for j in 0..n {
+                    if bits[i * n + j] {
+                        g.add_edge(i, j);
+                    }
+                }
+            }
+            g
+        })
+    })
+}
+
+fn reachability(g: &Digraph) -> Vec<Vec<bool>> {
+    let n = g.len();
+    let mut r = vec![vec![false; n]; n];
+    for (s, row) in r.iter_mut().enumerate() {
+        let mut todo = vec![s];
+        row[s] = true;
+        while let Some(u) = todo.pop() {
+            for &w in g.successors(u) {
+                if !row[w] {
+                    row[w] = true;
+                    todo.push(w);
+                }
+            }
+        }
+    }
+    r
+}
+
+fn brute_min_fvs(g: &Digraph) -> usize {
+    let n = g.len();
+    (0u32..1 << n)
+        .filter(|m| {
+            let removed: Vec<bool> = (0..n).map(|v| m >> v & 1 == 1).collect();
+            acyclic_without(g, &removed)
+        })
+        .map(u32::count_ones)
+        .min()
+        .unwrap() as usize
+}
+
+fn is_fvs(g: &Digraph, set: &[usize]) -> bool {
+    let mut removed = vec![false; g.len()];
+    for &v in set {
+        removed[v] = true;
+    }
+    acyclic_without(g, &removed)
+}
+
+proptest! {
+    #[test]
+    fn scc_order_and_maximality(g in graph_strategy(12)) {
+        let comps = strongly_connected_components(&g);
+        let n = g.len();
+        let mut idx = vec![usize::MAX; n];
+        for (c, comp) in comps.iter().enumerate() {
+            prop_assert!(comp.windows(2).all(|w| w[0] < w[1]));
+            for &v in comp {
+                prop_assert_eq!(idx[v], usize::MAX);
+                idx[v] = c;
+            }
+        }
+        prop_assert!(idx.iter().all(|&c| c != usize::MAX));
+        for (i, j) in g.edges() {
+            prop_assert!(idx[i] >= idx[j], "edge {}->{} goes to a later component", i, j);
+        }
+        let r = reachability(&g);
+        for u in 0..n {
+            for v in 0..n {
+                prop_assert_eq!(idx[u] == idx[v], r[u][v] && r[v][u]);
+            }
+        }
+        prop_assert_eq!(is_monotone(&g), comps.len() == n);
+    }
+
+    #[test]
+    fn fvs_is_minimum(g in graph_strategy(10)) {
+        let f = minimum_feedback_vertex_set(&g, &Budget::unlimited());
+        let best = brute_min_fvs(&g);
+        prop_assert!(f.exact);
+        prop_assert!(is_fvs(&g, &f.vertices));
+        prop_assert_eq!(f.vertices.len(), best);
+        prop_assert_eq!(f.lower_bound, best);
+        let lb = action_lower_bound(&g, &Budget::unlimited());
+        prop_assert_eq!(lb, LowerBound { value: g.len() + best, exact: true });
+    }
+
+    #[test]
+    fn fvs_cut_off_is_valid(g in graph_strategy(10)) {
+        let f = feedback_vertex_set_with_limit(&g, &Budget::unlimited(), 1);
+        let best = brute_min_fvs(&g);
+        prop_assert!(is_fvs(&g, &f.vertices));
+        prop_assert!(f.lower_bound <= best && best <= f.vertices.len());
+        prop_assert!(!f.exact || f.vertices.len() == best);
+    }
+}
+
+#[test]
+fn huge_graphs_do_not_overflow() {
+    let n = 20_000;
+    let cycle: Vec<(usize, usize)> = (0..n).map(|i| (i, (i + 1) % n)).collect();
+    let g = Digraph::from_edges(n, &cycle);
+    let comps = strongly_connected_components(&g);
+    assert_eq!(comps.len(), 1);
+    assert_eq!(comps[0].len(), n);
+    assert!(!is_monotone(&g));
+    let f = minimum_feedback_vertex_set(&g, &Budget::unlimited());
+    assert_eq!(f.vertices.len(), 1);
+    assert!(f.lower_bound <= 1);
+    let path = Digraph::from_edges(n, &cycle[..n - 1]);
+    let comps = strongly_connected_components(&path);
+    assert_eq!(comps.len(), n);
+    assert_eq!(comps[0], vec![n - 1]);
+    assert!(is_monotone(&path));
+}
+
+#[test]
+fn fvs_small_cases() {
+    let b = Budget::unlimited();
+    let k3 = Digraph::from_edges(3, &[(0, 1), (1, 0), (0, 2), (2, 0), (1, 2), (2, 1)]);
+    assert_eq!(minimum_feedback_vertex_set(&k3, &b).vertices.len(), 2);
+    let dag = Digraph::from_edges(3, &[(0, 1), (1, 2), (0, 2)]);
+    let f = minimum_feedback_vertex_set(&dag, &b);
+    assert!(f.vertices.is_empty() && f.exact && f.lower_bound == 0);
+}
