@@ -1,1 +1,289 @@
-fn main() {}
+//! The `trlb` command: a thin front end over the `trlb` library and the `trlb-io` formats.
+//!
+//! Exit codes: 0 success, 1 a "no" answer (no plan found, invalid plan), 2 bad input or
+//! usage, 3 internal failure (a bug: e.g. a planner produced a plan the validator rejects).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{Parser, Subcommand};
+use trlb::{Budget, Instance, PlannerConfig};
+
+/// The example instance bundled with the binary (`trlb demo`).
+const DEMO_INSTANCE: &str = include_str!("../../../examples/demo.json");
+
+#[derive(Parser)]
+#[command(
+    name = "trlb",
+    version,
+    about = "Tabletop rearrangement with lazy buffers (TRLB, ICRA 2022)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write the instance as trlb-instance/1.
+    Convert {
+        /// Instance file, heteTORO file, or START.json+GOAL.json (TRLB pair).
+        instance: String,
+        /// Output file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Folder of heteTORO named shapes (default: <root>/shapes beside instances/).
+        #[arg(long)]
+        shapes: Option<PathBuf>,
+    },
+    /// Objects, dependency graph, components, monotonicity and lower bound.
+    Inspect {
+        /// Instance file, heteTORO file, or START.json+GOAL.json.
+        instance: String,
+        /// One JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Folder of heteTORO named shapes.
+        #[arg(long)]
+        shapes: Option<PathBuf>,
+    },
+    /// Plan, validate and write trlb-plan/1 (standard output without -o).
+    Solve {
+        /// Instance file, heteTORO file, or START.json+GOAL.json.
+        instance: String,
+        /// Planner in the paper's notation, e.g. RBM-SP-BST, TBM-OPT-ST, RO-SP-OS, RBM-SP-BST-PP.
+        #[arg(long, default_value = trlb::config::DEFAULT_PLANNER)]
+        planner: String,
+        /// Seed: the same instance, planner and seed give the same plan.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Wall-clock limit in seconds.
+        #[arg(long, default_value_t = 10.0)]
+        time_limit: f64,
+        /// Plan file to write.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Folder of heteTORO named shapes.
+        #[arg(long)]
+        shapes: Option<PathBuf>,
+    },
+    /// Replay a plan: exit 0 and a summary when valid, 1 and the first violation when not.
+    Check {
+        /// Instance file, heteTORO file, or START.json+GOAL.json.
+        instance: String,
+        /// Plan file (trlb-plan/1).
+        plan: PathBuf,
+        /// Folder of heteTORO named shapes.
+        #[arg(long)]
+        shapes: Option<PathBuf>,
+    },
+    /// The main job on the bundled example: inspect, plan, check, write the plan.
+    Demo {
+        /// Plan file to write.
+        #[arg(short, long, default_value = "demo-plan.json")]
+        output: PathBuf,
+    },
+}
+
+/// A failure with its exit code.
+struct Failure {
+    code: u8,
+    message: String,
+}
+
+fn bad_input(e: impl std::fmt::Display) -> Failure {
+    Failure {
+        code: 2,
+        message: e.to_string(),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("trlb: {}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+fn load(instance: &str, shapes: Option<&Path>) -> Result<Instance, Failure> {
+    trlb_io::load_instance(instance, shapes).map_err(bad_input)
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    // Write to a temporary file and rename, so a reader never sees half a file.
+    let tmp = path.with_extension("tmp-trlb");
+    std::fs::write(&tmp, text)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| bad_input(format!("{}: cannot write: {e}", path.display())))
+}
+
+fn run(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Convert {
+            instance,
+            output,
+            shapes,
+        } => {
+            let inst = load(&instance, shapes.as_deref())?;
+            write(&output, &trlb_io::instance_to_json(&inst))
+        }
+        Command::Inspect {
+            instance,
+            json,
+            shapes,
+        } => {
+            let inst = load(&instance, shapes.as_deref())?;
+            print!("{}", inspect_report(&inst, json));
+            Ok(())
+        }
+        Command::Solve {
+            instance,
+            planner,
+            seed,
+            time_limit,
+            output,
+            shapes,
+        } => {
+            let config: PlannerConfig = planner.parse().map_err(bad_input)?;
+            if !(time_limit.is_finite() && time_limit > 0.0) {
+                return Err(bad_input(format!(
+                    "--time-limit must be a positive number of seconds, got {time_limit}"
+                )));
+            }
+            let inst = load(&instance, shapes.as_deref())?;
+            let text = solve(&inst, &config, seed, time_limit, &instance)?;
+            match output {
+                Some(path) => write(&path, &text),
+                None => {
+                    print!("{text}");
+                    Ok(())
+                }
+            }
+        }
+        Command::Check {
+            instance,
+            plan,
+            shapes,
+        } => {
+            let inst = load(&instance, shapes.as_deref())?;
+            let actions = trlb_io::read_plan_file(&inst, &plan).map_err(bad_input)?;
+            match trlb::validate(&inst, &actions) {
+                Ok(s) => {
+                    println!(
+                        "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
+                        s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
+                    );
+                    Ok(())
+                }
+                Err(v) => Err(Failure {
+                    code: 1,
+                    message: format!("invalid plan: {v}"),
+                }),
+            }
+        }
+        Command::Demo { output } => {
+            let inst = trlb_io::instance_from_json(DEMO_INSTANCE).map_err(|e| Failure {
+                code: 3,
+                message: e.to_string(),
+            })?;
+            print!("{}", inspect_report(&inst, false));
+            let config = PlannerConfig::default();
+            let text = solve(&inst, &config, 0, 10.0, "examples/demo.json")?;
+            write(&output, &text)?;
+            let actions = trlb_io::read_plan_file(&inst, &output).map_err(bad_input)?;
+            let s = trlb::validate(&inst, &actions).map_err(|v| Failure {
+                code: 3,
+                message: v.to_string(),
+            })?;
+            println!(
+                "planned with {config}: {} actions, {} buffers; checked valid; wrote {}",
+                s.actions,
+                s.buffers,
+                output.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+fn solve(
+    inst: &Instance,
+    config: &PlannerConfig,
+    seed: u64,
+    time_limit: f64,
+    label: &str,
+) -> Result<String, Failure> {
+    let budget = Budget::with_time_limit(Duration::from_secs_f64(time_limit));
+    let out = trlb::solve(inst, config, seed, &budget).map_err(|e| Failure {
+        code: 3,
+        message: e.to_string(),
+    })?;
+    match out.plan {
+        Some(plan) => Ok(trlb_io::plan_to_json(inst, &plan, Some(label))),
+        None => Err(Failure {
+            code: 1,
+            message: format!(
+                "no plan: {} ({} with seed {}, {:.3} s, {} expansions, {} tree nodes)",
+                out.status.describe(),
+                config,
+                seed,
+                out.stats.time_s,
+                out.stats.expansions,
+                out.stats.tree_nodes
+            ),
+        }),
+    }
+}
+
+fn inspect_report(inst: &Instance, json: bool) -> String {
+    let budget = Budget::with_time_limit(Duration::from_secs(2));
+    let r = trlb::inspect(inst, &budget);
+    if json {
+        let v = serde_json::json!({
+            "objects": r.objects,
+            "moving": r.moving,
+            "edges": r.edges,
+            "scc_sizes": r.scc_sizes(),
+            "components": r.components,
+            "monotone": r.monotone,
+            "lower_bound": r.lower_bound.value,
+            "lower_bound_exact": r.lower_bound.exact,
+            "density": inst.density(),
+        });
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).expect("JSON values serialise")
+        )
+    } else {
+        let mut sizes = r.scc_sizes();
+        sizes.sort_unstable_by(|a, b| b.cmp(a));
+        format!(
+            "objects: {} ({} not at goal), density {:.3}\ndependency graph: {} edges; {} strongly connected components, largest {:?}\nmonotone: {}\nlower bound on actions: {}{}\n",
+            r.objects,
+            r.moving,
+            inst.density(),
+            r.edges.len(),
+            sizes.len(),
+            &sizes[..sizes.len().min(5)],
+            r.monotone,
+            r.lower_bound.value,
+            if r.lower_bound.exact {
+                " (exact)"
+            } else {
+                " (weaker bound: exact value not computed within budget)"
+            }
+        )
+    }
+}

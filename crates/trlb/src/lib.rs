@@ -5,14 +5,24 @@
 #![deny(missing_docs)]
 
 pub mod budget;
+mod buffers;
+pub mod config;
 pub mod geometry;
 pub mod graph;
+mod inspect;
 pub mod model;
 pub mod plan;
 pub mod primitive;
 pub mod rng;
+mod scene;
+mod search;
+pub mod validate;
 
 pub use budget::Budget;
+pub use config::{BufferMethod, HighLevel, PlannerConfig};
+pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
 pub use plan::{Action, ActionKind, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
+pub use search::{Outcome, SolveError, Status, solve};
+pub use validate::{Summary, Violation, validate};

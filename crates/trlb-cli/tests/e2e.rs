@@ -1,0 +1,6 @@
+//! End-to-end tests: real shared benchmark instances through the library and the binary.
+//! One integration-test binary; modules by subject.
+
+mod cli;
+mod common;
+mod planners;

@@ -1,0 +1,231 @@
+//! Algorithm 1: walk a primitive plan, accumulate every buffer's lifetime constraints,
+//! generate buffers after every step, and execute the plan up to the first step where no
+//! feasible buffers exist (a feasible partial plan).
+
+use super::{GenerationOptions, LiveBuffer, generate};
+use crate::budget::Budget;
+use crate::model::{Arrangement, Pose};
+use crate::rng::Rng;
+use crate::scene::Scene;
+
+/// One step of a primitive plan, in object indices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Step {
+    /// Move from the current pose to a buffer.
+    ToBuffer(usize),
+    /// Move from its buffer to the target.
+    BufferToGoal(usize),
+    /// Move from the current pose straight to the target.
+    StartToGoal(usize),
+}
+
+impl Step {
+    fn object(self) -> usize {
+        match self {
+            Step::ToBuffer(o) | Step::BufferToGoal(o) | Step::StartToGoal(o) => o,
+        }
+    }
+}
+
+/// A pick-n-place with its origin, so that a path can be replayed backwards.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Move {
+    pub object: usize,
+    pub from: Pose,
+    pub to: Pose,
+}
+
+/// Result of allocating and executing (a prefix of) a primitive plan.
+#[derive(Debug, Clone)]
+pub(crate) struct Allocation {
+    pub moves: Vec<Move>,
+    pub reached: Arrangement,
+    pub complete: bool,
+}
+
+/// Allocates buffers for `steps` (a valid primitive plan from `current` toward `target`) and
+/// executes it. Subproblems (maximal stretches with a non-empty buffer set) are allocated
+/// independently; steps outside them are direct moves. Stops at the first failing step or
+/// when the budget expires, returning what was executed.
+pub(crate) fn allocate(
+    scene: &Scene,
+    current: &Arrangement,
+    target: &Arrangement,
+    steps: &[Step],
+    opts: &GenerationOptions,
+    rng: &mut Rng,
+    budget: &Budget,
+) -> Allocation {
+    let mut state = current.clone();
+    let mut moves = Vec::with_capacity(steps.len() + 8);
+    let mut t = 0;
+    while t < steps.len() {
+        if budget.expired() {
+            return Allocation {
+                moves,
+                reached: state,
+                complete: false,
+            };
+        }
+        match steps[t] {
+            Step::StartToGoal(o) | Step::BufferToGoal(o) => {
+                // Outside any subproblem a goal step is a direct move (no buffer is live).
+                moves.push(Move {
+                    object: o,
+                    from: state.pose(o),
+                    to: target.pose(o),
+                });
+                state.0[o] = target.pose(o);
+                t += 1;
+            }
+            Step::ToBuffer(_) => {
+                let end = subproblem_end(steps, t);
+                let (done, ok) = allocate_subproblem(
+                    scene,
+                    &mut state,
+                    target,
+                    &steps[t..end],
+                    opts,
+                    rng,
+                    budget,
+                    &mut moves,
+                );
+                if !ok {
+                    debug_assert!(done < end - t);
+                    return Allocation {
+                        moves,
+                        reached: state,
+                        complete: false,
+                    };
+                }
+                t = end;
+            }
+        }
+    }
+    Allocation {
+        moves,
+        reached: state,
+        complete: true,
+    }
+}
+
+/// Index one past the step after which no buffer is live again.
+fn subproblem_end(steps: &[Step], start: usize) -> usize {
+    let mut live = 0usize;
+    for (k, s) in steps.iter().enumerate().skip(start) {
+        match s {
+            Step::ToBuffer(_) => live += 1,
+            Step::BufferToGoal(_) => live -= 1,
+            Step::StartToGoal(_) => {}
+        }
+        if live == 0 {
+            return k + 1;
+        }
+    }
+    steps.len()
+}
+
+/// Algorithm 1 on one subproblem; executes its successful prefix into `state`/`moves`.
+/// Returns (steps executed, whole subproblem succeeded).
+#[allow(clippy::too_many_arguments)]
+fn allocate_subproblem(
+    scene: &Scene,
+    state: &mut Arrangement,
+    target: &Arrangement,
+    sub: &[Step],
+    opts: &GenerationOptions,
+    rng: &mut Rng,
+    budget: &Budget,
+    moves: &mut Vec<Move>,
+) -> (usize, bool) {
+    let n = state.len();
+    let origin = state.clone();
+    // Where each object stands during the walk (None while in a buffer).
+    let mut standing: Vec<Option<Pose>> = origin.0.iter().copied().map(Some).collect();
+    let mut live: Vec<LiveBuffer> = Vec::new();
+    let mut retired: Vec<(usize, Pose)> = Vec::new();
+    let mut failed_at = None;
+    for (t, &step) in sub.iter().enumerate() {
+        if budget.expired() {
+            failed_at = Some(t);
+            break;
+        }
+        let mut fresh = Vec::new();
+        match step {
+            Step::ToBuffer(o) => {
+                let avoid = (0..n)
+                    .filter(|&k| k != o)
+                    .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
+                    .collect();
+                live.push(LiveBuffer {
+                    object: o,
+                    pose: None,
+                    avoid,
+                    hints: [origin.pose(o), target.pose(o)],
+                });
+            }
+            Step::BufferToGoal(o) | Step::StartToGoal(o) => {
+                let f = scene.footprint(o, target.pose(o));
+                for b in live.iter_mut().filter(|b| b.object != o) {
+                    b.avoid.push(f.clone());
+                    fresh.push(b.object);
+                }
+            }
+        }
+        // Only the buffers that got a new constraint (or no pose yet) can have become invalid.
+        let still_valid = live.iter().all(|b| match b.pose {
+            None => false,
+            Some(p) => {
+                !fresh.contains(&b.object) || {
+                    let f = scene.footprint(b.object, p);
+                    !scene.overlap(b.avoid.last().expect("constraint just added"), &f)
+                }
+            }
+        });
+        if !still_valid && !generate(scene, &mut live, opts, rng) {
+            failed_at = Some(t);
+            break;
+        }
+        match step {
+            Step::ToBuffer(o) => standing[o] = None,
+            Step::BufferToGoal(o) => {
+                let k = live
+                    .iter()
+                    .position(|b| b.object == o)
+                    .expect("buffered object is live");
+                let b = live.remove(k);
+                let p = b.pose.expect("live buffers have poses after generation");
+                let f = scene.footprint(o, p);
+                for other in &mut live {
+                    other.avoid.push(f.clone());
+                }
+                retired.push((o, p));
+                standing[o] = Some(target.pose(o));
+            }
+            Step::StartToGoal(o) => standing[o] = Some(target.pose(o)),
+        }
+    }
+    let done = failed_at.unwrap_or(sub.len());
+    let buffer_pose = |o: usize| {
+        retired
+            .iter()
+            .find(|(r, _)| *r == o)
+            .map(|&(_, p)| p)
+            .or_else(|| live.iter().find(|b| b.object == o).and_then(|b| b.pose))
+            .expect("every executed buffer step has a pose")
+    };
+    for &step in &sub[..done] {
+        let o = step.object();
+        let to = match step {
+            Step::ToBuffer(_) => buffer_pose(o),
+            _ => target.pose(o),
+        };
+        moves.push(Move {
+            object: o,
+            from: state.pose(o),
+            to,
+        });
+        state.0[o] = to;
+    }
+    (done, failed_at.is_none())
+}

@@ -1,0 +1,155 @@
+//! Planner configurations, named as in the paper: `RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS-PP`.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::primitive::PrimitiveKind;
+
+/// How buffer poses are generated inside lazy buffer allocation (paper §IV-A.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BufferMethod {
+    /// `SP`: sampling free poses.
+    Sampling,
+    /// `OPT`: optimisation, relaxing all live buffers out of overlap at once.
+    Optimization,
+}
+
+/// The high-level planner (paper §IV-B).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HighLevel {
+    /// `OS`: repeat primitive plan + allocation from the start until one succeeds.
+    OneShot,
+    /// `ST`: forward search tree of partial plans rooted at the start.
+    ForwardTree,
+    /// `BST`: bidirectional search trees rooted at start and goal (Algorithm 2).
+    BidirectionalTree,
+}
+
+/// A complete planner configuration.
+///
+/// ```
+/// let c: trlb::PlannerConfig = "RBM-SP-BST-PP".parse().unwrap();
+/// assert!(c.preprocess);
+/// assert_eq!(c.to_string(), "RBM-SP-BST-PP");
+/// assert!("RBM-XX-BST".parse::<trlb::PlannerConfig>().is_err());
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerConfig {
+    /// Primitive plan: RBM, TBM or RO.
+    pub primitive: PrimitiveKind,
+    /// Buffer generation: SP or OPT.
+    pub buffers: BufferMethod,
+    /// High-level planner: OS, ST or BST.
+    pub search: HighLevel,
+    /// `PP`: unlabeled running-buffer preprocessing of complex components.
+    pub preprocess: bool,
+    /// One-shot attempts per object (the paper: 30).
+    pub one_shot_attempts_per_object: usize,
+    /// Cap on search-tree expansions (local-planner calls) for ST and BST.
+    pub max_expansions: u64,
+    /// Cap on nodes kept in the search trees (memory bound).
+    pub max_tree_nodes: usize,
+    /// Per-call effort cap of the exact primitive-plan search (states).
+    pub primitive_max_states: usize,
+    /// SP: fresh samples drawn per buffer per placement round.
+    pub samples_per_buffer: usize,
+    /// SP: shuffled placement rounds per buffer-generation call.
+    pub sampling_rounds: usize,
+    /// OPT: relaxation starts per buffer-generation call.
+    pub optimization_starts: usize,
+}
+
+/// The default planner name (chosen from measurements; see docs/RESULTS.md).
+pub const DEFAULT_PLANNER: &str = "RBM-SP-BST";
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        DEFAULT_PLANNER.parse().expect("default planner name parses")
+    }
+}
+
+impl PlannerConfig {
+    /// A configuration from its parts with default effort settings.
+    pub fn new(primitive: PrimitiveKind, buffers: BufferMethod, search: HighLevel, preprocess: bool) -> Self {
+        PlannerConfig {
+            primitive,
+            buffers,
+            search,
+            preprocess,
+            one_shot_attempts_per_object: 30,
+            max_expansions: 1_000_000,
+            max_tree_nodes: 200_000,
+            primitive_max_states: 200_000,
+            samples_per_buffer: 64,
+            sampling_rounds: 8,
+            optimization_starts: 24,
+        }
+    }
+
+    /// The name in the paper's notation.
+    pub fn name(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl fmt::Display for PlannerConfig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let b = match self.buffers {
+            BufferMethod::Sampling => "SP",
+            BufferMethod::Optimization => "OPT",
+        };
+        let s = match self.search {
+            HighLevel::OneShot => "OS",
+            HighLevel::ForwardTree => "ST",
+            HighLevel::BidirectionalTree => "BST",
+        };
+        write!(
+            f,
+            "{}-{b}-{s}{}",
+            self.primitive,
+            if self.preprocess { "-PP" } else { "" }
+        )
+    }
+}
+
+/// A planner name that does not parse.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP)"
+)]
+pub struct ConfigError {
+    /// The name given.
+    pub name: String,
+}
+
+impl FromStr for PlannerConfig {
+    type Err = ConfigError;
+
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        let err = || ConfigError {
+            name: name.to_string(),
+        };
+        let parts: Vec<String> = name.trim().split('-').map(|p| p.to_ascii_uppercase()).collect();
+        if !(3..=4).contains(&parts.len()) {
+            return Err(err());
+        }
+        let primitive: PrimitiveKind = parts[0].parse().map_err(|_| err())?;
+        let buffers = match parts[1].as_str() {
+            "SP" => BufferMethod::Sampling,
+            "OPT" => BufferMethod::Optimization,
+            _ => return Err(err()),
+        };
+        let search = match parts[2].as_str() {
+            "OS" => HighLevel::OneShot,
+            "ST" => HighLevel::ForwardTree,
+            "BST" => HighLevel::BidirectionalTree,
+            _ => return Err(err()),
+        };
+        let preprocess = match parts.get(3).map(String::as_str) {
+            None => false,
+            Some("PP") => true,
+            Some(_) => return Err(err()),
+        };
+        Ok(PlannerConfig::new(primitive, buffers, search, preprocess))
+    }
+}

@@ -1,0 +1,97 @@
+//! The planners' view of an instance: footprints at any pose, counted collision tests and the
+//! dependency graph between a current and a target arrangement.
+
+use std::cell::Cell;
+
+use crate::geometry::{self, Footprint};
+use crate::graph::Digraph;
+use crate::model::{Arrangement, Instance, Pose};
+
+/// An instance plus the collision-test counter of one planning run.
+#[derive(Debug)]
+pub struct Scene<'a> {
+    /// The instance planned on.
+    pub instance: &'a Instance,
+    /// Geometric tolerance (see [`crate::Workspace::tolerance`]).
+    pub tol: f64,
+    checks: Cell<u64>,
+}
+
+impl<'a> Scene<'a> {
+    /// A scene with a zeroed counter.
+    pub fn new(instance: &'a Instance) -> Self {
+        Scene {
+            instance,
+            tol: instance.workspace().tolerance(),
+            checks: Cell::new(0),
+        }
+    }
+
+    /// Number of narrow-phase tests made so far.
+    pub fn collision_checks(&self) -> u64 {
+        self.checks.get()
+    }
+
+    /// Adds `k` narrow-phase tests to the counter.
+    pub fn count(&self, k: u64) {
+        self.checks.set(self.checks.get() + k);
+    }
+
+    /// Footprint of object `i` at `pose`.
+    pub fn footprint(&self, i: usize, pose: Pose) -> Footprint {
+        self.instance.footprint(i, pose)
+    }
+
+    /// Overlap test with bounding-box reject; only narrow-phase tests are counted.
+    pub fn overlap(&self, a: &Footprint, b: &Footprint) -> bool {
+        let (p, q) = (a.aabb(), b.aabb());
+        let t = self.tol;
+        if p.min[0] > q.max[0] + t
+            || q.min[0] > p.max[0] + t
+            || p.min[1] > q.max[1] + t
+            || q.min[1] > p.max[1] + t
+        {
+            return false;
+        }
+        self.count(1);
+        geometry::overlaps(a, b, t)
+    }
+
+    /// True when `f` lies inside the workspace (within tolerance).
+    pub fn inside(&self, f: &Footprint) -> bool {
+        geometry::outside_by(f, &self.instance.workspace()) <= self.tol
+    }
+
+    /// Objects whose pose in `current` differs from `target`.
+    pub fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
+        (0..current.len())
+            .filter(|&i| !current.pose(i).approx_eq(&target.pose(i), self.tol))
+            .collect()
+    }
+
+    /// The dependency graph on `objects` (vertex `k` is object `objects[k]`): an edge
+    /// `k -> l` when the target footprint of `objects[k]` overlaps the current footprint of
+    /// `objects[l]`. Built with the broad phase, so it costs about n log n plus true pairs.
+    pub fn dependency_graph(
+        &self,
+        current: &Arrangement,
+        target: &Arrangement,
+        objects: &[usize],
+    ) -> Digraph {
+        let cur: Vec<Footprint> = objects
+            .iter()
+            .map(|&o| self.footprint(o, current.pose(o)))
+            .collect();
+        let tgt: Vec<Footprint> = objects
+            .iter()
+            .map(|&o| self.footprint(o, target.pose(o)))
+            .collect();
+        let (pairs, tests) = geometry::cross_pairs(&tgt, &cur, self.tol);
+        self.count(tests);
+        let mut g = Digraph::new(objects.len());
+        for (k, l) in pairs {
+            g.add_edge(k, l);
+        }
+        g
+    }
+}

@@ -1,0 +1,52 @@
+//! The local planner ("LazyBufferAllocation" of Algorithm 2): from any feasible arrangement
+//! toward any feasible target, dependency graph -> primitive plan -> buffer allocation ->
+//! execution, returning what it managed and the arrangement reached.
+
+use super::Context;
+use super::preprocess;
+use crate::buffers::{Allocation, Step, allocate};
+use crate::graph::Digraph;
+use crate::model::Arrangement;
+use crate::primitive::{PrimitiveMove, PrimitivePlan};
+
+impl Context<'_> {
+    /// One local-planner call; with PP the complex components are first reduced.
+    pub(crate) fn local_plan(&mut self, current: &Arrangement, target: &Arrangement) -> Allocation {
+        self.expansions += 1;
+        if self.config.preprocess {
+            return preprocess::local_plan_pp(self, current, target);
+        }
+        let moving = self.scene.moving(current, target);
+        let g = self.scene.dependency_graph(current, target, &moving);
+        let steps = self.primitive_steps(&g, &moving);
+        allocate(
+            &self.scene,
+            current,
+            target,
+            &steps,
+            &self.generation,
+            &mut self.rng,
+            self.budget,
+        )
+    }
+
+    /// A primitive plan of `g` (vertex k = object `objects[k]`) as steps on objects.
+    pub(crate) fn primitive_steps(&mut self, g: &Digraph, objects: &[usize]) -> Vec<Step> {
+        let plan: PrimitivePlan = self.primitive.plan(g, &mut self.rng, self.budget);
+        self.primitive_calls += 1;
+        if !plan.optimal {
+            self.primitive_inexact += 1;
+        }
+        plan.actions
+            .iter()
+            .map(|a| {
+                let o = objects[a.vertex];
+                match a.movement {
+                    PrimitiveMove::StartToBuffer => Step::ToBuffer(o),
+                    PrimitiveMove::BufferToGoal => Step::BufferToGoal(o),
+                    PrimitiveMove::StartToGoal => Step::StartToGoal(o),
+                }
+            })
+            .collect()
+    }
+}
