@@ -91,6 +91,7 @@ fn bad_input_exits_2_with_a_reason() {
             {"id":8,"shape":{"kind":"disc","radius":1},"start":[3,2,0],"goal":[2,7,0]}]}"#,
     )
     .unwrap();
+    let demo = demo_path();
     let cases: [(Vec<&str>, &str); 4] = [
         (vec!["inspect", malformed.to_str().unwrap()], "malformed"),
         (
@@ -98,7 +99,7 @@ fn bad_input_exits_2_with_a_reason() {
             "objects 3 and 8 overlap",
         ),
         (
-            vec!["solve", demo_path().to_str().unwrap(), "--planner", "XYZ"],
+            vec!["solve", demo.to_str().unwrap(), "--planner", "XYZ"],
             "unknown planner",
         ),
         (vec!["inspect", "/nonexistent/file.json"], "cannot read"),

@@ -200,4 +200,7 @@ fn optimisation_finds_a_buffer_in_a_tight_gap() {
     let out = run(&inst, "RBM-OPT-OS", 0, 20.0);
     assert_solved(&inst, &out, "tight gap");
     assert_eq!(out.plan.unwrap().stats.actions, 3);
+    // Sampling alone practically never hits the pocket.
+    let out = run(&inst, "RBM-SP-OS", 0, 5.0);
+    assert!(out.plan.is_none(), "sampling found the pocket: the test no longer shows what OPT adds");
 }
