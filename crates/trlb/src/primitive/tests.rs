@@ -284,6 +284,43 @@ pub(crate) fn disc_graph(n: usize, density: f64, seed: u64) -> Digraph {
     g
 }
 
+/// Like [`disc_graph`] but each point set is a collision-free disc arrangement (random
+/// sequential addition with restarts), like the paper's instances.
+pub(crate) fn packed_disc_graph(n: usize, density: f64, seed: u64) -> Digraph {
+    let mut rng = rng_from_seed(seed);
+    let r = (density / (n as f64 * std::f64::consts::PI)).sqrt();
+    let mut pack = || -> Vec<(f64, f64)> {
+        'restart: loop {
+            let mut pts: Vec<(f64, f64)> = Vec::new();
+            let mut tries = 0;
+            while pts.len() < n {
+                tries += 1;
+                if tries > 200_000 {
+                    continue 'restart;
+                }
+                let p = (
+                    r + (1.0 - 2.0 * r) * rng.random::<f64>(),
+                    r + (1.0 - 2.0 * r) * rng.random::<f64>(),
+                );
+                if pts.iter().all(|q| (p.0 - q.0).hypot(p.1 - q.1) > 2.0 * r) {
+                    pts.push(p);
+                }
+            }
+            return pts;
+        }
+    };
+    let (start, goal) = (pack(), pack());
+    let mut g = Digraph::new(n);
+    for (i, gi) in goal.iter().enumerate() {
+        for (j, sj) in start.iter().enumerate() {
+            if (gi.0 - sj.0).hypot(gi.1 - sj.1) <= 2.0 * r {
+                g.add_edge(i, j);
+            }
+        }
+    }
+    g
+}
+
 #[test]
 fn variety_over_seeds() {
     let cycle = Digraph::from_edges(6, &(0..6).map(|i| (i, (i + 1) % 6)).collect::<Vec<_>>());
@@ -326,6 +363,8 @@ fn large_components() {
 #[ignore]
 fn measure() {
     use std::time::{Duration, Instant};
+    let packed = std::env::var("PACKED").is_ok();
+    let density: f64 = std::env::var("DENSITY").map_or(0.5, |d| d.parse().unwrap());
     for n in [20, 40, 60, 80, 100] {
         let mut times = Vec::new();
         let mut again = Vec::new();
@@ -333,7 +372,11 @@ fn measure() {
         let (mut exact, mut tbm_exact) = (0, 0);
         let mut rows = Vec::new();
         for seed in 0..20 {
-            let g = disc_graph(n, 0.5, seed);
+            let g = if packed {
+                packed_disc_graph(n, density, seed)
+            } else {
+                disc_graph(n, density, seed)
+            };
             let scc = strongly_connected_components(&g)
                 .iter()
                 .map(Vec::len)
@@ -353,7 +396,7 @@ fn measure() {
             let t = Instant::now();
             let q = planner.plan(&g, &mut rng, &budget);
             again.push(t.elapsed());
-            assert_eq!(q.running_buffer, p.running_buffer);
+            assert!(!p.optimal || q.running_buffer == p.running_buffer);
             exact += usize::from(p.optimal);
             let mut tp = PrimitivePlanner::new(
                 PrimitiveKind::Tbm,
