@@ -37,6 +37,8 @@ pub(crate) struct SccPlan {
     pub(crate) value: usize,
     /// True when `value` is proven minimum.
     pub(crate) optimal: bool,
+    /// A proven lower bound on the minimum (`== value` when `optimal`).
+    pub(crate) lower: usize,
     /// States stored by the search (effort).
     pub(crate) states: usize,
 }
@@ -105,10 +107,12 @@ pub(crate) fn solve_scc(
         257..=512 => exact::<8>(local, rng, budget, max_states, cache),
         _ => {
             let (order, value) = greedy(local, rng);
+            let lower = trivial_lower_bound(local);
             SccPlan {
                 order,
                 value,
-                optimal: value <= trivial_lower_bound(local),
+                optimal: value <= lower,
+                lower: lower.min(value),
                 states: 0,
             }
         }
@@ -270,10 +274,11 @@ fn exact<const W: usize>(
             order: g_order,
             value: g_value,
             optimal: true,
+            lower: g_value,
             states: 0,
         }
     } else {
-        bucketed(&ctx, lb, g_order, g_value, rng, budget, max_states)
+        bucketed(&ctx, local, lb, g_order, g_value, rng, budget, max_states)
     };
     if plan.optimal {
         cache.insert(Entry {
@@ -287,8 +292,10 @@ fn exact<const W: usize>(
 }
 
 /// Level-by-level search (bottleneck Dijkstra with depth-first levels); see the module docs.
+#[allow(clippy::too_many_arguments)]
 fn bucketed<const W: usize>(
     ctx: &Ctx<W>,
+    local: &Digraph,
     lb: usize,
     g_order: Vec<usize>,
     g_value: usize,
@@ -303,6 +310,7 @@ fn bucketed<const W: usize>(
     let mut stack: Vec<(Bits<W>, Bits<W>, u32)> = vec![(empty, empty, NONE)];
     let mut kids: Kids<W> = Vec::new();
     let mut level = lb;
+    let mut jumped = local.len() <= BALL;
     loop {
         while let Some((s, buf, lo)) = stack.pop() {
             if visited.len() > max_states || budget.expired() {
@@ -310,8 +318,30 @@ fn bucketed<const W: usize>(
                     order: g_order,
                     value: g_value,
                     optimal: g_value <= level,
+                    lower: level.min(g_value),
                     states: visited.len(),
                 };
+            }
+            if !jumped && visited.len() >= JUMP_AT {
+                // The search is getting long: a lower bound from small induced subgraphs may let
+                // it skip levels (everything parked in buckets up to the bound joins this level).
+                jumped = true;
+                let bound = subgraph_lower_bound(local, rng, budget);
+                if bound >= g_value {
+                    return SccPlan {
+                        order: g_order,
+                        value: g_value,
+                        optimal: true,
+                        lower: g_value,
+                        states: visited.len(),
+                    };
+                }
+                if bound > level {
+                    for b in &mut buckets[level + 1..=bound] {
+                        stack.append(b);
+                    }
+                    level = bound;
+                }
             }
             let mut deferred = usize::MAX;
             kids.clear();
@@ -350,6 +380,7 @@ fn bucketed<const W: usize>(
                         order,
                         value,
                         optimal: true,
+                        lower: value,
                         states: visited.len(),
                     };
                 }
@@ -374,11 +405,61 @@ fn bucketed<const W: usize>(
                     order: g_order,
                     value: g_value,
                     optimal: true,
+                    lower: g_value,
                     states: visited.len(),
                 };
             }
         }
     }
+}
+
+/// States after which `bucketed` tries [`subgraph_lower_bound`].
+const JUMP_AT: usize = 3000;
+/// Size of the induced subgraphs of [`subgraph_lower_bound`].
+const BALL: usize = 22;
+/// Number of subgraphs tried.
+const BALLS: usize = 10;
+
+/// A lower bound on the MRB of `g`: the MRB of any induced subgraph is one (the costs of an order
+/// restricted to a subset of vertices never exceed the original costs). Solves the subgraphs
+/// induced by breadth-first balls (edges taken both ways) of `BALL` vertices around the
+/// vertices of highest degree.
+fn subgraph_lower_bound(g: &Digraph, rng: &mut Rng, budget: &Budget) -> usize {
+    let k = g.len();
+    let mut adj = vec![Vec::new(); k];
+    for (i, j) in g.edges() {
+        adj[i].push(j);
+        adj[j].push(i);
+    }
+    let mut centers: Vec<usize> = (0..k).collect();
+    centers.sort_by_key(|&v| Reverse(adj[v].len()));
+    let mut best = 0;
+    let mut cache = RbmCache::default();
+    let mut mark = vec![usize::MAX; k];
+    for (round, &c) in centers.iter().take(BALLS).enumerate() {
+        let mut ball = vec![c];
+        mark[c] = round;
+        let mut head = 0;
+        while head < ball.len() && ball.len() < BALL {
+            let u = ball[head];
+            head += 1;
+            for &w in &adj[u] {
+                if mark[w] != round && ball.len() < BALL {
+                    mark[w] = round;
+                    ball.push(w);
+                }
+            }
+        }
+        ball.sort_unstable();
+        let sub = g.induced(&ball);
+        for comp in crate::graph::strongly_connected_components(&sub) {
+            if comp.len() > best + 1 {
+                let r = solve_scc(&sub.induced(&comp), rng, budget, 20_000, &mut cache);
+                best = best.max(r.lower);
+            }
+        }
+    }
+    best
 }
 
 struct Frame<const W: usize> {
@@ -402,6 +483,7 @@ fn single_level<const W: usize>(
         order: entry.order.clone(),
         value: entry.mrb,
         optimal: true,
+        lower: entry.mrb,
         states: 0,
     };
     let Some(dead) = entry.dead.downcast_mut::<HashSet<Bits<W>, FastBuild>>() else {
@@ -460,6 +542,7 @@ fn single_level<const W: usize>(
                     order,
                     value,
                     optimal: true,
+                    lower: value,
                     states: visited.len(),
                 };
             }
