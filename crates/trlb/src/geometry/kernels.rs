@@ -146,7 +146,12 @@ impl<'a> Part<'a> {
 pub(crate) fn depth_parts(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     match (a, b) {
         (Part::Disc { c: ca, r: ra }, Part::Disc { c: cb, r: rb }) => depth_disc_disc(ca, ra, cb, rb),
-        (Part::Rect(ra), Part::Rect(rb)) => depth_rect_rect(ra, rb),
+        (Part::Rect(ra), Part::Rect(rb)) => depth_rect_rect(ra, rb, stop),
+        (Part::Disc { c, r }, Part::Rect(rb)) => {
+            let (d, u) = depth_disc_rect(c, r, rb);
+            (d, neg(u))
+        }
+        (Part::Rect(ra), Part::Disc { c, r }) => depth_disc_rect(c, r, ra),
         (Part::Disc { c, r }, _) if b.as_poly().is_some() => {
             let (v, n) = b.as_poly().expect("checked");
             let (d, u) = depth_disc_polygon(c, r, v, n, stop);
@@ -218,11 +223,38 @@ pub(crate) fn depth_disc_polygon(
     (r - d, [w[0] / d, w[1] / d])
 }
 
+/// Disc (c, r) against a rectangle, exact, in the rectangle's frame (no loop over edges).
+/// `u` points from the rectangle to the disc.
+#[inline(always)]
+pub(crate) fn depth_disc_rect(c: [f64; 2], r: f64, rect: &RectW) -> (f64, [f64; 2]) {
+    let ax = rect.ax;
+    let ay = [-ax[1], ax[0]];
+    let p = sub(c, rect.c);
+    let (px, py) = (dot(p, ax), dot(p, ay));
+    let (sx, sy) = (
+        if px < 0.0 { -1.0 } else { 1.0 },
+        if py < 0.0 { -1.0 } else { 1.0 },
+    );
+    let (qx, qy) = (px.abs() - rect.hx, py.abs() - rect.hy);
+    if qx > 0.0 && qy > 0.0 {
+        // nearest point is a corner
+        let d = (qx * qx + qy * qy).sqrt();
+        let (wx, wy) = (sx * qx / d, sy * qy / d);
+        return (r - d, [wx * ax[0] + wy * ay[0], wx * ax[1] + wy * ay[1]]);
+    }
+    // inside, or beside an edge: the larger of qx, qy is the signed distance
+    if qx > qy {
+        (r - qx, [sx * ax[0], sx * ax[1]])
+    } else {
+        (r - qy, [sy * ay[0], sy * ay[1]])
+    }
+}
+
 /// Rectangle/rectangle by separating axes on the 4 distinct edge normals, exact for
 /// overlapping pairs (a lower bound on the gap otherwise). Uses central symmetry:
 /// `h_A(u) + h_B(-u) = r_A(u) + r_B(u) - u.(c_B - c_A)`.
 #[inline(always)]
-pub(crate) fn depth_rect_rect(a: &RectW, b: &RectW) -> (f64, [f64; 2]) {
+pub(crate) fn depth_rect_rect(a: &RectW, b: &RectW, stop: f64) -> (f64, [f64; 2]) {
     let d = sub(b.c, a.c);
     let axes = [
         (a.ax, a.hx + b.radius_along(a.ax)),
@@ -238,6 +270,9 @@ pub(crate) fn depth_rect_rect(a: &RectW, b: &RectW) -> (f64, [f64; 2]) {
         if val < best {
             best = val;
             u = if dn < 0.0 { neg(n) } else { n };
+            if best <= stop {
+                break;
+            }
         }
     }
     (best, u)
@@ -257,7 +292,7 @@ pub(crate) fn depth_polygon_polygon(
     let mut u = [1.0, 0.0];
     for i in 0..pv.len() {
         let n = pn[i];
-        let lo = qv.iter().map(|&q| dot(n, q)).fold(f64::INFINITY, f64::min);
+        let lo = min_projection(qv, n);
         let val = dot(n, pv[i]) - lo;
         if val < best {
             best = val;
@@ -269,7 +304,7 @@ pub(crate) fn depth_polygon_polygon(
     }
     for j in 0..qv.len() {
         let m = qn[j];
-        let lo = pv.iter().map(|&p| dot(m, p)).fold(f64::INFINITY, f64::min);
+        let lo = min_projection(pv, m);
         let val = dot(m, qv[j]) - lo;
         if val < best {
             best = val;
@@ -280,6 +315,19 @@ pub(crate) fn depth_polygon_polygon(
         }
     }
     (best, u)
+}
+
+/// `min over i of v[i] . n` (plain loop: no NaN handling needed, all inputs finite).
+#[inline(always)]
+fn min_projection(v: &[[f64; 2]], n: [f64; 2]) -> f64 {
+    let mut lo = f64::INFINITY;
+    for &p in v {
+        let x = dot(n, p);
+        if x < lo {
+            lo = x;
+        }
+    }
+    lo
 }
 
 /// Directions sampled on the circle before refinement.

@@ -68,9 +68,13 @@ impl Aabb {
     /// them (negative = separated by at least that much along an axis).
     #[inline(always)]
     fn overlap(&self, o: &Aabb) -> f64 {
-        let x = self.max[0].min(o.max[0]) - self.min[0].max(o.min[0]);
-        let y = self.max[1].min(o.max[1]) - self.min[1].max(o.min[1]);
-        x.min(y)
+        // Plain comparisons: `f64::min` / `max` carry NaN handling we do not need here
+        // (every box is finite), and this runs on every test.
+        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        let gt = |a: f64, b: f64| if a > b { a } else { b };
+        let x = lt(self.max[0], o.max[0]) - gt(self.min[0], o.min[0]);
+        let y = lt(self.max[1], o.max[1]) - gt(self.min[1], o.min[1]);
+        lt(x, y)
     }
 
     fn of_points(v: &[[f64; 2]]) -> Aabb {
@@ -453,13 +457,20 @@ pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
     if a.aabb.overlap(&b.aabb) <= tol {
         return false;
     }
-    if let (Body::Disc { c: ca, r: ra }, Body::Disc { c: cb, r: rb }) = (&a.body, &b.body) {
-        // r1 + r2 - d > tol  <=>  s > 0 and s^2 > d^2, without a square root.
-        let s = ra + rb - tol;
-        let (dx, dy) = (cb[0] - ca[0], cb[1] - ca[1]);
-        return s > 0.0 && s * s > dx * dx + dy * dy;
+    // Fast paths for the common kinds, skipping the generic part dispatch.
+    match (&a.body, &b.body) {
+        (Body::Disc { c: ca, r: ra }, Body::Disc { c: cb, r: rb }) => {
+            // r1 + r2 - d > tol  <=>  s > 0 and s^2 > d^2, without a square root.
+            let s = ra + rb - tol;
+            let (dx, dy) = (cb[0] - ca[0], cb[1] - ca[1]);
+            s > 0.0 && s * s > dx * dx + dy * dy
+        }
+        (Body::Rect(ra), Body::Rect(rb)) => kernels::depth_rect_rect(ra, rb, tol).0 > tol,
+        (Body::Disc { c, r }, Body::Rect(rr)) | (Body::Rect(rr), Body::Disc { c, r }) => {
+            kernels::depth_disc_rect(*c, *r, rr).0 > tol
+        }
+        _ => depth_dir(a, b, tol).0 > tol,
     }
-    depth_dir(a, b, tol).0 > tol
 }
 
 /// Minimum translation moving `b` out of `a`: `Some((depth, u))` when they overlap
