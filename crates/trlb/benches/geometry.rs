@@ -1,6 +1,7 @@
 //! Narrow-phase `overlaps` per shape pair kind (overlapping and separated poses) and the
 //! `all_pairs` broad phase on random discs. Quick settings: `sample_size(20)`, short windows.
 
+use std::f64::consts::FRAC_1_SQRT_2;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -65,7 +66,7 @@ fn narrow(c: &mut Criterion) {
         let apart = [2.2, 2.6, 3.0, 3.4, 3.8]
             .into_iter()
             .flat_map(|d| [0.0, 0.5, 1.0, 1.5, 2.0].map(|t| (d, t)))
-            .map(|(d, t)| fp(b, d * 0.7071, d * 0.7071, t))
+            .map(|(d, t)| fp(b, d * FRAC_1_SQRT_2, d * FRAC_1_SQRT_2, t))
             .find(|f| {
                 !overlaps(&fa, f, tol) && {
                     let (x, y) = (f.aabb(), fa.aabb());
@@ -79,6 +80,25 @@ fn narrow(c: &mut Criterion) {
         });
         g.bench_function(format!("{name}/separated"), |bch| {
             bch.iter(|| overlaps(black_box(&fa), black_box(&apart), tol))
+        });
+    }
+    // Worst case for ellipses: a disc 1e-4 off the ellipse along an oblique normal, where
+    // neither the bounding nor the inscribed shapes decide and the full search runs.
+    let e = fp(&ell, 0.0, 0.0, 0.0);
+    let t = 0.7f64;
+    let (ea, eb) = (1.5, 0.6);
+    let p = [ea * t.cos(), eb * t.sin()];
+    let n = [t.cos() / ea, t.sin() / eb];
+    let l = n[0].hypot(n[1]);
+    for (name, gap) in [
+        ("ellipse_disc/tangent_apart", 1e-4),
+        ("ellipse_disc/tangent_overlapping", -1e-4),
+    ] {
+        let d = 1.0 + gap;
+        let f = fp(&disc, p[0] + d * n[0] / l, p[1] + d * n[1] / l, 0.0);
+        assert_eq!(overlaps(&e, &f, tol), gap < 0.0, "{name}");
+        g.bench_function(name, |bch| {
+            bch.iter(|| overlaps(black_box(&e), black_box(&f), tol))
         });
     }
     g.finish();

@@ -14,6 +14,9 @@ use super::vec::{dot, neg, norm, sub};
 pub(crate) struct Ell {
     /// Centre.
     pub c: [f64; 2],
+    /// Semi-axes along the ellipse's own x and y.
+    pub a: f64,
+    pub b: f64,
     /// Direction of the ellipse's own x axis.
     pub ax: [f64; 2],
     /// `M = R diag(a^2, b^2) R^T` as `[m11, m12, m22]`: `h(u) = c.u + sqrt(u^T M u)`.
@@ -25,6 +28,8 @@ impl Ell {
         let (a2, b2) = (a * a, b * b);
         Ell {
             c,
+            a,
+            b,
             ax: [cos, sin],
             m: [
                 a2 * cos * cos + b2 * sin * sin,
@@ -113,6 +118,11 @@ pub(crate) enum Part<'a> {
 }
 
 impl<'a> Part<'a> {
+    /// True for an ellipse (the numerically searched kind).
+    #[inline(always)]
+    pub(crate) fn is_ellipse(&self) -> bool {
+        matches!(self, Part::Ellipse(_))
+    }
     #[inline(always)]
     fn as_poly(&self) -> Option<PolyRef<'a>> {
         match *self {
@@ -280,7 +290,8 @@ pub(crate) fn depth_rect_rect(a: &RectW, b: &RectW, stop: f64) -> (f64, [f64; 2]
 
 /// Convex polygon/polygon by separating axes over the edge normals of both: exact penetration
 /// depth when they overlap (the Minkowski difference's edge normals are exactly these), a lower
-/// bound on the gap (negative) otherwise. O(m1 m2).
+/// bound on the gap (negative) otherwise. O(m1 m2) for small pairs, else O(m1 + m2) by rotating calipers: as the normals of
+/// one polygon turn counter-clockwise, the other polygon's minimising vertex only moves forward.
 pub(crate) fn depth_polygon_polygon(
     pv: &[[f64; 2]],
     pn: &[[f64; 2]],
@@ -288,33 +299,95 @@ pub(crate) fn depth_polygon_polygon(
     qn: &[[f64; 2]],
     stop: f64,
 ) -> (f64, [f64; 2]) {
-    let mut best = f64::INFINITY;
-    let mut u = [1.0, 0.0];
+    let mut best = (f64::INFINITY, [1.0, 0.0]);
+    if pv.len() * qv.len() <= 64 {
+        // Small pairs: the plain double loop has fewer branches than walking.
+        for (i, &n) in pn.iter().enumerate() {
+            let val = dot(n, pv[i]) - min_projection(qv, n);
+            if val < best.0 {
+                best = (val, n);
+                if val <= stop {
+                    return best;
+                }
+            }
+        }
+        for (j, &m) in qn.iter().enumerate() {
+            let val = dot(m, qv[j]) - min_projection(pv, m);
+            if val < best.0 {
+                best = (val, neg(m));
+                if val <= stop {
+                    return best;
+                }
+            }
+        }
+        return best;
+    }
+    if sat_half(pv, pn, qv, false, stop, &mut best) {
+        return best;
+    }
+    sat_half(qv, qn, pv, true, stop, &mut best);
+    best
+}
+
+/// One half of the separating-axis test: for every edge normal `n` of P, the value
+/// `h_P(n) + h_Q(-n) = n.p_i - min_j n.q_j`. Returns true when it stopped early (`<= stop`).
+/// `flip`: P is the second footprint, so the direction from first to second is `-n`.
+#[inline(always)]
+fn sat_half(
+    pv: &[[f64; 2]],
+    pn: &[[f64; 2]],
+    qv: &[[f64; 2]],
+    flip: bool,
+    stop: f64,
+    best: &mut (f64, [f64; 2]),
+) -> bool {
+    let k = qv.len();
+    // Full scan for the first normal, then walk forward.
+    let mut j = 0;
+    let mut cur = dot(pn[0], qv[0]);
+    for (t, &q) in qv.iter().enumerate().skip(1) {
+        let x = dot(pn[0], q);
+        if x < cur {
+            cur = x;
+            j = t;
+        }
+    }
     for i in 0..pv.len() {
         let n = pn[i];
-        let lo = min_projection(qv, n);
-        let val = dot(n, pv[i]) - lo;
-        if val < best {
-            best = val;
-            u = n;
-            if best <= stop {
-                return (best, u);
+        cur = dot(n, qv[j]);
+        // n.q_j is unimodal around a strictly convex polygon: descend to the minimum.
+        for _ in 0..k {
+            let nj = if j + 1 == k { 0 } else { j + 1 };
+            let x = dot(n, qv[nj]);
+            if x < cur {
+                cur = x;
+                j = nj;
+            } else {
+                break;
+            }
+        }
+        let val = dot(n, pv[i]) - cur;
+        if val < best.0 {
+            *best = (val, if flip { neg(n) } else { n });
+            if best.0 <= stop {
+                return true;
             }
         }
     }
-    for j in 0..qv.len() {
-        let m = qn[j];
-        let lo = min_projection(pv, m);
-        let val = dot(m, qv[j]) - lo;
-        if val < best {
-            best = val;
-            u = neg(m);
-            if best <= stop {
-                return (best, u);
-            }
-        }
-    }
-    (best, u)
+    false
+}
+
+/// Reference O(m1 m2) separating-axis test, for tests of the calipers version.
+#[cfg(test)]
+pub(crate) fn depth_polygon_polygon_brute(
+    pv: &[[f64; 2]],
+    pn: &[[f64; 2]],
+    qv: &[[f64; 2]],
+    qn: &[[f64; 2]],
+) -> f64 {
+    let a = (0..pv.len()).map(|i| dot(pn[i], pv[i]) - min_projection(qv, pn[i]));
+    let b = (0..qv.len()).map(|j| dot(qn[j], qv[j]) - min_projection(pv, qn[j]));
+    a.chain(b).fold(f64::INFINITY, f64::min)
 }
 
 /// `min over i of v[i] . n` (plain loop: no NaN handling needed, all inputs finite).
@@ -332,16 +405,19 @@ fn min_projection(v: &[[f64; 2]], n: [f64; 2]) -> f64 {
 
 /// Directions sampled on the circle before refinement.
 const SAMPLES: usize = 64;
-/// Lowest sampled local minima refined by golden-section search.
+/// Lowest sampled local minima refined by Brent's method.
 const REFINED: usize = 6;
-/// Golden-section iterations (bracket shrinks by 0.618 each: 2 x 5.6 deg -> ~1e-9 rad).
-const GOLDEN_ITERS: usize = 44;
+/// Brent's bracket tolerance on the chord parameter (the bracket spans 2 x 5.6 degrees).
+const BRENT_TOL: f64 = 1e-8;
+/// Safety cap on Brent iterations (typically 10-20 are used).
+const BRENT_MAX_ITERS: usize = 60;
 
 /// Any pair involving an ellipse: minimises `f(u) = h_A(u) + h_B(-u)` numerically over the
 /// circle. Candidates first (centre line, axes of the bounding boxes, polygon edge normals,
-/// ellipse axes), then `SAMPLES` equally spaced directions, then golden-section refinement
+/// ellipse axes), then `SAMPLES` equally spaced directions, then Brent refinement
 /// of the lowest sampled local minima. Every evaluated `f` is an upper bound of the true depth,
-/// so the result can only over-estimate it (conservative). About 64 + 6 x 44 evaluations.
+/// so the result can only over-estimate it (conservative). About 64 + (10-20 per refined minimum)
+/// evaluations.
 pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     let f = |u: [f64; 2]| a.support(u) + b.support(neg(u));
     let mut best = (f64::INFINITY, [1.0, 0.0]);
@@ -419,7 +495,7 @@ pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     for &(_, k) in minima.iter().take(REFINED) {
         let u0 = us[(k + SAMPLES - 1) % SAMPLES];
         let u1 = us[(k + 1) % SAMPLES];
-        let r = golden(&f, u0, u1);
+        let r = brent(&f, u0, u1, vals[k]);
         if r.0 < best.0 {
             best = r;
             if best.0 <= stop {
@@ -430,40 +506,134 @@ pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     best
 }
 
-/// Golden-section search of `f` on the arc between unit vectors `u0` and `u1` (less than
-/// half a turn apart), parametrised by the normalised chord.
-fn golden(f: &impl Fn([f64; 2]) -> f64, u0: [f64; 2], u1: [f64; 2]) -> (f64, [f64; 2]) {
-    const G: f64 = 0.618_033_988_749_894_8;
+/// `depth > tol` for a pair involving an ellipse, deciding most pairs without the numerical
+/// search by inclusion (`P' in P` implies `h_P' <= h_P`, so depth is monotone): the ellipse's
+/// oriented bounding rectangle contains it (apart there means apart), its inscribed disc
+/// (radius = minor semi-axis) and inscribed rectangle (half sides a/sqrt2, b/sqrt2) lie inside
+/// it (deeper than `tol` there means deeper here). Only the rest run [`depth_ellipse`].
+pub(crate) fn ellipse_overlaps(a: Part, b: Part, tol: f64) -> bool {
+    let outer = |p: Part| match p {
+        Part::Ellipse(e) => Some(RectW::new(e.c, e.a, e.b, e.ax[0], e.ax[1])),
+        _ => None,
+    };
+    let (oa, ob) = (outer(a), outer(b));
+    let pa = oa.as_ref().map_or(a, Part::Rect);
+    let pb = ob.as_ref().map_or(b, Part::Rect);
+    if depth_parts(pa, pb, tol).0 <= tol {
+        return false;
+    }
+    let (da, ra) = inner_shapes(a);
+    let (db, rb) = inner_shapes(b);
+    let xa = [Some(da), ra.as_ref().map(Part::Rect)];
+    let xb = [Some(db), rb.as_ref().map(Part::Rect)];
+    for qa in xa.iter().flatten() {
+        for qb in xb.iter().flatten() {
+            if depth_parts(*qa, *qb, tol).0 > tol {
+                return true;
+            }
+        }
+    }
+    depth_ellipse(a, b, tol).0 > tol
+}
+
+/// Shapes inside part `p`: an ellipse's inscribed disc and rectangle, else `p` itself.
+fn inner_shapes<'a>(p: Part<'a>) -> (Part<'a>, Option<RectW>) {
+    match p {
+        Part::Ellipse(e) => (
+            Part::Disc {
+                c: e.c,
+                r: e.a.min(e.b),
+            },
+            Some(RectW::new(
+                e.c,
+                e.a * std::f64::consts::FRAC_1_SQRT_2,
+                e.b * std::f64::consts::FRAC_1_SQRT_2,
+                e.ax[0],
+                e.ax[1],
+            )),
+        ),
+        _ => (p, None),
+    }
+}
+
+/// Brent's minimisation (parabolic steps with golden-section fallback) of `f` on the arc
+/// between unit vectors `u0` and `u1` (less than half a turn apart), parametrised by the
+/// normalised chord `t in [0, 1]`; `t = 1/2` is the sample between them, with value `fmid`.
+/// Stops when the bracket is below `BRENT_TOL` (about 1e-9 rad): near a smooth minimum the
+/// value is then exact to rounding; at a kink (polygon edge normal) the candidates cover it.
+fn brent(f: &impl Fn([f64; 2]) -> f64, u0: [f64; 2], u1: [f64; 2], fmid: f64) -> (f64, [f64; 2]) {
+    const CGOLD: f64 = 0.381_966_011_250_105_1;
     let at = |t: f64| {
         let p = [u0[0] + t * (u1[0] - u0[0]), u0[1] + t * (u1[1] - u0[1])];
         let l = norm(p);
         [p[0] / l, p[1] / l]
     };
-    let (mut lo, mut hi) = (0.0, 1.0);
-    let mut x1 = hi - G * (hi - lo);
-    let mut x2 = lo + G * (hi - lo);
-    let (mut u1v, mut u2v) = (at(x1), at(x2));
-    let (mut f1, mut f2) = (f(u1v), f(u2v));
-    for _ in 0..GOLDEN_ITERS {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            u2v = u1v;
-            x1 = hi - G * (hi - lo);
-            u1v = at(x1);
-            f1 = f(u1v);
+    let (mut a, mut b) = (0.0f64, 1.0f64);
+    let (mut x, mut w, mut v) = (0.5f64, 0.5f64, 0.5f64);
+    let (mut fx, mut fw, mut fv) = (fmid, fmid, fmid);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..BRENT_MAX_ITERS {
+        let xm = 0.5 * (a + b);
+        let tol1 = BRENT_TOL;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // parabola through (v, fv), (w, fw), (x, fx)
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
         } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            u1v = u2v;
-            x2 = lo + G * (hi - lo);
-            u2v = at(x2);
-            f2 = f(u2v);
+            x + tol1.copysign(d)
+        };
+        let fu = f(at(u));
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    if f1 <= f2 { (f1, u1v) } else { (f2, u2v) }
+    (fx, at(x))
 }
 
 /// Support function of a part, for reference computations in tests.

@@ -409,7 +409,9 @@ impl Footprint {
 /// care about values `<= stop` (allows early exits). Part pairs whose boxes prove them no
 /// deeper than the current best are skipped; their box bound stands in for their value, which
 /// keeps the result an upper bound of the true depth.
-fn depth_dir(a: &Footprint, b: &Footprint, stop: f64) -> (f64, [f64; 2]) {
+/// `enough`: return as soon as some pair is deeper than this (the caller only asks whether the
+/// depth exceeds it).
+fn depth_dir(a: &Footprint, b: &Footprint, stop: f64, enough: f64) -> (f64, [f64; 2]) {
     if let (Some(pa), Some(pb)) = (a.single(), b.single()) {
         return depth_parts(pa, pb, stop);
     }
@@ -428,6 +430,9 @@ fn depth_dir(a: &Footprint, b: &Footprint, stop: f64) -> (f64, [f64; 2]) {
             let r = depth_parts(pa, pb, best.0.max(stop));
             if r.0 > best.0 {
                 best = r;
+                if best.0 > enough {
+                    return best;
+                }
             }
         }
     }
@@ -439,12 +444,12 @@ fn depth_dir(a: &Footprint, b: &Footprint, stop: f64) -> (f64, [f64; 2]) {
 /// <= 0 apart or touching; a negative value `-g` means they are at least `g` apart).
 ///
 /// Exact for discs, rectangles and polygons. With an ellipse the minimising direction is found
-/// numerically (64 sampled directions plus candidates, golden-section refinement), so the value
+/// numerically (64 sampled directions plus candidates, Brent refinement), so the value
 /// can only over-estimate the depth; measured over-estimate at most ~1e-9 x size against a
 /// 2^18-direction reference (see the tests). Cost: a few ns (discs), ~10-20 ns (rectangles),
 /// O(m1 m2) for polygons, ~1-3 us with an ellipse.
 pub fn overlap_depth(a: &Footprint, b: &Footprint) -> f64 {
-    depth_dir(a, b, f64::NEG_INFINITY).0
+    depth_dir(a, b, f64::NEG_INFINITY, f64::INFINITY).0
 }
 
 /// True when the interiors of `a` and `b` intersect by more than `tol` (see [`overlap_depth`]).
@@ -469,7 +474,12 @@ pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
         (Body::Disc { c, r }, Body::Rect(rr)) | (Body::Rect(rr), Body::Disc { c, r }) => {
             kernels::depth_disc_rect(*c, *r, rr).0 > tol
         }
-        _ => depth_dir(a, b, tol).0 > tol,
+        _ => match (a.single(), b.single()) {
+            (Some(pa), Some(pb)) if pa.is_ellipse() || pb.is_ellipse() => {
+                kernels::ellipse_overlaps(pa, pb, tol)
+            }
+            _ => depth_dir(a, b, tol, tol).0 > tol,
+        },
     }
 }
 
@@ -480,7 +490,7 @@ pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
 pub fn push_out(a: &Footprint, b: &Footprint) -> Option<(f64, [f64; 2])> {
     let (d, u) = match (&a.body, &b.body) {
         (Body::Disc { c: ca, r: ra }, Body::Disc { c: cb, r: rb }) => depth_disc_disc(*ca, *ra, *cb, *rb),
-        _ => depth_dir(a, b, 0.0),
+        _ => depth_dir(a, b, 0.0, f64::INFINITY),
     };
     (d > 0.0).then_some((d, u))
 }

@@ -483,6 +483,27 @@ proptest! {
     }
 
     #[test]
+    fn calipers_equal_brute_force_sat(a in convex_poly_strategy(), b in prop_oneof![convex_poly_strategy(), star_strategy()],
+                                      pa in pose_strategy(), pb in pose_strategy()) {
+        let (fa, fb) = (fp(&a, pa.x, pa.y, pa.theta), fp(&b, pb.x, pb.y, pb.theta));
+        let Some(kernels::Part::Poly { v: pv, n: pn }) = fa.single() else { panic!("convex") };
+        for j in 0..fb.num_parts() {
+            let (kernels::Part::Poly { v: qv, n: qn }, _) = fb.part(j) else { panic!("poly part") };
+            let fast = kernels::depth_polygon_polygon(pv, pn, qv, qn, f64::NEG_INFINITY).0;
+            let slow = kernels::depth_polygon_polygon_brute(pv, pn, qv, qn);
+            prop_assert!((fast - slow).abs() <= 1e-12 * slow.abs().max(1.0), "{fast} vs {slow}");
+        }
+        // Large pairs take the rotating-calipers path.
+        let big = fp(&ellipse_polygon(3.0, 1.0, 40), pb.x, pb.y, pb.theta);
+        let Some(kernels::Part::Poly { v: qv, n: qn }) = big.single() else { panic!("convex") };
+        let fast = kernels::depth_polygon_polygon(pv, pn, qv, qn, f64::NEG_INFINITY).0;
+        let slow = kernels::depth_polygon_polygon_brute(pv, pn, qv, qn);
+        prop_assert!((fast - slow).abs() <= 1e-12 * slow.abs().max(1.0), "{fast} vs {slow}");
+        let fast = kernels::depth_polygon_polygon(qv, qn, pv, pn, f64::NEG_INFINITY).0;
+        prop_assert!((fast - slow).abs() <= 1e-12 * slow.abs().max(1.0), "{fast} vs {slow}");
+    }
+
+    #[test]
     fn partition_is_exact(s in star_strategy()) {
         let g = geo(s.clone());
         let Local::Concave { v, n, parts } = &g.local else { return Ok(()) };
@@ -523,6 +544,13 @@ proptest! {
             prop_assert!(!overlaps(&fe, &fb, 0.0));
         }
         prop_assert!((overlap_depth(&fb, &fe) - m).abs() < 1e-7, "symmetry");
+        // The inclusion shortcuts of `overlaps` agree with the full search.
+        for tol in [0.0, 1e-7, 0.05] {
+            if (m - tol).abs() > 1e-9 {
+                prop_assert_eq!(overlaps(&fe, &fb, tol), m > tol, "tol {} depth {}", tol, m);
+                prop_assert_eq!(overlaps(&fb, &fe, tol), m > tol, "tol {} depth {}", tol, m);
+            }
+        }
     }
 
     #[test]
