@@ -511,18 +511,19 @@ pub fn outside_by(f: &Footprint, ws: &Workspace) -> f64 {
 /// Sort and sweep on the boxes' x intervals: O(n log n + k) for k pairs whose boxes overlap by
 /// more than `tol` in both x and y; only those k are tested narrowly (k <= n(n-1)/2).
 pub fn all_pairs(fs: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
-    let mut order: Vec<usize> = (0..fs.len()).collect();
-    order.sort_unstable_by(|&i, &j| fs[i].aabb.min[0].total_cmp(&fs[j].aabb.min[0]));
+    // Compact copies of the boxes: the sweep then never touches the (large) footprints.
+    let mut order: Vec<(Aabb, usize)> = fs.iter().enumerate().map(|(i, f)| (f.aabb, i)).collect();
+    order.sort_unstable_by(|p, q| p.0.min[0].total_cmp(&q.0.min[0]));
     let mut out = Vec::new();
     let mut tests = 0u64;
-    for (k, &i) in order.iter().enumerate() {
-        let bi = fs[i].aabb;
-        for &j in &order[k + 1..] {
+    for (k, &(bi, i)) in order.iter().enumerate() {
+        let reach = bi.max[0] - tol;
+        for &(bj, j) in &order[k + 1..] {
             // Sorted by min x: once min x passes max_x(i) - tol, no later box overlaps enough.
-            if fs[j].aabb.min[0] >= bi.max[0] - tol {
+            if bj.min[0] >= reach {
                 break;
             }
-            if bi.overlap(&fs[j].aabb) <= tol {
+            if bi.overlap(&bj) <= tol {
                 continue;
             }
             tests += 1;
@@ -540,27 +541,29 @@ pub fn all_pairs(fs: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
 /// One sort and sweep over both lists together; only cross pairs whose boxes overlap by more
 /// than `tol` are tested narrowly. O((n + m) log(n + m) + sweep candidates).
 pub fn cross_pairs(a: &[Footprint], b: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
-    let fp = |s: bool, i: usize| if s { &b[i] } else { &a[i] };
-    let mut order: Vec<(bool, usize)> = (0..a.len())
-        .map(|i| (false, i))
-        .chain((0..b.len()).map(|j| (true, j)))
+    // (box, from b?, index), sorted by min x.
+    let mut order: Vec<(Aabb, bool, usize)> = a
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (f.aabb, false, i))
+        .chain(b.iter().enumerate().map(|(j, f)| (f.aabb, true, j)))
         .collect();
-    order.sort_unstable_by(|&(s, i), &(t, j)| fp(s, i).aabb.min[0].total_cmp(&fp(t, j).aabb.min[0]));
+    order.sort_unstable_by(|p, q| p.0.min[0].total_cmp(&q.0.min[0]));
     let mut out = Vec::new();
     let mut tests = 0u64;
-    for (k, &(s, i)) in order.iter().enumerate() {
-        let fi = fp(s, i);
-        for &(t, j) in &order[k + 1..] {
-            let fj = fp(t, j);
-            if fj.aabb.min[0] >= fi.aabb.max[0] - tol {
+    for (k, &(bi, s, i)) in order.iter().enumerate() {
+        let reach = bi.max[0] - tol;
+        for &(bj, t, j) in &order[k + 1..] {
+            if bj.min[0] >= reach {
                 break;
             }
-            if s == t || fi.aabb.overlap(&fj.aabb) <= tol {
+            if s == t || bi.overlap(&bj) <= tol {
                 continue;
             }
             tests += 1;
-            if overlaps(fi, fj, tol) {
-                out.push(if s { (j, i) } else { (i, j) });
+            let (ia, jb) = if s { (j, i) } else { (i, j) };
+            if overlaps(&a[ia], &b[jb], tol) {
+                out.push((ia, jb));
             }
         }
     }
