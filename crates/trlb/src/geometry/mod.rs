@@ -445,9 +445,11 @@ fn depth_dir(a: &Footprint, b: &Footprint, stop: f64, enough: f64) -> (f64, [f64
 ///
 /// Exact for discs, rectangles and polygons. With an ellipse the minimising direction is found
 /// numerically (64 sampled directions plus candidates, Brent refinement), so the value
-/// can only over-estimate the depth; measured over-estimate at most ~1e-9 x size against a
-/// 2^18-direction reference (see the tests). Cost: a few ns (discs), ~10-20 ns (rectangles),
-/// O(m1 m2) for polygons, ~1-3 us with an ellipse.
+/// can only over-estimate the depth. Measured over-estimate: at most 4e-16 x size on 300 random
+/// pairs (ellipses up to 120:1, against discs, rectangles and ellipses) compared with a
+/// 2^18-direction brute-force reference; the tests fail above 1e-9 x size. Cost (2-core VM):
+/// ~6 ns discs, ~8-14 ns disc/rectangle and rectangle pairs, 50-200 ns small polygons and
+/// concave pairs, ~1.7 us for an ellipse in near-tangent contact (the full search).
 pub fn overlap_depth(a: &Footprint, b: &Footprint) -> f64 {
     depth_dir(a, b, f64::NEG_INFINITY, f64::INFINITY).0
 }
@@ -456,7 +458,9 @@ pub fn overlap_depth(a: &Footprint, b: &Footprint) -> f64 {
 ///
 /// The boxes are tested first: a depth above `tol` needs both box overlaps above `tol` (the
 /// axis directions are among those minimised over), so this reject is exact, not a heuristic.
-/// One call = one narrow-phase test.
+/// Pairs with an ellipse are first decided by inclusion (its bounding rectangle contains it,
+/// its inscribed disc and rectangle lie inside it); only undecided pairs run the numerical
+/// search. One call = one narrow-phase test.
 #[inline]
 pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
     if a.aabb.overlap(&b.aabb) <= tol {

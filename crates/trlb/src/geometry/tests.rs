@@ -616,5 +616,5 @@ fn ellipse_margin_measured() {
         worst = worst.max((m - r) / size);
     }
     println!("ellipse worst over-estimate / size: {worst:e}");
-    assert!(worst <= 1e-6, "worst {worst}");
+    assert!(worst <= 1e-9, "worst {worst}");
 }
