@@ -73,7 +73,7 @@ impl Budget {
         };
         let p = self.polls.get().wrapping_add(1);
         self.polls.set(p);
-        if p % Self::POLL != 0 {
+        if !p.is_multiple_of(Self::POLL) {
             return false;
         }
         self.expired_now(deadline)

@@ -57,6 +57,9 @@ pub struct PlannerConfig {
     pub sampling_rounds: usize,
     /// OPT: relaxation starts per buffer-generation call.
     pub optimization_starts: usize,
+    /// Lazy allocation may relocate a live buffer (buffer -> buffer move) when a step has no
+    /// feasible buffers, instead of stopping there (the authors' "robust sampling", done right).
+    pub buffer_repair: bool,
 }
 
 /// The default planner name (chosen from measurements; see docs/RESULTS.md).
@@ -83,6 +86,7 @@ impl PlannerConfig {
             samples_per_buffer: 64,
             sampling_rounds: 8,
             optimization_starts: 24,
+            buffer_repair: true,
         }
     }
 

@@ -19,14 +19,6 @@ pub(crate) enum Step {
     StartToGoal(usize),
 }
 
-impl Step {
-    fn object(self) -> usize {
-        match self {
-            Step::ToBuffer(o) | Step::BufferToGoal(o) | Step::StartToGoal(o) => o,
-        }
-    }
-}
-
 /// A pick-n-place with its origin, so that a path can be replayed backwards.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Move {
@@ -125,8 +117,21 @@ fn subproblem_end(steps: &[Step], start: usize) -> usize {
     steps.len()
 }
 
+/// What happened at one point of the walk: a primitive step, or (repair) a buffered object
+/// moving from its buffer to a fresh one just before the next step.
+#[derive(Debug, Clone, Copy)]
+enum Event {
+    Step(Step),
+    Relocate(usize),
+}
+
 /// Algorithm 1 on one subproblem; executes its successful prefix into `state`/`moves`.
 /// Returns (steps executed, whole subproblem succeeded).
+///
+/// With `opts.repair`, a step for which no buffers exist is retried after relocating one
+/// live buffer (buffer -> buffer move): the relocated buffer's constraints start afresh from
+/// the current arrangement, which has more free space than when it was created. The old
+/// buffer pose becomes fixed and the other live buffers must keep avoiding it.
 #[allow(clippy::too_many_arguments)]
 fn allocate_subproblem(
     scene: &Scene,
@@ -143,8 +148,16 @@ fn allocate_subproblem(
     // Where each object stands during the walk (None while in a buffer).
     let mut standing: Vec<Option<Pose>> = origin.0.iter().copied().map(Some).collect();
     let mut live: Vec<LiveBuffer> = Vec::new();
-    let mut retired: Vec<(usize, Pose)> = Vec::new();
+    // Buffer poses each object has left for good (in order).
+    let mut frozen: Vec<Vec<Pose>> = vec![Vec::new(); n];
+    let mut events: Vec<Event> = Vec::with_capacity(sub.len());
     let mut failed_at = None;
+    let avoid_now = |standing: &[Option<Pose>], o: usize| -> Vec<_> {
+        (0..n)
+            .filter(|&k| k != o)
+            .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
+            .collect()
+    };
     for (t, &step) in sub.iter().enumerate() {
         if budget.expired() {
             failed_at = Some(t);
@@ -153,14 +166,10 @@ fn allocate_subproblem(
         let mut fresh = Vec::new();
         match step {
             Step::ToBuffer(o) => {
-                let avoid = (0..n)
-                    .filter(|&k| k != o)
-                    .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
-                    .collect();
                 live.push(LiveBuffer {
                     object: o,
                     pose: None,
-                    avoid,
+                    avoid: avoid_now(&standing, o),
                     hints: [origin.pose(o), target.pose(o)],
                 });
             }
@@ -183,9 +192,34 @@ fn allocate_subproblem(
             }
         });
         if !still_valid && !generate(scene, &mut live, opts, rng) {
-            failed_at = Some(t);
-            break;
+            let goal_of_step = match step {
+                Step::ToBuffer(_) => None,
+                Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(o),
+            };
+            let relocated = if opts.repair {
+                repair(
+                    scene,
+                    &standing,
+                    &mut live,
+                    &mut frozen,
+                    goal_of_step,
+                    target,
+                    opts,
+                    rng,
+                    &avoid_now,
+                )
+            } else {
+                None
+            };
+            match relocated {
+                Some(b) => events.push(Event::Relocate(b)),
+                None => {
+                    failed_at = Some(t);
+                    break;
+                }
+            }
         }
+        events.push(Event::Step(step));
         match step {
             Step::ToBuffer(o) => standing[o] = None,
             Step::BufferToGoal(o) => {
@@ -199,27 +233,36 @@ fn allocate_subproblem(
                 for other in &mut live {
                     other.avoid.push(f.clone());
                 }
-                retired.push((o, p));
+                frozen[o].push(p);
                 standing[o] = Some(target.pose(o));
             }
             Step::StartToGoal(o) => standing[o] = Some(target.pose(o)),
         }
     }
     let done = failed_at.unwrap_or(sub.len());
-    let buffer_pose = |o: usize| {
-        retired
-            .iter()
-            .find(|(r, _)| *r == o)
-            .map(|&(_, p)| p)
-            .or_else(|| live.iter().find(|b| b.object == o).and_then(|b| b.pose))
-            .expect("every executed buffer step has a pose")
+    // The k-th buffer pose of object o: frozen ones first, then its live one.
+    let buffer_pose = |o: usize, k: usize| -> Pose {
+        frozen[o].get(k).copied().unwrap_or_else(|| {
+            live.iter()
+                .find(|b| b.object == o)
+                .and_then(|b| b.pose)
+                .expect("every executed buffer step has a pose")
+        })
     };
-    for &step in &sub[..done] {
-        let o = step.object();
-        let to = match step {
-            Step::ToBuffer(_) => buffer_pose(o),
-            _ => target.pose(o),
+    let mut visits = vec![0usize; n];
+    let mut executed = 0;
+    for e in &events {
+        let (o, to) = match *e {
+            Event::Step(Step::ToBuffer(o)) => (o, buffer_pose(o, 0)),
+            Event::Relocate(o) => {
+                visits[o] += 1;
+                (o, buffer_pose(o, visits[o]))
+            }
+            Event::Step(Step::BufferToGoal(o) | Step::StartToGoal(o)) => (o, target.pose(o)),
         };
+        if let Event::Step(_) = e {
+            executed += 1;
+        }
         moves.push(Move {
             object: o,
             from: state.pose(o),
@@ -227,5 +270,57 @@ fn allocate_subproblem(
         });
         state.0[o] = to;
     }
+    debug_assert_eq!(executed, done);
     (done, failed_at.is_none())
+}
+
+/// Tries relocating one live buffer (the ones overlapping the goal being filled first) so that
+/// generation succeeds; on success returns the relocated object, with `live` and `frozen`
+/// updated; on failure leaves them unchanged.
+#[allow(clippy::too_many_arguments)]
+fn repair(
+    scene: &Scene,
+    standing: &[Option<Pose>],
+    live: &mut Vec<LiveBuffer>,
+    frozen: &mut [Vec<Pose>],
+    goal_of_step: Option<usize>,
+    target: &Arrangement,
+    opts: &GenerationOptions,
+    rng: &mut Rng,
+    avoid_now: &dyn Fn(&[Option<Pose>], usize) -> Vec<crate::geometry::Footprint>,
+) -> Option<usize> {
+    let goal_fp = goal_of_step.map(|o| scene.footprint(o, target.pose(o)));
+    let mut order: Vec<usize> = (0..live.len())
+        .filter(|&k| live[k].pose.is_some() && Some(live[k].object) != goal_of_step)
+        .collect();
+    // Buffers in the way of the goal being filled are the likely culprits.
+    order.sort_by_key(|&k| {
+        let f = scene.footprint(live[k].object, live[k].pose.expect("filtered"));
+        !goal_fp.as_ref().is_some_and(|g| scene.overlap(g, &f))
+    });
+    for k in order {
+        let mut trial = live.clone();
+        let old = trial[k].pose.expect("filtered");
+        let o = trial[k].object;
+        let old_fp = scene.footprint(o, old);
+        for (j, b) in trial.iter_mut().enumerate() {
+            if j != k {
+                b.avoid.push(old_fp.clone());
+            }
+        }
+        let mut avoid = avoid_now(standing, o);
+        if let (Some(g), Some(x)) = (&goal_fp, goal_of_step)
+            && x != o
+        {
+            avoid.push(g.clone());
+        }
+        trial[k].avoid = avoid;
+        trial[k].pose = None;
+        if generate(scene, &mut trial, opts, rng) {
+            frozen[o].push(old);
+            *live = trial;
+            return Some(o);
+        }
+    }
+    None
 }

@@ -37,6 +37,8 @@ pub(crate) struct GenerationOptions {
     pub samples_per_buffer: usize,
     pub rounds: usize,
     pub optimization_starts: usize,
+    /// Allow buffer -> buffer relocations when no buffers exist for a step.
+    pub repair: bool,
 }
 
 /// Chooses poses for every live buffer so that each avoids its list and the others. On

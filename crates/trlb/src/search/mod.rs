@@ -133,6 +133,7 @@ pub fn solve(
             samples_per_buffer: config.samples_per_buffer,
             rounds: config.sampling_rounds,
             optimization_starts: config.optimization_starts,
+            repair: config.buffer_repair,
         },
         expansions: 0,
         tree_nodes: 0,
