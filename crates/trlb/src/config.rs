@@ -23,6 +23,12 @@ pub enum HighLevel {
     ForwardTree,
     /// `BST`: bidirectional search trees rooted at start and goal (Algorithm 2).
     BidirectionalTree,
+    /// Baseline `fmRS-BiRRT` (Krontiris and Bekris 2016): bidirectional RRT over arrangements
+    /// with the fmRS monotone local planner. Primitive, buffer and PP parts are unused.
+    FmrsBirrt,
+    /// Baseline `MCTS` (Labbé et al. 2020): UCT over "bring an object to its goal or move its
+    /// nearest blocker aside" actions. Primitive, buffer and PP parts are unused.
+    Mcts,
 }
 
 /// A complete planner configuration.
@@ -57,6 +63,10 @@ pub struct PlannerConfig {
     pub sampling_rounds: usize,
     /// OPT: relaxation starts per buffer-generation call.
     pub optimization_starts: usize,
+    /// MCTS baseline: iteration budget.
+    pub mcts_iterations: u64,
+    /// MCTS baseline: UCT exploration constant.
+    pub mcts_exploration: f64,
     /// Lazy allocation may relocate a live buffer (buffer -> buffer move) when a step has no
     /// feasible buffers, instead of stopping there (the authors' "robust sampling", done right).
     pub buffer_repair: bool,
@@ -86,6 +96,8 @@ impl PlannerConfig {
             samples_per_buffer: 64,
             sampling_rounds: 8,
             optimization_starts: 24,
+            mcts_iterations: 100_000,
+            mcts_exploration: 1.0,
             buffer_repair: true,
         }
     }
@@ -106,6 +118,8 @@ impl fmt::Display for PlannerConfig {
             HighLevel::OneShot => "OS",
             HighLevel::ForwardTree => "ST",
             HighLevel::BidirectionalTree => "BST",
+            HighLevel::FmrsBirrt => return f.write_str("fmRS-BiRRT"),
+            HighLevel::Mcts => return f.write_str("MCTS"),
         };
         write!(
             f,
@@ -133,6 +147,12 @@ impl FromStr for PlannerConfig {
         let err = || ConfigError {
             name: name.to_string(),
         };
+        let baseline = |search| PlannerConfig::new(PrimitiveKind::Rbm, BufferMethod::Sampling, search, false);
+        match name.trim().to_ascii_uppercase().as_str() {
+            "FMRS-BIRRT" | "BIRRT(FMRS)" | "FMRS" => return Ok(baseline(HighLevel::FmrsBirrt)),
+            "MCTS" => return Ok(baseline(HighLevel::Mcts)),
+            _ => {}
+        }
         let parts: Vec<String> = name.trim().split('-').map(|p| p.to_ascii_uppercase()).collect();
         if !(3..=4).contains(&parts.len()) {
             return Err(err());

@@ -4,6 +4,7 @@
 //! Rearrangement in Bounded Workspace", ICRA 2022).
 #![deny(missing_docs)]
 
+mod baselines;
 pub mod budget;
 mod buffers;
 pub mod config;
@@ -15,7 +16,7 @@ pub mod plan;
 pub mod primitive;
 pub mod rng;
 mod scene;
-mod search;
+pub(crate) mod search;
 pub mod validate;
 
 pub use budget::Budget;

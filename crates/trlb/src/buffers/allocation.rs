@@ -2,8 +2,11 @@
 //! generate buffers after every step, and execute the plan up to the first step where no
 //! feasible buffers exist (a feasible partial plan).
 
+use std::rc::Rc;
+
 use super::{GenerationOptions, LiveBuffer, generate};
 use crate::budget::Budget;
+use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
 use crate::rng::Rng;
 use crate::scene::Scene;
@@ -152,7 +155,13 @@ fn allocate_subproblem(
     let mut frozen: Vec<Vec<Pose>> = vec![Vec::new(); n];
     let mut events: Vec<Event> = Vec::with_capacity(sub.len());
     let mut failed_at = None;
-    let avoid_now = |standing: &[Option<Pose>], o: usize| -> Vec<_> {
+    let prefer_avoid: Rc<Vec<(usize, Footprint)>> = Rc::new(
+        (0..n)
+            .filter(|&k| !origin.pose(k).approx_eq(&target.pose(k), scene.tol))
+            .map(|k| (k, scene.footprint(k, target.pose(k))))
+            .collect(),
+    );
+    let avoid_now = |standing: &[Option<Pose>], o: usize| -> Vec<Footprint> {
         (0..n)
             .filter(|&k| k != o)
             .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
@@ -171,6 +180,7 @@ fn allocate_subproblem(
                     pose: None,
                     avoid: avoid_now(&standing, o),
                     hints: [origin.pose(o), target.pose(o)],
+                    prefer_avoid: Rc::clone(&prefer_avoid),
                 });
             }
             Step::BufferToGoal(o) | Step::StartToGoal(o) => {
@@ -274,6 +284,9 @@ fn allocate_subproblem(
     (done, failed_at.is_none())
 }
 
+/// Footprints that a buffer created now for object `o` must avoid.
+type AvoidNow<'a> = dyn Fn(&[Option<Pose>], usize) -> Vec<Footprint> + 'a;
+
 /// Tries relocating one live buffer (the ones overlapping the goal being filled first) so that
 /// generation succeeds; on success returns the relocated object, with `live` and `frozen`
 /// updated; on failure leaves them unchanged.
@@ -287,7 +300,7 @@ fn repair(
     target: &Arrangement,
     opts: &GenerationOptions,
     rng: &mut Rng,
-    avoid_now: &dyn Fn(&[Option<Pose>], usize) -> Vec<crate::geometry::Footprint>,
+    avoid_now: &AvoidNow,
 ) -> Option<usize> {
     let goal_fp = goal_of_step.map(|o| scene.footprint(o, target.pose(o)));
     let mut order: Vec<usize> = (0..live.len())

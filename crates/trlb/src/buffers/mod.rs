@@ -13,6 +13,8 @@ mod sampling;
 
 pub(crate) use allocation::{Allocation, Move, Step, allocate};
 
+use std::rc::Rc;
+
 use crate::config::BufferMethod;
 use crate::geometry::Footprint;
 use crate::model::Pose;
@@ -28,6 +30,11 @@ pub(crate) struct LiveBuffer {
     pub avoid: Vec<Footprint>,
     /// Poses to sample near first (where the object is and where it is going).
     pub hints: [Pose; 2],
+    /// Soft constraints: targets still to be filled (object, footprint). Among free samples
+    /// the one overlapping the fewest of these is preferred, so that a buffer obstructs as
+    /// few upcoming placements as possible (the paper's "choose acquired constraints
+    /// carefully"); a sample overlapping none is taken at once.
+    pub prefer_avoid: Rc<Vec<(usize, Footprint)>>,
 }
 
 /// Effort settings of buffer generation.

@@ -38,11 +38,22 @@ pub(super) fn generate(
                 .map(|p| (p, scene.footprint(b.object, p)))
                 .filter(|(_, f)| is_free(scene, f, &b.avoid, &placed));
             let found = kept.or_else(|| {
-                (0..opts.samples_per_buffer).find_map(|_| {
+                let mut best: Option<(usize, Pose, Footprint)> = None;
+                for _ in 0..opts.samples_per_buffer {
                     let p = sample_pose(scene, b, rng);
                     let f = scene.footprint(b.object, p);
-                    is_free(scene, &f, &b.avoid, &placed).then_some((p, f))
-                })
+                    if !is_free(scene, &f, &b.avoid, &placed) {
+                        continue;
+                    }
+                    let score = obstruction(scene, b, &f);
+                    if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
+                        best = Some((score, p, f));
+                    }
+                    if score == 0 {
+                        break;
+                    }
+                }
+                best.map(|(_, p, f)| (p, f))
             });
             match found {
                 Some((p, f)) => {
@@ -63,6 +74,14 @@ pub(super) fn generate(
         }
     }
     false
+}
+
+/// How many upcoming placements a buffer at `f` would obstruct.
+fn obstruction(scene: &Scene, b: &LiveBuffer, f: &Footprint) -> usize {
+    b.prefer_avoid
+        .iter()
+        .filter(|(o, g)| *o != b.object && scene.overlap(g, f))
+        .count()
 }
 
 /// One candidate buffer pose whose footprint is inside the workspace by construction.

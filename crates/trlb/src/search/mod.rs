@@ -144,6 +144,8 @@ pub fn solve(
         HighLevel::OneShot => cx.one_shot(&start, &goal),
         HighLevel::ForwardTree => trees::forward(&mut cx, &start, &goal),
         HighLevel::BidirectionalTree => trees::bidirectional(&mut cx, &start, &goal),
+        HighLevel::FmrsBirrt => crate::baselines::fmrs_birrt(&mut cx, &start, &goal),
+        HighLevel::Mcts => crate::baselines::mcts(&mut cx, &start, &goal),
     };
     let mut stats = Stats {
         planner: config.name(),
@@ -247,14 +249,14 @@ impl Context<'_> {
     }
 
     /// A uniformly random index below `n`.
-    fn pick(&mut self, n: usize) -> usize {
+    pub(crate) fn pick(&mut self, n: usize) -> usize {
         self.rng.random_range(0..n)
     }
 }
 
 /// Exact-bits key of an arrangement (tree nodes hold copies of start, goal and buffer
 /// poses, so equal arrangements have equal bits).
-fn key(arr: &Arrangement) -> Vec<u64> {
+pub(crate) fn key(arr: &Arrangement) -> Vec<u64> {
     arr.0
         .iter()
         .flat_map(|p| [p.x.to_bits(), p.y.to_bits(), p.theta.to_bits()])
@@ -262,15 +264,15 @@ fn key(arr: &Arrangement) -> Vec<u64> {
 }
 
 /// A tree of arrangements; node 0 is the root; each node's edge leads from its parent.
-struct Tree {
-    nodes: Vec<Arrangement>,
-    parent: Vec<usize>,
-    edge: Vec<Vec<Move>>,
+pub(crate) struct Tree {
+    pub nodes: Vec<Arrangement>,
+    pub parent: Vec<usize>,
+    pub edge: Vec<Vec<Move>>,
     index: HashMap<Vec<u64>, usize>,
 }
 
 impl Tree {
-    fn new(root: Arrangement) -> Self {
+    pub(crate) fn new(root: Arrangement) -> Self {
         let mut index = HashMap::new();
         index.insert(key(&root), 0);
         Tree {
@@ -281,12 +283,12 @@ impl Tree {
         }
     }
 
-    fn find(&self, arr: &Arrangement) -> Option<usize> {
+    pub(crate) fn find(&self, arr: &Arrangement) -> Option<usize> {
         self.index.get(&key(arr)).copied()
     }
 
     /// Adds a node unless an equal arrangement exists; returns (node, was new).
-    fn add(&mut self, arr: Arrangement, parent: usize, moves: Vec<Move>) -> (usize, bool) {
+    pub(crate) fn add(&mut self, arr: Arrangement, parent: usize, moves: Vec<Move>) -> (usize, bool) {
         if let Some(k) = self.find(&arr) {
             return (k, false);
         }
@@ -299,7 +301,7 @@ impl Tree {
     }
 
     /// Moves from the root to `node`.
-    fn path_from_root(&self, mut node: usize) -> Vec<Move> {
+    pub(crate) fn path_from_root(&self, mut node: usize) -> Vec<Move> {
         let mut edges = Vec::new();
         while node != 0 {
             edges.push(&self.edge[node]);
@@ -309,7 +311,7 @@ impl Tree {
     }
 
     /// Moves from `node` to the root: each edge replayed backwards.
-    fn path_to_root(&self, node: usize) -> Vec<Move> {
+    pub(crate) fn path_to_root(&self, node: usize) -> Vec<Move> {
         let mut out: Vec<Move> = self.path_from_root(node);
         out.reverse();
         for m in &mut out {
@@ -319,7 +321,7 @@ impl Tree {
     }
 
     /// Node with the fewest objects at a different pose than `arr` (oldest on ties).
-    fn nearest(&self, arr: &Arrangement) -> usize {
+    pub(crate) fn nearest(&self, arr: &Arrangement) -> usize {
         let mut best = (usize::MAX, 0);
         for (k, a) in self.nodes.iter().enumerate() {
             let d = a.0.iter().zip(&arr.0).filter(|(p, q)| p != q).count();
