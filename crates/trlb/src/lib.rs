@@ -8,6 +8,7 @@ mod baselines;
 pub mod budget;
 mod buffers;
 pub mod config;
+pub mod generate;
 pub mod geometry;
 pub mod graph;
 mod inspect;

@@ -1,0 +1,534 @@
+//! Seeded random instances: discs, rectangles, ellipses, library polygons (concave ones
+//! included) and mixes of them at a given density, and the paper's special families
+//! "dense-small" and "lattice".
+//!
+//! A [`GeneratorSpec`] says what to make; [`generate`] makes it, reproducibly from the spec's
+//! seed, and returns a validated [`Instance`] (start and goal are independent random feasible
+//! arrangements of the same objects). Density is total footprint area over workspace area;
+//! the object sizes are computed from it, so the density of the result equals the target up
+//! to rounding.
+//!
+//! Specs have a one-line text form (the CLI's and the bench sets'), `FAMILY:key=value:...`:
+//!
+//! ```
+//! use trlb::generate::{GeneratorSpec, generate};
+//! let spec: GeneratorSpec = "discs:n=20:density=0.5:seed=3".parse().unwrap();
+//! let inst = generate(&spec).unwrap();
+//! assert_eq!(inst.len(), 20);
+//! assert!((inst.density() - 0.5).abs() < 1e-9);
+//! assert_eq!(spec.to_string(), "discs:n=20:density=0.5:seed=3");
+//! ```
+//!
+//! Families: `discs` (alias `disks`), `rectangles` (alias `cuboids`), `ellipses`, `polygons`,
+//! `mixed`, `dense-small`, `lattice`. Keys: `n` (required), `density` (default 0.4; 0.5 for
+//! dense-small and lattice), `seed` (0), `sizes=equal|mixed` (equal; mixed for `mixed`),
+//! `aspect=A|mixed` (short over long side of rectangles and ellipses, in (0, 1]; default
+//! mixed, i.e. uniform in [0.25, 1]), `shapes=L+T+U` (polygon library subset; default all, see
+//! [`library_names`]), `gap=G` (lattice gap in radii, default 0.01), `width=W`, `height=H`
+//! (workspace, default 1000 x 1000).
+
+mod packing;
+mod shapes;
+
+use std::fmt;
+use std::str::FromStr;
+
+use rand::RngExt;
+use rand::seq::IndexedRandom;
+use rand::seq::SliceRandom;
+
+pub use shapes::{library_names, library_polygon};
+
+use crate::geometry::ShapeGeometry;
+use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Workspace};
+use crate::rng::rng_from_seed;
+use packing::{PackOptions, pack};
+
+/// What kind of instance to generate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Family {
+    /// Discs (equal radii unless `sizes=mixed`).
+    Discs,
+    /// Rectangles at random orientations.
+    Rectangles,
+    /// Ellipses at random orientations.
+    Ellipses,
+    /// Polygons of the built-in library (convex and concave) at random orientations.
+    Polygons,
+    /// A heterogeneous mix: each object a disc, rectangle, ellipse or library polygon.
+    Mixed,
+    /// The paper's "dense-small": a few (5 to 8) equal discs, density 0.5 by default.
+    DenseSmall,
+    /// The paper's lattice instances: equal discs on a square grid whose neighbours are
+    /// `gap` radii apart, start and goal two random assignments of objects to grid cells.
+    Lattice,
+}
+
+impl Family {
+    /// The family's name in spec strings.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Family::Discs => "discs",
+            Family::Rectangles => "rectangles",
+            Family::Ellipses => "ellipses",
+            Family::Polygons => "polygons",
+            Family::Mixed => "mixed",
+            Family::DenseSmall => "dense-small",
+            Family::Lattice => "lattice",
+        }
+    }
+
+    /// All families, in documentation order.
+    pub const ALL: [Family; 7] = [
+        Family::Discs,
+        Family::Rectangles,
+        Family::Ellipses,
+        Family::Polygons,
+        Family::Mixed,
+        Family::DenseSmall,
+        Family::Lattice,
+    ];
+
+    fn parse(s: &str) -> Option<Family> {
+        match s {
+            "disks" => Some(Family::Discs),
+            "cuboids" => Some(Family::Rectangles),
+            _ => Family::ALL.into_iter().find(|f| f.as_str() == s),
+        }
+    }
+
+    fn default_density(&self) -> f64 {
+        match self {
+            Family::DenseSmall | Family::Lattice => 0.5,
+            _ => 0.4,
+        }
+    }
+}
+
+/// Object sizes: all equal, or random (area factors uniform in [0.35, 1], before scaling to
+/// the density).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Sizes {
+    /// Every object has the same footprint area.
+    Equal,
+    /// Footprint areas vary by up to a factor of about 3.
+    Mixed,
+}
+
+/// A complete description of an instance to generate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneratorSpec {
+    /// The family.
+    pub family: Family,
+    /// Number of objects (at least 1).
+    pub n: usize,
+    /// Target density: total footprint area over workspace area, in (0, 1).
+    pub density: f64,
+    /// Seed of every random choice; equal specs give equal instances.
+    pub seed: u64,
+    /// Object sizes.
+    pub sizes: Sizes,
+    /// Short over long side of rectangles and ellipses, in (0, 1]; `None`: random per
+    /// object, uniform in [0.25, 1].
+    pub aspect: Option<f64>,
+    /// Library polygons to draw from (names of [`library_names`]); empty: all of them.
+    pub shapes: Vec<String>,
+    /// Lattice only: gap between neighbouring discs, in radii.
+    pub gap: f64,
+    /// The workspace.
+    pub workspace: Workspace,
+}
+
+/// Default workspace side: the TRLB benchmarks' 1000 x 1000.
+pub const DEFAULT_SIDE: f64 = 1000.0;
+
+impl GeneratorSpec {
+    /// A spec with the family's defaults for `n` objects.
+    pub fn new(family: Family, n: usize) -> Self {
+        GeneratorSpec {
+            family,
+            n,
+            density: family.default_density(),
+            seed: 0,
+            sizes: if family == Family::Mixed {
+                Sizes::Mixed
+            } else {
+                Sizes::Equal
+            },
+            aspect: None,
+            shapes: Vec::new(),
+            gap: 0.01,
+            workspace: Workspace {
+                width: DEFAULT_SIDE,
+                height: DEFAULT_SIDE,
+            },
+        }
+    }
+
+    /// The same spec with another seed.
+    pub fn with_seed(&self, seed: u64) -> Self {
+        GeneratorSpec { seed, ..self.clone() }
+    }
+
+    fn check(&self) -> Result<(), GenerateError> {
+        let bad = |m: String| Err(GenerateError::BadSpec(m));
+        if self.n == 0 || self.n > crate::model::MAX_OBJECTS {
+            return bad(format!(
+                "n must be in 1..={}, got {}",
+                crate::model::MAX_OBJECTS,
+                self.n
+            ));
+        }
+        if !(self.density > 0.0 && self.density < 1.0) {
+            return bad(format!("density must be in (0, 1), got {}", self.density));
+        }
+        if let Some(a) = self.aspect
+            && !(a > 0.0 && a <= 1.0)
+        {
+            return bad(format!("aspect must be in (0, 1], got {a}"));
+        }
+        if !(self.gap.is_finite() && self.gap >= 0.0) {
+            return bad(format!(
+                "gap must be a non-negative number of radii, got {}",
+                self.gap
+            ));
+        }
+        let Workspace { width, height } = self.workspace;
+        if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
+            return bad(format!("workspace {width} x {height}: sides must be positive"));
+        }
+        if let Some(s) = self.shapes.iter().find(|s| library_polygon(s).is_none()) {
+            return bad(format!(
+                "unknown library shape {s:?}; known: {}",
+                library_names().join(", ")
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for GeneratorSpec {
+    /// The canonical text form: family, `n`, `density`, then only the keys that differ from the
+    /// family's defaults, `seed` last. Parsing it gives the same spec.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let d = GeneratorSpec::new(self.family, self.n);
+        write!(
+            f,
+            "{}:n={}:density={}",
+            self.family.as_str(),
+            self.n,
+            self.density
+        )?;
+        if self.sizes != d.sizes {
+            let s = match self.sizes {
+                Sizes::Equal => "equal",
+                Sizes::Mixed => "mixed",
+            };
+            write!(f, ":sizes={s}")?;
+        }
+        if let Some(a) = self.aspect {
+            write!(f, ":aspect={a}")?;
+        }
+        if !self.shapes.is_empty() {
+            write!(f, ":shapes={}", self.shapes.join("+"))?;
+        }
+        if self.gap != d.gap {
+            write!(f, ":gap={}", self.gap)?;
+        }
+        if self.workspace != d.workspace {
+            write!(
+                f,
+                ":width={}:height={}",
+                self.workspace.width, self.workspace.height
+            )?;
+        }
+        write!(f, ":seed={}", self.seed)
+    }
+}
+
+impl FromStr for GeneratorSpec {
+    type Err = GenerateError;
+
+    /// Parses `FAMILY:key=value:...` (see the module docs); `n` is required.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = |m: String| GenerateError::BadSpec(m);
+        let mut parts = s.trim().split(':');
+        let fam = parts.next().unwrap_or("");
+        let family = Family::parse(&fam.to_ascii_lowercase()).ok_or_else(|| {
+            bad(format!(
+                "unknown generator family {fam:?} in {s:?}; expected one of {}",
+                Family::ALL.map(|f| f.as_str()).join(", ")
+            ))
+        })?;
+        let mut spec = GeneratorSpec::new(family, 0);
+        let mut have_n = false;
+        for kv in parts {
+            let (k, v) = kv
+                .split_once('=')
+                .ok_or_else(|| bad(format!("expected key=value, got {kv:?} in {s:?}")))?;
+            let num = |v: &str| -> Result<f64, GenerateError> {
+                v.parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| bad(format!("{k}: expected a number, got {v:?}")))
+            };
+            match k {
+                "n" => {
+                    spec.n = v
+                        .parse()
+                        .map_err(|_| bad(format!("n: expected a whole number, got {v:?}")))?;
+                    have_n = true;
+                }
+                "density" | "rho" => spec.density = num(v)?,
+                "seed" => {
+                    spec.seed = v
+                        .parse()
+                        .map_err(|_| bad(format!("seed: expected a whole number, got {v:?}")))?
+                }
+                "sizes" | "radii" => {
+                    spec.sizes = match v {
+                        "equal" => Sizes::Equal,
+                        "mixed" => Sizes::Mixed,
+                        _ => return Err(bad(format!("{k}: expected equal or mixed, got {v:?}"))),
+                    }
+                }
+                "aspect" => spec.aspect = if v == "mixed" { None } else { Some(num(v)?) },
+                "shapes" => spec.shapes = v.split('+').filter(|x| !x.is_empty()).map(String::from).collect(),
+                "gap" => spec.gap = num(v)?,
+                "width" => spec.workspace.width = num(v)?,
+                "height" => spec.workspace.height = num(v)?,
+                _ => {
+                    return Err(bad(format!(
+                        "unknown key {k:?} in {s:?}; keys: n, density, seed, sizes, aspect, shapes, gap, width, height"
+                    )));
+                }
+            }
+        }
+        if !have_n {
+            return Err(bad(format!("{s:?}: the number of objects n=... is required")));
+        }
+        spec.check()?;
+        Ok(spec)
+    }
+}
+
+/// Why no instance was generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// The spec (or its text form) is invalid.
+    #[error("invalid generator spec: {0}")]
+    BadSpec(String),
+    /// An object would not fit in the workspace (too few objects for the density, or too
+    /// thin an aspect ratio), or the lattice grid is larger than the workspace.
+    #[error("{spec}: {reason}")]
+    DoesNotFit {
+        /// The spec, in text form.
+        spec: String,
+        /// What does not fit.
+        reason: String,
+    },
+    /// The packing did not reach a feasible arrangement within its restarts (the density is
+    /// too close to the largest possible for these shapes).
+    #[error("{spec}: no feasible {side} arrangement found after {attempts} packing attempts")]
+    PackingFailed {
+        /// The spec, in text form.
+        spec: String,
+        /// `start` or `goal`.
+        side: &'static str,
+        /// Restarts made.
+        attempts: usize,
+    },
+    /// The instance failed validation: a bug in the generator.
+    #[error("{spec}: internal error, generated instance is invalid: {error}")]
+    Invalid {
+        /// The spec, in text form.
+        spec: String,
+        /// The validation error.
+        error: InstanceError,
+    },
+}
+
+/// Generates the instance described by `spec`: deterministic in the spec (same spec, same
+/// instance, on every platform), validated with [`Instance::new`], named by the spec's text form
+/// prefixed with `gen:`.
+///
+/// Cost: a few hundred relaxation sweeps of O(n log n) each for dense specs (milliseconds to
+/// a second for n up to a few hundred).
+pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
+    spec.check()?;
+    let name = spec.to_string();
+    let mut rng = rng_from_seed(spec.seed);
+    let ws = spec.workspace;
+    let too_big = |reason: String| GenerateError::DoesNotFit {
+        spec: name.clone(),
+        reason,
+    };
+    let (shapes, start, goal) = if spec.family == Family::Lattice {
+        lattice(spec, &mut rng).map_err(too_big)?
+    } else {
+        let shapes = object_shapes(spec, &mut rng);
+        let geoms: Vec<ShapeGeometry> = shapes
+            .iter()
+            .map(|s| ShapeGeometry::new(s).map_err(|e| too_big(format!("unusable shape: {e}"))))
+            .collect::<Result<_, _>>()?;
+        if let Some(g) = geoms
+            .iter()
+            .find(|g| 2.0 * g.bounding_radius() > ws.width.min(ws.height))
+        {
+            // A shape wider than the workspace in some direction may still fit turned, but the
+            // packer rotates freely: refuse clearly rather than fail after many restarts.
+            if !(0..64).any(|k| {
+                let e = g.extents(k as f64 * std::f64::consts::PI / 64.0);
+                e[1] - e[0] <= ws.width && e[3] - e[2] <= ws.height
+            }) {
+                return Err(too_big(format!(
+                    "an object of area {:.4} does not fit in the {} x {} workspace; use more objects or a lower density",
+                    g.area(),
+                    ws.width,
+                    ws.height
+                )));
+            }
+        }
+        let rotate = !matches!(spec.family, Family::Discs | Family::DenseSmall) || spec.sizes == Sizes::Mixed;
+        let opts = PackOptions::default();
+        let mut arrangement = |side: &'static str| {
+            pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
+                spec: name.clone(),
+                side,
+                attempts: opts.attempts,
+            })
+        };
+        let start = arrangement("start")?;
+        let goal = arrangement("goal")?;
+        (shapes, start, goal)
+    };
+    let objects = shapes
+        .into_iter()
+        .zip(start.into_iter().zip(goal))
+        .enumerate()
+        .map(|(i, (shape, (start, goal)))| ObjectSpec {
+            id: i as u64,
+            shape,
+            start,
+            goal,
+        })
+        .collect();
+    Instance::new(Some(format!("gen:{name}")), ws, objects).map_err(|error| GenerateError::Invalid {
+        spec: name.clone(),
+        error,
+    })
+}
+
+/// The n shapes, sized so their areas sum to `density x workspace area`.
+fn object_shapes(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Vec<Shape> {
+    #[derive(Clone, Copy)]
+    enum Kind {
+        Disc,
+        Rect,
+        Ellipse,
+        Polygon,
+    }
+    let kinds = [Kind::Disc, Kind::Rect, Kind::Ellipse, Kind::Polygon];
+    let library: Vec<String> = if spec.shapes.is_empty() {
+        library_names().into_iter().map(String::from).collect()
+    } else {
+        spec.shapes.clone()
+    };
+    let drawn: Vec<(Kind, f64, f64, usize)> = (0..spec.n)
+        .map(|_| {
+            let kind = match spec.family {
+                Family::Discs | Family::DenseSmall | Family::Lattice => Kind::Disc,
+                Family::Rectangles => Kind::Rect,
+                Family::Ellipses => Kind::Ellipse,
+                Family::Polygons => Kind::Polygon,
+                Family::Mixed => *kinds.choose(rng).expect("four kinds"),
+            };
+            let weight = match spec.sizes {
+                Sizes::Equal => 1.0,
+                Sizes::Mixed => rng.random_range(0.35..=1.0),
+            };
+            let aspect = spec.aspect.unwrap_or_else(|| rng.random_range(0.25..=1.0));
+            let poly = rng.random_range(0..library.len());
+            (kind, weight, aspect, poly)
+        })
+        .collect();
+    let total: f64 = drawn.iter().map(|d| d.1).sum();
+    let area = spec.density * spec.workspace.area();
+    drawn
+        .into_iter()
+        .map(|(kind, weight, aspect, poly)| {
+            let a = area * weight / total;
+            match kind {
+                Kind::Disc => Shape::Disc {
+                    radius: (a / std::f64::consts::PI).sqrt(),
+                },
+                Kind::Rect => {
+                    let length = (a / aspect).sqrt();
+                    Shape::Rectangle {
+                        length,
+                        width: a / length,
+                    }
+                }
+                Kind::Ellipse => {
+                    let length = (4.0 * a / (std::f64::consts::PI * aspect)).sqrt();
+                    Shape::Ellipse {
+                        length,
+                        width: aspect * length,
+                    }
+                }
+                Kind::Polygon => {
+                    let k = a.sqrt();
+                    let unit = library_polygon(&library[poly]).expect("checked names");
+                    Shape::Polygon {
+                        points: unit.iter().map(|p| [p[0] * k, p[1] * k]).collect(),
+                    }
+                }
+            }
+        })
+        .collect()
+}
+
+type Arrangements = (Vec<Shape>, Vec<Pose>, Vec<Pose>);
+
+/// Lattice: the smallest square-ish grid with at least n cells (columns = ceil(sqrt n)),
+/// centred in the workspace, neighbours `gap` radii apart; start and goal each put the objects
+/// on n cells drawn at random.
+fn lattice(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Result<Arrangements, String> {
+    let n = spec.n;
+    let ws = spec.workspace;
+    let r = (spec.density * ws.area() / (n as f64 * std::f64::consts::PI)).sqrt();
+    let cols = (n as f64).sqrt().ceil() as usize;
+    let rows = n.div_ceil(cols);
+    let pitch = (2.0 + spec.gap) * r;
+    let (gw, gh) = (
+        (cols - 1) as f64 * pitch + 2.0 * r,
+        (rows - 1) as f64 * pitch + 2.0 * r,
+    );
+    if gw > ws.width || gh > ws.height {
+        return Err(format!(
+            "the {cols} x {rows} lattice of discs of radius {r:.3} is {gw:.1} x {gh:.1}, larger than the workspace; lower the density"
+        ));
+    }
+    let (x0, y0) = ((ws.width - gw) / 2.0 + r, (ws.height - gh) / 2.0 + r);
+    let cells: Vec<Pose> = (0..rows * cols)
+        .map(|k| {
+            Pose::new(
+                x0 + (k % cols) as f64 * pitch,
+                y0 + (k / cols) as f64 * pitch,
+                0.0,
+            )
+        })
+        .collect();
+    let mut draw = || {
+        let mut c = cells.clone();
+        c.shuffle(rng);
+        c.truncate(n);
+        c
+    };
+    let start = draw();
+    let goal = draw();
+    Ok((vec![Shape::Disc { radius: r }; n], start, goal))
+}
+
+#[cfg(test)]
+mod tests;

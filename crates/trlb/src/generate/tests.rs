@@ -1,0 +1,123 @@
+use super::*;
+
+fn spec(s: &str) -> GeneratorSpec {
+    s.parse().unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+fn gen_ok(s: &str) -> Instance {
+    generate(&spec(s)).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+/// Validity is by construction (Instance::new ran); density within 1 % of the target.
+fn check_density(s: &str) {
+    let sp = spec(s);
+    let inst = gen_ok(s);
+    assert_eq!(inst.len(), sp.n, "{s}");
+    let d = inst.density();
+    assert!((d - sp.density).abs() <= 0.01 * sp.density, "{s}: density {d}");
+}
+
+#[test]
+fn discs_reach_density_0_6_from_5_to_200_objects() {
+    for n in [5, 6, 7, 8, 10, 20, 50, 100, 200] {
+        check_density(&format!("discs:n={n}:density=0.6:seed=1"));
+    }
+    check_density("discs:n=40:density=0.6:sizes=mixed:seed=2");
+}
+
+#[test]
+fn other_shapes_reach_density_0_4() {
+    for fam in ["rectangles", "ellipses", "polygons", "mixed"] {
+        for n in [10, 40] {
+            check_density(&format!("{fam}:n={n}:density=0.4:seed=3"));
+        }
+    }
+    check_density("rectangles:n=30:density=0.4:aspect=0.3:seed=4");
+    check_density("polygons:n=20:density=0.4:shapes=L+T+U:seed=5");
+}
+
+#[test]
+fn polygons_use_concave_library_shapes() {
+    let inst = gen_ok("polygons:n=30:density=0.4:shapes=U+E:seed=1");
+    assert!((0..inst.len()).all(|i| inst.shape_geometry(i).num_parts() > 1));
+    let mixed = gen_ok("mixed:n=40:seed=2");
+    let kinds: std::collections::BTreeSet<&str> = mixed.objects().iter().map(|o| o.shape.kind()).collect();
+    assert_eq!(kinds.len(), 4, "{kinds:?}");
+}
+
+#[test]
+fn same_spec_same_instance_other_seed_other_instance() {
+    let a = gen_ok("mixed:n=25:density=0.4:seed=9");
+    let b = gen_ok("mixed:n=25:density=0.4:seed=9");
+    let c = gen_ok("mixed:n=25:density=0.4:seed=10");
+    assert_eq!(a.objects(), b.objects());
+    assert_ne!(a.objects(), c.objects());
+    assert_eq!(a.name(), Some("gen:mixed:n=25:density=0.4:seed=9"));
+}
+
+#[test]
+fn dense_small_and_lattice_families() {
+    for n in 5..=8 {
+        let inst = gen_ok(&format!("dense-small:n={n}:seed=0"));
+        assert!((inst.density() - 0.5).abs() < 1e-9);
+    }
+    let inst = gen_ok("lattice:n=15:seed=1");
+    let r = match inst.objects()[0].shape {
+        Shape::Disc { radius } => radius,
+        _ => panic!("lattice objects are discs"),
+    };
+    // Neighbouring cells are exactly 2r + 0.01r apart.
+    let mut xs: Vec<f64> = inst.objects().iter().map(|o| o.start.x).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    assert!(
+        xs.windows(2).all(|w| ((w[1] - w[0]) - 2.01 * r).abs() < 1e-9),
+        "{xs:?}"
+    );
+    assert!(inst.objects().iter().any(|o| o.start != o.goal));
+}
+
+#[test]
+fn spec_text_round_trips_and_bad_specs_are_refused() {
+    for s in [
+        "discs:n=20:density=0.5:seed=3",
+        "rectangles:n=30:density=0.4:aspect=0.3:seed=0",
+        "polygons:n=12:density=0.4:shapes=L+T:seed=1",
+        "lattice:n=15:density=0.5:gap=0.1:seed=0",
+        "mixed:n=4:density=0.3:sizes=equal:width=600:height=900:seed=2",
+    ] {
+        assert_eq!(spec(s).to_string(), s);
+    }
+    assert_eq!(spec("disks:n=3").to_string(), "discs:n=3:density=0.4:seed=0");
+    for bad in [
+        "discs",
+        "circles:n=3",
+        "discs:n=3:density=1.5",
+        "discs:n=0",
+        "discs:n=3:colour=red",
+        "polygons:n=3:shapes=Q",
+        "rectangles:n=3:aspect=2",
+        "discs:n=x",
+    ] {
+        assert!(
+            matches!(bad.parse::<GeneratorSpec>(), Err(GenerateError::BadSpec(_))),
+            "{bad}"
+        );
+    }
+}
+
+#[test]
+fn impossible_specs_fail_with_a_reason() {
+    // One disc at density 0.9 is wider than the workspace.
+    assert!(matches!(
+        generate(&spec("discs:n=1:density=0.9")),
+        Err(GenerateError::DoesNotFit { .. })
+    ));
+    assert!(matches!(
+        generate(&spec("lattice:n=4:density=0.95")),
+        Err(GenerateError::DoesNotFit { .. })
+    ));
+    // Two discs at density 0.6 cannot fit in a square (the best is about 0.54).
+    let e = generate(&spec("discs:n=2:density=0.6"));
+    assert!(matches!(e, Err(GenerateError::PackingFailed { .. })), "{e:?}");
+}
