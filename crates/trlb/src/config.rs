@@ -49,6 +49,10 @@ pub struct PlannerConfig {
     pub search: HighLevel,
     /// `PP`: unlabeled running-buffer preprocessing of complex components.
     pub preprocess: bool,
+    /// `FB` (our extension): on instances of at most 12 objects, when the planner has not
+    /// found a plan after [`crate::search::FALLBACK_AFTER_EXPANSIONS`] local-planner calls, switch to a
+    /// discrete best-first search over candidate poses for the rest of the time.
+    pub fallback: bool,
     /// One-shot attempts per object (the paper: 30).
     pub one_shot_attempts_per_object: usize,
     /// Cap on search-tree expansions (local-planner calls) for ST and BST.
@@ -89,6 +93,7 @@ impl PlannerConfig {
             buffers,
             search,
             preprocess,
+            fallback: false,
             one_shot_attempts_per_object: 30,
             max_expansions: 1_000_000,
             max_tree_nodes: 200_000,
@@ -133,7 +138,7 @@ impl fmt::Display for PlannerConfig {
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP)"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP][-FB] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP)"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -154,7 +159,7 @@ impl FromStr for PlannerConfig {
             _ => {}
         }
         let parts: Vec<String> = name.trim().split('-').map(|p| p.to_ascii_uppercase()).collect();
-        if !(3..=4).contains(&parts.len()) {
+        if !(3..=5).contains(&parts.len()) {
             return Err(err());
         }
         let primitive: PrimitiveKind = parts[0].parse().map_err(|_| err())?;
@@ -169,11 +174,17 @@ impl FromStr for PlannerConfig {
             "BST" => HighLevel::BidirectionalTree,
             _ => return Err(err()),
         };
-        let preprocess = match parts.get(3).map(String::as_str) {
-            None => false,
-            Some("PP") => true,
-            Some(_) => return Err(err()),
-        };
-        Ok(PlannerConfig::new(primitive, buffers, search, preprocess))
+        let mut preprocess = false;
+        let mut fallback = false;
+        for extra in &parts[3..] {
+            match extra.as_str() {
+                "PP" if !preprocess && !fallback => preprocess = true,
+                "FB" if !fallback => fallback = true,
+                _ => return Err(err()),
+            }
+        }
+        let mut c = PlannerConfig::new(primitive, buffers, search, preprocess);
+        c.fallback = fallback;
+        Ok(c)
     }
 }

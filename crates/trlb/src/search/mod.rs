@@ -3,6 +3,7 @@
 //! optional preprocessing (PP, §IV-C); plus plan clean-up and the `solve` entry point.
 
 mod cleanup;
+mod discrete;
 mod local;
 mod preprocess;
 mod trees;
@@ -85,6 +86,10 @@ pub struct SolveError {
     pub violation: Violation,
 }
 
+/// With `PlannerConfig::fallback`, small instances switch to the discrete best-first search
+/// after this many local-planner calls without a plan.
+pub const FALLBACK_AFTER_EXPANSIONS: u64 = 2000;
+
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
 /// `budget`. Every returned plan has passed [`validate`].
 ///
@@ -139,14 +144,23 @@ pub fn solve(
         tree_nodes: 0,
         primitive_calls: 0,
         primitive_inexact: 0,
+        expansion_cap: u64::MAX,
     };
-    let result = match config.search {
+    let fallback = config.fallback && instance.len() <= discrete::MAX_OBJECTS;
+    if fallback {
+        cx.expansion_cap = FALLBACK_AFTER_EXPANSIONS;
+    }
+    let mut result = match config.search {
         HighLevel::OneShot => cx.one_shot(&start, &goal),
         HighLevel::ForwardTree => trees::forward(&mut cx, &start, &goal),
         HighLevel::BidirectionalTree => trees::bidirectional(&mut cx, &start, &goal),
         HighLevel::FmrsBirrt => crate::baselines::fmrs_birrt(&mut cx, &start, &goal),
         HighLevel::Mcts => crate::baselines::mcts(&mut cx, &start, &goal),
     };
+    if fallback && matches!(result, Err(s) if s != Status::TimeLimit) {
+        cx.expansion_cap = u64::MAX;
+        result = discrete::search(&mut cx, &start, &goal);
+    }
     let mut stats = Stats {
         planner: config.name(),
         seed,
@@ -225,6 +239,8 @@ pub(crate) struct Context<'a> {
     pub tree_nodes: usize,
     pub primitive_calls: u64,
     pub primitive_inexact: u64,
+    /// Local-planner calls after which the current phase stops (the fallback takes over).
+    pub expansion_cap: u64,
 }
 
 impl Context<'_> {
@@ -232,7 +248,7 @@ impl Context<'_> {
     fn one_shot(&mut self, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
         self.tree_nodes = 1;
         let attempts = self.config.one_shot_attempts_per_object.max(1) * start.len();
-        for _ in 0..attempts {
+        for _ in 0..attempts.min(self.expansion_cap as usize) {
             if self.budget.expired_precise() {
                 return Err(Status::TimeLimit);
             }

@@ -10,7 +10,10 @@ use crate::model::Arrangement;
 fn limit(cx: &Context, nodes: usize) -> Option<Status> {
     if cx.budget.expired_precise() {
         Some(Status::TimeLimit)
-    } else if cx.budget.expansions_exhausted(cx.expansions) || cx.expansions >= cx.config.max_expansions {
+    } else if cx.budget.expansions_exhausted(cx.expansions)
+        || cx.expansions >= cx.config.max_expansions
+        || cx.expansions >= cx.expansion_cap
+    {
         Some(Status::ExpansionLimit)
     } else if nodes >= cx.config.max_tree_nodes {
         Some(Status::NodeLimit)
