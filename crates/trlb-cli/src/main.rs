@@ -10,6 +10,8 @@ use std::time::Duration;
 use clap::{Parser, Subcommand};
 use trlb::{Budget, Instance, PlannerConfig};
 
+mod render;
+
 /// The example instance bundled with the binary (`trlb demo`).
 const DEMO_INSTANCE: &str = include_str!("../../../examples/demo.json");
 
@@ -78,12 +80,17 @@ enum Command {
         #[arg(long)]
         shapes: Option<PathBuf>,
     },
-    /// The main job on the bundled example: inspect, plan, check, write the plan.
+    /// The main job on the bundled example: inspect, plan, check, write the plan and an HTML player.
     Demo {
         /// Plan file to write.
         #[arg(short, long, default_value = "demo-plan.json")]
         output: PathBuf,
+        /// HTML player of the plan to write (default: demo.html beside the plan file).
+        #[arg(long)]
+        html: Option<PathBuf>,
     },
+    /// Draw the instance (start solid, goal dashed) or the plan: .svg, .png, .gif or .html.
+    Render(render::RenderArgs),
 }
 
 /// A failure with its exit code.
@@ -193,7 +200,15 @@ fn run(command: Command) -> Result<(), Failure> {
                 }),
             }
         }
-        Command::Demo { output } => {
+        Command::Render(args) => {
+            let summary = render::run(&args).map_err(|e| Failure {
+                code: e.code,
+                message: e.message,
+            })?;
+            println!("{summary}");
+            Ok(())
+        }
+        Command::Demo { output, html } => {
             let inst = trlb_io::instance_from_json(DEMO_INSTANCE).map_err(|e| Failure {
                 code: 3,
                 message: e.to_string(),
@@ -213,6 +228,20 @@ fn run(command: Command) -> Result<(), Failure> {
                 s.buffers,
                 output.display()
             );
+            let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
+            let stats = serde_json::from_str::<serde_json::Value>(&text)
+                .ok()
+                .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take));
+            write(
+                &html,
+                &render::player_html(
+                    &inst,
+                    &actions,
+                    stats.as_ref(),
+                    inst.name().unwrap_or("trlb demo"),
+                ),
+            )?;
+            println!("wrote the HTML player {} (open it in a browser)", html.display());
             Ok(())
         }
     }

@@ -1,0 +1,118 @@
+//! The self-contained HTML player: one file, inline CSS and JavaScript, the instance and
+//! the plan embedded as JSON. It needs no network and no server (it opens from `file://`).
+//!
+//! The page's state is in the DOM for people and tests: `#current-action` (the text of
+//! [`super::action_label`] for the current step), `#step-label`, the slider `#slider`,
+//! `body[data-step]` and `body[data-playing]`, and `#errors` (every script error caught).
+//! Opened with `#selftest` in the address it plays, pauses and steps by itself and writes
+//! what it saw as JSON into `#test-log`.
+
+use serde_json::{Value, json};
+use trlb::{Action, Instance, Shape};
+
+use super::action_label;
+use super::svg::Look;
+
+const TEMPLATE: &str = include_str!("player.html");
+const SCRIPT: &str = include_str!("player.js");
+const STYLE: &str = include_str!("player.css");
+
+fn shape_json(shape: &Shape) -> Value {
+    match shape {
+        Shape::Disc { radius } => json!({ "kind": "disc", "radius": radius }),
+        Shape::Rectangle { length, width } => {
+            json!({ "kind": "rectangle", "length": length, "width": width })
+        }
+        Shape::Ellipse { length, width } => json!({ "kind": "ellipse", "length": length, "width": width }),
+        Shape::Polygon { points } => json!({ "kind": "polygon", "points": points }),
+    }
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// The data the player draws: workspace, objects (shape, poses, colours, label anchor),
+/// actions with their labels, and the plan's `stats` object.
+fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Value {
+    let look = Look::new(inst);
+    let ws = inst.workspace();
+    let pose = |p: trlb::Pose| [p.x, p.y, p.theta];
+    let objects: Vec<Value> = inst
+        .objects()
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            json!({
+                "id": o.id,
+                "shape": shape_json(&o.shape),
+                "start": pose(o.start),
+                "goal": pose(o.goal),
+                "fill": look.fill[i],
+                "stroke": look.stroke[i],
+                "anchor": look.anchor[i],
+            })
+        })
+        .collect();
+    let acts: Vec<Value> = actions
+        .iter()
+        .map(|a| json!({ "object": a.object, "to": pose(a.to), "kind": a.kind.as_str() }))
+        .collect();
+    let labels: Vec<String> = (0..=actions.len())
+        .map(|k| action_label(inst, actions, k))
+        .collect();
+    let buffers = actions
+        .iter()
+        .filter(|a| a.kind == trlb::ActionKind::Buffer)
+        .count();
+    json!({
+        "name": inst.name(),
+        "workspace": { "width": ws.width, "height": ws.height, "tolerance": ws.tolerance() },
+        "labelSize": (0.75 * look.median_radius).min(0.04 * ws.width.max(ws.height)),
+        "objects": objects,
+        "actions": acts,
+        "labels": labels,
+        "counted": { "actions": actions.len(), "buffers": buffers },
+        "stats": stats.cloned().unwrap_or(Value::Null),
+    })
+}
+
+/// The player page for `actions` on `inst` (no actions: the instance alone), with the
+/// plan's `stats` shown in a table.
+pub fn player_html(inst: &Instance, actions: &[Action], stats: Option<&Value>, title: &str) -> String {
+    let data = serde_json::to_string(&player_data(inst, actions, stats)).expect("JSON values serialise");
+    // Inside <script>, only "</" can end the element early; "<\/" is the same JSON string.
+    let data = data.replace("</", "<\\/");
+    TEMPLATE
+        .replace("{{TITLE}}", &html_escape(title))
+        .replace("{{STYLE}}", STYLE)
+        .replace("{{SCRIPT}}", SCRIPT)
+        .replace("{{DATA}}", &data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const INSTANCE: &str = r#"{"format": "trlb-instance/1", "name": "a </script> b",
+        "workspace": {"width": 10, "height": 6},
+        "objects": [{"id": 3, "shape": {"kind": "disc", "radius": 1}, "start": [2, 3, 0], "goal": [7, 3, 0]}]}"#;
+
+    #[test]
+    fn page_is_self_contained_and_data_cannot_close_the_script() {
+        let inst = trlb_io::instance_from_json(INSTANCE).unwrap();
+        let actions = [Action {
+            object: 0,
+            to: trlb::Pose::new(7.0, 3.0, 0.0),
+            kind: trlb::ActionKind::Goal,
+        }];
+        let page = player_html(&inst, &actions, None, "t & <x>");
+        assert!(page.contains("<title>t &amp; &lt;x&gt;</title>"));
+        assert_eq!(page.matches("</script>").count(), page.matches("<script").count());
+        assert!(!page.contains("{{"), "a placeholder was left");
+        for external in ["src=\"http", "href=\"http", "@import", "url(http"] {
+            assert!(!page.contains(external), "{external}");
+        }
+        assert!(page.contains("Action 1/1: object 3 to goal at (7, 3, 0)"));
+    }
+}

@@ -1,0 +1,397 @@
+//! `trlb render`: pictures of instances and plans.
+//!
+//! - `.svg`: hand-written SVG (numbers with at most 3 decimals, so the output is byte-stable
+//!   and snapshot-testable). Without a plan: the instance (start footprints filled, goal
+//!   footprints dashed in the same colour, ids, optional dependency-graph arrows). With a
+//!   plan: the arrangement after `--step K` actions, or a grid of steps.
+//! - `.png`: the same picture rasterised with resvg.
+//! - `.gif`: the plan animated, each action an object lifting, travelling and landing.
+//! - `.html`: a self-contained player (inline CSS/JS, instance and plan embedded as JSON).
+//!
+//! Conventions of every picture (the paper's figures): the current footprint is filled,
+//! the goal footprint is dashed in the same colour, an object sitting at a buffer is drawn
+//! transparent with a dotted outline. The workspace has y up; pictures flip it.
+//!
+//! Invariant: this module only draws. It never plans and never changes a plan; a plan that
+//! the validator rejects is still drawn (with a warning), since seeing it helps debugging.
+
+mod digits;
+mod html;
+mod raster;
+mod svg;
+
+use std::path::{Path, PathBuf};
+
+use trlb::{Action, ActionKind, Budget, Instance, Pose};
+
+pub use html::player_html;
+
+/// Flags of `trlb render`.
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    /// Instance file, heteTORO file, or START.json+GOAL.json.
+    pub instance: String,
+    /// Plan file (trlb-plan/1) to draw or animate.
+    pub plan: Option<PathBuf>,
+    /// Output file; its extension picks the format: .svg, .png, .gif or .html.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// With a plan, .svg/.png only: draw the arrangement after K actions (0 = start)
+    /// instead of a grid of steps.
+    #[arg(long, value_name = "K")]
+    pub step: Option<usize>,
+    /// Columns of the grid of steps (default: about the square root of the panel count).
+    #[arg(long)]
+    pub columns: Option<usize>,
+    /// Draw the start-to-goal dependency-graph edges as arrows (instance pictures):
+    /// an arrow a -> b means a's goal overlaps b's start, so b must move first.
+    #[arg(long)]
+    pub arrows: bool,
+    /// Width of the picture in pixels (default: 800; 300 a panel for grids; 480 for .gif).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Frames drawn for each action of an animated .gif (lift, travel, land).
+    #[arg(long, default_value_t = 8)]
+    pub frames_per_action: usize,
+    /// Folder of heteTORO named shapes.
+    #[arg(long)]
+    pub shapes: Option<PathBuf>,
+}
+
+/// Why rendering failed, with the process exit code (2 bad input or usage, 3 internal).
+#[derive(Debug)]
+pub struct RenderError {
+    /// Exit code for the process.
+    pub code: u8,
+    /// One line for standard error.
+    pub message: String,
+}
+
+impl RenderError {
+    fn bad_input(message: impl std::fmt::Display) -> Self {
+        RenderError {
+            code: 2,
+            message: message.to_string(),
+        }
+    }
+
+    fn internal(message: impl std::fmt::Display) -> Self {
+        RenderError {
+            code: 3,
+            message: message.to_string(),
+        }
+    }
+}
+
+/// The output formats, chosen by the output file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics.
+    Svg,
+    /// A raster picture.
+    Png,
+    /// An animation of the plan.
+    Gif,
+    /// A self-contained interactive player.
+    Html,
+}
+
+impl Format {
+    /// The format named by `path`'s extension (case-insensitive); an error names the path.
+    pub fn from_path(path: &Path) -> Result<Format, RenderError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        match ext.as_str() {
+            "svg" => Ok(Format::Svg),
+            "png" => Ok(Format::Png),
+            "gif" => Ok(Format::Gif),
+            "html" | "htm" => Ok(Format::Html),
+            _ => Err(RenderError::bad_input(format!(
+                "{}: unknown output extension {:?}: use .svg, .png, .gif or .html",
+                path.display(),
+                ext
+            ))),
+        }
+    }
+}
+
+/// Default width of a picture in pixels.
+const DEFAULT_WIDTH: u32 = 800;
+/// Default width of one panel of a grid of steps.
+const DEFAULT_PANEL_WIDTH: u32 = 300;
+/// Default width of a GIF frame: modest, so files and encoding times stay small.
+const DEFAULT_GIF_WIDTH: u32 = 480;
+/// Grids show at most this many panels; longer plans are sampled evenly (first and last kept).
+const MAX_PANELS: usize = 36;
+
+/// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
+pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
+    let format = Format::from_path(&args.output)?;
+    if let Some(w) = args.width
+        && !(64..=8192).contains(&w)
+    {
+        return Err(RenderError::bad_input(format!(
+            "--width must be between 64 and 8192 pixels, got {w}"
+        )));
+    }
+    if !(3..=60).contains(&args.frames_per_action) {
+        return Err(RenderError::bad_input(format!(
+            "--frames-per-action must be between 3 and 60, got {}",
+            args.frames_per_action
+        )));
+    }
+    if args.columns == Some(0) {
+        return Err(RenderError::bad_input("--columns must be at least 1"));
+    }
+    if args.step.is_some() && args.plan.is_none() {
+        return Err(RenderError::bad_input("--step needs a PLAN file"));
+    }
+    if args.step.is_some() && !matches!(format, Format::Svg | Format::Png) {
+        return Err(RenderError::bad_input(
+            "--step applies to .svg and .png output only",
+        ));
+    }
+    if format == Format::Gif && args.plan.is_none() {
+        return Err(RenderError::bad_input(
+            "an animated .gif needs a PLAN file (draw the instance alone as .svg or .png)",
+        ));
+    }
+    let inst =
+        trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
+    let plan = match &args.plan {
+        Some(path) => Some(LoadedPlan::read(&inst, path)?),
+        None => None,
+    };
+    if let Some(p) = &plan
+        && let Err(v) = trlb::validate(&inst, &p.actions)
+    {
+        eprintln!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
+    }
+    let labels = match format {
+        Format::Svg => svg::Labels::Text,
+        _ => svg::Labels::Strokes,
+    };
+    let (bytes, what) = match (format, &plan) {
+        (Format::Html, _) => {
+            let (actions, stats) = match &plan {
+                Some(p) => (&p.actions[..], p.stats.as_ref()),
+                None => (&[][..], None),
+            };
+            let title = html_title(&inst, &args.instance);
+            (
+                player_html(&inst, actions, stats, &title).into_bytes(),
+                format!("HTML player, {} actions", actions.len()),
+            )
+        }
+        (Format::Gif, Some(p)) => {
+            let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
+            let gif = raster::animate(&inst, &p.actions, width, args.frames_per_action)
+                .map_err(RenderError::internal)?;
+            (
+                gif.bytes,
+                format!("{} frames of {}x{} px", gif.frames, gif.width, gif.height),
+            )
+        }
+        (Format::Gif, None) => unreachable!("checked above"),
+        (Format::Svg | Format::Png, _) => {
+            let picture = picture_svg(&inst, plan.as_ref(), args, labels)?;
+            if format == Format::Svg {
+                (picture.svg.into_bytes(), picture.what)
+            } else {
+                let png = raster::png(&picture.svg).map_err(RenderError::internal)?;
+                (png, picture.what)
+            }
+        }
+    };
+    write_atomic(&args.output, &bytes)?;
+    Ok(format!("wrote {} ({what})", args.output.display()))
+}
+
+/// A plan file: its actions and its free-form `stats` object, if any.
+struct LoadedPlan {
+    actions: Vec<Action>,
+    stats: Option<serde_json::Value>,
+}
+
+impl LoadedPlan {
+    fn read(inst: &Instance, path: &Path) -> Result<LoadedPlan, RenderError> {
+        let actions = trlb_io::read_plan_file(inst, path).map_err(RenderError::bad_input)?;
+        // read_plan_file has parsed the same text, so this only extracts the stats.
+        let stats = std::fs::read_to_string(path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take))
+            .filter(serde_json::Value::is_object);
+        Ok(LoadedPlan { actions, stats })
+    }
+}
+
+/// An SVG picture and a description for the summary line.
+struct Picture {
+    svg: String,
+    what: String,
+}
+
+fn picture_svg(
+    inst: &Instance,
+    plan: Option<&LoadedPlan>,
+    args: &RenderArgs,
+    labels: svg::Labels,
+) -> Result<Picture, RenderError> {
+    let Some(plan) = plan else {
+        let edges = if args.arrows {
+            // The same graph `trlb inspect` prints; the budget only bounds the lower bound,
+            // which is not drawn.
+            let budget = Budget::with_time_limit(std::time::Duration::from_millis(200));
+            trlb::inspect(inst, &budget).edges
+        } else {
+            Vec::new()
+        };
+        let width = args.width.unwrap_or(DEFAULT_WIDTH);
+        return Ok(Picture {
+            svg: svg::instance_svg(inst, &edges, width, labels),
+            what: format!("instance, {} objects, {} arrows", inst.len(), edges.len()),
+        });
+    };
+    let n = plan.actions.len();
+    if let Some(k) = args.step {
+        if k > n {
+            return Err(RenderError::bad_input(format!(
+                "--step {k} is out of range: the plan has {n} actions, so K is 0..={n}"
+            )));
+        }
+        let width = args.width.unwrap_or(DEFAULT_WIDTH);
+        return Ok(Picture {
+            svg: svg::snapshot_svg(inst, &plan.actions, k, width, labels),
+            what: format!("step {k} of {n}"),
+        });
+    }
+    let steps = grid_steps(n, MAX_PANELS);
+    let columns = args
+        .columns
+        .unwrap_or_else(|| (steps.len() as f64).sqrt().ceil() as usize)
+        .min(steps.len());
+    let width = args.width.unwrap_or(DEFAULT_PANEL_WIDTH * columns as u32);
+    Ok(Picture {
+        svg: svg::grid_svg(inst, &plan.actions, &steps, columns, width, labels),
+        what: format!("grid of {} steps of {n}", steps.len()),
+    })
+}
+
+/// The steps shown in a grid: all of `0..=n` when they fit in `max` panels, else `max`
+/// evenly spaced ones including 0 and n.
+fn grid_steps(n: usize, max: usize) -> Vec<usize> {
+    if n < max {
+        return (0..=n).collect();
+    }
+    let mut steps: Vec<usize> = (0..max).map(|i| (i * n + (max - 1) / 2) / (max - 1)).collect();
+    steps.dedup();
+    steps
+}
+
+fn html_title(inst: &Instance, arg: &str) -> String {
+    match inst.name() {
+        Some(name) if !name.is_empty() => name.to_string(),
+        _ => arg.to_string(),
+    }
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
+    // Write to a temporary file and rename, so a reader never sees half a file.
+    let tmp = path.with_extension("tmp-trlb");
+    std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| RenderError::bad_input(format!("{}: cannot write: {e}", path.display())))
+}
+
+/// The arrangement during a plan: every object's pose and whether it sits at a buffer.
+#[derive(Debug, Clone)]
+pub(crate) struct State {
+    /// Pose of every object (by index).
+    pub poses: Vec<Pose>,
+    /// True for objects whose last placement was a buffer.
+    pub at_buffer: Vec<bool>,
+}
+
+impl State {
+    /// The start arrangement.
+    pub fn start(inst: &Instance) -> State {
+        State {
+            poses: inst.objects().iter().map(|o| o.start).collect(),
+            at_buffer: vec![false; inst.len()],
+        }
+    }
+
+    /// The arrangement after the first `k` actions.
+    pub fn after(inst: &Instance, actions: &[Action], k: usize) -> State {
+        let mut s = State::start(inst);
+        for a in &actions[..k] {
+            s.apply(a);
+        }
+        s
+    }
+
+    /// Executes one action.
+    pub fn apply(&mut self, a: &Action) {
+        self.poses[a.object] = a.to;
+        self.at_buffer[a.object] = a.kind == ActionKind::Buffer;
+    }
+
+    /// True when object `i` is at its goal pose (within the workspace tolerance).
+    pub fn at_goal(&self, inst: &Instance, i: usize) -> bool {
+        self.poses[i].approx_eq(&inst.objects()[i].goal, inst.workspace().tolerance())
+    }
+}
+
+/// What action `k` (1-based) does, in words: `Action 3/8: object 4 to buffer at (1.5, 2, 0)`.
+/// Shared by the SVG captions and the HTML player, so both say the same.
+pub(crate) fn action_label(inst: &Instance, actions: &[Action], k: usize) -> String {
+    if k == 0 {
+        return format!("Start arrangement: no action yet ({} in the plan)", actions.len());
+    }
+    let a = &actions[k - 1];
+    format!(
+        "Action {k}/{}: object {} to {} at ({}, {}, {})",
+        actions.len(),
+        inst.objects()[a.object].id,
+        a.kind.as_str(),
+        svg::num(a.to.x),
+        svg::num(a.to.y),
+        svg::num(a.to.theta)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_steps_keep_first_and_last() {
+        assert_eq!(grid_steps(3, 36), vec![0, 1, 2, 3]);
+        let s = grid_steps(100, 36);
+        assert_eq!(s.len(), 36);
+        assert_eq!((s[0], s[35]), (0, 100));
+        assert!(s.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(grid_steps(35, 36).len(), 36);
+    }
+
+    #[test]
+    fn formats_by_extension() {
+        for (p, f) in [
+            ("a.svg", Format::Svg),
+            ("a.PNG", Format::Png),
+            ("x/y.gif", Format::Gif),
+            ("p.html", Format::Html),
+        ] {
+            assert_eq!(Format::from_path(Path::new(p)).unwrap(), f);
+        }
+        for p in ["a.jpg", "a", "svg"] {
+            let e = Format::from_path(Path::new(p)).unwrap_err();
+            assert_eq!(e.code, 2);
+            assert!(e.message.contains("unknown output extension"), "{}", e.message);
+        }
+    }
+}

@@ -1,0 +1,280 @@
+"use strict";
+// trlb plan player. Data: the JSON in #trlb-data (see render/html.rs). Workspace units are
+// drawn directly: one group flips y (the workspace has y up), shapes sit in their own frame
+// under translate(x y) rotate(theta), labels are drawn unflipped above everything.
+(function () {
+  const D = JSON.parse(document.getElementById("trlb-data").textContent);
+  const NS = "http://www.w3.org/2000/svg";
+  const W = D.workspace.width, H = D.workspace.height, M = Math.max(W, H);
+  const TOL = D.workspace.tolerance, ANGLE_TOL = 1e-9;
+  const SW = 0.004 * M;
+  const n = D.actions.length;
+  const $ = (id) => document.getElementById(id);
+  const board = $("board"), slider = $("slider"), playBtn = $("play");
+
+  function el(tag, attrs, parent) {
+    const e = document.createElementNS(NS, tag);
+    for (const k in attrs) e.setAttribute(k, attrs[k]);
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+  function shapeEl(o, parent, attrs) {
+    const s = o.shape;
+    let e;
+    if (s.kind === "disc") e = el("circle", { r: s.radius }, parent);
+    else if (s.kind === "ellipse") e = el("ellipse", { rx: s.length / 2, ry: s.width / 2 }, parent);
+    else if (s.kind === "rectangle")
+      e = el("rect", { x: -s.length / 2, y: -s.width / 2, width: s.length, height: s.width }, parent);
+    else e = el("polygon", { points: s.points.map((p) => p[0] + "," + p[1]).join(" ") }, parent);
+    for (const k in attrs) e.setAttribute(k, attrs[k]);
+    return e;
+  }
+  // Pose [x, y, theta] as an SVG transform inside the flipped group (rotate is then
+  // counter-clockwise on screen); k scales the shape about its label anchor a.
+  function poseTransform(p, k, a) {
+    let t = "translate(" + p[0] + " " + p[1] + ") rotate(" + (p[2] * 180) / Math.PI + ")";
+    if (k !== 1) t += " translate(" + a[0] + " " + a[1] + ") scale(" + k + ") translate(" + -a[0] + " " + -a[1] + ")";
+    return t;
+  }
+  function worldPoint(p, a) {
+    const c = Math.cos(p[2]), s = Math.sin(p[2]);
+    return [p[0] + c * a[0] - s * a[1], p[1] + s * a[0] + c * a[1]];
+  }
+  function angleDistance(a, b) {
+    const d = (((a - b) % (2 * Math.PI)) + 2 * Math.PI) % (2 * Math.PI);
+    return Math.min(d, 2 * Math.PI - d);
+  }
+  function samePose(p, q) {
+    return Math.abs(p[0] - q[0]) <= TOL && Math.abs(p[1] - q[1]) <= TOL && angleDistance(p[2], q[2]) <= ANGLE_TOL;
+  }
+
+  // The board.
+  const pad = 0.02 * M;
+  board.setAttribute("viewBox", -pad + " " + -pad + " " + (W + 2 * pad) + " " + (H + 2 * pad));
+  const world = el("g", { transform: "translate(0 " + H + ") scale(1 -1)" }, board);
+  el("rect", { x: 0, y: 0, width: W, height: H, fill: "#fbfbf8", stroke: "#444", "stroke-width": SW }, world);
+  const goalLayer = el("g", {}, world), bodyLayer = el("g", {}, world), airLayer = el("g", {}, world);
+  const labelLayer = el("g", {
+    "text-anchor": "middle", "font-family": "DejaVu Sans, Arial, sans-serif", "font-weight": "bold",
+    stroke: "#fff", "stroke-opacity": 0.85, "stroke-width": D.labelSize / 4, "paint-order": "stroke",
+  }, board);
+  const FONT = D.labelSize;
+  const objs = D.objects.map((o, i) => {
+    const goal = el("g", { transform: poseTransform(o.goal, 1, o.anchor), class: "goal", "data-id": o.id }, goalLayer);
+    shapeEl(o, goal, {
+      fill: "none", stroke: o.fill, "stroke-width": SW, "stroke-dasharray": 2.5 * SW + " " + 1.8 * SW,
+    });
+    const body = el("g", { class: "body", "data-id": o.id }, bodyLayer);
+    const shadow = shapeEl(o, body, { fill: "#000", "fill-opacity": 0, transform: "translate(0 0)" });
+    const shape = shapeEl(o, body, { fill: o.fill, stroke: o.stroke, "stroke-width": SW });
+    const gp = worldPoint(o.goal, o.anchor);
+    const goalLabel = el("text", {
+      x: gp[0], y: H - gp[1], "font-size": 0.8 * FONT, fill: o.stroke, class: "goal-label", "dominant-baseline": "central",
+    }, labelLayer);
+    goalLabel.textContent = o.id;
+    const label = el("text", { "font-size": FONT, fill: "#111", class: "label", "dominant-baseline": "central" }, labelLayer);
+    label.textContent = o.id;
+    return { o, i, goal, body, shadow, shape, goalLabel, label };
+  });
+  const target = el("g", { class: "buffer-target", display: "none" }, world);
+  const targetShapes = D.objects.map((o) =>
+    shapeEl(o, target, {
+      fill: "none", stroke: "#222", "stroke-width": SW, "stroke-dasharray": "0 " + 2 * SW,
+      "stroke-linecap": "round", display: "none",
+    }));
+
+  // The plan: before[k] is the pose that action k's object leaves.
+  const before = [];
+  {
+    const p = D.objects.map((o) => o.start);
+    D.actions.forEach((a) => { before.push(p[a.object]); p[a.object] = a.to; });
+  }
+  let step = 0, poses = [], atBuffer = [];
+  function stateAt(k) {
+    poses = D.objects.map((o) => o.start);
+    atBuffer = D.objects.map(() => false);
+    for (let j = 0; j < k; j++) apply(D.actions[j]);
+  }
+  function apply(a) {
+    poses[a.object] = a.to;
+    atBuffer[a.object] = a.kind === "buffer";
+  }
+
+  // Drawing. `air` is the object in flight: {object, pose, lift, action}.
+  function draw(air) {
+    objs.forEach((b) => {
+      const i = b.i, flying = air && air.object === i;
+      const p = flying ? air.pose : poses[i];
+      const k = flying ? 1 + 0.12 * air.lift : 1;
+      b.body.setAttribute("transform", poseTransform(p, k, b.o.anchor));
+      const buf = atBuffer[i] && !flying;
+      b.shape.setAttribute("fill-opacity", buf ? 0.25 : flying ? 0.9 : 0.85);
+      if (buf) { b.shape.setAttribute("stroke-dasharray", "0 " + 1.5 * SW); b.shape.setAttribute("stroke-linecap", "round"); }
+      else b.shape.removeAttribute("stroke-dasharray");
+      const lift = flying ? air.lift : 0;
+      b.shadow.setAttribute("fill-opacity", 0.25 * lift);
+      b.shadow.setAttribute("transform", "translate(" + 0.01 * M * lift + " " + -0.01 * M * lift + ")");
+      const parent = flying ? airLayer : bodyLayer;
+      if (b.body.parentNode !== parent) parent.appendChild(b.body);
+      const done = !flying && samePose(poses[i], b.o.goal);
+      b.goal.setAttribute("display", done ? "none" : "inline");
+      b.goalLabel.setAttribute("display", done || flying ? "none" : "inline");
+      b.body.setAttribute("class", "body " + (flying ? "moving" : buf ? "buffer" : done ? "at-goal" : "start"));
+      const lp = worldPoint(p, b.o.anchor);
+      b.label.setAttribute("x", lp[0]);
+      b.label.setAttribute("y", H - lp[1]);
+    });
+    targetShapes.forEach((t, i) => {
+      const show = air && air.object === i && air.action.kind === "buffer";
+      t.setAttribute("display", show ? "inline" : "none");
+      if (show) t.setAttribute("transform", poseTransform(air.action.to, 1, D.objects[i].anchor));
+    });
+    target.setAttribute("display", air && air.action.kind === "buffer" ? "inline" : "none");
+    slider.value = String(step);
+    $("step-label").textContent = "step " + step + " of " + n;
+    $("current-action").textContent = D.labels[step];
+    document.body.dataset.step = String(step);
+    const items = $("actions").children;
+    for (let j = 0; j < items.length; j++) items[j].classList.toggle("current", j === step - 1);
+    if (step > 0 && items[step - 1] && items[step - 1].scrollIntoView) items[step - 1].scrollIntoView({ block: "nearest" });
+  }
+
+  // Motion: lift in the first fifth, travel (eased, the short way round), land in the last.
+  function inFlight(from, to, t) {
+    const lift = Math.max(0, Math.min(1, t / 0.2, (1 - t) / 0.2));
+    let u = Math.max(0, Math.min(1, (t - 0.2) / 0.6));
+    u = u * u * (3 - 2 * u);
+    let dt = (((to[2] - from[2]) % (2 * Math.PI)) + 2 * Math.PI) % (2 * Math.PI);
+    if (dt > Math.PI) dt -= 2 * Math.PI;
+    return { pose: [from[0] + u * (to[0] - from[0]), from[1] + u * (to[1] - from[1]), from[2] + u * dt], lift };
+  }
+  const ACTION_MS = 900;
+  let playing = false, anim = null, timer = null;
+  function speed() { return Number($("speed").value) || 1; }
+  function setPlaying(v) {
+    playing = v;
+    playBtn.textContent = v ? "Pause" : "Play";
+    playBtn.setAttribute("aria-pressed", String(v));
+    document.body.dataset.playing = String(v);
+  }
+  function stopAnimation() {
+    if (timer !== null) clearTimeout(timer);
+    timer = null;
+    anim = null;
+  }
+  function startAction() {
+    anim = { k: step, t0: performance.now() };
+    tick();
+  }
+  function tick() {
+    timer = null;
+    if (!anim) return;
+    const t = (performance.now() - anim.t0) / (ACTION_MS / speed());
+    if (t >= 1) {
+      anim = null;
+      apply(D.actions[step]);
+      step += 1;
+      draw(null);
+      if (playing && step < n) startAction();
+      else setPlaying(false);
+      return;
+    }
+    const a = D.actions[anim.k];
+    const f = inFlight(before[anim.k], a.to, t);
+    draw({ object: a.object, pose: f.pose, lift: f.lift, action: a });
+    timer = setTimeout(tick, 30);
+  }
+  // Jumps to step k, pausing; an action in flight is abandoned (it lands where it started).
+  function goTo(k) {
+    stopAnimation();
+    setPlaying(false);
+    k = Math.max(0, Math.min(n, k));
+    if (k === step + 1) apply(D.actions[step]);
+    else if (k !== step) stateAt(k);
+    step = k;
+    draw(null);
+  }
+  function togglePlay() {
+    if (playing) { goTo(step); return; }
+    if (n === 0) return;
+    if (step >= n) goTo(0);
+    setPlaying(true);
+    startAction();
+  }
+  playBtn.addEventListener("click", togglePlay);
+  $("next").addEventListener("click", () => goTo(step + 1));
+  $("prev").addEventListener("click", () => goTo(step - 1));
+  $("first").addEventListener("click", () => goTo(0));
+  $("last").addEventListener("click", () => goTo(n));
+  slider.max = String(n);
+  slider.addEventListener("input", () => goTo(Number(slider.value)));
+  document.addEventListener("keydown", (ev) => {
+    if (ev.target === slider || ev.target.tagName === "SELECT") return;
+    if (ev.key === " ") { ev.preventDefault(); togglePlay(); }
+    else if (ev.key === "ArrowRight") goTo(step + 1);
+    else if (ev.key === "ArrowLeft") goTo(step - 1);
+    else if (ev.key === "Home") goTo(0);
+    else if (ev.key === "End") goTo(n);
+  });
+
+  // Side panel: statistics and the list of actions.
+  const stats = $("stats");
+  function row(k, v) {
+    const tr = document.createElement("tr");
+    const a = document.createElement("td"), b = document.createElement("td");
+    a.textContent = k;
+    b.textContent = typeof v === "object" ? JSON.stringify(v) : String(v);
+    tr.append(a, b);
+    stats.appendChild(tr);
+  }
+  if (D.stats && typeof D.stats === "object") {
+    for (const k of Object.keys(D.stats)) row(k, D.stats[k]);
+  } else {
+    row("actions", D.counted.actions);
+    row("buffers", D.counted.buffers);
+    row("note", n ? "the plan file has no stats" : "no plan: the instance alone");
+  }
+  const list = $("actions");
+  D.actions.forEach((a, j) => {
+    const li = document.createElement("li");
+    li.textContent = "object " + D.objects[a.object].id + " to " + a.kind;
+    li.className = a.kind;
+    li.addEventListener("click", () => goTo(j + 1));
+    list.appendChild(li);
+  });
+
+  stateAt(0);
+  draw(null);
+  window.trlbPlayer = { get step() { return step; }, get playing() { return playing; }, goTo, n };
+
+  // Test hook: "#selftest" plays, pauses and steps, then writes what it saw into #test-log.
+  async function selfTest() {
+    const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+    const snap = () => ({
+      step, playing, text: $("current-action").textContent, slider: Number(slider.value),
+      classes: objs.map((b) => b.body.getAttribute("class")),
+    });
+    const out = { n };
+    out.initial = snap();
+    playBtn.click();
+    out.playingAfterClick = playing;
+    const t0 = performance.now();
+    while (step < Math.min(2, n) && performance.now() - t0 < 60000) await sleep(20);
+    playBtn.click();
+    out.afterPlay = snap();
+    $("next").click();
+    out.afterNext = snap();
+    $("prev").click();
+    $("prev").click();
+    out.afterBack = snap();
+    slider.value = String(n);
+    slider.dispatchEvent(new Event("input", { bubbles: true }));
+    out.afterSlider = snap();
+    out.errors = window.trlbErrors.slice();
+    $("test-log").textContent = JSON.stringify(out);
+    document.body.dataset.selftest = "done";
+  }
+  if (location.hash.indexOf("selftest") >= 0) {
+    selfTest().catch((e) => trlbError("self-test: " + e));
+  }
+})();

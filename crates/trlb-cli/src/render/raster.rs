@@ -1,0 +1,153 @@
+//! PNG and animated GIF: the SVG of [`super::svg`] rasterised with resvg.
+
+use std::f64::consts::PI;
+
+use resvg::{tiny_skia, usvg};
+use trlb::{Action, Instance, Pose};
+
+use super::State;
+use super::svg::{self, Look, Moving};
+
+/// Rasterises an SVG document at its own size (opaque: every document paints a background).
+fn rasterise(svg_text: &str) -> Result<tiny_skia::Pixmap, String> {
+    let tree = usvg::Tree::from_str(svg_text, &usvg::Options::default())
+        .map_err(|e| format!("rendered SVG does not parse (a bug): {e}"))?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| format!("cannot allocate a {}x{} picture", size.width(), size.height()))?;
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    Ok(pixmap)
+}
+
+/// A PNG file of the SVG document.
+pub(crate) fn png(svg_text: &str) -> Result<Vec<u8>, String> {
+    rasterise(svg_text)?
+        .encode_png()
+        .map_err(|e| format!("PNG encoding failed: {e}"))
+}
+
+/// An encoded GIF and what it holds.
+pub(crate) struct Gif {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// Number of frames.
+    pub frames: usize,
+    /// Frame size in pixels.
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Frame delays in hundredths of a second.
+const DELAY_FIRST: u16 = 80;
+const DELAY_MOTION: u16 = 5;
+const DELAY_LANDED: u16 = 15;
+const DELAY_LAST: u16 = 200;
+
+/// Where the object of an action is at time `t` in [0, 1]: it lifts during the first fifth,
+/// travels (eased, turning the short way round) during the middle, lands during the last fifth.
+/// Returns the pose and the lift in [0, 1].
+pub(crate) fn in_flight(from: Pose, to: Pose, t: f64) -> (Pose, f64) {
+    const PHASE: f64 = 0.2;
+    let lift = (t / PHASE).min((1.0 - t) / PHASE).clamp(0.0, 1.0);
+    let u = ((t - PHASE) / (1.0 - 2.0 * PHASE)).clamp(0.0, 1.0);
+    let u = u * u * (3.0 - 2.0 * u);
+    let mut dt = (to.theta - from.theta).rem_euclid(2.0 * PI);
+    if dt > PI {
+        dt -= 2.0 * PI;
+    }
+    let pose = Pose::new(
+        from.x + u * (to.x - from.x),
+        from.y + u * (to.y - from.y),
+        from.theta + u * dt,
+    );
+    (pose, lift)
+}
+
+/// The plan animated: one frame of the start, then `per_action` frames for each action (the
+/// last of them shows the object landed), so `1 + actions x per_action` frames in all.
+pub(crate) fn animate(
+    inst: &Instance,
+    actions: &[Action],
+    width: u32,
+    per_action: usize,
+) -> Result<Gif, String> {
+    let look = Look::new(inst);
+    let n = actions.len();
+    let mut state = State::start(inst);
+    let first = rasterise(&svg::frame_svg(inst, &look, &state, 0, n, None, width))?;
+    let (w, h) = (first.width(), first.height());
+    let (w16, h16) = match (u16::try_from(w), u16::try_from(h)) {
+        (Ok(a), Ok(b)) => (a, b),
+        _ => return Err(format!("a {w}x{h} frame is too large for GIF")),
+    };
+    let mut bytes = Vec::new();
+    let mut frames = 0;
+    {
+        let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &[]).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        let mut emit = |pixmap: tiny_skia::Pixmap, delay: u16| -> Result<(), String> {
+            if (pixmap.width(), pixmap.height()) != (w, h) {
+                return Err("frames differ in size (a bug)".to_string());
+            }
+            // Opaque pixels: premultiplied RGBA equals straight RGBA.
+            let mut rgba = pixmap.take();
+            let mut frame = gif::Frame::from_rgba_speed(w16, h16, &mut rgba, 10);
+            frame.delay = delay;
+            enc.write_frame(&frame).map_err(|e| e.to_string())?;
+            frames += 1;
+            Ok(())
+        };
+        emit(first, if n == 0 { DELAY_LAST } else { DELAY_FIRST })?;
+        for (k, a) in actions.iter().enumerate() {
+            let from = state.poses[a.object];
+            for j in 1..per_action {
+                let (pose, lift) = in_flight(from, a.to, j as f64 / per_action as f64);
+                let moving = Moving {
+                    object: a.object,
+                    pose,
+                    lift,
+                    to: a.to,
+                    kind: a.kind,
+                };
+                let svg_text = svg::frame_svg(inst, &look, &state, k, n, Some(moving), width);
+                emit(rasterise(&svg_text)?, DELAY_MOTION)?;
+            }
+            state.apply(a);
+            let svg_text = svg::frame_svg(inst, &look, &state, k + 1, n, None, width);
+            emit(
+                rasterise(&svg_text)?,
+                if k + 1 == n { DELAY_LAST } else { DELAY_LANDED },
+            )?;
+        }
+    }
+    Ok(Gif {
+        bytes,
+        frames,
+        width: w,
+        height: h,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flight_lifts_travels_and_lands_the_short_way_round() {
+        let from = Pose::new(0.0, 0.0, 0.1);
+        let to = Pose::new(10.0, 4.0, 2.0 * PI - 0.1);
+        let (p, lift) = in_flight(from, to, 0.0);
+        assert_eq!((p, lift), (from, 0.0));
+        let (p, lift) = in_flight(from, to, 0.1);
+        assert_eq!((p.x, lift), (0.0, 0.5));
+        let (p, lift) = in_flight(from, to, 0.5);
+        assert_eq!(lift, 1.0);
+        assert!((p.x - 5.0).abs() < 1e-9 && (p.theta - 0.0).abs() < 1e-9, "{p:?}");
+        let (p, lift) = in_flight(from, to, 1.0);
+        assert_eq!(lift, 0.0);
+        assert!(
+            (p.x - 10.0).abs() < 1e-12 && (p.theta + 0.1).abs() < 1e-12,
+            "{p:?}"
+        );
+    }
+}
