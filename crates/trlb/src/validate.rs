@@ -174,3 +174,125 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
         running_buffer: running,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ObjectSpec, Shape, Workspace};
+
+    /// Two unit discs that swap places in a 10 x 4 workspace.
+    fn swap() -> Instance {
+        let disc = |id, sx, gx| ObjectSpec {
+            id,
+            shape: Shape::Disc { radius: 1.0 },
+            start: Pose::new(sx, 2.0, 0.0),
+            goal: Pose::new(gx, 2.0, 0.0),
+        };
+        Instance::new(
+            None,
+            Workspace {
+                width: 10.0,
+                height: 4.0,
+            },
+            vec![disc(7, 2.0, 5.0), disc(9, 5.0, 2.0)],
+        )
+        .unwrap()
+    }
+
+    fn act(object: usize, x: f64, y: f64, kind: ActionKind) -> Action {
+        Action {
+            object,
+            to: Pose::new(x, y, 0.0),
+            kind,
+        }
+    }
+
+    use ActionKind::{Buffer, Goal};
+
+    fn check(actions: &[Action]) -> Result<Summary, Violation> {
+        validate(&swap(), actions)
+    }
+
+    #[test]
+    fn valid_swap_through_a_buffer() {
+        let s = check(&[
+            act(0, 8.5, 2.0, Buffer),
+            act(1, 2.0, 2.0, Goal),
+            act(0, 5.0, 2.0, Goal),
+        ])
+        .unwrap();
+        assert_eq!((s.actions, s.buffers, s.running_buffer), (3, 1, 1));
+        assert_eq!(s.moved_more_than_once, vec![7]);
+    }
+
+    #[test]
+    fn each_violation_is_reported_with_its_action_and_object() {
+        let cases: Vec<(Vec<Action>, Option<usize>, ViolationReason)> = vec![
+            // Object 9 placed on object 7's start while 7 is still there.
+            (
+                vec![act(1, 2.5, 2.0, Buffer)],
+                Some(0),
+                ViolationReason::Overlap { other: 7, depth: 1.5 },
+            ),
+            // Outside the workspace by 0.5.
+            (
+                vec![act(0, 9.5, 2.0, Buffer)],
+                Some(0),
+                ViolationReason::Outside { by: 0.5 },
+            ),
+            // Left off its goal.
+            (
+                vec![act(0, 8.5, 2.0, Buffer), act(1, 2.0, 2.0, Goal)],
+                None,
+                ViolationReason::NotAtGoal(vec![7]),
+            ),
+            (
+                vec![act(5, 8.5, 2.0, Buffer)],
+                Some(0),
+                ViolationReason::UnknownObject(5),
+            ),
+            (
+                vec![act(0, f64::NAN, 2.0, Buffer)],
+                Some(0),
+                ViolationReason::NonFinite,
+            ),
+            (
+                vec![act(0, 8.5, 2.0, Goal)],
+                Some(0),
+                ViolationReason::WrongKind {
+                    kind: "goal",
+                    is: "is not",
+                },
+            ),
+        ];
+        for (plan, action, reason) in cases {
+            let v = check(&plan).unwrap_err();
+            assert_eq!(v.action, action, "{v}");
+            match (&v.reason, &reason) {
+                (
+                    ViolationReason::Overlap { other: a, depth: d },
+                    ViolationReason::Overlap { other: b, depth: e },
+                ) => {
+                    assert_eq!(a, b);
+                    assert!((d - e).abs() < 1e-9, "{d} vs {e}");
+                }
+                (ViolationReason::Outside { by: a }, ViolationReason::Outside { by: b }) => {
+                    assert!((a - b).abs() < 1e-9)
+                }
+                (got, want) => assert_eq!(got, want),
+            }
+        }
+    }
+
+    #[test]
+    fn touching_is_allowed_and_messages_name_the_object() {
+        // Disc 7 touching disc 9's start exactly (centres 2 apart) is not an overlap.
+        let ok = check(&[act(0, 7.0, 2.0, Buffer)]).unwrap_err();
+        assert!(matches!(ok.reason, ViolationReason::NotAtGoal(_)));
+        let v = check(&[act(1, 2.5, 2.0, Buffer)]).unwrap_err();
+        assert_eq!(
+            v.to_string(),
+            "action 0 (object 9): placed footprint overlaps object 7 by 1.500000"
+        );
+    }
+}

@@ -1,6 +1,11 @@
 //! End-to-end tests: real shared benchmark instances through the library and the binary.
 //! One integration-test binary; modules by subject.
 
+mod baselines;
+mod bench;
 mod cli;
 mod common;
+mod generate;
+mod graphs;
 mod planners;
+mod render;

@@ -1,0 +1,105 @@
+//! Primitive-plan speed on the real dependency graphs of the shared TRLB disc instances.
+//!
+//! `cargo run --release -p trlb-cli --example primitive_real [DENSITY] [PAIRS]`
+//!
+//! For each object count of the density's folder and the pairs (0,1), (2,3), ...: builds the
+//! start-to-goal dependency graph and times one RBM call (fresh planner, no cache), one TBM
+//! call and the exact lower bound, each with a 10 s budget. Prints per n the largest
+//! component, median and maximum times, the minimum running buffer found and how many results
+//! were exact.
+
+use std::time::{Duration, Instant};
+
+use trlb::graph::{Digraph, action_lower_bound, strongly_connected_components};
+use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner};
+use trlb::{Budget, rng_from_seed};
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let density = args.next().unwrap_or_else(|| "0.5".into());
+    let pairs: usize = args.next().map_or(10, |p| p.parse().expect("PAIRS is a number"));
+    let root = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/benchmarks/trlb/disks"
+    ))
+    .join(format!("D={density}"));
+    let mut ns: Vec<usize> = std::fs::read_dir(&root)
+        .unwrap_or_else(|e| panic!("{}: {e} (the shared benchmarks are missing)", root.display()))
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_prefix("n=")?.parse().ok())
+        .collect();
+    ns.sort_unstable();
+    println!(
+        "| n | largest SCC | RBM median ms | RBM max ms | MRB | RBM exact | TBM median ms | TBM max ms | TBM exact | LB median ms | LB exact |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for n in ns {
+        let (mut rbm_t, mut tbm_t, mut lb_t) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut mrb, mut scc, mut rbm_exact, mut tbm_exact, mut lb_exact) = (Vec::new(), 0, 0, 0, 0);
+        for k in 0..pairs {
+            let dir = root.join(format!("n={n}"));
+            let arg = format!(
+                "{}+{}",
+                dir.join(format!("{}_{n}_{density}.json", 2 * k)).display(),
+                dir.join(format!("{}_{n}_{density}.json", 2 * k + 1)).display()
+            );
+            let inst = trlb_io::load_instance(&arg, None).unwrap_or_else(|e| panic!("{e}"));
+            let report = trlb::inspect(&inst, &Budget::with_time_limit(Duration::from_secs(1)));
+            let ids: Vec<u64> = report.components.iter().flatten().copied().collect();
+            let pos = |id: u64| {
+                ids.iter()
+                    .position(|&x| x == id)
+                    .expect("edge ends are moving objects")
+            };
+            let edges: Vec<(usize, usize)> = report.edges.iter().map(|&(a, b)| (pos(a), pos(b))).collect();
+            let g = Digraph::from_edges(ids.len(), &edges);
+            scc = scc.max(
+                strongly_connected_components(&g)
+                    .iter()
+                    .map(Vec::len)
+                    .max()
+                    .unwrap_or(0),
+            );
+            let budget = || Budget::with_time_limit(Duration::from_secs(10));
+            let options = PrimitiveOptions {
+                max_states: usize::MAX,
+            };
+            let t = Instant::now();
+            let p = PrimitivePlanner::new(PrimitiveKind::Rbm, options.clone()).plan(
+                &g,
+                &mut rng_from_seed(k as u64),
+                &budget(),
+            );
+            rbm_t.push(t.elapsed().as_secs_f64() * 1e3);
+            mrb.push(p.running_buffer);
+            rbm_exact += usize::from(p.optimal);
+            let t = Instant::now();
+            let p = PrimitivePlanner::new(PrimitiveKind::Tbm, options).plan(
+                &g,
+                &mut rng_from_seed(k as u64),
+                &budget(),
+            );
+            tbm_t.push(t.elapsed().as_secs_f64() * 1e3);
+            tbm_exact += usize::from(p.optimal);
+            let t = Instant::now();
+            let lb = action_lower_bound(&g, &budget());
+            lb_t.push(t.elapsed().as_secs_f64() * 1e3);
+            lb_exact += usize::from(lb.exact);
+        }
+        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        println!(
+            "| {n} | {scc} | {:.3} | {:.3} | {}–{} | {rbm_exact}/{pairs} | {:.3} | {:.3} | {tbm_exact}/{pairs} | {:.3} | {lb_exact}/{pairs} |",
+            median(&mut rbm_t.clone()),
+            max(&rbm_t),
+            mrb.iter().min().unwrap(),
+            mrb.iter().max().unwrap(),
+            median(&mut tbm_t.clone()),
+            max(&tbm_t),
+            median(&mut lb_t.clone()),
+        );
+    }
+}
