@@ -53,10 +53,10 @@
   board.setAttribute("viewBox", -pad + " " + -pad + " " + (W + 2 * pad) + " " + (H + 2 * pad));
   const world = el("g", { transform: "translate(0 " + H + ") scale(1 -1)" }, board);
   el("rect", { x: 0, y: 0, width: W, height: H, fill: "#fbfbf8", stroke: "#444", "stroke-width": SW }, world);
-  const goalLayer = el("g", {}, world), bodyLayer = el("g", {}, world), airLayer = el("g", {}, world);
+  const goalLayer = el("g", { "pointer-events": "none" }, world), bodyLayer = el("g", {}, world), airLayer = el("g", {}, world);
   const labelLayer = el("g", {
     "text-anchor": "middle", "font-family": "DejaVu Sans, Arial, sans-serif", "font-weight": "bold",
-    stroke: "#fff", "stroke-opacity": 0.85, "stroke-width": D.labelSize / 4, "paint-order": "stroke",
+    stroke: "#fff", "stroke-opacity": 0.85, "stroke-width": D.labelSize / 4, "paint-order": "stroke", "pointer-events": "none",
   }, board);
   const FONT = D.labelSize;
   const objs = D.objects.map((o, i) => {
@@ -76,7 +76,7 @@
     label.textContent = o.id;
     return { o, i, goal, body, shadow, shape, goalLabel, label };
   });
-  const target = el("g", { class: "buffer-target", display: "none" }, world);
+  const target = el("g", { class: "buffer-target", display: "none", "pointer-events": "none" }, world);
   const targetShapes = D.objects.map((o) =>
     shapeEl(o, target, {
       fill: "none", stroke: "#222", "stroke-width": SW, "stroke-dasharray": "0 " + 2 * SW,
@@ -270,6 +270,19 @@
     slider.value = String(n);
     slider.dispatchEvent(new Event("input", { bubbles: true }));
     out.afterSlider = snap();
+    // "probe=x,y;x,y" (workspace coordinates): which object's footprint the browser hit-tests
+    // there, through its own transforms (null: none).
+    const probe = /probe=([-0-9.,;e]+)/.exec(location.hash);
+    if (probe) {
+      const m = world.getScreenCTM();
+      out.probes = probe[1].split(";").map((xy) => {
+        const [x, y] = xy.split(",").map(Number);
+        const q = new DOMPoint(x, y).matrixTransform(m);
+        const e = document.elementFromPoint(q.x, q.y);
+        const g = e && e.closest("g.body");
+        return g ? Number(g.getAttribute("data-id")) : null;
+      });
+    }
     out.errors = window.trlbErrors.slice();
     $("test-log").textContent = JSON.stringify(out);
     document.body.dataset.selftest = "done";
