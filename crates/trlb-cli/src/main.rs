@@ -10,6 +10,8 @@ use std::time::Duration;
 use clap::{Parser, Subcommand};
 use trlb::{Budget, Instance, PlannerConfig};
 
+mod bench;
+mod generate_cmd;
 mod render;
 
 /// The example instance bundled with the binary (`trlb demo`).
@@ -91,6 +93,10 @@ enum Command {
     },
     /// Draw the instance (start solid, goal dashed) or the plan: .svg, .png, .gif or .html.
     Render(render::RenderArgs),
+    /// Make seeded random instances (discs, rectangles, ellipses, polygons, mixes, dense-small, lattice).
+    Generate(generate_cmd::GenerateArgs),
+    /// Sweep instance sets x planners x seeds in parallel: JSON lines, summary, plots.
+    Bench(bench::BenchArgs),
 }
 
 /// A failure with its exit code.
@@ -200,6 +206,8 @@ fn run(command: Command) -> Result<(), Failure> {
                 }),
             }
         }
+        Command::Generate(args) => generate_cmd::run(args),
+        Command::Bench(args) => bench::run(args),
         Command::Render(args) => {
             let summary = render::run(&args).map_err(|e| Failure {
                 code: e.code,

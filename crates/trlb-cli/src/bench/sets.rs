@@ -1,0 +1,245 @@
+//! Instance sets of a sweep: folders of TRLB arrangement pairs or heteTORO files, single
+//! instance arguments, and generator specs.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use trlb::Instance;
+use trlb::generate::{GeneratorSpec, generate};
+
+use crate::{Failure, bad_input};
+
+/// One instance of a sweep.
+pub struct BenchInstance {
+    /// Key of the instance in the JSON lines (its name, or the argument it was loaded from).
+    pub label: String,
+    /// The set argument it came from.
+    pub set: String,
+    /// Shape class: `discs`, `cuboids`, a heteTORO class, a generator family, or what the
+    /// shapes are (`discs`, `rectangles`, `ellipses`, `polygons`, `mixed`).
+    pub class: String,
+    /// The instance.
+    pub instance: Arc<Instance>,
+}
+
+/// What a set argument turned into, and the files skipped (unreadable or infeasible) with the
+/// reason.
+pub struct Loaded {
+    /// Instances, in a deterministic order.
+    pub instances: Vec<BenchInstance>,
+    /// `(file, reason)` of skipped files.
+    pub skipped: Vec<(String, String)>,
+}
+
+/// Expands the set arguments. `limit`: at most this many instances per folder (TRLB pairs
+/// count as one) and exactly this many per generator spec without `seed=` (seeds 0..limit;
+/// default 10 for specs, all for folders).
+pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -> Result<Loaded, Failure> {
+    let mut out = Loaded {
+        instances: Vec::new(),
+        skipped: Vec::new(),
+    };
+    for set in sets {
+        let path = Path::new(set);
+        if path.is_dir() {
+            load_folder(set, path, limit, shapes, &mut out)?;
+        } else if path.is_file() || (set.contains('+') && set.to_ascii_lowercase().contains(".json")) {
+            let inst = trlb_io::load_instance(set, shapes).map_err(bad_input)?;
+            out.instances.push(entry(set, set, inst, None));
+        } else if set.contains(':') || !set.contains('/') {
+            for spec in expand_spec(set)? {
+                let seeds: Vec<GeneratorSpec> = if spec_has_seed(set) {
+                    vec![spec]
+                } else {
+                    (0..limit.unwrap_or(10) as u64)
+                        .map(|s| spec.with_seed(s))
+                        .collect()
+                };
+                for s in seeds {
+                    let inst = generate(&s).map_err(crate::generate_cmd::failure)?;
+                    let class = s.family.as_str().to_string();
+                    out.instances.push(entry(set, &s.to_string(), inst, Some(class)));
+                }
+            }
+        } else {
+            return Err(bad_input(format!(
+                "{set}: not a folder, an instance file, START.json+GOAL.json or a generator spec"
+            )));
+        }
+    }
+    Ok(out)
+}
+
+fn spec_has_seed(set: &str) -> bool {
+    set.split(':').any(|kv| kv.starts_with("seed="))
+}
+
+/// A spec whose `n=` is a list (`n=10,20,30`) or a range (`n=10..40/10`, end inclusive, step
+/// after the slash) stands for one spec per count.
+pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, Failure> {
+    let parts: Vec<&str> = set.split(':').collect();
+    let Some(k) = parts.iter().position(|p| p.starts_with("n=")) else {
+        return Ok(vec![set.parse().map_err(crate::generate_cmd::failure)?]);
+    };
+    let counts = parse_counts(&parts[k][2..]).map_err(|m| bad_input(format!("{set}: {m}")))?;
+    counts
+        .into_iter()
+        .map(|n| {
+            let mut p = parts.clone();
+            let nn = format!("n={n}");
+            p[k] = &nn;
+            p.join(":").parse().map_err(crate::generate_cmd::failure)
+        })
+        .collect()
+}
+
+/// `10`, `10,20,30` or `10..40/10` (inclusive, default step 1).
+pub fn parse_counts(s: &str) -> Result<Vec<usize>, String> {
+    let num = |x: &str| x.trim().parse::<usize>().map_err(|_| format!("bad count {x:?}"));
+    if let Some((a, rest)) = s.split_once("..") {
+        let (b, step) = match rest.split_once('/') {
+            Some((b, st)) => (num(b)?, num(st)?),
+            None => (num(rest)?, 1),
+        };
+        let a = num(a)?;
+        if step == 0 || b < a {
+            return Err(format!(
+                "bad range {s:?}: expected FROM..TO[/STEP] with FROM <= TO, STEP > 0"
+            ));
+        }
+        Ok((a..=b).step_by(step).collect())
+    } else {
+        s.split(',').map(num).collect()
+    }
+}
+
+fn entry(set: &str, arg: &str, inst: Instance, class: Option<String>) -> BenchInstance {
+    let label = inst.name().map(str::to_string).unwrap_or_else(|| arg.to_string());
+    let class = class.unwrap_or_else(|| class_of(&inst));
+    BenchInstance {
+        label,
+        set: set.to_string(),
+        class,
+        instance: Arc::new(inst),
+    }
+}
+
+/// The class from the instance's name (`trlb:disks/...`, `hetetoro:<class>/...`, `gen:<family>:...`)
+/// or else from its shapes.
+pub fn class_of(inst: &Instance) -> String {
+    if let Some(name) = inst.name() {
+        if let Some(rest) = name.strip_prefix("trlb:") {
+            return match rest.split('/').next() {
+                Some("disks") => "discs".into(),
+                Some(c) => c.into(),
+                None => "trlb".into(),
+            };
+        }
+        if let Some(rest) = name.strip_prefix("hetetoro:")
+            && let Some(c) = rest.split('/').next()
+        {
+            return c.into();
+        }
+        if let Some(rest) = name.strip_prefix("gen:")
+            && let Some(c) = rest.split(':').next()
+        {
+            return c.into();
+        }
+    }
+    let kinds: std::collections::BTreeSet<&str> = inst.objects().iter().map(|o| o.shape.kind()).collect();
+    match kinds.into_iter().collect::<Vec<_>>().as_slice() {
+        [k] => format!("{k}s"),
+        _ => "mixed".into(),
+    }
+}
+
+enum FileKind {
+    TrlbArrangement,
+    Other,
+}
+
+fn file_kind(path: &Path) -> FileKind {
+    // A cheap look at the keys: TRLB arrangements hold `point_list`, instances do not.
+    match std::fs::read_to_string(path) {
+        Ok(t) if t.contains("\"point_list\"") && !t.contains("\"object_list\"") => FileKind::TrlbArrangement,
+        _ => FileKind::Other,
+    }
+}
+
+/// Walks `dir` (recursively, sorted): in every folder the TRLB arrangement files make pairs
+/// (0,1), (2,3), ... in the order of their numeric id prefix; every other `.json` file is one
+/// instance. Unloadable files are skipped and reported.
+fn load_folder(
+    set: &str,
+    dir: &Path,
+    limit: Option<usize>,
+    shapes: Option<&Path>,
+    out: &mut Loaded,
+) -> Result<(), Failure> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| bad_input(format!("{}: cannot read folder: {e}", dir.display())))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort_by_key(|p| (id_prefix(p), p.clone()));
+    let (dirs, files): (Vec<PathBuf>, Vec<PathBuf>) = entries.into_iter().partition(|p| p.is_dir());
+    let files: Vec<PathBuf> = files
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")))
+        .collect();
+    let mut arrangements = Vec::new();
+    let mut count = 0usize;
+    let full = |count: usize| limit.is_some_and(|l| count >= l);
+    for f in &files {
+        match file_kind(f) {
+            FileKind::TrlbArrangement => arrangements.push(f.clone()),
+            FileKind::Other => {
+                if full(count) {
+                    continue;
+                }
+                let arg = f.display().to_string();
+                match trlb_io::load_instance(&arg, shapes) {
+                    Ok(inst) => {
+                        out.instances.push(entry(set, &arg, inst, None));
+                        count += 1;
+                    }
+                    Err(e) => out.skipped.push((arg, e.to_string())),
+                }
+            }
+        }
+    }
+    for pair in arrangements.chunks_exact(2) {
+        if full(count) {
+            break;
+        }
+        let arg = format!("{}+{}", pair[0].display(), pair[1].display());
+        match trlb_io::load_instance(&arg, shapes) {
+            Ok(inst) => {
+                out.instances.push(entry(set, &arg, inst, None));
+                count += 1;
+            }
+            Err(e) => out.skipped.push((arg, e.to_string())),
+        }
+    }
+    for d in dirs {
+        load_folder(set, &d, limit, shapes, out)?;
+    }
+    Ok(())
+}
+
+/// Sort key: the file's leading number (`12_60_0.5.json` -> 12, `n=20` -> 20), so ids and
+/// object counts sort numerically.
+fn id_prefix(p: &Path) -> (u64, u64) {
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let digits: String = name
+        .trim_start_matches(|c: char| !c.is_ascii_digit())
+        .chars()
+        .take_while(|c| c.is_ascii_digit())
+        .collect();
+    match digits.parse() {
+        Ok(v) => (0, v),
+        Err(_) => (1, 0),
+    }
+}

@@ -1,0 +1,96 @@
+//! `trlb generate`: seeded random instances written as trlb-instance/1.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use trlb::generate::{GenerateError, GeneratorSpec, generate};
+
+use crate::{Failure, bad_input, write};
+
+/// Flags of `trlb generate`.
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// Generator spec FAMILY:key=value:..., e.g. discs:n=20:density=0.5, dense-small:n=5,
+    /// lattice:n=15, rectangles:n=30:density=0.4:aspect=0.3, polygons:n=20:shapes=L+T+U,
+    /// mixed:n=40. Families: discs, rectangles, ellipses, polygons, mixed, dense-small,
+    /// lattice. Keys: n, density, seed, sizes=equal|mixed, aspect=A|mixed, shapes=A+B,
+    /// gap (lattice, in radii), width, height.
+    pub spec: String,
+    /// Seed (overrides the spec's seed=).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Make this many instances, seeds SEED, SEED+1, ...; -o is then a folder.
+    #[arg(long, default_value_t = 1)]
+    pub count: u64,
+    /// Output file (a folder with --count > 1); standard output without it.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Maps a generator error to the CLI's exit codes: a spec that cannot be met is bad input (2),
+/// an invalid generated instance is a bug (3).
+pub fn failure(e: GenerateError) -> Failure {
+    match e {
+        GenerateError::Invalid { .. } => Failure {
+            code: 3,
+            message: e.to_string(),
+        },
+        _ => bad_input(e),
+    }
+}
+
+/// File name of a generated instance in a folder: the spec text with `:` and `=` made safe.
+pub fn file_name(spec: &GeneratorSpec) -> String {
+    let s: String = spec
+        .to_string()
+        .chars()
+        .map(|c| match c {
+            ':' => '_',
+            '=' | '+' => '-',
+            c => c,
+        })
+        .collect();
+    format!("{s}.json")
+}
+
+/// Runs `trlb generate`.
+pub fn run(args: GenerateArgs) -> Result<(), Failure> {
+    let mut spec: GeneratorSpec = args.spec.parse().map_err(failure)?;
+    if let Some(seed) = args.seed {
+        spec.seed = seed;
+    }
+    if args.count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    if args.count == 1 {
+        let inst = generate(&spec).map_err(failure)?;
+        let text = trlb_io::instance_to_json(&inst);
+        return match args.output {
+            Some(path) => {
+                write(&path, &text)?;
+                eprintln!(
+                    "wrote {} ({} objects, density {:.4})",
+                    path.display(),
+                    inst.len(),
+                    inst.density()
+                );
+                Ok(())
+            }
+            None => {
+                print!("{text}");
+                Ok(())
+            }
+        };
+    }
+    let dir = args
+        .output
+        .ok_or_else(|| bad_input("--count > 1 needs -o FOLDER"))?;
+    std::fs::create_dir_all(&dir).map_err(|e| bad_input(format!("{}: cannot create: {e}", dir.display())))?;
+    for k in 0..args.count {
+        let s = spec.with_seed(spec.seed + k);
+        let inst = generate(&s).map_err(failure)?;
+        write(&dir.join(file_name(&s)), &trlb_io::instance_to_json(&inst))?;
+    }
+    eprintln!("wrote {} instances to {}", args.count, dir.display());
+    Ok(())
+}
