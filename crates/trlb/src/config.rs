@@ -50,7 +50,7 @@ pub struct PlannerConfig {
     /// `PP`: unlabeled running-buffer preprocessing of complex components.
     pub preprocess: bool,
     /// `FB` (our extension): on instances of at most 12 objects, when the planner has not
-    /// found a plan after [`crate::search::FALLBACK_AFTER_EXPANSIONS`] local-planner calls, switch to a
+    /// found a plan after [`crate::FALLBACK_AFTER_EXPANSIONS`] local-planner calls, switch to a
     /// discrete best-first search over candidate poses for the rest of the time.
     pub fallback: bool,
     /// One-shot attempts per object (the paper: 30).
@@ -76,8 +76,11 @@ pub struct PlannerConfig {
     pub buffer_repair: bool,
 }
 
-/// The default planner name (chosen from measurements; see docs/RESULTS.md).
-pub const DEFAULT_PLANNER: &str = "RBM-SP-BST";
+/// The default planner name, chosen from measurements (docs/RESULTS.md): RBM-SP-BST with
+/// the small-instance fallback solves every shared TRLB disc pair at density 0.5 from 5 to 100
+/// objects within 10 s with the same plans as RBM-SP-BST wherever that one succeeds, while
+/// RBM-SP-BST alone fails on some dense-small pairs and PP costs ~50 % more actions.
+pub const DEFAULT_PLANNER: &str = "RBM-SP-BST-FB";
 
 impl Default for PlannerConfig {
     fn default() -> Self {

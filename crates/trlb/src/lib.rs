@@ -26,5 +26,5 @@ pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
 pub use plan::{Action, ActionKind, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
-pub use search::{Outcome, SolveError, Status, solve};
+pub use search::{FALLBACK_AFTER_EXPANSIONS, Outcome, SolveError, Status, solve};
 pub use validate::{Summary, Violation, validate};
