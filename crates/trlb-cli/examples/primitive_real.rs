@@ -69,7 +69,7 @@ fn main() {
                 max_states: usize::MAX,
             };
             let t = Instant::now();
-            let p = PrimitivePlanner::new(PrimitiveKind::Rbm, options.clone()).plan(
+            let p = PrimitivePlanner::new(PrimitiveKind::Rbm, options).plan(
                 &g,
                 &mut rng_from_seed(k as u64),
                 &budget(),

@@ -202,5 +202,8 @@ fn optimisation_finds_a_buffer_in_a_tight_gap() {
     assert_eq!(out.plan.unwrap().stats.actions, 3);
     // Sampling alone practically never hits the pocket.
     let out = run(&inst, "RBM-SP-OS", 0, 5.0);
-    assert!(out.plan.is_none(), "sampling found the pocket: the test no longer shows what OPT adds");
+    assert!(
+        out.plan.is_none(),
+        "sampling found the pocket: the test no longer shows what OPT adds"
+    );
 }
