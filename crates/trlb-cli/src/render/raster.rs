@@ -85,15 +85,27 @@ pub(crate) fn animate(
     {
         let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &[]).map_err(|e| e.to_string())?;
         enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        let mut previous: Option<Vec<u8>> = None;
         let mut emit = |pixmap: tiny_skia::Pixmap, delay: u16| -> Result<(), String> {
             if (pixmap.width(), pixmap.height()) != (w, h) {
                 return Err("frames differ in size (a bug)".to_string());
             }
             // Opaque pixels: premultiplied RGBA equals straight RGBA.
-            let mut rgba = pixmap.take();
-            let mut frame = gif::Frame::from_rgba_speed(w16, h16, &mut rgba, 10);
+            let rgba = pixmap.take();
+            // Only the rectangle that changed is encoded, over the kept previous frame: an
+            // action moves one object, so files and quantisation time shrink many times.
+            let (x0, y0, x1, y1) = match &previous {
+                None => (0, 0, w, h),
+                Some(prev) => changed_box(prev, &rgba, w, h).unwrap_or((0, 0, 1, 1)),
+            };
+            let mut sub = crop(&rgba, w, (x0, y0, x1, y1));
+            let mut frame = gif::Frame::from_rgba_speed((x1 - x0) as u16, (y1 - y0) as u16, &mut sub, 10);
+            frame.left = x0 as u16;
+            frame.top = y0 as u16;
+            frame.dispose = gif::DisposalMethod::Keep;
             frame.delay = delay;
             enc.write_frame(&frame).map_err(|e| e.to_string())?;
+            previous = Some(rgba);
             frames += 1;
             Ok(())
         };
@@ -128,9 +140,58 @@ pub(crate) fn animate(
     })
 }
 
+/// The smallest box `(x0, y0, x1, y1)` (end exclusive) holding every pixel that differs
+/// between two RGBA pictures `w` x `h`; `None` when they are equal.
+fn changed_box(a: &[u8], b: &[u8], w: u32, h: u32) -> Option<(u32, u32, u32, u32)> {
+    let (w, h) = (w as usize, h as usize);
+    let mut bx: Option<(usize, usize, usize, usize)> = None;
+    for y in 0..h {
+        let row = y * w * 4..(y + 1) * w * 4;
+        let (ra, rb) = (&a[row.clone()], &b[row]);
+        if ra == rb {
+            continue;
+        }
+        let first = (0..w)
+            .find(|&x| ra[x * 4..x * 4 + 4] != rb[x * 4..x * 4 + 4])
+            .unwrap_or(0);
+        let last = (0..w)
+            .rev()
+            .find(|&x| ra[x * 4..x * 4 + 4] != rb[x * 4..x * 4 + 4])
+            .unwrap_or(w - 1);
+        bx = Some(match bx {
+            None => (first, y, last, y),
+            Some((x0, y0, x1, _)) => (x0.min(first), y0, x1.max(last), y),
+        });
+    }
+    bx.map(|(x0, y0, x1, y1)| (x0 as u32, y0 as u32, x1 as u32 + 1, y1 as u32 + 1))
+}
+
+/// The RGBA pixels of box `(x0, y0, x1, y1)` of a picture `w` pixels wide.
+fn crop(rgba: &[u8], w: u32, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> Vec<u8> {
+    let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0) * 4) as usize);
+    for y in y0..y1 {
+        let start = ((y * w + x0) * 4) as usize;
+        out.extend_from_slice(&rgba[start..start + ((x1 - x0) * 4) as usize]);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn changed_box_bounds_exactly_the_differing_pixels() {
+        let (w, h) = (5u32, 4u32);
+        let a = vec![0u8; (w * h * 4) as usize];
+        assert_eq!(changed_box(&a, &a, w, h), None);
+        let mut b = a.clone();
+        b[((w + 3) * 4) as usize] = 9;
+        b[((2 * w + 1) * 4 + 2) as usize] = 9;
+        assert_eq!(changed_box(&a, &b, w, h), Some((1, 1, 4, 3)));
+        assert_eq!(crop(&b, w, (1, 1, 4, 3)).len(), 3 * 2 * 4);
+        assert_eq!(crop(&b, w, (3, 1, 4, 2)), vec![9, 0, 0, 0]);
+    }
 
     #[test]
     fn flight_lifts_travels_and_lands_the_short_way_round() {

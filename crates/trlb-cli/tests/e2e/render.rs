@@ -197,13 +197,17 @@ fn is_background(c: [u8; 3]) -> bool {
 }
 
 /// World point of local point `(lx, ly)` of an object at pose `(x, y, t)`.
-fn place((x, y, t): (f64, f64, f64), (lx, ly): (f64, f64)) -> (f64, f64) {
+fn place((x, y, t): Pose3, (lx, ly): Local) -> (f64, f64) {
     (x + t.cos() * lx - t.sin() * ly, y + t.sin() * lx + t.cos() * ly)
 }
 
+/// A pose `(x, y, theta)` and a point in the object's own frame.
+type Pose3 = (f64, f64, f64);
+type Local = (f64, f64);
+
 /// Probes of the shapes fixture: each object's id with a local point of its shape, and its
 /// start pose. A point placed with the turn applied clockwise instead must miss.
-const SHAPE_PROBES: &[(u64, &str, (f64, f64, f64), (f64, f64))] = &[
+const SHAPE_PROBES: &[(u64, &str, Pose3, Local)] = &[
     (0, "disc", (1.5, 1.5, 0.0), (0.7, 0.0)),
     (1, "rectangle", (5.0, 2.0, 0.5), (1.7, 0.3)),
     (2, "ellipse", (9.5, 2.0, 1.0), (1.2, 0.0)),
@@ -222,7 +226,7 @@ const SHAPE_PROBES: &[(u64, &str, (f64, f64, f64), (f64, f64))] = &[
 ];
 
 /// The polygon's concave notch, which must stay empty.
-const NOTCH: ((f64, f64, f64), (f64, f64)) = ((8.0, 4.2, std::f64::consts::FRAC_PI_2), (1.4, 1.4));
+const NOTCH: (Pose3, Local) = ((8.0, 4.2, std::f64::consts::FRAC_PI_2), (1.4, 1.4));
 
 #[test]
 fn every_shape_kind_is_drawn_where_it_is_turned_to() {
@@ -284,14 +288,35 @@ fn png_decodes_with_the_requested_size_and_is_deterministic() {
 }
 
 /// Every frame of a GIF, as RGBA, and the logical screen size.
-fn decode_gif(bytes: &[u8]) -> (u16, u16, Vec<(u16, u16, u16, Vec<u8>)>) {
+/// One decoded GIF frame composited over the ones before it: its rectangle's size, its
+/// delay, and the whole picture's RGBA pixels.
+type GifFrame = (u16, u16, u16, Vec<u8>);
+
+/// Every frame of a GIF, composited (the encoder writes only changed rectangles over the
+/// kept previous frame), and the logical screen size.
+fn decode_gif(bytes: &[u8]) -> (u16, u16, Vec<GifFrame>) {
     let mut opts = gif::DecodeOptions::new();
     opts.set_color_output(gif::ColorOutput::RGBA);
     let mut dec = opts.read_info(bytes).unwrap();
     let (w, h) = (dec.width(), dec.height());
+    let mut canvas = vec![0u8; w as usize * h as usize * 4];
     let mut frames = Vec::new();
     while let Some(f) = dec.read_next_frame().unwrap() {
-        frames.push((f.width, f.height, f.delay, f.buffer.to_vec()));
+        assert!(
+            f.left + f.width <= w && f.top + f.height <= h,
+            "frame inside the screen"
+        );
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let src = (y * f.width as usize + x) * 4;
+                if f.buffer[src + 3] == 0 {
+                    continue;
+                }
+                let dst = ((f.top as usize + y) * w as usize + f.left as usize + x) * 4;
+                canvas[dst..dst + 4].copy_from_slice(&f.buffer[src..src + 4]);
+            }
+        }
+        frames.push((f.width, f.height, f.delay, canvas.clone()));
     }
     (w, h, frames)
 }
@@ -315,11 +340,15 @@ fn gif_has_one_frame_for_the_start_and_frames_per_action_for_each_action() {
     let (w, h, frames) = decode_gif(&gif);
     assert_eq!(w, 320);
     assert_eq!(frames.len(), 1 + 6 * per_action);
-    for (fw, fh, delay, buf) in &frames {
-        assert_eq!((*fw, *fh), (w, h));
-        assert_eq!(buf.len(), w as usize * h as usize * 4);
+    assert_eq!((frames[0].0, frames[0].1), (w, h), "the first frame is whole");
+    for (fw, fh, delay, _) in &frames[1..] {
+        assert!(*fw <= w && *fh <= h);
         assert!(*delay > 0);
     }
+    assert!(
+        frames[1..].iter().any(|f| (f.0, f.1) != (w, h)),
+        "later frames hold only changes"
+    );
     // Same layout as the snapshot at the same width: read the pixel mapping from its SVG.
     let svg = String::from_utf8(render(
         &dir,
