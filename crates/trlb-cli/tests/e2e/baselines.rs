@@ -10,7 +10,7 @@ use trlb::{Budget, Instance, ObjectSpec, Outcome, PlannerConfig, Pose, Shape, St
 use crate::common::{trlb_pair, trlb_pair_arg};
 
 /// Every baseline name, as users type it.
-const BASELINES: [&str; 1] = ["fmRS-BiRRT"];
+const BASELINES: [&str; 2] = ["fmRS-BiRRT", "MCTS"];
 
 fn config(name: &str) -> PlannerConfig {
     name.parse().unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -115,7 +115,7 @@ fn hand_made() -> Vec<(&'static str, Instance, bool)> {
                         0,
                         rect.clone(),
                         (10.0, 10.0, 0.0),
-                        (10.0, 10.0, 1.5707963267948966),
+                        (10.0, 10.0, std::f64::consts::FRAC_PI_2),
                     ),
                     object(1, ellipse.clone(), (10.0, 12.0, 0.0), (4.0, 4.0, 0.7)),
                     object(2, ell(), (15.0, 15.0, 0.0), (16.0, 4.0, 3.0)),
@@ -185,14 +185,19 @@ fn fmrs_solves_a_monotone_instance_in_one_local_planner_call_with_direct_moves()
 
 #[test]
 fn baselines_solve_benchmark_pairs_of_discs_and_cuboids() {
-    let cells = [
+    // fmRS-BiRRT needs random complete arrangements, which sequential sampling almost never
+    // finds at density 0.5 beyond a few objects (as in the authors' code); MCTS moves one
+    // object at a time and handles dense discs.
+    let common = [
         ("disks", 0.3, 20),
         ("disks", 0.3, 40),
+        ("disks", 0.4, 10),
         ("cuboids", 0.3, 10),
-        ("disks", 0.5, 8),
     ];
+    let own = [("fmRS-BiRRT", ("disks", 0.4, 20)), ("MCTS", ("disks", 0.5, 20))];
     for name in BASELINES {
-        for (family, d, n) in cells {
+        let extra = own.iter().filter(|(p, _)| *p == name).map(|(_, c)| *c);
+        for (family, d, n) in common.into_iter().chain(extra) {
             for pair in [(0, 1), (2, 3)] {
                 let inst = trlb_pair(family, d, n, pair.0, pair.1);
                 let out = run(&inst, name, 1, 30.0);
@@ -250,8 +255,7 @@ fn time_limit_is_honoured() {
     let mut mcts = config("MCTS");
     mcts.mcts_iterations = u64::MAX;
     mcts.max_tree_nodes = usize::MAX;
-    let _ = (dense, mcts);
-    let cases = [(infeasible_swap(), config("fmRS-BiRRT"))];
+    let cases = [(infeasible_swap(), config("fmRS-BiRRT")), (dense, mcts)];
     for (inst, cfg) in &cases {
         let t = Instant::now();
         let budget = Budget::with_time_limit(Duration::from_secs_f64(limit));
@@ -270,8 +274,13 @@ fn time_limit_is_honoured() {
 
 #[test]
 fn expansion_node_and_iteration_limits_are_honoured() {
-    let hard = trlb_pair("disks", 0.5, 5, 0, 1);
+    // Instances neither planner solves within these limits (MCTS needs at least 20 moves).
+    let hard_for = |name: &str| match name {
+        "MCTS" => trlb_pair("disks", 0.5, 20, 0, 1),
+        _ => trlb_pair("disks", 0.5, 5, 0, 1),
+    };
     for name in BASELINES {
+        let hard = hard_for(name);
         let cfg = config(name);
         let out = run_with(&hard, &cfg, 0, &Budget::unlimited().with_max_expansions(3));
         assert_eq!(out.status, Status::ExpansionLimit, "{name}: {:?}", out.stats);
@@ -283,12 +292,18 @@ fn expansion_node_and_iteration_limits_are_honoured() {
         assert_eq!(out.status, Status::NodeLimit, "{name}: {:?}", out.stats);
         assert!(out.stats.tree_nodes <= 4, "{name}: {:?}", out.stats);
     }
+    let mut few = config("MCTS");
+    few.mcts_iterations = 3;
+    let out = run_with(&hard_for("MCTS"), &few, 0, &Budget::unlimited());
+    assert_eq!(out.status, Status::AttemptsExhausted, "{:?}", out.stats);
 }
 
 #[test]
 fn an_infeasible_instance_is_reported_not_solved() {
     // MCTS finds every action impossible and stops; fmRS-BiRRT stops on its expansion cap.
     let inst = infeasible_swap();
+    let out = run_with(&inst, &config("MCTS"), 0, &Budget::unlimited());
+    assert_eq!(out.status, Status::AttemptsExhausted, "{:?}", out.stats);
     let out = run_with(
         &inst,
         &config("fmRS-BiRRT"),

@@ -57,7 +57,7 @@ impl Status {
             Status::TimeLimit => "no plan found within the time limit",
             Status::ExpansionLimit => "no plan found within the expansion limit",
             Status::NodeLimit => "no plan found before the search trees reached their node limit",
-            Status::AttemptsExhausted => "no plan found in the allowed number of one-shot attempts",
+            Status::AttemptsExhausted => "no plan found in the allowed attempts (one-shot, MCTS iterations)",
         }
     }
 }
