@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Reproduces the experiments of the paper's section V with `trlb bench`.
+#
+#   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
+#                                            dense-small large lattice cuboids (default: all)
+#
+# Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
+# interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
+# (time, success rate and actions / n against n, one line per planner).
+#
+# Instances: the published TRLB arrangement pairs (0,1),(2,3),...,(8,9) of each cell, read from
+# ../shared/benchmarks beside the checkout (the same ones anchors.md measured the authors'
+# Python code on), planner seeds 0 and 1: 10 runs a cell. Lattice and the density-0.4 cuboids
+# have no published files: they are generated (`trlb generate` specs). Runs use JOBS worker
+# threads (default 2) and a per-run limit of LIMIT seconds (default 10; the paper used 300,
+# anchors.md 60).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+bench_root="${BENCHMARKS:-$root/../shared/benchmarks}/trlb"
+out="$here/results"
+jobs="${JOBS:-2}"
+limit="${LIMIT:-10}"
+target="${CARGO_TARGET_DIR:-$root/target}"
+(cd "$root" && cargo build --release -q -p trlb-cli)
+trlb="$target/release/trlb"
+mkdir -p "$out"
+
+cells() { # cells FAMILY DENSITY N... -> one folder per n
+  local fam="$1" d="$2"; shift 2
+  for n in "$@"; do echo "$bench_root/$fam/D=$d/n=$n"; done
+}
+
+bench() { # bench NAME PLANNERS SETS...
+  local name="$1" planners="$2"; shift 2
+  echo "== $name"
+  "$trlb" bench "$@" --planners "$planners" --instances "${INSTANCES:-5}" --seeds 0,1 \
+    --time-limit "$limit" --jobs "$jobs" --resume -o "$out/$name.jsonl" \
+    --plot "$out/$name.svg" > "$out/$name.md"
+  cat "$out/$name.md"
+}
+
+small() { cells disks 0.3 10 20 30 40; cells disks 0.5 10 20 30 40; }
+
+run() {
+  case "$1" in
+    primitive) bench primitive RBM-SP-BST,TBM-SP-BST,RO-SP-BST $(small) ;;
+    buffers) bench buffers RBM-SP-OS,RBM-OPT-OS $(small) ;;
+    highlevel) bench highlevel RBM-SP-OS,RBM-SP-ST,RBM-SP-BST,RBM-SP-OS-PP $(small) ;;
+    pp60) bench pp60 RBM-SP-BST,RBM-SP-BST-PP $(cells disks 0.5 10 20 40 60) ;;
+    dense-small) bench dense-small RBM-SP-ST,RBM-SP-BST $(cells disks 0.5 5 6 7 8) ;;
+    large) bench large RBM-SP-BST $(cells disks 0.3 20 40 60 80 100 150 200) ;;
+    lattice) INSTANCES=5 bench lattice RBM-SP-ST,RBM-SP-BST "lattice:n=3,6,9,12,15,20,25,30,35" ;;
+    cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
+      "rectangles:n=10,30,50:density=0.4:aspect=0.3" ;;
+    *) echo "unknown figure $1" >&2; exit 2 ;;
+  esac
+}
+
+if [ $# -eq 0 ]; then
+  set -- primitive buffers highlevel pp60 dense-small large lattice cuboids
+fi
+start=$(date +%s)
+for f in "$@"; do run "$f"; done
+echo "total wall time: $(( $(date +%s) - start )) s"
