@@ -131,9 +131,10 @@ impl fmt::Display for PlannerConfig {
         };
         write!(
             f,
-            "{}-{b}-{s}{}",
+            "{}-{b}-{s}{}{}",
             self.primitive,
-            if self.preprocess { "-PP" } else { "" }
+            if self.preprocess { "-PP" } else { "" },
+            if self.fallback { "-FB" } else { "" }
         )
     }
 }
@@ -141,7 +142,7 @@ impl fmt::Display for PlannerConfig {
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP][-FB] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP)"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP][-FB] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -189,5 +190,47 @@ impl FromStr for PlannerConfig {
         let mut c = PlannerConfig::new(primitive, buffers, search, preprocess);
         c.fallback = fallback;
         Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_round_trips() {
+        let mut names = vec!["fmRS-BiRRT".to_string(), "MCTS".to_string()];
+        for p in ["RBM", "TBM", "RO"] {
+            for b in ["SP", "OPT"] {
+                for s in ["OS", "ST", "BST"] {
+                    for x in ["", "-PP", "-FB", "-PP-FB"] {
+                        names.push(format!("{p}-{b}-{s}{x}"));
+                    }
+                }
+            }
+        }
+        for name in names {
+            let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(c.to_string(), name);
+            assert_eq!(c.name().to_lowercase().parse::<PlannerConfig>().unwrap(), c);
+        }
+        assert!(DEFAULT_PLANNER.parse::<PlannerConfig>().unwrap().fallback);
+    }
+
+    #[test]
+    fn bad_names_are_refused_with_the_grammar() {
+        for bad in [
+            "",
+            "RBM",
+            "RBM-SP",
+            "RBM-SP-XX",
+            "XBM-SP-BST",
+            "RBM-SP-BST-PP-PP",
+            "RBM-SP-BST-FB-PP",
+            "RBM-SP-BST-QQ",
+        ] {
+            let e = bad.parse::<PlannerConfig>().unwrap_err();
+            assert!(e.to_string().contains("PRIMITIVE-BUFFERS-SEARCH"), "{bad}: {e}");
+        }
     }
 }

@@ -201,7 +201,7 @@ fn allocate_subproblem(
                 }
             }
         });
-        if !still_valid && !generate(scene, &mut live, opts, rng) {
+        if !still_valid && !generate(scene, &mut live, opts, rng, budget) {
             let goal_of_step = match step {
                 Step::ToBuffer(_) => None,
                 Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(o),
@@ -216,6 +216,7 @@ fn allocate_subproblem(
                     target,
                     opts,
                     rng,
+                    budget,
                     &avoid_now,
                 )
             } else {
@@ -300,6 +301,7 @@ fn repair(
     target: &Arrangement,
     opts: &GenerationOptions,
     rng: &mut Rng,
+    budget: &Budget,
     avoid_now: &AvoidNow,
 ) -> Option<usize> {
     let goal_fp = goal_of_step.map(|o| scene.footprint(o, target.pose(o)));
@@ -329,7 +331,7 @@ fn repair(
         }
         trial[k].avoid = avoid;
         trial[k].pose = None;
-        if generate(scene, &mut trial, opts, rng) {
+        if generate(scene, &mut trial, opts, rng, budget) {
             frozen[o].push(old);
             *live = trial;
             return Some(o);

@@ -15,6 +15,7 @@ pub(crate) use allocation::{Allocation, Move, Step, allocate};
 
 use std::rc::Rc;
 
+use crate::budget::Budget;
 use crate::config::BufferMethod;
 use crate::geometry::Footprint;
 use crate::model::Pose;
@@ -49,21 +50,28 @@ pub(crate) struct GenerationOptions {
 }
 
 /// Chooses poses for every live buffer so that each avoids its list and the others. On
-/// success every `pose` is `Some` and valid; on failure the poses are left as they were.
+/// success every `pose` is `Some` and valid; on failure (or when the budget expires) the
+/// poses are left as they were.
 pub(crate) fn generate(
     scene: &Scene,
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
+    budget: &Budget,
 ) -> bool {
     if all_valid(scene, live) {
         return true;
     }
     match opts.method {
-        crate::config::BufferMethod::Sampling => sampling::generate(scene, live, opts, rng),
+        crate::config::BufferMethod::Sampling => sampling::generate(scene, live, opts, rng, budget),
         crate::config::BufferMethod::Optimization => {
-            sampling::generate(scene, live, &GenerationOptions { rounds: 1, ..*opts }, rng)
-                || optimization::generate(scene, live, opts, rng)
+            sampling::generate(
+                scene,
+                live,
+                &GenerationOptions { rounds: 1, ..*opts },
+                rng,
+                budget,
+            ) || optimization::generate(scene, live, opts, rng, budget)
         }
     }
 }

@@ -17,6 +17,7 @@ use rand::RngExt;
 
 use super::sampling::sample_pose;
 use super::{GenerationOptions, LiveBuffer, all_valid};
+use crate::budget::Budget;
 use crate::geometry::{self, Footprint};
 use crate::model::{Pose, Shape};
 use crate::rng::Rng;
@@ -30,6 +31,7 @@ pub(super) fn generate(
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
+    budget: &Budget,
 ) -> bool {
     let original: Vec<Option<Pose>> = live.iter().map(|b| b.pose).collect();
     let mut poses: Vec<Pose> = live
@@ -37,6 +39,9 @@ pub(super) fn generate(
         .map(|b| b.pose.unwrap_or_else(|| sample_pose(scene, b, rng)))
         .collect();
     for start in 0..opts.optimization_starts.max(1) {
+        if budget.expired_precise() {
+            break;
+        }
         if start > 0 {
             // Re-seed the buffers still in conflict; keep the others where they settled.
             let fps: Vec<Footprint> = live
@@ -65,7 +70,7 @@ pub(super) fn generate(
                 }
             }
         }
-        if relax(scene, live, &mut poses) {
+        if relax(scene, live, &mut poses, budget) {
             for (b, p) in live.iter_mut().zip(&poses) {
                 b.pose = Some(*p);
             }
@@ -97,10 +102,13 @@ fn conflict(scene: &Scene, live: &[LiveBuffer], fps: &[Footprint], k: usize) -> 
 }
 
 /// Runs the relaxation from `poses`; true when no overlap remains.
-fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose]) -> bool {
+fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget) -> bool {
     let n = live.len();
     let margin = 4.0 * scene.tol;
     for it in 0..ITERATIONS {
+        if budget.expired() {
+            return false;
+        }
         let fps: Vec<Footprint> = (0..n)
             .map(|k| scene.footprint(live[k].object, poses[k]))
             .collect();

@@ -14,6 +14,7 @@ use rand::RngExt;
 use rand::seq::SliceRandom;
 
 use super::{GenerationOptions, LiveBuffer, is_free};
+use crate::budget::Budget;
 use crate::geometry::Footprint;
 use crate::model::{Pose, Shape};
 use crate::rng::Rng;
@@ -24,6 +25,7 @@ pub(super) fn generate(
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
+    budget: &Budget,
 ) -> bool {
     let mut order: Vec<usize> = (0..live.len()).collect();
     for _ in 0..opts.rounds.max(1) {
@@ -40,6 +42,9 @@ pub(super) fn generate(
             let found = kept.or_else(|| {
                 let mut best: Option<(usize, Pose, Footprint)> = None;
                 for _ in 0..opts.samples_per_buffer {
+                    if budget.expired() {
+                        break;
+                    }
                     let p = sample_pose(scene, b, rng);
                     let f = scene.footprint(b.object, p);
                     if !is_free(scene, &f, &b.avoid, &placed) {
