@@ -24,7 +24,7 @@ fn generated_files_load_back_valid_with_the_density_asked_for() {
         ("polygons:n=20:density=0.4:shapes=L+T+U", 20, 0.4),
         ("mixed:n=40:density=0.4", 40, 0.4),
         ("dense-small:n=5", 5, 0.5),
-        ("lattice:n=15", 15, 0.5),
+        ("lattice:n=15", 15, 0.4),
     ] {
         let path = scratch("one.json");
         let o = trlb(&["generate", spec, "--seed", "4", "-o", path.to_str().unwrap()]);

@@ -21,7 +21,7 @@
 //!
 //! Families: `discs` (alias `disks`), `rectangles` (alias `cuboids`), `ellipses`, `polygons`,
 //! `mixed`, `dense-small`, `lattice`. Keys: `n` (required), `density` (default 0.4; 0.5 for
-//! dense-small and lattice), `seed` (0), `sizes=equal|mixed` (equal; mixed for `mixed`),
+//! dense-small), `seed` (0), `sizes=equal|mixed` (equal; mixed for `mixed`),
 //! `aspect=A|mixed` (short over long side of rectangles and ellipses, in (0, 1]; default
 //! mixed, i.e. uniform in [0.25, 1]), `shapes=L+T+U` (polygon library subset; default all, see
 //! [`library_names`]), `gap=G` (lattice gap in radii, default 0.01), `width=W`, `height=H`
@@ -60,7 +60,9 @@ pub enum Family {
     /// The paper's "dense-small": a few (5 to 8) equal discs, density 0.5 by default.
     DenseSmall,
     /// The paper's lattice instances: equal discs on a square grid whose neighbours are
-    /// `gap` radii apart, start and goal two random assignments of objects to grid cells.
+    /// `gap` radii apart (at least one cell empty), start and goal two random assignments of
+    /// objects to grid cells. Default density 0.4: at 0.5 a grid with an empty cell is wider
+    /// than a square workspace for some n (e.g. 9).
     Lattice,
 }
 
@@ -99,7 +101,7 @@ impl Family {
 
     fn default_density(&self) -> f64 {
         match self {
-            Family::DenseSmall | Family::Lattice => 0.5,
+            Family::DenseSmall => 0.5,
             _ => 0.4,
         }
     }
@@ -490,15 +492,17 @@ fn object_shapes(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Vec<Shape> {
 
 type Arrangements = (Vec<Shape>, Vec<Pose>, Vec<Pose>);
 
-/// Lattice: the smallest square-ish grid with at least n cells (columns = ceil(sqrt n)),
+/// Lattice: the smallest square-ish grid with at least n + 1 cells (columns = ceil(sqrt(n + 1))),
 /// centred in the workspace, neighbours `gap` radii apart; start and goal each put the objects
-/// on n cells drawn at random.
+/// on n cells drawn at random. At least one cell stays empty: a full grid can leave no room for
+/// any buffer at all (e.g. 9 discs on 3 x 3 at density 0.5), which makes most instances
+/// unsolvable rather than hard.
 fn lattice(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Result<Arrangements, String> {
     let n = spec.n;
     let ws = spec.workspace;
     let r = (spec.density * ws.area() / (n as f64 * std::f64::consts::PI)).sqrt();
-    let cols = (n as f64).sqrt().ceil() as usize;
-    let rows = n.div_ceil(cols);
+    let cols = ((n + 1) as f64).sqrt().ceil() as usize;
+    let rows = (n + 1).div_ceil(cols);
     let pitch = (2.0 + spec.gap) * r;
     let (gw, gh) = (
         (cols - 1) as f64 * pitch + 2.0 * r,

@@ -61,6 +61,9 @@ fn dense_small_and_lattice_families() {
         let inst = gen_ok(&format!("dense-small:n={n}:seed=0"));
         assert!((inst.density() - 0.5).abs() < 1e-9);
     }
+    for n in [3, 6, 9, 12, 20, 35] {
+        gen_ok(&format!("lattice:n={n}:seed=0"));
+    }
     let inst = gen_ok("lattice:n=15:seed=1");
     let r = match inst.objects()[0].shape {
         Shape::Disc { radius } => radius,
