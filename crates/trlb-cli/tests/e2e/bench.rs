@@ -199,7 +199,9 @@ fn trlb_pair_folders_make_pairs_and_summary_only_mode_reads_the_file() {
     assert!(o.status.success());
     let table = String::from_utf8_lossy(&o.stdout).into_owned();
     let solved = recs.iter().filter(|r| r["status"] == "solved").count();
-    assert_eq!(row(&table, "discs", 10, "RBM-SP-BST")[4], format!("{solved}/3"));
+    // No --planners: the default planner.
+    let default = trlb::PlannerConfig::default().name();
+    assert_eq!(row(&table, "discs", 10, &default)[4], format!("{solved}/3"));
 }
 
 #[test]
