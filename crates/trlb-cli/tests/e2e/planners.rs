@@ -207,3 +207,21 @@ fn optimisation_finds_a_buffer_in_a_tight_gap() {
         "sampling found the pocket: the test no longer shows what OPT adds"
     );
 }
+
+/// Dense mixed shapes (ellipses, rectangles) make buffer generation expensive: the limit
+/// must hold there too, for every buffer method and with PP.
+#[test]
+fn time_limits_hold_on_dense_mixed_shapes() {
+    let path = benchmarks().join("hetetoro/instances/random_general/Density=0.60/numObjs=60/7_60_0.60.json");
+    let inst = trlb_io::load_instance(path.to_str().unwrap(), None).unwrap_or_else(|e| panic!("{e}"));
+    for name in ["RBM-OPT-BST-PP", "RBM-OPT-OS", "RBM-SP-BST-FB", "TBM-SP-ST"] {
+        let t = Instant::now();
+        let out = run(&inst, name, 0, 0.4);
+        let took = t.elapsed();
+        assert!(
+            took < Duration::from_secs_f64(0.4 + 0.6),
+            "{name} took {took:?} ({:?})",
+            out.status
+        );
+    }
+}
