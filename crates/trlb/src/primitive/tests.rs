@@ -284,7 +284,6 @@ pub(crate) fn disc_graph(n: usize, density: f64, seed: u64) -> Digraph {
     g
 }
 
-
 #[test]
 fn variety_over_seeds() {
     let cycle = Digraph::from_edges(6, &(0..6).map(|i| (i, (i + 1) % 6)).collect::<Vec<_>>());
@@ -321,4 +320,3 @@ fn large_components() {
         assert_eq!(check_primitive_plan(&g, &p.actions), Ok(()));
     }
 }
-
