@@ -48,7 +48,7 @@ run() {
     buffers) bench buffers RBM-SP-OS,RBM-OPT-OS $(small) ;;
     highlevel) bench highlevel RBM-SP-OS,RBM-SP-ST,RBM-SP-BST,RBM-SP-OS-PP $(small) ;;
     pp60) bench pp60 RBM-SP-BST,RBM-SP-BST-PP $(cells disks 0.5 10 20 40 60) ;;
-    dense-small) bench dense-small RBM-SP-ST,RBM-SP-BST $(cells disks 0.5 5 6 7 8) ;;
+    dense-small) bench dense-small RBM-SP-ST,RBM-SP-BST,RBM-SP-BST-FB $(cells disks 0.5 5 6 7 8) ;;
     large) bench large RBM-SP-BST $(cells disks 0.3 20 40 60 80 100 150 200) ;;
     lattice) INSTANCES=5 bench lattice RBM-SP-ST,RBM-SP-BST "lattice:n=3,6,9,12,15,20,25,30,35" ;;
     cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
