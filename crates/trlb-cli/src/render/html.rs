@@ -2,7 +2,7 @@
 //! the plan embedded as JSON. It needs no network and no server (it opens from `file://`).
 //!
 //! The page's state is in the DOM for people and tests: `#current-action` (the text of
-//! [`super::action_label`] for the current step), `#step-label`, the slider `#slider`,
+//! [`trlb_render::action_label`] for the current step), `#step-label`, the slider `#slider`,
 //! `body[data-step]` and `body[data-playing]`, and `#errors` (every script error caught).
 //! Opened with `#selftest` in the address it plays, pauses and steps by itself and writes
 //! what it saw as JSON into `#test-log`.
@@ -10,8 +10,7 @@
 use serde_json::{Value, json};
 use trlb::{Action, Instance, Shape};
 
-use super::action_label;
-use super::svg::Look;
+use trlb_render::{Look, action_label};
 
 const TEMPLATE: &str = include_str!("player.html");
 const SCRIPT: &str = include_str!("player.js");

@@ -15,14 +15,13 @@
 //! Invariant: this module only draws. It never plans and never changes a plan; a plan that
 //! the validator rejects is still drawn (with a warning), since seeing it helps debugging.
 
-mod digits;
 mod html;
 mod raster;
-mod svg;
 
 use std::path::{Path, PathBuf};
 
-use trlb::{Action, ActionKind, Budget, Instance, Pose};
+use trlb::{Action, Budget, Instance};
+use trlb_render::{self as svg, DEFAULT_PANEL_WIDTH, DEFAULT_WIDTH, MAX_PANELS, grid_steps};
 
 pub use html::player_html;
 
@@ -118,14 +117,8 @@ impl Format {
     }
 }
 
-/// Default width of a picture in pixels.
-const DEFAULT_WIDTH: u32 = 800;
-/// Default width of one panel of a grid of steps.
-const DEFAULT_PANEL_WIDTH: u32 = 300;
 /// Default width of a GIF frame: modest, so files and encoding times stay small.
 const DEFAULT_GIF_WIDTH: u32 = 480;
-/// Grids show at most this many panels; longer plans are sampled evenly (first and last kept).
-const MAX_PANELS: usize = 36;
 
 /// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
 pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
@@ -272,24 +265,13 @@ fn picture_svg(
     let steps = grid_steps(n, MAX_PANELS);
     let columns = args
         .columns
-        .unwrap_or_else(|| (steps.len() as f64).sqrt().ceil() as usize)
+        .unwrap_or_else(|| trlb_render::default_columns(steps.len()))
         .min(steps.len());
     let width = args.width.unwrap_or(DEFAULT_PANEL_WIDTH * columns as u32);
     Ok(Picture {
         svg: svg::grid_svg(inst, &plan.actions, &steps, columns, width, labels),
         what: format!("grid of {} steps of {n}", steps.len()),
     })
-}
-
-/// The steps shown in a grid: all of `0..=n` when they fit in `max` panels, else `max`
-/// evenly spaced ones including 0 and n.
-fn grid_steps(n: usize, max: usize) -> Vec<usize> {
-    if n < max {
-        return (0..=n).collect();
-    }
-    let mut steps: Vec<usize> = (0..max).map(|i| (i * n + (max - 1) / 2) / (max - 1)).collect();
-    steps.dedup();
-    steps
 }
 
 fn html_title(inst: &Instance, arg: &str) -> String {
@@ -307,76 +289,9 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
         .map_err(|e| RenderError::bad_input(format!("{}: cannot write: {e}", path.display())))
 }
 
-/// The arrangement during a plan: every object's pose and whether it sits at a buffer.
-#[derive(Debug, Clone)]
-pub(crate) struct State {
-    /// Pose of every object (by index).
-    pub poses: Vec<Pose>,
-    /// True for objects whose last placement was a buffer.
-    pub at_buffer: Vec<bool>,
-}
-
-impl State {
-    /// The start arrangement.
-    pub fn start(inst: &Instance) -> State {
-        State {
-            poses: inst.objects().iter().map(|o| o.start).collect(),
-            at_buffer: vec![false; inst.len()],
-        }
-    }
-
-    /// The arrangement after the first `k` actions.
-    pub fn after(inst: &Instance, actions: &[Action], k: usize) -> State {
-        let mut s = State::start(inst);
-        for a in &actions[..k] {
-            s.apply(a);
-        }
-        s
-    }
-
-    /// Executes one action.
-    pub fn apply(&mut self, a: &Action) {
-        self.poses[a.object] = a.to;
-        self.at_buffer[a.object] = a.kind == ActionKind::Buffer;
-    }
-
-    /// True when object `i` is at its goal pose (within the workspace tolerance).
-    pub fn at_goal(&self, inst: &Instance, i: usize) -> bool {
-        self.poses[i].approx_eq(&inst.objects()[i].goal, inst.workspace().tolerance())
-    }
-}
-
-/// What action `k` (1-based) does, in words: `Action 3/8: object 4 to buffer at (1.5, 2, 0)`.
-/// Shared by the SVG captions and the HTML player, so both say the same.
-pub(crate) fn action_label(inst: &Instance, actions: &[Action], k: usize) -> String {
-    if k == 0 {
-        return format!("Start arrangement: no action yet ({} in the plan)", actions.len());
-    }
-    let a = &actions[k - 1];
-    format!(
-        "Action {k}/{}: object {} to {} at ({}, {}, {})",
-        actions.len(),
-        inst.objects()[a.object].id,
-        a.kind.as_str(),
-        svg::num(a.to.x),
-        svg::num(a.to.y),
-        svg::num(a.to.theta)
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn grid_steps_keep_first_and_last() {
-        assert_eq!(grid_steps(3, 36), vec![0, 1, 2, 3]);
-        let s = grid_steps(100, 36);
-        assert_eq!(s.len(), 36);
-        assert_eq!((s[0], s[35]), (0, 100));
-        assert!(s.windows(2).all(|w| w[0] < w[1]));
-        assert_eq!(grid_steps(35, 36).len(), 36);
-    }
 
     #[test]
     fn formats_by_extension() {

@@ -1,12 +1,11 @@
-//! PNG and animated GIF: the SVG of [`super::svg`] rasterised with resvg.
+//! PNG and animated GIF: the SVG of [`trlb_render`] rasterised with resvg.
 
 use std::f64::consts::PI;
 
 use resvg::{tiny_skia, usvg};
 use trlb::{Action, Instance, Pose};
 
-use super::State;
-use super::svg::{self, Look, Moving};
+use trlb_render::{self as svg, Look, Moving, State};
 
 /// Rasterises an SVG document at its own size (opaque: every document paints a background).
 fn rasterise(svg_text: &str) -> Result<tiny_skia::Pixmap, String> {

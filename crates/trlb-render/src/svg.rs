@@ -10,11 +10,12 @@ use std::fmt::Write;
 
 use trlb::{Action, ActionKind, Instance, Pose, Shape};
 
-use super::{State, action_label, digits};
+use crate::digits;
+use crate::state::{State, action_label};
 
 /// How ids and captions are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Labels {
+pub enum Labels {
     /// SVG `<text>` (for .svg files, read by browsers with fonts).
     Text,
     /// Stroked digit paths (for rasterising without fonts); captions keep only numbers.
@@ -22,7 +23,7 @@ pub(crate) enum Labels {
 }
 
 /// A number with at most 3 decimals and no trailing zeros; never `-0`.
-pub(crate) fn num(v: f64) -> String {
+pub fn num(v: f64) -> String {
     let s = format!("{v:.3}");
     let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.')
@@ -40,7 +41,7 @@ fn xml_escape(s: &str) -> String {
 }
 
 /// Per-object drawing facts, computed once per instance.
-pub(crate) struct Look {
+pub struct Look {
     /// Fill colour of each object, `#rrggbb`.
     pub fill: Vec<String>,
     /// Darker outline colour of each object.
@@ -216,7 +217,7 @@ struct Board<'a> {
 }
 
 /// An object in the air during an animation frame.
-pub(crate) struct Moving {
+pub struct Moving {
     /// Object index.
     pub object: usize,
     /// Its pose now.
@@ -578,7 +579,7 @@ fn title(inst: &Instance) -> String {
 
 /// The instance: start footprints filled, goal footprints dashed in the same colour, ids,
 /// and `edges` (dependency-graph edges by id) as arrows.
-pub(crate) fn instance_svg(inst: &Instance, edges: &[(u64, u64)], width: u32, labels: Labels) -> String {
+pub fn instance_svg(inst: &Instance, edges: &[(u64, u64)], width: u32, labels: Labels) -> String {
     let look = Look::new(inst);
     let board = Board::new(inst, &look, labels, width as f64, 0.0, 0.0);
     let mut out = String::new();
@@ -604,13 +605,7 @@ fn previous_move(inst: &Instance, actions: &[Action], k: usize) -> Option<(usize
 }
 
 /// The arrangement after the first `k` actions of the plan, with a caption naming action k.
-pub(crate) fn snapshot_svg(
-    inst: &Instance,
-    actions: &[Action],
-    k: usize,
-    width: u32,
-    labels: Labels,
-) -> String {
+pub fn snapshot_svg(inst: &Instance, actions: &[Action], k: usize, width: u32, labels: Labels) -> String {
     let look = Look::new(inst);
     let w = width as f64;
     let ch = caption_height(w);
@@ -638,7 +633,7 @@ pub(crate) fn snapshot_svg(
 
 /// A grid of the arrangements after each of `steps`, `columns` panels a row, `width` pixels
 /// in all.
-pub(crate) fn grid_svg(
+pub fn grid_svg(
     inst: &Instance,
     actions: &[Action],
     steps: &[usize],
@@ -694,7 +689,7 @@ pub(crate) fn grid_svg(
 }
 
 /// One animation frame: the arrangement `state` after `done` actions, with `moving` in the air.
-pub(crate) fn frame_svg(
+pub fn frame_svg(
     inst: &Instance,
     look: &Look,
     state: &State,

@@ -1,0 +1,144 @@
+"""Type stubs of the trlb package (the compiled module trlb._trlb)."""
+
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+DEFAULT_PLANNER: str
+"""The planner used when none is named (paper notation, e.g. ``RBM-SP-BST-FB``)."""
+
+ShapeLike = Union[float, Mapping[str, Any]]
+"""A disc radius, or a dict of the instance format: ``{"kind": "disc", "radius": r}``,
+``{"kind": "rectangle" | "ellipse", "length": l, "width": w}``,
+``{"kind": "polygon", "points": [[x, y], ...]}``."""
+
+Action = Tuple[int, float, float, float, str]
+"""``(object id, x, y, theta, kind)``, kind ``"goal"`` or ``"buffer"``."""
+
+PlanLike = Union["SolveResult", str, Sequence[Sequence[Any]], npt.ArrayLike]
+"""A SolveResult, a ``trlb-plan/1`` JSON text, a sequence of ``(object id, x, y, theta[, kind])``
+or a ``(k, 5)`` array as ``SolveResult.actions_array``."""
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+class InvalidPlanError(ValueError):
+    """A plan that collides, leaves the workspace or does not reach the goal; the message
+    names the first bad action and object."""
+
+class Instance:
+    """A validated instance: a workspace and objects with a start and a goal pose each."""
+
+    @staticmethod
+    def from_json(text: str) -> "Instance":
+        """Reads a ``trlb-instance/1`` JSON text; ValueError names the object and reason."""
+    @staticmethod
+    def from_file(path: PathLike, goal: Optional[PathLike] = None, *, shapes: Optional[PathLike] = None) -> "Instance":
+        """Loads a ``trlb-instance/1`` file, a heteTORO file (named shapes from ``shapes``,
+        default ``<root>/shapes``), or a TRLB pair: ``"START.json+GOAL.json"`` or
+        ``from_file(start, goal)``."""
+    @staticmethod
+    def from_arrays(
+        workspace: Union[Tuple[float, float], Mapping[str, float]],
+        shapes: Union[ShapeLike, Sequence[ShapeLike]],
+        start: npt.ArrayLike,
+        goal: npt.ArrayLike,
+        *,
+        ids: Optional[Sequence[int]] = None,
+        name: Optional[str] = None,
+    ) -> "Instance":
+        """Builds an instance from ``(n, 3)`` pose arrays ``[x, y, theta]`` (radians), one
+        shape for all objects or one per object, and ``(width, height)``."""
+    def to_json(self) -> str:
+        """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
+    @property
+    def name(self) -> Optional[str]: ...
+    @property
+    def workspace(self) -> Tuple[float, float]:
+        """``(width, height)``."""
+    @property
+    def ids(self) -> List[int]: ...
+    @property
+    def shapes(self) -> List[Dict[str, Any]]:
+        """Shapes as dicts of the file format."""
+    @property
+    def start(self) -> npt.NDArray[np.float64]:
+        """``(n, 3)`` start poses (a copy)."""
+    @property
+    def goal(self) -> npt.NDArray[np.float64]:
+        """``(n, 3)`` goal poses (a copy)."""
+    @property
+    def density(self) -> float:
+        """Total footprint area over workspace area."""
+    def __len__(self) -> int: ...
+    def _repr_svg_(self) -> str: ...
+
+class SolveResult:
+    """The outcome of ``solve``: a status and, when solved, a validated plan."""
+
+    @property
+    def status(self) -> str:
+        """``solved``, ``time_limit``, ``expansion_limit``, ``node_limit`` or ``attempts_exhausted``."""
+    @property
+    def solved(self) -> bool: ...
+    @property
+    def message(self) -> str:
+        """The status in a sentence."""
+    @property
+    def actions(self) -> List[Action]:
+        """``(object id, x, y, theta, kind)`` tuples; empty when not solved."""
+    @property
+    def actions_array(self) -> npt.NDArray[np.float64]:
+        """``(k, 5)``: object id, x, y, theta, 1.0 for a buffer placement (0.0 for goal)."""
+    @property
+    def stats(self) -> Dict[str, Any]:
+        """planner, seed, time_s, actions, buffers, collision_checks, lower_bound,
+        lower_bound_exact, running_buffer, tree_nodes, expansions."""
+    @property
+    def instance(self) -> Instance: ...
+    def to_json(self) -> str:
+        """The plan as ``trlb-plan/1`` JSON; ValueError when there is no plan."""
+    def __len__(self) -> int: ...
+    def _repr_svg_(self) -> str: ...
+
+def solve(instance: Instance, planner: str = ..., seed: int = 0, time_limit: float = 10.0) -> SolveResult:
+    """Plans (GIL released). ``planner`` in paper notation (default ``DEFAULT_PLANNER``),
+    ``time_limit`` in seconds. A limit reached is a status, not an exception."""
+
+def check(instance: Instance, plan: PlanLike) -> Dict[str, Any]:
+    """Replays the plan; returns actions, buffers, running_buffer, moved_more_than_once, or
+    raises InvalidPlanError naming the first bad action and object."""
+
+def inspect(instance: Instance, time_limit: float = 2.0) -> Dict[str, Any]:
+    """objects, moving, edges, components, scc_sizes, monotone, lower_bound,
+    lower_bound_exact, density, collision_checks (as ``trlb inspect --json``)."""
+
+def generate(
+    spec: Optional[str] = None,
+    *,
+    family: str = ...,
+    n: int = ...,
+    density: float = ...,
+    seed: int = ...,
+    sizes: str = ...,
+    aspect: Union[float, str] = ...,
+    shapes: Union[str, Sequence[str]] = ...,
+    gap: float = ...,
+    width: float = ...,
+    height: float = ...,
+) -> Instance:
+    """A seeded random instance from a spec string (``"discs:n=20:density=0.5:seed=3"``) or
+    keywords (``family="discs", n=20, density=0.5, seed=3``)."""
+
+def render_svg(
+    instance: Instance,
+    plan: Optional[PlanLike] = None,
+    step: Optional[int] = None,
+    *,
+    width: Optional[int] = None,
+    arrows: bool = False,
+) -> str:
+    """SVG: the instance, the arrangement after ``step`` actions of ``plan``, or a grid of
+    the plan's steps."""

@@ -1,0 +1,353 @@
+//! `trlb.Instance`: a validated instance, built from JSON, files or NumPy arrays.
+
+use std::sync::Arc;
+
+use numpy::{AllowTypeChange, PyArray2, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use trlb::{ObjectSpec, Pose, Shape, Workspace};
+
+use crate::{bad_input, render_default};
+
+/// A validated tabletop-rearrangement instance: a workspace and objects with a start and a
+/// goal pose each. An `Instance` that exists is valid (inside the workspace, no overlaps in
+/// start or goal). Build one with `from_json`, `from_file`, `from_arrays` or `trlb.generate`.
+#[pyclass(frozen, module = "trlb", name = "Instance")]
+pub struct PyInstance {
+    /// The library's instance, shared with results built from it.
+    pub inner: Arc<trlb::Instance>,
+}
+
+impl PyInstance {
+    /// Wraps a library instance.
+    pub fn new(inst: trlb::Instance) -> PyInstance {
+        PyInstance {
+            inner: Arc::new(inst),
+        }
+    }
+}
+
+/// `(n, 3)` float64 array of poses.
+pub fn poses_array<'py>(
+    py: Python<'py>,
+    poses: impl Iterator<Item = Pose>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat: Vec<f64> = poses.flat_map(|p| [p.x, p.y, p.theta]).collect();
+    let n = flat.len() / 3;
+    numpy::PyArray1::from_vec(py, flat).reshape([n, 3])
+}
+
+/// A shape as the dict of the instance format: `{"kind": "disc", "radius": r}`, ...
+pub fn shape_dict<'py>(py: Python<'py>, shape: &Shape) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("kind", shape.kind())?;
+    match shape {
+        Shape::Disc { radius } => d.set_item("radius", radius)?,
+        Shape::Rectangle { length, width } | Shape::Ellipse { length, width } => {
+            d.set_item("length", length)?;
+            d.set_item("width", width)?;
+        }
+        Shape::Polygon { points } => {
+            d.set_item("points", points.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>())?
+        }
+    }
+    Ok(d)
+}
+
+/// A shape from Python: a number (a disc's radius) or a dict in the file format.
+fn parse_shape(v: &Bound<'_, PyAny>) -> Result<Shape, String> {
+    if let Ok(radius) = v.extract::<f64>() {
+        return Ok(Shape::Disc { radius });
+    }
+    let d = v.cast::<PyDict>().map_err(|_| {
+        format!(
+            "expected a dict with \"kind\" or a disc radius, got {}",
+            type_name(v)
+        )
+    })?;
+    let number = |key: &str| -> Result<f64, String> {
+        let x = d
+            .get_item(key)
+            .map_err(|e| e.to_string())?
+            .ok_or_else(|| format!("missing field {key:?}"))?;
+        x.extract::<f64>()
+            .map_err(|_| format!("{key:?} must be a number, got {}", type_name(&x)))
+    };
+    let kind = d
+        .get_item("kind")
+        .map_err(|e| e.to_string())?
+        .ok_or("missing field \"kind\"")?;
+    let kind: String = kind
+        .extract()
+        .map_err(|_| format!("\"kind\" must be a string, got {}", type_name(&kind)))?;
+    Ok(match kind.as_str() {
+        "disc" => Shape::Disc {
+            radius: number("radius")?,
+        },
+        "rectangle" => Shape::Rectangle {
+            length: number("length")?,
+            width: number("width")?,
+        },
+        "ellipse" => Shape::Ellipse {
+            length: number("length")?,
+            width: number("width")?,
+        },
+        "polygon" => {
+            let pts = d
+                .get_item("points")
+                .map_err(|e| e.to_string())?
+                .ok_or("missing field \"points\"")?;
+            let points: Vec<[f64; 2]> = pts
+                .extract()
+                .map_err(|_| "\"points\" must be a sequence of [x, y] pairs of numbers".to_string())?;
+            if points.len() < 3 {
+                return Err(format!(
+                    "\"points\" must have at least 3 vertices, got {}",
+                    points.len()
+                ));
+            }
+            Shape::Polygon { points }
+        }
+        other => {
+            return Err(format!(
+                "unknown shape kind {other:?} (expected \"disc\", \"rectangle\", \"ellipse\" or \"polygon\")"
+            ));
+        }
+    })
+}
+
+/// The Python type name of `v`, for messages.
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "an object".to_string())
+}
+
+/// Poses from an array-like of shape `(n, 3)`; `what` names the argument in errors.
+fn parse_poses(v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Pose>> {
+    let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = v.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{what} must be an (n, 3) array of poses [x, y, theta] of numbers, got {}",
+            type_name(v)
+        ))
+    })?;
+    let shape = arr.shape().to_vec();
+    if shape.len() != 2 || shape[1] != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{what} must be an (n, 3) array of poses [x, y, theta], got shape {shape:?}"
+        )));
+    }
+    let view = arr.as_array();
+    Ok(view.outer_iter().map(|r| Pose::new(r[0], r[1], r[2])).collect())
+}
+
+/// The workspace from `(width, height)` or `{"width": w, "height": h}`.
+fn parse_workspace(v: &Bound<'_, PyAny>) -> PyResult<Workspace> {
+    if let Ok(d) = v.cast::<PyDict>() {
+        let get = |k: &str| -> PyResult<f64> {
+            d.get_item(k)?
+                .ok_or_else(|| PyValueError::new_err(format!("workspace: missing field {k:?}")))?
+                .extract::<f64>()
+                .map_err(|_| PyValueError::new_err(format!("workspace: {k:?} must be a number")))
+        };
+        return Ok(Workspace {
+            width: get("width")?,
+            height: get("height")?,
+        });
+    }
+    let (width, height): (f64, f64) = v.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "workspace must be (width, height) or {{\"width\": w, \"height\": h}}, got {}",
+            type_name(v)
+        ))
+    })?;
+    Ok(Workspace { width, height })
+}
+
+#[pymethods]
+impl PyInstance {
+    /// Reads a `trlb-instance/1` JSON text. Raises ValueError naming the object and reason.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<PyInstance> {
+        trlb_io::instance_from_json(text)
+            .map(PyInstance::new)
+            .map_err(bad_input)
+    }
+
+    /// Loads an instance file: a `trlb-instance/1` file, a heteTORO instance file (its named
+    /// shapes from `shapes`, by default `<root>/shapes` beside `instances/`), or a TRLB pair
+    /// given as `"START.json+GOAL.json"` or as `from_file(start, goal)`.
+    #[staticmethod]
+    #[pyo3(signature = (path, goal = None, *, shapes = None))]
+    fn from_file(
+        path: std::path::PathBuf,
+        goal: Option<std::path::PathBuf>,
+        shapes: Option<std::path::PathBuf>,
+    ) -> PyResult<PyInstance> {
+        let utf8 = |p: &std::path::Path| {
+            p.to_str()
+                .map(str::to_string)
+                .ok_or_else(|| PyValueError::new_err(format!("{}: path is not valid UTF-8", p.display())))
+        };
+        let arg = match goal {
+            Some(g) => format!("{}+{}", utf8(&path)?, utf8(&g)?),
+            None => utf8(&path)?,
+        };
+        trlb_io::load_instance(&arg, shapes.as_deref())
+            .map(PyInstance::new)
+            .map_err(bad_input)
+    }
+
+    /// Builds an instance from arrays.
+    ///
+    /// - `workspace`: `(width, height)` (or a dict with those keys);
+    /// - `shapes`: one shape for all objects or a sequence of n shapes; a shape is a disc
+    ///   radius (a number) or a dict of the file format, e.g. `{"kind": "rectangle",
+    ///   "length": 0.2, "width": 0.1}`, `{"kind": "polygon", "points": [[0, 0], ...]}`;
+    /// - `start`, `goal`: `(n, 3)` array-likes of poses `[x, y, theta]` (theta in radians);
+    /// - `ids`: object ids (default `0..n`); `name`: optional.
+    ///
+    /// Raises ValueError naming the object and reason (overlap, outside the workspace, ...).
+    #[staticmethod]
+    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None))]
+    fn from_arrays(
+        workspace: &Bound<'_, PyAny>,
+        shapes: &Bound<'_, PyAny>,
+        start: &Bound<'_, PyAny>,
+        goal: &Bound<'_, PyAny>,
+        ids: Option<Vec<u64>>,
+        name: Option<String>,
+    ) -> PyResult<PyInstance> {
+        let workspace = parse_workspace(workspace)?;
+        let start = parse_poses(start, "start")?;
+        let goal = parse_poses(goal, "goal")?;
+        let n = start.len();
+        if goal.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "start has {n} poses but goal has {}",
+                goal.len()
+            )));
+        }
+        let ids = ids.unwrap_or_else(|| (0..n as u64).collect());
+        if ids.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "ids has {} entries for {n} objects",
+                ids.len()
+            )));
+        }
+        // One shape for all (a number or a dict), or one per object.
+        let single = shapes.extract::<f64>().is_ok() || shapes.cast::<PyDict>().is_ok();
+        let shape_of: Vec<Bound<'_, PyAny>> = if single {
+            vec![shapes.clone(); n]
+        } else {
+            let list: Vec<Bound<'_, PyAny>> = shapes.extract().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "shapes must be a shape or a sequence of {n} shapes, got {}",
+                    type_name(shapes)
+                ))
+            })?;
+            if list.len() != n {
+                return Err(PyValueError::new_err(format!(
+                    "shapes has {} entries for {n} objects",
+                    list.len()
+                )));
+            }
+            list
+        };
+        let mut objects = Vec::with_capacity(n);
+        for (k, (s, (start, goal))) in shape_of.iter().zip(start.into_iter().zip(goal)).enumerate() {
+            let id = ids[k];
+            let shape = parse_shape(s)
+                .map_err(|m| PyValueError::new_err(format!("object {k} (id {id}): shape: {m}")))?;
+            objects.push(ObjectSpec {
+                id,
+                shape,
+                start,
+                goal,
+            });
+        }
+        trlb::Instance::new(name, workspace, objects)
+            .map(PyInstance::new)
+            .map_err(|source| bad_input(trlb_io::IoError::Instance { file: None, source }))
+    }
+
+    /// The instance as `trlb-instance/1` JSON (exact: reading it back gives the same instance).
+    fn to_json(&self) -> String {
+        trlb_io::instance_to_json(&self.inner)
+    }
+
+    /// Optional name.
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.inner.name().map(str::to_string)
+    }
+
+    /// `(width, height)` of the workspace.
+    #[getter]
+    fn workspace(&self) -> (f64, f64) {
+        let w = self.inner.workspace();
+        (w.width, w.height)
+    }
+
+    /// Object ids, in object order.
+    #[getter]
+    fn ids(&self) -> Vec<u64> {
+        self.inner.objects().iter().map(|o| o.id).collect()
+    }
+
+    /// Object shapes as dicts of the file format, in object order.
+    #[getter]
+    fn shapes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let dicts = self
+            .inner
+            .objects()
+            .iter()
+            .map(|o| shape_dict(py, &o.shape))
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, dicts)
+    }
+
+    /// Start poses, an `(n, 3)` float64 array of `[x, y, theta]` (a copy).
+    #[getter]
+    fn start<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        poses_array(py, self.inner.objects().iter().map(|o| o.start))
+    }
+
+    /// Goal poses, an `(n, 3)` float64 array of `[x, y, theta]` (a copy).
+    #[getter]
+    fn goal<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        poses_array(py, self.inner.objects().iter().map(|o| o.goal))
+    }
+
+    /// Total footprint area over workspace area.
+    #[getter]
+    fn density(&self) -> f64 {
+        self.inner.density()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let w = self.inner.workspace();
+        let name = match self.inner.name() {
+            Some(n) => format!("'{}'", n.replace('\\', "\\\\").replace('\'', "\\'")),
+            None => "None".to_string(),
+        };
+        format!(
+            "Instance(name={name}, objects={}, workspace={} x {}, density={:.3})",
+            self.inner.len(),
+            w.width,
+            w.height,
+            self.inner.density()
+        )
+    }
+
+    /// SVG of the instance for Jupyter: starts filled, goals dashed.
+    fn _repr_svg_(&self) -> String {
+        render_default(&self.inner, None)
+    }
+}

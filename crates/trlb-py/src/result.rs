@@ -1,0 +1,154 @@
+//! `trlb.SolveResult`: the outcome of `trlb.solve`.
+
+use std::sync::Arc;
+
+use numpy::{PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use trlb::{ActionKind, Outcome, Stats};
+
+use crate::instance::PyInstance;
+use crate::render_default;
+
+/// The outcome of `trlb.solve`: a status and, when solved, a plan that has passed the
+/// independent validator.
+#[pyclass(frozen, module = "trlb", name = "SolveResult")]
+pub struct PySolveResult {
+    /// The instance planned for.
+    pub instance: Arc<trlb::Instance>,
+    /// The library's outcome.
+    pub outcome: Outcome,
+}
+
+/// The statistics as a dict, with the keys of plan files' `stats`.
+pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("planner", &s.planner)?;
+    d.set_item("seed", s.seed)?;
+    d.set_item("time_s", s.time_s)?;
+    d.set_item("actions", s.actions)?;
+    d.set_item("buffers", s.buffers)?;
+    d.set_item("collision_checks", s.collision_checks)?;
+    d.set_item("lower_bound", s.lower_bound)?;
+    d.set_item("lower_bound_exact", s.lower_bound_exact)?;
+    d.set_item("running_buffer", s.running_buffer)?;
+    d.set_item("tree_nodes", s.tree_nodes)?;
+    d.set_item("expansions", s.expansions)?;
+    Ok(d)
+}
+
+impl PySolveResult {
+    fn actions_slice(&self) -> &[trlb::Action] {
+        self.outcome.plan.as_ref().map_or(&[], |p| &p.actions[..])
+    }
+}
+
+#[pymethods]
+impl PySolveResult {
+    /// `"solved"`, `"time_limit"`, `"expansion_limit"`, `"node_limit"` or `"attempts_exhausted"`.
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.outcome.status.as_str()
+    }
+
+    /// True when a plan was found.
+    #[getter]
+    fn solved(&self) -> bool {
+        self.outcome.plan.is_some()
+    }
+
+    /// The status in a sentence.
+    #[getter]
+    fn message(&self) -> String {
+        self.outcome.status.describe().to_string()
+    }
+
+    /// The plan's actions as `(object id, x, y, theta, kind)` tuples, kind `"goal"` or
+    /// `"buffer"`; empty when not solved.
+    #[getter]
+    fn actions(&self) -> Vec<(u64, f64, f64, f64, &'static str)> {
+        self.actions_slice()
+            .iter()
+            .map(|a| {
+                (
+                    self.instance.objects()[a.object].id,
+                    a.to.x,
+                    a.to.y,
+                    a.to.theta,
+                    a.kind.as_str(),
+                )
+            })
+            .collect()
+    }
+
+    /// The actions as a `(k, 5)` float64 array: columns object id, x, y, theta, and 1.0 for
+    /// a buffer placement (0.0 for a goal placement). A new array each call.
+    #[getter]
+    fn actions_array<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let acts = self.actions_slice();
+        let flat: Vec<f64> = acts
+            .iter()
+            .flat_map(|a| {
+                [
+                    self.instance.objects()[a.object].id as f64,
+                    a.to.x,
+                    a.to.y,
+                    a.to.theta,
+                    if a.kind == ActionKind::Buffer { 1.0 } else { 0.0 },
+                ]
+            })
+            .collect();
+        numpy::PyArray1::from_vec(py, flat).reshape([acts.len(), 5])
+    }
+
+    /// What planning measured: planner, seed, time_s, actions, buffers, collision_checks,
+    /// lower_bound, lower_bound_exact, running_buffer, tree_nodes, expansions.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        stats_dict(py, &self.outcome.stats)
+    }
+
+    /// The instance planned for.
+    #[getter]
+    fn instance(&self) -> PyInstance {
+        PyInstance {
+            inner: Arc::clone(&self.instance),
+        }
+    }
+
+    /// The plan as `trlb-plan/1` JSON (the CLI's `solve -o` format). Raises ValueError when
+    /// there is no plan.
+    fn to_json(&self) -> PyResult<String> {
+        match &self.outcome.plan {
+            Some(p) => Ok(trlb_io::plan_to_json(&self.instance, p, self.instance.name())),
+            None => Err(PyValueError::new_err(format!(
+                "no plan: {}",
+                self.outcome.status.describe()
+            ))),
+        }
+    }
+
+    /// Number of actions (0 when not solved).
+    fn __len__(&self) -> usize {
+        self.actions_slice().len()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.outcome.stats;
+        format!(
+            "SolveResult(status='{}', actions={}, buffers={}, planner='{}', seed={}, time_s={:.3})",
+            self.outcome.status.as_str(),
+            s.actions,
+            s.buffers,
+            s.planner,
+            s.seed,
+            s.time_s
+        )
+    }
+
+    /// SVG for Jupyter: a grid of the plan's steps (the instance alone when not solved).
+    fn _repr_svg_(&self) -> String {
+        render_default(&self.instance, self.outcome.plan.as_ref().map(|p| &p.actions[..]))
+    }
+}
