@@ -36,8 +36,10 @@ fn budget() -> Budget {
     Budget::with_time_limit(Duration::from_secs(5))
 }
 
-const SPECS: [&str; 4] = [
+const SPECS: [&str; 6] = [
     "discs:n=50:density=0.5:seed=1",
+    "discs:n=100:density=0.5:seed=1",
+    "discs:n=1000:density=0.5:seed=1",
     "discs:n=200:density=0.6:seed=1",
     "mixed:n=50:density=0.4:seed=1",
     "polygons:n=50:density=0.4:seed=1",
