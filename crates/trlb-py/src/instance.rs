@@ -157,13 +157,14 @@ fn parse_workspace(v: &Bound<'_, PyAny>) -> PyResult<Workspace> {
             height: get("height")?,
         });
     }
-    let (width, height): (f64, f64) = v.extract().map_err(|_| {
-        PyValueError::new_err(format!(
+    // Any sequence of two numbers: a tuple, a list, a NumPy array.
+    match v.extract::<Vec<f64>>().ok().as_deref() {
+        Some(&[width, height]) => Ok(Workspace { width, height }),
+        _ => Err(PyValueError::new_err(format!(
             "workspace must be (width, height) or {{\"width\": w, \"height\": h}}, got {}",
             type_name(v)
-        ))
-    })?;
-    Ok(Workspace { width, height })
+        ))),
+    }
 }
 
 #[pymethods]

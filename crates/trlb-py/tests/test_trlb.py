@@ -1,0 +1,378 @@
+"""The trlb Python package: round trips, planning on shared instances (every plan checked),
+NumPy inputs, errors, the GIL, determinism, pictures."""
+
+import json
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import trlb
+from conftest import ROOT, trlb_pair
+
+DEMO = ROOT / "examples" / "demo.json"
+
+
+def disc_pair(**kw):
+    """Two unit discs in a 10 x 4 workspace, moving right."""
+    return trlb.Instance.from_arrays((10.0, 4.0), 1.0, [[2, 2, 0], [5, 2, 0]], [[5, 2, 0], [8, 2, 0]], **kw)
+
+
+def solved_and_checked(inst, **kw):
+    """Solves, asserts solved, and checks the plan in every accepted form."""
+    r = trlb.solve(inst, **kw)
+    assert r.status == "solved", (inst, r, r.message)
+    assert r.solved and len(r) == len(r.actions) == r.stats["actions"]
+    summary = trlb.check(inst, r)
+    assert summary["actions"] == len(r.actions)
+    assert summary["buffers"] == r.stats["buffers"] == sum(a[4] == "buffer" for a in r.actions)
+    assert trlb.check(inst, r.to_json()) == summary
+    assert trlb.check(inst, r.actions) == summary
+    assert trlb.check(inst, r.actions_array) == summary
+    return r
+
+
+# ---- round trips ----
+
+
+def test_instance_json_round_trip_is_exact():
+    inst = trlb.Instance.from_file(DEMO)
+    text = inst.to_json()
+    again = trlb.Instance.from_json(text)
+    assert again.to_json() == text
+    assert again.ids == inst.ids and again.shapes == inst.shapes and again.name == inst.name
+    assert np.array_equal(again.start, inst.start) and np.array_equal(again.goal, inst.goal)
+    assert {s["kind"] for s in inst.shapes} == {"disc", "rectangle", "polygon"}
+
+
+def test_from_arrays_round_trips_through_the_properties():
+    inst = trlb.Instance.from_file(DEMO)
+    rebuilt = trlb.Instance.from_arrays(
+        inst.workspace, inst.shapes, inst.start, inst.goal, ids=inst.ids, name=inst.name
+    )
+    assert rebuilt.to_json() == inst.to_json()
+
+
+def test_plan_json_round_trip_and_cli_check(tmp_path, cli):
+    inst = trlb.Instance.from_file(DEMO)
+    r = solved_and_checked(inst, seed=2)
+    plan = tmp_path / "plan.json"
+    plan.write_text(r.to_json())
+    assert json.loads(r.to_json())["stats"]["planner"] == trlb.DEFAULT_PLANNER
+    out = subprocess.run([cli, "check", str(DEMO), str(plan)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert f"valid: {len(r.actions)} actions" in out.stdout
+
+
+def test_trlb_pair_loads_from_one_or_two_arguments(bench):
+    start, goal = trlb_pair("0.3", 20)
+    a = trlb.Instance.from_file(start, goal)
+    b = trlb.Instance.from_file(f"{start}+{goal}")
+    assert a.to_json() == b.to_json() and len(a) == 20
+    assert a.name == "trlb:disks/D=0.3/n=20/0+1"
+
+
+# ---- planning on shared instances, every plan checked ----
+
+
+@pytest.mark.parametrize("density,n,first", [("0.3", 20, 0), ("0.3", 20, 2), ("0.5", 30, 0)])
+def test_solves_shared_disc_pairs(bench, density, n, first):
+    inst = trlb.Instance.from_file(*trlb_pair(density, n, first))
+    r = solved_and_checked(inst, seed=0, time_limit=30.0)
+    assert r.stats["lower_bound"] <= len(r.actions)
+
+
+def test_solves_shared_cuboid_pair_with_several_planners(bench):
+    inst = trlb.Instance.from_file(*trlb_pair("0.2", 10, 0, kind="cuboids"))
+    for planner in ["RBM-SP-BST", "TBM-SP-ST", "RO-SP-OS", "RBM-OPT-BST-PP"]:
+        r = solved_and_checked(inst, planner=planner, seed=1, time_limit=30.0)
+        assert r.stats["planner"] == planner
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "Klotski_blocks/Density=0.20/numObjs=10/0_10_0.20.json",
+        "random_general/Density=0.20/numObjs=10/1_10_0.20.json",
+        "YCB0/Density=0.00/numObjs=14/0_14_0.00.json",
+        "thin_sticks/Density=0.25/numObjs=20/0_20_0.25.json",
+    ],
+)
+def test_solves_shared_hetetoro_instances(bench, path):
+    inst = trlb.Instance.from_file(bench / "hetetoro" / "instances" / path)
+    solved_and_checked(inst, seed=0, time_limit=30.0)
+
+
+def test_inspect_agrees_with_the_cli(bench, cli):
+    start, goal = trlb_pair("0.5", 30)
+    facts = trlb.inspect(trlb.Instance.from_file(start, goal))
+    out = subprocess.run([cli, "inspect", f"{start}+{goal}", "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    expected = json.loads(out.stdout)
+    for key, value in expected.items():
+        got = facts[key]
+        if key in ("edges", "components"):
+            got = [list(x) for x in got]
+        assert got == value, key
+    assert facts["lower_bound"] >= facts["moving"]
+
+
+def test_generate_by_spec_and_by_keywords():
+    a = trlb.generate("rectangles:n=6:density=0.3:seed=4")
+    b = trlb.generate(family="rectangles", n=6, density=0.3, seed=4)
+    assert a.to_json() == b.to_json() and len(a) == 6
+    assert a.name == "gen:rectangles:n=6:density=0.3:seed=4"
+    assert abs(a.density - 0.3) < 1e-9
+    c = trlb.generate(family="polygons", n=5, shapes=["L", "T"], seed=1)
+    assert {s["kind"] for s in c.shapes} == {"polygon"}
+    solved_and_checked(c, seed=0)
+
+
+# ---- NumPy inputs and outputs ----
+
+
+def test_numpy_arrays_of_any_numeric_dtype_are_accepted():
+    start = np.array([[2, 2, 0], [5, 2, 0]], dtype=np.int32)
+    goal = np.array([[5, 2, 0], [8, 2, 0]], dtype=np.float32)
+    inst = trlb.Instance.from_arrays(np.array([10.0, 4.0]), [1.0, {"kind": "disc", "radius": 1}], start, goal)
+    assert inst.start.dtype == np.float64 and inst.start.shape == (2, 3)
+    assert np.array_equal(inst.start, start) and np.array_equal(inst.goal, goal)
+    # A non-contiguous view (every other row) works too.
+    big = np.zeros((4, 3))
+    big[::2] = start
+    assert np.array_equal(trlb.Instance.from_arrays((10, 4), 1.0, big[::2], goal).start, start)
+
+
+def test_actions_array_matches_the_action_tuples():
+    inst = trlb.Instance.from_file(DEMO)
+    r = solved_and_checked(inst)
+    arr = r.actions_array
+    assert arr.shape == (len(r.actions), 5) and arr.dtype == np.float64
+    for row, (obj, x, y, theta, kind) in zip(arr, r.actions):
+        assert tuple(row) == (obj, x, y, theta, 1.0 if kind == "buffer" else 0.0)
+    # A plan edited as an array is checked like any other.
+    bad = arr.copy()
+    bad[0, 1:4] = bad[-1, 1:4] if bad[0, 0] != bad[-1, 0] else bad[0, 1:4] + 100
+    with pytest.raises(trlb.InvalidPlanError):
+        trlb.check(inst, bad)
+
+
+def test_rotated_shapes_from_arrays():
+    rect = {"kind": "rectangle", "length": 3.0, "width": 1.0}
+    ell = {"kind": "ellipse", "length": 2.0, "width": 1.0}
+    inst = trlb.Instance.from_arrays(
+        (10.0, 6.0), [rect, ell], np.array([[2, 1, 0], [6, 3, 0.3]]), np.array([[8, 3, np.pi / 2], [3, 4, 0.0]])
+    )
+    solved_and_checked(inst, seed=3)
+
+
+# ---- bad inputs: ValueError naming the object, the CLI's messages ----
+
+
+def test_overlap_names_both_objects():
+    with pytest.raises(ValueError, match=r"objects 0 and 1 overlap in the start arrangement"):
+        trlb.Instance.from_arrays((10, 4), 1.0, [[2, 2, 0], [2.5, 2, 0]], [[5, 2, 0], [8, 2, 0]])
+
+
+def test_outside_names_the_object_by_id():
+    with pytest.raises(ValueError, match=r"object 7: goal footprint sticks out of the workspace"):
+        trlb.Instance.from_arrays((10, 4), 1.0, [[2, 2, 0], [5, 2, 0]], [[5, 2, 0], [9.5, 2, 0]], ids=[3, 7])
+
+
+def test_bad_shape_names_the_object():
+    with pytest.raises(ValueError, match=r'object 1 \(id 9\): shape: missing field "radius"'):
+        trlb.Instance.from_arrays((10, 4), [1.0, {"kind": "disc"}], [[2, 2, 0], [5, 2, 0]], [[5, 2, 0], [8, 2, 0]], ids=[4, 9])
+    with pytest.raises(ValueError, match=r"invalid instance: object 0: invalid disc: radius must be positive"):
+        trlb.Instance.from_arrays((10, 4), -1.0, [[2, 2, 0]], [[5, 2, 0]])
+
+
+def test_bad_arrays_are_value_errors():
+    with pytest.raises(ValueError, match=r"start must be an \(n, 3\) array .*shape \[2, 2\]"):
+        trlb.Instance.from_arrays((10, 4), 1.0, [[2, 2], [5, 2]], [[5, 2, 0], [8, 2, 0]])
+    with pytest.raises(ValueError, match=r"start has 2 poses but goal has 1"):
+        trlb.Instance.from_arrays((10, 4), 1.0, [[2, 2, 0], [5, 2, 0]], [[5, 2, 0]])
+    with pytest.raises(ValueError, match=r"object 0: start pose has a non-finite number"):
+        trlb.Instance.from_arrays((10, 4), 1.0, [[np.nan, 2, 0]], [[5, 2, 0]])
+
+
+def test_json_errors_name_the_object():
+    text = DEMO.read_text().replace('"radius"', '"radios"', 1)
+    with pytest.raises(ValueError, match=r'object 0 \(id 0\): shape: .*"radius"'):
+        trlb.Instance.from_json(text)
+    with pytest.raises(ValueError, match=r"malformed JSON at line 1"):
+        trlb.Instance.from_json("{")
+
+
+def test_file_errors_are_the_cli_messages(bench, cli, tmp_path):
+    # A published heteTORO file whose start arrangement overlaps, and a file that is not there.
+    bad = bench / "hetetoro" / "instances" / "various_ellipses" / "Density=0.25" / "numObjs=40" / "0_40_0.25.json"
+    for path in [bad, tmp_path / "missing.json"]:
+        with pytest.raises(ValueError) as err:
+            trlb.Instance.from_file(path)
+        out = subprocess.run([cli, "inspect", str(path)], capture_output=True, text=True)
+        assert out.returncode == 2
+        assert out.stderr.strip() == f"trlb: {err.value}"
+    assert "objects 18 and 39 overlap" in str(trlb_error(lambda: trlb.Instance.from_file(bad)))
+
+
+def trlb_error(call):
+    try:
+        call()
+    except ValueError as e:
+        return e
+    raise AssertionError("no ValueError")
+
+
+def test_bad_plans():
+    inst = disc_pair(ids=[10, 11])
+    with pytest.raises(ValueError, match=r"action 0: unknown object id 99"):
+        trlb.check(inst, [(99, 5, 2, 0)])
+    with pytest.raises(ValueError, match=r'action 1: "kind" must be "goal" or "buffer"'):
+        trlb.check(inst, [(11, 8, 2, 0, "goal"), (10, 5, 2, 0, "table")])
+    with pytest.raises(ValueError, match=r"action 0: `to` must be \[x, y, theta\] of finite numbers"):
+        trlb.check(inst, [(11, float("inf"), 2, 0)])
+    # Moving 10 first collides with 11: the first bad action and its object are named.
+    with pytest.raises(trlb.InvalidPlanError, match=r"invalid plan: action 0 \(object 10\): placed footprint overlaps object 11"):
+        trlb.check(inst, [(10, 5, 2, 0), (11, 8, 2, 0)])
+    with pytest.raises(trlb.InvalidPlanError, match=r"not at their goal"):
+        trlb.check(inst, [(11, 8, 2, 0)])
+    assert issubclass(trlb.InvalidPlanError, ValueError)
+    # Kinds are inferred when left out.
+    assert trlb.check(inst, [(11, 8, 2, 0), (10, 5, 2, 0)])["buffers"] == 0
+
+
+def test_bad_solve_and_generate_arguments():
+    inst = disc_pair()
+    with pytest.raises(ValueError, match=r"XYZ"):
+        trlb.solve(inst, planner="XYZ")
+    with pytest.raises(ValueError, match=r"time_limit must be a positive number of seconds"):
+        trlb.solve(inst, time_limit=0.0)
+    with pytest.raises(ValueError, match=r"invalid generator spec"):
+        trlb.generate("discs:density=0.5")
+    with pytest.raises(ValueError, match=r"unknown key"):
+        trlb.generate(family="discs", n=5, colour="red")
+    with pytest.raises(ValueError, match=r"not both"):
+        trlb.generate("discs:n=5", n=5)
+
+
+def test_no_plan_is_a_status_not_an_exception():
+    # Two discs that must swap in a corridor just wide enough for one: no plan exists.
+    inst = trlb.Instance.from_arrays((4.0, 2.0), 0.999, [[1, 1, 0], [3, 1, 0]], [[3, 1, 0], [1, 1, 0]])
+    r = trlb.solve(inst, planner="RBM-SP-BST", time_limit=0.3)
+    assert r.status == "time_limit" and not r.solved and r.actions == [] and len(r) == 0
+    assert r.actions_array.shape == (0, 5)
+    with pytest.raises(ValueError, match=r"no plan"):
+        r.to_json()
+    with pytest.raises(ValueError, match=r"holds no plan"):
+        trlb.check(inst, r)
+
+
+# ---- the GIL ----
+
+
+def test_solve_releases_the_gil():
+    inst = trlb.Instance.from_arrays((4.0, 2.0), 0.999, [[1, 1, 0], [3, 1, 0]], [[3, 1, 0], [1, 1, 0]])
+    window = {}
+
+    def plan():
+        window["enter"] = time.perf_counter()
+        window["result"] = trlb.solve(inst, planner="RBM-SP-BST", time_limit=1.0)
+        window["exit"] = time.perf_counter()
+
+    ticks = []
+    worker = threading.Thread(target=plan)
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())  # pure Python: runs only while the GIL is free
+    worker.join()
+    assert window["result"].status == "time_limit"
+    inside = [t for t in ticks if window["enter"] < t < window["exit"]]
+    span = window["exit"] - window["enter"]
+    # Holding the GIL, the solver would leave this thread at most a switch interval or two.
+    assert len(inside) > 1000, len(inside)
+    assert inside[-1] - inside[0] > 0.5 * span, (inside[-1] - inside[0], span)
+
+
+# ---- determinism ----
+
+
+def test_same_seed_same_plan():
+    inst = trlb.generate("discs:n=30:density=0.5:seed=7")
+
+    def plan(seed):
+        r = trlb.solve(inst, planner="RBM-SP-BST", seed=seed, time_limit=30.0)
+        assert r.status == "solved"
+        trlb.check(inst, r)
+        doc = json.loads(r.to_json())
+        del doc["stats"]["time_s"]
+        return r.actions, doc
+
+    first = plan(5)
+    assert plan(5) == first
+    assert trlb.generate("discs:n=30:density=0.5:seed=7").to_json() == inst.to_json()
+
+
+# ---- pictures ----
+
+
+def test_render_svg_is_the_cli_picture(tmp_path, cli):
+    inst = trlb.Instance.from_file(DEMO)
+    out = tmp_path / "inst.svg"
+    done = subprocess.run([cli, "render", str(DEMO), "-o", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert trlb.render_svg(inst) == out.read_text() == inst._repr_svg_()
+
+    r = solved_and_checked(inst)
+    plan = tmp_path / "plan.json"
+    plan.write_text(r.to_json())
+    for extra, kw in [(["--step", "2"], {"step": 2}), ([], {})]:
+        pic = tmp_path / "plan.svg"
+        done = subprocess.run([cli, "render", str(DEMO), str(plan), *extra, "-o", str(pic)], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        assert trlb.render_svg(inst, r, **kw) == pic.read_text()
+    assert r._repr_svg_() == trlb.render_svg(inst, r)
+
+
+def test_render_svg_options_and_errors():
+    inst = trlb.Instance.from_file(DEMO)
+    r = trlb.solve(inst)
+    assert 'class="dependency"' in trlb.render_svg(inst, arrows=True)
+    assert 'width="400"' in trlb.render_svg(inst, width=400)
+    assert f"Action {len(r)}/{len(r)}" in trlb.render_svg(inst, r.actions, step=len(r))
+    with pytest.raises(ValueError, match=r"step 99 is out of range: the plan has \d+ actions"):
+        trlb.render_svg(inst, r, step=99)
+    with pytest.raises(ValueError, match=r"step needs a plan"):
+        trlb.render_svg(inst, step=1)
+    with pytest.raises(ValueError, match=r"width must be between 64 and 8192"):
+        trlb.render_svg(inst, width=10)
+
+
+def test_package_surface_is_typed_and_documented():
+    import importlib.resources as res
+
+    files = {p.name for p in res.files("trlb").iterdir()}
+    assert {"__init__.pyi", "py.typed"} <= files
+    for name in trlb.__all__:
+        obj = getattr(trlb, name)
+        if callable(obj):
+            assert obj.__doc__ and len(obj.__doc__) > 20, name
+    assert trlb.DEFAULT_PLANNER == trlb.solve(disc_pair()).stats["planner"]
+    assert repr(disc_pair(name="two")).startswith("Instance(name='two', objects=2")
+
+
+def test_example_script_plans_checks_and_draws(bench, tmp_path):
+    import sys
+
+    out = tmp_path / "demo.svg"
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "python_demo.py"), "-o", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "checked valid" in done.stdout
+    assert out.read_text().startswith("<svg")
+    inst = trlb.Instance.from_file(*trlb_pair("0.5", 30))
+    assert trlb.check(inst, (tmp_path / "demo.json").read_text())["actions"] > 30
