@@ -69,27 +69,34 @@ impl<'a> Scene<'a> {
             .collect()
     }
 
+    /// Pairs `(k, l)` of indices into `objects` whose target footprint of `objects[k]` overlaps
+    /// the current footprint of `objects[l]` (`k == l` included). Broad phase first, so it
+    /// costs about n log n plus the true pairs.
+    pub fn blocking_pairs(
+        &self,
+        current: &Arrangement,
+        target: &Arrangement,
+        objects: &[usize],
+    ) -> Vec<(usize, usize)> {
+        let at = |arr: &Arrangement| -> Vec<Footprint> {
+            objects.iter().map(|&o| self.footprint(o, arr.pose(o))).collect()
+        };
+        let (pairs, tests) = geometry::cross_pairs(&at(target), &at(current), self.tol);
+        self.count(tests);
+        pairs
+    }
+
     /// The dependency graph on `objects` (vertex `k` is object `objects[k]`): an edge
     /// `k -> l` when the target footprint of `objects[k]` overlaps the current footprint of
-    /// `objects[l]`. Built with the broad phase, so it costs about n log n plus true pairs.
+    /// `objects[l]`.
     pub fn dependency_graph(
         &self,
         current: &Arrangement,
         target: &Arrangement,
         objects: &[usize],
     ) -> Digraph {
-        let cur: Vec<Footprint> = objects
-            .iter()
-            .map(|&o| self.footprint(o, current.pose(o)))
-            .collect();
-        let tgt: Vec<Footprint> = objects
-            .iter()
-            .map(|&o| self.footprint(o, target.pose(o)))
-            .collect();
-        let (pairs, tests) = geometry::cross_pairs(&tgt, &cur, self.tol);
-        self.count(tests);
         let mut g = Digraph::new(objects.len());
-        for (k, l) in pairs {
+        for (k, l) in self.blocking_pairs(current, target, objects) {
             g.add_edge(k, l);
         }
         g

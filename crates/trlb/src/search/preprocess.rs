@@ -19,8 +19,7 @@ use std::collections::HashSet;
 use rand::seq::SliceRandom;
 
 use super::Context;
-use crate::buffers::{Allocation, Move, Step, allocate};
-use crate::geometry::{self, Footprint};
+use crate::buffers::{Allocation, Step, allocate};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
 use crate::rng::Rng;
@@ -32,60 +31,44 @@ const MAX_STATES: usize = 50_000;
 pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Arrangement) -> Allocation {
     let moving = cx.scene.moving(current, target);
     let g = cx.scene.dependency_graph(current, target, &moving);
-    let mut state = current.clone();
-    let mut moves: Vec<Move> = Vec::new();
-    for comp in strongly_connected_components(&g) {
-        let objects: Vec<usize> = comp.iter().map(|&v| moving[v]).collect();
-        let mut sub = cx.scene.dependency_graph(&state, target, &objects);
-        let mut objects = objects;
-        if is_complex(&sub) && same_shape(cx, &objects) {
-            let (slot_target, steps) = reduce(cx, &state, target, &objects);
-            let a = allocate(
-                &cx.scene,
-                &state,
-                &slot_target,
-                &steps,
-                &cx.generation,
-                &mut cx.rng,
-                cx.budget,
-            );
-            moves.extend(a.moves);
-            state = a.reached;
-            if !a.complete {
-                return Allocation {
-                    moves,
-                    reached: state,
-                    complete: false,
-                };
-            }
-            objects.retain(|&o| !state.pose(o).approx_eq(&target.pose(o), cx.scene.tol));
-            sub = cx.scene.dependency_graph(&state, target, &objects);
-        }
-        let steps = cx.primitive_steps(&sub, &objects);
+    let mut done = Allocation {
+        moves: Vec::new(),
+        reached: current.clone(),
+        complete: true,
+    };
+    // Allocates and executes `steps` toward `goal`, appending to `done`; false on failure.
+    let run = |cx: &mut Context, done: &mut Allocation, goal: &Arrangement, steps: &[Step]| {
         let a = allocate(
             &cx.scene,
-            &state,
-            target,
-            &steps,
+            &done.reached,
+            goal,
+            steps,
             &cx.generation,
             &mut cx.rng,
             cx.budget,
         );
-        moves.extend(a.moves);
-        state = a.reached;
-        if !a.complete {
-            return Allocation {
-                moves,
-                reached: state,
-                complete: false,
-            };
+        done.moves.extend(a.moves);
+        done.reached = a.reached;
+        done.complete = a.complete;
+        a.complete
+    };
+    for comp in strongly_connected_components(&g) {
+        let mut objects: Vec<usize> = comp.iter().map(|&v| moving[v]).collect();
+        let mut sub = cx.scene.dependency_graph(&done.reached, target, &objects);
+        if is_complex(&sub) && same_shape(cx, &objects) {
+            let (slot_target, steps) = reduce(cx, &done.reached, target, &objects);
+            if !run(cx, &mut done, &slot_target, &steps) {
+                return done;
+            }
+            objects.retain(|&o| !done.reached.pose(o).approx_eq(&target.pose(o), cx.scene.tol));
+            sub = cx.scene.dependency_graph(&done.reached, target, &objects);
+        }
+        let steps = cx.primitive_steps(&sub, &objects);
+        if !run(cx, &mut done, target, &steps) {
+            return done;
         }
     }
-    Allocation {
-        moves,
-        reached: state,
-        complete: true,
-    }
+    done
 }
 
 /// Goal slots are interchangeable only among objects of one shape; mixed components are
@@ -298,17 +281,7 @@ fn reduce(
     target: &Arrangement,
     objects: &[usize],
 ) -> (Arrangement, Vec<Step>) {
-    let scene = &cx.scene;
-    let slots: Vec<Footprint> = objects
-        .iter()
-        .map(|&o| scene.footprint(o, target.pose(o)))
-        .collect();
-    let cur: Vec<Footprint> = objects
-        .iter()
-        .map(|&o| scene.footprint(o, state.pose(o)))
-        .collect();
-    let (pairs, tests) = geometry::cross_pairs(&slots, &cur, scene.tol);
-    scene.count(tests);
+    let pairs = cx.scene.blocking_pairs(state, target, objects);
     let mut blockers = vec![Vec::new(); objects.len()];
     for (g, o) in pairs {
         blockers[g].push(o);
