@@ -376,3 +376,20 @@ def test_example_script_plans_checks_and_draws(bench, tmp_path):
     assert out.read_text().startswith("<svg")
     inst = trlb.Instance.from_file(*trlb_pair("0.5", 30))
     assert trlb.check(inst, (tmp_path / "demo.json").read_text())["actions"] > 30
+
+
+def test_docstring_example_runs_and_stubs_declare_every_public_name():
+    import ast
+    import doctest
+    import importlib.resources as res
+
+    outcome = doctest.testmod(trlb)
+    assert outcome.attempted > 0 and outcome.failed == 0
+    stub = ast.parse(res.files("trlb").joinpath("__init__.pyi").read_text())
+    declared = {n.name for n in stub.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    declared |= {n.target.id for n in stub.body if isinstance(n, ast.AnnAssign)}
+    assert set(trlb.__all__) <= declared, set(trlb.__all__) - declared
+    methods = {n.name: {m.name for m in n.body if isinstance(m, ast.FunctionDef)} for n in stub.body if isinstance(n, ast.ClassDef)}
+    for cls in (trlb.Instance, trlb.SolveResult):
+        public = {m for m in dir(cls) if not m.startswith("__")}
+        assert public <= methods[cls.__name__], public - methods[cls.__name__]
