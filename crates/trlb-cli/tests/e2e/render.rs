@@ -481,7 +481,8 @@ fn demo_also_writes_an_html_player_of_its_plan() {
         html.contains(&format!("Action {n}/{n}: object ")),
         "the player holds the plan"
     );
-    assert!(html.contains(r#""planner":"RBM-SP-BST""#), "and its stats");
+    let planner = format!(r#""planner":"{}""#, trlb::config::DEFAULT_PLANNER);
+    assert!(html.contains(&planner), "and its stats");
 }
 
 // ---- the HTML player in a real browser ----
