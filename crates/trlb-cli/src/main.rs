@@ -65,6 +65,12 @@ enum Command {
         /// Wall-clock limit in seconds.
         #[arg(long, default_value_t = 10.0)]
         time_limit: f64,
+        /// Cap on local-planner calls (tree expansions, one-shot attempts).
+        #[arg(long)]
+        max_expansions: Option<u64>,
+        /// Cap on search-tree nodes (memory bound).
+        #[arg(long)]
+        max_tree_nodes: Option<usize>,
         /// Plan file to write.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -166,10 +172,18 @@ fn run(command: Command) -> Result<(), Failure> {
             planner,
             seed,
             time_limit,
+            max_expansions,
+            max_tree_nodes,
             output,
             shapes,
         } => {
-            let config: PlannerConfig = planner.parse().map_err(bad_input)?;
+            let mut config: PlannerConfig = planner.parse().map_err(bad_input)?;
+            if let Some(cap) = max_expansions {
+                config.max_expansions = cap;
+            }
+            if let Some(cap) = max_tree_nodes {
+                config.max_tree_nodes = cap.max(1);
+            }
             if !(time_limit.is_finite() && time_limit > 0.0) {
                 return Err(bad_input(format!(
                     "--time-limit must be a positive number of seconds, got {time_limit}"

@@ -55,7 +55,7 @@ pub struct PlannerConfig {
     pub fallback: bool,
     /// One-shot attempts per object (the paper: 30).
     pub one_shot_attempts_per_object: usize,
-    /// Cap on search-tree expansions (local-planner calls) for ST and BST.
+    /// Cap on local-planner calls: tree expansions (ST, BST) and one-shot attempts (OS).
     pub max_expansions: u64,
     /// Cap on nodes kept in the search trees (memory bound).
     pub max_tree_nodes: usize,

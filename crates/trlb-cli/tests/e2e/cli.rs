@@ -159,3 +159,23 @@ fn convert_round_trips_a_pair() {
         std::fs::read(Path::new(&again)).unwrap()
     );
 }
+
+#[test]
+fn solve_respects_its_expansion_cap() {
+    // The dense 5-disc pair needs many expansions: with a cap of 3 there is no plan, and the
+    // reason names the limit.
+    let inst = trlb_pair_arg("disks", 0.5, 5, 0, 1);
+    let o = trlb(&[
+        "solve",
+        &inst,
+        "--planner",
+        "RBM-SP-BST",
+        "--max-expansions",
+        "3",
+        "-o",
+        scratch("cap.json").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("expansion limit"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("3 expansions"), "{}", stderr(&o));
+}

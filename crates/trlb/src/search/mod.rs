@@ -248,7 +248,7 @@ impl Context<'_> {
     fn one_shot(&mut self, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
         self.tree_nodes = 1;
         let attempts = self.config.one_shot_attempts_per_object.max(1) * start.len();
-        for _ in 0..attempts.min(self.expansion_cap as usize) {
+        for _ in 0..attempts.min(self.expansion_cap.min(self.config.max_expansions) as usize) {
             if self.budget.expired_precise() {
                 return Err(Status::TimeLimit);
             }
