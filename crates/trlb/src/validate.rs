@@ -18,13 +18,13 @@ pub enum ViolationReason {
     #[error("target pose is not finite")]
     NonFinite,
     /// The placed footprint leaves the workspace.
-    #[error("placed footprint sticks out of the workspace by {by:.6}")]
+    #[error("placed footprint sticks out of the workspace by {}", crate::model::display_length(*.by))]
     Outside {
         /// Excursion in length units.
         by: f64,
     },
     /// The placed footprint overlaps another object.
-    #[error("placed footprint overlaps object {other} by {depth:.6}")]
+    #[error("placed footprint overlaps object {other} by {}", crate::model::display_length(*.depth))]
     Overlap {
         /// Id of the object hit.
         other: u64,

@@ -144,6 +144,16 @@ impl std::fmt::Display for Side {
     }
 }
 
+/// A length for messages: six decimals, or scientific notation when huge (a footprint
+/// placed at 1e308 must not print a 300-digit number).
+pub fn display_length(x: f64) -> String {
+    if x.abs() < 1e9 {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.6e}")
+    }
+}
+
 /// The largest instance accepted; larger ones are refused rather than planned for hours.
 pub const MAX_OBJECTS: usize = 20_000;
 
@@ -194,7 +204,7 @@ pub enum InstanceError {
         reason: String,
     },
     /// A footprint leaves the workspace.
-    #[error("object {id}: {side} footprint sticks out of the workspace by {by:.6}")]
+    #[error("object {id}: {side} footprint sticks out of the workspace by {}", display_length(*.by))]
     Outside {
         /// Object id.
         id: u64,
@@ -204,7 +214,10 @@ pub enum InstanceError {
         by: f64,
     },
     /// Two footprints of one arrangement overlap.
-    #[error("objects {a} and {b} overlap in the {side} arrangement (penetration depth {depth:.6})")]
+    #[error(
+        "objects {a} and {b} overlap in the {side} arrangement (penetration depth {})",
+        display_length(*.depth)
+    )]
     Overlap {
         /// First object id.
         a: u64,
