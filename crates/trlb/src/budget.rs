@@ -57,6 +57,11 @@ impl Budget {
         self
     }
 
+    /// Time left before the deadline (`None` without a deadline).
+    pub fn remaining(&self) -> Option<Duration> {
+        self.deadline.map(|d| d.saturating_duration_since(Instant::now()))
+    }
+
     /// Time since the budget was created.
     pub fn elapsed(&self) -> Duration {
         self.started.elapsed()

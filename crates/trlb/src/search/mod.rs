@@ -119,7 +119,8 @@ pub fn solve(
         let moving = scene.moving(&start, &goal);
         let g = scene.dependency_graph(&start, &goal, &moving);
         // The exact bound may be expensive: give it a slice of the time, never the whole.
-        let lb_budget = Budget::with_time_limit(std::time::Duration::from_millis(200));
+        let slice = std::time::Duration::from_millis(200);
+        let lb_budget = Budget::with_time_limit(budget.remaining().map_or(slice, |r| slice.min(r / 8)));
         graph::action_lower_bound(&g, &lb_budget)
     };
     let mut cx = Context {
