@@ -125,6 +125,9 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
         if cx.budget.expired_precise() {
             return Err(Status::TimeLimit);
         }
+        if cx.expansions >= cx.config.max_expansions {
+            return Err(Status::ExpansionLimit);
+        }
         if closed[id] || g > cost[id] {
             continue;
         }

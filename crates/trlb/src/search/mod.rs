@@ -158,7 +158,8 @@ pub fn solve(
         HighLevel::FmrsBirrt => crate::baselines::fmrs_birrt(&mut cx, &start, &goal),
         HighLevel::Mcts => crate::baselines::mcts(&mut cx, &start, &goal),
     };
-    if fallback && matches!(result, Err(s) if s != Status::TimeLimit) {
+    if fallback && cx.expansions < config.max_expansions && matches!(result, Err(s) if s != Status::TimeLimit)
+    {
         cx.expansion_cap = u64::MAX;
         result = discrete::search(&mut cx, &start, &goal);
     }
