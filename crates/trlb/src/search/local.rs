@@ -33,10 +33,6 @@ impl Context<'_> {
     /// A primitive plan of `g` (vertex k = object `objects[k]`) as steps on objects.
     pub(crate) fn primitive_steps(&mut self, g: &Digraph, objects: &[usize]) -> Vec<Step> {
         let plan: PrimitivePlan = self.primitive.plan(g, &mut self.rng, self.budget);
-        self.primitive_calls += 1;
-        if !plan.optimal {
-            self.primitive_inexact += 1;
-        }
         plan.actions
             .iter()
             .map(|a| {

@@ -143,8 +143,6 @@ pub fn solve(
         },
         expansions: 0,
         tree_nodes: 0,
-        primitive_calls: 0,
-        primitive_inexact: 0,
         expansion_cap: u64::MAX,
     };
     let fallback = config.fallback && instance.len() <= discrete::MAX_OBJECTS;
@@ -239,8 +237,6 @@ pub(crate) struct Context<'a> {
     pub generation: GenerationOptions,
     pub expansions: u64,
     pub tree_nodes: usize,
-    pub primitive_calls: u64,
-    pub primitive_inexact: u64,
     /// Local-planner calls after which the current phase stops (the fallback takes over).
     pub expansion_cap: u64,
 }
