@@ -2,16 +2,8 @@
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-use crate::common::benchmarks;
-
-fn trlb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trlb"))
-        .args(args)
-        .output()
-        .expect("the trlb binary runs")
-}
+use crate::common::{benchmarks, trlb};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-bench-{}", std::process::id()));

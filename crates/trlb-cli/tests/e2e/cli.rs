@@ -1,26 +1,14 @@
 //! The `trlb` binary: command forms of cli.md, exit codes and messages.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use crate::common::{demo_path, trlb_pair_arg};
-
-fn trlb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trlb"))
-        .args(args)
-        .output()
-        .expect("the trlb binary runs")
-}
+use crate::common::{demo_path, stderr, trlb, trlb_pair_arg};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

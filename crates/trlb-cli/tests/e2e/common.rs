@@ -1,6 +1,7 @@
 //! Helpers shared by the end-to-end tests.
 
 use std::path::PathBuf;
+use std::process::{Command, Output};
 
 use trlb::Instance;
 
@@ -34,4 +35,17 @@ pub fn trlb_pair(family: &str, density: f64, n: usize, a: usize, b: usize) -> In
 /// Path of the bundled demo instance.
 pub fn demo_path() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/demo.json"))
+}
+
+/// Runs the `trlb` binary built for these tests.
+pub fn trlb(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_trlb"))
+        .args(args)
+        .output()
+        .expect("the trlb binary runs")
+}
+
+/// Standard error of a run, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
 }

@@ -1,13 +1,6 @@
 //! `trlb generate`: seeded instances, valid and reproducible; bad specs are exit code 2.
 
-use std::process::{Command, Output};
-
-fn trlb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trlb"))
-        .args(args)
-        .output()
-        .expect("the trlb binary runs")
-}
+use crate::common::trlb;
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-gen-{}", std::process::id()));

@@ -6,24 +6,13 @@
 //! them (review the diff before committing).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use resvg::tiny_skia::Pixmap;
 use serde_json::Value;
 
-use crate::common::demo_path;
-
-fn trlb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_trlb"))
-        .args(args)
-        .output()
-        .expect("the trlb binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::common::{demo_path, stderr, trlb};
 
 /// A fresh folder for one test.
 fn scratch(test: &str) -> PathBuf {
