@@ -74,7 +74,7 @@ fn assert_same_up_to_scale(inst: &Instance, s: f64, planner: &str, seed: u64, wh
 #[test]
 fn millimetres_and_metres_give_the_same_plans() {
     let cases = [
-        (trlb_pair("disks", 0.5, 10, 0, 1), "disks D=0.5 n=10"),
+        (trlb_pair("disks", 0.4, 10, 0, 1), "disks D=0.4 n=10"),
         (trlb_pair("cuboids", 0.3, 10, 0, 1), "cuboids D=0.3 n=10"),
     ];
     for (inst, what) in &cases {
