@@ -5,7 +5,7 @@ mod digraph;
 mod fvs;
 mod scc;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 pub use digraph::Digraph;
 #[cfg(test)]

@@ -36,7 +36,8 @@ fn reachability(g: &Digraph) -> Vec<Vec<bool>> {
     r
 }
 
-fn brute_min_fvs(g: &Digraph) -> usize {
+/// Minimum feedback vertex set by trying every subset (test oracle, n <= ~12).
+pub(crate) fn brute_min_fvs(g: &Digraph) -> usize {
     let n = g.len();
     (0u32..1 << n)
         .filter(|m| {

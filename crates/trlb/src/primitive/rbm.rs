@@ -241,6 +241,20 @@ impl<const W: usize> Ctx<W> {
         }
     }
 
+    /// The plan of placements `xs` that reached the full set at bucket `level`, which the
+    /// bucketed search has proven optimal.
+    fn proven(&self, xs: &[usize], level: usize, states: usize) -> SccPlan {
+        let (order, value) = self.replay(xs);
+        debug_assert_eq!(value, level);
+        SccPlan {
+            order,
+            value,
+            optimal: true,
+            lower: value,
+            states,
+        }
+    }
+
     /// Order and running buffer of a sequence of chosen (non-free) placements.
     fn replay(&self, xs: &[usize]) -> (Vec<usize>, usize) {
         let (mut s, mut buf) = (Bits::EMPTY, Bits::EMPTY);
@@ -374,15 +388,7 @@ fn bucketed<const W: usize>(
                         cur = p;
                     }
                     xs.reverse();
-                    let (order, value) = ctx.replay(&xs);
-                    debug_assert_eq!(value, level);
-                    return SccPlan {
-                        order,
-                        value,
-                        optimal: true,
-                        lower: value,
-                        states: visited.len(),
-                    };
+                    return ctx.proven(&xs, level, visited.len());
                 }
                 let key = ((tb.count() as u64) << 32) | u64::from(rng.random::<u32>());
                 kids.push((key, t, tb, x as u32));
@@ -536,15 +542,7 @@ fn single_level<const W: usize>(
             if t == ctx.full {
                 let mut xs: Vec<usize> = frames[1..].iter().map(|f| f.x as usize).collect();
                 xs.push(x as usize);
-                let (order, value) = ctx.replay(&xs);
-                debug_assert_eq!(value, level);
-                return SccPlan {
-                    order,
-                    value,
-                    optimal: true,
-                    lower: value,
-                    states: visited.len(),
-                };
+                return ctx.proven(&xs, level, visited.len());
             }
             if visited.contains(&t) || dead.contains(&t) {
                 continue;

@@ -1,5 +1,6 @@
 use super::*;
-use crate::graph::{acyclic_without, is_monotone};
+use crate::graph::is_monotone;
+use crate::graph::tests::brute_min_fvs;
 use crate::rng::rng_from_seed;
 use proptest::prelude::*;
 
@@ -68,18 +69,6 @@ fn min_order_buffers(g: &Digraph) -> u32 {
         }
     }
     h[(1usize << n) - 1]
-}
-
-fn brute_min_fvs(g: &Digraph) -> usize {
-    let n = g.len();
-    (0u32..1 << n)
-        .filter(|m| {
-            let removed: Vec<bool> = (0..n).map(|v| m >> v & 1 == 1).collect();
-            acyclic_without(g, &removed)
-        })
-        .map(u32::count_ones)
-        .min()
-        .unwrap() as usize
 }
 
 fn permutations(n: usize) -> Vec<Vec<usize>> {
