@@ -2,10 +2,10 @@
 //!
 //!     cargo run --release -p trlb-cli --example limits [BENCHMARKS_DIR]
 //!
-//! Runs each family with limits T in {0.05, 0.1, 0.3, 1.0} s on hard shared instances (discs
-//! D=0.5 n=100, the dense n=5 pairs) and prints, per planner, the worst overrun
-//! `elapsed - T` of the `solve` call (negative: it always finished early) and how many runs
-//! were solved.
+//! Runs each family with limits T in {0.05, 0.1, 0.3, 1, 2} s on the dense shared instances
+//! (discs D=0.5 with n = 5, 30, 70, 100; cuboids D=0.3 with n = 5 and 30) and prints, per
+//! planner, the worst overrun `elapsed - T` of the `solve` call (negative: it always finished
+//! early), the worst overrun for each T, and how many runs were solved.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -28,35 +28,44 @@ fn main() {
         .nth(1)
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks")));
-    let pair = |n: usize, a: usize, b: usize| {
-        let dir = root.join(format!("trlb/disks/D=0.5/n={n}"));
+    let pair = |kind: &str, d: &str, n: usize, a: usize, b: usize| {
+        let dir = root.join(format!("trlb/{kind}/D={d}/n={n}"));
         format!(
             "{}+{}",
-            dir.join(format!("{a}_{n}_0.5.json")).display(),
-            dir.join(format!("{b}_{n}_0.5.json")).display()
+            dir.join(format!("{a}_{n}_{d}.json")).display(),
+            dir.join(format!("{b}_{n}_{d}.json")).display()
         )
     };
-    let args = [pair(100, 0, 1), pair(5, 0, 1), pair(5, 2, 3)];
+    let args = [
+        pair("disks", "0.5", 5, 0, 1),
+        pair("disks", "0.5", 5, 2, 3),
+        pair("disks", "0.5", 30, 0, 1),
+        pair("disks", "0.5", 70, 0, 1),
+        pair("disks", "0.5", 100, 0, 1),
+        pair("cuboids", "0.3", 5, 0, 1),
+        pair("cuboids", "0.3", 30, 0, 1),
+    ];
     let instances: Vec<_> = args
         .iter()
         .map(|a| trlb_io::load_instance(a, None).unwrap_or_else(|e| panic!("{e}")))
         .collect();
-    let limits = [0.05, 0.1, 0.3, 1.0];
+    let limits = [0.05, 0.1, 0.3, 1.0, 2.0];
     println!(
-        "{:<15} {:>6} {:>17} {:>8}   (over {} instances x limits {:?} s)",
-        "planner",
-        "runs",
-        "worst overrun ms",
-        "solved",
-        instances.len(),
-        limits
+        "worst overrun (elapsed - T) in ms over {} instances, per limit T and overall",
+        instances.len()
     );
+    print!("{:<15} {:>5} {:>7}", "planner", "runs", "solved");
+    for t in limits {
+        print!(" {:>9}", format!("T={t}"));
+    }
+    println!(" {:>9}", "all");
     let mut worst_all = f64::NEG_INFINITY;
     for name in FAMILIES {
         let config: PlannerConfig = name.parse().unwrap();
-        let (mut worst, mut runs, mut solved) = (f64::NEG_INFINITY, 0, 0);
+        let mut worst = vec![f64::NEG_INFINITY; limits.len()];
+        let (mut runs, mut solved) = (0, 0);
         for inst in &instances {
-            for &t in &limits {
+            for (k, &t) in limits.iter().enumerate() {
                 let t0 = Instant::now();
                 let out = solve(
                     inst,
@@ -65,14 +74,18 @@ fn main() {
                     &Budget::with_time_limit(Duration::from_secs_f64(t)),
                 )
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
-                let over = t0.elapsed().as_secs_f64() - t;
-                worst = worst.max(over);
+                worst[k] = worst[k].max(t0.elapsed().as_secs_f64() - t);
                 runs += 1;
                 solved += usize::from(out.status == Status::Solved);
             }
         }
-        worst_all = worst_all.max(worst);
-        println!("{name:<15} {runs:>6} {:>17.1} {solved:>8}", worst * 1e3);
+        let overall = worst.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        worst_all = worst_all.max(overall);
+        print!("{name:<15} {runs:>5} {solved:>7}");
+        for w in &worst {
+            print!(" {:>9.1}", w * 1e3);
+        }
+        println!(" {:>9.1}", overall * 1e3);
     }
     println!("worst overrun of all: {:.1} ms", worst_all * 1e3);
 }

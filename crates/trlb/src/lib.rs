@@ -47,6 +47,7 @@ pub mod primitive;
 pub mod rng;
 mod scene;
 pub(crate) mod search;
+pub mod tolerance;
 pub mod validate;
 
 pub use budget::Budget;

@@ -73,9 +73,18 @@ fn assert_same_up_to_scale(inst: &Instance, s: f64, planner: &str, seed: u64, wh
 
 #[test]
 fn millimetres_and_metres_give_the_same_plans() {
+    // A 900 x 600 mm table of mixed shapes (concave polygons and ellipses among them): the
+    // same table in metres is 0.9 x 0.6.
+    let table: trlb::generate::GeneratorSpec = "mixed:n=10:density=0.35:seed=4:width=900:height=600"
+        .parse()
+        .unwrap();
     let cases = [
         (trlb_pair("disks", 0.4, 10, 0, 1), "disks D=0.4 n=10"),
         (trlb_pair("cuboids", 0.3, 10, 0, 1), "cuboids D=0.3 n=10"),
+        (
+            trlb::generate::generate(&table).unwrap(),
+            "mixed shapes on 900 x 600 mm",
+        ),
     ];
     for (inst, what) in &cases {
         for planner in [

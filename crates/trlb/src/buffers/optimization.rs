@@ -104,7 +104,7 @@ fn conflict(scene: &Scene, live: &[LiveBuffer], fps: &[Footprint], k: usize) -> 
 /// Runs the relaxation from `poses`; true when no overlap remains.
 fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget) -> bool {
     let n = live.len();
-    let margin = 4.0 * scene.tol;
+    let margin = crate::tolerance::OPT_MARGIN * scene.tol;
     for it in 0..ITERATIONS {
         if budget.expired() {
             return false;

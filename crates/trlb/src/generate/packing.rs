@@ -45,7 +45,7 @@ impl Default for PackOptions {
 /// Pair separation beyond exact contact, relative to the workspace size: relaxed pairs end a
 /// little apart, far above the validity tolerance (1e-7 x size), so float noise cannot make
 /// them overlap.
-const SEPARATION: f64 = 2e-6;
+const SEPARATION: f64 = crate::tolerance::PACKING_SEPARATION;
 
 /// Packs the shapes into `ws` at random: returns one pose per shape, no two footprints
 /// overlapping, all inside; `None` when `opts.attempts` restarts all failed. `rotate`: whether

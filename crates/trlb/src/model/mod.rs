@@ -19,10 +19,10 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see formats.md).
-    /// Overlaps and excursions up to this depth count as touching.
+    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see formats.md and
+    /// [`crate::tolerance`]). Overlaps and excursions up to this depth count as touching.
     pub fn tolerance(&self) -> f64 {
-        1e-7 * self.width.max(self.height)
+        crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
     }
 
     /// Area of the workspace.
@@ -43,8 +43,7 @@ pub struct Pose {
     pub theta: f64,
 }
 
-/// Angle tolerance for "same orientation" (formats.md: 1e-9 rad, modulo 2 pi).
-pub const ANGLE_TOLERANCE: f64 = 1e-9;
+pub use crate::tolerance::ANGLE_TOLERANCE;
 
 impl Pose {
     /// A pose from its three numbers.

@@ -1,0 +1,58 @@
+//! Every numerical tolerance of trlb, in one place.
+//!
+//! Lengths are in the user's unit (millimetres in the published benchmarks, metres on a real
+//! 0.6 x 0.9 m table): every length tolerance below is **relative** to the workspace, so the
+//! same instance in metres and in millimetres gives the same plan up to scale (tested by
+//! `crates/trlb-cli/tests/e2e/units.rs`). The exceptions are angles (radians are unitless)
+//! and [`MIN_SIZE`], a sanity floor far below any real object.
+//!
+//! | what | value | relative to | used by |
+//! |---|---|---|---|
+//! | overlap, excursion and "same position" tolerance `tol` ([`crate::Workspace::tolerance`]) | [`RELATIVE_TOLERANCE`] = 1e-7 | `max(width, height)` | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
+//! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | [`crate::Pose::approx_eq`]: goals reached, no-op moves dropped |
+//! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation ([`crate::geometry::ShapeGeometry::new`]) |
+//! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
+//! | polygon of zero area (rejected) | twice the area `<=` [`ZERO_AREA`] = 1e-14 | extent squared | polygon validation |
+//! | concave partition check (pieces must add up to the area) | [`PARTITION_AREA`] = 1e-9 | polygon area | polygon validation |
+//! | ellipse depth search: Brent bracket | 1e-8 on the chord parameter (~1e-9 rad) | unitless | ellipse kernels; the result only ever **over**-estimates depth (measured margin <= 4e-16 x size), so an ellipse never passes for free |
+//! | OPT buffer relaxation: extra push beyond contact | [`OPT_MARGIN`] = 4 | multiples of `tol` | OPT buffer generation (results are re-verified with `tol`) |
+//! | instance generation: gap left between packed neighbours | [`PACKING_SEPARATION`] = 2e-6 | `max(width, height)` | `trlb generate` (20 x `tol`, so rounding in a written file cannot create overlaps) |
+//!
+//! Overlap is *strict*: two footprints collide when their penetration depth exceeds `tol`;
+//! touching (depth within `[-tol, tol]`) is allowed, as in the reference code. A footprint
+//! may stick out of the workspace by at most `tol`.
+//!
+//! ```
+//! use trlb::Workspace;
+//! let mm = Workspace { width: 1000.0, height: 1000.0 };
+//! let m = Workspace { width: 0.9, height: 0.6 };
+//! assert!((mm.tolerance() - 1e-4).abs() < 1e-18); // 0.1 micrometre on a 1 m table in mm
+//! assert!((m.tolerance() - 9e-8).abs() < 1e-20); // the same fraction of a 0.9 m table in m
+//! ```
+
+/// Length tolerance relative to the workspace's longer side: see
+/// [`crate::Workspace::tolerance`].
+pub const RELATIVE_TOLERANCE: f64 = 1e-7;
+
+/// Angle tolerance for "same orientation", radians, modulo 2 pi (formats.md: 1e-9 rad).
+pub const ANGLE_TOLERANCE: f64 = 1e-9;
+
+/// Smallest accepted size (radius, side, axis, polygon extent), in absolute length units.
+/// Anything smaller is almost certainly a unit error, and relative rounding would dominate.
+pub const MIN_SIZE: f64 = 1e-9;
+
+/// Polygon vertices whose two edges make an angle with `|sin| <=` this are collinear.
+pub const COLLINEAR_SINE: f64 = 1e-12;
+
+/// A polygon whose doubled signed area is at most this times its extent squared has zero area.
+pub const ZERO_AREA: f64 = 1e-14;
+
+/// A concave polygon's convex partition must reproduce its area within this fraction.
+pub const PARTITION_AREA: f64 = 1e-9;
+
+/// OPT buffer generation pushes overlapping buffers this many `tol` beyond contact.
+pub const OPT_MARGIN: f64 = 4.0;
+
+/// Gap that instance generation leaves between packed neighbours, relative to the
+/// workspace's longer side.
+pub const PACKING_SEPARATION: f64 = 2e-6;
