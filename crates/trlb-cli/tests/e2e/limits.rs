@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use trlb::{Budget, Status, solve};
 
-use crate::common::trlb_pair;
+use crate::common::{stderr, trlb, trlb_pair, trlb_pair_arg};
 
 /// One planner of each family.
 pub const FAMILIES: [&str; 8] = [
@@ -51,5 +51,44 @@ fn every_planner_family_returns_within_its_time_limit() {
                 }
             }
         }
+    }
+}
+
+#[test]
+fn the_cli_keeps_its_time_limit_and_says_why_there_is_no_plan() {
+    // The whole command (start-up, reading, planning, validation, writing) within the limit
+    // plus the margin; exit 0 with a plan, or exit 1 with a one-line reason.
+    let arg = trlb_pair_arg("disks", 0.5, 100, 0, 1);
+    let out_file = std::env::temp_dir().join(format!("trlb-limits-{}.json", std::process::id()));
+    let limit = 0.3;
+    for planner in FAMILIES {
+        let t0 = Instant::now();
+        let out = trlb(&[
+            "solve",
+            &arg,
+            "--planner",
+            planner,
+            "--time-limit",
+            &limit.to_string(),
+            "-o",
+            out_file.to_str().unwrap(),
+        ]);
+        let took = t0.elapsed();
+        assert!(
+            took <= Duration::from_secs_f64(limit) + MARGIN,
+            "trlb solve --planner {planner} --time-limit {limit} took {took:?}"
+        );
+        let err = stderr(&out);
+        match out.status.code() {
+            Some(0) => assert!(out_file.exists(), "{planner}: exit 0 without a plan file"),
+            Some(1) => assert!(
+                err.starts_with("trlb: no plan: ")
+                    && err.contains(planner)
+                    && err.trim_end().lines().count() == 1,
+                "{planner}: {err}"
+            ),
+            other => panic!("{planner}: exit {other:?}: {err}"),
+        }
+        std::fs::remove_file(&out_file).ok();
     }
 }
