@@ -64,16 +64,21 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    /// `min(x overlap, y overlap)` of two boxes: an upper bound of the depth of anything inside
-    /// them (negative = separated by at least that much along an axis).
+    /// Penetration depth of two boxes along the axes: over `u = +-x, +-y`, the least
+    /// `h_self(u) + h_o(-u)`, i.e. `min(self.max - o.min, o.max - self.min)` per axis, the
+    /// smaller of the two axes. An upper bound of the depth of anything inside the boxes
+    /// (negative = separated by at least that much along an axis).
+    ///
+    /// Not the length of the intervals' intersection: a narrow box inside a wide one
+    /// intersects it over its own width only, yet may be arbitrarily deep inside (a small
+    /// object in the middle of a large one).
     #[inline(always)]
     fn overlap(&self, o: &Aabb) -> f64 {
-        // Plain comparisons: `f64::min` / `max` carry NaN handling we do not need here
-        // (every box is finite), and this runs on every test.
+        // Plain comparisons: `f64::min` carries NaN handling we do not need here (every box
+        // is finite), and this runs on every test.
         let lt = |a: f64, b: f64| if a < b { a } else { b };
-        let gt = |a: f64, b: f64| if a > b { a } else { b };
-        let x = lt(self.max[0], o.max[0]) - gt(self.min[0], o.min[0]);
-        let y = lt(self.max[1], o.max[1]) - gt(self.min[1], o.min[1]);
+        let x = lt(self.max[0] - o.min[0], o.max[0] - self.min[0]);
+        let y = lt(self.max[1] - o.min[1], o.max[1] - self.min[1]);
         lt(x, y)
     }
 
@@ -456,8 +461,9 @@ pub fn overlap_depth(a: &Footprint, b: &Footprint) -> f64 {
 
 /// True when the interiors of `a` and `b` intersect by more than `tol` (see [`overlap_depth`]).
 ///
-/// The boxes are tested first: a depth above `tol` needs both box overlaps above `tol` (the
-/// axis directions are among those minimised over), so this reject is exact, not a heuristic.
+/// The boxes are tested first: a depth above `tol` needs the boxes' penetration along both
+/// axes above `tol` (the axis directions are among those minimised over), so this reject is
+/// exact, not a heuristic.
 /// Pairs with an ellipse are first decided by inclusion (its bounding rectangle contains it,
 /// its inscribed disc and rectangle lie inside it); only undecided pairs run the numerical
 /// search. One call = one narrow-phase test.
@@ -513,7 +519,7 @@ pub fn outside_by(f: &Footprint, ws: &Workspace) -> f64 {
 /// All overlapping pairs `(i, j)`, `i < j`, sorted, and the number of narrow-phase tests made.
 ///
 /// Sort and sweep on the boxes' x intervals: O(n log n + k) for k pairs whose boxes overlap by
-/// more than `tol` in both x and y; only those k are tested narrowly (k <= n(n-1)/2).
+/// more than `tol` along both x and y; only those k are tested narrowly (k <= n(n-1)/2).
 pub fn all_pairs(fs: &[Footprint], tol: f64) -> (Vec<(usize, usize)>, u64) {
     // Compact copies of the boxes: the sweep then never touches the (large) footprints.
     let mut order: Vec<(Aabb, usize)> = fs.iter().enumerate().map(|(i, f)| (f.aabb, i)).collect();

@@ -120,6 +120,46 @@ fn u_shape_notch_and_arm() {
     assert!((dd - 0.25).abs() < 1e-12 && (dir[0] + 1.0).abs() < 1e-12);
 }
 
+/// Found by the `geometry_overlap` fuzz target: a footprint narrower than `tol` deep inside a
+/// large one was rejected by the box test, which used the boxes' intersection length (here
+/// the small box's own width) instead of their penetration along the axes.
+#[test]
+fn narrow_footprint_deep_inside_a_large_one() {
+    let big = fp(&rect(12274.56, 12274.56), 0.0, 0.0, 0.0);
+    let w = 2.0e-5;
+    let tiny = fp(&poly(&[[w, 0.0], [0.0, w], [-w, 0.0], [0.0, -w]]), 0.0, 0.0, 0.0);
+    let tol = 1e-3;
+    assert!(overlap_depth(&big, &tiny) > 6000.0);
+    assert!(overlaps(&big, &tiny, tol) && overlaps(&tiny, &big, tol));
+    assert_eq!(all_pairs(&[big.clone(), tiny.clone()], tol).0, vec![(0, 1)]);
+    assert_eq!(
+        cross_pairs(std::slice::from_ref(&tiny), std::slice::from_ref(&big), tol).0,
+        vec![(0, 0)]
+    );
+    // A concave footprint (several parts) around it, and a part narrower than `tol`.
+    let ring = fp(&u_shape(), 0.0, 0.0, 0.0);
+    let inside_arm = fp(&poly(&[[w, 0.0], [0.0, w], [-w, 0.0], [0.0, -w]]), -2.0, 1.0, 0.0);
+    assert!((overlap_depth(&ring, &inside_arm) - (1.0 + w)).abs() < 1e-12);
+    assert!(overlaps(&ring, &inside_arm, tol));
+    // Part pairs skipped by their box bound: a T whose thin stem (1 wide, its own part) is
+    // 45 deep in a square while its head enters only 5; the depth is the stem's.
+    let square = fp(&rect(100.0, 100.0), 50.0, 50.0, 0.0);
+    let tee = poly(&[
+        [40.0, 110.0],
+        [40.0, 95.0],
+        [49.5, 95.0],
+        [49.5, 50.0],
+        [50.5, 50.0],
+        [50.5, 95.0],
+        [60.0, 95.0],
+        [60.0, 110.0],
+    ]);
+    let t = fp(&tee, 0.0, 0.0, 0.0);
+    let d = overlap_depth(&square, &t);
+    assert!(d >= 49.5 - 1e-9, "depth {d}");
+    assert!((overlap_depth(&t, &square) - d).abs() < 1e-9);
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
