@@ -13,9 +13,16 @@ use crate::json::{self, as_object, describe, field};
 pub const PLAN_FORMAT: &str = "trlb-plan/1";
 
 /// Writes a plan as `trlb-plan/1`: actions name objects by id, `instance` is written when
-/// `instance_label` is given, `stats` holds every field of [`trlb::Stats`] (`planner`, `seed`,
+/// `instance_label` is given, `stats` holds the fields of [`trlb::Stats`] (`planner`, `seed`,
 /// `time_s`, `actions`, `buffers`, `collision_checks`, `lower_bound`, `lower_bound_exact`,
-/// `running_buffer`, `tree_nodes`, `expansions`). One action a line; deterministic.
+/// `running_buffer`, `tree_nodes`, `expansions`). One action a line; deterministic: the same
+/// plan and stats give the same text, and two runs with the same seed give files that differ
+/// only in `time_s`.
+///
+/// [`trlb::Stats::peak_rss_bytes`] is not written: it is a high-water mark of the whole
+/// process (in a sweep or a Python session it counts other work too), not a property of the
+/// plan, and it would make same-seed plan files differ on a second line. It is reported by
+/// `trlb solve` on standard error, in `trlb bench` records and in the Python stats dict.
 ///
 /// # Panics
 /// When an action's object index is not an object of `inst`.

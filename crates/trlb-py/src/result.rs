@@ -21,7 +21,8 @@ pub struct PySolveResult {
     pub outcome: Outcome,
 }
 
-/// The statistics as a dict, with the keys of plan files' `stats`.
+/// The statistics as a dict, with the keys of plan files' `stats` plus `peak_rss_bytes` (the
+/// process's peak resident set size when the run ended, or `None`; not in plan files).
 pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("planner", &s.planner)?;
@@ -35,6 +36,7 @@ pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict
     d.set_item("running_buffer", s.running_buffer)?;
     d.set_item("tree_nodes", s.tree_nodes)?;
     d.set_item("expansions", s.expansions)?;
+    d.set_item("peak_rss_bytes", s.peak_rss_bytes)?;
     Ok(d)
 }
 
@@ -103,7 +105,9 @@ impl PySolveResult {
     }
 
     /// What planning measured: planner, seed, time_s, actions, buffers, collision_checks,
-    /// lower_bound, lower_bound_exact, running_buffer, tree_nodes, expansions.
+    /// lower_bound, lower_bound_exact, running_buffer, tree_nodes, expansions, and
+    /// peak_rss_bytes: the peak resident set size of the whole Python process when the run
+    /// ended (an upper bound for the run; None where the platform does not report it).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         stats_dict(py, &self.outcome.stats)

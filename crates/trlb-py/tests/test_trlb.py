@@ -393,3 +393,21 @@ def test_docstring_example_runs_and_stubs_declare_every_public_name():
     for cls in (trlb.Instance, trlb.SolveResult):
         public = {m for m in dir(cls) if not m.startswith("__")}
         assert public <= methods[cls.__name__], public - methods[cls.__name__]
+
+
+def test_stats_report_the_peak_resident_memory_but_plan_files_do_not():
+    import sys
+
+    done = trlb.solve(disc_pair())
+    peak = done.stats["peak_rss_bytes"]
+    if sys.platform.startswith("linux"):
+        # The whole interpreter's high-water mark: at least a few MiB, far below 4 GiB.
+        assert isinstance(peak, int) and (1 << 20) < peak < (4 << 30), peak
+        # Reported for runs cut by their limit too (1 ms is far too short to plan 30 discs);
+        # a high-water mark never decreases.
+        cut = trlb.solve(trlb.generate("discs:n=30:density=0.5:seed=7"), planner="RBM-SP-BST", time_limit=0.001)
+        assert not cut.solved, cut.status
+        assert cut.stats["peak_rss_bytes"] >= peak
+    else:
+        assert peak is None or peak > 0
+    assert "peak_rss_bytes" not in json.loads(done.to_json())["stats"]

@@ -59,6 +59,15 @@ pub struct Stats {
     pub tree_nodes: usize,
     /// Local-planner calls (tree expansions or one-shot attempts).
     pub expansions: u64,
+    /// Peak resident set size of the whole process, in bytes, read when the run ended
+    /// ([`peak_rss_bytes`]); `None` where the platform does not report it.
+    ///
+    /// It is a process-wide high-water mark, not the run's own figure: it includes whatever
+    /// the process did before (earlier runs, the host program) and, in a multi-threaded sweep,
+    /// the runs in flight on other threads. It is therefore an upper bound on this run's peak.
+    /// Like `time_s` it is a measurement, not a result: two runs with the same seed may report
+    /// different values.
+    pub peak_rss_bytes: Option<u64>,
 }
 
 /// A validated plan and its statistics.
@@ -68,4 +77,60 @@ pub struct Plan {
     pub actions: Vec<Action>,
     /// Measurements of the planning run.
     pub stats: Stats,
+}
+
+/// The peak resident set size of this process so far, in bytes: `VmHWM` of
+/// `/proc/self/status` on Linux; `None` on other platforms or when it cannot be read.
+///
+/// This is the library's one read outside its inputs (like the clock behind `Budget`, a
+/// measurement that never influences planning): it only fills [`Stats::peak_rss_bytes`].
+pub fn peak_rss_bytes() -> Option<u64> {
+    #[cfg(target_os = "linux")]
+    {
+        std::fs::read_to_string("/proc/self/status")
+            .ok()
+            .and_then(|s| parse_vm_hwm(&s))
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        None
+    }
+}
+
+/// `VmHWM:   1234 kB` in a `/proc/<pid>/status` text, in bytes.
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
+fn parse_vm_hwm(status: &str) -> Option<u64> {
+    let line = status.lines().find_map(|l| l.strip_prefix("VmHWM:"))?;
+    let mut parts = line.split_whitespace();
+    let value: u64 = parts.next()?.parse().ok()?;
+    // The kernel writes kB (meaning KiB) for every memory field.
+    if parts.next()? != "kB" {
+        return None;
+    }
+    value.checked_mul(1024)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vm_hwm_is_parsed_in_bytes() {
+        let status = "Name:\ttrlb\nVmPeak:\t  20000 kB\nVmHWM:\t    5120 kB\nVmRSS:\t 4096 kB\n";
+        assert_eq!(parse_vm_hwm(status), Some(5120 * 1024));
+        assert_eq!(parse_vm_hwm("VmRSS:\t 4096 kB\n"), None);
+        assert_eq!(parse_vm_hwm("VmHWM:\t lots kB\n"), None);
+        assert_eq!(parse_vm_hwm("VmHWM:\t 12 pages\n"), None);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn this_process_has_a_peak() {
+        let before = peak_rss_bytes().expect("Linux reports VmHWM");
+        // Touch 16 MiB: the high-water mark covers it afterwards.
+        let block = std::hint::black_box(vec![1u8; 16 << 20]);
+        let after = peak_rss_bytes().unwrap();
+        assert!(after >= before && after >= 16 << 20, "{before} -> {after}");
+        drop(std::hint::black_box(block));
+    }
 }

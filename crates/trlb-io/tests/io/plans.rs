@@ -41,6 +41,7 @@ fn plan(inst: &Instance) -> Plan {
             running_buffer: 1,
             tree_nodes: 4,
             expansions: 3,
+            peak_rss_bytes: Some(50 << 20),
         },
         actions,
     }
@@ -83,6 +84,8 @@ fn plan_round_trips() {
     }
     assert_eq!(v["stats"]["collision_checks"], 5301);
     assert_eq!(v["stats"]["lower_bound_exact"], true);
+    // A process-wide measurement, not part of the plan: same-seed files stay comparable.
+    assert!(v["stats"].get("peak_rss_bytes").is_none(), "{text}");
 }
 
 #[test]

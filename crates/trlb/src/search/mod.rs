@@ -173,11 +173,13 @@ pub fn solve(
         running_buffer: 0,
         tree_nodes: cx.tree_nodes,
         expansions: cx.expansions,
+        peak_rss_bytes: None,
     };
     let moves = match result {
         Ok(moves) => moves,
         Err(status) => {
             stats.time_s = budget.elapsed().as_secs_f64();
+            stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
             return Ok(Outcome {
                 status,
                 plan: None,
@@ -195,6 +197,7 @@ pub fn solve(
     stats.buffers = summary.buffers;
     stats.running_buffer = summary.running_buffer;
     stats.time_s = budget.elapsed().as_secs_f64();
+    stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
     Ok(Outcome {
         status: Status::Solved,
         plan: Some(Plan {
