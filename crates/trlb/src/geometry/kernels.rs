@@ -342,27 +342,35 @@ fn sat_half(
     best: &mut (f64, [f64; 2]),
 ) -> bool {
     let k = qv.len();
-    // Full scan for the first normal, then walk forward.
+    // Full scan for the first normal (and the magnitude of the coordinates), then walk forward.
     let mut j = 0;
     let mut cur = dot(pn[0], qv[0]);
-    for (t, &q) in qv.iter().enumerate().skip(1) {
+    let mut mag = 0.0f64;
+    for (t, &q) in qv.iter().enumerate() {
         let x = dot(pn[0], q);
         if x < cur {
             cur = x;
             j = t;
         }
+        mag = mag.max(q[0].abs() + q[1].abs());
     }
+    // The placed vertices are rounded: far from the origin a tiny edge may collapse into a
+    // repeated vertex or turn back by an ulp, so n.q_j can stay level or rise by rounding and
+    // then descend further. The walk goes on through steps rising at most `slack` above the
+    // lowest value seen and keeps the lowest vertex; only a real rise (the minimum) stops it.
+    let slack = 1e-12 * mag;
     for i in 0..pv.len() {
         let n = pn[i];
         cur = dot(n, qv[j]);
         // n.q_j is unimodal around a strictly convex polygon: descend to the minimum.
+        let mut t = j;
         for _ in 0..k {
-            let nj = if j + 1 == k { 0 } else { j + 1 };
-            let x = dot(n, qv[nj]);
+            t = if t + 1 == k { 0 } else { t + 1 };
+            let x = dot(n, qv[t]);
             if x < cur {
                 cur = x;
-                j = nj;
-            } else {
+                j = t;
+            } else if x > cur + slack {
                 break;
             }
         }

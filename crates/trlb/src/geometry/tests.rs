@@ -160,6 +160,44 @@ fn narrow_footprint_deep_inside_a_large_one() {
     assert!((overlap_depth(&t, &square) - d).abs() < 1e-9);
 }
 
+/// Found by the `geometry_overlap` fuzz target: the calipers walk of the separating-axis test
+/// stopped at a tiny edge whose two vertices had collapsed into one when placed far from the
+/// origin (rounding), and reported a gap 0.7 % too large (and would under-report depths alike).
+#[test]
+fn calipers_walk_through_collapsed_tiny_edges() {
+    let s = 1.0017231074678117e-3;
+    let mut points: Vec<[f64; 2]> = (0..71)
+        .map(|i| {
+            let t = TAU * i as f64 / 71.0;
+            [s * t.cos(), 4.4586e-6 * t.sin()]
+        })
+        .collect();
+    // A vertex 1e-13 of an edge after vertex 25, slightly off the edge (kept: not collinear).
+    let (a, b) = (points[25], points[26]);
+    let e = [1e-13 * (b[0] - a[0]), 1e-13 * (b[1] - a[1])];
+    let (sn, cs) = 0.5f64.sin_cos();
+    points.insert(26, [a[0] + cs * e[0] - sn * e[1], a[1] + sn * e[0] + cs * e[1]]);
+    let shape = poly(&points);
+    let (ta, tb) = (-12.212015645329863, 0.0);
+    let (dx, dy) = (5.22528487e-4, 1.22981e-3);
+    for (x, y) in [(0.0, 0.0), (-5502.555886167696, -7834.1344319829095)] {
+        let fa = fp(&shape, x, y, ta);
+        let fb = fp(&shape, x + dx, y + dy, tb);
+        for d in [overlap_depth(&fa, &fb), overlap_depth(&fb, &fa)] {
+            // Exact gap (segment distances) 8.7817e-4; a lower bound may be smaller.
+            assert!(d < 0.0 && -d <= 8.7818e-4, "claimed gap {} at ({x}, {y})", -d);
+        }
+        // Overlapping: b moved onto a; the depth must not depend on where the pair is.
+        let fc = fp(&shape, x + 1e-5, y + 2e-7, ta + 0.01);
+        let near = overlap_depth(&fp(&shape, 0.0, 0.0, ta), &fp(&shape, 1e-5, 2e-7, ta + 0.01));
+        let here = overlap_depth(&fa, &fc);
+        assert!(
+            (here - near).abs() < 1e-12,
+            "depth {here} at ({x}, {y}), {near} near the origin"
+        );
+    }
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
