@@ -106,6 +106,7 @@ enum Command {
 }
 
 /// A failure with its exit code.
+#[derive(Debug)]
 struct Failure {
     code: u8,
     message: String,
@@ -140,12 +141,32 @@ fn load(instance: &str, shapes: Option<&Path>) -> Result<Instance, Failure> {
     trlb_io::load_instance(instance, shapes).map_err(bad_input)
 }
 
+/// Writes `text` to `path` atomically: a temporary file beside it, named after the whole file
+/// name and this process (`plan.json.1234.tmp-trlb`, so neither `plan.json` and `plan.svg` nor
+/// two processes writing the same file share one), is written, synced and renamed over
+/// `path`. A reader, or a kill at any moment, sees the old file or the new one, never half.
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
-    // Write to a temporary file and rename, so a reader never sees half a file.
-    let tmp = path.with_extension("tmp-trlb");
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| bad_input(format!("{}: cannot write: {e}", path.display())))
+    let fail = |e: std::io::Error| bad_input(format!("{}: cannot write: {e}", path.display()));
+    let Some(name) = path.file_name() else {
+        return Err(fail(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        )));
+    };
+    let mut tmp_name = name.to_os_string();
+    tmp_name.push(format!(".{}.tmp-trlb", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        use std::io::Write;
+        f.write_all(text.as_bytes())?;
+        f.sync_data()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    });
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
 }
 
 fn run(command: Command) -> Result<(), Failure> {
@@ -281,22 +302,47 @@ fn solve(
         code: 3,
         message: e.to_string(),
     })?;
-    match out.plan {
-        Some(plan) => Ok(trlb_io::plan_to_json(inst, &plan, Some(label))),
+    let st = &out.stats;
+    match &out.plan {
+        Some(plan) => {
+            eprintln!(
+                "trlb: {} actions ({} to buffers, lower bound {}) with {config} seed {seed}: {:.3} s, {} expansions, {} tree nodes{}",
+                st.actions,
+                st.buffers,
+                st.lower_bound,
+                st.time_s,
+                st.expansions,
+                st.tree_nodes,
+                peak_memory(st)
+            );
+            Ok(trlb_io::plan_to_json(inst, plan, Some(label)))
+        }
         None => Err(Failure {
             code: 1,
             message: format!(
-                "no plan: {} ({} with seed {}, {:.3} s, {} expansions, {} tree nodes)",
+                "no plan: {} ({} with seed {}, {:.3} s, {} expansions, {} tree nodes{})",
                 out.status.describe(),
                 config,
                 seed,
-                out.stats.time_s,
-                out.stats.expansions,
-                out.stats.tree_nodes
+                st.time_s,
+                st.expansions,
+                st.tree_nodes,
+                peak_memory(st)
             ),
         }),
     }
 }
+
+/// `, peak memory 12.3 MiB` (the process's peak resident set size), or nothing where the
+/// platform does not report it.
+fn peak_memory(st: &trlb::Stats) -> String {
+    st.peak_rss_bytes.map_or_else(String::new, |b| {
+        format!(", peak memory {:.1} MiB", b as f64 / MIB)
+    })
+}
+
+/// Bytes in a mebibyte.
+const MIB: f64 = (1u64 << 20) as f64;
 
 fn inspect_report(inst: &Instance, json: bool) -> String {
     let budget = Budget::with_time_limit(Duration::from_secs(2));

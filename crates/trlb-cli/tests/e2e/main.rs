@@ -9,6 +9,7 @@ mod common;
 mod generate;
 mod graphs;
 mod limits;
+mod memory;
 mod planners;
 mod render;
 mod units;
