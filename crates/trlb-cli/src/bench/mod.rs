@@ -3,9 +3,36 @@
 //! optionally writes OMPL benchmark logs.
 //!
 //! Every run is single threaded and bounded by its own [`Budget`] time limit; `--jobs`
-//! worker threads pull runs from a shared queue. Only the main thread writes the output, one
-//! `write` + flush per line, so an interrupted sweep leaves whole lines; `--resume` skips
-//! the (instance, planner, seed) keys already in the file.
+//! worker threads pull runs from a shared queue and hand each finished record to the main
+//! thread, the only writer.
+//!
+//! # What an interrupted sweep keeps
+//!
+//! A sweep killed at any moment (even `SIGKILL`) and resumed with `--resume`, as often as
+//! needed, ends with every (instance, planner, seed) run recorded exactly once and every line
+//! a complete record:
+//!
+//! - a record is appended with a single `write` of the whole line and its newline, so a
+//!   kill leaves at most one torn line, the last; the next sweep on the file drops it (it is
+//!   read as bytes, so a line cut inside a multi-byte character is no obstacle) and that run
+//!   is done again. Runs in flight when the process died are simply not in the file yet;
+//! - the file is cleaned (torn last line, repeated keys) by writing a temporary file beside
+//!   it (`OUTPUT.<pid>.tmp-trlb`), syncing it and renaming it over the old one, before
+//!   anything is appended: a kill leaves the old file or the new one, never a mixture (only a
+//!   kill during the cleaning can leave that temporary file behind);
+//! - each key is kept once when read (the first line wins), so even two sweeps run on the
+//!   same file at once by mistake (one at a time is the rule; nothing locks the file) end,
+//!   after a resume, with every run once: their lines do not interleave (append mode), the
+//!   repeats are dropped, and lines appended to a file the other one replaced are redone;
+//! - a complete line that is not a record means the file is not a sweep's output (or was
+//!   damaged by something else): the sweep refuses it (exit 2) unless `--overwrite`, rather
+//!   than silently dropping data; sets and flags are checked before OUTPUT is touched;
+//! - the summary table is computed from the records read and written, each key once; the
+//!   plots and OMPL logs are written by temporary file and rename like every file of `trlb`.
+//!
+//! Data is synced to the disk when the file is cleaned and when the sweep ends, not after
+//! every line: after a power failure the last lines may be missing (those runs are done
+//! again), which the rules above already cover.
 
 mod ompl;
 mod plot;
@@ -124,121 +151,168 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         return Err(bad_input("--jobs must be at least 1"));
     }
 
-    let (mut existing, dirty) = read_records(&args.output)?;
-    if !args.sets.is_empty() && !existing.is_empty() && !args.resume && !args.overwrite {
-        return Err(bad_input(format!(
-            "{} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
-            args.output.display(),
-            existing.len()
-        )));
+    if args.sets.is_empty() {
+        // Summary only: the file is read, never written.
+        if args.overwrite {
+            return Err(bad_input(
+                "--overwrite needs sets to run: without sets bench only summarises OUTPUT",
+            ));
+        }
+        let c = read_records(&args.output)?;
+        if c.records.is_empty() {
+            return Err(bad_input(format!(
+                "no sets given and {} holds no runs to summarise",
+                args.output.display()
+            )));
+        }
+        if !c.bad_lines.is_empty() {
+            eprintln!(
+                "trlb: {}: ignoring {} line(s) that are not records (first: line {})",
+                args.output.display(),
+                c.bad_lines.len(),
+                c.bad_lines[0]
+            );
+        }
+        return finish(&args, &c.records, 0, None);
+    }
+
+    // Everything that can be refused is checked before OUTPUT is touched.
+    let loaded = load_sets(&args.sets, args.instances, args.shapes.as_deref())?;
+    for (file, reason) in &loaded.skipped {
+        eprintln!("trlb: skipped {file}: {reason}");
+    }
+    if loaded.instances.is_empty() {
+        return Err(bad_input("the sets hold no usable instance"));
+    }
+    let contents = read_records(&args.output)?;
+    let mut existing = contents.records.clone();
+    if !args.overwrite {
+        if let Some(&line) = contents.bad_lines.first() {
+            return Err(bad_input(format!(
+                "{}: line {line} is not a trlb bench record ({} such lines): not a sweep's output? pass --overwrite to start afresh",
+                args.output.display(),
+                contents.bad_lines.len()
+            )));
+        }
+        if !existing.is_empty() && !args.resume {
+            return Err(bad_input(format!(
+                "{} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
+                args.output.display(),
+                existing.len()
+            )));
+        }
     }
     if args.overwrite {
         existing.clear();
         rewrite(&args.output, &existing)?;
-    } else if dirty && !args.sets.is_empty() {
-        // An interrupted write left a torn last line: keep only the complete records.
-        eprintln!(
-            "trlb: {}: dropping an incomplete or unreadable line",
-            args.output.display()
-        );
-        rewrite(&args.output, &existing)?;
-    }
-
-    let started = Instant::now();
-    let started_unix = SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let mut all = existing.clone();
-    let mut internal_errors = 0usize;
-    if !args.sets.is_empty() {
-        let loaded = load_sets(&args.sets, args.instances, args.shapes.as_deref())?;
-        for (file, reason) in &loaded.skipped {
-            eprintln!("trlb: skipped {file}: {reason}");
-        }
-        if loaded.instances.is_empty() {
-            return Err(bad_input("the sets hold no usable instance"));
-        }
-        let done: HashSet<(String, String, u64)> = existing.iter().map(Record::key).collect();
-        let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
-        let mut queue = Vec::new();
-        let mut seen = HashSet::new();
-        for (i, inst) in loaded.instances.iter().enumerate() {
-            for (p, name) in names.iter().enumerate() {
-                for &seed in &seeds {
-                    let key = (inst.label.clone(), name.clone(), seed);
-                    // Skip finished runs and duplicate instances (the same file twice).
-                    if !done.contains(&key) && seen.insert(key) {
-                        queue.push(Job {
-                            instance: i,
-                            planner: p,
-                            seed,
-                        });
-                    }
-                }
-            }
-        }
-        let skipped = loaded.instances.len() * names.len() * seeds.len() - queue.len();
-        if skipped > 0 {
+    } else if contents.needs_cleaning() {
+        if contents.torn_tail {
+            // A sweep killed while writing a line: that run is done again.
             eprintln!(
-                "trlb: {skipped} runs already in {}: skipped",
+                "trlb: {}: dropping an incomplete last line",
                 args.output.display()
             );
         }
-        let mut writer = LineWriter::append(&args.output)?;
-        let bar = progress(queue.len() as u64, args.quiet);
-        let next = AtomicUsize::new(0);
-        let (tx, rx) = mpsc::channel::<Record>();
-        let limit = Duration::from_secs_f64(args.time_limit);
-        let mut io_error = None;
-        std::thread::scope(|scope| {
-            for _ in 0..jobs.min(queue.len()) {
-                let tx = tx.clone();
-                let (queue, next, loaded, configs) = (&queue, &next, &loaded.instances, &configs);
-                scope.spawn(move || {
-                    loop {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(job) = queue.get(k) else { break };
-                        let r = run_one(&loaded[job.instance], &configs[job.planner], job.seed, limit);
-                        if tx.send(r).is_err() {
-                            break;
-                        }
-                    }
-                });
-            }
-            drop(tx);
-            for r in rx {
-                if r.status == "error" {
-                    internal_errors += 1;
-                    bar.suspend(|| {
-                        eprintln!(
-                            "trlb: internal error on {}: {}",
-                            r.instance,
-                            r.error.as_deref().unwrap_or("")
-                        )
-                    });
-                }
-                if io_error.is_none()
-                    && let Err(e) = writer.write(&r)
-                {
-                    io_error = Some(e);
-                }
-                bar.set_message(format!("{} {} {}", r.planner, r.status, short(&r.instance)));
-                bar.inc(1);
-                all.push(r);
-            }
-        });
-        bar.finish_and_clear();
-        if let Some(e) = io_error {
-            return Err(bad_input(format!("{}: cannot write: {e}", args.output.display())));
+        if contents.duplicates > 0 {
+            eprintln!(
+                "trlb: {}: dropping {} repeated run(s) (the first line of each is kept)",
+                args.output.display(),
+                contents.duplicates
+            );
         }
-    } else if existing.is_empty() {
-        return Err(bad_input(format!(
-            "no sets given and {} holds no runs to summarise",
-            args.output.display()
-        )));
+        rewrite(&args.output, &existing)?;
     }
 
-    let cells = summary::summarise(&all);
+    let (started, started_unix) = (Instant::now(), now_unix());
+    let mut all = existing.clone();
+    let mut internal_errors = 0usize;
+    let done: HashSet<(String, String, u64)> = existing.iter().map(Record::key).collect();
+    let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
+    let mut queue = Vec::new();
+    let mut seen = HashSet::new();
+    for (i, inst) in loaded.instances.iter().enumerate() {
+        for (p, name) in names.iter().enumerate() {
+            for &seed in &seeds {
+                let key = (inst.label.clone(), name.clone(), seed);
+                // Skip finished runs and duplicate instances (the same file twice).
+                if !done.contains(&key) && seen.insert(key) {
+                    queue.push(Job {
+                        instance: i,
+                        planner: p,
+                        seed,
+                    });
+                }
+            }
+        }
+    }
+    let skipped = loaded.instances.len() * names.len() * seeds.len() - queue.len();
+    if skipped > 0 {
+        eprintln!(
+            "trlb: {skipped} runs already in {}: skipped",
+            args.output.display()
+        );
+    }
+    let mut output = LineWriter::append(&args.output)?;
+    let bar = progress(queue.len() as u64, args.quiet);
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = mpsc::channel::<Record>();
+    let limit = Duration::from_secs_f64(args.time_limit);
+    let mut io_error = None;
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(queue.len()) {
+            let tx = tx.clone();
+            let (queue, next, loaded, configs) = (&queue, &next, &loaded.instances, &configs);
+            scope.spawn(move || {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(job) = queue.get(k) else { break };
+                    let r = run_one(&loaded[job.instance], &configs[job.planner], job.seed, limit);
+                    if tx.send(r).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        for r in rx {
+            if r.status == "error" {
+                internal_errors += 1;
+                bar.suspend(|| {
+                    eprintln!(
+                        "trlb: internal error on {}: {}",
+                        r.instance,
+                        r.error.as_deref().unwrap_or("")
+                    )
+                });
+            }
+            // Only this thread writes, one line at a time; after a failed write nothing
+            // more is written (a torn line stays last, for the next resume to drop).
+            if io_error.is_none()
+                && let Err(e) = output.write(&r)
+            {
+                io_error = Some(e);
+            }
+            bar.set_message(format!("{} {} {}", r.planner, r.status, short(&r.instance)));
+            bar.inc(1);
+            all.push(r);
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = io_error.or_else(|| output.sync().err()) {
+        return Err(bad_input(format!("{}: cannot write: {e}", args.output.display())));
+    }
+    drop(output);
+    finish(&args, &all, internal_errors, Some((started, started_unix)))
+}
+
+/// The summary table, plots and OMPL logs of `all`, then the exit status.
+fn finish(
+    args: &BenchArgs,
+    all: &[Record],
+    internal_errors: usize,
+    started: Option<(Instant, u64)>,
+) -> Result<(), Failure> {
+    let cells = summary::summarise(all);
     print!("{}", summary::table(&cells));
     if let Some(path) = &args.plot {
         crate::write(path, &plot::svg(&cells))?;
@@ -247,7 +321,11 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     if let Some(dir) = &args.ompl {
         std::fs::create_dir_all(dir)
             .map_err(|e| bad_input(format!("{}: cannot create: {e}", dir.display())))?;
-        let logs = ompl::logs(&all, started_unix, started.elapsed().as_secs_f64());
+        let (unix, secs) = match started {
+            Some((t, unix)) => (unix, t.elapsed().as_secs_f64()),
+            None => (now_unix(), 0.0),
+        };
+        let logs = ompl::logs(all, unix, secs);
         for (name, text) in &logs {
             crate::write(&dir.join(name), text)?;
         }
@@ -260,6 +338,13 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         });
     }
     Ok(())
+}
+
+/// Seconds since the Unix epoch.
+fn now_unix() -> u64 {
+    SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
 }
 
 fn short(s: &str) -> &str {
@@ -302,6 +387,7 @@ fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Durat
         collision_checks: 0,
         tree_nodes: 0,
         expansions: 0,
+        peak_rss_bytes: None,
         error: None,
     };
     match trlb::solve(i, config, seed, &budget) {
@@ -314,6 +400,7 @@ fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Durat
             r.collision_checks = st.collision_checks;
             r.tree_nodes = st.tree_nodes;
             r.expansions = st.expansions;
+            r.peak_rss_bytes = st.peak_rss_bytes;
             if let Some(plan) = &out.plan {
                 r.actions = Some(plan.stats.actions);
                 r.buffers = Some(plan.stats.buffers);
@@ -323,6 +410,7 @@ fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Durat
         Err(e) => {
             r.status = "error".into();
             r.time_s = budget.elapsed().as_secs_f64();
+            r.peak_rss_bytes = trlb::plan::peak_rss_bytes();
             r.error = Some(e.to_string());
         }
     }

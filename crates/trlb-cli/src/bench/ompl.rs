@@ -8,8 +8,9 @@ use super::record::Record;
 use super::summary::CellKey;
 
 /// Run properties written for every run, with their OMPL types.
-const PROPERTIES: [&str; 9] = [
+const PROPERTIES: [&str; 10] = [
     "time REAL",
+    "memory REAL",
     "solved BOOLEAN",
     "solution length INTEGER",
     "actions per object REAL",
@@ -72,8 +73,13 @@ pub fn logs(records: &[Record], started_unix: u64, total_s: f64) -> Vec<(String,
                     let opt = |x: Option<usize>| x.map_or(String::new(), |v| v.to_string());
                     let _ = writeln!(
                         s,
-                        "{}; {}; {}; {}; {}; {}; {}; {}; {}; ",
+                        "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; ",
                         r.time_s,
+                        // OMPL's memory property is in MB (the process's peak, see Record).
+                        r.peak_rss_bytes.map_or(String::new(), |b| format!(
+                            "{:.1}",
+                            b as f64 / f64::from(1u32 << 20)
+                        )),
                         u8::from(r.solved()),
                         opt(r.actions),
                         r.actions_per_object().map_or(String::new(), |v| v.to_string()),

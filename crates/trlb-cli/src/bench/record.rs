@@ -1,5 +1,7 @@
-//! One JSON line per run: writing, reading back, and resuming.
+//! One JSON line per run: writing, reading back, and resuming (the guarantees are in the
+//! module docs of `bench`).
 
+use std::collections::HashSet;
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::Path;
@@ -47,6 +49,10 @@ pub struct Record {
     pub tree_nodes: usize,
     /// Local-planner calls.
     pub expansions: u64,
+    /// Peak resident set size of the whole `trlb bench` process when the run ended, bytes
+    /// (`None` where not reported, and in lines written before it was recorded). With several
+    /// `--jobs` it is an upper bound for the run: other runs shared the process.
+    pub peak_rss_bytes: Option<u64>,
     /// The internal error, when status is `error`.
     pub error: Option<String>,
 }
@@ -90,6 +96,7 @@ impl Record {
             "collision_checks": self.collision_checks,
             "tree_nodes": self.tree_nodes,
             "expansions": self.expansions,
+            "peak_rss_bytes": self.peak_rss_bytes,
             "error": self.error,
         });
         serde_json::to_string(&v).expect("JSON values serialise")
@@ -123,38 +130,78 @@ impl Record {
             collision_checks: u("collision_checks").unwrap_or(0),
             tree_nodes: u("tree_nodes").unwrap_or(0) as usize,
             expansions: u("expansions").unwrap_or(0),
+            peak_rss_bytes: u("peak_rss_bytes"),
             error: s("error"),
         })
     }
 }
 
-/// Reads every complete record of a JSON-lines file (a missing file has none). Returns the
-/// records and whether the file held anything else (an interrupted last line, foreign lines).
-pub fn read_records(path: &Path) -> Result<(Vec<Record>, bool), Failure> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), false)),
-        Err(e) => return Err(bad_input(format!("{}: cannot read: {e}", path.display()))),
-    };
-    let mut dirty = !text.is_empty() && !text.ends_with('\n');
-    let mut out = Vec::new();
-    let complete = if text.ends_with('\n') {
-        &text[..]
-    } else {
-        // The last line was being written when the sweep stopped: drop it.
-        text.rfind('\n').map_or("", |i| &text[..=i])
-    };
-    for line in complete.lines().filter(|l| !l.trim().is_empty()) {
-        match Record::from_line(line) {
-            Some(r) => out.push(r),
-            None => dirty = true,
-        }
-    }
-    Ok((out, dirty))
+/// What a JSON-lines file holds.
+#[derive(Debug, Default)]
+pub struct Contents {
+    /// The complete records, in file order, each key once (the first line of a key wins).
+    pub records: Vec<Record>,
+    /// The file ends without a newline: the line being written when the sweep was killed.
+    pub torn_tail: bool,
+    /// 1-based numbers of complete lines that are not records (a foreign or damaged file).
+    pub bad_lines: Vec<usize>,
+    /// Lines dropped because their key was already recorded above them.
+    pub duplicates: usize,
 }
 
-/// Appends whole lines: one `write` of line + newline, then a flush, so an interrupted sweep
-/// leaves only complete lines (except possibly the one being written, which resume drops).
+impl Contents {
+    /// True when rewriting the file with `records` would change it.
+    pub fn needs_cleaning(&self) -> bool {
+        self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
+    }
+}
+
+/// Splits the bytes of a JSON-lines file into records. Works on bytes: a line torn inside a
+/// multi-byte character (or any non-UTF-8 line) is dropped, never an error for the whole file.
+pub fn parse_records(bytes: &[u8]) -> Contents {
+    let mut c = Contents::default();
+    let complete = match bytes.iter().rposition(|&b| b == b'\n') {
+        Some(i) => &bytes[..=i],
+        None => &[][..],
+    };
+    c.torn_tail = complete.len() < bytes.len();
+    let mut keys = HashSet::new();
+    for (k, line) in complete.split(|&b| b == b'\n').enumerate() {
+        let Ok(line) = std::str::from_utf8(line) else {
+            c.bad_lines.push(k + 1);
+            continue;
+        };
+        if line.trim().is_empty() {
+            continue;
+        }
+        match Record::from_line(line) {
+            Some(r) if keys.insert(r.key()) => c.records.push(r),
+            Some(_) => c.duplicates += 1,
+            None => c.bad_lines.push(k + 1),
+        }
+    }
+    c
+}
+
+/// Reads a JSON-lines file (a missing file holds nothing). A sweep appending to it at the same
+/// time is no obstacle: its line in progress is a torn tail.
+pub fn read_records(path: &Path) -> Result<Contents, Failure> {
+    match std::fs::read(path) {
+        Ok(bytes) => Ok(parse_records(&bytes)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Contents::default()),
+        Err(e) => Err(bad_input(format!("{}: cannot read: {e}", path.display()))),
+    }
+}
+
+/// Replaces `path` with exactly `records`, atomically ([`crate::write`]: a temporary file
+/// beside it is written, synced and renamed over it), so a kill at any moment leaves the old
+/// file or the new one. Used to drop a torn last line and repeated keys before appending.
+pub fn rewrite(path: &Path, records: &[Record]) -> Result<(), Failure> {
+    let text: String = records.iter().map(|r| r.to_line() + "\n").collect();
+    crate::write(path, &text)
+}
+
+/// Appends whole lines to a sweep's output (opened after any [`rewrite`], in append mode).
 pub struct LineWriter {
     file: File,
 }
@@ -170,17 +217,107 @@ impl LineWriter {
         Ok(LineWriter { file })
     }
 
-    /// Writes one record as one line.
+    /// Appends one record as one line with a single `write` of the line and its newline:
+    /// killed before it, the file does not have the line; killed during it, the file ends
+    /// with a torn line that the next read drops. (In append mode every `write` lands at the
+    /// end as one piece, so even two sweeps on one file by mistake do not interleave bytes.)
     pub fn write(&mut self, r: &Record) -> std::io::Result<()> {
         let mut line = r.to_line();
         line.push('\n');
-        self.file.write_all(line.as_bytes())?;
-        self.file.flush()
+        self.file.write_all(line.as_bytes())
+    }
+
+    /// Flushes the file's data to the disk (the end of a sweep).
+    pub fn sync(&mut self) -> std::io::Result<()> {
+        self.file.sync_data()
     }
 }
 
-/// Rewrites `path` with exactly `records` (atomic rename), used by resume to drop a torn line.
-pub fn rewrite(path: &Path, records: &[Record]) -> Result<(), Failure> {
-    let text: String = records.iter().map(|r| r.to_line() + "\n").collect();
-    crate::write(path, &text)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(instance: &str, seed: u64) -> Record {
+        Record {
+            instance: instance.into(),
+            set: "s".into(),
+            n: 5,
+            density: 0.5,
+            class: "discs".into(),
+            planner: "RBM-SP-BST".into(),
+            seed,
+            status: "solved".into(),
+            time_s: 0.25,
+            time_limit_s: 1.0,
+            actions: Some(7),
+            lower_bound: 6,
+            lower_bound_exact: true,
+            buffers: Some(1),
+            running_buffer: Some(1),
+            collision_checks: 99,
+            tree_nodes: 3,
+            expansions: 2,
+            peak_rss_bytes: Some(12 << 20),
+            error: None,
+        }
+    }
+
+    #[test]
+    fn lines_round_trip_and_old_lines_lack_the_memory() {
+        let r = record("caf\u{e9}", 1);
+        assert_eq!(Record::from_line(&r.to_line()), Some(r.clone()));
+        let mut v: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
+        v.as_object_mut().unwrap().remove("peak_rss_bytes");
+        let old = Record::from_line(&v.to_string()).unwrap();
+        assert_eq!(old.peak_rss_bytes, None);
+        assert_eq!(old.key(), r.key());
+    }
+
+    #[test]
+    fn a_torn_tail_bad_lines_and_duplicates_are_reported_and_dropped() {
+        let (a, b) = (record("a", 0), record("caf\u{e9}", 0));
+        let line = |r: &Record| r.to_line() + "\n";
+        let mut bytes = Vec::new();
+        bytes.extend(line(&a).as_bytes());
+        bytes.extend(b"not a record\n");
+        bytes.extend(line(&a).as_bytes());
+        bytes.extend(line(&b).as_bytes());
+        // Torn inside the two-byte character: the tail is not UTF-8.
+        let torn = line(&b);
+        let cut = torn.find('\u{e9}').unwrap() + 1;
+        bytes.extend(&torn.as_bytes()[..cut]);
+        let c = parse_records(&bytes);
+        assert_eq!(c.records, [a.clone(), b.clone()]);
+        assert!(c.torn_tail && c.needs_cleaning());
+        assert_eq!(c.bad_lines, [2]);
+        assert_eq!(c.duplicates, 1);
+
+        let clean = parse_records((line(&a) + &line(&b)).as_bytes());
+        assert_eq!(clean.records, [a, b]);
+        assert!(!clean.needs_cleaning());
+        assert!(parse_records(b"").records.is_empty() && !parse_records(b"").needs_cleaning());
+    }
+
+    #[test]
+    fn rewrite_then_append_gives_whole_lines() {
+        let dir = std::env::temp_dir().join(format!("trlb-record-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("runs.jsonl");
+        std::fs::write(&path, "{\"torn").unwrap();
+        assert!(read_records(&path).unwrap().torn_tail);
+        rewrite(&path, &[record("a", 0)]).unwrap();
+        let mut w = LineWriter::append(&path).unwrap();
+        w.write(&record("b", 0)).unwrap();
+        w.sync().unwrap();
+        let c = read_records(&path).unwrap();
+        let names: Vec<&str> = c.records.iter().map(|r| r.instance.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert!(!c.needs_cleaning());
+        let files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(files, ["runs.jsonl"], "no temporary file left");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -216,3 +216,303 @@ fn bad_bench_input_exits_2() {
         );
     }
 }
+
+/// The (instance, planner, seed) keys of a file's lines, asserting every complete line is a
+/// record and no key is there twice. With `torn_ok`, the last line may be an incomplete one
+/// (a sweep killed while writing it); it is not counted. Returns the keys and whether the
+/// file ended torn.
+fn keys_once(path: &Path, torn_ok: bool) -> (HashSet<(String, String, u64)>, bool) {
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let torn = !bytes.is_empty() && !bytes.ends_with(b"\n");
+    assert!(torn_ok || !torn, "{}: ends with a torn line", path.display());
+    let complete = &bytes[..bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1)];
+    let mut keys = HashSet::new();
+    for line in complete.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
+        let line = std::str::from_utf8(line).expect("complete lines are UTF-8");
+        let r: serde_json::Value =
+            serde_json::from_str(line).unwrap_or_else(|e| panic!("corrupt line {line:?}: {e}"));
+        for k in KEYS {
+            assert!(r.get(k).is_some(), "missing {k} in {r}");
+        }
+        let key = (
+            r["instance"].as_str().unwrap().to_string(),
+            r["planner"].as_str().unwrap().to_string(),
+            r["seed"].as_u64().unwrap(),
+        );
+        assert!(keys.insert(key.clone()), "{key:?} recorded twice");
+    }
+    (keys, torn)
+}
+
+/// The sweep of the kill test: three shared pairs that the planners often do not solve (such
+/// runs last their whole 50 ms limit, about a second of sweep on 2 jobs) and six small
+/// generated instances, x 3 planners x 6 seeds = 162 runs.
+fn kill_sweep_args(out: &Path) -> Vec<String> {
+    let hard = benchmarks().join("trlb/disks/D=0.5/n=5");
+    [
+        "bench",
+        hard.to_str().unwrap(),
+        "discs:n=6,8:density=0.3",
+        "--instances",
+        "3",
+        "--planners",
+        "RBM-SP-BST,RO-SP-OS,RBM-SP-ST",
+        "--seeds",
+        "0..6",
+        "--time-limit",
+        "0.05",
+        "--jobs",
+        "2",
+        "-q",
+        "--resume",
+        "-o",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+#[test]
+fn a_sweep_killed_at_random_moments_and_resumed_records_every_run_exactly_once() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    let t0 = Instant::now();
+    // The keys an uninterrupted sweep records.
+    let reference = scratch("uninterrupted.jsonl");
+    let o = trlb(
+        &kill_sweep_args(&reference)
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (expected, _) = keys_once(&reference, false);
+    assert_eq!(expected.len(), 9 * 3 * 6);
+
+    // SIGKILL at pseudo-random moments (fixed sequence), resuming each time.
+    let out = scratch("killed.jsonl");
+    let args = kill_sweep_args(&out);
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let (mut killed, mut tails) = (0, 0);
+    for round in 0..8 {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let delay = Duration::from_millis(20 + state % 281);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_trlb"))
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(delay);
+        match child.try_wait().unwrap() {
+            // Finished before its moment: nothing left to interrupt.
+            Some(status) => assert!(status.success(), "round {round}: {status}"),
+            None => {
+                child.kill().unwrap(); // SIGKILL
+                child.wait().unwrap();
+                killed += 1;
+            }
+        }
+        let (keys, torn) = keys_once(&out, true);
+        assert!(keys.is_subset(&expected), "round {round}: foreign keys");
+        tails += usize::from(torn);
+    }
+    // The first three moments add up to about half the sweep's length: they all interrupt it.
+    assert!(
+        killed >= 3,
+        "only {killed} sweeps were interrupted: the test lost its point"
+    );
+
+    // The last resume completes the sweep.
+    let o = trlb(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (keys, _) = keys_once(&out, false);
+    assert_eq!(keys, expected, "every run exactly once");
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap().lines().count(),
+        expected.len()
+    );
+
+    // The summary counts every run once: per (n, planner) cell, 3 instances x 6 seeds.
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    let recs = lines(&out);
+    for (n, instances) in [(5usize, 3usize), (6, 3), (8, 3)] {
+        for planner in ["RBM-SP-BST", "RO-SP-OS", "RBM-SP-ST"] {
+            let solved = recs
+                .iter()
+                .filter(|r| r["n"] == n && r["planner"] == planner && r["status"] == "solved")
+                .count();
+            let c = row(&table, "discs", n, planner);
+            assert_eq!(c[4], format!("{solved}/{}", instances * 6), "{table}");
+        }
+    }
+    eprintln!(
+        "{killed} kills, {tails} torn last lines; the test took {:?}",
+        t0.elapsed()
+    );
+}
+
+#[test]
+fn a_torn_last_line_is_dropped_even_inside_a_multibyte_character() {
+    // An instance whose name (the run's key) is not ASCII.
+    let inst = scratch("caf\u{e9}.json");
+    let demo = std::fs::read_to_string(crate::common::demo_path()).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&demo).unwrap();
+    let mut v = v.as_object().unwrap().clone();
+    v.insert("name".into(), "d\u{e9}mo caf\u{e9}".into());
+    std::fs::write(&inst, serde_json::to_string(&v).unwrap()).unwrap();
+    let out = scratch("torn.jsonl");
+    let args = [
+        "bench",
+        inst.to_str().unwrap(),
+        "--planners",
+        "RBM-SP-BST",
+        "--seeds",
+        "0..3",
+        "--time-limit",
+        "5",
+        "-q",
+        "--resume",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let o = trlb(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let full = std::fs::read(&out).unwrap();
+    let (keys, _) = keys_once(&out, false);
+    assert_eq!(keys.len(), 3);
+
+    // As if killed while writing the second line, right after the first byte of an "é".
+    let first_end = full.iter().position(|&b| b == b'\n').unwrap() + 1;
+    let e_acute = full[first_end..].iter().position(|&b| b == 0xc3).unwrap();
+    let cut = first_end + e_acute + 1;
+    std::fs::write(&out, &full[..cut]).unwrap();
+    assert!(
+        std::str::from_utf8(&full[..cut]).is_err(),
+        "the tail is not UTF-8"
+    );
+    let o = trlb(&args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("dropping an incomplete last line"), "{err}");
+    assert!(err.contains("1 runs already"), "{err}");
+    let (again, _) = keys_once(&out, false);
+    assert_eq!(again, keys);
+    let text = std::fs::read(&out).unwrap();
+    assert_eq!(
+        &text[..first_end],
+        &full[..first_end],
+        "the complete line is kept as it was"
+    );
+}
+
+#[test]
+fn a_file_that_is_not_a_sweep_or_a_mistyped_command_never_erases_data() {
+    let out = scratch("precious.jsonl");
+    let precious = b"{\"a\": 1}\nnot a record either\n";
+    std::fs::write(&out, precious).unwrap();
+    let o_ = out.to_str().unwrap();
+    for args in [
+        // Not a sweep's output: refused with and without --resume.
+        vec!["bench", "discs:n=4", "--instances", "1", "-q", "-o", o_],
+        vec![
+            "bench",
+            "discs:n=4",
+            "--instances",
+            "1",
+            "-q",
+            "--resume",
+            "-o",
+            o_,
+        ],
+        // --overwrite with a set that does not load, or without sets: refused before writing.
+        vec!["bench", "/nonexistent/folder/", "--overwrite", "-q", "-o", o_],
+        vec!["bench", "--overwrite", "-o", o_],
+    ] {
+        let o = trlb(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            precious,
+            "{args:?} changed the file"
+        );
+    }
+    let o = trlb(&["bench", "discs:n=4", "--instances", "1", "-q", "-o", o_]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("line 1 is not a trlb bench record"));
+    // Asked for explicitly, it is replaced.
+    let o = trlb(&[
+        "bench",
+        "discs:n=4",
+        "--instances",
+        "1",
+        "-q",
+        "--overwrite",
+        "-o",
+        o_,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(keys_once(&out, false).0.len(), 1);
+}
+
+#[test]
+fn two_sweeps_on_one_file_by_mistake_leave_whole_lines_and_a_resume_keeps_each_run_once() {
+    use std::process::{Command, Stdio};
+
+    let out = scratch("twice.jsonl");
+    let args = [
+        "bench",
+        "discs:n=6,8:density=0.3",
+        "--instances",
+        "3",
+        "--planners",
+        "RBM-SP-BST,RO-SP-OS",
+        "--seeds",
+        "0..5",
+        "--jobs",
+        "1",
+        "-q",
+        "--resume",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_trlb"))
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let (mut a, mut b) = (spawn(), spawn());
+    assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
+    // Every line whole (the same run may be there twice).
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.ends_with('\n'));
+    let mut seen = HashSet::new();
+    let mut repeats = 0;
+    for l in text.lines() {
+        let r: serde_json::Value =
+            serde_json::from_str(l).unwrap_or_else(|e| panic!("corrupt line {l:?}: {e}"));
+        repeats += usize::from(!seen.insert(format!("{} {} {}", r["instance"], r["planner"], r["seed"])));
+    }
+    assert_eq!(seen.len(), 2 * 3 * 2 * 5);
+    let o = trlb(&args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    assert_eq!(
+        err.contains("repeated run"),
+        repeats > 0,
+        "{repeats} repeats: {err}"
+    );
+    let (keys, _) = keys_once(&out, false);
+    assert_eq!(keys.len(), seen.len());
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), seen.len());
+}
