@@ -403,10 +403,11 @@ def test_stats_report_the_peak_resident_memory_but_plan_files_do_not():
     if sys.platform.startswith("linux"):
         # The whole interpreter's high-water mark: at least a few MiB, far below 4 GiB.
         assert isinstance(peak, int) and (1 << 20) < peak < (4 << 30), peak
-        # Reported for runs cut by their limit too (1 ms is far too short to plan 30 discs);
-        # a high-water mark never decreases.
-        cut = trlb.solve(trlb.generate("discs:n=30:density=0.5:seed=7"), planner="RBM-SP-BST", time_limit=0.001)
-        assert not cut.solved, cut.status
+        # Reported for runs without a plan too (this dense pair takes BST far longer than
+        # 50 ms); a high-water mark never decreases.
+        hard = trlb.Instance.from_file(*trlb_pair("0.5", 5))
+        cut = trlb.solve(hard, planner="RBM-SP-BST", time_limit=0.05)
+        assert cut.status == "time_limit", cut.status
         assert cut.stats["peak_rss_bytes"] >= peak
     else:
         assert peak is None or peak > 0
