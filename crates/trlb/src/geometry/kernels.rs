@@ -229,6 +229,11 @@ pub(crate) fn depth_disc_polygon(
         }
     }
     let d = best.sqrt();
+    if d == 0.0 {
+        // The centre is on the boundary (its signed distance to an edge line rounded above
+        // zero, but the nearest point is the centre itself): out along that edge's normal.
+        return (r, n[im]);
+    }
     let w = sub(c, q);
     (r - d, [w[0] / d, w[1] / d])
 }

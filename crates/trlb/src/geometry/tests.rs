@@ -198,6 +198,35 @@ fn calipers_walk_through_collapsed_tiny_edges() {
     }
 }
 
+/// Found by the `geometry_overlap` fuzz target: a disc centred (after rounding) exactly on the
+/// boundary of a polygon part got the direction 0/0 = NaN from `push_out`.
+#[test]
+fn disc_centred_on_a_polygon_boundary_has_a_direction() {
+    let star = poly(&[
+        [-0.0022985982288331996, 0.0013298157033401013],
+        [-0.0004157970018967789, 0.0007216587943966361],
+        [2.3550670274000202e-6, 0.0026555523109335175],
+        [0.00041707634786354765, 0.0007209201636583355],
+        [0.0023009532958605996, 0.001325736607593414],
+        [0.0015669133228104683, 0.0006624989884275516],
+        [0.0008328733497603274, -7.386307383005727e-7],
+        [0.0022985982288331983, -0.001329815703340103],
+        [0.0004157970018967796, -0.0007216587943966357],
+        [-2.355067027399695e-6, -0.0026555523109335175],
+        [-0.00041707634786354906, -0.0007209201636583347],
+        [-0.0023009532958605996, -0.0013257366075934138],
+        [-0.05169771087471406, 4.584792917534624e-5],
+    ]);
+    let (x, y) = (-1631.6472114137487, 8576.333257038223);
+    let a = fp(&star, x, y, std::f64::consts::FRAC_PI_2);
+    let r = 0.0091096681342228;
+    let b = fp(&disc(r), x, y, 0.0);
+    let (d, u) = push_out(&a, &b).expect("overlap");
+    assert!(u[0].is_finite() && u[1].is_finite(), "direction {u:?}");
+    assert!((u[0].hypot(u[1]) - 1.0).abs() < 1e-12, "direction {u:?}");
+    assert!((d - overlap_depth(&a, &b)).abs() < 1e-15);
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
