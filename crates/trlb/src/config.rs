@@ -57,7 +57,10 @@ pub struct PlannerConfig {
     pub one_shot_attempts_per_object: usize,
     /// Cap on local-planner calls: tree expansions (ST, BST) and one-shot attempts (OS).
     pub max_expansions: u64,
-    /// Cap on nodes kept in the search trees (memory bound).
+    /// Cap on nodes kept by a search (memory bound): tree nodes of ST, BST, fmRS-BiRRT and
+    /// MCTS, and the states of the `-FB` fallback. The cap in force is at most
+    /// [`TREE_POSE_BUDGET`]` / n` for `n` objects (see [`PlannerConfig::node_cap`]), so large
+    /// instances stay bounded too.
     pub max_tree_nodes: usize,
     /// Per-call effort cap of the exact primitive-plan search (states).
     pub primitive_max_states: usize,
@@ -88,7 +91,24 @@ impl Default for PlannerConfig {
     }
 }
 
+/// Poses that the nodes of one search may hold in all (a pose is 24 bytes: about 480 MB),
+/// whatever [`PlannerConfig::max_tree_nodes`] says: a tree node keeps a whole arrangement.
+pub const TREE_POSE_BUDGET: usize = 20_000_000;
+
 impl PlannerConfig {
+    /// The node cap in force for an instance of `objects` objects:
+    /// `min(max_tree_nodes, TREE_POSE_BUDGET / objects)`, at least 1.
+    ///
+    /// ```
+    /// let config = trlb::PlannerConfig::default();
+    /// assert_eq!(config.node_cap(5), 2_000_000);
+    /// assert_eq!(config.node_cap(100), 200_000);
+    /// assert_eq!(config.node_cap(20_000), 1_000);
+    /// ```
+    pub fn node_cap(&self, objects: usize) -> usize {
+        self.max_tree_nodes.min(TREE_POSE_BUDGET / objects.max(1)).max(1)
+    }
+
     /// A configuration from its parts with default effort settings.
     pub fn new(primitive: PrimitiveKind, buffers: BufferMethod, search: HighLevel, preprocess: bool) -> Self {
         PlannerConfig {
@@ -99,7 +119,7 @@ impl PlannerConfig {
             fallback: false,
             one_shot_attempts_per_object: 30,
             max_expansions: 1_000_000,
-            max_tree_nodes: 200_000,
+            max_tree_nodes: 2_000_000,
             primitive_max_states: 200_000,
             samples_per_buffer: 64,
             sampling_rounds: 8,

@@ -10,9 +10,11 @@ use crate::common::{stderr, trlb, trlb_pair, trlb_pair_arg};
 
 /// Tree planners of every family, each with a shared instance it does not solve quickly
 /// (D=0.5 n=5 pair 0+1 needs tens of thousands of expansions; MCTS needs 20 moves or more).
-const TREE_PLANNERS: [(&str, usize); 6] = [
+const TREE_PLANNERS: [(&str, usize); 7] = [
     ("RBM-SP-ST", 5),
     ("RBM-SP-BST", 5),
+    // The trees stop at the cap, then the discrete fallback does (its states are the nodes).
+    ("RBM-SP-BST-FB", 5),
     ("RBM-SP-BST-PP", 5),
     ("TBM-SP-BST", 5),
     ("fmRS-BiRRT", 5),

@@ -137,7 +137,7 @@ fn limit(cx: &mut Context, trees: &[Tree; 2]) -> Option<Status> {
         Some(Status::TimeLimit)
     } else if cx.budget.expansions_exhausted(cx.expansions) || cx.expansions >= cx.config.max_expansions {
         Some(Status::ExpansionLimit)
-    } else if cx.tree_nodes >= cx.config.max_tree_nodes {
+    } else if cx.tree_nodes >= cx.config.node_cap(cx.scene.instance.len()) {
         Some(Status::NodeLimit)
     } else {
         None

@@ -201,7 +201,7 @@ fn limit(cx: &Context, nodes: usize, iterations: u64) -> Option<Status> {
         Some(Status::TimeLimit)
     } else if cx.budget.expansions_exhausted(cx.expansions) || cx.expansions >= cx.config.max_expansions {
         Some(Status::ExpansionLimit)
-    } else if nodes >= cx.config.max_tree_nodes {
+    } else if nodes >= cx.config.node_cap(cx.scene.instance.len()) {
         Some(Status::NodeLimit)
     } else if iterations >= cx.config.mcts_iterations {
         Some(Status::AttemptsExhausted)

@@ -23,7 +23,8 @@ pub(crate) const MAX_OBJECTS: usize = 12;
 const MAX_CANDIDATES: usize = 4096;
 /// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
 const WEIGHT: u32 = 3;
-/// States kept before giving up (memory bound).
+/// States kept before giving up (memory bound), whatever the node cap says; the solved shared
+/// dense-small pairs need up to ~240,000.
 const MAX_STATES: usize = 2_000_000;
 
 /// Runs the search within `cx.budget`.
@@ -32,6 +33,7 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
     if n > MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
+    let max_states = MAX_STATES.min(cx.config.node_cap(n));
     let scene = &cx.scene;
     let inst = scene.instance;
     let ws = inst.workspace();
@@ -157,7 +159,7 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
                         k
                     }
                     None => {
-                        if states.len() >= MAX_STATES {
+                        if states.len() >= max_states {
                             return Err(Status::NodeLimit);
                         }
                         let k = states.len();

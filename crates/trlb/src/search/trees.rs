@@ -15,7 +15,7 @@ fn limit(cx: &Context, nodes: usize) -> Option<Status> {
         || cx.expansions >= cx.expansion_cap
     {
         Some(Status::ExpansionLimit)
-    } else if nodes >= cx.config.max_tree_nodes {
+    } else if nodes >= cx.config.node_cap(cx.scene.instance.len()) {
         Some(Status::NodeLimit)
     } else {
         None
