@@ -53,13 +53,14 @@ fn normals_of(v: &[[f64; 2]]) -> Vec<[f64; 2]> {
         .collect()
 }
 
-/// Twice the signed area (positive for CCW).
+/// Twice the signed area (positive for CCW). Relative to the first vertex: the shoelace sum on
+/// absolute coordinates loses ~1e-16 x |coordinates|^2 per term, far more than the area of a
+/// thin polygon away from the origin.
 pub(crate) fn signed_area2(v: &[[f64; 2]]) -> f64 {
+    let o = v[0];
     let mut s = 0.0;
-    for i in 0..v.len() {
-        let p = v[i];
-        let q = v[(i + 1) % v.len()];
-        s += p[0] * q[1] - p[1] * q[0];
+    for i in 1..v.len().saturating_sub(1) {
+        s += cross(sub(v[i], o), sub(v[i + 1], o));
     }
     s
 }
@@ -283,8 +284,16 @@ fn convex_partition(v: &[[f64; 2]], area: f64) -> Result<Vec<Vec<usize>>, ShapeE
         sum += a2.abs() / 2.0;
         pieces.push(Some(tri.to_vec()));
     }
-    // A valid triangulation of a simple polygon has k-2 triangles covering its area exactly.
-    if pieces.len() != k - 2 || (sum - area).abs() > 1e-9 * area {
+    // A valid triangulation of a simple polygon has k-2 triangles covering its area exactly,
+    // up to rounding: each triangle's and each shoelace term's, ~1e-16 x extent^2.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in v {
+        lo = [lo[0].min(p[0]), lo[1].min(p[1])];
+        hi = [hi[0].max(p[0]), hi[1].max(p[1])];
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let slack = 1e-9 * area + 8.0 * k as f64 * f64::EPSILON * extent * extent;
+    if pieces.len() != k - 2 || (sum - area).abs() > slack {
         return Err(ShapeError(format!(
             "polygon could not be triangulated ({} triangles of total area {sum} for area {area})",
             pieces.len()

@@ -227,6 +227,28 @@ fn disc_centred_on_a_polygon_boundary_has_a_direction() {
     assert!((d - overlap_depth(&a, &b)).abs() < 1e-15);
 }
 
+/// Found by the `geometry_overlap` fuzz target: a valid sliver (0.047 long, ~2e-9 thick, away
+/// from its reference point) was rejected as "could not be triangulated": the shoelace area
+/// on absolute coordinates was off by 3e-9 of itself, more than the check allowed.
+#[test]
+fn thin_sliver_away_from_the_origin_is_accepted() {
+    let points = [
+        [-0.04767846263943458, -0.09531723606665818],
+        [-0.047659082210030845, -0.09531723723163503],
+        [-0.0476636459122573, -0.09531723772314524],
+        [-0.047668186312434406, -0.09531723839673749],
+        [-0.000244881379330264, -0.09531723934712955],
+    ];
+    let g = ShapeGeometry::new(&poly(&points)).expect("a valid sliver");
+    assert!(g.num_parts() >= 2);
+    // Exact area (rational arithmetic): 5.522897563317208e-11.
+    assert!(
+        (g.area() - 5.522897563317208e-11).abs() < 1e-24,
+        "area {}",
+        g.area()
+    );
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
