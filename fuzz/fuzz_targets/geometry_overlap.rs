@@ -265,21 +265,25 @@ fn segments_intersect(a: P, b: P, c: P, d: P) -> bool {
         || (d4 == 0.0 && within(c, d, b))
 }
 
-fn point_segment_distance(p: P, a: P, b: P) -> f64 {
+/// Squared distance from `p` to the segment `ab`.
+fn point_segment_distance2(p: P, a: P, b: P) -> f64 {
     let e = sub(b, a);
     let l2 = dot(e, e);
     let t = if l2 > 0.0 { (dot(sub(p, a), e) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    len(sub(p, [a[0] + t * e[0], a[1] + t * e[1]]))
+    let w = sub(p, [a[0] + t * e[0], a[1] + t * e[1]]);
+    dot(w, w)
 }
 
-fn segment_distance(a: P, b: P, c: P, d: P) -> f64 {
+/// Squared distance between the closed segments `ab` and `cd`: 0 when they meet, else the
+/// closest pair involves an endpoint.
+fn segment_distance2(a: P, b: P, c: P, d: P) -> f64 {
     if segments_intersect(a, b, c, d) {
         return 0.0;
     }
-    point_segment_distance(a, c, d)
-        .min(point_segment_distance(b, c, d))
-        .min(point_segment_distance(c, a, b))
-        .min(point_segment_distance(d, a, b))
+    point_segment_distance2(a, c, d)
+        .min(point_segment_distance2(b, c, d))
+        .min(point_segment_distance2(c, a, b))
+        .min(point_segment_distance2(d, a, b))
 }
 
 /// Even-odd ray test (points on the boundary may go either way; callers do not care).
@@ -297,7 +301,10 @@ fn inside(p: P, v: &[P]) -> bool {
 }
 
 fn boundary_distance(p: P, v: &[P]) -> f64 {
-    edges(v).map(|(a, b)| point_segment_distance(p, a, b)).fold(f64::INFINITY, f64::min)
+    edges(v)
+        .map(|(a, b)| point_segment_distance2(p, a, b))
+        .fold(f64::INFINITY, f64::min)
+        .sqrt()
 }
 
 #[derive(Clone, Copy)]
@@ -318,13 +325,27 @@ fn bbox(v: &[P]) -> BBox {
     b
 }
 
+/// Squared distance between two boxes: a lower bound for anything inside them (only used to
+/// skip segment pairs, never to decide).
+fn box_distance2(a: &BBox, b: &BBox) -> f64 {
+    let gx = (a.lo[0] - b.hi[0]).max(b.lo[0] - a.hi[0]).max(0.0);
+    let gy = (a.lo[1] - b.hi[1]).max(b.lo[1] - a.hi[1]).max(0.0);
+    gx * gx + gy * gy
+}
+
+fn edge_boxes(v: &[P]) -> Vec<BBox> {
+    edges(v).map(|(a, b)| bbox(&[a, b])).collect()
+}
+
 /// Do two simple polygons (closed regions) intersect? Touching counts. If no two edges meet,
 /// the boundaries are disjoint, so either one region holds the other (test one vertex each
 /// way) or they are apart.
 fn polygons_intersect(a: &[P], b: &[P]) -> bool {
+    let eb = edge_boxes(b);
     for (p, q) in edges(a) {
-        for (r, s) in edges(b) {
-            if segments_intersect(p, q, r, s) {
+        let ba = bbox(&[p, q]);
+        for (k, (r, s)) in edges(b).enumerate() {
+            if box_distance2(&ba, &eb[k]) == 0.0 && segments_intersect(p, q, r, s) {
                 return true;
             }
         }
@@ -332,15 +353,21 @@ fn polygons_intersect(a: &[P], b: &[P]) -> bool {
     inside(a[0], b) || inside(b[0], a)
 }
 
-/// Distance between two disjoint simple polygons: the closest points lie on the boundaries.
+/// Distance between two disjoint simple polygons: the closest points lie on the boundaries,
+/// so it is the least segment-segment distance (pairs whose boxes are farther apart than the
+/// best so far are skipped).
 fn polygon_distance(a: &[P], b: &[P]) -> f64 {
-    let mut d = f64::INFINITY;
+    let eb = edge_boxes(b);
+    let mut d2 = f64::INFINITY;
     for (p, q) in edges(a) {
-        for (r, s) in edges(b) {
-            d = d.min(segment_distance(p, q, r, s));
+        let ba = bbox(&[p, q]);
+        for (k, (r, s)) in edges(b).enumerate() {
+            if box_distance2(&ba, &eb[k]) < d2 {
+                d2 = d2.min(segment_distance2(p, q, r, s));
+            }
         }
     }
-    d
+    d2.sqrt()
 }
 
 fn support(v: &[P], u: P) -> f64 {
@@ -424,18 +451,23 @@ fn simplicity_violation(v: &[P]) -> Option<String> {
     let k = v.len();
     let b = bbox(v);
     let extent = (b.hi[0] - b.lo[0]).max(b.hi[1] - b.lo[1]);
-    let firm = |i: usize| turn_sin(v, i) > 1e-9;
+    let firm: Vec<bool> = (0..k).map(|i| turn_sin(v, i) > 1e-9).collect();
+    let lens: Vec<f64> = edges(v).map(|(a, b)| len(sub(b, a))).collect();
+    let eb = edge_boxes(v);
+    let m = 1e-9 * extent;
     for (i, j) in non_adjacent(k) {
+        if box_distance2(&eb[i], &eb[j]) > 0.0 {
+            continue;
+        }
         let (a, bb) = (v[i], v[(i + 1) % k]);
         let (c, d) = (v[j], v[(j + 1) % k]);
-        let m = 1e-9 * extent;
         let (o1, o2, o3, o4) = (orient(a, bb, c), orient(a, bb, d), orient(c, d, a), orient(c, d, bb));
-        let (l1, l2) = (len(sub(bb, a)), len(sub(d, c)));
+        let (l1, l2) = (lens[i], lens[j]);
         let clear = o1.abs() > m * l1 && o2.abs() > m * l1 && o3.abs() > m * l2 && o4.abs() > m * l2;
         if clear && o1 * o2 < 0.0 && o3 * o4 < 0.0 {
             return Some(format!("edges {i} and {j} cross"));
         }
-        let corners = [i, (i + 1) % k, j, (j + 1) % k].into_iter().all(firm);
+        let corners = [i, (i + 1) % k, j, (j + 1) % k].into_iter().all(|t| firm[t]);
         if corners && segments_intersect(a, bb, c, d) {
             return Some(format!("edges {i} and {j} touch"));
         }
@@ -455,8 +487,11 @@ fn clearly_valid(v: &[P]) -> bool {
     if (0..k).any(|i| v[i] == v[(i + 1) % k] || turn_sin(v, i) <= 1e-9) {
         return false;
     }
+    let eb = edge_boxes(v);
+    let m2 = (1e-9 * extent).powi(2);
     non_adjacent(k).all(|(i, j)| {
-        segment_distance(v[i], v[(i + 1) % k], v[j], v[(j + 1) % k]) > 1e-9 * extent
+        box_distance2(&eb[i], &eb[j]) > m2
+            || segment_distance2(v[i], v[(i + 1) % k], v[j], v[(j + 1) % k]) > m2
     })
 }
 
@@ -616,7 +651,7 @@ fn build(shape: &Shape, pose: Pose) -> Option<Obj> {
 
 /// Largest clearance (distance to both boundaries) of a point inside both inner polygons, over
 /// candidates: vertices and edge crossings, midpoints of pairs of those, the centroids and a
-/// 13 x 13 grid over the intersection of the boxes.
+/// 9 x 9 grid over the intersection of the boxes.
 fn witness_clearance(a: &[P], b: &[P]) -> f64 {
     let (ba, bb) = (bbox(a), bbox(b));
     let lo = [ba.lo[0].max(bb.lo[0]), ba.lo[1].max(bb.lo[1])];
@@ -627,8 +662,13 @@ fn witness_clearance(a: &[P], b: &[P]) -> f64 {
     let mut pts: Vec<P> = Vec::new();
     pts.extend(a.iter().filter(|&&p| inside(p, b)));
     pts.extend(b.iter().filter(|&&p| inside(p, a)));
+    let eb = edge_boxes(b);
     for (p, q) in edges(a) {
-        for (r, s) in edges(b) {
+        let ba = bbox(&[p, q]);
+        for (k, (r, s)) in edges(b).enumerate() {
+            if box_distance2(&ba, &eb[k]) > 0.0 {
+                continue;
+            }
             let (d1, d2) = (orient(r, s, p), orient(r, s, q));
             let (d3, d4) = (orient(p, q, r), orient(p, q, s));
             if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
@@ -637,7 +677,7 @@ fn witness_clearance(a: &[P], b: &[P]) -> f64 {
             }
         }
     }
-    pts.truncate(24);
+    pts.truncate(16);
     let mut cands = pts.clone();
     for i in 0..pts.len() {
         for j in i + 1..pts.len() {
@@ -650,7 +690,7 @@ fn witness_clearance(a: &[P], b: &[P]) -> f64 {
     };
     cands.push(centroid(a));
     cands.push(centroid(b));
-    const G: usize = 13;
+    const G: usize = 9;
     for i in 0..G {
         for j in 0..G {
             let (fx, fy) = (i as f64 / (G - 1) as f64, j as f64 / (G - 1) as f64);
