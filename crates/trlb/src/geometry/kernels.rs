@@ -212,6 +212,8 @@ pub(crate) fn depth_disc_polygon(
     }
     let mut best = f64::INFINITY;
     let mut q = v[0];
+    // `Some(i)` when the nearest point lies inside edge i (not at a vertex).
+    let mut inside_edge = None;
     let k = v.len();
     for i in 0..k {
         if dot(n[i], sub(c, v[i])) <= 0.0 {
@@ -226,16 +228,22 @@ pub(crate) fn depth_disc_polygon(
         if d2 < best {
             best = d2;
             q = p;
+            inside_edge = (t > 0.0 && t < 1.0).then_some(i);
         }
     }
     let d = best.sqrt();
-    if d == 0.0 {
-        // The centre is on the boundary (its signed distance to an edge line rounded above
-        // zero, but the nearest point is the centre itself): out along that edge's normal.
-        return (r, n[im]);
-    }
-    let w = sub(c, q);
-    (r - d, [w[0] / d, w[1] / d])
+    // Nearest point inside an edge: c - q is along that edge's normal, which is exact, whereas
+    // c - q itself is rounding noise when c lies within rounding of the edge. At a vertex: the
+    // unit c - q, or (c on the vertex) the normal of the edge whose line c is farthest beyond.
+    let u = match inside_edge {
+        Some(i) => n[i],
+        None if d > 0.0 => {
+            let w = sub(c, q);
+            [w[0] / d, w[1] / d]
+        }
+        None => n[im],
+    };
+    (r - d, u)
 }
 
 /// Disc (c, r) against a rectangle, exact, in the rectangle's frame (no loop over edges).

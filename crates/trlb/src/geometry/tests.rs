@@ -249,6 +249,31 @@ fn thin_sliver_away_from_the_origin_is_accepted() {
     );
 }
 
+/// Found by the `geometry_overlap` fuzz target: a disc centred within rounding of a polygon
+/// edge (here: on it, the polygon turned by -2 pi) got its `push_out` direction from the
+/// rounding noise of centre minus nearest point, 45 degrees off the edge normal: moving by the
+/// depth along it left the pair 2.8 deep.
+#[test]
+fn disc_centred_within_rounding_of_an_edge_is_pushed_along_its_normal() {
+    let tri = poly(&[
+        [2.0, 2.0],
+        [-2.0, -2.0],
+        [-3.990524629937759, -3.990524629937759],
+        [-8.0, 2.0],
+    ]);
+    for theta in [-TAU, 0.0, TAU, 1e-15] {
+        let a = fp(&disc(2914.3765422596002), 0.0, 0.0, 0.0);
+        let b = fp(&tri, 0.0, 0.0, theta);
+        let (d, u) = push_out(&a, &b).expect("overlap");
+        let s = d + 1e-9;
+        let after = overlap_depth(&a, &b.translated(s * u[0], s * u[1]));
+        assert!(
+            after <= 0.0,
+            "theta {theta}: push_out ({d}, {u:?}) leaves depth {after}"
+        );
+    }
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
