@@ -436,9 +436,11 @@ const BRENT_MAX_ITERS: usize = 60;
 /// Any pair involving an ellipse: minimises `f(u) = h_A(u) + h_B(-u)` numerically over the
 /// circle. Candidates first (centre line, axes of the bounding boxes, polygon edge normals,
 /// ellipse axes), then `SAMPLES` equally spaced directions, then Brent refinement
-/// of the lowest sampled local minima. Every evaluated `f` is an upper bound of the true depth,
-/// so the result can only over-estimate it (conservative). About 64 + (10-20 per refined minimum)
-/// evaluations.
+/// of the lowest sampled local minima; for an ellipse longer than `THIN`:1, the same again over
+/// `SAMPLES` directions spaced evenly in the ellipse's own parameter (dense around its
+/// minor-axis direction, where its support varies fastest). Every evaluated `f` is an upper
+/// bound of the true depth, so the result can only over-estimate it (conservative). About
+/// 64 + (10-20 per refined minimum) evaluations, twice that with a thin ellipse.
 pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     let f = |u: [f64; 2]| a.support(u) + b.support(neg(u));
     let mut best = (f64::INFINITY, [1.0, 0.0]);
@@ -484,23 +486,66 @@ pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     let step = std::f64::consts::TAU / SAMPLES as f64;
     let (cs, sn) = (step.cos(), step.sin());
     let mut us = [[0.0; 2]; SAMPLES];
-    let mut vals = [0.0; SAMPLES];
     let mut u = [1.0, 0.0];
-    for k in 0..SAMPLES {
+    for (k, slot) in us.iter_mut().enumerate() {
         if k % 16 == 0 {
             // re-anchor to avoid drift of the recurrence
             let t = k as f64 * step;
             u = [t.cos(), t.sin()];
         }
-        us[k] = u;
-        vals[k] = f(u);
-        if vals[k] < best.0 {
-            best = (vals[k], u);
-            if best.0 <= stop {
+        *slot = u;
+        u = [cs * u[0] - sn * u[1], sn * u[0] + cs * u[1]];
+    }
+    if search_samples(&f, &us, stop, &mut best) {
+        return best;
+    }
+    // A thin ellipse's support changes on a scale of b/a radians around its minor-axis
+    // direction, finer than the uniform samples there. Sample again uniformly in the
+    // ellipse's own parameter s, u(s) ∝ ax cos(s) / a + ay sin(s) / b (the directions normal
+    // to the points at parameter s), which is dense exactly there.
+    for p in [a, b] {
+        if let Part::Ellipse(e) = p
+            && e.a.max(e.b) > THIN * e.a.min(e.b)
+        {
+            let ay = [-e.ax[1], e.ax[0]];
+            for (k, slot) in us.iter_mut().enumerate() {
+                let (sk, ck) = (k as f64 * step).sin_cos();
+                let w = [
+                    e.ax[0] * ck / e.a + ay[0] * sk / e.b,
+                    e.ax[1] * ck / e.a + ay[1] * sk / e.b,
+                ];
+                let l = norm(w);
+                *slot = [w[0] / l, w[1] / l];
+            }
+            if search_samples(&f, &us, stop, &mut best) {
                 return best;
             }
         }
-        u = [cs * u[0] - sn * u[1], sn * u[0] + cs * u[1]];
+    }
+    best
+}
+
+/// Ellipses more elongated than this get a second, ellipse-adapted sampling.
+const THIN: f64 = 4.0;
+
+/// Evaluates `f` at the directions `us` (a closed loop turning one way, neighbours less than
+/// half a turn apart), then refines the `REFINED` lowest local minima by Brent's method on the
+/// arc between their neighbours. Updates `best`; true when it reached `stop`.
+fn search_samples(
+    f: &impl Fn([f64; 2]) -> f64,
+    us: &[[f64; 2]; SAMPLES],
+    stop: f64,
+    best: &mut (f64, [f64; 2]),
+) -> bool {
+    let mut vals = [0.0; SAMPLES];
+    for (k, &u) in us.iter().enumerate() {
+        vals[k] = f(u);
+        if vals[k] < best.0 {
+            *best = (vals[k], u);
+            if best.0 <= stop {
+                return true;
+            }
+        }
     }
     let mut minima: [(f64, usize); SAMPLES] = [(f64::INFINITY, 0); SAMPLES];
     let mut nm = 0;
@@ -516,15 +561,20 @@ pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     for &(_, k) in minima.iter().take(REFINED) {
         let u0 = us[(k + SAMPLES - 1) % SAMPLES];
         let u1 = us[(k + 1) % SAMPLES];
-        let r = brent(&f, u0, u1, vals[k]);
+        if dot(u0, u1) < -0.5 {
+            // A bracket of over 120 degrees (the sparse side of an adapted sampling): the
+            // chord parametrisation degenerates; the uniform samples cover that region.
+            continue;
+        }
+        let r = brent(f, u0, u1, vals[k]);
         if r.0 < best.0 {
-            best = r;
+            *best = r;
             if best.0 <= stop {
-                return best;
+                return true;
             }
         }
     }
-    best
+    false
 }
 
 /// `depth > tol` for a pair involving an ellipse, deciding most pairs without the numerical

@@ -449,8 +449,9 @@ fn depth_dir(a: &Footprint, b: &Footprint, stop: f64, enough: f64) -> (f64, [f64
 /// <= 0 apart or touching; a negative value `-g` means they are at least `g` apart).
 ///
 /// Exact for discs, rectangles and polygons. With an ellipse the minimising direction is found
-/// numerically (64 sampled directions plus candidates, Brent refinement), so the value
-/// can only over-estimate the depth. Measured over-estimate: at most 4e-16 x size on 300 random
+/// numerically (64 sampled directions plus candidates, Brent refinement; 64 more adapted to
+/// an ellipse longer than 4:1), so the value can only over-estimate the depth. Measured
+/// over-estimate: at most 4e-16 x size on 300 random
 /// pairs (ellipses up to 120:1, against discs, rectangles and ellipses) compared with a
 /// 2^18-direction brute-force reference; the tests fail above 1e-9 x size. Cost (2-core VM):
 /// ~6 ns discs, ~8-14 ns disc/rectangle and rectangle pairs, 50-200 ns small polygons and

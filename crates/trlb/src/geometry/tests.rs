@@ -274,6 +274,27 @@ fn disc_centred_within_rounding_of_an_edge_is_pushed_along_its_normal() {
     }
 }
 
+/// Found by the `geometry_overlap` fuzz target: a thin ellipse (62:1) on a rectangle's centre.
+/// Near its minor-axis direction an ellipse's support changes on a scale of b/a radians, finer
+/// than the 64 uniform samples; the minimum (8.9 degrees from the rectangle's normal) was
+/// missed and the depth over-estimated by 0.024.
+#[test]
+fn thin_ellipse_minimum_between_uniform_samples() {
+    let (x, y) = (-4287.02220187686, -8115.815976195926);
+    let r = fp(
+        &rect(658.6839094601916, 152.79719085266385),
+        x,
+        y,
+        0.20574831264526416,
+    );
+    let e = fp(&ellipse(658.5219284608737, 10.54634977519686), x, y, -TAU);
+    // min over directions of h_R(u) + h_E(-u), golden-section search: 143.83940014224822.
+    for d in [overlap_depth(&r, &e), overlap_depth(&e, &r)] {
+        assert!(d >= 143.83940014224822 - 1e-9, "below the true depth: {d}");
+        assert!(d <= 143.83940014224822 + 1e-9, "over-estimated: {d}");
+    }
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
