@@ -338,8 +338,9 @@ fn edge_boxes(v: &[P]) -> Vec<BBox> {
 }
 
 /// Do two simple polygons (closed regions) intersect? Touching counts. If no two edges meet,
-/// the boundaries are disjoint, so either one region holds the other (test one vertex each
-/// way) or they are apart.
+/// the boundaries are disjoint, so either one region holds the other or they are apart: test
+/// every vertex each way (one would do in exact arithmetic, but a vertex may sit on the other
+/// boundary up to rounding, where the ray test can go either way).
 fn polygons_intersect(a: &[P], b: &[P]) -> bool {
     let eb = edge_boxes(b);
     for (p, q) in edges(a) {
@@ -350,7 +351,7 @@ fn polygons_intersect(a: &[P], b: &[P]) -> bool {
             }
         }
     }
-    inside(a[0], b) || inside(b[0], a)
+    a.iter().any(|&p| inside(p, b)) || b.iter().any(|&p| inside(p, a))
 }
 
 /// Distance between two disjoint simple polygons: the closest points lie on the boundaries,
