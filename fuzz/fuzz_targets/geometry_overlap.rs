@@ -387,8 +387,10 @@ fn normals(v: &[P]) -> Vec<P> {
         .collect()
 }
 
+/// Twice the signed area, relative to the first vertex: on absolute coordinates the shoelace
+/// sum of a thin polygon far from the origin loses even its sign.
 fn area2(v: &[P]) -> f64 {
-    edges(v).map(|(a, b)| cross(a, b)).sum()
+    edges(v).map(|(a, b)| cross(sub(a, v[0]), sub(b, v[0]))).sum()
 }
 
 /// `min_u h_A(u) + h_B(-u)` over the edge normals of both and 64 more directions: for any
