@@ -13,7 +13,8 @@
 //! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation ([`crate::geometry::ShapeGeometry::new`]) |
 //! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
 //! | polygon of zero area (rejected) | twice the area `<=` [`ZERO_AREA`] = 1e-14 | extent squared | polygon validation |
-//! | concave partition check (pieces must add up to the area) | [`PARTITION_AREA`] = 1e-9 | polygon area | polygon validation |
+//! | concave partition check (pieces must add up to the area) | [`PARTITION_AREA`] = 1e-9, plus rounding (8 k ulp x extent squared) | polygon area | polygon validation |
+//! | convex depth (calipers walk): steps that rise by rounding only | 1e-12 | coordinate magnitude | polygon kernels (a tiny edge collapsed by rounding must not stop the walk) |
 //! | ellipse depth search: Brent bracket | 1e-8 on the chord parameter (~1e-9 rad) | unitless | ellipse kernels; the result only ever **over**-estimates depth (measured margin <= 4e-16 x size), so an ellipse never passes for free |
 //! | OPT buffer relaxation: extra push beyond contact | [`OPT_MARGIN`] = 4 | multiples of `tol` | OPT buffer generation (results are re-verified with `tol`) |
 //! | instance generation: gap left between packed neighbours | [`PACKING_SEPARATION`] = 2e-6 | `max(width, height)` | `trlb generate` (20 x `tol`, so rounding in a written file cannot create overlaps) |

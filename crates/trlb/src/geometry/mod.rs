@@ -46,9 +46,7 @@ use kernels::{Ell, Part, RectW, depth_disc_disc, depth_parts};
 use shape::Local;
 use vec::rot;
 
-/// Smallest accepted size (radius, side, axis, polygon extent), in absolute length units.
-/// Anything smaller is almost certainly a unit error, and relative rounding would dominate.
-pub const MIN_SIZE: f64 = 1e-9;
+pub use crate::tolerance::MIN_SIZE;
 
 /// Convex polygons with at most this many vertices are stored inline in a [`Footprint`]
 /// (no heap allocation when placing them).

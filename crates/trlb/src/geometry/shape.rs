@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::vec::{cross, dot, norm, sub};
 use super::{MIN_SIZE, ShapeError};
+use crate::tolerance::{COLLINEAR_SINE, PARTITION_AREA, ZERO_AREA};
 
 /// Precomputed local-frame geometry of a shape.
 #[derive(Debug, Clone)]
@@ -157,7 +158,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
     let axis = sub(far, p0);
     if points
         .iter()
-        .all(|&p| cross(axis, sub(p, p0)).abs() <= 1e-12 * norm(axis) * norm(sub(p, p0)))
+        .all(|&p| cross(axis, sub(p, p0)).abs() <= COLLINEAR_SINE * norm(axis) * norm(sub(p, p0)))
     {
         return Err(ShapeError(
             "polygon has zero area: all vertices are collinear".into(),
@@ -176,7 +177,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             let b = points[idx[t]];
             let c = points[idx[(t + 1) % k]];
             let (e1, e2) = (sub(b, a), sub(c, b));
-            if cross(e1, e2).abs() <= 1e-12 * norm(e1) * norm(e2) {
+            if cross(e1, e2).abs() <= COLLINEAR_SINE * norm(e1) * norm(e2) {
                 if dot(e1, e2) < 0.0 {
                     return Err(ShapeError(format!(
                         "polygon folds back on itself at vertex {} (edges {}-{} and {}-{} overlap)",
@@ -223,7 +224,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
         }
     }
     let mut a2 = signed_area2(&v);
-    if a2.abs() <= 1e-14 * extent * extent {
+    if a2.abs() <= ZERO_AREA * extent * extent {
         return Err(ShapeError(format!(
             "polygon has (almost) zero area {}",
             a2.abs() / 2.0
@@ -292,7 +293,7 @@ fn convex_partition(v: &[[f64; 2]], area: f64) -> Result<Vec<Vec<usize>>, ShapeE
         hi = [hi[0].max(p[0]), hi[1].max(p[1])];
     }
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    let slack = 1e-9 * area + 8.0 * k as f64 * f64::EPSILON * extent * extent;
+    let slack = PARTITION_AREA * area + 8.0 * k as f64 * f64::EPSILON * extent * extent;
     if pieces.len() != k - 2 || (sum - area).abs() > slack {
         return Err(ShapeError(format!(
             "polygon could not be triangulated ({} triangles of total area {sum} for area {area})",
