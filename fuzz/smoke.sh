@@ -31,6 +31,11 @@ built=$SECONDS
 python3 seed.py
 
 scratch="$(mktemp -d)"
+# The panic message and libFuzzer's summary of a failed run.
+report() {
+  grep -A 12 -E "panicked at|ERROR: libFuzzer" "$1" | head -n 40 >&2 || true
+  grep -E "^(SUMMARY|Running:|Test unit written)" "$1" >&2 || true
+}
 trap 'rm -rf "$scratch"' EXIT
 failed=()
 for t in "${TARGETS[@]}"; do
@@ -49,7 +54,7 @@ for t in "${TARGETS[@]}"; do
       echo "fuzz smoke: $t ok on $(find regressions/"$t" -type f | wc -l) regression file(s)"
     else
       echo "fuzz smoke: $t FAILED on a regression:" >&2
-      tail -n 40 "$scratch/$t.regressions.log" >&2
+      report "$scratch/$t.regressions.log"
       failed+=("$t (regressions)")
     fi
   fi
@@ -60,7 +65,7 @@ for t in "${TARGETS[@]}"; do
     echo "fuzz smoke: $t ok: $(grep -E '^Done [0-9]+ runs' "$scratch/$t.log" || true)"
   else
     echo "fuzz smoke: $t FAILED:" >&2
-    tail -n 40 "$scratch/$t.log" >&2
+    report "$scratch/$t.log"
     for a in "$scratch/$t"-*; do
       [ -e "$a" ] || continue
       mkdir -p artifacts/"$t"
