@@ -70,6 +70,13 @@ fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     cross(sub(b, a), sub(c, a))
 }
 
+/// The turn at `b` of the path `a -> b -> c` (> 0: left), as the cross product of the two edges:
+/// the same value as `orient(a, b, c)`, but with rounding ~1e-16 x |ab| x |bc| rather than
+/// ~1e-16 x |ab| x |ac|, so a tiny edge beside a long one keeps the sign of its turn.
+fn turn(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    cross(sub(b, a), sub(c, b))
+}
+
 fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
     p[0] >= a[0].min(b[0]) && p[0] <= a[0].max(b[0]) && p[1] >= a[1].min(b[1]) && p[1] <= a[1].max(b[1])
 }
@@ -235,7 +242,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
         a2 = -a2;
     }
     let area = a2 / 2.0;
-    let convex = (0..k).all(|i| orient(v[(i + k - 1) % k], v[i], v[(i + 1) % k]) > 0.0);
+    let convex = (0..k).all(|i| turn(v[(i + k - 1) % k], v[i], v[(i + 1) % k]) > 0.0);
     let local = if convex {
         Local::Convex {
             n: normals_of(&v),
@@ -332,7 +339,7 @@ fn convex_partition(v: &[[f64; 2]], area: f64) -> Result<Vec<Vec<usize>>, ShapeE
         merged.extend_from_slice(&path_q[1..path_q.len() - 1]);
         let n = merged.len();
         let convex_at =
-            |t: usize| orient(v[merged[(t + n - 1) % n]], v[merged[t]], v[merged[(t + 1) % n]]) > 0.0;
+            |t: usize| turn(v[merged[(t + n - 1) % n]], v[merged[t]], v[merged[(t + 1) % n]]) > 0.0;
         let ta = path_p.len() - 1;
         if !(convex_at(0) && convex_at(ta)) {
             continue;

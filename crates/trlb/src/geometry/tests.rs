@@ -295,6 +295,26 @@ fn thin_ellipse_minimum_between_uniform_samples() {
     }
 }
 
+/// Found by the `geometry_overlap` fuzz target: a convex hexagon with a 5e-11 edge next to a
+/// 391 edge was judged concave (the turn at the tiny edge, 1e-12, was computed as the cross
+/// product of two long vectors, with rounding 3e-11) and split in two; two coincident copies
+/// then overlapped by 293.8 (the deepest part pair) instead of the hexagon's width 399.8.
+#[test]
+fn convex_polygon_with_a_tiny_edge_stays_convex() {
+    let hexagon = poly(&[
+        [249.67922749067046, 24.785012060094342],
+        [249.67922749070817, 24.785012060131304],
+        [238.9590283134393, 76.50226304269637],
+        [-127.98185054672858, 215.8116294220305],
+        [-220.32150629371398, -120.05185266219733],
+        [-29.842967295754928, -249.1252913016691],
+    ]);
+    assert_eq!(geo(hexagon.clone()).num_parts(), 1);
+    let a = fp(&hexagon, 0.0, 0.0, -TAU);
+    // Minimum width, along the normal of edge 2-3.
+    assert!((overlap_depth(&a, &a.clone()) - 399.8331227746379).abs() < 1e-9);
+}
+
 #[test]
 fn coincident_footprints_overlap() {
     for s in [
