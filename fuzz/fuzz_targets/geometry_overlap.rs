@@ -559,8 +559,8 @@ fn local_polygons(shape: &Shape) -> (Vec<P>, Vec<P>) {
 /// polygons are inside/outside it by construction), so `eps` only has to cover rounding and
 /// trlb's documented ellipse over-estimate (<= 4e-16 x size): relative rounding of the world
 /// coordinates (`1e-12 x magnitude`), of the larger shape (`1e-9 x size`, leaves room for
-/// ill-conditioned tiny edges and 1000:1 shapes), and the brief's `1e-6 x size` of the
-/// smaller one.
+/// ill-conditioned tiny edges and 1000:1 shapes), and `1e-6 x size` of the smaller one (the
+/// resolution asked of the checks).
 struct Tol {
     eps: f64,
     /// Rounding only: for comparisons of two trlb results that should agree exactly.
