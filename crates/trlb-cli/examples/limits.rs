@@ -10,18 +10,8 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use trlb::config::PLANNER_FAMILIES;
 use trlb::{Budget, PlannerConfig, Status, solve};
-
-const FAMILIES: [&str; 8] = [
-    "RBM-SP-OS",
-    "RBM-OPT-OS",
-    "RBM-SP-ST",
-    "RBM-SP-BST",
-    "RBM-SP-BST-PP",
-    "RBM-SP-BST-FB",
-    "fmRS-BiRRT",
-    "MCTS",
-];
 
 fn main() {
     let root = std::env::args()
@@ -60,7 +50,7 @@ fn main() {
     }
     println!(" {:>9}", "all");
     let mut worst_all = f64::NEG_INFINITY;
-    for name in FAMILIES {
+    for name in PLANNER_FAMILIES {
         let config: PlannerConfig = name.parse().unwrap();
         let mut worst = vec![f64::NEG_INFINITY; limits.len()];
         let (mut runs, mut solved) = (0, 0);

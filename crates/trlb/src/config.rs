@@ -85,6 +85,20 @@ pub struct PlannerConfig {
 /// RBM-SP-BST alone fails on some dense-small pairs and PP costs ~50 % more actions.
 pub const DEFAULT_PLANNER: &str = "RBM-SP-BST-FB";
 
+/// One planner of each family: one-shot with SP and with OPT buffers, ST, BST, BST with PP,
+/// BST with the `-FB` fallback, and the two baselines (the planners the limit measurements
+/// and tests cover).
+pub const PLANNER_FAMILIES: [&str; 8] = [
+    "RBM-SP-OS",
+    "RBM-OPT-OS",
+    "RBM-SP-ST",
+    "RBM-SP-BST",
+    "RBM-SP-BST-PP",
+    "RBM-SP-BST-FB",
+    "fmRS-BiRRT",
+    "MCTS",
+];
+
 impl Default for PlannerConfig {
     fn default() -> Self {
         DEFAULT_PLANNER.parse().expect("default planner name parses")

@@ -4,21 +4,10 @@
 
 use std::time::{Duration, Instant};
 
+use trlb::config::PLANNER_FAMILIES;
 use trlb::{Budget, Status, solve};
 
 use crate::common::{stderr, trlb, trlb_pair, trlb_pair_arg};
-
-/// One planner of each family.
-pub const FAMILIES: [&str; 8] = [
-    "RBM-SP-OS",
-    "RBM-OPT-OS",
-    "RBM-SP-ST",
-    "RBM-SP-BST",
-    "RBM-SP-BST-PP",
-    "RBM-SP-BST-FB",
-    "fmRS-BiRRT",
-    "MCTS",
-];
 
 const MARGIN: Duration = Duration::from_millis(500);
 
@@ -29,7 +18,7 @@ fn every_planner_family_returns_within_its_time_limit() {
         (trlb_pair("disks", 0.5, 5, 0, 1), "disks D=0.5 n=5 0+1"),
     ];
     for (inst, what) in &instances {
-        for planner in FAMILIES {
+        for planner in PLANNER_FAMILIES {
             let config: trlb::PlannerConfig = planner.parse().unwrap();
             for t in [0.05, 0.3] {
                 let limit = Duration::from_secs_f64(t);
@@ -61,7 +50,7 @@ fn the_cli_keeps_its_time_limit_and_says_why_there_is_no_plan() {
     let arg = trlb_pair_arg("disks", 0.5, 100, 0, 1);
     let out_file = std::env::temp_dir().join(format!("trlb-limits-{}.json", std::process::id()));
     let limit = 0.3;
-    for planner in FAMILIES {
+    for planner in PLANNER_FAMILIES {
         let t0 = Instant::now();
         let out = trlb(&[
             "solve",
