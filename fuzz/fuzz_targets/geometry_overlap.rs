@@ -188,7 +188,10 @@ fn gen_shape(u: &mut Unstructured) -> AResult<Shape> {
         let t = log_range(u, -12.0, -3.0)?;
         let (sn, cs) = range(u, -1.0, 1.0)?.sin_cos();
         let e = [t * (b[0] - a[0]), t * (b[1] - a[1])];
-        pts.insert(i + 1, [a[0] + cs * e[0] - sn * e[1], a[1] + sn * e[0] + cs * e[1]]);
+        pts.insert(
+            i + 1,
+            [a[0] + cs * e[0] - sn * e[1], a[1] + sn * e[0] + cs * e[1]],
+        );
     }
     let k = pts.len();
     if flags & 4 != 0 {
@@ -269,7 +272,11 @@ fn segments_intersect(a: P, b: P, c: P, d: P) -> bool {
 fn point_segment_distance2(p: P, a: P, b: P) -> f64 {
     let e = sub(b, a);
     let l2 = dot(e, e);
-    let t = if l2 > 0.0 { (dot(sub(p, a), e) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if l2 > 0.0 {
+        (dot(sub(p, a), e) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let w = sub(p, [a[0] + t * e[0], a[1] + t * e[1]]);
     dot(w, w)
 }
@@ -442,7 +449,11 @@ fn turn_sin(v: &[P], i: usize) -> f64 {
 }
 
 fn non_adjacent(k: usize) -> impl Iterator<Item = (usize, usize)> {
-    (0..k).flat_map(move |i| (i + 2..k).filter(move |&j| !(i == 0 && j == k - 1)).map(move |j| (i, j)))
+    (0..k).flat_map(move |i| {
+        (i + 2..k)
+            .filter(move |&j| !(i == 0 && j == k - 1))
+            .map(move |j| (i, j))
+    })
 }
 
 /// The validator's rule, again: an accepted polygon has no two non-adjacent edges meeting.
@@ -464,7 +475,12 @@ fn simplicity_violation(v: &[P]) -> Option<String> {
         }
         let (a, bb) = (v[i], v[(i + 1) % k]);
         let (c, d) = (v[j], v[(j + 1) % k]);
-        let (o1, o2, o3, o4) = (orient(a, bb, c), orient(a, bb, d), orient(c, d, a), orient(c, d, bb));
+        let (o1, o2, o3, o4) = (
+            orient(a, bb, c),
+            orient(a, bb, d),
+            orient(c, d, a),
+            orient(c, d, bb),
+        );
         let (l1, l2) = (lens[i], lens[j]);
         let clear = o1.abs() > m * l1 && o2.abs() > m * l1 && o3.abs() > m * l2 && o4.abs() > m * l2;
         if clear && o1 * o2 < 0.0 && o3 * o4 < 0.0 {
@@ -632,7 +648,10 @@ fn build(shape: &Shape, pose: Pose) -> Option<Obj> {
     let ext = [e[0] + pose.x, e[1] + pose.x, e[2] + pose.y, e[3] + pose.y];
     let got = [bx.min[0], bx.max[0], bx.min[1], bx.max[1]];
     for k in 0..4 {
-        assert!((ext[k] - got[k]).abs() <= 1e-12 * mag, "extents {e:?} at {pose:?} vs box {bx:?}");
+        assert!(
+            (ext[k] - got[k]).abs() <= 1e-12 * mag,
+            "extents {e:?} at {pose:?} vs box {bx:?}"
+        );
     }
     let convex = is_convex(&li);
     let parts = if convex { 1 } else { inner.len() - 2 };
@@ -733,20 +752,32 @@ fn check_pair(a: &Obj, b: &Obj, tol: f64) {
     // overlaps: a negative value is a lower bound of the gap, by contract (separating axes
     // over edge normals), so it may lie above a better separating direction found here.
     let ub = depth_upper_bound(&a.outer, &b.outer);
-    assert!(d <= ub.max(0.0) + t.eps, "depth above the outer bound {ub}; {}", ctx());
+    assert!(
+        d <= ub.max(0.0) + t.eps,
+        "depth above the outer bound {ub}; {}",
+        ctx()
+    );
 
     // Lower bound for convex pairs: the inner polygons' exact depth.
     if a.convex && b.convex {
         let lb = convex_depth(&a.inner, &b.inner);
         if lb > 0.0 {
-            assert!(d >= lb - t.eps, "depth below the inner polygons' depth {lb}; {}", ctx());
+            assert!(
+                d >= lb - t.eps,
+                "depth below the inner polygons' depth {lb}; {}",
+                ctx()
+            );
         }
     }
 
     let outer_meet = polygons_intersect(&a.outer, &b.outer);
     // (a) deep means the outer polygons meet.
     if d > t.eps {
-        assert!(outer_meet, "depth > eps but the outer polygons are apart; {}", ctx());
+        assert!(
+            outer_meet,
+            "depth > eps but the outer polygons are apart; {}",
+            ctx()
+        );
     }
     // (b) apart means the inner polygons are at least that far apart (a lower bound only).
     if d < -t.eps {
@@ -756,12 +787,21 @@ fn check_pair(a: &Obj, b: &Obj, tol: f64) {
             ctx()
         );
         let gap = polygon_distance(&a.inner, &b.inner);
-        assert!(-d <= gap + t.eps, "claims a gap of {} but the inner gap is {gap}; {}", -d, ctx());
+        assert!(
+            -d <= gap + t.eps,
+            "claims a gap of {} but the inner gap is {gap}; {}",
+            -d,
+            ctx()
+        );
     }
     // (d) outer polygons clearly apart: no overlap.
     if !outer_meet && polygon_distance(&a.outer, &b.outer) > t.eps {
         assert!(d <= t.fine, "outer polygons apart but depth {d}; {}", ctx());
-        assert!(!geometry::overlaps(&a.fp, &b.fp, tol), "outer polygons apart but overlaps; {}", ctx());
+        assert!(
+            !geometry::overlaps(&a.fp, &b.fp, tol),
+            "outer polygons apart but overlaps; {}",
+            ctx()
+        );
     }
     // (c) a point with clearance c inside both: a disc of radius c lies in both regions.
     // Convex pair: depth >= depth(disc, disc) = 2c. Concave: the disc is covered by the
@@ -774,9 +814,17 @@ fn check_pair(a: &Obj, b: &Obj, tol: f64) {
         let c = witness_clearance(&a.inner, &b.inner) - t.eps;
         if c > 0.0 {
             let lb = PI * c / (2.0 * (a.parts * b.parts) as f64);
-            assert!(d >= lb - t.eps, "witness clearance {c} needs depth >= {lb}; {}", ctx());
+            assert!(
+                d >= lb - t.eps,
+                "witness clearance {c} needs depth >= {lb}; {}",
+                ctx()
+            );
             if lb > tol + t.eps {
-                assert!(geometry::overlaps(&a.fp, &b.fp, tol), "witness clearance {c} but no overlap; {}", ctx());
+                assert!(
+                    geometry::overlaps(&a.fp, &b.fp, tol),
+                    "witness clearance {c} but no overlap; {}",
+                    ctx()
+                );
             }
         }
     }
@@ -792,16 +840,21 @@ fn check_pair(a: &Obj, b: &Obj, tol: f64) {
     match geometry::push_out(&a.fp, &b.fp) {
         None => assert!(d <= t.fine, "no push_out but depth {d}; {}", ctx()),
         Some((pd, u)) => {
-            assert!(pd > 0.0 && (pd - d).abs() <= t.fine, "push_out depth {pd}; {}", ctx());
-            assert!((len(u) - 1.0).abs() <= 1e-9, "push_out direction {u:?}; {}", ctx());
+            assert!(
+                pd > 0.0 && (pd - d).abs() <= t.fine,
+                "push_out depth {pd}; {}",
+                ctx()
+            );
+            assert!(
+                (len(u) - 1.0).abs() <= 1e-9,
+                "push_out direction {u:?}; {}",
+                ctx()
+            );
             if a.geo.num_parts() == 1 && b.geo.num_parts() == 1 {
                 let step = pd + t.eps;
                 let (dx, dy) = (step * u[0], step * u[1]);
                 let moved = b.fp.translated(dx, dy);
-                let placed = Footprint::new(
-                    &b.geo,
-                    Pose::new(b.pose.x + dx, b.pose.y + dy, b.pose.theta),
-                );
+                let placed = Footprint::new(&b.geo, Pose::new(b.pose.x + dx, b.pose.y + dy, b.pose.theta));
                 for f in [&moved, &placed] {
                     let after = geometry::overlap_depth(&a.fp, f);
                     // Along u the value dropped by exactly `step`: at most -eps now.
@@ -819,13 +872,21 @@ fn check_pair(a: &Obj, b: &Obj, tol: f64) {
 /// Sanity of the oracle itself, once.
 fn self_test() {
     let sq = |x: f64, y: f64| vec![[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]];
-    assert!(polygons_intersect(&sq(0.0, 0.0), &sq(1.0, 0.0)), "touching squares meet");
+    assert!(
+        polygons_intersect(&sq(0.0, 0.0), &sq(1.0, 0.0)),
+        "touching squares meet"
+    );
     assert!(!polygons_intersect(&sq(0.0, 0.0), &sq(1.5, 0.0)));
-    assert!(polygons_intersect(&sq(0.0, 0.0), &[[0.2, 0.2], [0.4, 0.2], [0.3, 0.4]]));
+    assert!(polygons_intersect(
+        &sq(0.0, 0.0),
+        &[[0.2, 0.2], [0.4, 0.2], [0.3, 0.4]]
+    ));
     assert_eq!(polygon_distance(&sq(0.0, 0.0), &sq(3.0, 0.0)), 2.0);
     assert!((convex_depth(&sq(0.0, 0.0), &sq(0.75, 0.5)) - 0.25).abs() < 1e-15);
     assert!((depth_upper_bound(&sq(0.0, 0.0), &sq(0.75, 0.5)) - 0.25).abs() < 1e-15);
-    let star: Vec<P> = (0..10).map(|i| polar(if i % 2 == 0 { 1.0 } else { 0.4 }, PI * i as f64 / 5.0)).collect();
+    let star: Vec<P> = (0..10)
+        .map(|i| polar(if i % 2 == 0 { 1.0 } else { 0.4 }, PI * i as f64 / 5.0))
+        .collect();
     assert!(!is_convex(&star) && simplicity_violation(&star).is_none() && clearly_valid(&star));
     let bow = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
     assert!(simplicity_violation(&bow).is_some() && !clearly_valid(&bow));
@@ -854,16 +915,22 @@ fuzz_target!(|data: &[u8]| {
     }
     // Poses: the first anywhere (up to 1e4 from the origin), each next one near an earlier
     // object, at a fraction of their summed sizes (or exactly on it).
-    let radius = |s: &Shape| {
-        local_polygons(s).0.iter().map(|&p| len(p)).fold(0.0, f64::max)
-    };
+    let radius = |s: &Shape| local_polygons(s).0.iter().map(|&p| len(p)).fold(0.0, f64::max);
     let mut objs: Vec<Obj> = Vec::new();
-    let far = if u.arbitrary::<bool>().unwrap_or(false) { 1e4 } else { 0.0 };
+    let far = if u.arbitrary::<bool>().unwrap_or(false) {
+        1e4
+    } else {
+        0.0
+    };
     for s in &shapes {
         let pose = (|| -> AResult<Pose> {
             let theta = gen_theta(&mut u)?;
             if objs.is_empty() {
-                return Ok(Pose::new(range(&mut u, -far, far)?, range(&mut u, -far, far)?, theta));
+                return Ok(Pose::new(
+                    range(&mut u, -far, far)?,
+                    range(&mut u, -far, far)?,
+                    theta,
+                ));
             }
             let j = u.int_in_range(0..=objs.len() - 1)?;
             let o = &objs[j];

@@ -29,7 +29,11 @@ fuzz_target!(|data: &[u8]| {
                 return Ok(shape.to_string());
             }
         }
-        if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        if !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
             Ok(FIXED.to_string())
         } else {
             Err(trlb_io::IoError::Format {

@@ -16,6 +16,9 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(inst) = trlb_io::trlb_pair_from_json(start, goal, None) {
         common::check_instance(&inst, true);
         let first = &inst.objects()[0].shape;
-        assert!(inst.objects().iter().all(|o| &o.shape == first), "one shape for all");
+        assert!(
+            inst.objects().iter().all(|o| &o.shape == first),
+            "one shape for all"
+        );
     }
 });

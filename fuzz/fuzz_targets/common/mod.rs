@@ -16,7 +16,11 @@ pub fn check_instance(inst: &Instance, sequential_ids: bool) {
     assert_eq!(again.len(), n, "object count after the round trip");
     assert_eq!(again.objects(), inst.objects(), "objects after the round trip");
     assert_eq!(again.workspace(), inst.workspace());
-    assert_eq!(trlb_io::instance_to_json(&again), once, "written twice, same bytes");
+    assert_eq!(
+        trlb_io::instance_to_json(&again),
+        once,
+        "written twice, same bytes"
+    );
     if sequential_ids {
         for (k, o) in inst.objects().iter().enumerate() {
             assert_eq!(o.id, k as u64, "object {k} has id {}", o.id);
@@ -28,7 +32,10 @@ pub fn check_instance(inst: &Instance, sequential_ids: bool) {
         let fps: Vec<Footprint> = inst.footprints(side);
         for (i, f) in fps.iter().enumerate() {
             let by = geometry::outside_by(f, &ws);
-            assert!(by <= tol, "object {i} sticks out by {by} in the {side} arrangement");
+            assert!(
+                by <= tol,
+                "object {i} sticks out by {by} in the {side} arrangement"
+            );
         }
         if n <= 300 {
             for i in 0..n {
