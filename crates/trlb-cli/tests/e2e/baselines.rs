@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use trlb::{Budget, Instance, ObjectSpec, Outcome, PlannerConfig, Pose, Shape, Status, Workspace, solve};
 
-use crate::common::{trlb_pair, trlb_pair_arg};
+use crate::common::sources;
 
 /// Every baseline name, as users type it.
 const BASELINES: [&str; 2] = ["fmRS-BiRRT", "MCTS"];
@@ -195,13 +195,16 @@ fn baselines_solve_benchmark_pairs_of_discs_and_cuboids() {
         ("cuboids", 0.3, 10),
     ];
     let own = [("fmRS-BiRRT", ("disks", 0.4, 20)), ("MCTS", ("disks", 0.5, 20))];
-    for name in BASELINES {
-        let extra = own.iter().filter(|(p, _)| *p == name).map(|(_, c)| *c);
-        for (family, d, n) in common.into_iter().chain(extra) {
-            for pair in [(0, 1), (2, 3)] {
-                let inst = trlb_pair(family, d, n, pair.0, pair.1);
-                let out = run(&inst, name, 1, 30.0);
-                assert_solved(&inst, &out, name, &format!("{family} D={d} n={n} {pair:?}"));
+    for src in sources("baselines_solve_benchmark_pairs_of_discs_and_cuboids") {
+        for name in BASELINES {
+            let extra = own.iter().filter(|(p, _)| *p == name).map(|(_, c)| *c);
+            for (family, d, n) in common.into_iter().chain(extra) {
+                for pair in [(0, 1), (2, 3)] {
+                    let inst = src.pair(family, d, n, pair.0, pair.1);
+                    let out = run(&inst, name, 1, 30.0);
+                    let what = format!("{} {family} D={d} n={n} {pair:?}", src.name);
+                    assert_solved(&inst, &out, name, &what);
+                }
             }
         }
     }
@@ -209,10 +212,15 @@ fn baselines_solve_benchmark_pairs_of_discs_and_cuboids() {
 
 #[test]
 fn same_seed_same_plan() {
-    let cases = [
-        trlb_pair("disks", 0.3, 20, 2, 3),
-        trlb_pair("cuboids", 0.3, 10, 0, 1),
-    ];
+    let cases: Vec<Instance> = sources("baselines::same_seed_same_plan")
+        .iter()
+        .flat_map(|src| {
+            [
+                src.pair("disks", 0.3, 20, 2, 3),
+                src.pair("cuboids", 0.3, 10, 0, 1),
+            ]
+        })
+        .collect();
     for name in BASELINES {
         for inst in &cases {
             let plans: Vec<String> = (0..2)
@@ -251,11 +259,13 @@ fn time_limit_is_honoured() {
     let limit = 0.3;
     // fmRS-BiRRT never gives up on an infeasible instance; MCTS is given an iteration budget
     // it cannot use up in time on a large dense pair.
-    let dense = trlb_pair("disks", 0.5, 90, 0, 1);
     let mut mcts = config("MCTS");
     mcts.mcts_iterations = u64::MAX;
     mcts.max_tree_nodes = usize::MAX;
-    let cases = [(infeasible_swap(), config("fmRS-BiRRT")), (dense, mcts)];
+    let mut cases = vec![(infeasible_swap(), config("fmRS-BiRRT"))];
+    for src in sources("baselines::time_limit_is_honoured") {
+        cases.push((src.pair("disks", 0.5, 90, 0, 1), mcts.clone()));
+    }
     for (inst, cfg) in &cases {
         let t = Instant::now();
         let budget = Budget::with_time_limit(Duration::from_secs_f64(limit));
@@ -275,9 +285,15 @@ fn time_limit_is_honoured() {
 #[test]
 fn expansion_node_and_iteration_limits_are_honoured() {
     // Instances neither planner solves within these limits (MCTS needs at least 20 moves).
+    for src in sources("expansion_node_and_iteration_limits_are_honoured") {
+        limits_are_honoured(&src);
+    }
+}
+
+fn limits_are_honoured(src: &crate::common::Source) {
     let hard_for = |name: &str| match name {
-        "MCTS" => trlb_pair("disks", 0.5, 20, 0, 1),
-        _ => trlb_pair("disks", 0.5, 5, 0, 1),
+        "MCTS" => src.pair("disks", 0.5, 20, 0, 1),
+        _ => src.pair("disks", 0.5, 5, 0, 1),
     };
     for name in BASELINES {
         let hard = hard_for(name);
@@ -317,13 +333,16 @@ fn an_infeasible_instance_is_reported_not_solved() {
 fn cli_solves_and_checks_with_each_baseline() {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-baselines-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let pair = trlb_pair_arg("disks", 0.3, 20, 2, 3);
-    for name in BASELINES {
+    let pairs: Vec<String> = sources("cli_solves_and_checks_with_each_baseline")
+        .iter()
+        .map(|src| src.pair_arg("disks", 0.3, 20, 2, 3))
+        .collect();
+    for (pair, name) in pairs.iter().flat_map(|p| BASELINES.map(|b| (p, b))) {
         let out = dir.join(format!("{name}.json"));
         let o = Command::new(env!("CARGO_BIN_EXE_trlb"))
             .args([
                 "solve",
-                &pair,
+                pair,
                 "--planner",
                 name,
                 "--seed",
@@ -344,7 +363,7 @@ fn cli_solves_and_checks_with_each_baseline() {
         let text = std::fs::read_to_string(&out).unwrap();
         assert!(text.contains(&format!("\"planner\": \"{name}\"")), "{text}");
         let o = Command::new(env!("CARGO_BIN_EXE_trlb"))
-            .args(["check", &pair])
+            .args(["check", pair])
             .arg(&out)
             .output()
             .unwrap();

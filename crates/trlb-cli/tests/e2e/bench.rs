@@ -3,7 +3,7 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use crate::common::{benchmarks, trlb};
+use crate::common::{corpus, sources, trlb};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-bench-{}", std::process::id()));
@@ -159,8 +159,14 @@ fn tiny_sweep_writes_lines_that_match_its_summary_and_resume_skips_finished_runs
 
 #[test]
 fn trlb_pair_folders_make_pairs_and_summary_only_mode_reads_the_file() {
-    let out = scratch("pairs.jsonl");
-    let dir = benchmarks().join("trlb/disks/D=0.3/n=10");
+    for src in sources("trlb_pair_folders_make_pairs_and_summary_only_mode_reads_the_file") {
+        pair_folder_sweep(&src);
+    }
+}
+
+fn pair_folder_sweep(src: &crate::common::Source) {
+    let out = scratch(&format!("pairs-{}.jsonl", src.name));
+    let dir = src.cell("disks", 0.3, 10);
     let o = trlb(&[
         "bench",
         dir.to_str().unwrap(),
@@ -244,11 +250,11 @@ fn keys_once(path: &Path, torn_ok: bool) -> (HashSet<(String, String, u64)>, boo
     (keys, torn)
 }
 
-/// The sweep of the kill test: three shared pairs that the planners often do not solve (such
-/// runs last their whole 50 ms limit, about a second of sweep on 2 jobs) and six small
-/// generated instances, x 3 planners x 6 seeds = 162 runs.
+/// The sweep of the kill test: three dense pairs of the corpus that the planners often do not
+/// solve (such runs last their whole 50 ms limit, about a second of sweep on 2 jobs) and six
+/// small generated instances, x 3 planners x 6 seeds = 162 runs.
 fn kill_sweep_args(out: &Path) -> Vec<String> {
-    let hard = benchmarks().join("trlb/disks/D=0.5/n=5");
+    let hard = corpus().cell("disks", 0.5, 5);
     [
         "bench",
         hard.to_str().unwrap(),

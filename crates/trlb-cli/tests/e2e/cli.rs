@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::common::{demo_path, stderr, trlb, trlb_pair_arg};
+use crate::common::{demo_path, pair_args, stderr, trlb};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-e2e-{}", std::process::id()));
@@ -24,7 +24,13 @@ fn demo_plans_and_checks() {
 
 #[test]
 fn inspect_json_has_the_documented_keys() {
-    let o = trlb(&["inspect", &trlb_pair_arg("disks", 0.5, 20, 0, 1), "--json"]);
+    for arg in pair_args("inspect_json_has_the_documented_keys", "disks", 0.5, 20, 0, 1) {
+        inspect_json_keys(&arg);
+    }
+}
+
+fn inspect_json_keys(arg: &str) {
+    let o = trlb(&["inspect", arg, "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for k in ["objects", "edges", "scc_sizes", "monotone", "lower_bound"] {
@@ -42,11 +48,17 @@ fn inspect_json_has_the_documented_keys() {
 
 #[test]
 fn solve_writes_a_plan_that_check_accepts_and_a_tampered_one_it_rejects() {
-    let inst = trlb_pair_arg("disks", 0.4, 20, 2, 3);
+    let test = "solve_writes_a_plan_that_check_accepts_and_a_tampered_one_it_rejects";
+    for inst in pair_args(test, "disks", 0.4, 20, 2, 3) {
+        solve_check_tamper(&inst);
+    }
+}
+
+fn solve_check_tamper(inst: &str) {
     let plan = scratch("p.json");
     let o = trlb(&[
         "solve",
-        &inst,
+        inst,
         "--planner",
         "RBM-SP-BST",
         "--seed",
@@ -55,14 +67,14 @@ fn solve_writes_a_plan_that_check_accepts_and_a_tampered_one_it_rejects() {
         plan.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = trlb(&["check", &inst, plan.to_str().unwrap()]);
+    let o = trlb(&["check", inst, plan.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // Drop the last action: some object is left off its goal.
     let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
     v["actions"].as_array_mut().unwrap().pop();
     let bad = scratch("bad.json");
     std::fs::write(&bad, v.to_string()).unwrap();
-    let o = trlb(&["check", &inst, bad.to_str().unwrap()]);
+    let o = trlb(&["check", inst, bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("not at their goal"), "{}", stderr(&o));
 }
@@ -102,12 +114,15 @@ fn bad_input_exits_2_with_a_reason() {
 #[test]
 fn solve_respects_its_time_limit() {
     // A hard dense instance with a short limit: either a plan or exit 1, never an overrun.
-    let inst = trlb_pair_arg("disks", 0.5, 100, 0, 1);
-    for planner in ["RBM-SP-BST", "RBM-OPT-OS", "TBM-SP-ST"] {
+    let insts = pair_args("solve_respects_its_time_limit", "disks", 0.5, 100, 0, 1);
+    for (inst, planner) in insts
+        .iter()
+        .flat_map(|i| ["RBM-SP-BST", "RBM-OPT-OS", "TBM-SP-ST"].map(|p| (i, p)))
+    {
         let t = Instant::now();
         let o = trlb(&[
             "solve",
-            &inst,
+            inst,
             "--planner",
             planner,
             "--time-limit",
@@ -131,13 +146,14 @@ fn solve_respects_its_time_limit() {
 
 #[test]
 fn convert_round_trips_a_pair() {
+    for arg in pair_args("convert_round_trips_a_pair", "cuboids", 0.3, 10, 0, 1) {
+        convert_round_trip(&arg);
+    }
+}
+
+fn convert_round_trip(arg: &str) {
     let out = scratch("conv.json");
-    let o = trlb(&[
-        "convert",
-        &trlb_pair_arg("cuboids", 0.3, 10, 0, 1),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let o = trlb(&["convert", arg, "-o", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let again = scratch("conv2.json");
     let o = trlb(&["convert", out.to_str().unwrap(), "-o", again.to_str().unwrap()]);
@@ -152,10 +168,15 @@ fn convert_round_trips_a_pair() {
 fn solve_respects_its_expansion_cap() {
     // The dense 5-disc pair needs many expansions: with a cap of 3 there is no plan, and the
     // reason names the limit.
-    let inst = trlb_pair_arg("disks", 0.5, 5, 0, 1);
+    for inst in pair_args("solve_respects_its_expansion_cap", "disks", 0.5, 5, 0, 1) {
+        expansion_cap(&inst);
+    }
+}
+
+fn expansion_cap(inst: &str) {
     let o = trlb(&[
         "solve",
-        &inst,
+        inst,
         "--planner",
         "RBM-SP-BST",
         "--max-expansions",

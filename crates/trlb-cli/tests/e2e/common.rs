@@ -5,31 +5,16 @@ use std::process::{Command, Output};
 
 use trlb::Instance;
 
-/// `../shared/benchmarks` beside the checkout; panics with a clear message when missing.
-pub fn benchmarks() -> PathBuf {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks"));
-    assert!(
-        p.join("trlb").is_dir(),
-        "the shared benchmark files are missing: expected {} (the tests read ../shared/benchmarks beside the checkout)",
-        p.display()
-    );
-    p
-}
+#[path = "../../../../tests/support/sources.rs"]
+mod sources;
+pub use sources::{Source, corpus, published, say, sources};
 
-/// The TRLB pair `(a, b)` of a cell, e.g. `trlb_pair("disks", 0.5, 60, 0, 1)`.
-pub fn trlb_pair_arg(family: &str, density: f64, n: usize, a: usize, b: usize) -> String {
-    let dir = benchmarks().join(format!("trlb/{family}/D={density}/n={n}"));
-    format!(
-        "{}+{}",
-        dir.join(format!("{a}_{n}_{density}.json")).display(),
-        dir.join(format!("{b}_{n}_{density}.json")).display()
-    )
-}
-
-/// Loads a TRLB pair.
-pub fn trlb_pair(family: &str, density: f64, n: usize, a: usize, b: usize) -> Instance {
-    let arg = trlb_pair_arg(family, density, n, a, b);
-    trlb_io::load_instance(&arg, None).unwrap_or_else(|e| panic!("{arg}: {e}"))
+impl Source {
+    /// Loads the TRLB-style pair `(a, b)` of a cell.
+    pub fn pair(&self, family: &str, density: f64, n: usize, a: usize, b: usize) -> Instance {
+        let arg = self.pair_arg(family, density, n, a, b);
+        trlb_io::load_instance(&arg, None).unwrap_or_else(|e| panic!("{arg}: {e}"))
+    }
 }
 
 /// Path of the bundled demo instance.
@@ -48,4 +33,31 @@ pub fn trlb(args: &[&str]) -> Output {
 /// Standard error of a run, as text.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The pair `(a, b)` of a cell from every source (the corpus, and the published files when
+/// found), as `START+GOAL` arguments.
+pub fn pair_args(test: &str, family: &str, density: f64, n: usize, a: usize, b: usize) -> Vec<String> {
+    sources(test)
+        .iter()
+        .map(|s| s.pair_arg(family, density, n, a, b))
+        .collect()
+}
+
+/// The pair `(a, b)` of a cell from every source, loaded, with a label naming source and cell.
+pub fn pairs(
+    test: &str,
+    family: &str,
+    density: f64,
+    n: usize,
+    a: usize,
+    b: usize,
+) -> Vec<(Instance, String)> {
+    sources(test)
+        .iter()
+        .map(|s| {
+            let label = format!("{} {family} D={density} n={n} ({a},{b})", s.name);
+            (s.pair(family, density, n, a, b), label)
+        })
+        .collect()
 }

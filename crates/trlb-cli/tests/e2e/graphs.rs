@@ -6,10 +6,16 @@ use trlb::graph::{Digraph, strongly_connected_components};
 use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner, check_primitive_plan};
 use trlb::{Budget, PlannerConfig, rng_from_seed, solve};
 
-use crate::common::trlb_pair;
+use crate::common::{Source, sources};
 
 #[test]
 fn components_partition_the_moving_objects_and_monotone_pairs_need_no_buffer() {
+    for src in sources("components_partition_the_moving_objects_and_monotone_pairs_need_no_buffer") {
+        components_and_monotone_pairs(&src);
+    }
+}
+
+fn components_and_monotone_pairs(src: &Source) {
     let mut monotone_seen = 0;
     for (family, d, n) in [
         ("disks", 0.2, 10),
@@ -18,13 +24,14 @@ fn components_partition_the_moving_objects_and_monotone_pairs_need_no_buffer() {
         ("disks", 0.5, 40),
         ("cuboids", 0.2, 10),
     ] {
-        for k in 0..5 {
-            let inst = trlb_pair(family, d, n, 2 * k, 2 * k + 1);
+        for k in 0..(src.files_in(family, d, n) / 2).min(5) {
+            let inst = src.pair(family, d, n, 2 * k, 2 * k + 1);
             let r = trlb::inspect(&inst, &Budget::with_time_limit(Duration::from_secs(2)));
             assert_eq!(
                 r.scc_sizes().iter().sum::<usize>(),
                 r.moving,
-                "{family} {d} {n} {k}"
+                "{} {family} {d} {n} {k}",
+                src.name
             );
             // Rebuild the graph and check the dependency order: no edge from an earlier
             // component into a later one.
@@ -67,5 +74,9 @@ fn components_partition_the_moving_objects_and_monotone_pairs_need_no_buffer() {
             }
         }
     }
-    assert!(monotone_seen > 0, "no monotone instance among the sampled pairs");
+    assert!(
+        monotone_seen > 0,
+        "{}: no monotone instance among the sampled pairs",
+        src.name
+    );
 }

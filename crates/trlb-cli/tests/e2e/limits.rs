@@ -7,16 +7,19 @@ use std::time::{Duration, Instant};
 use trlb::config::PLANNER_FAMILIES;
 use trlb::{Budget, Status, solve};
 
-use crate::common::{stderr, trlb, trlb_pair, trlb_pair_arg};
+use crate::common::{pair_args, sources, stderr, trlb};
 
 const MARGIN: Duration = Duration::from_millis(500);
 
 #[test]
 fn every_planner_family_returns_within_its_time_limit() {
-    let instances = [
-        (trlb_pair("disks", 0.5, 100, 0, 1), "disks D=0.5 n=100 0+1"),
-        (trlb_pair("disks", 0.5, 5, 0, 1), "disks D=0.5 n=5 0+1"),
-    ];
+    let mut instances = Vec::new();
+    for src in sources("every_planner_family_returns_within_its_time_limit") {
+        for n in [100, 5] {
+            let what = format!("{} disks D=0.5 n={n} 0+1", src.name);
+            instances.push((src.pair("disks", 0.5, n, 0, 1), what));
+        }
+    }
     for (inst, what) in &instances {
         for planner in PLANNER_FAMILIES {
             let config: trlb::PlannerConfig = planner.parse().unwrap();
@@ -47,14 +50,15 @@ fn every_planner_family_returns_within_its_time_limit() {
 fn the_cli_keeps_its_time_limit_and_says_why_there_is_no_plan() {
     // The whole command (start-up, reading, planning, validation, writing) within the limit
     // plus the margin; exit 0 with a plan, or exit 1 with a one-line reason.
-    let arg = trlb_pair_arg("disks", 0.5, 100, 0, 1);
+    let test = "the_cli_keeps_its_time_limit_and_says_why_there_is_no_plan";
+    let args = pair_args(test, "disks", 0.5, 100, 0, 1);
     let out_file = std::env::temp_dir().join(format!("trlb-limits-{}.json", std::process::id()));
     let limit = 0.3;
-    for planner in PLANNER_FAMILIES {
+    for (arg, planner) in args.iter().flat_map(|a| PLANNER_FAMILIES.map(|p| (a, p))) {
         let t0 = Instant::now();
         let out = trlb(&[
             "solve",
-            &arg,
+            arg,
             "--planner",
             planner,
             "--time-limit",

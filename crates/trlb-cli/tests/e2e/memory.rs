@@ -6,10 +6,10 @@ use std::time::Duration;
 
 use trlb::{Budget, Outcome, PlannerConfig, Status, solve};
 
-use crate::common::{stderr, trlb, trlb_pair, trlb_pair_arg};
+use crate::common::{Source, sources, stderr, trlb};
 
-/// Tree planners of every family, each with a shared instance it does not solve quickly
-/// (D=0.5 n=5 pair 0+1 needs tens of thousands of expansions; MCTS needs 20 moves or more).
+/// Tree planners of every family, each with a dense pair it does not solve quickly (D=0.5
+/// n=5 pair 0+1 needs hundreds of expansions or more; MCTS needs 20 moves or more).
 const TREE_PLANNERS: [(&str, usize); 7] = [
     ("RBM-SP-ST", 5),
     ("RBM-SP-BST", 5),
@@ -24,8 +24,19 @@ const TREE_PLANNERS: [(&str, usize); 7] = [
 /// Far above what these runs use (tens of MiB), far below what an unbounded tree would take.
 const GENEROUS: u64 = 4 << 30;
 
-fn run(name: &str, n: usize, nodes: usize, expansions: u64) -> Outcome {
-    let inst = trlb_pair("disks", 0.5, n, 0, 1);
+/// The pair of the D=0.5 n=5 cell that no tree planner solves in a few expansions: 0+1 of the
+/// published files, 1+0 of the corpus (its 0+1 is solved by TBM-SP-BST in 18 expansions).
+fn hard_pair(src: &Source, n: usize) -> (usize, usize) {
+    if src.name == "corpus" && n == 5 {
+        (1, 0)
+    } else {
+        (0, 1)
+    }
+}
+
+fn run(src: &Source, name: &str, n: usize, nodes: usize, expansions: u64) -> Outcome {
+    let (a, b) = hard_pair(src, n);
+    let inst = src.pair("disks", 0.5, n, a, b);
     let mut config: PlannerConfig = name.parse().unwrap();
     config.max_tree_nodes = nodes;
     config.max_expansions = expansions;
@@ -48,8 +59,9 @@ fn assert_peak_reported(name: &str, out: &Outcome) {
 #[test]
 fn search_trees_stop_at_their_node_cap() {
     const CAP: usize = 40;
-    for (name, n) in TREE_PLANNERS {
-        let out = run(name, n, CAP, u64::MAX);
+    let srcs = sources("search_trees_stop_at_their_node_cap");
+    for (src, (name, n)) in srcs.iter().flat_map(|s| TREE_PLANNERS.map(|p| (s, p))) {
+        let out = run(src, name, n, CAP, u64::MAX);
         assert_eq!(out.status, Status::NodeLimit, "{name}: {:?}", out.stats);
         assert!(out.plan.is_none(), "{name}");
         assert!(out.stats.tree_nodes <= CAP, "{name}: {:?}", out.stats);
@@ -61,8 +73,9 @@ fn search_trees_stop_at_their_node_cap() {
 #[test]
 fn an_expansion_cap_bounds_the_trees_too() {
     const EXPANSIONS: u64 = 25;
-    for (name, n) in TREE_PLANNERS {
-        let out = run(name, n, usize::MAX, EXPANSIONS);
+    let srcs = sources("an_expansion_cap_bounds_the_trees_too");
+    for (src, (name, n)) in srcs.iter().flat_map(|s| TREE_PLANNERS.map(|p| (s, p))) {
+        let out = run(src, name, n, usize::MAX, EXPANSIONS);
         assert_eq!(out.status, Status::ExpansionLimit, "{name}: {:?}", out.stats);
         assert!(out.stats.expansions <= EXPANSIONS, "{name}: {:?}", out.stats);
         // At most one node an expansion, beyond the roots (two for bidirectional trees).
@@ -77,10 +90,18 @@ fn an_expansion_cap_bounds_the_trees_too() {
 
 #[test]
 fn trlb_solve_reports_the_cap_reached_and_the_peak_memory() {
-    let pair = trlb_pair_arg("disks", 0.5, 5, 0, 1);
+    let test = "trlb_solve_reports_the_cap_reached_and_the_peak_memory";
+    for src in sources(test) {
+        let (a, b) = hard_pair(&src, 5);
+        let hard = src.pair_arg("disks", 0.5, 5, a, b);
+        caps_and_peak_memory(&hard, &src.pair_arg("disks", 0.3, 10, 0, 1));
+    }
+}
+
+fn caps_and_peak_memory(hard: &str, easy: &str) {
     let o = trlb(&[
         "solve",
-        &pair,
+        hard,
         "--planner",
         "RBM-SP-BST",
         "--max-tree-nodes",
@@ -90,10 +111,13 @@ fn trlb_solve_reports_the_cap_reached_and_the_peak_memory() {
     ]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("node limit") && err.contains("30 tree nodes"),
-        "{err}"
-    );
+    let nodes: usize = err
+        .split(" tree nodes")
+        .next()
+        .and_then(|s| s.rsplit(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no tree node count in {err:?}"));
+    assert!(err.contains("node limit") && nodes <= 30, "{err}");
     if cfg!(target_os = "linux") {
         let mib: f64 = err
             .split("peak memory ")
@@ -106,11 +130,10 @@ fn trlb_solve_reports_the_cap_reached_and_the_peak_memory() {
 
     // Solved: the summary on standard error has it; the plan file does not (it is a
     // process-wide measurement, and same-seed plan files must stay comparable).
-    let pair = trlb_pair_arg("disks", 0.3, 10, 0, 1);
     let dir = std::env::temp_dir().join(format!("trlb-e2e-memory-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let plan = dir.join("plan.json");
-    let o = trlb(&["solve", &pair, "-o", plan.to_str().unwrap()]);
+    let o = trlb(&["solve", easy, "-o", plan.to_str().unwrap()]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(err.contains(" actions (") && err.contains("tree nodes"), "{err}");

@@ -4,7 +4,7 @@ use std::time::{Duration, Instant};
 
 use trlb::{Budget, Instance, ObjectSpec, PlannerConfig, Pose, Shape, Status, Workspace, solve};
 
-use crate::common::{benchmarks, demo_path, trlb_pair};
+use crate::common::{Source, corpus, demo_path, pairs, published, sources};
 
 fn run(inst: &Instance, name: &str, seed: u64, secs: f64) -> trlb::Outcome {
     let config: PlannerConfig = name.parse().unwrap();
@@ -48,9 +48,17 @@ fn all_names() -> Vec<String> {
 #[test]
 fn every_combination_solves_the_demo_and_a_benchmark_pair() {
     let demo = trlb_io::load_instance(demo_path().to_str().unwrap(), None).unwrap();
-    let disks = trlb_pair("disks", 0.3, 10, 0, 1);
+    let mut cases = vec![(demo, "demo".to_string())];
+    cases.extend(pairs(
+        "every_combination_solves_the_demo_and_a_benchmark_pair",
+        "disks",
+        0.3,
+        10,
+        0,
+        1,
+    ));
     for name in all_names() {
-        for (inst, what) in [(&demo, "demo"), (&disks, "D=0.3 n=10")] {
+        for (inst, what) in &cases {
             let out = run(inst, &name, 3, 10.0);
             assert_solved(inst, &out, &format!("{name} on {what}"));
         }
@@ -68,19 +76,41 @@ fn default_planner_solves_every_disc_density_and_cuboids() {
         ("cuboids", 0.2, 20),
         ("cuboids", 0.3, 15),
     ];
-    for (family, d, n) in cells {
+    let srcs = sources("default_planner_solves_every_disc_density_and_cuboids");
+    for (src, (family, d, n)) in srcs.iter().flat_map(|s| cells.map(|c| (s, c))) {
         for pair in [(0, 1), (2, 3)] {
-            let inst = trlb_pair(family, d, n, pair.0, pair.1);
+            let inst = src.pair(family, d, n, pair.0, pair.1);
             let out = run(&inst, trlb::config::DEFAULT_PLANNER, 1, 20.0);
-            assert_solved(&inst, &out, &format!("{family} D={d} n={n} {pair:?}"));
+            let what = format!("{} {family} D={d} n={n} {pair:?}", src.name);
+            assert_solved(&inst, &out, &what);
         }
     }
 }
 
 #[test]
 fn clean_hetetoro_classes_solve() {
-    let root = benchmarks().join("hetetoro/instances");
-    for class in ["Klotski_blocks", "various_sticks", "thin_sticks", "Tetris0"] {
+    if let Some(src) = published("clean_hetetoro_classes_solve") {
+        hetetoro_classes_solve(
+            &src,
+            &["Klotski_blocks", "various_sticks", "thin_sticks", "Tetris0"],
+        );
+    }
+}
+
+#[test]
+fn every_hetetoro_class_of_the_corpus_solves() {
+    let src = corpus();
+    let classes: Vec<String> = std::fs::read_dir(src.hetetoro())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(classes.len() >= 4, "{classes:?}");
+    hetetoro_classes_solve(&src, &classes.iter().map(String::as_str).collect::<Vec<_>>());
+}
+
+fn hetetoro_classes_solve(src: &Source, classes: &[&str]) {
+    let root = src.hetetoro();
+    for class in classes {
         let mut files: Vec<_> = walk(&root.join(class));
         files.sort();
         let mut solved = 0;
@@ -111,7 +141,12 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn same_seed_same_plan() {
-    let inst = trlb_pair("disks", 0.5, 20, 0, 1);
+    for (inst, what) in pairs("planners::same_seed_same_plan", "disks", 0.5, 20, 0, 1) {
+        same_plan_twice(&inst, &what);
+    }
+}
+
+fn same_plan_twice(inst: &Instance, what: &str) {
     for name in [
         "RBM-SP-BST",
         "RBM-OPT-OS",
@@ -119,15 +154,15 @@ fn same_seed_same_plan() {
         "RO-SP-BST-PP",
         "RBM-SP-BST-PP",
     ] {
-        let a = run(&inst, name, 11, 30.0).plan.unwrap();
-        let b = run(&inst, name, 11, 30.0).plan.unwrap();
-        assert_eq!(a.actions, b.actions, "{name}");
+        let a = run(inst, name, 11, 30.0).plan.unwrap();
+        let b = run(inst, name, 11, 30.0).plan.unwrap();
+        assert_eq!(a.actions, b.actions, "{name} on {what}");
         let strip = |p: &trlb::Plan| {
             let mut p = p.clone();
             p.stats.time_s = 0.0;
-            trlb_io::plan_to_json(&inst, &p, None)
+            trlb_io::plan_to_json(inst, &p, None)
         };
-        assert_eq!(strip(&a), strip(&b), "{name}: plan files differ");
+        assert_eq!(strip(&a), strip(&b), "{name} on {what}: plan files differ");
     }
 }
 
@@ -212,11 +247,23 @@ fn optimisation_finds_a_buffer_in_a_tight_gap() {
 /// must hold there too, for every buffer method and with PP.
 #[test]
 fn time_limits_hold_on_dense_mixed_shapes() {
-    let path = benchmarks().join("hetetoro/instances/random_general/Density=0.60/numObjs=60/7_60_0.60.json");
-    let inst = trlb_io::load_instance(path.to_str().unwrap(), None).unwrap_or_else(|e| panic!("{e}"));
+    let mut paths = vec![corpus().root.join("instances/mixed-0.5-n20.json")];
+    if let Some(src) = published("time_limits_hold_on_dense_mixed_shapes") {
+        paths.push(
+            src.hetetoro()
+                .join("random_general/Density=0.60/numObjs=60/7_60_0.60.json"),
+        );
+    }
+    for path in paths {
+        let inst = trlb_io::load_instance(path.to_str().unwrap(), None).unwrap_or_else(|e| panic!("{e}"));
+        limits_hold(&inst);
+    }
+}
+
+fn limits_hold(inst: &Instance) {
     for name in ["RBM-OPT-BST-PP", "RBM-OPT-OS", "RBM-SP-BST-FB", "TBM-SP-ST"] {
         let t = Instant::now();
-        let out = run(&inst, name, 0, 0.4);
+        let out = run(inst, name, 0, 0.4);
         let took = t.elapsed();
         assert!(
             took < Duration::from_secs_f64(0.4 + 0.6),

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use resvg::tiny_skia::Pixmap;
 use serde_json::Value;
 
-use crate::common::{demo_path, stderr, trlb};
+use crate::common::{demo_path, say, stderr, trlb};
 
 /// A fresh folder for one test.
 fn scratch(test: &str) -> PathBuf {
@@ -477,30 +477,34 @@ fn demo_also_writes_an_html_player_of_its_plan() {
 // ---- the HTML player in a real browser ----
 
 /// The Chromium binary: `$TRLB_CHROMIUM`, else `chromium` or `chromium-browser` on PATH.
-/// Missing is a failure, loudly: the player must be tested in a browser.
-fn chromium() -> PathBuf {
+/// When there is none, `test` prints one line saying it is skipped, and returns `None`; under
+/// `TRLB_REQUIRE_BROWSER=1` (set by `.ci/run` after installing Chromium) that is a failure.
+fn chromium(test: &str) -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("TRLB_CHROMIUM") {
-        return PathBuf::from(p);
+        return Some(PathBuf::from(p));
     }
     let path = std::env::var_os("PATH").unwrap_or_default();
     for dir in std::env::split_paths(&path) {
         for name in ["chromium", "chromium-browser"] {
             if dir.join(name).is_file() {
-                return dir.join(name);
+                return Some(dir.join(name));
             }
         }
     }
-    panic!(
-        "\n\n*** Chromium is not installed: the HTML player test needs a real browser. ***\n\
-         Install Debian's package (`apt-get install -y chromium`, which .ci/run does), or set\n\
-         TRLB_CHROMIUM to a Chromium binary. This test does not pass without one.\n"
+    let why = "no Chromium found (chromium or chromium-browser on PATH, or $TRLB_CHROMIUM); \
+               install Debian's package `chromium` to run it";
+    assert!(
+        std::env::var("TRLB_REQUIRE_BROWSER").map_or(true, |v| v != "1"),
+        "{test}: TRLB_REQUIRE_BROWSER=1 but {why}"
     );
+    say(&format!("skipped: {test} in a real browser: {why}"));
+    None
 }
 
 /// Runs headless Chromium on `url` with `extra` flags; returns its standard output.
-fn run_chromium(dir: &Path, url: &str, extra: &[&str]) -> String {
+fn run_chromium(browser: &Path, dir: &Path, url: &str, extra: &[&str]) -> String {
     let profile = dir.join(format!("profile-{}", extra.len()));
-    let mut cmd = Command::new(chromium());
+    let mut cmd = Command::new(browser);
     cmd.args([
         "--headless",
         "--no-sandbox",
@@ -597,6 +601,9 @@ fn expected_at(plan: &Value, goals: &[[f64; 3]], starts: &[[f64; 3]], k: usize) 
 
 #[test]
 fn html_player_plays_and_steps_in_headless_chromium() {
+    let Some(browser) = chromium("html_player_plays_and_steps_in_headless_chromium") else {
+        return;
+    };
     let dir = scratch("browser");
     let html_path = dir.join("player.html");
     let html = String::from_utf8(render(&dir, "player.html", &[p(&demo_path()), p(&demo_plan())])).unwrap();
@@ -607,7 +614,12 @@ fn html_player_plays_and_steps_in_headless_chromium() {
     );
 
     let url = format!("file://{}#selftest", html_path.display());
-    let dom = run_chromium(&dir, &url, &["--virtual-time-budget=30000", "--dump-dom"]);
+    let dom = run_chromium(
+        &browser,
+        &dir,
+        &url,
+        &["--virtual-time-budget=30000", "--dump-dom"],
+    );
     let errors = element_text(&dom, "pre", "errors").expect("the page has #errors");
     assert_eq!(errors.trim(), "", "script errors in the player");
     assert!(
@@ -664,6 +676,7 @@ fn html_player_plays_and_steps_in_headless_chromium() {
     // A screenshot of the page: the requested size, and really drawn (many colours).
     let shot = dir.join("shot.png");
     run_chromium(
+        &browser,
         &dir,
         &url,
         &[
@@ -691,6 +704,9 @@ fn html_player_plays_and_steps_in_headless_chromium() {
 #[test]
 fn html_player_draws_every_shape_kind_where_it_is_turned_to() {
     // The browser hit-tests the player's own SVG at the probe points (instance alone, no plan).
+    let Some(browser) = chromium("html_player_draws_every_shape_kind_where_it_is_turned_to") else {
+        return;
+    };
     let dir = scratch("browser-shapes");
     render(&dir, "shapes.html", &[p(&shapes_instance())]);
     let mut points = Vec::new();
@@ -712,6 +728,7 @@ fn html_player_draws_every_shape_kind_where_it_is_turned_to() {
         probe.join(";")
     );
     let dom = run_chromium(
+        &browser,
         &dir,
         &url,
         &[

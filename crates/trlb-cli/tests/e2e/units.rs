@@ -5,7 +5,7 @@
 
 use trlb::{Budget, Instance, ObjectSpec, Pose, Shape, Workspace, solve};
 
-use crate::common::trlb_pair;
+use crate::common::sources;
 
 fn scaled(inst: &Instance, s: f64) -> Instance {
     let ws = inst.workspace();
@@ -78,14 +78,17 @@ fn millimetres_and_metres_give_the_same_plans() {
     let table: trlb::generate::GeneratorSpec = "mixed:n=10:density=0.35:seed=4:width=900:height=600"
         .parse()
         .unwrap();
-    let cases = [
-        (trlb_pair("disks", 0.4, 10, 0, 1), "disks D=0.4 n=10"),
-        (trlb_pair("cuboids", 0.3, 10, 0, 1), "cuboids D=0.3 n=10"),
-        (
-            trlb::generate::generate(&table).unwrap(),
-            "mixed shapes on 900 x 600 mm",
-        ),
-    ];
+    let mut cases = Vec::new();
+    for src in sources("millimetres_and_metres_give_the_same_plans") {
+        for (family, d) in [("disks", 0.4), ("cuboids", 0.3)] {
+            let what = format!("{} {family} D={d} n=10", src.name);
+            cases.push((src.pair(family, d, 10, 0, 1), what));
+        }
+    }
+    cases.push((
+        trlb::generate::generate(&table).unwrap(),
+        "mixed shapes on 900 x 600 mm".to_string(),
+    ));
     for (inst, what) in &cases {
         for planner in [
             "RBM-SP-OS",
@@ -105,9 +108,14 @@ fn millimetres_and_metres_give_the_same_plans() {
 fn a_table_in_metres_is_planned_and_checked() {
     // 0.6 x 0.9 m table from the millimetre benchmark: scaled, planned, and the plan passes
     // the validator in metres.
-    let inst = trlb_pair("disks", 0.3, 10, 0, 1);
+    for src in sources("a_table_in_metres_is_planned_and_checked") {
+        planned_in_metres(&src.pair("disks", 0.3, 10, 0, 1));
+    }
+}
+
+fn planned_in_metres(inst: &Instance) {
     let s = 0.6e-3;
-    let small = scaled(&inst, s);
+    let small = scaled(inst, s);
     assert!((small.workspace().tolerance() - 0.6e-7).abs() < 1e-15);
     let out = solve(
         &small,

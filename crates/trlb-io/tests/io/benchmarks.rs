@@ -1,7 +1,6 @@
-//! Every published benchmark file, through `load_instance`.
-//!
-//! These tests read `/work/shared/benchmarks` (see `common::benchmarks`); they fail, never pass
-//! silently, when it is missing.
+//! Every benchmark file, through `load_instance`: the project's corpus always, the published
+//! files when they are found (see `tests/support/sources.rs`: skipped with a line without
+//! them, a failure under `TRLB_REQUIRE_BENCHMARKS=1`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,11 +8,11 @@ use std::path::{Path, PathBuf};
 use trlb::InstanceError;
 use trlb_io::{IoError, instance_from_json, instance_to_json, load_instance};
 
-use crate::common::{benchmarks, entries, json_files};
+use crate::common::{Source, corpus, entries, json_files, published, sources};
 
 /// The TRLB cells: `<disks|cuboids>/D=<d>/n=<n>`.
-fn trlb_cells() -> Vec<PathBuf> {
-    let root = benchmarks().join("trlb");
+fn trlb_cells(src: &Source) -> Vec<PathBuf> {
+    let root = src.root.join("trlb");
     let mut cells = Vec::new();
     for kind in ["disks", "cuboids"] {
         for d in entries(&root.join(kind)) {
@@ -50,17 +49,32 @@ fn assert_round_trip(inst: &trlb::Instance, what: &str) {
 
 #[test]
 fn every_trlb_pair_imports() {
-    let cells = trlb_cells();
+    for src in sources("every_trlb_pair_imports") {
+        // 90 published cells of 20 arrangements; the corpus has 2 to 3 pairs a cell.
+        let (cells, files) = if src.name == "published" {
+            (90, 20)
+        } else {
+            (20, 4)
+        };
+        trlb_pairs_import(&src, cells, files);
+    }
+}
+
+fn trlb_pairs_import(src: &Source, min_cells: usize, min_files: usize) {
+    let cells = trlb_cells(src);
     assert!(
-        cells.len() >= 90,
-        "expected the 90 published cells, found {}",
+        cells.len() >= min_cells,
+        "expected at least {min_cells} {} cells, found {}",
+        src.name,
         cells.len()
     );
     let mut failures = Vec::new();
     let mut imported = 0;
     for cell in &cells {
-        // Pairs (2k, 2k+1) use every one of the 20 arrangements of the cell once.
-        for k in 0..10 {
+        let files = entries(cell).len();
+        assert!(files >= min_files, "{}: {files} files", cell.display());
+        // Pairs (2k, 2k+1) use every arrangement of the cell once.
+        for k in 0..files / 2 {
             let (s, g) = (arrangement(cell, 2 * k), arrangement(cell, 2 * k + 1));
             let arg = format!("{}+{}", s.display(), g.display());
             match load_instance(&arg, None) {
@@ -79,7 +93,8 @@ fn every_trlb_pair_imports() {
         }
     }
     eprintln!(
-        "TRLB: {imported} pairs of {} cells imported, {} failed",
+        "TRLB ({}): {imported} pairs of {} cells imported, {} failed",
+        src.name,
         cells.len(),
         failures.len()
     );
@@ -93,21 +108,37 @@ fn every_trlb_pair_imports() {
 
 #[test]
 fn trlb_shapes_match_the_files() {
-    let root = benchmarks().join("trlb");
+    for src in sources("trlb_shapes_match_the_files") {
+        // Any two arrangements of a cell make an instance, in either order.
+        let (a, b) = if src.name == "published" { (16, 2) } else { (3, 0) };
+        trlb_shapes_match(&src, a, b);
+    }
+}
+
+fn trlb_shapes_match(src: &Source, a: usize, b: usize) {
+    let root = src.root.join("trlb");
     let cell = root.join("cuboids/D=0.3/n=10");
     let arg = format!(
         "{}+{}",
-        arrangement(&cell, 16).display(),
-        arrangement(&cell, 2).display()
+        arrangement(&cell, a).display(),
+        arrangement(&cell, b).display()
     );
     let inst = load_instance(&arg, None).unwrap();
-    assert_eq!(inst.name(), Some("trlb:cuboids/D=0.3/n=10/16+2"));
+    assert_eq!(
+        inst.name(),
+        Some(format!("trlb:cuboids/D=0.3/n=10/{a}+{b}").as_str())
+    );
     let trlb::Shape::Rectangle { length, width } = inst.objects()[0].shape else {
         panic!("{:?}", inst.objects()[0].shape)
     };
     assert!(((length * width * 10.0) / (0.3 * 1e6) - 1.0).abs() < 1e-9);
     assert!((width / length - 0.3).abs() < 1e-9);
-    let cell = root.join("disks/D=0.4/n=100");
+    let cell = root.join(if src.name == "published" {
+        "disks/D=0.4/n=100"
+    } else {
+        "disks/D=0.3/n=100"
+    });
+    let density = if src.name == "published" { 0.4 } else { 0.3 };
     let arg = format!(
         "{}+{}",
         arrangement(&cell, 1).display(),
@@ -118,7 +149,7 @@ fn trlb_shapes_match_the_files() {
         panic!()
     };
     // The file's radius agrees with the paper's recomputation sqrt(D*W*H/(pi*n)).
-    let paper = (0.4 * 1e6 / (std::f64::consts::PI * 100.0)).sqrt();
+    let paper = (density * 1e6 / (std::f64::consts::PI * 100.0)).sqrt();
     assert!((radius - paper).abs() <= 1e-9 * paper, "{radius} vs {paper}");
 }
 
@@ -140,8 +171,30 @@ struct Tally {
 }
 
 #[test]
+fn every_hetetoro_file_of_the_corpus_imports_and_round_trips() {
+    let root = corpus().hetetoro();
+    let mut classes = 0;
+    for class_dir in entries(&root).into_iter().filter(|p| p.is_dir()) {
+        let class = class_dir.file_name().unwrap().to_str().unwrap().to_string();
+        let files = json_files(&class_dir);
+        assert!(!files.is_empty(), "class {class} has no files");
+        for f in files {
+            let arg = f.to_str().unwrap();
+            let inst = load_instance(arg, None).unwrap_or_else(|e| panic!("{e}"));
+            assert!(inst.name().unwrap().starts_with(&format!("hetetoro:{class}/")));
+            assert_round_trip(&inst, arg);
+        }
+        classes += 1;
+    }
+    assert!(classes >= 4, "{classes} classes");
+}
+
+#[test]
 fn every_hetetoro_file_imports_or_is_rejected_with_a_reason() {
-    let root = benchmarks().join("hetetoro/instances");
+    let Some(src) = published("every_hetetoro_file_imports_or_is_rejected_with_a_reason") else {
+        return;
+    };
+    let root = src.hetetoro();
     let mut tallies: BTreeMap<String, Tally> = BTreeMap::new();
     let mut problems = Vec::new();
     let mut examples: BTreeMap<&str, String> = BTreeMap::new();

@@ -1,20 +1,10 @@
-//! Shared helpers: the shared benchmark folder and small instances.
+//! Shared helpers: where instances come from (corpus, published files) and small instances.
 
 use std::path::{Path, PathBuf};
 
-/// `/work/shared/benchmarks` seen from the crate. Panics (fails the test) with a clear
-/// message when it is missing: the benchmark tests must never pass vacuously.
-pub fn benchmarks() -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks");
-    assert!(
-        p.join("trlb").is_dir() && p.join("hetetoro").is_dir(),
-        "the shared benchmarks are missing: expected {}/trlb and {}/hetetoro \
-         (the published TRLB and heteTORO files); these tests cannot run without them",
-        p.display(),
-        p.display()
-    );
-    p
-}
+#[path = "../../../../tests/support/sources.rs"]
+mod sources;
+pub use sources::{Source, corpus, published, sources};
 
 /// Sorted entries of a folder (panics with the folder name on error).
 pub fn entries(dir: &Path) -> Vec<PathBuf> {

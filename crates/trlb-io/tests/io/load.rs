@@ -4,7 +4,7 @@ use std::path::Path;
 
 use trlb_io::{IoError, instance_to_json, load_instance};
 
-use crate::common::{ALL_KINDS, benchmarks, scratch};
+use crate::common::{ALL_KINDS, Source, corpus, published, scratch, sources};
 
 #[test]
 fn loads_trlb_instance_files_by_content() {
@@ -40,7 +40,13 @@ fn loads_trlb_instance_files_by_content() {
 
 #[test]
 fn loads_trlb_pairs() {
-    let cell = benchmarks().join("trlb/disks/D=0.5/n=10");
+    for src in sources("loads_trlb_pairs") {
+        trlb_pairs_load(&src);
+    }
+}
+
+fn trlb_pairs_load(src: &Source) {
+    let cell = src.cell("disks", 0.5, 10);
     let arg = format!(
         "{}+{}",
         cell.join("0_10_0.5.json").display(),
@@ -52,11 +58,11 @@ fn loads_trlb_pairs() {
     let ids: Vec<u64> = inst.objects().iter().map(|o| o.id).collect();
     assert_eq!(ids, (0..10).collect::<Vec<u64>>());
     // Start and goal of different cells do not agree.
-    let other = benchmarks().join("trlb/disks/D=0.5/n=11/1_11_0.5.json");
+    let other = src.cell("disks", 0.5, 20).join("1_20_0.5.json");
     let arg = format!("{}+{}", cell.join("0_10_0.5.json").display(), other.display());
     let e = load_instance(&arg, None).unwrap_err().to_string();
     assert!(
-        e.contains("start and goal files disagree on the number of objects: start has 10, goal has 11"),
+        e.contains("start and goal files disagree on the number of objects: start has 10, goal has 20"),
         "{e}"
     );
     // A missing goal file is named.
@@ -82,8 +88,17 @@ fn loads_trlb_pairs() {
 
 #[test]
 fn loads_hetetoro_with_default_and_explicit_shapes() {
-    let root = benchmarks().join("hetetoro");
-    let f = root.join("instances/Tetris0/Density=0.00/numObjs=1/0_1_0.00.json");
+    let own = "library_polygons/Density=0.30/numObjs=12/0_12_0.30";
+    hetetoro_loads(&corpus(), own);
+    if let Some(src) = published("loads_hetetoro_with_default_and_explicit_shapes") {
+        hetetoro_loads(&src, "Tetris0/Density=0.00/numObjs=1/0_1_0.00");
+    }
+}
+
+/// `file`: the instance's path below `hetetoro/instances`, without `.json`.
+fn hetetoro_loads(src: &Source, file: &str) {
+    let root = src.root.join("hetetoro");
+    let f = root.join(format!("instances/{file}.json"));
     assert!(f.is_file(), "missing {}", f.display());
     let arg = f.to_str().unwrap();
     // Either outcome of the data is fine here, but the shapes must have been found.
@@ -94,7 +109,8 @@ fn loads_hetetoro_with_default_and_explicit_shapes() {
         }
         Err(e) => assert!(matches!(e, IoError::Instance { .. }), "{e}"),
     };
-    let name = "hetetoro:Tetris0/Density=0.00/numObjs=1/0_1_0.00";
+    let name = format!("hetetoro:{file}");
+    let name = name.as_str();
     check(load_instance(arg, None), name);
     check(load_instance(arg, Some(&root.join("shapes"))), name);
     // A wrong shapes folder: the error names the object, the shape and the file looked for.
@@ -108,7 +124,7 @@ fn loads_hetetoro_with_default_and_explicit_shapes() {
         "{e}"
     );
     // Copied away from its library, a file with named shapes needs --shapes.
-    let dir = scratch("load-het");
+    let dir = scratch(&format!("load-het-{}", src.name));
     let copy = dir.join("t.json");
     std::fs::copy(&f, &copy).unwrap();
     let e = load_instance(copy.to_str().unwrap(), None)
