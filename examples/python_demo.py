@@ -1,8 +1,8 @@
-"""Plan a published TRLB benchmark pair from Python: load, inspect, plan, check, draw.
+"""Plan a TRLB benchmark pair from Python: load, inspect, plan, check, draw.
 
     python examples/python_demo.py [START.json GOAL.json] [-o plan.svg] [--planner NAME]
 
-Without files it uses the dense 30-disc pair of ../shared/benchmarks/ (beside the checkout).
+Without files it uses a dense 30-disc pair of the project's own corpus (tests/corpus/).
 Writes the grid of the plan's steps as SVG and the plan as trlb-plan/1 JSON beside it.
 """
 
@@ -13,7 +13,7 @@ from pathlib import Path
 import trlb
 
 ROOT = Path(__file__).resolve().parents[1]
-CELL = ROOT.parent / "shared" / "benchmarks" / "trlb" / "disks" / "D=0.5" / "n=30"
+CELL = ROOT / "tests" / "corpus" / "trlb" / "disks" / "D=0.5" / "n=30"
 
 
 def main() -> int:
@@ -28,7 +28,7 @@ def main() -> int:
         parser.error("give both START.json and GOAL.json, or neither")
     start, goal = args.files or (CELL / "0_30_0.5.json", CELL / "1_30_0.5.json")
     if not Path(start).is_file():
-        print(f"error: {start} is missing (the shared benchmarks belong in {CELL.parents[3]})", file=sys.stderr)
+        print(f"error: {start} is missing", file=sys.stderr)
         return 2
     try:
         instance = trlb.Instance.from_file(start, goal)

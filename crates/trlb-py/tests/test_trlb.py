@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import trlb
-from conftest import ROOT, trlb_pair
+from conftest import CORPUS, ROOT, trlb_pair
 
 DEMO = ROOT / "examples" / "demo.json"
 
@@ -66,8 +66,8 @@ def test_plan_json_round_trip_and_cli_check(tmp_path, cli):
     assert f"valid: {len(r.actions)} actions" in out.stdout
 
 
-def test_trlb_pair_loads_from_one_or_two_arguments(bench):
-    start, goal = trlb_pair("0.3", 20)
+def test_trlb_pair_loads_from_one_or_two_arguments(source):
+    start, goal = trlb_pair("0.3", 20, root=source)
     a = trlb.Instance.from_file(start, goal)
     b = trlb.Instance.from_file(f"{start}+{goal}")
     assert a.to_json() == b.to_json() and len(a) == 20
@@ -78,14 +78,14 @@ def test_trlb_pair_loads_from_one_or_two_arguments(bench):
 
 
 @pytest.mark.parametrize("density,n,first", [("0.3", 20, 0), ("0.3", 20, 2), ("0.5", 30, 0)])
-def test_solves_shared_disc_pairs(bench, density, n, first):
-    inst = trlb.Instance.from_file(*trlb_pair(density, n, first))
+def test_solves_shared_disc_pairs(source, density, n, first):
+    inst = trlb.Instance.from_file(*trlb_pair(density, n, first, root=source))
     r = solved_and_checked(inst, seed=0, time_limit=30.0)
     assert r.stats["lower_bound"] <= len(r.actions)
 
 
-def test_solves_shared_cuboid_pair_with_several_planners(bench):
-    inst = trlb.Instance.from_file(*trlb_pair("0.2", 10, 0, kind="cuboids"))
+def test_solves_shared_cuboid_pair_with_several_planners(source):
+    inst = trlb.Instance.from_file(*trlb_pair("0.2", 10, 0, kind="cuboids", root=source))
     for planner in ["RBM-SP-BST", "TBM-SP-ST", "RO-SP-OS", "RBM-OPT-BST-PP"]:
         r = solved_and_checked(inst, planner=planner, seed=1, time_limit=30.0)
         assert r.stats["planner"] == planner
@@ -105,8 +105,18 @@ def test_solves_shared_hetetoro_instances(bench, path):
     solved_and_checked(inst, seed=0, time_limit=30.0)
 
 
-def test_inspect_agrees_with_the_cli(bench, cli):
-    start, goal = trlb_pair("0.5", 30)
+@pytest.mark.parametrize(
+    "path",
+    sorted(str(p.relative_to(CORPUS)) for p in (CORPUS / "hetetoro" / "instances").rglob("*.json"))
+    + sorted(str(p.relative_to(CORPUS)) for p in (CORPUS / "instances").glob("*.json")),
+)
+def test_solves_every_corpus_file(path):
+    inst = trlb.Instance.from_file(CORPUS / path)
+    solved_and_checked(inst, seed=0, time_limit=30.0)
+
+
+def test_inspect_agrees_with_the_cli(source, cli):
+    start, goal = trlb_pair("0.5", 30, root=source)
     facts = trlb.inspect(trlb.Instance.from_file(start, goal))
     out = subprocess.run([cli, "inspect", f"{start}+{goal}", "--json"], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
@@ -362,7 +372,7 @@ def test_package_surface_is_typed_and_documented():
     assert repr(disc_pair(name="two")).startswith("Instance(name='two', objects=2")
 
 
-def test_example_script_plans_checks_and_draws(bench, tmp_path):
+def test_example_script_plans_checks_and_draws(tmp_path):
     import sys
 
     out = tmp_path / "demo.svg"
@@ -405,7 +415,7 @@ def test_stats_report_the_peak_resident_memory_but_plan_files_do_not():
         assert isinstance(peak, int) and (1 << 20) < peak < (4 << 30), peak
         # Reported for runs without a plan too (this dense pair takes BST far longer than
         # 50 ms); a high-water mark never decreases.
-        hard = trlb.Instance.from_file(*trlb_pair("0.5", 5))
+        hard = trlb.Instance.from_file(*trlb_pair("0.5", 5, first=4))
         cut = trlb.solve(hard, planner="RBM-SP-BST", time_limit=0.05)
         assert cut.status == "time_limit", cut.status
         assert cut.stats["peak_rss_bytes"] >= peak

@@ -1,4 +1,5 @@
-//! End-to-end tests: real shared benchmark instances through the library and the binary.
+//! End-to-end tests: real instances (the corpus of tests/corpus, and the published benchmark
+//! files when found) through the library and the binary.
 //! One integration-test binary; modules by subject.
 
 mod bad_input;
@@ -6,6 +7,7 @@ mod baselines;
 mod bench;
 mod cli;
 mod common;
+mod corpus;
 mod generate;
 mod graphs;
 mod limits;
