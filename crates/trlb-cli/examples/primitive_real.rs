@@ -23,13 +23,19 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let density = args.next().unwrap_or_else(|| "0.5".into());
     let pairs: usize = args.next().map_or(10, |p| p.parse().expect("PAIRS is a number"));
-    let root = std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/benchmarks/trlb/disks"
-    ))
-    .join(format!("D={density}"));
+    // The published files ($TRLB_BENCHMARKS, else ../shared/benchmarks beside the checkout);
+    // TRLB_BENCHMARKS=tests/corpus runs it on the project's own corpus.
+    let root = std::env::var_os("TRLB_BENCHMARKS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks").into())
+        .join(format!("trlb/disks/D={density}"));
     let mut ns: Vec<usize> = std::fs::read_dir(&root)
-        .unwrap_or_else(|e| panic!("{}: {e} (the shared benchmarks are missing)", root.display()))
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (set TRLB_BENCHMARKS to a folder with trlb/disks/)",
+                root.display()
+            )
+        })
         .filter_map(|e| e.ok()?.file_name().to_str()?.strip_prefix("n=")?.parse().ok())
         .collect();
     ns.sort_unstable();
