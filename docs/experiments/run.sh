@@ -9,11 +9,11 @@
 # (time, success rate and actions / n against n, one line per planner).
 #
 # Instances: the published TRLB arrangement pairs (0,1),(2,3),...,(8,9) of each cell, read from
-# ../shared/benchmarks beside the checkout (the same ones anchors.md measured the authors'
-# Python code on), planner seeds 0 and 1: 10 runs a cell. Lattice and the density-0.4 cuboids
-# have no published files: they are generated (`trlb generate` specs). Runs use JOBS worker
-# threads (default 2) and a per-run limit of LIMIT seconds (default 10; the paper used 300,
-# anchors.md 60).
+# ../shared/benchmarks beside the checkout (the same ones the authors' Python code was
+# measured on, see docs/reference-figures.md), planner seeds 0 and 1: 10 runs a cell. Lattice
+# and the density-0.4 cuboids have no published files: they are generated (`trlb generate`
+# specs). Runs use JOBS worker threads (default 2) and a per-run limit of LIMIT seconds
+# (default 10; the paper used 300, the reference runs 60).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
