@@ -1,4 +1,4 @@
-//! `trlb-instance/1`: the project's own instance format (see `formats.md`).
+//! `trlb-instance/1`: the project's own instance format (see `docs/formats.md`).
 
 use std::collections::HashMap;
 

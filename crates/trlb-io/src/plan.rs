@@ -1,4 +1,4 @@
-//! `trlb-plan/1`: plans as files (see `formats.md`).
+//! `trlb-plan/1`: plans as files (see `docs/formats.md`).
 
 use std::path::Path;
 

@@ -35,7 +35,7 @@
 /// [`crate::Workspace::tolerance`].
 pub const RELATIVE_TOLERANCE: f64 = 1e-7;
 
-/// Angle tolerance for "same orientation", radians, modulo 2 pi (formats.md: 1e-9 rad).
+/// Angle tolerance for "same orientation", radians, modulo 2 pi (docs/formats.md: 1e-9 rad).
 pub const ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Smallest accepted size (radius, side, axis, polygon extent), in absolute length units.

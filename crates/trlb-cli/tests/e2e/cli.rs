@@ -1,4 +1,4 @@
-//! The `trlb` binary: command forms of cli.md, exit codes and messages.
+//! The `trlb` binary: command forms of docs/cli.md, exit codes and messages.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

@@ -1,4 +1,4 @@
-//! BiRRT(fmRS) (Krontiris and Bekris 2016, as run by the TRLB authors; reference notes §8):
+//! BiRRT(fmRS) (Krontiris and Bekris 2016, as run by the TRLB authors; see docs/planners.md):
 //! a bidirectional RRT whose nodes are complete feasible arrangements and whose local planner
 //! is fmRS, the monotone "move every object whose target is free, repeat" solver.
 //!

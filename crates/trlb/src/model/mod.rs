@@ -19,7 +19,7 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see formats.md and
+    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see docs/formats.md and
     /// [`crate::tolerance`]). Overlaps and excursions up to this depth count as touching.
     pub fn tolerance(&self) -> f64 {
         crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
