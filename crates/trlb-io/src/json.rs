@@ -10,8 +10,93 @@ use crate::IoError;
 
 /// Parses text into a `Value`; malformed JSON keeps line and column. serde_json's recursion
 /// limit (128 levels) is kept, so deeply nested input is an error, not a stack overflow.
+///
+/// Stricter than `serde_json::from_str` in one way and laxer in another: a key repeated in one
+/// object is an error naming the key (serde_json would keep the last one silently, so
+/// `"radius": 5, "radius": -5` would be read as -5), and a leading UTF-8 byte order mark,
+/// which some editors write, is skipped.
 pub(crate) fn parse(text: &str) -> Result<Value, IoError> {
-    serde_json::from_str(text).map_err(IoError::from)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut de = serde_json::Deserializer::from_str(text);
+    let v = serde::de::DeserializeSeed::deserialize(Strict, &mut de).map_err(IoError::from)?;
+    de.end().map_err(IoError::from)?;
+    Ok(v)
+}
+
+/// Deserialises a `Value` like `Value`'s own impl, refusing repeated keys.
+#[derive(Clone, Copy)]
+struct Strict;
+
+impl<'de> serde::de::DeserializeSeed<'de> for Strict {
+    type Value = Value;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Strict {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, b: bool) -> Result<Value, E> {
+        Ok(Value::Bool(b))
+    }
+
+    fn visit_i64<E>(self, x: i64) -> Result<Value, E> {
+        Ok(Value::from(x))
+    }
+
+    fn visit_u64<E>(self, x: u64) -> Result<Value, E> {
+        Ok(Value::from(x))
+    }
+
+    fn visit_f64<E>(self, x: f64) -> Result<Value, E> {
+        // serde_json only produces finite numbers; `from_f64` would map others to null.
+        Ok(serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number))
+    }
+
+    fn visit_str<E>(self, s: &str) -> Result<Value, E> {
+        Ok(Value::String(s.to_string()))
+    }
+
+    fn visit_string<E>(self, s: String) -> Result<Value, E> {
+        Ok(Value::String(s))
+    }
+
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(Strict)? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!(
+                    "key {} appears twice in one object",
+                    string(&key)
+                )));
+            }
+            let v = map.next_value_seed(Strict)?;
+            out.insert(key, v);
+        }
+        Ok(Value::Object(out))
+    }
 }
 
 /// A short description of a value's type for messages, e.g. `a string "NaN"`.
@@ -130,6 +215,19 @@ mod tests {
         assert_eq!(parse(&num(x)).unwrap().as_f64().unwrap().to_bits(), x.to_bits());
         assert_eq!(num(1000.0), "1000.0");
         assert_eq!(num(f64::NAN), "null");
+    }
+
+    #[test]
+    fn repeated_keys_are_refused_and_a_bom_is_skipped() {
+        let e = parse(r#"{"a": {"radius": 5, "radius": -5}}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("key \"radius\" appears twice in one object"), "{e}");
+        assert!(e.starts_with("malformed JSON at line 1, column "), "{e}");
+        let v = parse("\u{feff}{\"a\": [1, -2, 0.5, null, true, \"x\"]}").unwrap();
+        assert_eq!(v, serde_json::json!({"a": [1, -2, 0.5, null, true, "x"]}));
+        assert!(parse("[1] 2").is_err(), "trailing characters");
+        assert!(parse("\u{feff}\u{feff}{}").is_err(), "only one mark is skipped");
     }
 
     #[test]

@@ -11,11 +11,14 @@ use crate::instance::{INSTANCE_FORMAT, instance_from_value};
 use crate::json;
 use crate::trlb_pairs::trlb_pair_from_values;
 
-/// Files larger than this are refused before reading (no published instance comes near).
+/// Files larger than this are refused: a regular file before reading (no published instance
+/// comes near), anything else (a pipe, `/dev/zero`, a device) once this many bytes have been
+/// read, so endless input cannot exhaust memory.
 pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
 
-/// Reads a whole UTF-8 text file; errors name the file.
+/// Reads a whole UTF-8 text file of at most [`MAX_FILE_BYTES`]; errors name the file.
 pub(crate) fn read_text(path: &Path) -> Result<String, IoError> {
+    use std::io::Read;
     let file = path.display().to_string();
     let read_err = |source| IoError::Read {
         file: file.clone(),
@@ -25,14 +28,29 @@ pub(crate) fn read_text(path: &Path) -> Result<String, IoError> {
     if meta.is_dir() {
         return Err(IoError::format("is a directory, not a file").in_file(&file));
     }
-    if meta.len() > MAX_FILE_BYTES {
+    if meta.is_file() && meta.len() > MAX_FILE_BYTES {
         return Err(IoError::format(format!(
             "file is {} bytes; the limit is {MAX_FILE_BYTES}",
             meta.len()
         ))
         .in_file(&file));
     }
-    std::fs::read_to_string(path).map_err(read_err)
+    let f = std::fs::File::open(path).map_err(read_err)?;
+    let mut bytes = Vec::new();
+    // One byte more than the limit tells "at the limit" from "over it".
+    f.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_err)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(IoError::format(format!(
+            "input is longer than the limit of {MAX_FILE_BYTES} bytes (reading stopped there)"
+        ))
+        .in_file(&file));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        IoError::format(format!("not UTF-8 text: invalid byte at offset {at}")).in_file(&file)
+    })
 }
 
 /// Reads and parses a JSON file; errors name the file.

@@ -2,6 +2,7 @@
 //! file; an instance is a (start file, goal file) pair of the same folder.
 
 use serde_json::Value;
+use trlb::model::display_number;
 use trlb::{InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
 
 use crate::IoError;
@@ -58,12 +59,12 @@ pub(crate) fn trlb_pair_from_values(
     if s.shape != g.shape {
         return Err(mismatch(
             "the object shape",
-            format!("{:?}", s.shape),
-            format!("{:?}", g.shape),
+            describe_shape(&s.shape),
+            describe_shape(&g.shape),
         ));
     }
     if s.workspace != g.workspace {
-        let ws = |w: Workspace| format!("{} x {}", w.width, w.height);
+        let ws = |w: Workspace| format!("{} x {}", display_number(w.width), display_number(w.height));
         return Err(mismatch("the workspace", ws(s.workspace), ws(g.workspace)));
     }
     let objects = s
@@ -102,9 +103,35 @@ pub(crate) fn trlb_pair_from_values(
     })
 }
 
+/// The shape of an arrangement's objects in words, e.g. `discs of radius 5`.
+fn describe_shape(shape: &Shape) -> String {
+    match shape {
+        Shape::Disc { radius } => format!("discs of radius {}", display_number(*radius)),
+        Shape::Rectangle { length, width } => format!(
+            "cuboids of length {} and width {}",
+            display_number(*length),
+            display_number(*width)
+        ),
+        other => format!("{} objects", other.kind()),
+    }
+}
+
 /// Reads one arrangement file's fields.
 fn parse_arrangement(v: &Value) -> Result<Arrangement, String> {
     let top = as_object(v, "a TRLB arrangement file")?;
+    if !top.contains_key("Object_Shape") && !top.contains_key("point_list") {
+        // Say what the file is not, rather than name the first missing field.
+        let what = if top.get("format").and_then(Value::as_str) == Some(crate::INSTANCE_FORMAT) {
+            format!("a {} instance", crate::INSTANCE_FORMAT)
+        } else if top.contains_key("object_list") {
+            "a heteTORO instance".to_string()
+        } else {
+            "JSON without the arrangement fields".to_string()
+        };
+        return Err(format!(
+            "not a TRLB arrangement file: it is {what}; each side of START.json+GOAL.json must hold \"Object_Shape\", \"Workspace_Width\", \"Workspace_Height\" and \"point_list\""
+        ));
+    }
     let kind = json::string_field(top, "Object_Shape")?;
     let (shape, lens): (Shape, &[usize]) = match kind {
         // The file's radius; see trlb_pair_from_json for the paper's recomputation.
@@ -219,13 +246,18 @@ mod tests {
         assert!(e.contains("\"star\" is not a TRLB arrangement shape"), "{e}");
         let e = arr(&DISC.replace("\"Object_Radius\"", "\"Radius\"")).unwrap_err();
         assert!(e.contains("missing field \"Object_Radius\""), "{e}");
+        let e = arr(r#"{"a": 1}"#).unwrap_err();
+        assert!(
+            e.starts_with("not a TRLB arrangement file: it is JSON without"),
+            "{e}"
+        );
     }
 
     #[test]
     fn files_must_agree() {
         let e = trlb_pair_from_json(DISC, CUBOID, None).unwrap_err().to_string();
         assert!(
-            e.starts_with("start+goal: start and goal files disagree on the object shape"),
+            e.starts_with("start+goal: start and goal files disagree on the object shape: start has discs of radius 10.5, goal has cuboids of length 30 and width 9"),
             "{e}"
         );
         let three = DISC

@@ -33,8 +33,14 @@ pub fn num(v: f64) -> String {
     if s == "-0" { "0".to_string() } else { s.to_string() }
 }
 
+/// Text made safe for XML content and attributes: markup characters escaped, and the
+/// characters XML 1.0 cannot hold at all (control characters other than tab, newline and
+/// carriage return, and U+FFFE/U+FFFF) dropped, so any instance name gives well-formed SVG.
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
+    s.chars()
+        .filter(|&c| (c >= ' ' || matches!(c, '\t' | '\n' | '\r')) && !matches!(c, '\u{fffe}' | '\u{ffff}'))
+        .collect::<String>()
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
@@ -724,6 +730,14 @@ pub fn frame_svg(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn escaped_text_holds_no_character_xml_forbids() {
+        assert_eq!(
+            xml_escape("a\u{1}b\u{1b}[31m\t<&>\"\u{ffff}\u{85}"),
+            "ab[31m\t&lt;&amp;&gt;&quot;\u{85}"
+        );
+    }
 
     #[test]
     fn numbers_have_at_most_three_decimals_and_no_negative_zero() {

@@ -40,7 +40,7 @@ use rand::seq::SliceRandom;
 pub use shapes::{library_names, library_polygon};
 
 use crate::geometry::ShapeGeometry;
-use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Workspace};
+use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Workspace, display_number};
 use crate::rng::rng_from_seed;
 use packing::{PackOptions, pack};
 
@@ -182,22 +182,29 @@ impl GeneratorSpec {
             ));
         }
         if !(self.density > 0.0 && self.density < 1.0) {
-            return bad(format!("density must be in (0, 1), got {}", self.density));
+            return bad(format!(
+                "density must be in (0, 1), got {}",
+                display_number(self.density)
+            ));
         }
         if let Some(a) = self.aspect
             && !(a > 0.0 && a <= 1.0)
         {
-            return bad(format!("aspect must be in (0, 1], got {a}"));
+            return bad(format!("aspect must be in (0, 1], got {}", display_number(a)));
         }
         if !(self.gap.is_finite() && self.gap >= 0.0) {
             return bad(format!(
                 "gap must be a non-negative number of radii, got {}",
-                self.gap
+                display_number(self.gap)
             ));
         }
         let Workspace { width, height } = self.workspace;
         if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
-            return bad(format!("workspace {width} x {height}: sides must be positive"));
+            return bad(format!(
+                "workspace {} x {}: sides must be positive",
+                display_number(width),
+                display_number(height)
+            ));
         }
         if let Some(s) = self.shapes.iter().find(|s| library_polygon(s).is_none()) {
             return bad(format!(
@@ -219,7 +226,7 @@ impl fmt::Display for GeneratorSpec {
             "{}:n={}:density={}",
             self.family.as_str(),
             self.n,
-            self.density
+            display_number(self.density)
         )?;
         if self.sizes != d.sizes {
             let s = match self.sizes {
@@ -229,19 +236,20 @@ impl fmt::Display for GeneratorSpec {
             write!(f, ":sizes={s}")?;
         }
         if let Some(a) = self.aspect {
-            write!(f, ":aspect={a}")?;
+            write!(f, ":aspect={}", display_number(a))?;
         }
         if !self.shapes.is_empty() {
             write!(f, ":shapes={}", self.shapes.join("+"))?;
         }
         if self.gap != d.gap {
-            write!(f, ":gap={}", self.gap)?;
+            write!(f, ":gap={}", display_number(self.gap))?;
         }
         if self.workspace != d.workspace {
             write!(
                 f,
                 ":width={}:height={}",
-                self.workspace.width, self.workspace.height
+                display_number(self.workspace.width),
+                display_number(self.workspace.height)
             )?;
         }
         write!(f, ":seed={}", self.seed)
@@ -384,10 +392,10 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
                 e[1] - e[0] <= ws.width && e[3] - e[2] <= ws.height
             }) {
                 return Err(too_big(format!(
-                    "an object of area {:.4} does not fit in the {} x {} workspace; use more objects or a lower density",
-                    g.area(),
-                    ws.width,
-                    ws.height
+                    "an object of area {} does not fit in the {} x {} workspace; use more objects or a lower density",
+                    display_number(g.area()),
+                    display_number(ws.width),
+                    display_number(ws.height)
                 )));
             }
         }

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::vec::{cross, dot, norm, sub};
 use super::{MIN_SIZE, ShapeError};
+use crate::model::display_number;
 use crate::tolerance::{COLLINEAR_SINE, PARTITION_AREA, ZERO_AREA};
 
 /// Precomputed local-frame geometry of a shape.
@@ -31,11 +32,16 @@ pub(crate) enum Local {
 /// Validates a size (radius, side, axis).
 pub(crate) fn check_size(name: &str, x: f64) -> Result<f64, ShapeError> {
     if !(x.is_finite() && x > 0.0) {
-        return Err(ShapeError(format!("{name} must be positive and finite, got {x}")));
+        return Err(ShapeError(format!(
+            "{name} must be positive and finite, got {}",
+            display_number(x)
+        )));
     }
     if x < MIN_SIZE {
         return Err(ShapeError(format!(
-            "{name} {x} is below the smallest supported size {MIN_SIZE}"
+            "{name} {} is below the smallest supported size {}",
+            display_number(x),
+            display_number(MIN_SIZE)
         )));
     }
     Ok(x)
@@ -138,7 +144,8 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             };
             return Err(ShapeError(format!(
                 "polygon vertices {i} and {j} are equal ([{}, {}]){hint}",
-                points[i][0], points[i][1]
+                display_number(points[i][0]),
+                display_number(points[i][1])
             )));
         }
     }
@@ -152,7 +159,9 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     if extent < MIN_SIZE {
         return Err(ShapeError(format!(
-            "polygon extent {extent} is below the smallest supported size {MIN_SIZE}"
+            "polygon extent {} is below the smallest supported size {}",
+            display_number(extent),
+            display_number(MIN_SIZE)
         )));
     }
     // All on one line: say so rather than report the first fold.

@@ -153,6 +153,18 @@ pub fn display_length(x: f64) -> String {
     }
 }
 
+/// A number for messages and names: its shortest form that reads back as the same f64 when
+/// that is short (`0.5`, `1000`, `0.000000001`), else scientific notation (`5e-320`,
+/// `1.5e300`), so a denormal or huge input never prints a 300-digit number.
+pub fn display_number(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 20 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// The largest instance accepted; larger ones are refused rather than planned for hours.
 pub const MAX_OBJECTS: usize = 20_000;
 
@@ -160,7 +172,11 @@ pub const MAX_OBJECTS: usize = 20_000;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InstanceError {
     /// Workspace sides must be finite and positive.
-    #[error("workspace {width} x {height} is invalid: sides must be finite and positive")]
+    #[error(
+        "workspace {} x {} is invalid: sides must be finite and positive",
+        display_number(*.width),
+        display_number(*.height)
+    )]
     BadWorkspace {
         /// Given width.
         width: f64,
