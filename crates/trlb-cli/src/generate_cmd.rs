@@ -53,9 +53,38 @@ pub fn file_name(spec: &GeneratorSpec) -> String {
     format!("{s}.json")
 }
 
+/// Refuses what the library's spec parser would accept silently: a key given twice
+/// (`discs:n=5:n=6`, where the last would win) and a key with an empty value (`shapes=`).
+pub fn check_spec_text(spec: &str) -> Result<(), Failure> {
+    let mut seen = std::collections::HashSet::new();
+    for part in spec.trim().split(':').skip(1) {
+        let Some((key, value)) = part.split_once('=') else {
+            continue; // the parser names a part that is not key=value
+        };
+        let key = key.trim();
+        if value.trim().is_empty() {
+            return Err(bad_input(format!(
+                "invalid generator spec: {key}= has no value in {spec:?}"
+            )));
+        }
+        if !seen.insert(key.to_ascii_lowercase()) {
+            return Err(bad_input(format!(
+                "invalid generator spec: {key} is given twice in {spec:?}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Parses a generator spec after [`check_spec_text`].
+pub fn parse_spec(spec: &str) -> Result<GeneratorSpec, Failure> {
+    check_spec_text(spec)?;
+    spec.parse().map_err(failure)
+}
+
 /// Runs `trlb generate`.
 pub fn run(args: GenerateArgs) -> Result<(), Failure> {
-    let mut spec: GeneratorSpec = args.spec.parse().map_err(failure)?;
+    let mut spec = parse_spec(&args.spec)?;
     if let Some(seed) = args.seed {
         spec.seed = seed;
     }
@@ -68,7 +97,7 @@ pub fn run(args: GenerateArgs) -> Result<(), Failure> {
         return match args.output {
             Some(path) => {
                 write(&path, &text)?;
-                eprintln!(
+                crate::note!(
                     "wrote {} ({} objects, density {:.4})",
                     path.display(),
                     inst.len(),
@@ -76,21 +105,26 @@ pub fn run(args: GenerateArgs) -> Result<(), Failure> {
                 );
                 Ok(())
             }
-            None => {
-                print!("{text}");
-                Ok(())
-            }
+            None => crate::out::stdout(text),
         };
     }
     let dir = args
         .output
         .ok_or_else(|| bad_input("--count > 1 needs -o FOLDER"))?;
-    std::fs::create_dir_all(&dir).map_err(|e| bad_input(format!("{}: cannot create: {e}", dir.display())))?;
+    if dir.exists() && !dir.is_dir() {
+        return Err(bad_input(format!(
+            "{}: --count {} writes one file per instance into a folder, but this is an existing file: give a folder (created when missing)",
+            dir.display(),
+            args.count
+        )));
+    }
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| bad_input(format!("{}: cannot create the folder: {e}", dir.display())))?;
     for k in 0..args.count {
         let s = spec.with_seed(spec.seed + k);
         let inst = generate(&s).map_err(failure)?;
         write(&dir.join(file_name(&s)), &trlb_io::instance_to_json(&inst))?;
     }
-    eprintln!("wrote {} instances to {}", args.count, dir.display());
+    crate::note!("wrote {} instances to {}", args.count, dir.display());
     Ok(())
 }

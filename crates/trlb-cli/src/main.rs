@@ -1,7 +1,9 @@
 //! The `trlb` command: a thin front end over the `trlb` library and the `trlb-io` formats.
 //!
 //! Exit codes: 0 success, 1 a "no" answer (no plan found, invalid plan), 2 bad input or
-//! usage, 3 internal failure (a bug: e.g. a planner produced a plan the validator rejects).
+//! usage, 3 internal failure (a bug: e.g. a planner produced a plan the validator rejects, or
+//! an environment failure such as a full disk), 141 standard output closed by its reader
+//! (see [`out`]).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,7 +14,10 @@ use trlb::{Budget, Instance, PlannerConfig};
 
 mod bench;
 mod generate_cmd;
+mod out;
 mod render;
+
+use out::write;
 
 /// The example instance bundled with the binary (`trlb demo`).
 const DEMO_INSTANCE: &str = include_str!("../../../examples/demo.json");
@@ -124,14 +129,22 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            // `--help` into a closed pipe or a full disk: the same rules as other output.
+            return match e.print() {
+                Ok(()) => ExitCode::from(code),
+                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => {
+                    ExitCode::from(out::BROKEN_PIPE_EXIT)
+                }
+                Err(_) => ExitCode::from(if code == 0 { 3 } else { code }),
+            };
         }
     };
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("trlb: {}", f.message);
+            if !f.message.is_empty() {
+                note!("trlb: {}", f.message);
+            }
             ExitCode::from(f.code)
         }
     }
@@ -141,34 +154,6 @@ fn load(instance: &str, shapes: Option<&Path>) -> Result<Instance, Failure> {
     trlb_io::load_instance(instance, shapes).map_err(bad_input)
 }
 
-/// Writes `text` to `path` atomically: a temporary file beside it, named after the whole file
-/// name and this process (`plan.json.1234.tmp-trlb`, so neither `plan.json` and `plan.svg` nor
-/// two processes writing the same file share one), is written, synced and renamed over
-/// `path`. A reader, or a kill at any moment, sees the old file or the new one, never half.
-fn write(path: &Path, text: &str) -> Result<(), Failure> {
-    let fail = |e: std::io::Error| bad_input(format!("{}: cannot write: {e}", path.display()));
-    let Some(name) = path.file_name() else {
-        return Err(fail(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file name",
-        )));
-    };
-    let mut tmp_name = name.to_os_string();
-    tmp_name.push(format!(".{}.tmp-trlb", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let written = std::fs::File::create(&tmp).and_then(|mut f| {
-        use std::io::Write;
-        f.write_all(text.as_bytes())?;
-        f.sync_data()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    });
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
-}
-
 fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Convert {
@@ -176,6 +161,7 @@ fn run(command: Command) -> Result<(), Failure> {
             output,
             shapes,
         } => {
+            out::refuse_inputs(&output, &out::instance_files(&instance))?;
             let inst = load(&instance, shapes.as_deref())?;
             write(&output, &trlb_io::instance_to_json(&inst))
         }
@@ -185,8 +171,7 @@ fn run(command: Command) -> Result<(), Failure> {
             shapes,
         } => {
             let inst = load(&instance, shapes.as_deref())?;
-            print!("{}", inspect_report(&inst, json));
-            Ok(())
+            out::stdout(inspect_report(&inst, json))
         }
         Command::Solve {
             instance,
@@ -210,14 +195,16 @@ fn run(command: Command) -> Result<(), Failure> {
                     "--time-limit must be a positive number of seconds, got {time_limit}"
                 )));
             }
-            let inst = load(&instance, shapes.as_deref())?;
-            let text = solve(&inst, &config, seed, time_limit, &instance)?;
-            match output {
-                Some(path) => write(&path, &text),
-                None => {
-                    print!("{text}");
-                    Ok(())
-                }
+            if let Some(path) = &output {
+                out::refuse_inputs(path, &out::instance_files(&instance))?;
+            }
+            let planned = load(&instance, shapes.as_deref())
+                .and_then(|inst| solve(&inst, &config, seed, time_limit, &instance));
+            match (planned, output) {
+                (Ok(text), Some(path)) => write(&path, &text),
+                (Ok(text), None) => out::stdout(text),
+                (Err(f), Some(path)) => Err(kept_old_output(f, &path)),
+                (Err(f), None) => Err(f),
             }
         }
         Command::Check {
@@ -228,13 +215,10 @@ fn run(command: Command) -> Result<(), Failure> {
             let inst = load(&instance, shapes.as_deref())?;
             let actions = trlb_io::read_plan_file(&inst, &plan).map_err(bad_input)?;
             match trlb::validate(&inst, &actions) {
-                Ok(s) => {
-                    println!(
-                        "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
-                        s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
-                    );
-                    Ok(())
-                }
+                Ok(s) => out::stdout_line(format_args!(
+                    "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
+                    s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
+                )),
                 Err(v) => Err(Failure {
                     code: 1,
                     message: format!("invalid plan: {v}"),
@@ -248,15 +232,14 @@ fn run(command: Command) -> Result<(), Failure> {
                 code: e.code,
                 message: e.message,
             })?;
-            println!("{summary}");
-            Ok(())
+            out::stdout_line(summary)
         }
         Command::Demo { output, html } => {
             let inst = trlb_io::instance_from_json(DEMO_INSTANCE).map_err(|e| Failure {
                 code: 3,
                 message: e.to_string(),
             })?;
-            print!("{}", inspect_report(&inst, false));
+            out::stdout(inspect_report(&inst, false))?;
             let config = PlannerConfig::default();
             let text = solve(&inst, &config, 0, 10.0, "examples/demo.json")?;
             write(&output, &text)?;
@@ -265,12 +248,12 @@ fn run(command: Command) -> Result<(), Failure> {
                 code: 3,
                 message: v.to_string(),
             })?;
-            println!(
+            out::stdout_line(format_args!(
                 "planned with {config}: {} actions, {} buffers; checked valid; wrote {}",
                 s.actions,
                 s.buffers,
                 output.display()
-            );
+            ))?;
             let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
             let stats = serde_json::from_str::<serde_json::Value>(&text)
                 .ok()
@@ -284,10 +267,24 @@ fn run(command: Command) -> Result<(), Failure> {
                     inst.name().unwrap_or("trlb demo"),
                 ),
             )?;
-            println!("wrote the HTML player {} (open it in a browser)", html.display());
-            Ok(())
+            out::stdout_line(format_args!(
+                "wrote the HTML player {} (open it in a browser)",
+                html.display()
+            ))
         }
     }
+}
+
+/// A failed `solve -o PATH` does not touch `PATH`; when it holds an earlier file, the message
+/// says so, so that an older plan is not taken for the result of this run.
+fn kept_old_output(mut f: Failure, path: &Path) -> Failure {
+    if f.code != out::BROKEN_PIPE_EXIT && path.exists() {
+        f.message.push_str(&format!(
+            "; {} was not written and still holds an earlier file",
+            path.display()
+        ));
+    }
+    f
 }
 
 fn solve(
@@ -305,7 +302,7 @@ fn solve(
     let st = &out.stats;
     match &out.plan {
         Some(plan) => {
-            eprintln!(
+            note!(
                 "trlb: {} actions ({} to buffers, lower bound {}) with {config} seed {seed}: {:.3} s, {} expansions, {} tree nodes{}",
                 st.actions,
                 st.buffers,

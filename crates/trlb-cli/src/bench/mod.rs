@@ -102,8 +102,18 @@ pub struct BenchArgs {
     pub quiet: bool,
 }
 
-/// Parses `0,1,2` or `A..B` (B excluded) or `A..=B`.
+/// Parses `0,1,2` or `A..B` (B excluded) or `A..=B`; a seed listed twice is refused (it
+/// would be one run, not two).
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    let seeds = parse_seed_list(s)?;
+    let mut seen = HashSet::new();
+    if let Some(d) = seeds.iter().find(|&&x| !seen.insert(x)) {
+        return Err(format!("--seeds: seed {d} is given twice in {s:?}"));
+    }
+    Ok(seeds)
+}
+
+fn parse_seed_list(s: &str) -> Result<Vec<u64>, String> {
     let num = |x: &str| {
         x.trim()
             .parse::<u64>()
@@ -166,7 +176,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
             )));
         }
         if !c.bad_lines.is_empty() {
-            eprintln!(
+            crate::note!(
                 "trlb: {}: ignoring {} line(s) that are not records (first: line {})",
                 args.output.display(),
                 c.bad_lines.len(),
@@ -179,7 +189,16 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     // Everything that can be refused is checked before OUTPUT is touched.
     let loaded = load_sets(&args.sets, args.instances, args.shapes.as_deref())?;
     for (file, reason) in &loaded.skipped {
-        eprintln!("trlb: skipped {file}: {reason}");
+        crate::note!("trlb: skipped {file}: {reason}");
+    }
+    let inputs: Vec<PathBuf> = loaded
+        .instances
+        .iter()
+        .flat_map(|i| i.files.iter().cloned())
+        .collect();
+    crate::out::refuse_inputs(&args.output, &inputs)?;
+    if let Some(plot) = &args.plot {
+        crate::out::refuse_inputs(plot, &inputs)?;
     }
     if loaded.instances.is_empty() {
         return Err(bad_input("the sets hold no usable instance"));
@@ -208,13 +227,13 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     } else if contents.needs_cleaning() {
         if contents.torn_tail {
             // A sweep killed while writing a line: that run is done again.
-            eprintln!(
+            crate::note!(
                 "trlb: {}: dropping an incomplete last line",
                 args.output.display()
             );
         }
         if contents.duplicates > 0 {
-            eprintln!(
+            crate::note!(
                 "trlb: {}: dropping {} repeated run(s) (the first line of each is kept)",
                 args.output.display(),
                 contents.duplicates
@@ -226,16 +245,28 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     let (started, started_unix) = (Instant::now(), now_unix());
     let mut all = existing.clone();
     let mut internal_errors = 0usize;
+    // Runs are keyed by the instance's content hash; lines written before hashes were
+    // recorded are matched by the instance's label, as they were keyed then.
     let done: HashSet<(String, String, u64)> = existing.iter().map(Record::key).collect();
+    let done_by_label: HashSet<(String, String, u64)> = existing
+        .iter()
+        .filter(|r| r.instance_hash.is_none())
+        .map(|r| (r.instance.clone(), r.planner.clone(), r.seed))
+        .collect();
     let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
     let mut queue = Vec::new();
     let mut seen = HashSet::new();
+    let (mut already, mut repeated) = (0usize, 0usize);
     for (i, inst) in loaded.instances.iter().enumerate() {
         for (p, name) in names.iter().enumerate() {
             for &seed in &seeds {
-                let key = (inst.label.clone(), name.clone(), seed);
-                // Skip finished runs and duplicate instances (the same file twice).
-                if !done.contains(&key) && seen.insert(key) {
+                let key = (inst.hash.clone(), name.clone(), seed);
+                if done.contains(&key) || done_by_label.contains(&(inst.label.clone(), name.clone(), seed)) {
+                    already += 1;
+                } else if !seen.insert(key) {
+                    // The same instance given twice (the same file, or equal content).
+                    repeated += 1;
+                } else {
                     queue.push(Job {
                         instance: i,
                         planner: p,
@@ -245,11 +276,15 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
             }
         }
     }
-    let skipped = loaded.instances.len() * names.len() * seeds.len() - queue.len();
-    if skipped > 0 {
-        eprintln!(
-            "trlb: {skipped} runs already in {}: skipped",
+    if already > 0 {
+        crate::note!(
+            "trlb: {already} runs already in {}: skipped",
             args.output.display()
+        );
+    }
+    if repeated > 0 {
+        crate::note!(
+            "trlb: {repeated} runs repeat an instance given more than once (same content): done once"
         );
     }
     let mut output = LineWriter::append(&args.output)?;
@@ -278,7 +313,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
             if r.status == "error" {
                 internal_errors += 1;
                 bar.suspend(|| {
-                    eprintln!(
+                    crate::note!(
                         "trlb: internal error on {}: {}",
                         r.instance,
                         r.error.as_deref().unwrap_or("")
@@ -313,10 +348,10 @@ fn finish(
     started: Option<(Instant, u64)>,
 ) -> Result<(), Failure> {
     let cells = summary::summarise(all);
-    print!("{}", summary::table(&cells));
+    crate::out::stdout(summary::table(&cells))?;
     if let Some(path) = &args.plot {
         crate::write(path, &plot::svg(&cells))?;
-        eprintln!("wrote {}", path.display());
+        crate::note!("wrote {}", path.display());
     }
     if let Some(dir) = &args.ompl {
         std::fs::create_dir_all(dir)
@@ -329,7 +364,7 @@ fn finish(
         for (name, text) in &logs {
             crate::write(&dir.join(name), text)?;
         }
-        eprintln!("wrote {} OMPL logs to {}", logs.len(), dir.display());
+        crate::note!("wrote {} OMPL logs to {}", logs.len(), dir.display());
     }
     if internal_errors > 0 {
         return Err(Failure {
@@ -370,6 +405,7 @@ fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Durat
     let i = &inst.instance;
     let mut r = Record {
         instance: inst.label.clone(),
+        instance_hash: Some(inst.hash.clone()),
         set: inst.set.clone(),
         n: i.len(),
         density: i.density(),

@@ -13,8 +13,11 @@ use crate::{Failure, bad_input};
 /// The measurements of one run (instance x planner x seed).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
-    /// Instance key (its name or path).
+    /// The instance's label: its name, or the argument it was loaded from.
     pub instance: String,
+    /// What identifies the instance: [`instance_hash`] of its content (`None` in lines written
+    /// before it was recorded; those are keyed by `instance`).
+    pub instance_hash: Option<String>,
     /// The set argument the instance came from.
     pub set: String,
     /// Objects.
@@ -68,15 +71,17 @@ impl Record {
         self.actions.map(|a| a as f64 / self.n as f64)
     }
 
-    /// The resume key.
+    /// The resume key: (content hash, or the label in old lines; planner; seed).
     pub fn key(&self) -> (String, String, u64) {
-        (self.instance.clone(), self.planner.clone(), self.seed)
+        let id = self.instance_hash.as_ref().unwrap_or(&self.instance);
+        (id.clone(), self.planner.clone(), self.seed)
     }
 
     /// The JSON line (no newline).
     pub fn to_line(&self) -> String {
         let v = json!({
             "instance": self.instance,
+            "instance_hash": self.instance_hash,
             "set": self.set,
             "n": self.n,
             "density": self.density,
@@ -110,6 +115,7 @@ impl Record {
         let f = |k: &str| v.get(k)?.as_f64();
         Some(Record {
             instance: s("instance")?,
+            instance_hash: s("instance_hash"),
             set: s("set").unwrap_or_default(),
             n: u("n")? as usize,
             density: f("density")?,
@@ -134,6 +140,19 @@ impl Record {
             error: s("error"),
         })
     }
+}
+
+/// What identifies an instance in a sweep: 16 hex digits of the 64-bit FNV-1a hash of its
+/// `trlb-instance/1` text (name included). The text is canonical (fixed layout, shortest
+/// numbers), so the same instance read from any file, path or format gets the same hash, and
+/// two different instances that carry the same name or file names get different ones.
+pub fn instance_hash(inst: &trlb::Instance) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in trlb_io::instance_to_json(inst).as_bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }
 
 /// What a JSON-lines file holds.
@@ -186,6 +205,15 @@ pub fn parse_records(bytes: &[u8]) -> Contents {
 /// Reads a JSON-lines file (a missing file holds nothing). A sweep appending to it at the same
 /// time is no obstacle: its line in progress is a torn tail.
 pub fn read_records(path: &Path) -> Result<Contents, Failure> {
+    // Appending to a FIFO or a device cannot be resumed, and reading one may never end.
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+    {
+        return Err(bad_input(format!(
+            "{}: the output of bench must be a regular file (it is read back to resume)",
+            path.display()
+        )));
+    }
     match std::fs::read(path) {
         Ok(bytes) => Ok(parse_records(&bytes)),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Contents::default()),
@@ -240,6 +268,7 @@ mod tests {
     fn record(instance: &str, seed: u64) -> Record {
         Record {
             instance: instance.into(),
+            instance_hash: Some(format!("{:016x}", instance.len())),
             set: "s".into(),
             n: 5,
             density: 0.5,
@@ -268,9 +297,11 @@ mod tests {
         assert_eq!(Record::from_line(&r.to_line()), Some(r.clone()));
         let mut v: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
         v.as_object_mut().unwrap().remove("peak_rss_bytes");
+        v.as_object_mut().unwrap().remove("instance_hash");
         let old = Record::from_line(&v.to_string()).unwrap();
         assert_eq!(old.peak_rss_bytes, None);
-        assert_eq!(old.key(), r.key());
+        assert_eq!(old.key(), ("caf\u{e9}".to_string(), r.planner.clone(), 1));
+        assert_ne!(old.key(), r.key(), "new lines are keyed by the hash");
     }
 
     #[test]

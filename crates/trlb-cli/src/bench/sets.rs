@@ -18,6 +18,10 @@ pub struct BenchInstance {
     /// Shape class: `discs`, `cuboids`, a heteTORO class, a generator family, or what the
     /// shapes are (`discs`, `rectangles`, `ellipses`, `polygons`, `mixed`).
     pub class: String,
+    /// What identifies it ([`super::record::instance_hash`]): the resume key.
+    pub hash: String,
+    /// The files it was read from (none for a generated instance).
+    pub files: Vec<PathBuf>,
     /// The instance.
     pub instance: Arc<Instance>,
 }
@@ -77,6 +81,7 @@ fn spec_has_seed(set: &str) -> bool {
 /// A spec whose `n=` is a list (`n=10,20,30`) or a range (`n=10..40/10`, end inclusive, step
 /// after the slash) stands for one spec per count.
 pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, Failure> {
+    crate::generate_cmd::check_spec_text(set)?;
     let parts: Vec<&str> = set.split(':').collect();
     let Some(k) = parts.iter().position(|p| p.starts_with("n=")) else {
         return Ok(vec![set.parse().map_err(crate::generate_cmd::failure)?]);
@@ -115,11 +120,18 @@ pub fn parse_counts(s: &str) -> Result<Vec<usize>, String> {
 
 fn entry(set: &str, arg: &str, inst: Instance, class: Option<String>) -> BenchInstance {
     let label = inst.name().map(str::to_string).unwrap_or_else(|| arg.to_string());
+    // Only generated instances come with their class; they have no files.
+    let files = match class {
+        Some(_) => Vec::new(),
+        None => crate::out::instance_files(arg),
+    };
     let class = class.unwrap_or_else(|| class_of(&inst));
     BenchInstance {
         label,
         set: set.to_string(),
         class,
+        hash: super::record::instance_hash(&inst),
+        files,
         instance: Arc::new(inst),
     }
 }
@@ -159,9 +171,16 @@ enum FileKind {
 }
 
 fn file_kind(path: &Path) -> FileKind {
-    // A cheap look at the keys: TRLB arrangements hold `point_list`, instances do not.
-    match std::fs::read_to_string(path) {
-        Ok(t) if t.contains("\"point_list\"") && !t.contains("\"object_list\"") => FileKind::TrlbArrangement,
+    // A cheap look at the keys: TRLB arrangements hold `point_list`, instances do not. Read
+    // no more than the loader would accept (a FIFO or device in a folder must not hang us).
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    let read =
+        std::fs::File::open(path).and_then(|f| f.take(trlb_io::MAX_FILE_BYTES + 1).read_to_end(&mut bytes));
+    match (read, std::str::from_utf8(&bytes)) {
+        (Ok(_), Ok(t)) if t.contains("\"point_list\"") && !t.contains("\"object_list\"") => {
+            FileKind::TrlbArrangement
+        }
         _ => FileKind::Other,
     }
 }

@@ -152,6 +152,9 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             "an animated .gif needs a PLAN file (draw the instance alone as .svg or .png)",
         ));
     }
+    let mut inputs = crate::out::instance_files(&args.instance);
+    inputs.extend(args.plan.clone());
+    crate::out::refuse_inputs(&args.output, &inputs).map_err(RenderError::from)?;
     let inst =
         trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
     let plan = match &args.plan {
@@ -161,7 +164,7 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     if let Some(p) = &plan
         && let Err(v) = trlb::validate(&inst, &p.actions)
     {
-        eprintln!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
+        crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
     }
     let labels = match format {
         Format::Svg => svg::Labels::Text,
@@ -199,7 +202,7 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             }
         }
     };
-    write_atomic(&args.output, &bytes)?;
+    crate::out::write_bytes(&args.output, &bytes).map_err(RenderError::from)?;
     Ok(format!("wrote {} ({what})", args.output.display()))
 }
 
@@ -281,12 +284,13 @@ fn html_title(inst: &Instance, arg: &str) -> String {
     }
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
-    // Write to a temporary file and rename, so a reader never sees half a file.
-    let tmp = path.with_extension("tmp-trlb");
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| RenderError::bad_input(format!("{}: cannot write: {e}", path.display())))
+impl From<crate::Failure> for RenderError {
+    fn from(f: crate::Failure) -> Self {
+        RenderError {
+            code: f.code,
+            message: f.message,
+        }
+    }
 }
 
 #[cfg(test)]
