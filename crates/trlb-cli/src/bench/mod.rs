@@ -261,11 +261,12 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         for (p, name) in names.iter().enumerate() {
             for &seed in &seeds {
                 let key = (inst.hash.clone(), name.clone(), seed);
-                if done.contains(&key) || done_by_label.contains(&(inst.label.clone(), name.clone(), seed)) {
-                    already += 1;
-                } else if !seen.insert(key) {
+                let label_key = (inst.label.clone(), name.clone(), seed);
+                if !seen.insert(key.clone()) {
                     // The same instance given twice (the same file, or equal content).
                     repeated += 1;
+                } else if done.contains(&key) || done_by_label.contains(&label_key) {
+                    already += 1;
                 } else {
                     queue.push(Job {
                         instance: i,

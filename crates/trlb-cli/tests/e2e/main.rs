@@ -12,4 +12,5 @@ mod limits;
 mod memory;
 mod planners;
 mod render;
+mod robust_cli;
 mod units;
