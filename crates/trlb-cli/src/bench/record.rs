@@ -268,7 +268,7 @@ mod tests {
     fn record(instance: &str, seed: u64) -> Record {
         Record {
             instance: instance.into(),
-            instance_hash: Some(format!("{:016x}", instance.len())),
+            instance_hash: Some(format!("hash of {instance}")),
             set: "s".into(),
             n: 5,
             density: 0.5,
