@@ -40,8 +40,20 @@ pub enum ViolationReason {
         is: &'static str,
     },
     /// Objects not at their goal after the last action.
-    #[error("after the last action, objects {0:?} are not at their goal")]
+    #[error("after the last action, objects {} are not at their goal", id_list(.0))]
     NotAtGoal(Vec<u64>),
+}
+
+/// Ids for a message: `[1, 2, 3]`, the first ten and a count when there are more, so a
+/// plan that leaves 2,000 objects off goal gives one short line.
+fn id_list(ids: &[u64]) -> String {
+    const SHOWN: usize = 10;
+    let head: Vec<String> = ids.iter().take(SHOWN).map(u64::to_string).collect();
+    if ids.len() > SHOWN {
+        format!("[{}, ... and {} more]", head.join(", "), ids.len() - SHOWN)
+    } else {
+        format!("[{}]", head.join(", "))
+    }
 }
 
 /// The first violation of a plan: where and what.
@@ -178,6 +190,16 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_id_lists_are_cut_in_messages() {
+        assert_eq!(id_list(&[1]), "[1]");
+        let many: Vec<u64> = (0..2000).collect();
+        assert_eq!(
+            id_list(&many),
+            "[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, ... and 1990 more]"
+        );
+    }
     use crate::model::{ObjectSpec, Shape, Workspace};
 
     /// Two unit discs that swap places in a 10 x 4 workspace.

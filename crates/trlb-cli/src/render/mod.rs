@@ -120,6 +120,19 @@ impl Format {
 /// Default width of a GIF frame: modest, so files and encoding times stay small.
 const DEFAULT_GIF_WIDTH: u32 = 480;
 
+/// Most object drawings in a grid of steps (panels x objects): a grid of a large instance
+/// gets fewer panels (at least the start and the end), so a 20,000-object plan draws 2
+/// panels (a PNG in seconds) instead of 36 (a 600 MB SVG the rasteriser cannot take).
+pub const GRID_MAX_DRAWN: usize = 40_000;
+
+/// Most work in an animated GIF, in frames x (objects + 10): every frame draws every object,
+/// plus a fixed cost per frame (background, encoding) worth about ten objects. At the limit
+/// a GIF takes about 30 s at the default width (measured: 1,601 frames of 5 objects in
+/// 3.5 s, 401 frames of 1,800 objects in 104 s with a release build). Longer animations are
+/// refused with the alternatives (fewer frames per action, pictures of single steps, or
+/// the HTML player, which has no such limit).
+pub const GIF_MAX_WORK: usize = 250_000;
+
 /// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
 pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     let format = Format::from_path(&args.output)?;
@@ -184,6 +197,18 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
         }
         (Format::Gif, Some(p)) => {
             let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
+            let frames = 1 + p.actions.len() * args.frames_per_action;
+            let work = frames.saturating_mul(inst.len() + 10);
+            if work > GIF_MAX_WORK {
+                return Err(RenderError::bad_input(format!(
+                    "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x {} objects (+10 per frame) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
+                    args.output.display(),
+                    p.actions.len(),
+                    inst.len(),
+                    args.frames_per_action,
+                    inst.len()
+                )));
+            }
             let gif = raster::animate(&inst, &p.actions, width, args.frames_per_action)
                 .map_err(RenderError::internal)?;
             (
@@ -265,7 +290,8 @@ fn picture_svg(
             what: format!("step {k} of {n}"),
         });
     }
-    let steps = grid_steps(n, MAX_PANELS);
+    let panels = (GRID_MAX_DRAWN / inst.len()).clamp(2, MAX_PANELS);
+    let steps = grid_steps(n, panels);
     let columns = args
         .columns
         .unwrap_or_else(|| trlb_render::default_columns(steps.len()))
@@ -273,7 +299,15 @@ fn picture_svg(
     let width = args.width.unwrap_or(DEFAULT_PANEL_WIDTH * columns as u32);
     Ok(Picture {
         svg: svg::grid_svg(inst, &plan.actions, &steps, columns, width, labels),
-        what: format!("grid of {} steps of {n}", steps.len()),
+        what: if panels < MAX_PANELS {
+            format!(
+                "grid of {} steps of {n}; at most {panels} panels for {} objects",
+                steps.len(),
+                inst.len()
+            )
+        } else {
+            format!("grid of {} steps of {n}", steps.len())
+        },
     })
 }
 

@@ -64,6 +64,7 @@ pub(crate) fn in_flight(from: Pose, to: Pose, t: f64) -> (Pose, f64) {
 
 /// The plan animated: one frame of the start, then `per_action` frames for each action (the
 /// last of them shows the object landed), so `1 + actions x per_action` frames in all.
+/// Shows a progress bar on standard error when it is a terminal (hidden otherwise).
 pub(crate) fn animate(
     inst: &Instance,
     actions: &[Action],
@@ -81,6 +82,15 @@ pub(crate) fn animate(
     };
     let mut bytes = Vec::new();
     let mut frames = 0;
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some((1 + n * per_action) as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:30} {pos}/{len} GIF frames  {elapsed_precise} (eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
     {
         let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &[]).map_err(|e| e.to_string())?;
         enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
@@ -106,6 +116,7 @@ pub(crate) fn animate(
             enc.write_frame(&frame).map_err(|e| e.to_string())?;
             previous = Some(rgba);
             frames += 1;
+            bar.inc(1);
             Ok(())
         };
         emit(first, if n == 0 { DELAY_LAST } else { DELAY_FIRST })?;
@@ -131,6 +142,7 @@ pub(crate) fn animate(
             )?;
         }
     }
+    bar.finish_and_clear();
     Ok(Gif {
         bytes,
         frames,
