@@ -125,12 +125,13 @@ const DEFAULT_GIF_WIDTH: u32 = 480;
 /// panels (a PNG in seconds) instead of 36 (a 600 MB SVG the rasteriser cannot take).
 pub const GRID_MAX_DRAWN: usize = 40_000;
 
-/// Most work in an animated GIF, in frames x (objects + 10): every frame draws every object,
-/// plus a fixed cost per frame (background, encoding) worth about ten objects. At the limit
-/// a GIF takes about 30 s at the default width (measured: 1,601 frames of 5 objects in
-/// 3.5 s, 401 frames of 1,800 objects in 104 s with a release build). Longer animations are
-/// refused with the alternatives (fewer frames per action, pictures of single steps, or
-/// the HTML player, which has no such limit).
+/// Most work in an animated GIF, in frames x (objects + 15): every frame draws every object,
+/// plus a fixed cost per frame (background, quantisation, encoding) worth about fifteen
+/// objects. At the limit a GIF takes about 30 s at the default width (measured with a release
+/// build: 16,001 frames of the 5-object demo in 37.9 s, 137 frames of 1,800 discs in 29.2 s,
+/// i.e. about 0.12 ms an object and 1.8 ms a frame). Longer animations are refused with the
+/// alternatives (fewer frames per action, pictures of single steps, or the HTML player, which
+/// has no such limit).
 pub const GIF_MAX_WORK: usize = 250_000;
 
 /// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
@@ -198,10 +199,10 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
         (Format::Gif, Some(p)) => {
             let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
             let frames = 1 + p.actions.len() * args.frames_per_action;
-            let work = frames.saturating_mul(inst.len() + 10);
+            let work = frames.saturating_mul(inst.len() + 15);
             if work > GIF_MAX_WORK {
                 return Err(RenderError::bad_input(format!(
-                    "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x {} objects (+10 per frame) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
+                    "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x ({} objects + 15) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
                     args.output.display(),
                     p.actions.len(),
                     inst.len(),

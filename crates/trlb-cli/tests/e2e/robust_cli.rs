@@ -418,3 +418,58 @@ fn repeated_or_empty_generator_keys_are_refused() {
     assert!(!d.join("b.jsonl").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn large_renders_are_bounded_and_say_so() {
+    let d = scratch("render-bounds");
+    std::fs::copy(demo_path(), d.join("d.json")).unwrap();
+    let o = run_in(&d, &["solve", "d.json", "-o", "plan.json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // 2,000 actions: the plan's actions over and over (drawn even though it is not valid).
+    let mut plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("plan.json")).unwrap()).unwrap();
+    let actions = plan["actions"].as_array().unwrap().clone();
+    let long: Vec<serde_json::Value> = actions.iter().cycle().take(2000).cloned().collect();
+    plan["actions"] = serde_json::Value::Array(long);
+    std::fs::write(d.join("long.json"), plan.to_string()).unwrap();
+    let t0 = Instant::now();
+    let o = run_in(&d, &["render", "d.json", "long.json", "-o", "long.gif"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "long.gif: a GIF of 2000 actions of 5 objects at 8 frames per action is 16001 frames x (5 objects + 15) = 320020 units of drawing; the limit is 250000 (about 30 s)"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        t0.elapsed() < Duration::from_secs(20),
+        "refused late: {:?}",
+        t0.elapsed()
+    );
+    assert!(!d.join("long.gif").exists());
+
+    // A grid of a 20,000-object plan: 2 panels, not 36.
+    let o = run_in(&d, &["generate", "lattice:n=20000", "-o", "l.json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let inst: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("l.json")).unwrap()).unwrap();
+    let moves: Vec<serde_json::Value> = inst["objects"].as_array().unwrap()[..5]
+        .iter()
+        .map(|o| serde_json::json!({"object": o["id"], "to": o["goal"], "kind": "goal"}))
+        .collect();
+    std::fs::write(
+        d.join("lp.json"),
+        serde_json::json!({"format": "trlb-plan/1", "actions": moves}).to_string(),
+    )
+    .unwrap();
+    let o = run_in(&d, &["render", "l.json", "lp.json", "-o", "l.svg"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout)
+            .contains("grid of 2 steps of 5; at most 2 panels for 20000 objects"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
