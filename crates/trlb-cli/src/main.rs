@@ -278,7 +278,7 @@ fn run(command: Command) -> Result<(), Failure> {
 /// A failed `solve -o PATH` does not touch `PATH`; when it holds an earlier file, the message
 /// says so, so that an older plan is not taken for the result of this run.
 fn kept_old_output(mut f: Failure, path: &Path) -> Failure {
-    if f.code != out::BROKEN_PIPE_EXIT && path.exists() {
+    if f.code != out::BROKEN_PIPE_EXIT && path.is_file() {
         f.message.push_str(&format!(
             "; {} was not written and still holds an earlier file",
             path.display()
