@@ -2,7 +2,6 @@
 //! (links, FIFOs, devices, an output that is an input, a failed solve), bench keys, the input
 //! cap, messages, and specs with repeated keys.
 
-use std::io::Read;
 use std::os::unix::fs::symlink;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -36,31 +35,30 @@ fn assert_no_panic(o: &Output, what: &str) {
     assert_ne!(o.status.code(), Some(101), "{what}: exit 101 is a panic: {err}");
 }
 
-/// Runs `trlb ARGS` with standard output a pipe whose reader reads `keep` bytes, then closes.
-fn run_with_closed_stdout(args: &[&str], keep: usize) -> Output {
-    let mut child = Command::new(TRLB)
+/// Runs `trlb ARGS` with standard output a pipe whose reader is already closed, as after
+/// `| head -c1` has exited (closed beforehand, so no write can slip into the pipe's buffer).
+fn run_with_closed_stdout(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    Command::new(TRLB)
         .args(args)
         .stdin(Stdio::null())
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
-        .expect("trlb runs");
-    let mut stdout = child.stdout.take().unwrap();
-    let mut buf = vec![0u8; keep];
-    stdout.read_exact(&mut buf).unwrap();
-    drop(stdout);
-    child.wait_with_output().unwrap()
+        .output()
+        .expect("trlb runs")
 }
 
 #[test]
 fn a_closed_standard_output_ends_quietly_with_141() {
     let demo = demo_path();
-    for (args, keep) in [
-        (vec!["solve", demo.to_str().unwrap()], 0),
-        (vec!["generate", "discs:n=500"], 1),
-        (vec!["inspect", demo.to_str().unwrap()], 0),
+    for args in [
+        vec!["solve", demo.to_str().unwrap()],
+        vec!["generate", "discs:n=500"],
+        vec!["inspect", demo.to_str().unwrap()],
+        vec!["--help"],
     ] {
-        let o = run_with_closed_stdout(&args, keep);
+        let o = run_with_closed_stdout(&args);
         assert_no_panic(&o, &format!("{args:?}"));
         assert_eq!(o.status.code(), Some(141), "{args:?}: {}", stderr(&o));
         assert!(
