@@ -241,9 +241,11 @@ struct LoadedPlan {
 impl LoadedPlan {
     fn read(inst: &Instance, path: &Path) -> Result<LoadedPlan, RenderError> {
         let actions = trlb_io::read_plan_file(inst, path).map_err(RenderError::bad_input)?;
-        // read_plan_file has parsed the same text, so this only extracts the stats.
-        let stats = std::fs::read_to_string(path)
-            .ok()
+        // read_plan_file has parsed the same text, so this only extracts the stats; only from
+        // a regular file (a FIFO cannot be read twice, and its first reading is capped).
+        let stats = Some(path)
+            .filter(|p| p.is_file())
+            .and_then(|p| std::fs::read_to_string(p).ok())
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take))
             .filter(serde_json::Value::is_object);
