@@ -120,6 +120,20 @@ impl Format {
 /// Default width of a GIF frame: modest, so files and encoding times stay small.
 const DEFAULT_GIF_WIDTH: u32 = 480;
 
+/// Most object drawings in a grid of steps (panels x objects): a grid of a large instance
+/// gets fewer panels (at least the start and the end), so a 20,000-object plan draws 2
+/// panels (a PNG in seconds) instead of 36 (a 600 MB SVG the rasteriser cannot take).
+pub const GRID_MAX_DRAWN: usize = 40_000;
+
+/// Most work in an animated GIF, in frames x (objects + 15): every frame draws every object,
+/// plus a fixed cost per frame (background, quantisation, encoding) worth about fifteen
+/// objects. At the limit a GIF takes about 30 s at the default width (measured with a release
+/// build: 16,001 frames of the 5-object demo in 37.9 s, 137 frames of 1,800 discs in 29.2 s,
+/// i.e. about 0.12 ms an object and 1.8 ms a frame). Longer animations are refused with the
+/// alternatives (fewer frames per action, pictures of single steps, or the HTML player, which
+/// has no such limit).
+pub const GIF_MAX_WORK: usize = 250_000;
+
 /// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
 pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     let format = Format::from_path(&args.output)?;
@@ -152,6 +166,9 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             "an animated .gif needs a PLAN file (draw the instance alone as .svg or .png)",
         ));
     }
+    let mut inputs = crate::out::instance_files(&args.instance);
+    inputs.extend(args.plan.clone());
+    crate::out::refuse_inputs(&args.output, &inputs).map_err(RenderError::from)?;
     let inst =
         trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
     let plan = match &args.plan {
@@ -161,7 +178,7 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     if let Some(p) = &plan
         && let Err(v) = trlb::validate(&inst, &p.actions)
     {
-        eprintln!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
+        crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
     }
     let labels = match format {
         Format::Svg => svg::Labels::Text,
@@ -181,6 +198,18 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
         }
         (Format::Gif, Some(p)) => {
             let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
+            let frames = 1 + p.actions.len() * args.frames_per_action;
+            let work = frames.saturating_mul(inst.len() + 15);
+            if work > GIF_MAX_WORK {
+                return Err(RenderError::bad_input(format!(
+                    "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x ({} objects + 15) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
+                    args.output.display(),
+                    p.actions.len(),
+                    inst.len(),
+                    args.frames_per_action,
+                    inst.len()
+                )));
+            }
             let gif = raster::animate(&inst, &p.actions, width, args.frames_per_action)
                 .map_err(RenderError::internal)?;
             (
@@ -199,7 +228,7 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             }
         }
     };
-    write_atomic(&args.output, &bytes)?;
+    crate::out::write_bytes(&args.output, &bytes).map_err(RenderError::from)?;
     Ok(format!("wrote {} ({what})", args.output.display()))
 }
 
@@ -212,9 +241,11 @@ struct LoadedPlan {
 impl LoadedPlan {
     fn read(inst: &Instance, path: &Path) -> Result<LoadedPlan, RenderError> {
         let actions = trlb_io::read_plan_file(inst, path).map_err(RenderError::bad_input)?;
-        // read_plan_file has parsed the same text, so this only extracts the stats.
-        let stats = std::fs::read_to_string(path)
-            .ok()
+        // read_plan_file has parsed the same text, so this only extracts the stats; only from
+        // a regular file (a FIFO cannot be read twice, and its first reading is capped).
+        let stats = Some(path)
+            .filter(|p| p.is_file())
+            .and_then(|p| std::fs::read_to_string(p).ok())
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take))
             .filter(serde_json::Value::is_object);
@@ -262,7 +293,8 @@ fn picture_svg(
             what: format!("step {k} of {n}"),
         });
     }
-    let steps = grid_steps(n, MAX_PANELS);
+    let panels = (GRID_MAX_DRAWN / inst.len()).clamp(2, MAX_PANELS);
+    let steps = grid_steps(n, panels);
     let columns = args
         .columns
         .unwrap_or_else(|| trlb_render::default_columns(steps.len()))
@@ -270,7 +302,15 @@ fn picture_svg(
     let width = args.width.unwrap_or(DEFAULT_PANEL_WIDTH * columns as u32);
     Ok(Picture {
         svg: svg::grid_svg(inst, &plan.actions, &steps, columns, width, labels),
-        what: format!("grid of {} steps of {n}", steps.len()),
+        what: if panels < MAX_PANELS {
+            format!(
+                "grid of {} steps of {n}; at most {panels} panels for {} objects",
+                steps.len(),
+                inst.len()
+            )
+        } else {
+            format!("grid of {} steps of {n}", steps.len())
+        },
     })
 }
 
@@ -281,12 +321,13 @@ fn html_title(inst: &Instance, arg: &str) -> String {
     }
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
-    // Write to a temporary file and rename, so a reader never sees half a file.
-    let tmp = path.with_extension("tmp-trlb");
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| RenderError::bad_input(format!("{}: cannot write: {e}", path.display())))
+impl From<crate::Failure> for RenderError {
+    fn from(f: crate::Failure) -> Self {
+        RenderError {
+            code: f.code,
+            message: f.message,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -14,4 +14,5 @@ mod limits;
 mod memory;
 mod planners;
 mod render;
+mod robust_cli;
 mod units;
