@@ -41,7 +41,21 @@ impl Budget {
 
     /// A budget that expires `limit` after now.
     pub fn with_time_limit(limit: Duration) -> Self {
-        let started = Instant::now();
+        Self::with_time_limit_from(Instant::now(), limit)
+    }
+
+    /// A budget that expires `limit` after `started` (an instant in the past, e.g. when the
+    /// process started, so that the limit also covers the work done before planning).
+    /// `elapsed()` counts from `started`. A limit too long for the clock means no deadline.
+    ///
+    /// ```
+    /// use std::time::{Duration, Instant};
+    /// let t0 = Instant::now() - Duration::from_millis(30);
+    /// let b = trlb::Budget::with_time_limit_from(t0, Duration::from_millis(20));
+    /// assert!(b.expired_precise());
+    /// assert!(b.elapsed() >= Duration::from_millis(30));
+    /// ```
+    pub fn with_time_limit_from(started: Instant, limit: Duration) -> Self {
         Budget {
             started,
             deadline: started.checked_add(limit),
@@ -55,6 +69,25 @@ impl Budget {
     pub fn with_max_expansions(mut self, cap: u64) -> Self {
         self.max_expansions = Some(cap);
         self
+    }
+
+    /// The deadline, if any.
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
+
+    /// The same limits with the deadline moved `reserve` earlier (never before the start):
+    /// for a caller that needs `reserve` after planning, e.g. to write the plan.
+    pub fn reserving(&self, reserve: Duration) -> Budget {
+        Budget {
+            started: self.started,
+            deadline: self
+                .deadline
+                .map(|d| d.checked_sub(reserve).unwrap_or(self.started).max(self.started)),
+            max_expansions: self.max_expansions,
+            polls: Cell::new(0),
+            hit: Cell::new(self.hit.get()),
+        }
     }
 
     /// Time left before the deadline (`None` without a deadline).

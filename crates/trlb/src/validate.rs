@@ -4,6 +4,7 @@
 //! It is deliberately brute force (every placement tested against every other object) so that
 //! a bug in the planners' broad phase or bookkeeping cannot hide here.
 
+use crate::budget::Budget;
 use crate::geometry::{self, Footprint};
 use crate::model::{Instance, Pose};
 use crate::plan::{Action, ActionKind};
@@ -78,6 +79,31 @@ pub struct Summary {
 ///
 /// Complexity: O(actions x objects) narrow-phase tests (bounding boxes reject most).
 pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Violation> {
+    match replay(instance, actions, None) {
+        Ok(r) => r,
+        Err(TimedOut) => unreachable!("no budget, no time out"),
+    }
+}
+
+/// The validator ran out of time before reaching a verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TimedOut;
+
+/// [`validate`] that gives up (`Err(TimedOut)`) once `budget` has expired: a plan whose
+/// check cannot finish in time is not returned.
+pub(crate) fn validate_within(
+    instance: &Instance,
+    actions: &[Action],
+    budget: &Budget,
+) -> Result<Result<Summary, Violation>, TimedOut> {
+    replay(instance, actions, Some(budget))
+}
+
+fn replay(
+    instance: &Instance,
+    actions: &[Action],
+    budget: Option<&Budget>,
+) -> Result<Result<Summary, Violation>, TimedOut> {
     let ws = instance.workspace();
     let tol = ws.tolerance();
     let objs = instance.objects();
@@ -90,6 +116,10 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
     let off = |i: usize, p: &Pose| !p.approx_eq(&objs[i].start, tol) && !p.approx_eq(&objs[i].goal, tol);
     let mut in_buffer = 0usize;
     for (k, a) in actions.iter().enumerate() {
+        // An action costs O(objects) tests: read the clock at every one.
+        if budget.is_some_and(Budget::expired_precise) {
+            return Err(TimedOut);
+        }
         let fail = |object: Option<u64>, reason| Violation {
             action: Some(k),
             object,
@@ -97,49 +127,49 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
         };
         let i = a.object;
         if i >= n {
-            return Err(fail(None, ViolationReason::UnknownObject(i)));
+            return Ok(Err(fail(None, ViolationReason::UnknownObject(i))));
         }
         let id = objs[i].id;
         if !a.to.is_finite() {
-            return Err(fail(Some(id), ViolationReason::NonFinite));
+            return Ok(Err(fail(Some(id), ViolationReason::NonFinite)));
         }
         let at_goal = a.to.approx_eq(&objs[i].goal, tol);
         match (a.kind, at_goal) {
             (ActionKind::Goal, false) => {
-                return Err(fail(
+                return Ok(Err(fail(
                     Some(id),
                     ViolationReason::WrongKind {
                         kind: "goal",
                         is: "is not",
                     },
-                ));
+                )));
             }
             (ActionKind::Buffer, true) => {
-                return Err(fail(
+                return Ok(Err(fail(
                     Some(id),
                     ViolationReason::WrongKind {
                         kind: "buffer",
                         is: "is",
                     },
-                ));
+                )));
             }
             _ => {}
         }
         let f = instance.footprint(i, a.to);
         let by = geometry::outside_by(&f, &ws);
         if by > tol {
-            return Err(fail(Some(id), ViolationReason::Outside { by }));
+            return Ok(Err(fail(Some(id), ViolationReason::Outside { by })));
         }
         for (j, g) in fps.iter().enumerate() {
             if j != i && geometry::overlaps(&f, g, tol) {
                 let depth = geometry::overlap_depth(&f, g);
-                return Err(fail(
+                return Ok(Err(fail(
                     Some(id),
                     ViolationReason::Overlap {
                         other: objs[j].id,
                         depth,
                     },
-                ));
+                )));
             }
         }
         if a.kind == ActionKind::Buffer {
@@ -161,18 +191,18 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
         .map(|i| objs[i].id)
         .collect();
     if !missing.is_empty() {
-        return Err(Violation {
+        return Ok(Err(Violation {
             action: None,
             object: None,
             reason: ViolationReason::NotAtGoal(missing),
-        });
+        }));
     }
-    Ok(Summary {
+    Ok(Ok(Summary {
         actions: actions.len(),
         buffers,
         moved_more_than_once: (0..n).filter(|&i| picks[i] > 1).map(|i| objs[i].id).collect(),
         running_buffer: running,
-    })
+    }))
 }
 
 #[cfg(test)]

@@ -55,7 +55,8 @@ pub(crate) fn allocate(
     let mut moves = Vec::with_capacity(steps.len() + 8);
     let mut t = 0;
     while t < steps.len() {
-        if budget.expired() {
+        // Steps can cost O(n) collision tests each: read the clock at every one.
+        if budget.expired_precise() {
             return Allocation {
                 moves,
                 reached: state,
@@ -168,7 +169,7 @@ fn allocate_subproblem(
             .collect()
     };
     for (t, &step) in sub.iter().enumerate() {
-        if budget.expired() {
+        if budget.expired_precise() {
             failed_at = Some(t);
             break;
         }
@@ -314,6 +315,10 @@ fn repair(
         !goal_fp.as_ref().is_some_and(|g| scene.overlap(g, &f))
     });
     for k in order {
+        // Each trial copies every live buffer's constraints: O(live x n).
+        if budget.expired_precise() {
+            return None;
+        }
         let mut trial = live.clone();
         let old = trial[k].pose.expect("filtered");
         let o = trial[k].object;

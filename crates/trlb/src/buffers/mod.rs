@@ -59,7 +59,7 @@ pub(crate) fn generate(
     rng: &mut Rng,
     budget: &Budget,
 ) -> bool {
-    if all_valid(scene, live) {
+    if all_valid(scene, live, budget) {
         return true;
     }
     match opts.method {
@@ -76,14 +76,18 @@ pub(crate) fn generate(
     }
 }
 
-/// True when every live buffer has a pose that is inside, avoids its list and the others.
-fn all_valid(scene: &Scene, live: &[LiveBuffer]) -> bool {
+/// True when every live buffer has a pose that is inside, avoids its list and the others;
+/// false as soon as the budget has expired (each buffer costs O(its list) tests).
+fn all_valid(scene: &Scene, live: &[LiveBuffer], budget: &Budget) -> bool {
     let fps: Vec<Option<Footprint>> = live
         .iter()
         .map(|b| b.pose.map(|p| scene.footprint(b.object, p)))
         .collect();
     for (k, b) in live.iter().enumerate() {
         let Some(f) = &fps[k] else { return false };
+        if budget.expired_precise() {
+            return false;
+        }
         if !scene.inside(f) || b.avoid.iter().any(|a| scene.overlap(a, f)) {
             return false;
         }

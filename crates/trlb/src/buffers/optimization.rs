@@ -50,6 +50,9 @@ pub(super) fn generate(
                 .map(|(b, &p)| scene.footprint(b.object, p))
                 .collect();
             for k in 0..live.len() {
+                if budget.expired_precise() {
+                    break;
+                }
                 if conflict(scene, live, &fps, k) > 0.0 {
                     poses[k] = if start % 2 == 0 {
                         sample_pose(scene, &live[k], rng)
@@ -74,7 +77,7 @@ pub(super) fn generate(
             for (b, p) in live.iter_mut().zip(&poses) {
                 b.pose = Some(*p);
             }
-            if all_valid(scene, live) {
+            if all_valid(scene, live, budget) {
                 return true;
             }
         }
@@ -106,7 +109,7 @@ fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget
     let n = live.len();
     let margin = crate::tolerance::OPT_MARGIN * scene.tol;
     for it in 0..ITERATIONS {
-        if budget.expired() {
+        if budget.expired_precise() {
             return false;
         }
         let fps: Vec<Footprint> = (0..n)
@@ -115,6 +118,11 @@ fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget
         let mut push = vec![[0.0f64; 2]; n];
         let mut any = false;
         for k in 0..n {
+            // One buffer costs O(its list + live) tests; with thousands of buffers an
+            // iteration is long.
+            if budget.expired_precise() {
+                return false;
+            }
             for a in &live[k].avoid {
                 if let Some((d, u)) = pushed(scene, a, &fps[k]) {
                     push[k][0] += (d + margin) * u[0];
@@ -148,6 +156,9 @@ fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget
             );
             let rotates = !matches!(scene.instance.objects()[live[k].object].shape, Shape::Disc { .. });
             if rotates && it % 5 == 4 {
+                if budget.expired_precise() {
+                    return false;
+                }
                 next = best_rotation(scene, live, poses, k, next);
             }
             poses[k] = next;

@@ -34,6 +34,10 @@ pub(super) fn generate(
         let mut chosen: Vec<(usize, Pose)> = Vec::with_capacity(live.len());
         let mut ok = true;
         for &k in &order {
+            // Checking a kept pose costs O(its list) tests: read the clock per buffer.
+            if budget.expired_precise() {
+                return false;
+            }
             let b = &live[k];
             let kept = b
                 .pose
@@ -42,7 +46,8 @@ pub(super) fn generate(
             let found = kept.or_else(|| {
                 let mut best: Option<(usize, Pose, Footprint)> = None;
                 for _ in 0..opts.samples_per_buffer {
-                    if budget.expired() {
+                    // A sample costs O(list + upcoming goals) tests: read the clock each time.
+                    if budget.expired_precise() {
                         break;
                     }
                     let p = sample_pose(scene, b, rng);

@@ -108,8 +108,8 @@ fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64) -> FeedbackVertexS
         };
     }
     let bg = BitGraph::from_digraph(local);
-    let lower = bg.packing_lower_bound();
-    let mut best = prune_redundant(local, bg.greedy());
+    let lower = bg.packing_lower_bound(budget);
+    let mut best = prune_redundant(local, bg.greedy(budget), budget);
     if best.len() <= lower {
         best.sort_unstable();
         return FeedbackVertexSet {
@@ -137,13 +137,17 @@ fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64) -> FeedbackVertexS
 }
 
 /// Drops vertices of `set` that are not needed (the rest still breaks every cycle).
-fn prune_redundant(g: &Digraph, mut set: Vec<usize>) -> Vec<usize> {
+/// Each test costs O(V + E): stops (keeping the rest, still a valid set) when `budget` expires.
+fn prune_redundant(g: &Digraph, mut set: Vec<usize>, budget: &Budget) -> Vec<usize> {
     let mut inset = vec![false; g.len()];
     for &v in &set {
         inset[v] = true;
     }
     let mut i = set.len();
     while i > 0 {
+        if budget.expired_precise() {
+            break;
+        }
         i -= 1;
         let v = set[i];
         inset[v] = false;
@@ -449,7 +453,8 @@ impl BitGraph {
     }
 
     /// Vertices of a shortest cycle (by BFS from up to 64 start vertices), if any.
-    fn short_cycle(&self) -> Option<Vec<usize>> {
+    /// Stops early (with the best cycle so far, possibly none) when `budget` expires.
+    fn short_cycle(&self, budget: &Budget) -> Option<Vec<usize>> {
         let mut starts = self.alive_list();
         if starts.len() > 64 {
             starts.sort_by_key(|&v| count(self.out_row(v)) + count(self.in_row(v)));
@@ -459,7 +464,7 @@ impl BitGraph {
         let mut parent = vec![usize::MAX; self.n];
         for v in starts {
             let limit = best.as_ref().map_or(usize::MAX, Vec::len);
-            if limit <= 2 {
+            if limit <= 2 || budget.expired_precise() {
                 break;
             }
             let mut seen = vec![0u64; self.w];
@@ -497,15 +502,20 @@ impl BitGraph {
     /// Lower bound on the minimum FVS: reduce, take a short cycle (some vertex of it is in every
     /// FVS), delete its vertices, repeat. Valid because `fvs(G) >= 1 + fvs(G - V(C))` and the
     /// reductions preserve `fvs` up to the forced vertices.
-    fn packing_lower_bound(&self) -> usize {
+    ///
+    /// When `budget` expires the packing so far is returned: a weaker bound, still valid.
+    fn packing_lower_bound(&self, budget: &Budget) -> usize {
         let mut g = self.clone();
         let mut lb = 0;
         let mut forced = Vec::new();
         loop {
+            if budget.expired_precise() {
+                return lb;
+            }
             forced.clear();
             g.reduce(&mut forced);
             lb += forced.len();
-            let Some(cyc) = g.short_cycle() else {
+            let Some(cyc) = g.short_cycle(budget) else {
                 return lb;
             };
             lb += 1;
@@ -521,13 +531,18 @@ impl BitGraph {
             .expect("non-empty graph")
     }
 
-    /// Greedy FVS: reduce, delete a vertex of maximum `in * out` degree, repeat.
-    fn greedy(&self) -> Vec<usize> {
+    /// Greedy FVS: reduce, delete a vertex of maximum `in * out` degree, repeat. When `budget`
+    /// expires every vertex left is taken (still a feedback vertex set, only a poor one).
+    fn greedy(&self, budget: &Budget) -> Vec<usize> {
         let mut g = self.clone();
         let mut sol = Vec::new();
         loop {
             g.reduce(&mut sol);
             if g.is_empty() {
+                return sol;
+            }
+            if budget.expired_precise() {
+                sol.extend(g.alive_list());
                 return sol;
             }
             let v = g.max_degree_vertex();
@@ -552,7 +567,8 @@ impl BranchAndBound<'_> {
             return None;
         }
         self.nodes += 1;
-        if self.nodes > self.limit || self.budget.expired() {
+        // A node costs reductions, components and cycle packings: read the clock each time.
+        if self.nodes > self.limit || self.budget.expired_precise() {
             self.aborted = true;
             return None;
         }
@@ -566,7 +582,7 @@ impl BranchAndBound<'_> {
         }
         let rem = ub - forced.len();
         let subs: Vec<BitGraph> = g.cyclic_components().iter().map(|m| g.restrict(m)).collect();
-        let lbs: Vec<usize> = subs.iter().map(BitGraph::packing_lower_bound).collect();
+        let lbs: Vec<usize> = subs.iter().map(|s| s.packing_lower_bound(self.budget)).collect();
         let mut lb_rest: usize = lbs.iter().sum();
         if lb_rest >= rem {
             return None;
@@ -589,7 +605,7 @@ impl BranchAndBound<'_> {
             return None;
         }
         let mut best = None;
-        let h = g.greedy();
+        let h = g.greedy(self.budget);
         if h.len() < ub {
             ub = h.len();
             best = Some(h);

@@ -21,7 +21,7 @@ use crate::plan::{Action, ActionKind, Plan, Stats};
 use crate::primitive::{PrimitiveOptions, PrimitivePlanner};
 use crate::rng::{Rng, rng_from_seed};
 use crate::scene::Scene;
-use crate::validate::{Violation, validate};
+use crate::validate::{Violation, validate_within};
 
 /// Why a planning run ended without a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -188,7 +188,17 @@ pub fn solve(
         }
     };
     let actions = to_actions(instance, cleanup::clean_up(moves, cx.scene.tol));
-    let summary = validate(instance, &actions).map_err(|violation| SolveError {
+    // The check is part of the run: a plan it cannot finish checking in time is not returned.
+    let Ok(checked) = validate_within(instance, &actions, budget) else {
+        stats.time_s = budget.elapsed().as_secs_f64();
+        stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
+        return Ok(Outcome {
+            status: Status::TimeLimit,
+            plan: None,
+            stats,
+        });
+    };
+    let summary = checked.map_err(|violation| SolveError {
         planner: config.name(),
         seed,
         violation,
