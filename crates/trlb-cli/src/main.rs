@@ -12,6 +12,7 @@ use trlb::{Budget, Instance, PlannerConfig};
 
 mod bench;
 mod generate_cmd;
+mod limit;
 mod render;
 
 /// The example instance bundled with the binary (`trlb demo`).
@@ -120,6 +121,7 @@ fn bad_input(e: impl std::fmt::Display) -> Failure {
 }
 
 fn main() -> ExitCode {
+    limit::start_clock();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -205,13 +207,9 @@ fn run(command: Command) -> Result<(), Failure> {
             if let Some(cap) = max_tree_nodes {
                 config.max_tree_nodes = cap.max(1);
             }
-            if !(time_limit.is_finite() && time_limit > 0.0) {
-                return Err(bad_input(format!(
-                    "--time-limit must be a positive number of seconds, got {time_limit}"
-                )));
-            }
-            let inst = load(&instance, shapes.as_deref())?;
-            let text = solve(&inst, &config, seed, time_limit, &instance)?;
+            let deadline = limit::Deadline::new(time_limit)?;
+            let inst = deadline.load(&instance, shapes)?;
+            let text = solve(&inst, &config, seed, deadline, &instance)?;
             match output {
                 Some(path) => write(&path, &text),
                 None => {
@@ -258,7 +256,13 @@ fn run(command: Command) -> Result<(), Failure> {
             })?;
             print!("{}", inspect_report(&inst, false));
             let config = PlannerConfig::default();
-            let text = solve(&inst, &config, 0, 10.0, "examples/demo.json")?;
+            let text = solve(
+                &inst,
+                &config,
+                0,
+                limit::Deadline::new(10.0)?,
+                "examples/demo.json",
+            )?;
             write(&output, &text)?;
             let actions = trlb_io::read_plan_file(&inst, &output).map_err(bad_input)?;
             let s = trlb::validate(&inst, &actions).map_err(|v| Failure {
@@ -294,10 +298,10 @@ fn solve(
     inst: &Instance,
     config: &PlannerConfig,
     seed: u64,
-    time_limit: f64,
+    deadline: limit::Deadline,
     label: &str,
 ) -> Result<String, Failure> {
-    let budget = Budget::with_time_limit(Duration::from_secs_f64(time_limit));
+    let budget = deadline.budget(inst);
     let out = trlb::solve(inst, config, seed, &budget).map_err(|e| Failure {
         code: 3,
         message: e.to_string(),

@@ -1,8 +1,10 @@
 //! The independent plan checker: replays a plan on an instance, the way an outside checker
 //! would, sharing nothing with the planners but the overlap and containment kernels.
 //!
-//! It is deliberately brute force (every placement tested against every other object) so that
-//! a bug in the planners' broad phase or bookkeeping cannot hide here.
+//! It keeps its own bookkeeping and its own broad phase (a uniform grid of bounding boxes,
+//! nothing like the planners' sort-and-sweep), so that a bug in the planners' broad phase or
+//! bookkeeping cannot hide here. Every pair whose boxes share a grid cell gets the exact
+//! test, and two footprints that overlap always share a cell, so the grid only saves time.
 
 use crate::budget::Budget;
 use crate::geometry::{self, Footprint};
@@ -77,7 +79,9 @@ pub struct Summary {
 /// Replays `actions` from the start arrangement and returns the first violation, or a
 /// summary when every intermediate arrangement is feasible and the last one is the goal.
 ///
-/// Complexity: O(actions x objects) narrow-phase tests (bounding boxes reject most).
+/// Complexity: about O(objects + actions x neighbours) narrow-phase tests, where neighbours
+/// are the objects whose bounding boxes share a grid cell with the placed one (all objects in
+/// the worst case, e.g. objects of very different sizes).
 pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Violation> {
     match replay(instance, actions, None) {
         Ok(r) => r,
@@ -110,6 +114,11 @@ fn replay(
     let n = objs.len();
     let mut poses: Vec<Pose> = objs.iter().map(|o| o.start).collect();
     let mut fps: Vec<Footprint> = (0..n).map(|i| instance.footprint(i, poses[i])).collect();
+    let mut grid = Grid::new(instance);
+    for (i, f) in fps.iter().enumerate() {
+        grid.insert(i, &f.aabb());
+    }
+    let mut stamp = vec![usize::MAX; n];
     let mut picks = vec![0usize; n];
     let mut buffers = 0;
     let mut running = 0;
@@ -160,17 +169,21 @@ fn replay(
         if by > tol {
             return Ok(Err(fail(Some(id), ViolationReason::Outside { by })));
         }
-        for (j, g) in fps.iter().enumerate() {
-            if j != i && geometry::overlaps(&f, g, tol) {
-                let depth = geometry::overlap_depth(&f, g);
-                return Ok(Err(fail(
-                    Some(id),
-                    ViolationReason::Overlap {
-                        other: objs[j].id,
-                        depth,
-                    },
-                )));
-            }
+        grid.remove(i, &fps[i].aabb());
+        // The lowest index hit, as a scan of all objects in order would report.
+        let hit = grid
+            .near(&f.aabb(), &mut stamp, k)
+            .filter(|&j| geometry::overlaps(&f, &fps[j], tol))
+            .min();
+        if let Some(j) = hit {
+            let depth = geometry::overlap_depth(&f, &fps[j]);
+            return Ok(Err(fail(
+                Some(id),
+                ViolationReason::Overlap {
+                    other: objs[j].id,
+                    depth,
+                },
+            )));
         }
         if a.kind == ActionKind::Buffer {
             buffers += 1;
@@ -184,6 +197,7 @@ fn replay(
         running = running.max(in_buffer);
         picks[i] += 1;
         poses[i] = a.to;
+        grid.insert(i, &f.aabb());
         fps[i] = f;
     }
     let missing: Vec<u64> = (0..n)
@@ -203,6 +217,94 @@ fn replay(
         moved_more_than_once: (0..n).filter(|&i| picks[i] > 1).map(|i| objs[i].id).collect(),
         running_buffer: running,
     }))
+}
+
+/// A uniform grid over the workspace: each cell lists the objects whose bounding box touches
+/// it. Boxes beyond the workspace are clamped to the border cells (the same clamping for
+/// every box, so two boxes with a common point still share the cell of that point).
+struct Grid {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl Grid {
+    fn new(instance: &Instance) -> Grid {
+        let ws = instance.workspace();
+        let n = instance.len().max(1);
+        let mean_diameter = (0..instance.len())
+            .map(|i| 2.0 * instance.shape_geometry(i).bounding_radius())
+            .sum::<f64>()
+            / n as f64;
+        // At most about 4 cells per object, whatever the sizes.
+        let floor = (ws.width * ws.height / (4.0 * n as f64)).sqrt();
+        let cell = mean_diameter.max(floor);
+        let count = |len: f64| ((len / cell).ceil() as usize).clamp(1, 4 * n + 1);
+        let (nx, ny) = if cell.is_finite() && cell > 0.0 {
+            (count(ws.width), count(ws.height))
+        } else {
+            (1, 1)
+        };
+        Grid {
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn range(&self, b: &crate::geometry::Aabb) -> (usize, usize, usize, usize) {
+        let at = |v: f64, len: usize| {
+            let c = (v / self.cell).floor();
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(len - 1)
+            }
+        };
+        (
+            at(b.min[0], self.nx),
+            at(b.max[0], self.nx),
+            at(b.min[1], self.ny),
+            at(b.max[1], self.ny),
+        )
+    }
+
+    fn insert(&mut self, i: usize, b: &crate::geometry::Aabb) {
+        let (x0, x1, y0, y1) = self.range(b);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                self.cells[y * self.nx + x].push(i);
+            }
+        }
+    }
+
+    fn remove(&mut self, i: usize, b: &crate::geometry::Aabb) {
+        let (x0, x1, y0, y1) = self.range(b);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let c = &mut self.cells[y * self.nx + x];
+                if let Some(k) = c.iter().position(|&j| j == i) {
+                    c.swap_remove(k);
+                }
+            }
+        }
+    }
+
+    /// Objects sharing a cell with `b`, each once (`stamp` marks those seen in query `q`).
+    fn near<'a>(
+        &'a self,
+        b: &crate::geometry::Aabb,
+        stamp: &'a mut [usize],
+        q: usize,
+    ) -> impl Iterator<Item = usize> + 'a {
+        let (x0, x1, y0, y1) = self.range(b);
+        (y0..=y1)
+            .flat_map(move |y| (x0..=x1).map(move |x| y * self.nx + x))
+            .flat_map(move |c| self.cells[c].iter().copied())
+            .filter(move |&j| std::mem::replace(&mut stamp[j], q) != q)
+    }
 }
 
 #[cfg(test)]

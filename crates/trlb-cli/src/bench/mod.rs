@@ -138,12 +138,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         .map(|p| p.parse().map_err(bad_input))
         .collect::<Result<_, _>>()?;
     let seeds = parse_seeds(&args.seeds).map_err(bad_input)?;
-    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
-        return Err(bad_input(format!(
-            "--time-limit must be a positive number of seconds, got {}",
-            args.time_limit
-        )));
-    }
+    crate::limit::check_secs(args.time_limit)?;
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -256,7 +251,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     let bar = progress(queue.len() as u64, args.quiet);
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<Record>();
-    let limit = Duration::from_secs_f64(args.time_limit);
+    let limit = crate::limit::duration(args.time_limit);
     let mut io_error = None;
     std::thread::scope(|scope| {
         for _ in 0..jobs.min(queue.len()) {
