@@ -24,8 +24,13 @@ const MAX_CANDIDATES: usize = 4096;
 /// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
 const WEIGHT: u32 = 3;
 /// States kept before giving up (memory bound), whatever the node cap says; the solved shared
-/// dense-small pairs need up to ~240,000.
-const MAX_STATES: usize = 2_000_000;
+/// dense-small pairs need up to ~240,000. A state costs about 100 bytes (its fixed-size key
+/// twice, parent, cost, open-list entries), so the search stays near 100 MiB.
+const MAX_STATES: usize = 1_000_000;
+
+/// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
+/// so states live inline in the arena and the index (no allocation per state).
+type State = [u16; MAX_OBJECTS];
 
 /// Runs the search within `cx.budget`.
 pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
@@ -106,20 +111,21 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
     let clash = |a: usize, b: usize| conflict[a * words + b / 64] >> (b % 64) & 1 == 1;
 
     // State: global candidate index per object.
-    let root: Vec<u16> = (0..n).map(|i| offset[i] as u16).collect();
+    let mut root: State = [0; MAX_OBJECTS];
+    let mut target: State = [0; MAX_OBJECTS];
     let tol = scene.tol;
-    let target: Vec<u16> = (0..n)
-        .map(|i| {
-            let at_goal = start.pose(i).approx_eq(&goal.pose(i), tol);
-            (offset[i] + usize::from(!at_goal)) as u16
-        })
-        .collect();
-    let off_goal = |s: &[u16]| s.iter().zip(&target).filter(|(a, b)| a != b).count() as u32;
-    let mut states: Vec<Vec<u16>> = vec![root.clone()];
+    for i in 0..n {
+        root[i] = offset[i] as u16;
+        let at_goal = start.pose(i).approx_eq(&goal.pose(i), tol);
+        target[i] = (offset[i] + usize::from(!at_goal)) as u16;
+    }
+    let off_goal = |s: &State| s.iter().zip(&target).filter(|(a, b)| a != b).count() as u32;
+    let mut states: Vec<State> = vec![root];
     let mut parent: Vec<usize> = vec![usize::MAX];
     let mut cost: Vec<u32> = vec![0];
-    let mut index: HashMap<Vec<u16>, usize> = HashMap::new();
-    index.insert(root.clone(), 0);
+    // Sized once for the cap: growing a table of a million keys would stall for a rehash.
+    let mut index: HashMap<State, usize> = HashMap::with_capacity(max_states.min(1 << 20));
+    index.insert(root, 0);
     let mut open = BinaryHeap::new();
     open.push(Reverse((WEIGHT * off_goal(&root), 0u32, 0usize)));
     let mut closed = vec![false];
@@ -139,13 +145,13 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
         if states[id] == target {
             return Ok(path(&states, &parent, id, &poses, &offset));
         }
-        let s = states[id].clone();
+        let s = states[id];
         for i in 0..n {
             for c in offset[i]..offset[i] + poses[i].len() {
                 if c == s[i] as usize || (0..n).any(|j| j != i && clash(c, s[j] as usize)) {
                     continue;
                 }
-                let mut t = s.clone();
+                let mut t = s;
                 t[i] = c as u16;
                 let ng = g + 1;
                 let k = match index.get(&t) {
@@ -163,8 +169,8 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
                             return Err(Status::NodeLimit);
                         }
                         let k = states.len();
-                        index.insert(t.clone(), k);
-                        states.push(t.clone());
+                        index.insert(t, k);
+                        states.push(t);
                         parent.push(id);
                         cost.push(ng);
                         closed.push(false);
@@ -180,7 +186,7 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
 
 /// Moves along the parent chain from the root to `id`.
 fn path(
-    states: &[Vec<u16>],
+    states: &[State],
     parent: &[usize],
     mut id: usize,
     poses: &[Vec<Pose>],
@@ -190,7 +196,7 @@ fn path(
     while parent[id] != usize::MAX {
         let p = parent[id];
         let (a, b) = (&states[p], &states[id]);
-        let i = (0..a.len())
+        let i = (0..poses.len())
             .find(|&i| a[i] != b[i])
             .expect("consecutive states differ in one object");
         let pose = |c: u16| poses[i][c as usize - offset[i]];
