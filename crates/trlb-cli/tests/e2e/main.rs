@@ -8,6 +8,7 @@ mod cli;
 mod common;
 mod generate;
 mod graphs;
+mod large_limits;
 mod limits;
 mod memory;
 mod planners;
