@@ -12,7 +12,7 @@ use crate::model::{Arrangement, Instance, Pose};
 pub struct Scene<'a> {
     /// The instance planned on.
     pub instance: &'a Instance,
-    /// Geometric tolerance (see [`crate::Workspace::tolerance`]).
+    /// Geometric tolerance (see [`crate::Instance::tolerance`]).
     pub tol: f64,
     checks: Cell<u64>,
 }
@@ -22,7 +22,7 @@ impl<'a> Scene<'a> {
     pub fn new(instance: &'a Instance) -> Self {
         Scene {
             instance,
-            tol: instance.workspace().tolerance(),
+            tol: instance.tolerance(),
             checks: Cell::new(0),
         }
     }
@@ -65,7 +65,7 @@ impl<'a> Scene<'a> {
     /// Objects whose pose in `current` differs from `target`.
     pub fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
         (0..current.len())
-            .filter(|&i| !current.pose(i).approx_eq(&target.pose(i), self.tol))
+            .filter(|&i| !self.instance.same_pose(i, &current.pose(i), &target.pose(i)))
             .collect()
     }
 

@@ -35,6 +35,10 @@
 /// [`crate::Workspace::tolerance`].
 pub const RELATIVE_TOLERANCE: f64 = 1e-7;
 
+/// Length tolerance relative to the smallest object's smallest dimension: the tolerance
+/// never exceeds this fraction of any object (see [`crate::Instance::tolerance`]).
+pub const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
+
 /// Angle tolerance for "same orientation", radians, modulo 2 pi (formats.md: 1e-9 rad).
 pub const ANGLE_TOLERANCE: f64 = 1e-9;
 

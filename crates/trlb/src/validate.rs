@@ -109,7 +109,7 @@ fn replay(
     budget: Option<&Budget>,
 ) -> Result<Result<Summary, Violation>, TimedOut> {
     let ws = instance.workspace();
-    let tol = ws.tolerance();
+    let tol = instance.tolerance();
     let objs = instance.objects();
     let n = objs.len();
     let mut poses: Vec<Pose> = objs.iter().map(|o| o.start).collect();
@@ -122,7 +122,9 @@ fn replay(
     let mut picks = vec![0usize; n];
     let mut buffers = 0;
     let mut running = 0;
-    let off = |i: usize, p: &Pose| !p.approx_eq(&objs[i].start, tol) && !p.approx_eq(&objs[i].goal, tol);
+    let off = |i: usize, p: &Pose| {
+        !instance.same_pose(i, p, &objs[i].start) && !instance.same_pose(i, p, &objs[i].goal)
+    };
     let mut in_buffer = 0usize;
     for (k, a) in actions.iter().enumerate() {
         // An action costs O(objects) tests: read the clock at every one.
@@ -142,7 +144,8 @@ fn replay(
         if !a.to.is_finite() {
             return Ok(Err(fail(Some(id), ViolationReason::NonFinite)));
         }
-        let at_goal = a.to.approx_eq(&objs[i].goal, tol);
+        // A disc's angle is irrelevant: at its goal position it is at its goal.
+        let at_goal = instance.same_pose(i, &a.to, &objs[i].goal);
         match (a.kind, at_goal) {
             (ActionKind::Goal, false) => {
                 return Ok(Err(fail(
@@ -201,7 +204,7 @@ fn replay(
         fps[i] = f;
     }
     let missing: Vec<u64> = (0..n)
-        .filter(|&i| !poses[i].approx_eq(&objs[i].goal, tol))
+        .filter(|&i| !instance.same_pose(i, &poses[i], &objs[i].goal))
         .map(|i| objs[i].id)
         .collect();
     if !missing.is_empty() {
@@ -426,5 +429,71 @@ mod tests {
             v.to_string(),
             "action 0 (object 9): placed footprint overlaps object 7 by 1.500000"
         );
+    }
+
+    #[test]
+    fn a_disc_at_its_goal_is_there_whatever_its_angle() {
+        let turned = |a: Action, theta: f64| Action {
+            to: Pose::new(a.to.x, a.to.y, theta),
+            ..a
+        };
+        let s = check(&[
+            turned(act(0, 8.5, 2.0, Buffer), 1.0),
+            turned(act(1, 2.0, 2.0, Goal), 2.5),
+            turned(act(0, 5.0, 2.0, Goal), -0.7),
+        ])
+        .unwrap();
+        assert_eq!(s.actions, 3);
+        // A turned rectangle at its goal position is not at its goal.
+        let rect = Instance::new(
+            None,
+            Workspace {
+                width: 10.0,
+                height: 4.0,
+            },
+            vec![ObjectSpec {
+                id: 1,
+                shape: Shape::Rectangle {
+                    length: 2.0,
+                    width: 1.0,
+                },
+                start: Pose::new(2.0, 2.0, 0.0),
+                goal: Pose::new(6.0, 2.0, 0.0),
+            }],
+        )
+        .unwrap();
+        let v = validate(&rect, &[turned(act(0, 6.0, 2.0, Goal), 0.5)]).unwrap_err();
+        assert!(matches!(v.reason, ViolationReason::WrongKind { .. }), "{v}");
+    }
+
+    #[test]
+    fn the_grid_finds_the_same_first_overlap_as_a_scan() {
+        // Many small discs in a row, one big disc dropped onto several of them: the lowest
+        // index hit is reported, as a scan over all objects would.
+        let mut objects: Vec<ObjectSpec> = (0..40)
+            .map(|k| ObjectSpec {
+                id: 100 + k,
+                shape: Shape::Disc { radius: 0.4 },
+                start: Pose::new(0.5 + k as f64, 0.5, 0.0),
+                goal: Pose::new(0.5 + k as f64, 1.5, 0.0),
+            })
+            .collect();
+        objects.push(ObjectSpec {
+            id: 7,
+            shape: Shape::Disc { radius: 3.0 },
+            start: Pose::new(20.0, 6.0, 0.0),
+            goal: Pose::new(30.0, 6.0, 0.0),
+        });
+        let inst = Instance::new(
+            None,
+            Workspace {
+                width: 40.0,
+                height: 10.0,
+            },
+            objects,
+        )
+        .unwrap();
+        let v = validate(&inst, &[act(40, 12.2, 3.0, Buffer)]).unwrap_err();
+        assert!(v.to_string().contains("overlaps object 110"), "{v}");
     }
 }

@@ -100,7 +100,7 @@ impl Search<'_> {
     /// Objects of `state` off their goal.
     fn off_goal(&self, cx: &Context, state: &Arrangement) -> Vec<usize> {
         (0..state.len())
-            .filter(|&i| !state.pose(i).approx_eq(&self.goal.pose(i), cx.scene.tol))
+            .filter(|&i| !cx.scene.instance.same_pose(i, &state.pose(i), &self.goal.pose(i)))
             .collect()
     }
 

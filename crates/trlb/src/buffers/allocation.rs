@@ -158,7 +158,7 @@ fn allocate_subproblem(
     let mut failed_at = None;
     let prefer_avoid: Rc<Vec<(usize, Footprint)>> = Rc::new(
         (0..n)
-            .filter(|&k| !origin.pose(k).approx_eq(&target.pose(k), scene.tol))
+            .filter(|&k| !scene.instance.same_pose(k, &origin.pose(k), &target.pose(k)))
             .map(|k| (k, scene.footprint(k, target.pose(k))))
             .collect(),
     );

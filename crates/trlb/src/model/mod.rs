@@ -19,8 +19,9 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see formats.md and
-    /// [`crate::tolerance`]). Overlaps and excursions up to this depth count as touching.
+    /// The workspace-relative part of the tolerance: `1e-7 x max(width, height)` (see
+    /// formats.md and [`crate::tolerance`]). Tests on an instance use
+    /// [`Instance::tolerance`], which is also at most `1e-5 x` its smallest object.
     pub fn tolerance(&self) -> f64 {
         crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
     }
@@ -108,6 +109,38 @@ impl Shape {
             Shape::Rectangle { .. } => "rectangle",
             Shape::Ellipse { .. } => "ellipse",
             Shape::Polygon { .. } => "polygon",
+        }
+    }
+
+    /// True when turning the shape about its reference point changes nothing (a disc): its
+    /// angle is then irrelevant to "at the goal" and to the plan.
+    pub fn is_rotation_symmetric(&self) -> bool {
+        matches!(self, Shape::Disc { .. })
+    }
+
+    /// The shape's smallest dimension: a disc's diameter, a rectangle's or ellipse's shorter
+    /// side, a polygon's shorter bounding-box side (in its own frame).
+    ///
+    /// ```
+    /// use trlb::Shape;
+    /// assert_eq!(Shape::Rectangle { length: 4.0, width: 1.0 }.min_size(), 1.0);
+    /// assert_eq!(Shape::Disc { radius: 2.0 }.min_size(), 4.0);
+    /// ```
+    pub fn min_size(&self) -> f64 {
+        match self {
+            Shape::Disc { radius } => 2.0 * radius,
+            Shape::Rectangle { length, width } | Shape::Ellipse { length, width } => length.min(*width),
+            Shape::Polygon { points } => {
+                let span = |k: usize| {
+                    let (lo, hi) = points
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p[k]), hi.max(p[k]))
+                        });
+                    hi - lo
+                };
+                span(0).min(span(1))
+            }
         }
     }
 }
@@ -237,6 +270,18 @@ pub struct Instance {
     workspace: Workspace,
     objects: Vec<ObjectSpec>,
     geometry: Vec<Arc<ShapeGeometry>>,
+    tol: f64,
+}
+
+/// `min(workspace part, object part)`, see [`Instance::tolerance`].
+fn instance_tolerance(workspace: &Workspace, objects: &[ObjectSpec]) -> f64 {
+    let smallest = objects
+        .iter()
+        .map(|o| o.shape.min_size())
+        .fold(f64::INFINITY, f64::min);
+    workspace
+        .tolerance()
+        .min(crate::tolerance::OBJECT_RELATIVE_TOLERANCE * smallest)
 }
 
 impl Instance {
@@ -291,13 +336,14 @@ impl Instance {
             })?;
             geometry.push(Arc::new(g));
         }
+        let tol = instance_tolerance(&workspace, &objects);
         let inst = Instance {
             name,
             workspace,
             objects,
             geometry,
+            tol,
         };
-        let tol = workspace.tolerance();
         for side in [Side::Start, Side::Goal] {
             let fps = inst.footprints(side);
             for (i, f) in fps.iter().enumerate() {
@@ -321,6 +367,33 @@ impl Instance {
             }
         }
         Ok(inst)
+    }
+
+    /// The length tolerance of every test on this instance (overlap, excursion, "same
+    /// position"): `min(1e-7 x max(width, height), 1e-5 x smallest object size)`, so that it
+    /// stays far below every object whatever the workspace's aspect ratio, and scales with
+    /// the unit (see [`crate::tolerance`]).
+    ///
+    /// ```
+    /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+    /// let o = ObjectSpec { id: 0, shape: Shape::Disc { radius: 50.0 },
+    ///     start: Pose::new(100.0, 100.0, 0.0), goal: Pose::new(300.0, 100.0, 0.0) };
+    /// let tall = Instance::new(None, Workspace { width: 1000.0, height: 1e9 }, vec![o]).unwrap();
+    /// assert!((tall.tolerance() - 1e-3).abs() < 1e-15); // not 100 = 1e-7 x 1e9
+    /// ```
+    pub fn tolerance(&self) -> f64 {
+        self.tol
+    }
+
+    /// True when object `index` at `a` and at `b` is the same placement: positions within
+    /// [`Instance::tolerance`], angles within [`crate::tolerance::ANGLE_TOLERANCE`] unless the
+    /// shape is rotation-symmetric (a disc), whose angle is irrelevant.
+    pub fn same_pose(&self, index: usize, a: &Pose, b: &Pose) -> bool {
+        if self.objects[index].shape.is_rotation_symmetric() {
+            (a.x - b.x).abs() <= self.tol && (a.y - b.y).abs() <= self.tol
+        } else {
+            a.approx_eq(b, self.tol)
+        }
     }
 
     /// Optional free-text name.

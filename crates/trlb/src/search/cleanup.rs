@@ -3,22 +3,25 @@
 //! the plan already passed through, so a valid plan stays valid.
 
 use crate::buffers::Move;
+use crate::model::Pose;
 
 /// Repeats both rewrites until neither applies (runs of three moves of one object merge too;
 /// the last move is examined like any other; rotation counts as a change).
-pub(crate) fn clean_up(moves: Vec<Move>, tol: f64) -> Vec<Move> {
+/// `same(object, a, b)` says whether two poses of an object are the same placement (a disc's
+/// angle does not count, so turning a disc in place is a no-op and is dropped).
+pub(crate) fn clean_up(moves: Vec<Move>, same: impl Fn(usize, &Pose, &Pose) -> bool) -> Vec<Move> {
     let mut out: Vec<Move> = Vec::with_capacity(moves.len());
     for m in moves {
         if let Some(last) = out.last_mut()
             && last.object == m.object
         {
             last.to = m.to;
-            if last.from.approx_eq(&last.to, tol) {
+            if same(last.object, &last.from, &last.to) {
                 out.pop();
             }
             continue;
         }
-        if !m.from.approx_eq(&m.to, tol) {
+        if !same(m.object, &m.from, &m.to) {
             out.push(m);
         }
     }
@@ -28,7 +31,6 @@ pub(crate) fn clean_up(moves: Vec<Move>, tol: f64) -> Vec<Move> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Pose;
 
     fn mv(object: usize, from: (f64, f64, f64), to: (f64, f64, f64)) -> Move {
         Move {
@@ -49,7 +51,7 @@ mod tests {
             mv(2, (8., 8., 0.), (7., 7., 0.)),
             mv(3, (1., 1., 0.), (1., 1., 0.5)),
         ];
-        let out = clean_up(moves, 1e-9);
+        let out = clean_up(moves, |_, a, b| a.approx_eq(b, 1e-9));
         assert_eq!(
             out,
             vec![
@@ -67,6 +69,9 @@ mod tests {
             mv(1, (5., 5., 0.), (5., 5., 0.)),
             mv(0, (1., 0., 0.), (2., 0., 0.)),
         ];
-        assert_eq!(clean_up(moves, 1e-9), vec![mv(0, (0., 0., 0.), (2., 0., 0.))]);
+        assert_eq!(
+            clean_up(moves, |_, a, b| a.approx_eq(b, 1e-9)),
+            vec![mv(0, (0., 0., 0.), (2., 0., 0.))]
+        );
     }
 }

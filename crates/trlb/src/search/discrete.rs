@@ -113,10 +113,9 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
     // State: global candidate index per object.
     let mut root: State = [0; MAX_OBJECTS];
     let mut target: State = [0; MAX_OBJECTS];
-    let tol = scene.tol;
     for i in 0..n {
         root[i] = offset[i] as u16;
-        let at_goal = start.pose(i).approx_eq(&goal.pose(i), tol);
+        let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));
         target[i] = (offset[i] + usize::from(!at_goal)) as u16;
     }
     let off_goal = |s: &State| s.iter().zip(&target).filter(|(a, b)| a != b).count() as u32;

@@ -60,7 +60,11 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
             if !run(cx, &mut done, &slot_target, &steps) {
                 return done;
             }
-            objects.retain(|&o| !done.reached.pose(o).approx_eq(&target.pose(o), cx.scene.tol));
+            objects.retain(|&o| {
+                !cx.scene
+                    .instance
+                    .same_pose(o, &done.reached.pose(o), &target.pose(o))
+            });
             sub = cx.scene.dependency_graph(&done.reached, target, &objects);
         }
         let steps = cx.primitive_steps(&sub, &objects);
