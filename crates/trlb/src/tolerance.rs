@@ -1,15 +1,15 @@
 //! Every numerical tolerance of trlb, in one place.
 //!
 //! Lengths are in the user's unit (millimetres in the published benchmarks, metres on a real
-//! 0.6 x 0.9 m table): every length tolerance below is **relative** to the workspace, so the
-//! same instance in metres and in millimetres gives the same plan up to scale (tested by
-//! `crates/trlb-cli/tests/e2e/units.rs`). The exceptions are angles (radians are unitless)
-//! and [`MIN_SIZE`], a sanity floor far below any real object.
+//! 0.6 x 0.9 m table): every length tolerance below is **relative** to the workspace or to
+//! the objects, so the same instance in metres and in millimetres gives the same plan up to
+//! scale (tested by `crates/trlb-cli/tests/e2e/units.rs`). The exceptions are angles (radians
+//! are unitless) and [`MIN_SIZE`], a sanity floor far below any real object.
 //!
 //! | what | value | relative to | used by |
 //! |---|---|---|---|
-//! | overlap, excursion and "same position" tolerance `tol` ([`crate::Workspace::tolerance`]) | [`RELATIVE_TOLERANCE`] = 1e-7 | `max(width, height)` | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
-//! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | [`crate::Pose::approx_eq`]: goals reached, no-op moves dropped |
+//! | overlap, excursion and "same position" tolerance `tol` ([`crate::Instance::tolerance`]) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension ([`crate::Shape::min_size`]) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
+//! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | [`crate::Instance::same_pose`]: goals reached, no-op moves dropped; not for discs, whose angle is irrelevant |
 //! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation ([`crate::geometry::ShapeGeometry::new`]) |
 //! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
 //! | polygon of zero area (rejected) | twice the area `<=` [`ZERO_AREA`] = 1e-14 | extent squared | polygon validation |
@@ -18,6 +18,10 @@
 //! | ellipse depth search: Brent bracket | 1e-8 on the chord parameter (~1e-9 rad) | unitless | ellipse kernels; the result only ever **over**-estimates depth (measured margin <= 4e-16 x size), so an ellipse never passes for free |
 //! | OPT buffer relaxation: extra push beyond contact | [`OPT_MARGIN`] = 4 | multiples of `tol` | OPT buffer generation (results are re-verified with `tol`) |
 //! | instance generation: gap left between packed neighbours | [`PACKING_SEPARATION`] = 2e-6 | `max(width, height)` | `trlb generate` (20 x `tol`, so rounding in a written file cannot create overlaps) |
+//!
+//! The object term keeps `tol` far below every object whatever the workspace's aspect ratio
+//! (objects of size 100 in a 1000 x 1e9 workspace: 1e-3, not 100); on the published
+//! benchmarks (objects larger than 1 % of the workspace) the workspace term is the smaller.
 //!
 //! Overlap is *strict*: two footprints collide when their penetration depth exceeds `tol`;
 //! touching (depth within `[-tol, tol]`) is allowed, as in the reference code. A footprint
