@@ -10,6 +10,8 @@
 //! |---|---|---|---|
 //! | overlap, excursion and "same position" tolerance `tol` ([`crate::Instance::tolerance`]) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension ([`crate::Shape::min_size`]) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
 //! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | [`crate::Instance::same_pose`]: goals reached, no-op moves dropped; not for discs, whose angle is irrelevant |
+//! | largest workspace side, largest polygon vertex coordinate | [`MAX_COORDINATE`] = 1e50 | absolute | instance validation ("coordinates too large to compute with") |
+//! | smallest object relative to the workspace | [`MIN_RELATIVE_SIZE`] = 1e-8 | `max(width, height)` | instance validation (same message): keeps `tol` far above coordinate rounding |
 //! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation ([`crate::geometry::ShapeGeometry::new`]) |
 //! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
 //! | polygon of zero area (rejected) | twice the area `<=` [`ZERO_AREA`] = 1e-14 | extent squared | polygon validation |
@@ -42,6 +44,16 @@ pub const RELATIVE_TOLERANCE: f64 = 1e-7;
 /// Length tolerance relative to the smallest object's smallest dimension: the tolerance
 /// never exceeds this fraction of any object (see [`crate::Instance::tolerance`]).
 pub const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
+
+/// Largest accepted workspace side and polygon vertex coordinate (absolute): every point of a
+/// valid instance then has coordinates of at most this magnitude, so squared distances and the
+/// kernels' products (up to fourth powers of lengths) neither overflow nor lose their meaning.
+pub const MAX_COORDINATE: f64 = 1e50;
+
+/// Smallest accepted ratio of an object's smallest dimension to the workspace's longer side:
+/// below it the tolerance would drown in the rounding of the coordinates (about 2e-16 of
+/// them).
+pub const MIN_RELATIVE_SIZE: f64 = 1e-8;
 
 /// Angle tolerance for "same orientation", radians, modulo 2 pi (formats.md: 1e-9 rad).
 pub const ANGLE_TOLERANCE: f64 = 1e-9;

@@ -128,6 +128,17 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             )));
         }
     }
+    let limit = crate::tolerance::MAX_COORDINATE;
+    if let Some((i, p)) = points
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p[0].abs().max(p[1].abs()) > limit)
+    {
+        return Err(ShapeError(format!(
+            "coordinates too large to compute with: vertex {i} is [{:e}, {:e}] (at most {limit:e} in magnitude)",
+            p[0], p[1]
+        )));
+    }
     for i in 0..m {
         let j = (i + 1) % m;
         if points[i] == points[j] {

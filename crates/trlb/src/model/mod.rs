@@ -200,6 +200,30 @@ pub enum InstanceError {
         /// Given height.
         height: f64,
     },
+    /// The workspace is so large that squared distances would overflow.
+    #[error(
+        "workspace {} x {}: coordinates too large to compute with (sides at most {:e})",
+        display_length(*.width), display_length(*.height), crate::tolerance::MAX_COORDINATE
+    )]
+    WorkspaceTooLarge {
+        /// Given width.
+        width: f64,
+        /// Given height.
+        height: f64,
+    },
+    /// An object is so small relative to the workspace that coordinates cannot resolve it.
+    #[error(
+        "object {id}: coordinates too large to compute with: the workspace's longer side {} is more than {:e} times the object's size {}",
+        display_length(*.side), 1.0 / crate::tolerance::MIN_RELATIVE_SIZE, display_length(*.size)
+    )]
+    TooSmallForWorkspace {
+        /// Object id.
+        id: u64,
+        /// The object's smallest dimension.
+        size: f64,
+        /// The workspace's longer side.
+        side: f64,
+    },
     /// No objects at all.
     #[error("instance has no objects")]
     Empty,
@@ -308,6 +332,9 @@ impl Instance {
         if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
             return Err(InstanceError::BadWorkspace { width, height });
         }
+        if width.max(height) > crate::tolerance::MAX_COORDINATE {
+            return Err(InstanceError::WorkspaceTooLarge { width, height });
+        }
         if objects.is_empty() {
             return Err(InstanceError::Empty);
         }
@@ -335,6 +362,17 @@ impl Instance {
                 reason: e.to_string(),
             })?;
             geometry.push(Arc::new(g));
+        }
+        let side = width.max(height);
+        if let Some(o) = objects
+            .iter()
+            .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
+        {
+            return Err(InstanceError::TooSmallForWorkspace {
+                id: o.id,
+                size: o.shape.min_size(),
+                side,
+            });
         }
         let tol = instance_tolerance(&workspace, &objects);
         let inst = Instance {

@@ -112,12 +112,38 @@ pub fn solve(
     seed: u64,
     budget: &Budget,
 ) -> Result<Outcome, SolveError> {
+    // The set-up below costs O(n log n) on large instances: not begun once time is up.
+    let out_of_time = |lower: graph::LowerBound, checks: u64| Outcome {
+        status: Status::TimeLimit,
+        plan: None,
+        stats: Stats {
+            planner: config.name(),
+            seed,
+            time_s: budget.elapsed().as_secs_f64(),
+            actions: 0,
+            buffers: 0,
+            collision_checks: checks,
+            lower_bound: lower.value,
+            lower_bound_exact: lower.exact,
+            running_buffer: 0,
+            tree_nodes: 0,
+            expansions: 0,
+            peak_rss_bytes: crate::plan::peak_rss_bytes(),
+        },
+    };
+    let weak = |value| graph::LowerBound { value, exact: false };
+    if budget.expired_precise() {
+        return Ok(out_of_time(weak(0), 0));
+    }
     let scene = Scene::new(instance);
     let start = instance.arrangement(Side::Start);
     let goal = instance.arrangement(Side::Goal);
     let lower = {
         let moving = scene.moving(&start, &goal);
         let g = scene.dependency_graph(&start, &goal, &moving);
+        if budget.expired_precise() {
+            return Ok(out_of_time(weak(moving.len()), scene.collision_checks()));
+        }
         // The exact bound may be expensive: give it a slice of the time, never the whole.
         let slice = std::time::Duration::from_millis(200);
         let lb_budget = Budget::with_time_limit(budget.remaining().map_or(slice, |r| slice.min(r / 8)));

@@ -19,6 +19,7 @@ use std::collections::HashSet;
 use rand::seq::SliceRandom;
 
 use super::Context;
+use crate::budget::Budget;
 use crate::buffers::{Allocation, Step, allocate};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
@@ -53,10 +54,18 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
         a.complete
     };
     for comp in strongly_connected_components(&g) {
+        if cx.budget.expired_precise() {
+            done.complete = false;
+            return done;
+        }
         let mut objects: Vec<usize> = comp.iter().map(|&v| moving[v]).collect();
         let mut sub = cx.scene.dependency_graph(&done.reached, target, &objects);
         if is_complex(&sub) && same_shape(cx, &objects) {
-            let (slot_target, steps) = reduce(cx, &done.reached, target, &objects);
+            let Some((slot_target, steps)) = reduce(cx, &done.reached, target, &objects) else {
+                // Out of time: stop here, like an allocation cut short.
+                done.complete = false;
+                return done;
+            };
             if !run(cx, &mut done, &slot_target, &steps) {
                 return done;
             }
@@ -105,12 +114,14 @@ struct State {
     vacated: Vec<bool>,
 }
 
-struct Unlabeled {
+struct Unlabeled<'a> {
     /// `blockers[g]`: objects whose current footprint overlaps slot g (goal of `objects[g]`).
     blockers: Vec<Vec<usize>>,
+    /// Large components make every step O(n^2): the search stops when this expires.
+    budget: &'a Budget,
 }
 
-impl Unlabeled {
+impl Unlabeled<'_> {
     fn new_vacates(&self, s: &State, g: usize) -> usize {
         self.blockers[g].iter().filter(|&&o| !s.vacated[o]).count()
     }
@@ -147,16 +158,20 @@ impl Unlabeled {
         }
     }
 
-    /// Eager fills that never hurt; appends them to `order`.
-    fn close(&self, s: &mut State, order: &mut Vec<(usize, Fill)>) {
+    /// Eager fills that never hurt; appends them to `order`. False when the budget expired
+    /// first (the state is then only partly closed).
+    fn close(&self, s: &mut State, order: &mut Vec<(usize, Fill)>) -> bool {
         loop {
+            if self.budget.expired_precise() {
+                return false;
+            }
             let free = (0..s.filled.len()).find(|&g| {
                 !s.filled[g] && {
                     let k = self.new_vacates(s, g);
                     k == 1 || (k == 0 && Self::buffered(s) > 0)
                 }
             });
-            let Some(g) = free else { break };
+            let Some(g) = free else { return true };
             let fill = if self.new_vacates(s, g) == 1 {
                 Fill::Direct
             } else {
@@ -182,8 +197,9 @@ impl Unlabeled {
             .expect("an unfilled slot implies an object still at start")
     }
 
-    /// Slot order with the fewest running buffers found (exact unless the state cap is hit).
-    fn search(&self, rng: &mut Rng) -> Vec<(usize, Fill)> {
+    /// Slot order with the fewest running buffers found (exact unless the state cap is hit);
+    /// `None` when the budget expired first.
+    fn search(&self, rng: &mut Rng) -> Option<Vec<(usize, Fill)>> {
         let n = self.blockers.len();
         let root = State {
             filled: vec![false; n],
@@ -194,9 +210,14 @@ impl Unlabeled {
             let mut seen = HashSet::new();
             let mut order = Vec::new();
             let mut s = root.clone();
-            self.close(&mut s, &mut order);
+            if !self.close(&mut s, &mut order) {
+                return None;
+            }
             if self.dfs(&mut s, limit, &mut order, &mut seen, &mut budget, rng) {
-                return order;
+                return Some(order);
+            }
+            if self.budget.expired_precise() {
+                return None;
             }
             if budget == 0 {
                 break;
@@ -217,7 +238,7 @@ impl Unlabeled {
         if s.filled.iter().all(|&f| f) {
             return true;
         }
-        if *budget == 0 || !seen.insert(s.clone()) {
+        if *budget == 0 || self.budget.expired_precise() || !seen.insert(s.clone()) {
             return false;
         }
         *budget -= 1;
@@ -238,7 +259,9 @@ impl Unlabeled {
             let fill = self.fill_for(&next, g, |st| self.start_pick(st));
             self.apply(&mut next, g, fill);
             order.push((g, fill));
-            self.close(&mut next, order);
+            if !self.close(&mut next, order) {
+                return false;
+            }
             if self.dfs(&mut next, limit, order, seen, budget, rng) {
                 *s = next;
                 return true;
@@ -248,8 +271,9 @@ impl Unlabeled {
         false
     }
 
-    /// Repeatedly the cheapest fill (used when the exact search gives up).
-    fn greedy(&self, rng: &mut Rng) -> Vec<(usize, Fill)> {
+    /// Repeatedly the cheapest fill (used when the exact search gives up); `None` when the
+    /// budget expired first.
+    fn greedy(&self, rng: &mut Rng) -> Option<Vec<(usize, Fill)>> {
         let n = self.blockers.len();
         let mut s = State {
             filled: vec![false; n],
@@ -257,14 +281,16 @@ impl Unlabeled {
         };
         let mut order = Vec::new();
         loop {
-            self.close(&mut s, &mut order);
+            if !self.close(&mut s, &mut order) {
+                return None;
+            }
             let b = Self::buffered(&s);
             let mut cands: Vec<(usize, usize)> = (0..n)
                 .filter(|&g| !s.filled[g])
                 .map(|g| (b + self.new_vacates(&s, g), g))
                 .collect();
             if cands.is_empty() {
-                return order;
+                return Some(order);
             }
             cands.shuffle(rng);
             cands.sort_by_key(|&(c, _)| c);
@@ -284,14 +310,17 @@ fn reduce(
     state: &Arrangement,
     target: &Arrangement,
     objects: &[usize],
-) -> (Arrangement, Vec<Step>) {
+) -> Option<(Arrangement, Vec<Step>)> {
     let pairs = cx.scene.blocking_pairs(state, target, objects);
     let mut blockers = vec![Vec::new(); objects.len()];
     for (g, o) in pairs {
         blockers[g].push(o);
     }
-    let problem = Unlabeled { blockers };
-    let order = problem.search(&mut cx.rng);
+    let problem = Unlabeled {
+        blockers,
+        budget: cx.budget,
+    };
+    let order = problem.search(&mut cx.rng)?;
 
     let n = objects.len();
     let mut vacated = vec![false; n];
@@ -339,5 +368,5 @@ fn reduce(
         debug_assert!(slot_of[k] != usize::MAX, "every object fills a slot");
         slot_target.0[o] = target.pose(objects[slot_of[k]]);
     }
-    (slot_target, steps)
+    Some((slot_target, steps))
 }
