@@ -523,3 +523,66 @@ impl Arrangement {
         self.0.is_empty()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn disc(id: u64, r: f64, x: f64, y: f64) -> ObjectSpec {
+        ObjectSpec {
+            id,
+            shape: Shape::Disc { radius: r },
+            start: Pose::new(x, y, 0.0),
+            goal: Pose::new(x, y, 0.0),
+        }
+    }
+
+    #[test]
+    fn coordinates_too_large_are_refused_with_the_bound() {
+        // Two discs of radius 1e155 overlapping by 1e155: squared distances would overflow.
+        let ws = Workspace {
+            width: 1e157,
+            height: 1e157,
+        };
+        let e = Instance::new(None, ws, vec![disc(0, 1e155, 2e155, 2e155), disc(1, 1e155, 3e155, 2e155)])
+            .unwrap_err();
+        assert!(matches!(e, InstanceError::WorkspaceTooLarge { .. }), "{e}");
+        assert!(e.to_string().contains("coordinates too large to compute with"), "{e}");
+        assert!(e.to_string().contains("1e50"), "{e}");
+        // A valid L polygon scaled by 1e160 is not "folding back on itself".
+        let l = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
+        let big = l.iter().map(|p| [p[0] * 1e160, p[1] * 1e160]).collect();
+        let o = ObjectSpec {
+            id: 5,
+            shape: Shape::Polygon { points: big },
+            start: Pose::new(5.0, 5.0, 0.0),
+            goal: Pose::new(5.0, 5.0, 0.0),
+        };
+        let ws = Workspace {
+            width: 10.0,
+            height: 10.0,
+        };
+        let e = Instance::new(None, ws, vec![o]).unwrap_err().to_string();
+        assert!(e.starts_with("object 5: invalid polygon: coordinates too large to compute with"), "{e}");
+        // Just inside the bound is fine.
+        let ws = Workspace {
+            width: 1e50,
+            height: 1e50,
+        };
+        assert!(Instance::new(None, ws, vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 5e48, 2e48)]).is_ok());
+        let e = Instance::new(None, ws, vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 3e48, 2e48)])
+            .unwrap_err();
+        assert!(matches!(e, InstanceError::Overlap { .. }), "{e}");
+    }
+
+    #[test]
+    fn an_object_too_small_for_its_workspace_is_refused() {
+        let ws = Workspace {
+            width: 1e12,
+            height: 10.0,
+        };
+        let e = Instance::new(None, ws, vec![disc(3, 1.0, 5.0, 5.0)]).unwrap_err();
+        assert!(matches!(e, InstanceError::TooSmallForWorkspace { id: 3, .. }), "{e}");
+        assert!(e.to_string().contains("object 3: coordinates too large to compute with"), "{e}");
+    }
+}
