@@ -813,3 +813,66 @@ fn ellipse_margin_measured() {
     println!("ellipse worst over-estimate / size: {worst:e}");
     assert!(worst <= 1e-9, "worst {worst}");
 }
+
+#[test]
+fn a_polygon_of_30000_vertices_is_validated_quickly_and_a_crossing_is_still_found() {
+    // A concave star: the simplicity test is not all pairs of edges any more.
+    let m = 30_000;
+    let star: Vec<[f64; 2]> = (0..m)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / m as f64;
+            let r = if k % 2 == 0 { 100.0 } else { 80.0 };
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
+    let t0 = std::time::Instant::now();
+    let g = ShapeGeometry::new(&Shape::Polygon { points: star.clone() }).unwrap();
+    assert!(g.area() > 0.0);
+    // Generous (debug builds, shared machines): all pairs took seconds in release.
+    assert!(
+        t0.elapsed() < std::time::Duration::from_secs(20),
+        "{:?}",
+        t0.elapsed()
+    );
+    // Swapping two far-apart vertices makes edges cross.
+    let mut bad = star;
+    bad.swap(10, 20_000);
+    let e = ShapeGeometry::new(&Shape::Polygon { points: bad })
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("polygon edges 0-1 and 19999-20000 cross"), "{e}");
+}
+
+#[test]
+fn the_simplicity_grid_reports_the_pair_a_test_of_all_pairs_would() {
+    let orient =
+        |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let cross = |a, b, c, d| {
+        let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
+        o1 * o2 < 0.0 && o3 * o4 < 0.0
+    };
+    let m = 400;
+    for (x, y) in [(3, 200), (50, 51 + 150), (7, 390), (120, 121 + 2)] {
+        let mut p: Vec<[f64; 2]> = (0..m)
+            .map(|k| {
+                let a = TAU * k as f64 / m as f64;
+                let r = if k % 2 == 0 { 100.0 } else { 80.0 };
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        p.swap(x, y);
+        let first = (0..m)
+            .flat_map(|i| (i + 2..m).map(move |j| (i, j)))
+            .filter(|&(i, j)| !(i == 0 && j == m - 1))
+            .find(|&(i, j)| cross(p[i], p[(i + 1) % m], p[j], p[(j + 1) % m]));
+        let got = ShapeGeometry::new(&Shape::Polygon { points: p.clone() });
+        match first {
+            Some((i, j)) => {
+                let e = got.unwrap_err().to_string();
+                let want = format!("polygon edges {i}-{} and {j}-{} cross", (i + 1) % m, (j + 1) % m);
+                assert!(e.contains(&want), "swap {x} {y}: {e}, want {want}");
+            }
+            None => assert!(got.is_ok(), "swap {x} {y}"),
+        }
+    }
+}

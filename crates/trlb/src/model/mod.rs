@@ -544,13 +544,27 @@ mod tests {
             width: 1e157,
             height: 1e157,
         };
-        let e = Instance::new(None, ws, vec![disc(0, 1e155, 2e155, 2e155), disc(1, 1e155, 3e155, 2e155)])
-            .unwrap_err();
+        let e = Instance::new(
+            None,
+            ws,
+            vec![disc(0, 1e155, 2e155, 2e155), disc(1, 1e155, 3e155, 2e155)],
+        )
+        .unwrap_err();
         assert!(matches!(e, InstanceError::WorkspaceTooLarge { .. }), "{e}");
-        assert!(e.to_string().contains("coordinates too large to compute with"), "{e}");
+        assert!(
+            e.to_string().contains("coordinates too large to compute with"),
+            "{e}"
+        );
         assert!(e.to_string().contains("1e50"), "{e}");
         // A valid L polygon scaled by 1e160 is not "folding back on itself".
-        let l = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
+        let l = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ];
         let big = l.iter().map(|p| [p[0] * 1e160, p[1] * 1e160]).collect();
         let o = ObjectSpec {
             id: 5,
@@ -563,15 +577,29 @@ mod tests {
             height: 10.0,
         };
         let e = Instance::new(None, ws, vec![o]).unwrap_err().to_string();
-        assert!(e.starts_with("object 5: invalid polygon: coordinates too large to compute with"), "{e}");
+        assert!(
+            e.starts_with("object 5: invalid polygon: coordinates too large to compute with"),
+            "{e}"
+        );
         // Just inside the bound is fine.
         let ws = Workspace {
             width: 1e50,
             height: 1e50,
         };
-        assert!(Instance::new(None, ws, vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 5e48, 2e48)]).is_ok());
-        let e = Instance::new(None, ws, vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 3e48, 2e48)])
-            .unwrap_err();
+        assert!(
+            Instance::new(
+                None,
+                ws,
+                vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 5e48, 2e48)]
+            )
+            .is_ok()
+        );
+        let e = Instance::new(
+            None,
+            ws,
+            vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 3e48, 2e48)],
+        )
+        .unwrap_err();
         assert!(matches!(e, InstanceError::Overlap { .. }), "{e}");
     }
 
@@ -582,7 +610,14 @@ mod tests {
             height: 10.0,
         };
         let e = Instance::new(None, ws, vec![disc(3, 1.0, 5.0, 5.0)]).unwrap_err();
-        assert!(matches!(e, InstanceError::TooSmallForWorkspace { id: 3, .. }), "{e}");
-        assert!(e.to_string().contains("object 3: coordinates too large to compute with"), "{e}");
+        assert!(
+            matches!(e, InstanceError::TooSmallForWorkspace { id: 3, .. }),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("object 3: coordinates too large to compute with"),
+            "{e}"
+        );
     }
 }
