@@ -331,7 +331,9 @@ pub enum GenerateError {
     },
     /// The packing did not reach a feasible arrangement within its restarts (the density is
     /// too close to the largest possible for these shapes).
-    #[error("{spec}: no feasible {side} arrangement found after {attempts} packing attempts")]
+    #[error(
+        "{spec}: no feasible {side} arrangement found after {attempts} packing attempt(s) (fewer for more objects, to bound the time); lower the density or use fewer objects"
+    )]
     PackingFailed {
         /// The spec, in text form.
         spec: String,
@@ -349,6 +351,10 @@ pub enum GenerateError {
         error: InstanceError,
     },
 }
+
+/// Packing restarts x objects allowed per arrangement (at least one attempt, at most the
+/// default twelve): 1000 objects or more get one attempt, 500 get two, 83 or fewer twelve.
+pub const MAX_PACKING_WORK: usize = 1000;
 
 /// Generates the instance described by `spec`: deterministic in the spec (same spec, same
 /// instance, on every platform), validated with [`Instance::new`], named by the spec's text form
@@ -392,7 +398,11 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
             }
         }
         let rotate = !matches!(spec.family, Family::Discs | Family::DenseSmall) || spec.sizes == Sizes::Mixed;
-        let opts = PackOptions::default();
+        let mut opts = PackOptions::default();
+        // An attempt costs ~4000 relaxation sweeps over all objects (1.6 s for 500 concave
+        // polygons): large instances get fewer restarts, so that a density too close to jamming
+        // fails within seconds with a clear error instead of running for minutes.
+        opts.attempts = (MAX_PACKING_WORK / geoms.len().max(1)).clamp(1, opts.attempts);
         let mut arrangement = |side: &'static str| {
             pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
                 spec: name.clone(),
