@@ -78,6 +78,15 @@ impl Budget {
 
     /// The same limits with the deadline moved `reserve` earlier (never before the start):
     /// for a caller that needs `reserve` after planning, e.g. to write the plan.
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// let b = trlb::Budget::with_time_limit(Duration::from_secs(60));
+    /// let r = b.reserving(Duration::from_secs(50));
+    /// assert!(r.remaining().unwrap() <= Duration::from_secs(10));
+    /// assert!(b.reserving(Duration::from_secs(3600)).expired_precise());
+    /// assert!(trlb::Budget::unlimited().reserving(Duration::from_secs(1)).deadline().is_none());
+    /// ```
     pub fn reserving(&self, reserve: Duration) -> Budget {
         Budget {
             started: self.started,
