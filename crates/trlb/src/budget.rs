@@ -44,6 +44,26 @@ impl Budget {
         Self::with_time_limit_from(Instant::now(), limit)
     }
 
+    /// A budget that expires `secs` seconds after now, never panicking: a limit too large for
+    /// a `Duration` or the clock (`1e300`, infinity) means no deadline, zero, a negative number
+    /// or NaN an expired budget. For callers that take seconds from users (bindings).
+    ///
+    /// ```
+    /// let b = trlb::Budget::with_time_limit_secs(1e300);
+    /// assert!(b.deadline().is_none());
+    /// assert!(trlb::Budget::with_time_limit_secs(f64::NAN).expired_precise());
+    /// assert!(!trlb::Budget::with_time_limit_secs(60.0).expired_precise());
+    /// ```
+    pub fn with_time_limit_secs(secs: f64) -> Self {
+        if secs.is_nan() || secs <= 0.0 {
+            return Self::with_time_limit(Duration::ZERO);
+        }
+        match Duration::try_from_secs_f64(secs) {
+            Ok(limit) => Self::with_time_limit(limit),
+            Err(_) => Self::unlimited(),
+        }
+    }
+
     /// A budget that expires `limit` after `started` (an instant in the past, e.g. when the
     /// process started, so that the limit also covers the work done before planning).
     /// `elapsed()` counts from `started`. A limit too long for the clock means no deadline.
