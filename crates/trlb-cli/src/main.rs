@@ -14,6 +14,7 @@ use trlb::{Budget, Instance, PlannerConfig};
 
 mod bench;
 mod generate_cmd;
+mod limit;
 mod out;
 mod render;
 
@@ -125,6 +126,7 @@ fn bad_input(e: impl std::fmt::Display) -> Failure {
 }
 
 fn main() -> ExitCode {
+    limit::start_clock();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -190,16 +192,13 @@ fn run(command: Command) -> Result<(), Failure> {
             if let Some(cap) = max_tree_nodes {
                 config.max_tree_nodes = cap.max(1);
             }
-            if !(time_limit.is_finite() && time_limit > 0.0) {
-                return Err(bad_input(format!(
-                    "--time-limit must be a positive number of seconds, got {time_limit}"
-                )));
-            }
+            let deadline = limit::Deadline::new(time_limit)?;
             if let Some(path) = &output {
                 out::refuse_inputs(path, &out::instance_files(&instance))?;
             }
-            let planned = load(&instance, shapes.as_deref())
-                .and_then(|inst| solve(&inst, &config, seed, time_limit, &instance));
+            let planned = deadline
+                .load(&instance, shapes)
+                .and_then(|inst| solve(&inst, &config, seed, deadline, &instance));
             match (planned, output) {
                 (Ok(text), Some(path)) => write(&path, &text),
                 (Ok(text), None) => out::stdout(text),
@@ -241,7 +240,13 @@ fn run(command: Command) -> Result<(), Failure> {
             })?;
             out::stdout(inspect_report(&inst, false))?;
             let config = PlannerConfig::default();
-            let text = solve(&inst, &config, 0, 10.0, "examples/demo.json")?;
+            let text = solve(
+                &inst,
+                &config,
+                0,
+                limit::Deadline::new(10.0)?,
+                "examples/demo.json",
+            )?;
             write(&output, &text)?;
             let actions = trlb_io::read_plan_file(&inst, &output).map_err(bad_input)?;
             let s = trlb::validate(&inst, &actions).map_err(|v| Failure {
@@ -291,10 +296,10 @@ fn solve(
     inst: &Instance,
     config: &PlannerConfig,
     seed: u64,
-    time_limit: f64,
+    deadline: limit::Deadline,
     label: &str,
 ) -> Result<String, Failure> {
-    let budget = Budget::with_time_limit(Duration::from_secs_f64(time_limit));
+    let budget = deadline.budget(inst);
     let out = trlb::solve(inst, config, seed, &budget).map_err(|e| Failure {
         code: 3,
         message: e.to_string(),

@@ -41,7 +41,41 @@ impl Budget {
 
     /// A budget that expires `limit` after now.
     pub fn with_time_limit(limit: Duration) -> Self {
-        let started = Instant::now();
+        Self::with_time_limit_from(Instant::now(), limit)
+    }
+
+    /// A budget that expires `secs` seconds after now, never panicking: a limit too large for
+    /// a `Duration` or the clock (`1e300`, infinity) means no deadline, zero, a negative number
+    /// or NaN an expired budget. For callers that take seconds from users (bindings).
+    ///
+    /// ```
+    /// let b = trlb::Budget::with_time_limit_secs(1e300);
+    /// assert!(b.deadline().is_none());
+    /// assert!(trlb::Budget::with_time_limit_secs(f64::NAN).expired_precise());
+    /// assert!(!trlb::Budget::with_time_limit_secs(60.0).expired_precise());
+    /// ```
+    pub fn with_time_limit_secs(secs: f64) -> Self {
+        if secs.is_nan() || secs <= 0.0 {
+            return Self::with_time_limit(Duration::ZERO);
+        }
+        match Duration::try_from_secs_f64(secs) {
+            Ok(limit) => Self::with_time_limit(limit),
+            Err(_) => Self::unlimited(),
+        }
+    }
+
+    /// A budget that expires `limit` after `started` (an instant in the past, e.g. when the
+    /// process started, so that the limit also covers the work done before planning).
+    /// `elapsed()` counts from `started`. A limit too long for the clock means no deadline.
+    ///
+    /// ```
+    /// use std::time::{Duration, Instant};
+    /// let t0 = Instant::now() - Duration::from_millis(30);
+    /// let b = trlb::Budget::with_time_limit_from(t0, Duration::from_millis(20));
+    /// assert!(b.expired_precise());
+    /// assert!(b.elapsed() >= Duration::from_millis(30));
+    /// ```
+    pub fn with_time_limit_from(started: Instant, limit: Duration) -> Self {
         Budget {
             started,
             deadline: started.checked_add(limit),
@@ -55,6 +89,34 @@ impl Budget {
     pub fn with_max_expansions(mut self, cap: u64) -> Self {
         self.max_expansions = Some(cap);
         self
+    }
+
+    /// The deadline, if any.
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
+
+    /// The same limits with the deadline moved `reserve` earlier (never before the start):
+    /// for a caller that needs `reserve` after planning, e.g. to write the plan.
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// let b = trlb::Budget::with_time_limit(Duration::from_secs(60));
+    /// let r = b.reserving(Duration::from_secs(50));
+    /// assert!(r.remaining().unwrap() <= Duration::from_secs(10));
+    /// assert!(b.reserving(Duration::from_secs(3600)).expired_precise());
+    /// assert!(trlb::Budget::unlimited().reserving(Duration::from_secs(1)).deadline().is_none());
+    /// ```
+    pub fn reserving(&self, reserve: Duration) -> Budget {
+        Budget {
+            started: self.started,
+            deadline: self
+                .deadline
+                .map(|d| d.checked_sub(reserve).unwrap_or(self.started).max(self.started)),
+            max_expansions: self.max_expansions,
+            polls: Cell::new(0),
+            hit: Cell::new(self.hit.get()),
+        }
     }
 
     /// Time left before the deadline (`None` without a deadline).

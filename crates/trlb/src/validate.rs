@@ -1,9 +1,12 @@
 //! The independent plan checker: replays a plan on an instance, the way an outside checker
 //! would, sharing nothing with the planners but the overlap and containment kernels.
 //!
-//! It is deliberately brute force (every placement tested against every other object) so that
-//! a bug in the planners' broad phase or bookkeeping cannot hide here.
+//! It keeps its own bookkeeping and its own broad phase (a uniform grid of bounding boxes,
+//! nothing like the planners' sort-and-sweep), so that a bug in the planners' broad phase or
+//! bookkeeping cannot hide here. Every pair whose boxes share a grid cell gets the exact
+//! test, and two footprints that overlap always share a cell, so the grid only saves time.
 
+use crate::budget::Budget;
 use crate::geometry::{self, Footprint};
 use crate::model::{Instance, Pose};
 use crate::plan::{Action, ActionKind};
@@ -88,20 +91,58 @@ pub struct Summary {
 /// Replays `actions` from the start arrangement and returns the first violation, or a
 /// summary when every intermediate arrangement is feasible and the last one is the goal.
 ///
-/// Complexity: O(actions x objects) narrow-phase tests (bounding boxes reject most).
+/// Complexity: about O(objects + actions x neighbours) narrow-phase tests, where neighbours
+/// are the objects whose bounding boxes share a grid cell with the placed one (all objects in
+/// the worst case, e.g. objects of very different sizes).
 pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Violation> {
+    match replay(instance, actions, None) {
+        Ok(r) => r,
+        Err(TimedOut) => unreachable!("no budget, no time out"),
+    }
+}
+
+/// The validator ran out of time before reaching a verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TimedOut;
+
+/// [`validate`] that gives up (`Err(TimedOut)`) once `budget` has expired: a plan whose
+/// check cannot finish in time is not returned.
+pub(crate) fn validate_within(
+    instance: &Instance,
+    actions: &[Action],
+    budget: &Budget,
+) -> Result<Result<Summary, Violation>, TimedOut> {
+    replay(instance, actions, Some(budget))
+}
+
+fn replay(
+    instance: &Instance,
+    actions: &[Action],
+    budget: Option<&Budget>,
+) -> Result<Result<Summary, Violation>, TimedOut> {
     let ws = instance.workspace();
-    let tol = ws.tolerance();
+    let tol = instance.tolerance();
     let objs = instance.objects();
     let n = objs.len();
     let mut poses: Vec<Pose> = objs.iter().map(|o| o.start).collect();
     let mut fps: Vec<Footprint> = (0..n).map(|i| instance.footprint(i, poses[i])).collect();
+    let mut grid = Grid::new(instance);
+    for (i, f) in fps.iter().enumerate() {
+        grid.insert(i, &f.aabb());
+    }
+    let mut stamp = vec![usize::MAX; n];
     let mut picks = vec![0usize; n];
     let mut buffers = 0;
     let mut running = 0;
-    let off = |i: usize, p: &Pose| !p.approx_eq(&objs[i].start, tol) && !p.approx_eq(&objs[i].goal, tol);
+    let off = |i: usize, p: &Pose| {
+        !instance.same_pose(i, p, &objs[i].start) && !instance.same_pose(i, p, &objs[i].goal)
+    };
     let mut in_buffer = 0usize;
     for (k, a) in actions.iter().enumerate() {
+        // An action costs O(objects) tests: read the clock at every one.
+        if budget.is_some_and(Budget::expired_precise) {
+            return Err(TimedOut);
+        }
         let fail = |object: Option<u64>, reason| Violation {
             action: Some(k),
             object,
@@ -109,50 +150,55 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
         };
         let i = a.object;
         if i >= n {
-            return Err(fail(None, ViolationReason::UnknownObject(i)));
+            return Ok(Err(fail(None, ViolationReason::UnknownObject(i))));
         }
         let id = objs[i].id;
         if !a.to.is_finite() {
-            return Err(fail(Some(id), ViolationReason::NonFinite));
+            return Ok(Err(fail(Some(id), ViolationReason::NonFinite)));
         }
-        let at_goal = a.to.approx_eq(&objs[i].goal, tol);
+        // A disc's angle is irrelevant: at its goal position it is at its goal.
+        let at_goal = instance.same_pose(i, &a.to, &objs[i].goal);
         match (a.kind, at_goal) {
             (ActionKind::Goal, false) => {
-                return Err(fail(
+                return Ok(Err(fail(
                     Some(id),
                     ViolationReason::WrongKind {
                         kind: "goal",
                         is: "is not",
                     },
-                ));
+                )));
             }
             (ActionKind::Buffer, true) => {
-                return Err(fail(
+                return Ok(Err(fail(
                     Some(id),
                     ViolationReason::WrongKind {
                         kind: "buffer",
                         is: "is",
                     },
-                ));
+                )));
             }
             _ => {}
         }
         let f = instance.footprint(i, a.to);
         let by = geometry::outside_by(&f, &ws);
         if by > tol {
-            return Err(fail(Some(id), ViolationReason::Outside { by }));
+            return Ok(Err(fail(Some(id), ViolationReason::Outside { by })));
         }
-        for (j, g) in fps.iter().enumerate() {
-            if j != i && geometry::overlaps(&f, g, tol) {
-                let depth = geometry::overlap_depth(&f, g);
-                return Err(fail(
-                    Some(id),
-                    ViolationReason::Overlap {
-                        other: objs[j].id,
-                        depth,
-                    },
-                ));
-            }
+        grid.remove(i, &fps[i].aabb());
+        // The lowest index hit, as a scan of all objects in order would report.
+        let hit = grid
+            .near(&f.aabb(), &mut stamp, k)
+            .filter(|&j| geometry::overlaps(&f, &fps[j], tol))
+            .min();
+        if let Some(j) = hit {
+            let depth = geometry::overlap_depth(&f, &fps[j]);
+            return Ok(Err(fail(
+                Some(id),
+                ViolationReason::Overlap {
+                    other: objs[j].id,
+                    depth,
+                },
+            )));
         }
         if a.kind == ActionKind::Buffer {
             buffers += 1;
@@ -166,25 +212,114 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
         running = running.max(in_buffer);
         picks[i] += 1;
         poses[i] = a.to;
+        grid.insert(i, &f.aabb());
         fps[i] = f;
     }
     let missing: Vec<u64> = (0..n)
-        .filter(|&i| !poses[i].approx_eq(&objs[i].goal, tol))
+        .filter(|&i| !instance.same_pose(i, &poses[i], &objs[i].goal))
         .map(|i| objs[i].id)
         .collect();
     if !missing.is_empty() {
-        return Err(Violation {
+        return Ok(Err(Violation {
             action: None,
             object: None,
             reason: ViolationReason::NotAtGoal(missing),
-        });
+        }));
     }
-    Ok(Summary {
+    Ok(Ok(Summary {
         actions: actions.len(),
         buffers,
         moved_more_than_once: (0..n).filter(|&i| picks[i] > 1).map(|i| objs[i].id).collect(),
         running_buffer: running,
-    })
+    }))
+}
+
+/// A uniform grid over the workspace: each cell lists the objects whose bounding box touches
+/// it. Boxes beyond the workspace are clamped to the border cells (the same clamping for
+/// every box, so two boxes with a common point still share the cell of that point).
+struct Grid {
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl Grid {
+    fn new(instance: &Instance) -> Grid {
+        let ws = instance.workspace();
+        let n = instance.len().max(1);
+        let mean_diameter = (0..instance.len())
+            .map(|i| 2.0 * instance.shape_geometry(i).bounding_radius())
+            .sum::<f64>()
+            / n as f64;
+        // At most about 4 cells per object, whatever the sizes.
+        let floor = (ws.width * ws.height / (4.0 * n as f64)).sqrt();
+        let cell = mean_diameter.max(floor);
+        let count = |len: f64| ((len / cell).ceil() as usize).clamp(1, 4 * n + 1);
+        let (nx, ny) = if cell.is_finite() && cell > 0.0 {
+            (count(ws.width), count(ws.height))
+        } else {
+            (1, 1)
+        };
+        Grid {
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn range(&self, b: &crate::geometry::Aabb) -> (usize, usize, usize, usize) {
+        let at = |v: f64, len: usize| {
+            let c = (v / self.cell).floor();
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(len - 1)
+            }
+        };
+        (
+            at(b.min[0], self.nx),
+            at(b.max[0], self.nx),
+            at(b.min[1], self.ny),
+            at(b.max[1], self.ny),
+        )
+    }
+
+    fn insert(&mut self, i: usize, b: &crate::geometry::Aabb) {
+        let (x0, x1, y0, y1) = self.range(b);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                self.cells[y * self.nx + x].push(i);
+            }
+        }
+    }
+
+    fn remove(&mut self, i: usize, b: &crate::geometry::Aabb) {
+        let (x0, x1, y0, y1) = self.range(b);
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let c = &mut self.cells[y * self.nx + x];
+                if let Some(k) = c.iter().position(|&j| j == i) {
+                    c.swap_remove(k);
+                }
+            }
+        }
+    }
+
+    /// Objects sharing a cell with `b`, each once (`stamp` marks those seen in query `q`).
+    fn near<'a>(
+        &'a self,
+        b: &crate::geometry::Aabb,
+        stamp: &'a mut [usize],
+        q: usize,
+    ) -> impl Iterator<Item = usize> + 'a {
+        let (x0, x1, y0, y1) = self.range(b);
+        (y0..=y1)
+            .flat_map(move |y| (x0..=x1).map(move |x| y * self.nx + x))
+            .flat_map(move |c| self.cells[c].iter().copied())
+            .filter(move |&j| std::mem::replace(&mut stamp[j], q) != q)
+    }
 }
 
 #[cfg(test)]
@@ -316,5 +451,71 @@ mod tests {
             v.to_string(),
             "action 0 (object 9): placed footprint overlaps object 7 by 1.500000"
         );
+    }
+
+    #[test]
+    fn a_disc_at_its_goal_is_there_whatever_its_angle() {
+        let turned = |a: Action, theta: f64| Action {
+            to: Pose::new(a.to.x, a.to.y, theta),
+            ..a
+        };
+        let s = check(&[
+            turned(act(0, 8.5, 2.0, Buffer), 1.0),
+            turned(act(1, 2.0, 2.0, Goal), 2.5),
+            turned(act(0, 5.0, 2.0, Goal), -0.7),
+        ])
+        .unwrap();
+        assert_eq!(s.actions, 3);
+        // A turned rectangle at its goal position is not at its goal.
+        let rect = Instance::new(
+            None,
+            Workspace {
+                width: 10.0,
+                height: 4.0,
+            },
+            vec![ObjectSpec {
+                id: 1,
+                shape: Shape::Rectangle {
+                    length: 2.0,
+                    width: 1.0,
+                },
+                start: Pose::new(2.0, 2.0, 0.0),
+                goal: Pose::new(6.0, 2.0, 0.0),
+            }],
+        )
+        .unwrap();
+        let v = validate(&rect, &[turned(act(0, 6.0, 2.0, Goal), 0.5)]).unwrap_err();
+        assert!(matches!(v.reason, ViolationReason::WrongKind { .. }), "{v}");
+    }
+
+    #[test]
+    fn the_grid_finds_the_same_first_overlap_as_a_scan() {
+        // Many small discs in a row, one big disc dropped onto several of them: the lowest
+        // index hit is reported, as a scan over all objects would.
+        let mut objects: Vec<ObjectSpec> = (0..40)
+            .map(|k| ObjectSpec {
+                id: 100 + k,
+                shape: Shape::Disc { radius: 0.4 },
+                start: Pose::new(0.5 + k as f64, 0.5, 0.0),
+                goal: Pose::new(0.5 + k as f64, 1.5, 0.0),
+            })
+            .collect();
+        objects.push(ObjectSpec {
+            id: 7,
+            shape: Shape::Disc { radius: 3.0 },
+            start: Pose::new(20.0, 6.0, 0.0),
+            goal: Pose::new(30.0, 6.0, 0.0),
+        });
+        let inst = Instance::new(
+            None,
+            Workspace {
+                width: 40.0,
+                height: 10.0,
+            },
+            objects,
+        )
+        .unwrap();
+        let v = validate(&inst, &[act(40, 12.2, 3.0, Buffer)]).unwrap_err();
+        assert!(v.to_string().contains("overlaps object 110"), "{v}");
     }
 }

@@ -10,6 +10,7 @@ mod common;
 mod corpus;
 mod generate;
 mod graphs;
+mod large_limits;
 mod limits;
 mod memory;
 mod planners;

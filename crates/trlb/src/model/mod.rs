@@ -19,8 +19,9 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// The geometric tolerance of every test: `1e-7 x max(width, height)` (see docs/formats.md and
-    /// [`crate::tolerance`]). Overlaps and excursions up to this depth count as touching.
+    /// The workspace-relative part of the tolerance: `1e-7 x max(width, height)` (see
+    /// docs/formats.md and [`crate::tolerance`]). Tests on an instance use
+    /// [`Instance::tolerance`], which is also at most `1e-5 x` its smallest object.
     pub fn tolerance(&self) -> f64 {
         crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
     }
@@ -110,6 +111,38 @@ impl Shape {
             Shape::Polygon { .. } => "polygon",
         }
     }
+
+    /// True when turning the shape about its reference point changes nothing (a disc): its
+    /// angle is then irrelevant to "at the goal" and to the plan.
+    pub fn is_rotation_symmetric(&self) -> bool {
+        matches!(self, Shape::Disc { .. })
+    }
+
+    /// The shape's smallest dimension: a disc's diameter, a rectangle's or ellipse's shorter
+    /// side, a polygon's shorter bounding-box side (in its own frame).
+    ///
+    /// ```
+    /// use trlb::Shape;
+    /// assert_eq!(Shape::Rectangle { length: 4.0, width: 1.0 }.min_size(), 1.0);
+    /// assert_eq!(Shape::Disc { radius: 2.0 }.min_size(), 4.0);
+    /// ```
+    pub fn min_size(&self) -> f64 {
+        match self {
+            Shape::Disc { radius } => 2.0 * radius,
+            Shape::Rectangle { length, width } | Shape::Ellipse { length, width } => length.min(*width),
+            Shape::Polygon { points } => {
+                let span = |k: usize| {
+                    let (lo, hi) = points
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p[k]), hi.max(p[k]))
+                        });
+                    hi - lo
+                };
+                span(0).min(span(1))
+            }
+        }
+    }
 }
 
 /// One object of an instance, as given by the user.
@@ -183,6 +216,30 @@ pub enum InstanceError {
         /// Given height.
         height: f64,
     },
+    /// The workspace is so large that squared distances would overflow.
+    #[error(
+        "workspace {} x {}: coordinates too large to compute with (sides at most {:e})",
+        display_length(*.width), display_length(*.height), crate::tolerance::MAX_COORDINATE
+    )]
+    WorkspaceTooLarge {
+        /// Given width.
+        width: f64,
+        /// Given height.
+        height: f64,
+    },
+    /// An object is so small relative to the workspace that coordinates cannot resolve it.
+    #[error(
+        "object {id}: coordinates too large to compute with: the workspace's longer side {} is more than {:e} times the object's size {}",
+        display_length(*.side), 1.0 / crate::tolerance::MIN_RELATIVE_SIZE, display_length(*.size)
+    )]
+    TooSmallForWorkspace {
+        /// Object id.
+        id: u64,
+        /// The object's smallest dimension.
+        size: f64,
+        /// The workspace's longer side.
+        side: f64,
+    },
     /// No objects at all.
     #[error("instance has no objects")]
     Empty,
@@ -253,6 +310,18 @@ pub struct Instance {
     workspace: Workspace,
     objects: Vec<ObjectSpec>,
     geometry: Vec<Arc<ShapeGeometry>>,
+    tol: f64,
+}
+
+/// `min(workspace part, object part)`, see [`Instance::tolerance`].
+fn instance_tolerance(workspace: &Workspace, objects: &[ObjectSpec]) -> f64 {
+    let smallest = objects
+        .iter()
+        .map(|o| o.shape.min_size())
+        .fold(f64::INFINITY, f64::min);
+    workspace
+        .tolerance()
+        .min(crate::tolerance::OBJECT_RELATIVE_TOLERANCE * smallest)
 }
 
 impl Instance {
@@ -278,6 +347,9 @@ impl Instance {
         let Workspace { width, height } = workspace;
         if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
             return Err(InstanceError::BadWorkspace { width, height });
+        }
+        if width.max(height) > crate::tolerance::MAX_COORDINATE {
+            return Err(InstanceError::WorkspaceTooLarge { width, height });
         }
         if objects.is_empty() {
             return Err(InstanceError::Empty);
@@ -307,13 +379,25 @@ impl Instance {
             })?;
             geometry.push(Arc::new(g));
         }
+        let side = width.max(height);
+        if let Some(o) = objects
+            .iter()
+            .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
+        {
+            return Err(InstanceError::TooSmallForWorkspace {
+                id: o.id,
+                size: o.shape.min_size(),
+                side,
+            });
+        }
+        let tol = instance_tolerance(&workspace, &objects);
         let inst = Instance {
             name,
             workspace,
             objects,
             geometry,
+            tol,
         };
-        let tol = workspace.tolerance();
         for side in [Side::Start, Side::Goal] {
             let fps = inst.footprints(side);
             for (i, f) in fps.iter().enumerate() {
@@ -337,6 +421,33 @@ impl Instance {
             }
         }
         Ok(inst)
+    }
+
+    /// The length tolerance of every test on this instance (overlap, excursion, "same
+    /// position"): `min(1e-7 x max(width, height), 1e-5 x smallest object size)`, so that it
+    /// stays far below every object whatever the workspace's aspect ratio, and scales with
+    /// the unit (see [`crate::tolerance`]).
+    ///
+    /// ```
+    /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+    /// let o = ObjectSpec { id: 0, shape: Shape::Disc { radius: 50.0 },
+    ///     start: Pose::new(100.0, 100.0, 0.0), goal: Pose::new(300.0, 100.0, 0.0) };
+    /// let tall = Instance::new(None, Workspace { width: 1000.0, height: 1e9 }, vec![o]).unwrap();
+    /// assert!((tall.tolerance() - 1e-3).abs() < 1e-15); // not 100 = 1e-7 x 1e9
+    /// ```
+    pub fn tolerance(&self) -> f64 {
+        self.tol
+    }
+
+    /// True when object `index` at `a` and at `b` is the same placement: positions within
+    /// [`Instance::tolerance`], angles within [`crate::tolerance::ANGLE_TOLERANCE`] unless the
+    /// shape is rotation-symmetric (a disc), whose angle is irrelevant.
+    pub fn same_pose(&self, index: usize, a: &Pose, b: &Pose) -> bool {
+        if self.objects[index].shape.is_rotation_symmetric() {
+            (a.x - b.x).abs() <= self.tol && (a.y - b.y).abs() <= self.tol
+        } else {
+            a.approx_eq(b, self.tol)
+        }
     }
 
     /// Optional free-text name.
@@ -426,5 +537,103 @@ impl Arrangement {
     /// True when there are no poses.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn disc(id: u64, r: f64, x: f64, y: f64) -> ObjectSpec {
+        ObjectSpec {
+            id,
+            shape: Shape::Disc { radius: r },
+            start: Pose::new(x, y, 0.0),
+            goal: Pose::new(x, y, 0.0),
+        }
+    }
+
+    #[test]
+    fn coordinates_too_large_are_refused_with_the_bound() {
+        // Two discs of radius 1e155 overlapping by 1e155: squared distances would overflow.
+        let ws = Workspace {
+            width: 1e157,
+            height: 1e157,
+        };
+        let e = Instance::new(
+            None,
+            ws,
+            vec![disc(0, 1e155, 2e155, 2e155), disc(1, 1e155, 3e155, 2e155)],
+        )
+        .unwrap_err();
+        assert!(matches!(e, InstanceError::WorkspaceTooLarge { .. }), "{e}");
+        assert!(
+            e.to_string().contains("coordinates too large to compute with"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("1e50"), "{e}");
+        // A valid L polygon scaled by 1e160 is not "folding back on itself".
+        let l = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ];
+        let big = l.iter().map(|p| [p[0] * 1e160, p[1] * 1e160]).collect();
+        let o = ObjectSpec {
+            id: 5,
+            shape: Shape::Polygon { points: big },
+            start: Pose::new(5.0, 5.0, 0.0),
+            goal: Pose::new(5.0, 5.0, 0.0),
+        };
+        let ws = Workspace {
+            width: 10.0,
+            height: 10.0,
+        };
+        let e = Instance::new(None, ws, vec![o]).unwrap_err().to_string();
+        assert!(
+            e.starts_with("object 5: invalid polygon: coordinates too large to compute with"),
+            "{e}"
+        );
+        // Just inside the bound is fine.
+        let ws = Workspace {
+            width: 1e50,
+            height: 1e50,
+        };
+        assert!(
+            Instance::new(
+                None,
+                ws,
+                vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 5e48, 2e48)]
+            )
+            .is_ok()
+        );
+        let e = Instance::new(
+            None,
+            ws,
+            vec![disc(0, 1e48, 2e48, 2e48), disc(1, 1e48, 3e48, 2e48)],
+        )
+        .unwrap_err();
+        assert!(matches!(e, InstanceError::Overlap { .. }), "{e}");
+    }
+
+    #[test]
+    fn an_object_too_small_for_its_workspace_is_refused() {
+        let ws = Workspace {
+            width: 1e12,
+            height: 10.0,
+        };
+        let e = Instance::new(None, ws, vec![disc(3, 1.0, 5.0, 5.0)]).unwrap_err();
+        assert!(
+            matches!(e, InstanceError::TooSmallForWorkspace { id: 3, .. }),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .contains("object 3: coordinates too large to compute with"),
+            "{e}"
+        );
     }
 }
