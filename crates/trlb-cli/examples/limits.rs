@@ -6,7 +6,7 @@
 //! 1, 2} s on the dense shared instances (discs D=0.5 with n = 5, 30, 70, 100; cuboids D=0.3
 //! with n = 5 and 30). Part 2 (always, generated with `trlb::generate`): large instances
 //! (discs at density 0.5 with n = 1000, 2000, 3000 and 20,000) with T in {0.2, 1, 2} s, and
-//! the small-instance fallback (`-FB`) on 10 dense discs. Prints, per planner, the worst
+//! the small-instance fallback (`+fallback`, in the default) on 10 dense discs. Prints, per planner, the worst
 //! overrun `elapsed - T` of the `solve` call (negative: it always finished early), the worst
 //! overrun for each T, how many runs were solved and the largest peak memory.
 
@@ -40,7 +40,7 @@ fn main() {
     table(&large, &names, &[0.2, 1.0, 2.0]);
     let small: Vec<Instance> = (0..3).map(|s| make("discs:n=10:density=0.5", s)).collect();
     println!("\nfallback: 10 discs at density 0.5 (seeds 0, 1, 2)");
-    table(&small, &["RBM-SP-BST-FB"], &[0.3, 1.0, 2.0, 4.0]);
+    table(&small, &[trlb::config::DEFAULT_PLANNER], &[0.3, 1.0, 2.0, 4.0]);
 }
 
 /// Worst overrun per planner and limit over `instances`.

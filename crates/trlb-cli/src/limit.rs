@@ -57,10 +57,12 @@ pub(crate) fn write_reserve(objects: usize) -> Duration {
     Duration::from_millis(10) + Duration::from_nanos(4_000 * objects as u64)
 }
 
-/// The deadline of one `trlb solve` command.
+/// The limits of one `trlb solve` command: its deadline and the work caps of the flags.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Deadline {
     limit: Duration,
+    max_expansions: Option<u64>,
+    max_nodes: Option<usize>,
 }
 
 impl Deadline {
@@ -68,7 +70,16 @@ impl Deadline {
     pub(crate) fn new(secs: f64) -> Result<Self, Failure> {
         Ok(Deadline {
             limit: check_secs(secs)?,
+            max_expansions: None,
+            max_nodes: None,
         })
+    }
+
+    /// With the `--max-expansions` and `--max-tree-nodes` caps.
+    pub(crate) fn with_caps(mut self, max_expansions: Option<u64>, max_nodes: Option<usize>) -> Self {
+        self.max_expansions = max_expansions;
+        self.max_nodes = max_nodes;
+        self
     }
 
     fn at(&self) -> Option<Instant> {
@@ -117,9 +128,17 @@ impl Deadline {
         }
     }
 
-    /// The planner's budget: the time left until the deadline, minus the writing reserve.
+    /// The planner's budget: the time left until the deadline, minus the writing reserve,
+    /// and the work caps.
     pub(crate) fn budget(&self, inst: &Instance) -> Budget {
-        Budget::with_time_limit_from(started(), self.limit).reserving(write_reserve(inst.len()))
+        let mut b = Budget::with_time_limit_from(started(), self.limit).reserving(write_reserve(inst.len()));
+        if let Some(cap) = self.max_expansions {
+            b = b.with_max_expansions(cap);
+        }
+        if let Some(cap) = self.max_nodes {
+            b = b.with_max_nodes(cap);
+        }
+        b
     }
 }
 

@@ -185,14 +185,8 @@ fn run(command: Command) -> Result<(), Failure> {
             output,
             shapes,
         } => {
-            let mut config: PlannerConfig = planner.parse().map_err(bad_input)?;
-            if let Some(cap) = max_expansions {
-                config.max_expansions = cap;
-            }
-            if let Some(cap) = max_tree_nodes {
-                config.max_tree_nodes = cap.max(1);
-            }
-            let deadline = limit::Deadline::new(time_limit)?;
+            let config: PlannerConfig = planner.parse().map_err(bad_input)?;
+            let deadline = limit::Deadline::new(time_limit)?.with_caps(max_expansions, max_tree_nodes);
             if let Some(path) = &output {
                 out::refuse_inputs(path, &out::instance_files(&instance))?;
             }

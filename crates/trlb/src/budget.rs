@@ -1,27 +1,73 @@
-//! Limits passed into every search: a wall-clock deadline and an expansion cap.
+//! The one place that owns every limit of a planning run: wall-clock time, local-planner
+//! calls (expansions), nodes kept by a search (memory) and MCTS iterations.
 //!
 //! The library reads the clock only through a [`Budget`], so a caller (or a test) decides what
-//! time means; a budget without a deadline never expires on time.
+//! time means; a budget without a deadline never expires on time. Every search asks
+//! [`Budget::check`] with the [`Work`] done so far, one call, and stops on the [`Limit`] it
+//! names. Phases of a run (the lower bound's share, the tree phase before the `+fallback`
+//! search) are budgets derived from the run's one ([`Budget::share`],
+//! [`Budget::with_max_expansions`]): the same deadline, never a fixed slice of wall time.
 
 use std::cell::Cell;
 use std::time::{Duration, Instant};
+
+/// Nodes a search may hold in all, counted in poses (a pose is 24 bytes: about 480 MB),
+/// whatever [`Budget::max_nodes`] says: a tree node keeps a whole arrangement.
+pub const TREE_POSE_BUDGET: usize = 20_000_000;
+
+/// The node cap when none is given.
+pub const DEFAULT_MAX_NODES: usize = 2_000_000;
 
 /// Time and work limits of one planning call.
 ///
 /// ```
 /// use std::time::Duration;
-/// let b = trlb::Budget::with_time_limit(Duration::from_millis(10));
+/// use trlb::budget::{Limit, Work};
+/// let b = trlb::Budget::with_time_limit(Duration::from_secs(60)).with_max_expansions(3);
 /// assert!(!b.expired());
+/// assert_eq!(b.check(&Work { expansions: 2, ..Work::default() }, 10), None);
+/// assert_eq!(b.check(&Work { expansions: 3, ..Work::default() }, 10), Some(Limit::Expansions));
 /// ```
 #[derive(Debug, Clone)]
 pub struct Budget {
     started: Instant,
     deadline: Option<Instant>,
-    /// Maximum number of search-tree expansions (or one-shot attempts); `None` for no cap.
+    /// Maximum number of local-planner calls: tree expansions, one-shot attempts, states
+    /// expanded by the `+fallback` search, baseline expansions; `None` for no cap.
     pub max_expansions: Option<u64>,
+    /// Maximum number of nodes a search keeps (tree nodes, fallback states); `None` for
+    /// [`DEFAULT_MAX_NODES`]. The cap in force is also at most [`TREE_POSE_BUDGET`]` / n`
+    /// ([`Budget::node_cap`]).
+    pub max_nodes: Option<usize>,
+    /// Maximum number of MCTS iterations; `None` for no cap.
+    pub max_iterations: Option<u64>,
     /// Polled `expired()` calls; the clock is read only every [`Budget::POLL`] calls.
     polls: Cell<u32>,
     hit: Cell<bool>,
+}
+
+/// The work a search has done so far, as [`Budget::check`] counts it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Work {
+    /// Local-planner calls (see [`Budget::max_expansions`]).
+    pub expansions: u64,
+    /// Nodes held now.
+    pub nodes: usize,
+    /// MCTS iterations.
+    pub iterations: u64,
+}
+
+/// Which limit a search reached.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Limit {
+    /// The deadline passed.
+    Time,
+    /// [`Budget::max_expansions`] was reached.
+    Expansions,
+    /// The node cap in force was reached.
+    Nodes,
+    /// [`Budget::max_iterations`] was reached.
+    Iterations,
 }
 
 impl Budget {
@@ -34,6 +80,8 @@ impl Budget {
             started: Instant::now(),
             deadline: None,
             max_expansions: None,
+            max_nodes: None,
+            max_iterations: None,
             polls: Cell::new(0),
             hit: Cell::new(false),
         }
@@ -80,15 +128,86 @@ impl Budget {
             started,
             deadline: started.checked_add(limit),
             max_expansions: None,
+            max_nodes: None,
+            max_iterations: None,
             polls: Cell::new(0),
             hit: Cell::new(false),
         }
     }
 
-    /// Sets the expansion cap.
+    /// Sets the expansion cap; a cap already set stays when it is lower (a phase of a run
+    /// never gets more than the run).
     pub fn with_max_expansions(mut self, cap: u64) -> Self {
-        self.max_expansions = Some(cap);
+        self.max_expansions = Some(self.max_expansions.map_or(cap, |c| c.min(cap)));
         self
+    }
+
+    /// Sets the node cap (at least 1); a lower cap already set stays.
+    pub fn with_max_nodes(mut self, cap: usize) -> Self {
+        let cap = cap.max(1);
+        self.max_nodes = Some(self.max_nodes.map_or(cap, |c| c.min(cap)));
+        self
+    }
+
+    /// Sets the MCTS iteration cap; a lower cap already set stays.
+    pub fn with_max_iterations(mut self, cap: u64) -> Self {
+        self.max_iterations = Some(self.max_iterations.map_or(cap, |c| c.min(cap)));
+        self
+    }
+
+    /// The node cap in force for an instance of `objects` objects:
+    /// `min(max_nodes or DEFAULT_MAX_NODES, TREE_POSE_BUDGET / objects)`, at least 1.
+    ///
+    /// ```
+    /// let b = trlb::Budget::unlimited();
+    /// assert_eq!(b.node_cap(5), 2_000_000);
+    /// assert_eq!(b.node_cap(100), 200_000);
+    /// assert_eq!(b.node_cap(20_000), 1_000);
+    /// assert_eq!(b.with_max_nodes(40).node_cap(5), 40);
+    /// ```
+    pub fn node_cap(&self, objects: usize) -> usize {
+        self.max_nodes
+            .unwrap_or(DEFAULT_MAX_NODES)
+            .min(TREE_POSE_BUDGET / objects.max(1))
+            .max(1)
+    }
+
+    /// The one check every search makes between steps: the first limit reached by `work` on an
+    /// instance of `objects` objects (time first; the clock is read), or `None`.
+    pub fn check(&self, work: &Work, objects: usize) -> Option<Limit> {
+        if self.expired_precise() {
+            Some(Limit::Time)
+        } else if self.max_expansions.is_some_and(|cap| work.expansions >= cap) {
+            Some(Limit::Expansions)
+        } else if work.nodes >= self.node_cap(objects) {
+            Some(Limit::Nodes)
+        } else if self.max_iterations.is_some_and(|cap| work.iterations >= cap) {
+            Some(Limit::Iterations)
+        } else {
+            None
+        }
+    }
+
+    /// A budget for a part of the run that may take at most `fraction` of the time left (the
+    /// whole of it without a deadline), with the same work caps. For a step whose exact answer
+    /// is optional, such as the lower bound: under a budget without a deadline it is bounded
+    /// by its own deterministic effort cap only, so its result does not depend on the
+    /// machine's speed.
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// let b = trlb::Budget::with_time_limit(Duration::from_secs(8));
+    /// assert!(b.share(0.125).remaining().unwrap() <= Duration::from_secs(1));
+    /// assert!(trlb::Budget::unlimited().share(0.125).deadline().is_none());
+    /// ```
+    pub fn share(&self, fraction: f64) -> Budget {
+        let now = Instant::now();
+        let mut b = self.clone();
+        b.polls = Cell::new(0);
+        b.deadline = self
+            .deadline
+            .map(|d| now + d.saturating_duration_since(now).mul_f64(fraction.clamp(0.0, 1.0)));
+        b
     }
 
     /// The deadline, if any.
@@ -114,6 +233,8 @@ impl Budget {
                 .deadline
                 .map(|d| d.checked_sub(reserve).unwrap_or(self.started).max(self.started)),
             max_expansions: self.max_expansions,
+            max_nodes: self.max_nodes,
+            max_iterations: self.max_iterations,
             polls: Cell::new(0),
             hit: Cell::new(self.hit.get()),
         }
@@ -164,10 +285,5 @@ impl Budget {
         } else {
             false
         }
-    }
-
-    /// True when `expansions` has reached the expansion cap.
-    pub fn expansions_exhausted(&self, expansions: u64) -> bool {
-        self.max_expansions.is_some_and(|cap| expansions >= cap)
     }
 }

@@ -1,4 +1,17 @@
-//! Planner configurations, named as in the paper: `RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS-PP`.
+//! Planner configurations and their names.
+//!
+//! A paper name (`RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS-PP`) runs the paper's algorithm as the
+//! paper describes it. Our extensions are named options, each a `+name` suffix that appears in
+//! the planner's printed name and so in every plan's statistics:
+//!
+//! | suffix | extension |
+//! |---|---|
+//! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals still to be filled |
+//! | `+presample` | OPT first tries one round of sampling, and optimises only when it fails |
+//! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
+//! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over (`-FB` is read as `+fallback`) |
+//!
+//! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
 
 use std::fmt;
 use std::str::FromStr;
@@ -14,7 +27,7 @@ pub enum BufferMethod {
     Optimization,
 }
 
-/// The high-level planner (paper §IV-B).
+/// The high-level planner of TRLB (paper §IV-B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum HighLevel {
     /// `OS`: repeat primitive plan + allocation from the start until one succeeds.
@@ -23,20 +36,43 @@ pub enum HighLevel {
     ForwardTree,
     /// `BST`: bidirectional search trees rooted at start and goal (Algorithm 2).
     BidirectionalTree,
-    /// Baseline `fmRS-BiRRT` (Krontiris and Bekris 2016): bidirectional RRT over arrangements
-    /// with the fmRS monotone local planner. Primitive, buffer and PP parts are unused.
+}
+
+/// The planners the paper compares TRLB with (§V-B). Primitive, buffer and PP parts of a
+/// configuration are unused by them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Baseline {
+    /// `fmRS-BiRRT` (Krontiris and Bekris 2016): bidirectional RRT over arrangements with the
+    /// fmRS monotone local planner.
     FmrsBirrt,
-    /// Baseline `MCTS` (Labbé et al. 2020): UCT over "bring an object to its goal or move its
-    /// nearest blocker aside" actions. Primitive, buffer and PP parts are unused.
+    /// `MCTS` (Labbé et al. 2020): UCT over "bring an object to its goal or move its nearest
+    /// blocker aside" actions.
     Mcts,
 }
 
-/// A complete planner configuration.
+impl Baseline {
+    /// The baseline's name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Baseline::FmrsBirrt => "fmRS-BiRRT",
+            Baseline::Mcts => "MCTS",
+        }
+    }
+}
+
+/// With `+fallback`, small instances switch to the discrete best-first search after this
+/// many local-planner calls without a plan.
+pub const FALLBACK_AFTER_EXPANSIONS: u64 = 2000;
+
+/// A complete planner configuration: the algorithm and its effort settings. Limits (time,
+/// expansions, nodes, iterations) are not here: they are the [`crate::Budget`]'s.
 ///
 /// ```
 /// let c: trlb::PlannerConfig = "RBM-SP-BST-PP".parse().unwrap();
-/// assert!(c.preprocess);
+/// assert!(c.preprocess && !c.buffer_repair && !c.near_sampling);
 /// assert_eq!(c.to_string(), "RBM-SP-BST-PP");
+/// let ours: trlb::PlannerConfig = "RBM-SP-BST-FB".parse().unwrap();
+/// assert_eq!(ours.to_string(), "RBM-SP-BST+fallback");
 /// assert!("RBM-XX-BST".parse::<trlb::PlannerConfig>().is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -49,19 +85,19 @@ pub struct PlannerConfig {
     pub search: HighLevel,
     /// `PP`: unlabeled running-buffer preprocessing of complex components.
     pub preprocess: bool,
-    /// `FB` (our extension): on instances of at most 12 objects, when the planner has not
-    /// found a plan after [`crate::FALLBACK_AFTER_EXPANSIONS`] local-planner calls, switch to a
-    /// discrete best-first search over candidate poses for the rest of the time.
+    /// A baseline instead of TRLB: then `primitive`, `buffers`, `search`, `preprocess` and
+    /// the buffer extensions are unused.
+    pub baseline: Option<Baseline>,
+    /// `+near` (ours): biased sampling with soft constraints (see the module's table).
+    pub near_sampling: bool,
+    /// `+presample` (ours): OPT tries one sampling round before optimising.
+    pub presample: bool,
+    /// `+repair` (ours): buffer -> buffer relocations when a step has no feasible buffers.
+    pub buffer_repair: bool,
+    /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
     /// One-shot attempts per object (the paper: 30).
     pub one_shot_attempts_per_object: usize,
-    /// Cap on local-planner calls: tree expansions (ST, BST) and one-shot attempts (OS).
-    pub max_expansions: u64,
-    /// Cap on nodes kept by a search (memory bound): tree nodes of ST, BST, fmRS-BiRRT and
-    /// MCTS, and the states of the `-FB` fallback. The cap in force is at most
-    /// [`TREE_POSE_BUDGET`]` / n` for `n` objects (see [`PlannerConfig::node_cap`]), so large
-    /// instances stay bounded too.
-    pub max_tree_nodes: usize,
     /// Per-call effort cap of the exact primitive-plan search (states).
     pub primitive_max_states: usize,
     /// SP: fresh samples drawn per buffer per placement round.
@@ -70,34 +106,30 @@ pub struct PlannerConfig {
     pub sampling_rounds: usize,
     /// OPT: relaxation starts per buffer-generation call.
     pub optimization_starts: usize,
-    /// MCTS baseline: iteration budget.
-    pub mcts_iterations: u64,
     /// MCTS baseline: UCT exploration constant.
     pub mcts_exploration: f64,
-    /// Lazy allocation may relocate a live buffer (buffer -> buffer move) when a step has no
-    /// feasible buffers, instead of stopping there (the authors' "robust sampling", done right).
-    pub buffer_repair: bool,
 }
 
-/// The default planner name, chosen from measurements (docs/RESULTS.md): RBM-SP-BST with
-/// the small-instance fallback solves every shared TRLB disc pair at density 0.5 from 5 to 100
-/// objects within 10 s with the same plans as RBM-SP-BST wherever that one succeeds, while
-/// RBM-SP-BST alone fails on some dense-small pairs and PP costs ~50 % more actions.
-pub const DEFAULT_PLANNER: &str = "RBM-SP-BST-FB";
+/// The default planner: RBM-SP-BST (the paper's recommendation) with all four of our
+/// extensions, the configuration that solved every benchmark cell we measured
+/// (docs/RESULTS.md); docs/planners.md says what each part adds.
+pub const DEFAULT_PLANNER: &str = "RBM-SP-BST+near+repair+fallback";
 
 /// One planner of each family: one-shot with SP and with OPT buffers, ST, BST, BST with PP,
-/// BST with the `-FB` fallback, and the two baselines (the planners the limit measurements
-/// and tests cover).
+/// the default, and the two baselines (the planners the limit measurements and tests cover).
 pub const PLANNER_FAMILIES: [&str; 8] = [
     "RBM-SP-OS",
     "RBM-OPT-OS",
     "RBM-SP-ST",
     "RBM-SP-BST",
     "RBM-SP-BST-PP",
-    "RBM-SP-BST-FB",
+    DEFAULT_PLANNER,
     "fmRS-BiRRT",
     "MCTS",
 ];
+
+/// The extension suffixes, in the order names print them.
+const EXTENSIONS: [&str; 4] = ["near", "presample", "repair", "fallback"];
 
 impl Default for PlannerConfig {
     fn default() -> Self {
@@ -105,78 +137,103 @@ impl Default for PlannerConfig {
     }
 }
 
-/// Poses that the nodes of one search may hold in all (a pose is 24 bytes: about 480 MB),
-/// whatever [`PlannerConfig::max_tree_nodes`] says: a tree node keeps a whole arrangement.
-pub const TREE_POSE_BUDGET: usize = 20_000_000;
-
 impl PlannerConfig {
-    /// The node cap in force for an instance of `objects` objects:
-    /// `min(max_tree_nodes, TREE_POSE_BUDGET / objects)`, at least 1.
-    ///
-    /// ```
-    /// let config = trlb::PlannerConfig::default();
-    /// assert_eq!(config.node_cap(5), 2_000_000);
-    /// assert_eq!(config.node_cap(100), 200_000);
-    /// assert_eq!(config.node_cap(20_000), 1_000);
-    /// ```
-    pub fn node_cap(&self, objects: usize) -> usize {
-        self.max_tree_nodes.min(TREE_POSE_BUDGET / objects.max(1)).max(1)
-    }
-
-    /// A configuration from its parts with default effort settings.
+    /// The paper's algorithm from its parts, no extension, default effort settings.
     pub fn new(primitive: PrimitiveKind, buffers: BufferMethod, search: HighLevel, preprocess: bool) -> Self {
         PlannerConfig {
             primitive,
             buffers,
             search,
             preprocess,
+            baseline: None,
+            near_sampling: false,
+            presample: false,
+            buffer_repair: false,
             fallback: false,
             one_shot_attempts_per_object: 30,
-            max_expansions: 1_000_000,
-            max_tree_nodes: 2_000_000,
             primitive_max_states: 200_000,
             samples_per_buffer: 64,
             sampling_rounds: 8,
             optimization_starts: 24,
-            mcts_iterations: 100_000,
             mcts_exploration: 1.0,
-            buffer_repair: true,
         }
     }
 
-    /// The name in the paper's notation.
+    /// A baseline with default settings.
+    pub fn baseline(b: Baseline) -> Self {
+        PlannerConfig {
+            baseline: Some(b),
+            ..PlannerConfig::new(
+                PrimitiveKind::Rbm,
+                BufferMethod::Sampling,
+                HighLevel::BidirectionalTree,
+                false,
+            )
+        }
+    }
+
+    /// The name: the paper's notation, then the extensions in use.
     pub fn name(&self) -> String {
         self.to_string()
+    }
+
+    fn extension(&mut self, name: &str) -> Option<&mut bool> {
+        match name {
+            "near" => Some(&mut self.near_sampling),
+            "presample" => Some(&mut self.presample),
+            "repair" => Some(&mut self.buffer_repair),
+            "fallback" => Some(&mut self.fallback),
+            _ => None,
+        }
+    }
+
+    /// The extensions that change what runs: `+near` and `+repair` only with TRLB buffer
+    /// allocation, `+presample` only with OPT.
+    fn extensions_in_use(&self) -> impl Iterator<Item = &'static str> + '_ {
+        let trlb = self.baseline.is_none();
+        let on = [
+            trlb && self.near_sampling,
+            trlb && self.presample && self.buffers == BufferMethod::Optimization,
+            trlb && self.buffer_repair,
+            self.fallback,
+        ];
+        EXTENSIONS
+            .into_iter()
+            .zip(on)
+            .filter(|(_, on)| *on)
+            .map(|(e, _)| e)
     }
 }
 
 impl fmt::Display for PlannerConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let b = match self.buffers {
-            BufferMethod::Sampling => "SP",
-            BufferMethod::Optimization => "OPT",
-        };
-        let s = match self.search {
-            HighLevel::OneShot => "OS",
-            HighLevel::ForwardTree => "ST",
-            HighLevel::BidirectionalTree => "BST",
-            HighLevel::FmrsBirrt => return f.write_str("fmRS-BiRRT"),
-            HighLevel::Mcts => return f.write_str("MCTS"),
-        };
-        write!(
-            f,
-            "{}-{b}-{s}{}{}",
-            self.primitive,
-            if self.preprocess { "-PP" } else { "" },
-            if self.fallback { "-FB" } else { "" }
-        )
+        match self.baseline {
+            Some(b) => f.write_str(b.as_str())?,
+            None => {
+                let b = match self.buffers {
+                    BufferMethod::Sampling => "SP",
+                    BufferMethod::Optimization => "OPT",
+                };
+                let s = match self.search {
+                    HighLevel::OneShot => "OS",
+                    HighLevel::ForwardTree => "ST",
+                    HighLevel::BidirectionalTree => "BST",
+                };
+                let pp = if self.preprocess { "-PP" } else { "" };
+                write!(f, "{}-{b}-{s}{pp}", self.primitive)?;
+            }
+        }
+        for e in self.extensions_in_use() {
+            write!(f, "+{e}")?;
+        }
+        Ok(())
     }
 }
 
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP][-FB] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS; then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -190,41 +247,62 @@ impl FromStr for PlannerConfig {
         let err = || ConfigError {
             name: name.to_string(),
         };
-        let baseline = |search| PlannerConfig::new(PrimitiveKind::Rbm, BufferMethod::Sampling, search, false);
-        match name.trim().to_ascii_uppercase().as_str() {
-            "FMRS-BIRRT" | "BIRRT(FMRS)" | "FMRS" => return Ok(baseline(HighLevel::FmrsBirrt)),
-            "MCTS" => return Ok(baseline(HighLevel::Mcts)),
-            _ => {}
-        }
-        let parts: Vec<String> = name.trim().split('-').map(|p| p.to_ascii_uppercase()).collect();
-        if !(3..=5).contains(&parts.len()) {
-            return Err(err());
-        }
-        let primitive: PrimitiveKind = parts[0].parse().map_err(|_| err())?;
-        let buffers = match parts[1].as_str() {
-            "SP" => BufferMethod::Sampling,
-            "OPT" => BufferMethod::Optimization,
-            _ => return Err(err()),
-        };
-        let search = match parts[2].as_str() {
-            "OS" => HighLevel::OneShot,
-            "ST" => HighLevel::ForwardTree,
-            "BST" => HighLevel::BidirectionalTree,
-            _ => return Err(err()),
-        };
-        let mut preprocess = false;
-        let mut fallback = false;
-        for extra in &parts[3..] {
-            match extra.as_str() {
-                "PP" if !preprocess && !fallback => preprocess = true,
-                "FB" if !fallback => fallback = true,
+        let mut pieces = name.trim().split('+');
+        let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
+        let (mut c, fb) = parse_base(&base).ok_or_else(err)?;
+        c.fallback = fb;
+        for ext in pieces {
+            let ext = ext.to_ascii_lowercase();
+            let meaningful = match ext.as_str() {
+                "presample" => c.baseline.is_none() && c.buffers == BufferMethod::Optimization,
+                "near" | "repair" => c.baseline.is_none(),
+                _ => true,
+            };
+            match c.extension(&ext) {
+                Some(flag) if !*flag && meaningful => *flag = true,
                 _ => return Err(err()),
             }
         }
-        let mut c = PlannerConfig::new(primitive, buffers, search, preprocess);
-        c.fallback = fallback;
         Ok(c)
     }
+}
+
+/// `RBM-SP-BST[-PP][-FB]` or a baseline name, upper case: the configuration and whether the
+/// legacy `-FB` suffix was given.
+fn parse_base(base: &str) -> Option<(PlannerConfig, bool)> {
+    let (base, fb) = match base.strip_suffix("-FB") {
+        Some(b) => (b, true),
+        None => (base, false),
+    };
+    match base {
+        "FMRS-BIRRT" | "BIRRT(FMRS)" | "FMRS" => {
+            return Some((PlannerConfig::baseline(Baseline::FmrsBirrt), fb));
+        }
+        "MCTS" => return Some((PlannerConfig::baseline(Baseline::Mcts), fb)),
+        _ => {}
+    }
+    let parts: Vec<&str> = base.split('-').collect();
+    if !(3..=4).contains(&parts.len()) {
+        return None;
+    }
+    let primitive: PrimitiveKind = parts[0].parse().ok()?;
+    let buffers = match parts[1] {
+        "SP" => BufferMethod::Sampling,
+        "OPT" => BufferMethod::Optimization,
+        _ => return None,
+    };
+    let search = match parts[2] {
+        "OS" => HighLevel::OneShot,
+        "ST" => HighLevel::ForwardTree,
+        "BST" => HighLevel::BidirectionalTree,
+        _ => return None,
+    };
+    let preprocess = match parts.get(3) {
+        None => false,
+        Some(&"PP") => true,
+        Some(_) => return None,
+    };
+    Some((PlannerConfig::new(primitive, buffers, search, preprocess), fb))
 }
 
 #[cfg(test)]
@@ -233,13 +311,20 @@ mod tests {
 
     #[test]
     fn every_name_round_trips() {
-        let mut names = vec!["fmRS-BiRRT".to_string(), "MCTS".to_string()];
+        let mut names = vec![
+            "fmRS-BiRRT".to_string(),
+            "MCTS".to_string(),
+            "MCTS+fallback".to_string(),
+        ];
         for p in ["RBM", "TBM", "RO"] {
             for b in ["SP", "OPT"] {
                 for s in ["OS", "ST", "BST"] {
-                    for x in ["", "-PP", "-FB", "-PP-FB"] {
-                        names.push(format!("{p}-{b}-{s}{x}"));
+                    for x in ["", "-PP"] {
+                        for e in ["", "+near", "+repair+fallback", "+near+repair+fallback"] {
+                            names.push(format!("{p}-{b}-{s}{x}{e}"));
+                        }
                     }
+                    names.push(format!("{p}-OPT-{s}+presample"));
                 }
             }
         }
@@ -248,7 +333,24 @@ mod tests {
             assert_eq!(c.to_string(), name);
             assert_eq!(c.name().to_lowercase().parse::<PlannerConfig>().unwrap(), c);
         }
-        assert!(DEFAULT_PLANNER.parse::<PlannerConfig>().unwrap().fallback);
+        let d: PlannerConfig = DEFAULT_PLANNER.parse().unwrap();
+        assert!(d.fallback && d.buffer_repair && d.near_sampling);
+    }
+
+    #[test]
+    fn paper_names_carry_no_extension_and_fb_is_fallback() {
+        let c: PlannerConfig = "RBM-SP-BST".parse().unwrap();
+        assert!(!(c.near_sampling || c.presample || c.buffer_repair || c.fallback));
+        let fb: PlannerConfig = "RBM-SP-BST-PP-FB".parse().unwrap();
+        assert!(fb.fallback && fb.preprocess);
+        assert_eq!(fb.to_string(), "RBM-SP-BST-PP+fallback");
+        // Extensions in any order print in one order.
+        let c: PlannerConfig = "RBM-OPT-ST+repair+presample+near".parse().unwrap();
+        assert_eq!(c.to_string(), "RBM-OPT-ST+near+presample+repair");
+        // A library user's flag that cannot matter is not printed.
+        let mut mcts = PlannerConfig::baseline(Baseline::Mcts);
+        mcts.buffer_repair = true;
+        assert_eq!(mcts.to_string(), "MCTS");
     }
 
     #[test]
@@ -262,6 +364,12 @@ mod tests {
             "RBM-SP-BST-PP-PP",
             "RBM-SP-BST-FB-PP",
             "RBM-SP-BST-QQ",
+            "RBM-SP-BST+near+near",
+            "RBM-SP-BST+fast",
+            "RBM-SP-BST+presample",
+            "RBM-SP-BST-FB+fallback",
+            "MCTS+repair",
+            "RBM-SP-BST+",
         ] {
             let e = bad.parse::<PlannerConfig>().unwrap_err();
             assert!(e.to_string().contains("PRIMITIVE-BUFFERS-SEARCH"), "{bad}: {e}");

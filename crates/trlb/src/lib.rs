@@ -7,10 +7,12 @@
 //! Brief overview of the principal types:
 //! - [`Instance`]: a validated problem (workspace, objects with [`Shape`], start and goal
 //!   [`Pose`]); it cannot exist invalid.
-//! - [`PlannerConfig`]: a planner, named like the paper (`"RBM-SP-BST-PP"`), with its knobs.
+//! - [`PlannerConfig`]: a planner, named like the paper (`"RBM-SP-BST-PP"`), our extensions
+//!   as `+name` suffixes (`"RBM-SP-BST+near+repair+fallback"`, the default), with its knobs.
 //! - [`solve`] returns an [`Outcome`]: a [`Status`] and, when solved, a [`Plan`] of
 //!   [`Action`]s with [`Stats`]; every plan has passed [`validate`].
-//! - [`Budget`]: the time limit and expansion cap every search honours.
+//! - [`Budget`]: every limit of a run (time, expansions, nodes, iterations), checked by every
+//!   search through one call.
 //!
 //! ```
 //! use trlb::{Budget, Instance, ObjectSpec, PlannerConfig, Pose, Shape, Status, Workspace};
@@ -45,16 +47,19 @@ pub mod model;
 pub mod plan;
 pub mod primitive;
 pub mod rng;
+mod run;
 mod scene;
-pub(crate) mod search;
+mod search;
+mod solve;
 pub mod tolerance;
 pub mod validate;
 
 pub use budget::Budget;
-pub use config::{BufferMethod, HighLevel, PlannerConfig};
+pub use config::{Baseline, BufferMethod, FALLBACK_AFTER_EXPANSIONS, HighLevel, PlannerConfig};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
 pub use plan::{Action, ActionKind, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
-pub use search::{FALLBACK_AFTER_EXPANSIONS, Outcome, SolveError, Status, solve};
+pub use run::Status;
+pub use solve::{Outcome, SolveError, solve};
 pub use validate::{Summary, Violation, validate};

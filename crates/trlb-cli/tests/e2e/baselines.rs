@@ -257,11 +257,9 @@ fn infeasible_swap() -> Instance {
 #[test]
 fn time_limit_is_honoured() {
     let limit = 0.3;
-    // fmRS-BiRRT never gives up on an infeasible instance; MCTS is given an iteration budget
-    // it cannot use up in time on a large dense pair.
-    let mut mcts = config("MCTS");
-    mcts.mcts_iterations = u64::MAX;
-    mcts.max_tree_nodes = usize::MAX;
+    // fmRS-BiRRT never gives up on an infeasible instance; MCTS (no iteration cap unless the
+    // budget sets one) cannot finish a large dense pair in time.
+    let mcts = config("MCTS");
     let mut cases = vec![(infeasible_swap(), config("fmRS-BiRRT"))];
     for src in sources("baselines::time_limit_is_honoured") {
         cases.push((src.pair("disks", 0.5, 90, 0, 1), mcts.clone()));
@@ -302,15 +300,12 @@ fn limits_are_honoured(src: &crate::common::Source) {
         assert_eq!(out.status, Status::ExpansionLimit, "{name}: {:?}", out.stats);
         assert!(out.stats.expansions <= 3, "{name}: {:?}", out.stats);
 
-        let mut small = cfg.clone();
-        small.max_tree_nodes = 4;
-        let out = run_with(&hard, &small, 0, &Budget::unlimited());
+        let out = run_with(&hard, &cfg, 0, &Budget::unlimited().with_max_nodes(4));
         assert_eq!(out.status, Status::NodeLimit, "{name}: {:?}", out.stats);
         assert!(out.stats.tree_nodes <= 4, "{name}: {:?}", out.stats);
     }
-    let mut few = config("MCTS");
-    few.mcts_iterations = 3;
-    let out = run_with(&hard_for("MCTS"), &few, 0, &Budget::unlimited());
+    let few = Budget::unlimited().with_max_iterations(3);
+    let out = run_with(&hard_for("MCTS"), &config("MCTS"), 0, &few);
     assert_eq!(out.status, Status::AttemptsExhausted, "{:?}", out.stats);
 }
 

@@ -38,7 +38,12 @@ fn solve_on_large_instances_keeps_the_time_limit_end_to_end() {
     let limit = 0.3;
     let out_file = scratch("plan.json");
     for (inst, path) in large() {
-        for planner in ["RBM-SP-BST-FB", "RBM-SP-ST", "TBM-SP-BST", "RO-OPT-BST"] {
+        for planner in [
+            trlb::config::DEFAULT_PLANNER,
+            "RBM-SP-ST",
+            "TBM-SP-BST",
+            "RO-OPT-BST",
+        ] {
             // The library alone.
             let config: PlannerConfig = planner.parse().unwrap();
             let t0 = Instant::now();

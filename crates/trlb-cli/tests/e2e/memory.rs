@@ -14,7 +14,7 @@ const TREE_PLANNERS: [(&str, usize); 7] = [
     ("RBM-SP-ST", 5),
     ("RBM-SP-BST", 5),
     // The trees stop at the cap, then the discrete fallback does (its states are the nodes).
-    ("RBM-SP-BST-FB", 5),
+    ("RBM-SP-BST+fallback", 5),
     ("RBM-SP-BST-PP", 5),
     ("TBM-SP-BST", 5),
     ("fmRS-BiRRT", 5),
@@ -37,11 +37,11 @@ fn hard_pair(src: &Source, n: usize) -> (usize, usize) {
 fn run(src: &Source, name: &str, n: usize, nodes: usize, expansions: u64) -> Outcome {
     let (a, b) = hard_pair(src, n);
     let inst = src.pair("disks", 0.5, n, a, b);
-    let mut config: PlannerConfig = name.parse().unwrap();
-    config.max_tree_nodes = nodes;
-    config.max_expansions = expansions;
+    let config: PlannerConfig = name.parse().unwrap();
     // The caps, not the clock, must end these runs.
-    let budget = Budget::with_time_limit(Duration::from_secs(120));
+    let budget = Budget::with_time_limit(Duration::from_secs(120))
+        .with_max_nodes(nodes)
+        .with_max_expansions(expansions);
     solve(&inst, &config, 0, &budget).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 

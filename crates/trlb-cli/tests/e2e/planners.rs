@@ -261,7 +261,12 @@ fn time_limits_hold_on_dense_mixed_shapes() {
 }
 
 fn limits_hold(inst: &Instance) {
-    for name in ["RBM-OPT-BST-PP", "RBM-OPT-OS", "RBM-SP-BST-FB", "TBM-SP-ST"] {
+    for name in [
+        "RBM-OPT-BST-PP",
+        "RBM-OPT-OS",
+        trlb::config::DEFAULT_PLANNER,
+        "TBM-SP-ST",
+    ] {
         let t = Instant::now();
         let out = run(inst, name, 0, 0.4);
         let took = t.elapsed();

@@ -14,7 +14,7 @@ use super::sample_inside;
 use crate::buffers::Move;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, angle_distance};
-use crate::search::{Context, Status, Tree};
+use crate::run::{Run, Status, Tree};
 
 /// Tries per object when building a random arrangement before starting it over (the
 /// authors' value).
@@ -35,7 +35,7 @@ struct Extension {
 /// no remaining out-edge moves to its target, which deletes its in-edges; repeat until no
 /// object is free. Batches are executed in object order, as in the reference. One dependency
 /// graph (broad phase + counted narrow tests), then O(n + edges).
-fn fmrs(cx: &Context, current: &Arrangement, target: &Arrangement) -> Extension {
+fn fmrs(cx: &Run, current: &Arrangement, target: &Arrangement) -> Extension {
     let moving = cx.scene.moving(current, target);
     let g = cx.scene.dependency_graph(current, target, &moving);
     let mut preds: Vec<Vec<usize>> = vec![Vec::new(); moving.len()];
@@ -77,7 +77,7 @@ fn fmrs(cx: &Context, current: &Arrangement, target: &Arrangement) -> Extension 
 /// the workspace, each tested against those already placed; an object that finds no free
 /// pose in [`TRIES_PER_OBJECT`] tries starts the whole arrangement over. `None` on the time
 /// limit.
-fn random_arrangement(cx: &mut Context, goal: &Arrangement) -> Option<Arrangement> {
+fn random_arrangement(cx: &mut Run, goal: &Arrangement) -> Option<Arrangement> {
     let n = goal.len();
     'restart: loop {
         let mut poses = Vec::with_capacity(n);
@@ -108,7 +108,7 @@ fn random_arrangement(cx: &mut Context, goal: &Arrangement) -> Option<Arrangemen
 /// Node of `tree` closest to `arr` in configuration space: squared Euclidean distance of the
 /// positions plus, per object, its bounding radius times the angle difference, squared (so
 /// a turn counts like the distance its far end travels). Oldest node on ties. O(nodes x n).
-fn nearest(cx: &Context, tree: &Tree, arr: &Arrangement) -> usize {
+fn nearest(cx: &Run, tree: &Tree, arr: &Arrangement) -> usize {
     let inst = cx.scene.instance;
     let mut best = (f64::INFINITY, 0);
     for (k, node) in tree.nodes.iter().enumerate() {
@@ -131,24 +131,16 @@ fn nearest(cx: &Context, tree: &Tree, arr: &Arrangement) -> usize {
 
 /// Records the trees' size in `cx` and says why the search must stop now, if it must (same
 /// limits and order as ST/BST).
-fn limit(cx: &mut Context, trees: &[Tree; 2]) -> Option<Status> {
-    cx.tree_nodes = trees[0].nodes.len() + trees[1].nodes.len();
-    if cx.budget.expired_precise() {
-        Some(Status::TimeLimit)
-    } else if cx.budget.expansions_exhausted(cx.expansions) || cx.expansions >= cx.config.max_expansions {
-        Some(Status::ExpansionLimit)
-    } else if cx.tree_nodes >= cx.config.node_cap(cx.scene.instance.len()) {
-        Some(Status::NodeLimit)
-    } else {
-        None
-    }
+fn limit(cx: &mut Run, trees: &[Tree; 2]) -> Option<Status> {
+    cx.work.nodes = trees[0].nodes.len() + trees[1].nodes.len();
+    cx.limit()
 }
 
 /// One fmRS extension of node `from` of `tree` toward `target`, counted as an expansion.
 /// Returns the node reached, `None` when the extension was frozen (nothing moved: no node).
 /// A complete extension's node holds `target` itself.
-fn extend(cx: &mut Context, tree: &mut Tree, from: usize, target: &Arrangement) -> Option<usize> {
-    cx.expansions += 1;
+fn extend(cx: &mut Run, tree: &mut Tree, from: usize, target: &Arrangement) -> Option<usize> {
+    cx.work.expansions += 1;
     let e = fmrs(cx, &tree.nodes[from], target);
     if e.moves.is_empty() && !e.complete {
         return None;
@@ -159,8 +151,8 @@ fn extend(cx: &mut Context, tree: &mut Tree, from: usize, target: &Arrangement) 
 /// The plan through node `a` of `trees[ta]` and node `b` of the other tree, which hold the
 /// same arrangement: the start tree's path forward, then the goal tree's path backwards.
 /// Records the trees' final size in `cx`.
-fn stitch(cx: &mut Context, trees: &[Tree; 2], ta: usize, a: usize, b: usize) -> Vec<Move> {
-    cx.tree_nodes = trees[0].nodes.len() + trees[1].nodes.len();
+fn stitch(cx: &mut Run, trees: &[Tree; 2], ta: usize, a: usize, b: usize) -> Vec<Move> {
+    cx.work.nodes = trees[0].nodes.len() + trees[1].nodes.len();
     let (left, right) = if ta == 0 { (a, b) } else { (b, a) };
     let mut moves = trees[0].path_from_root(left);
     moves.extend(trees[1].path_to_root(right));
@@ -174,11 +166,7 @@ fn stitch(cx: &mut Context, trees: &[Tree; 2], ta: usize, a: usize, b: usize) ->
 /// every round. They connect when an extension reaches its target exactly or lands on a node
 /// of the other tree. Each fmRS call is one expansion; stops on the time limit, the expansion
 /// cap or the node cap (both trees together).
-pub(crate) fn fmrs_birrt(
-    cx: &mut Context,
-    start: &Arrangement,
-    goal: &Arrangement,
-) -> Result<Vec<Move>, Status> {
+pub(crate) fn fmrs_birrt(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
     let mut trees = [Tree::new(start.clone()), Tree::new(goal.clone())];
     let mut side = 0;
     let mut pending: Option<Arrangement> = Some(goal.clone());

@@ -28,7 +28,7 @@ use super::sample_inside;
 use crate::buffers::Move;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
-use crate::search::{Context, Status};
+use crate::run::{Run, Status};
 
 /// Free-pose samples per blocker move (the authors' Python MCTS uses 100).
 const BUFFER_TRIES: usize = 1000;
@@ -98,7 +98,7 @@ impl Search<'_> {
     }
 
     /// Objects of `state` off their goal.
-    fn off_goal(&self, cx: &Context, state: &Arrangement) -> Vec<usize> {
+    fn off_goal(&self, cx: &Run, state: &Arrangement) -> Vec<usize> {
         (0..state.len())
             .filter(|&i| !cx.scene.instance.same_pose(i, &state.pose(i), &self.goal.pose(i)))
             .collect()
@@ -154,7 +154,7 @@ impl Search<'_> {
 /// else the blocker nearest to `k`'s goal to a sampled free pose that leaves the goal clear.
 /// `Ok(None)` when no free pose was found; `Err` on the time limit.
 fn action(
-    cx: &mut Context,
+    cx: &mut Run,
     state: &Arrangement,
     fps: &[Footprint],
     goal: &Arrangement,
@@ -196,18 +196,18 @@ fn action(
 }
 
 /// Why the search must stop before its next iteration or expansion, if it must.
-fn limit(cx: &Context, nodes: usize, iterations: u64) -> Option<Status> {
-    if cx.budget.expired_precise() {
-        Some(Status::TimeLimit)
-    } else if cx.budget.expansions_exhausted(cx.expansions) || cx.expansions >= cx.config.max_expansions {
-        Some(Status::ExpansionLimit)
-    } else if nodes >= cx.config.node_cap(cx.scene.instance.len()) {
-        Some(Status::NodeLimit)
-    } else if iterations >= cx.config.mcts_iterations {
-        Some(Status::AttemptsExhausted)
-    } else {
-        None
+/// Inside an iteration (`between_iterations` false) the iteration cap does not apply: it is
+/// checked before each iteration starts.
+fn limit(cx: &mut Run, nodes: usize, between_iterations: bool) -> Option<Status> {
+    cx.work.nodes = nodes;
+    if between_iterations {
+        return cx.limit();
     }
+    let work = crate::budget::Work {
+        iterations: 0,
+        ..cx.work
+    };
+    cx.budget.check(&work, cx.scene.instance.len()).map(Status::from)
 }
 
 /// MCTS from `start` to `goal` (see the module docs). Each iteration selects down the fully
@@ -215,29 +215,33 @@ fn limit(cx: &Context, nodes: usize, iterations: u64) -> Option<Status> {
 /// expansion = one action tried. Stops on the first solution, the time limit, the expansion
 /// cap, the node cap, the iteration budget (`AttemptsExhausted`), or when every branch is
 /// dead (`AttemptsExhausted`).
-pub(crate) fn mcts(cx: &mut Context, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+pub(crate) fn mcts(
+    cx: &mut Run,
+    exploration: f64,
+    start: &Arrangement,
+    goal: &Arrangement,
+) -> Result<Vec<Move>, Status> {
     let mut s = Search {
         nodes: Vec::new(),
         start,
         goal,
-        c: cx.config.mcts_exploration,
+        c: exploration,
     };
     let n = start.len();
     let off = s.off_goal(cx, start).len();
     s.nodes.push(Node::new(0, (0, Pose::new(0.0, 0.0, 0.0)), off));
-    cx.tree_nodes = 1;
+    cx.work.nodes = 1;
     if off == 0 {
         return Ok(Vec::new());
     }
-    let mut iterations = 0u64;
     loop {
-        if let Some(st) = limit(cx, s.nodes.len(), iterations) {
+        if let Some(st) = limit(cx, s.nodes.len(), true) {
             return Err(st);
         }
         if s.nodes[0].dead {
             return Err(Status::AttemptsExhausted);
         }
-        iterations += 1;
+        cx.work.iterations += 1;
         // Selection: down the fully expanded part of the tree, replaying the moves.
         let mut state = start.clone();
         let mut node = 0;
@@ -268,12 +272,12 @@ pub(crate) fn mcts(cx: &mut Context, start: &Arrangement, goal: &Arrangement) ->
             .collect();
         let mut child = None;
         while !untried.is_empty() {
-            if let Some(st) = limit(cx, s.nodes.len(), 0) {
+            if let Some(st) = limit(cx, s.nodes.len(), false) {
                 return Err(st);
             }
             let k = untried.swap_remove(cx.rng.random_range(0..untried.len()));
             s.nodes[node].tried.push(k);
-            cx.expansions += 1;
+            cx.work.expansions += 1;
             if let Some(step) = action(cx, &state, &fps, goal, k)? {
                 child = Some(step);
                 break;
@@ -290,7 +294,7 @@ pub(crate) fn mcts(cx: &mut Context, start: &Arrangement, goal: &Arrangement) ->
         let id = s.nodes.len();
         s.nodes.push(Node::new(node, (o, p), off));
         s.nodes[node].children.push(id);
-        cx.tree_nodes = s.nodes.len();
+        cx.work.nodes = s.nodes.len();
         if off == 0 {
             return Ok(s.path(id));
         }

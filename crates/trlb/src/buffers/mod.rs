@@ -45,7 +45,11 @@ pub(crate) struct GenerationOptions {
     pub samples_per_buffer: usize,
     pub rounds: usize,
     pub optimization_starts: usize,
-    /// Allow buffer -> buffer relocations when no buffers exist for a step.
+    /// `+near`: samples near the hints, scored by the upcoming placements they obstruct.
+    pub near: bool,
+    /// `+presample`: OPT first tries one round of sampling.
+    pub presample: bool,
+    /// `+repair`: buffer -> buffer relocations when no buffers exist for a step.
     pub repair: bool,
 }
 
@@ -65,13 +69,15 @@ pub(crate) fn generate(
     match opts.method {
         crate::config::BufferMethod::Sampling => sampling::generate(scene, live, opts, rng, budget),
         crate::config::BufferMethod::Optimization => {
-            sampling::generate(
-                scene,
-                live,
-                &GenerationOptions { rounds: 1, ..*opts },
-                rng,
-                budget,
-            ) || optimization::generate(scene, live, opts, rng, budget)
+            (opts.presample
+                && sampling::generate(
+                    scene,
+                    live,
+                    &GenerationOptions { rounds: 1, ..*opts },
+                    rng,
+                    budget,
+                ))
+                || optimization::generate(scene, live, opts, rng, budget)
         }
     }
 }

@@ -36,7 +36,7 @@ pub(super) fn generate(
     let original: Vec<Option<Pose>> = live.iter().map(|b| b.pose).collect();
     let mut poses: Vec<Pose> = live
         .iter()
-        .map(|b| b.pose.unwrap_or_else(|| sample_pose(scene, b, rng)))
+        .map(|b| b.pose.unwrap_or_else(|| sample_pose(scene, b, opts.near, rng)))
         .collect();
     for start in 0..opts.optimization_starts.max(1) {
         if budget.expired_precise() {
@@ -55,7 +55,7 @@ pub(super) fn generate(
                 }
                 if conflict(scene, live, &fps, k) > 0.0 {
                     poses[k] = if start % 2 == 0 {
-                        sample_pose(scene, &live[k], rng)
+                        sample_pose(scene, &live[k], opts.near, rng)
                     } else {
                         // Jitter around the settled pose: escapes shallow local minima.
                         let r = scene.instance.shape_geometry(live[k].object).bounding_radius();

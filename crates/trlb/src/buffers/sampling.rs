@@ -1,12 +1,15 @@
 //! SP: buffer generation by sampling.
 //!
-//! The authors sample uniformly over the whole table, which collapses in dense scenes. Here
-//! half of the candidates are drawn near the object's current pose and its target (where
-//! vacated space tends to be), half uniformly over the poses that keep the footprint inside
-//! the workspace; orientation is kept, taken from the target, or uniform. Buffers are placed
-//! one by one in a shuffled order, earlier ones being obstacles for later ones; a still-valid
-//! earlier choice is kept. Effort: `rounds` shuffled rounds x `samples_per_buffer` fresh
-//! samples per buffer.
+//! As the paper describes it, candidates are drawn uniformly over the poses that keep the
+//! footprint inside the workspace (any orientation) and the first free one is taken. Buffers
+//! are placed one by one in a shuffled order, earlier ones being obstacles for later ones; a
+//! still-valid earlier choice is kept. Effort: `rounds` shuffled rounds x `samples_per_buffer`
+//! fresh samples per buffer.
+//!
+//! With `+near` (ours; uniform samples collapse in dense scenes): half of the candidates are
+//! drawn near the object's current pose and its target (where vacated space tends to be),
+//! orientation kept, taken from the target, or uniform; among free samples the one that
+//! obstructs the fewest upcoming placements is taken (one obstructing none at once).
 
 use std::f64::consts::TAU;
 
@@ -50,12 +53,12 @@ pub(super) fn generate(
                     if budget.expired_precise() {
                         break;
                     }
-                    let p = sample_pose(scene, b, rng);
+                    let p = sample_pose(scene, b, opts.near, rng);
                     let f = scene.footprint(b.object, p);
                     if !is_free(scene, &f, &b.avoid, &placed) {
                         continue;
                     }
-                    let score = obstruction(scene, b, &f);
+                    let score = if opts.near { obstruction(scene, b, &f) } else { 0 };
                     if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
                         best = Some((score, p, f));
                     }
@@ -94,14 +97,17 @@ fn obstruction(scene: &Scene, b: &LiveBuffer, f: &Footprint) -> usize {
         .count()
 }
 
-/// One candidate buffer pose whose footprint is inside the workspace by construction.
-pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, rng: &mut Rng) -> Pose {
+/// One candidate buffer pose whose footprint is inside the workspace by construction: with
+/// `near`, half of the time close to the buffer's hints, else uniform.
+pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, near: bool, rng: &mut Rng) -> Pose {
     let inst = scene.instance;
     let ws = inst.workspace();
     let geom = inst.shape_geometry(b.object);
     let is_disc = matches!(inst.objects()[b.object].shape, Shape::Disc { .. });
     let theta = if is_disc {
         b.hints[0].theta
+    } else if !near {
+        rng.random_range(0.0..TAU)
     } else {
         match rng.random_range(0..3) {
             0 => b.hints[0].theta,
@@ -113,7 +119,7 @@ pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, rng: &mut Rng) -> Pose 
     let (lo_x, hi_x) = (-x0, ws.width - x1);
     let (lo_y, hi_y) = (-y0, ws.height - y1);
     let clamp = |v: f64, lo: f64, hi: f64| if lo > hi { (lo + hi) / 2.0 } else { v.clamp(lo, hi) };
-    let (x, y) = if rng.random_bool(0.5) {
+    let (x, y) = if near && rng.random_bool(0.5) {
         let h = b.hints[rng.random_range(0..2)];
         let s = 1.5 * geom.bounding_radius();
         let (gx, gy) = gaussian_pair(rng);

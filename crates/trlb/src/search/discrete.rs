@@ -12,10 +12,10 @@
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 
-use super::{Context, Status};
 use crate::buffers::Move;
 use crate::geometry::{self, Footprint};
 use crate::model::{Arrangement, Pose};
+use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
 pub(crate) const MAX_OBJECTS: usize = 12;
@@ -32,13 +32,13 @@ const MAX_STATES: usize = 1_000_000;
 /// so states live inline in the arena and the index (no allocation per state).
 type State = [u16; MAX_OBJECTS];
 
-/// Runs the search within `cx.budget`.
-pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+/// Runs the search within the run's budget (its expansions count as the run's).
+pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
     let n = start.len();
     if n > MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
-    let max_states = MAX_STATES.min(cx.config.node_cap(n));
+    let max_states = MAX_STATES.min(cx.budget.node_cap(n));
     let scene = &cx.scene;
     let inst = scene.instance;
     let ws = inst.workspace();
@@ -129,18 +129,15 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
     open.push(Reverse((WEIGHT * off_goal(&root), 0u32, 0usize)));
     let mut closed = vec![false];
     while let Some(Reverse((_, g, id))) = open.pop() {
-        if cx.budget.expired_precise() {
-            return Err(Status::TimeLimit);
-        }
-        if cx.expansions >= cx.config.max_expansions {
-            return Err(Status::ExpansionLimit);
+        cx.work.nodes = states.len();
+        if let Some(s) = cx.limit() {
+            return Err(s);
         }
         if closed[id] || g > cost[id] {
             continue;
         }
         closed[id] = true;
-        cx.expansions += 1;
-        cx.tree_nodes = states.len();
+        cx.work.expansions += 1;
         if states[id] == target {
             return Ok(path(&states, &parent, id, &poses, &offset));
         }

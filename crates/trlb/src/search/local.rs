@@ -9,30 +9,30 @@ use crate::graph::Digraph;
 use crate::model::Arrangement;
 use crate::primitive::{PrimitiveMove, PrimitivePlan};
 
-impl Context<'_> {
+impl Context<'_, '_> {
     /// One local-planner call; with PP the complex components are first reduced.
     pub(crate) fn local_plan(&mut self, current: &Arrangement, target: &Arrangement) -> Allocation {
-        self.expansions += 1;
+        self.run.work.expansions += 1;
         if self.config.preprocess {
             return preprocess::local_plan_pp(self, current, target);
         }
-        let moving = self.scene.moving(current, target);
-        let g = self.scene.dependency_graph(current, target, &moving);
+        let moving = self.run.scene.moving(current, target);
+        let g = self.run.scene.dependency_graph(current, target, &moving);
         let steps = self.primitive_steps(&g, &moving);
         allocate(
-            &self.scene,
+            &self.run.scene,
             current,
             target,
             &steps,
             &self.generation,
-            &mut self.rng,
-            self.budget,
+            &mut self.run.rng,
+            &self.run.budget,
         )
     }
 
     /// A primitive plan of `g` (vertex k = object `objects[k]`) as steps on objects.
     pub(crate) fn primitive_steps(&mut self, g: &Digraph, objects: &[usize]) -> Vec<Step> {
-        let plan: PrimitivePlan = self.primitive.plan(g, &mut self.rng, self.budget);
+        let plan: PrimitivePlan = self.primitive.plan(g, &mut self.run.rng, &self.run.budget);
         plan.actions
             .iter()
             .map(|a| {

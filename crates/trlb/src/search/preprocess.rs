@@ -30,8 +30,8 @@ const MAX_STATES: usize = 50_000;
 
 /// The local planner with preprocessing, component by component in dependency order.
 pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Arrangement) -> Allocation {
-    let moving = cx.scene.moving(current, target);
-    let g = cx.scene.dependency_graph(current, target, &moving);
+    let moving = cx.run.scene.moving(current, target);
+    let g = cx.run.scene.dependency_graph(current, target, &moving);
     let mut done = Allocation {
         moves: Vec::new(),
         reached: current.clone(),
@@ -40,13 +40,13 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
     // Allocates and executes `steps` toward `goal`, appending to `done`; false on failure.
     let run = |cx: &mut Context, done: &mut Allocation, goal: &Arrangement, steps: &[Step]| {
         let a = allocate(
-            &cx.scene,
+            &cx.run.scene,
             &done.reached,
             goal,
             steps,
             &cx.generation,
-            &mut cx.rng,
-            cx.budget,
+            &mut cx.run.rng,
+            &cx.run.budget,
         );
         done.moves.extend(a.moves);
         done.reached = a.reached;
@@ -54,12 +54,12 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
         a.complete
     };
     for comp in strongly_connected_components(&g) {
-        if cx.budget.expired_precise() {
+        if cx.run.budget.expired_precise() {
             done.complete = false;
             return done;
         }
         let mut objects: Vec<usize> = comp.iter().map(|&v| moving[v]).collect();
-        let mut sub = cx.scene.dependency_graph(&done.reached, target, &objects);
+        let mut sub = cx.run.scene.dependency_graph(&done.reached, target, &objects);
         if is_complex(&sub) && same_shape(cx, &objects) {
             let Some((slot_target, steps)) = reduce(cx, &done.reached, target, &objects) else {
                 // Out of time: stop here, like an allocation cut short.
@@ -70,11 +70,12 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
                 return done;
             }
             objects.retain(|&o| {
-                !cx.scene
+                !cx.run
+                    .scene
                     .instance
                     .same_pose(o, &done.reached.pose(o), &target.pose(o))
             });
-            sub = cx.scene.dependency_graph(&done.reached, target, &objects);
+            sub = cx.run.scene.dependency_graph(&done.reached, target, &objects);
         }
         let steps = cx.primitive_steps(&sub, &objects);
         if !run(cx, &mut done, target, &steps) {
@@ -87,7 +88,7 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
 /// Goal slots are interchangeable only among objects of one shape; mixed components are
 /// planned labeled only.
 fn same_shape(cx: &Context, objects: &[usize]) -> bool {
-    let objs = cx.scene.instance.objects();
+    let objs = cx.run.scene.instance.objects();
     objects.iter().all(|&o| objs[o].shape == objs[objects[0]].shape)
 }
 
@@ -311,16 +312,16 @@ fn reduce(
     target: &Arrangement,
     objects: &[usize],
 ) -> Option<(Arrangement, Vec<Step>)> {
-    let pairs = cx.scene.blocking_pairs(state, target, objects);
+    let pairs = cx.run.scene.blocking_pairs(state, target, objects);
     let mut blockers = vec![Vec::new(); objects.len()];
     for (g, o) in pairs {
         blockers[g].push(o);
     }
     let problem = Unlabeled {
         blockers,
-        budget: cx.budget,
+        budget: &cx.run.budget,
     };
-    let order = problem.search(&mut cx.rng)?;
+    let order = problem.search(&mut cx.run.rng)?;
 
     let n = objects.len();
     let mut vacated = vec![false; n];

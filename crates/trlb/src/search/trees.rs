@@ -2,24 +2,15 @@
 //! (partial) plans of local-planner calls. A failed allocation still makes progress: the
 //! arrangement it reached becomes a node to resume from.
 
-use super::{Context, Status, Tree};
+use super::Context;
 use crate::buffers::Move;
 use crate::model::Arrangement;
+use crate::run::{Status, Tree};
 
-/// Why a tree search must stop now, if it must.
-fn limit(cx: &Context, nodes: usize) -> Option<Status> {
-    if cx.budget.expired_precise() {
-        Some(Status::TimeLimit)
-    } else if cx.budget.expansions_exhausted(cx.expansions)
-        || cx.expansions >= cx.config.max_expansions
-        || cx.expansions >= cx.expansion_cap
-    {
-        Some(Status::ExpansionLimit)
-    } else if nodes >= cx.config.node_cap(cx.scene.instance.len()) {
-        Some(Status::NodeLimit)
-    } else {
-        None
-    }
+/// Why a tree search holding `nodes` nodes must stop now, if it must.
+fn limit(cx: &mut Context, nodes: usize) -> Option<Status> {
+    cx.run.work.nodes = nodes;
+    cx.run.limit()
 }
 
 /// ST: expand a uniformly random node toward the goal until an expansion reaches it.
@@ -30,16 +21,15 @@ pub(super) fn forward(
 ) -> Result<Vec<Move>, Status> {
     let mut tree = Tree::new(start.clone());
     loop {
-        cx.tree_nodes = tree.nodes.len();
         if let Some(s) = limit(cx, tree.nodes.len()) {
             return Err(s);
         }
-        let x = cx.pick(tree.nodes.len());
+        let x = cx.run.pick(tree.nodes.len());
         let from = tree.nodes[x].clone();
         let a = cx.local_plan(&from, goal);
         let (node, _) = tree.add(a.reached, x, a.moves);
         if a.complete {
-            cx.tree_nodes = tree.nodes.len();
+            cx.run.work.nodes = tree.nodes.len();
             return Ok(tree.path_from_root(node));
         }
     }
@@ -58,12 +48,11 @@ pub(super) fn bidirectional(
     let mut trees = [Tree::new(start.clone()), Tree::new(goal.clone())];
     let mut side = 0usize;
     loop {
-        cx.tree_nodes = trees[0].nodes.len() + trees[1].nodes.len();
-        if let Some(s) = limit(cx, cx.tree_nodes) {
+        if let Some(s) = limit(cx, trees[0].nodes.len() + trees[1].nodes.len()) {
             return Err(s);
         }
         let (this, other) = (side, 1 - side);
-        let x = cx.pick(trees[this].nodes.len());
+        let x = cx.run.pick(trees[this].nodes.len());
         let from = trees[this].nodes[x].clone();
         let root = trees[other].nodes[0].clone();
         let a = cx.local_plan(&from, &root);

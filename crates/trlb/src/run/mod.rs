@@ -1,0 +1,109 @@
+//! What every planning run shares, TRLB's searches and the baselines alike: the run's
+//! [`Run`] state (scene, budget, random numbers, work done), the [`Status`] it ends with, and
+//! search trees of arrangements ([`Tree`]).
+//!
+//! `search` (the paper's planners) and `baselines` sit side by side over this module; `solve`
+//! sits over all three.
+
+mod tree;
+
+pub(crate) use tree::Tree;
+
+use rand::RngExt;
+
+use crate::budget::{Budget, Limit, Work};
+use crate::rng::Rng;
+use crate::scene::Scene;
+
+/// Why a planning run ended without a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// A plan was found (and validated).
+    Solved,
+    /// The time limit was reached.
+    TimeLimit,
+    /// The expansion cap was reached.
+    ExpansionLimit,
+    /// The search reached its node cap (memory bound).
+    NodeLimit,
+    /// The one-shot planner used all its attempts, MCTS its iterations, or MCTS found every
+    /// action impossible.
+    AttemptsExhausted,
+}
+
+impl Status {
+    /// Every status, in documentation order.
+    pub const ALL: [Status; 5] = [
+        Status::Solved,
+        Status::TimeLimit,
+        Status::ExpansionLimit,
+        Status::NodeLimit,
+        Status::AttemptsExhausted,
+    ];
+
+    /// Short machine-readable name (`solved`, `time_limit`, ...).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Solved => "solved",
+            Status::TimeLimit => "time_limit",
+            Status::ExpansionLimit => "expansion_limit",
+            Status::NodeLimit => "node_limit",
+            Status::AttemptsExhausted => "attempts_exhausted",
+        }
+    }
+
+    /// A sentence for users.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Status::Solved => "a plan was found",
+            Status::TimeLimit => "no plan found within the time limit",
+            Status::ExpansionLimit => "no plan found within the expansion limit",
+            Status::NodeLimit => "no plan found before the search trees reached their node limit",
+            Status::AttemptsExhausted => "no plan found in the allowed attempts (one-shot, MCTS iterations)",
+        }
+    }
+}
+
+impl From<Limit> for Status {
+    fn from(l: Limit) -> Status {
+        match l {
+            Limit::Time => Status::TimeLimit,
+            Limit::Expansions => Status::ExpansionLimit,
+            Limit::Nodes => Status::NodeLimit,
+            Limit::Iterations => Status::AttemptsExhausted,
+        }
+    }
+}
+
+/// The state of one planning run that every search shares.
+pub(crate) struct Run<'a> {
+    pub scene: Scene<'a>,
+    /// The limits in force (a phase of the run may narrow them).
+    pub budget: Budget,
+    pub rng: Rng,
+    /// Work done so far, as the budget counts it.
+    pub work: Work,
+}
+
+impl<'a> Run<'a> {
+    pub(crate) fn new(scene: Scene<'a>, budget: Budget, rng: Rng) -> Self {
+        Run {
+            scene,
+            budget,
+            rng,
+            work: Work::default(),
+        }
+    }
+
+    /// The one limit check of every search: `Some(status)` when the run must stop now.
+    pub(crate) fn limit(&self) -> Option<Status> {
+        self.budget
+            .check(&self.work, self.scene.instance.len())
+            .map(Status::from)
+    }
+
+    /// A uniformly random index below `n`.
+    pub(crate) fn pick(&mut self, n: usize) -> usize {
+        self.rng.random_range(0..n)
+    }
+}

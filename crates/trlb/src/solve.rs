@@ -1,0 +1,201 @@
+//! The entry point: one planning run from an instance, a configuration, a seed and a budget
+//! to a validated plan or a status. It picks the planner (a TRLB search or a baseline), runs
+//! the `+fallback` phase when asked, cleans the plan up and has the independent validator
+//! check it.
+
+use crate::baselines;
+use crate::budget::Budget;
+use crate::buffers::Move;
+use crate::config::{Baseline, FALLBACK_AFTER_EXPANSIONS, PlannerConfig};
+use crate::graph;
+use crate::model::{Arrangement, Instance, Side};
+use crate::plan::{Action, ActionKind, Plan, Stats};
+use crate::rng::rng_from_seed;
+use crate::run::{Run, Status};
+use crate::scene::Scene;
+use crate::search;
+use crate::validate::{Violation, validate_within};
+
+/// What a planning run produced: a validated plan, or a status saying why there is none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Solved, or why not.
+    pub status: Status,
+    /// The plan when solved (always validated).
+    pub plan: Option<Plan>,
+    /// Statistics of the run (also inside `plan`).
+    pub stats: Stats,
+}
+
+/// A failure that is a bug in trlb, never a property of the input: the planner produced a
+/// plan that the independent validator rejects. It is reported, never returned as a plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("internal error: planner {planner} produced an invalid plan (seed {seed}): {violation}")]
+pub struct SolveError {
+    /// Planner name.
+    pub planner: String,
+    /// Seed.
+    pub seed: u64,
+    /// What the validator found.
+    pub violation: Violation,
+}
+
+/// The share of the time left that the exact lower bound may take; without a deadline it is
+/// bounded by its own effort cap only, so it does not depend on the machine's speed.
+const LOWER_BOUND_SHARE: f64 = 0.125;
+
+/// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
+/// `budget` (every limit of the run: time, expansions, nodes, iterations). Every returned
+/// plan has passed [`crate::validate`].
+///
+/// ```
+/// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace, Budget, PlannerConfig, solve};
+/// // Two discs swapping places in a roomy workspace: one of them must use a buffer.
+/// let disc = |id, sx: f64, gx: f64| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
+///     start: Pose::new(sx, 5.0, 0.0), goal: Pose::new(gx, 5.0, 0.0) };
+/// let ws = Workspace { width: 10.0, height: 10.0 };
+/// let inst = Instance::new(None, ws, vec![disc(0, 3.0, 6.0), disc(1, 6.0, 3.0)]).unwrap();
+/// let config: PlannerConfig = "RBM-SP-BST".parse().unwrap();
+/// let out = solve(&inst, &config, 7, &Budget::unlimited()).unwrap();
+/// let plan = out.plan.unwrap();
+/// assert_eq!(plan.actions.len(), 3);
+/// assert_eq!(plan.stats.buffers, 1);
+/// ```
+pub fn solve(
+    instance: &Instance,
+    config: &PlannerConfig,
+    seed: u64,
+    budget: &Budget,
+) -> Result<Outcome, SolveError> {
+    let mut stats = Stats {
+        planner: config.name(),
+        seed,
+        time_s: 0.0,
+        actions: 0,
+        buffers: 0,
+        collision_checks: 0,
+        lower_bound: 0,
+        lower_bound_exact: false,
+        running_buffer: 0,
+        tree_nodes: 0,
+        expansions: 0,
+        peak_rss_bytes: None,
+    };
+    let ended = |mut stats: Stats, status| {
+        stats.time_s = budget.elapsed().as_secs_f64();
+        stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
+        Ok(Outcome {
+            status,
+            plan: None,
+            stats,
+        })
+    };
+    // The set-up below costs O(n log n) on large instances: not begun once time is up.
+    if budget.expired_precise() {
+        return ended(stats, Status::TimeLimit);
+    }
+    let scene = Scene::new(instance);
+    let start = instance.arrangement(Side::Start);
+    let goal = instance.arrangement(Side::Goal);
+    let moving = scene.moving(&start, &goal);
+    stats.lower_bound = moving.len();
+    let g = scene.dependency_graph(&start, &goal, &moving);
+    if budget.expired_precise() {
+        stats.collision_checks = scene.collision_checks();
+        return ended(stats, Status::TimeLimit);
+    }
+    let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
+    stats.lower_bound = lower.value;
+    stats.lower_bound_exact = lower.exact;
+
+    let mut run = Run::new(scene, budget.clone(), rng_from_seed(seed));
+    let result = plan(&mut run, config, budget, &start, &goal);
+    stats.collision_checks = run.scene.collision_checks();
+    stats.tree_nodes = run.work.nodes;
+    stats.expansions = run.work.expansions;
+    let moves = match result {
+        Ok(moves) => moves,
+        Err(status) => return ended(stats, status),
+    };
+    let actions = to_actions(
+        instance,
+        search::cleanup::clean_up(moves, |o, a, b| instance.same_pose(o, a, b)),
+    );
+    // The check is part of the run: a plan it cannot finish checking in time is not returned.
+    let Ok(checked) = validate_within(instance, &actions, budget) else {
+        return ended(stats, Status::TimeLimit);
+    };
+    let summary = checked.map_err(|violation| SolveError {
+        planner: config.name(),
+        seed,
+        violation,
+    })?;
+    stats.actions = summary.actions;
+    stats.buffers = summary.buffers;
+    stats.running_buffer = summary.running_buffer;
+    stats.time_s = budget.elapsed().as_secs_f64();
+    stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
+    Ok(Outcome {
+        status: Status::Solved,
+        plan: Some(Plan {
+            actions,
+            stats: stats.clone(),
+        }),
+        stats,
+    })
+}
+
+/// The planner proper; with `+fallback` on a small instance, its first phase gets
+/// [`FALLBACK_AFTER_EXPANSIONS`] expansions of the run's, and the fallback search the rest.
+fn plan(
+    run: &mut Run,
+    config: &PlannerConfig,
+    budget: &Budget,
+    start: &Arrangement,
+    goal: &Arrangement,
+) -> Result<Vec<Move>, Status> {
+    let fallback = config.fallback && start.len() <= search::FALLBACK_MAX_OBJECTS;
+    if fallback {
+        run.budget = budget.clone().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
+    }
+    let first = match config.baseline {
+        Some(Baseline::FmrsBirrt) => baselines::fmrs_birrt(run, start, goal),
+        Some(Baseline::Mcts) => baselines::mcts(run, config.mcts_exploration, start, goal),
+        None => search::plan(run, config, start, goal),
+    };
+    if !fallback {
+        return first;
+    }
+    // The phase ended on its own cap (or gave up), not the run's: the fallback goes on with
+    // the run's budget, counting on from the phase's expansions; the trees are gone.
+    run.budget = budget.clone();
+    let nodes = std::mem::take(&mut run.work.nodes);
+    match first {
+        Err(s) if s != Status::TimeLimit && run.limit().is_none() => search::fallback(run, start, goal),
+        other => {
+            run.work.nodes = nodes;
+            other
+        }
+    }
+}
+
+/// Moves -> actions, the kind decided by whether the pose is the object's goal.
+fn to_actions(instance: &Instance, moves: Vec<Move>) -> Vec<Action> {
+    moves
+        .into_iter()
+        .map(|m| {
+            let goal = instance.objects()[m.object].goal;
+            let at_goal = instance.same_pose(m.object, &m.to, &goal);
+            Action {
+                object: m.object,
+                // Snap to the exact goal so that files carry the goal pose bit for bit.
+                to: if at_goal { goal } else { m.to },
+                kind: if at_goal {
+                    ActionKind::Goal
+                } else {
+                    ActionKind::Buffer
+                },
+            }
+        })
+        .collect()
+}
