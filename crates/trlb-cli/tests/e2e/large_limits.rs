@@ -18,15 +18,16 @@ fn scratch(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("trlb-large-limits-{}-{name}", std::process::id()))
 }
 
-/// (instance, file) for 2000 dense discs and a 20,000-disc lattice.
-fn large() -> Vec<(trlb::Instance, PathBuf)> {
+/// (instance, file) for 2000 dense discs and a 20,000-disc lattice; the files are the
+/// calling test's own (tests run in parallel and remove them).
+fn large(test: &str) -> Vec<(trlb::Instance, PathBuf)> {
     ["discs:n=2000:density=0.5", "lattice:n=20000:density=0.5"]
         .iter()
         .enumerate()
         .map(|(k, spec)| {
             let spec: GeneratorSpec = spec.parse().unwrap();
             let inst = generate(&spec.with_seed(2)).unwrap();
-            let path = scratch(&format!("{k}.json"));
+            let path = scratch(&format!("{test}-{k}.json"));
             std::fs::write(&path, trlb_io::instance_to_json(&inst)).unwrap();
             (inst, path)
         })
@@ -37,7 +38,7 @@ fn large() -> Vec<(trlb::Instance, PathBuf)> {
 fn solve_on_large_instances_keeps_the_time_limit_end_to_end() {
     let limit = 0.3;
     let out_file = scratch("plan.json");
-    for (inst, path) in large() {
+    for (inst, path) in large("end-to-end") {
         for planner in [
             trlb::config::DEFAULT_PLANNER,
             "RBM-SP-ST",
@@ -98,7 +99,7 @@ fn solve_on_large_instances_keeps_the_time_limit_end_to_end() {
 
 #[test]
 fn a_limit_shorter_than_reading_ends_with_a_reason_not_a_late_plan() {
-    let (_, path) = large().pop().unwrap();
+    let (_, path) = large("reading").pop().unwrap();
     let o = trlb(&["solve", path.to_str().unwrap(), "--time-limit", "0.001"]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");

@@ -85,3 +85,52 @@ fn the_cli_keeps_its_time_limit_and_says_why_there_is_no_plan() {
         std::fs::remove_file(&out_file).ok();
     }
 }
+
+/// One budget: an expansion cap holds for every family, the `+fallback` phase of the default
+/// included (it counts on from the tree phase's expansions), and a node cap likewise.
+#[test]
+fn every_planner_family_stops_at_its_expansion_and_node_caps() {
+    for src in sources("every_planner_family_stops_at_its_expansion_and_node_caps") {
+        // Hard for every family within these caps (see memory.rs for the corpus's pair).
+        let (a, b) = if src.name == "corpus" { (1, 0) } else { (0, 1) };
+        let inst = src.pair("disks", 0.5, 5, a, b);
+        for planner in PLANNER_FAMILIES {
+            let config: trlb::PlannerConfig = planner.parse().unwrap();
+            let out = solve(&inst, &config, 0, &Budget::unlimited().with_max_expansions(25)).unwrap();
+            // MCTS may find every action impossible first (its own end, not a limit).
+            let ended = [Status::Solved, Status::ExpansionLimit, Status::AttemptsExhausted];
+            assert!(ended.contains(&out.status), "{planner}: {:?}", out.stats);
+            assert!(out.stats.expansions <= 25, "{planner}: {:?}", out.stats);
+            let out = solve(&inst, &config, 0, &Budget::unlimited().with_max_nodes(30)).unwrap();
+            // One-shot planners hold one node: they end on their attempts instead.
+            let ended = [Status::Solved, Status::NodeLimit, Status::AttemptsExhausted];
+            assert!(ended.contains(&out.status), "{planner}: {:?}", out.stats);
+            assert!(out.stats.tree_nodes <= 30, "{planner}: {:?}", out.stats);
+        }
+    }
+}
+
+/// Without a deadline the lower bound is bounded by its own effort cap only: the same on
+/// every machine, and the same as inspect's.
+#[test]
+fn the_lower_bound_of_an_unlimited_run_does_not_depend_on_the_clock() {
+    for (inst, what) in crate::common::pairs(
+        "lower_bound_does_not_depend_on_the_clock",
+        "disks",
+        0.5,
+        100,
+        0,
+        1,
+    ) {
+        let config: trlb::PlannerConfig = "RBM-SP-BST-PP".parse().unwrap();
+        let a = solve(&inst, &config, 0, &Budget::unlimited().with_max_expansions(1)).unwrap();
+        let b = solve(&inst, &config, 0, &Budget::unlimited().with_max_expansions(1)).unwrap();
+        assert_eq!(
+            (a.stats.lower_bound, a.stats.lower_bound_exact),
+            (b.stats.lower_bound, b.stats.lower_bound_exact),
+            "{what}"
+        );
+        let facts = trlb::inspect(&inst, &Budget::unlimited());
+        assert_eq!(a.stats.lower_bound, facts.lower_bound.value, "{what}");
+    }
+}
