@@ -2,7 +2,8 @@
 # Reproduces the experiments of the paper's section V with `trlb bench`.
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
-#                                            dense-small large lattice cuboids (default: all)
+#                                            dense-small extensions large lattice cuboids
+#                                            (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -48,7 +49,9 @@ run() {
     buffers) bench buffers RBM-SP-OS,RBM-OPT-OS $(small) ;;
     highlevel) bench highlevel RBM-SP-OS,RBM-SP-ST,RBM-SP-BST,RBM-SP-OS-PP $(small) ;;
     pp60) bench pp60 RBM-SP-BST,RBM-SP-BST-PP $(cells disks 0.5 10 20 40 60) ;;
-    dense-small) bench dense-small RBM-SP-ST,RBM-SP-BST,RBM-SP-BST-FB $(cells disks 0.5 5 6 7 8) ;;
+    dense-small) bench dense-small RBM-SP-ST,RBM-SP-BST,RBM-SP-BST+near+repair+fallback $(cells disks 0.5 5 6 7 8) ;;
+    extensions) bench extensions RBM-SP-BST,RBM-SP-BST+near,RBM-SP-BST+near+repair,RBM-SP-BST+near+repair+fallback,RBM-OPT-OS,RBM-OPT-OS+presample \
+      $(cells disks 0.5 5 10 20 40 60 100) ;;
     large) bench large RBM-SP-BST $(cells disks 0.3 20 40 60 80 100 150 200) ;;
     lattice) INSTANCES=5 bench lattice RBM-SP-ST,RBM-SP-BST "lattice:n=3,6,9,12,15,20,25,30,35" ;;
     cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
@@ -58,7 +61,7 @@ run() {
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small large lattice cuboids
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

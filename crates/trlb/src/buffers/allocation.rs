@@ -173,8 +173,7 @@ fn allocate_subproblem(
             failed_at = Some(t);
             break;
         }
-        let mut fresh = Vec::new();
-        match step {
+        let fresh = match step {
             Step::ToBuffer(o) => {
                 live.push(LiveBuffer {
                     object: o,
@@ -183,15 +182,10 @@ fn allocate_subproblem(
                     hints: [origin.pose(o), target.pose(o)],
                     prefer_avoid: Rc::clone(&prefer_avoid),
                 });
+                Vec::new()
             }
-            Step::BufferToGoal(o) | Step::StartToGoal(o) => {
-                let f = scene.footprint(o, target.pose(o));
-                for b in live.iter_mut().filter(|b| b.object != o) {
-                    b.avoid.push(f.clone());
-                    fresh.push(b.object);
-                }
-            }
-        }
+            Step::BufferToGoal(o) | Step::StartToGoal(o) => goal_filled(scene, &mut live, o, target),
+        };
         // Only the buffers that got a new constraint (or no pose yet) can have become invalid.
         let still_valid = live.iter().all(|b| match b.pose {
             None => false,
@@ -232,26 +226,67 @@ fn allocate_subproblem(
             }
         }
         events.push(Event::Step(step));
-        match step {
-            Step::ToBuffer(o) => standing[o] = None,
-            Step::BufferToGoal(o) => {
-                let k = live
-                    .iter()
-                    .position(|b| b.object == o)
-                    .expect("buffered object is live");
-                let b = live.remove(k);
-                let p = b.pose.expect("live buffers have poses after generation");
-                let f = scene.footprint(o, p);
-                for other in &mut live {
-                    other.avoid.push(f.clone());
-                }
-                frozen[o].push(p);
-                standing[o] = Some(target.pose(o));
-            }
-            Step::StartToGoal(o) => standing[o] = Some(target.pose(o)),
-        }
+        advance(scene, step, &mut standing, &mut live, &mut frozen, target);
     }
     let done = failed_at.unwrap_or(sub.len());
+    let executed = execute(&events, &frozen, &live, state, target, moves);
+    debug_assert_eq!(executed, done);
+    (done, failed_at.is_none())
+}
+
+/// A goal is filled by `o`: every other live buffer must avoid it from now on. Returns the
+/// buffers that got the new constraint.
+fn goal_filled(scene: &Scene, live: &mut [LiveBuffer], o: usize, target: &Arrangement) -> Vec<usize> {
+    let f = scene.footprint(o, target.pose(o));
+    let mut fresh = Vec::new();
+    for b in live.iter_mut().filter(|b| b.object != o) {
+        b.avoid.push(f.clone());
+        fresh.push(b.object);
+    }
+    fresh
+}
+
+/// The walk's state after `step`: who stands where, which buffers are live, which are retired
+/// (the buffer an object leaves for good becomes an obstacle for the other live buffers).
+fn advance(
+    scene: &Scene,
+    step: Step,
+    standing: &mut [Option<Pose>],
+    live: &mut Vec<LiveBuffer>,
+    frozen: &mut [Vec<Pose>],
+    target: &Arrangement,
+) {
+    match step {
+        Step::ToBuffer(o) => standing[o] = None,
+        Step::BufferToGoal(o) => {
+            let k = live
+                .iter()
+                .position(|b| b.object == o)
+                .expect("buffered object is live");
+            let b = live.remove(k);
+            let p = b.pose.expect("live buffers have poses after generation");
+            let f = scene.footprint(o, p);
+            for other in live.iter_mut() {
+                other.avoid.push(f.clone());
+            }
+            frozen[o].push(p);
+            standing[o] = Some(target.pose(o));
+        }
+        Step::StartToGoal(o) => standing[o] = Some(target.pose(o)),
+    }
+}
+
+/// Replays the walk's events as moves from `state` (updated), with the final buffer poses;
+/// returns the primitive steps executed.
+fn execute(
+    events: &[Event],
+    frozen: &[Vec<Pose>],
+    live: &[LiveBuffer],
+    state: &mut Arrangement,
+    target: &Arrangement,
+    moves: &mut Vec<Move>,
+) -> usize {
+    let n = state.len();
     // The k-th buffer pose of object o: frozen ones first, then its live one.
     let buffer_pose = |o: usize, k: usize| -> Pose {
         frozen[o].get(k).copied().unwrap_or_else(|| {
@@ -263,7 +298,7 @@ fn allocate_subproblem(
     };
     let mut visits = vec![0usize; n];
     let mut executed = 0;
-    for e in &events {
+    for e in events {
         let (o, to) = match *e {
             Event::Step(Step::ToBuffer(o)) => (o, buffer_pose(o, 0)),
             Event::Relocate(o) => {
@@ -282,8 +317,7 @@ fn allocate_subproblem(
         });
         state.0[o] = to;
     }
-    debug_assert_eq!(executed, done);
-    (done, failed_at.is_none())
+    executed
 }
 
 /// Footprints that a buffer created now for object `o` must avoid.

@@ -32,6 +32,104 @@ const MAX_STATES: usize = 1_000_000;
 /// so states live inline in the arena and the index (no allocation per state).
 type State = [u16; MAX_OBJECTS];
 
+/// Candidate poses of every object: index 0 its start, 1 its goal, then a grid over the
+/// workspace (spacing a quarter of its size, coarsened until all objects' grids fit
+/// [`MAX_CANDIDATES`]; the orientations of its start and goal).
+fn candidate_poses(inst: &crate::model::Instance, start: &Arrangement, goal: &Arrangement) -> Vec<Vec<Pose>> {
+    let n = start.len();
+    let ws = inst.workspace();
+    let total_grid_budget = MAX_CANDIDATES.saturating_sub(2 * n) / n.max(1);
+    (0..n)
+        .map(|i| {
+            let g = inst.shape_geometry(i);
+            let mut c = vec![start.pose(i), goal.pose(i)];
+            let thetas: Vec<f64> = if start.pose(i).theta == goal.pose(i).theta {
+                vec![goal.pose(i).theta]
+            } else {
+                vec![start.pose(i).theta, goal.pose(i).theta]
+            };
+            let mut step = 0.25 * g.bounding_radius();
+            loop {
+                let per = ((ws.width / step).ceil() as usize + 1) * ((ws.height / step).ceil() as usize + 1);
+                if per * thetas.len() <= total_grid_budget.max(16) {
+                    break;
+                }
+                step *= 1.25;
+            }
+            for &th in &thetas {
+                let [x0, x1, y0, y1] = g.extents(th);
+                let (lx, hx, ly, hy) = (-x0, ws.width - x1, -y0, ws.height - y1);
+                if lx > hx || ly > hy {
+                    continue;
+                }
+                let nx = ((hx - lx) / step).floor() as usize;
+                let ny = ((hy - ly) / step).floor() as usize;
+                // Centre the grid so that it touches neither wall more than the other.
+                let ox = lx + 0.5 * ((hx - lx) - nx as f64 * step);
+                let oy = ly + 0.5 * ((hy - ly) - ny as f64 * step);
+                for a in 0..=nx {
+                    for b in 0..=ny {
+                        c.push(Pose::new(ox + a as f64 * step, oy + b as f64 * step, th));
+                    }
+                }
+            }
+            c
+        })
+        .collect()
+}
+
+/// All objects' candidates numbered globally, with the conflicts between candidates of
+/// different objects as a bit matrix (tested once, up front).
+struct Candidates {
+    poses: Vec<Vec<Pose>>,
+    /// Global index of each object's first candidate.
+    offset: Vec<usize>,
+    words: usize,
+    conflict: Vec<u64>,
+}
+
+impl Candidates {
+    fn new(scene: &crate::scene::Scene, poses: Vec<Vec<Pose>>) -> Self {
+        let n = poses.len();
+        let offset: Vec<usize> = poses
+            .iter()
+            .scan(0, |acc, c| {
+                let o = *acc;
+                *acc += c.len();
+                Some(o)
+            })
+            .collect();
+        let total: usize = poses.iter().map(Vec::len).sum();
+        let owner: Vec<usize> = (0..n)
+            .flat_map(|i| std::iter::repeat_n(i, poses[i].len()))
+            .collect();
+        let fps: Vec<Footprint> = (0..n)
+            .flat_map(|i| poses[i].iter().map(move |&p| (i, p)))
+            .map(|(i, p)| scene.footprint(i, p))
+            .collect();
+        let words = total.div_ceil(64);
+        let mut conflict = vec![0u64; total * words];
+        let (pairs, tests) = geometry::all_pairs(&fps, scene.tol);
+        scene.count(tests);
+        for (a, b) in pairs {
+            if owner[a] != owner[b] {
+                conflict[a * words + b / 64] |= 1 << (b % 64);
+                conflict[b * words + a / 64] |= 1 << (a % 64);
+            }
+        }
+        Candidates {
+            poses,
+            offset,
+            words,
+            conflict,
+        }
+    }
+
+    fn clash(&self, a: usize, b: usize) -> bool {
+        self.conflict[a * self.words + b / 64] >> (b % 64) & 1 == 1
+    }
+}
+
 /// Runs the search within the run's budget (its expansions count as the run's).
 pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
     let n = start.len();
@@ -39,76 +137,10 @@ pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> R
         return Err(Status::AttemptsExhausted);
     }
     let max_states = MAX_STATES.min(cx.budget.node_cap(n));
-    let scene = &cx.scene;
-    let inst = scene.instance;
-    let ws = inst.workspace();
-    // Candidates: index 0 = start, 1 = goal, then a grid (orientations of start and goal).
-    let mut poses: Vec<Vec<Pose>> = Vec::with_capacity(n);
-    let total_grid_budget = MAX_CANDIDATES.saturating_sub(2 * n) / n.max(1);
-    for i in 0..n {
-        let g = inst.shape_geometry(i);
-        let mut c = vec![start.pose(i), goal.pose(i)];
-        let thetas: Vec<f64> = if start.pose(i).theta == goal.pose(i).theta {
-            vec![goal.pose(i).theta]
-        } else {
-            vec![start.pose(i).theta, goal.pose(i).theta]
-        };
-        // Spacing: a quarter of the object's size, coarsened until the grid fits the budget.
-        let mut step = 0.25 * g.bounding_radius();
-        loop {
-            let per = ((ws.width / step).ceil() as usize + 1) * ((ws.height / step).ceil() as usize + 1);
-            if per * thetas.len() <= total_grid_budget.max(16) {
-                break;
-            }
-            step *= 1.25;
-        }
-        for &th in &thetas {
-            let [x0, x1, y0, y1] = g.extents(th);
-            let (lx, hx, ly, hy) = (-x0, ws.width - x1, -y0, ws.height - y1);
-            if lx > hx || ly > hy {
-                continue;
-            }
-            let nx = ((hx - lx) / step).floor() as usize;
-            let ny = ((hy - ly) / step).floor() as usize;
-            // Centre the grid so that it touches neither wall more than the other.
-            let ox = lx + 0.5 * ((hx - lx) - nx as f64 * step);
-            let oy = ly + 0.5 * ((hy - ly) - ny as f64 * step);
-            for a in 0..=nx {
-                for b in 0..=ny {
-                    c.push(Pose::new(ox + a as f64 * step, oy + b as f64 * step, th));
-                }
-            }
-        }
-        poses.push(c);
-    }
-    let offset: Vec<usize> = poses
-        .iter()
-        .scan(0, |acc, c| {
-            let o = *acc;
-            *acc += c.len();
-            Some(o)
-        })
-        .collect();
-    let total: usize = poses.iter().map(Vec::len).sum();
-    let owner: Vec<usize> = (0..n)
-        .flat_map(|i| std::iter::repeat_n(i, poses[i].len()))
-        .collect();
-    let fps: Vec<Footprint> = (0..n)
-        .flat_map(|i| poses[i].iter().map(move |&p| (i, p)))
-        .map(|(i, p)| scene.footprint(i, p))
-        .collect();
-    // Conflict bit matrix between candidates of different objects.
-    let words = total.div_ceil(64);
-    let mut conflict = vec![0u64; total * words];
-    let (pairs, tests) = geometry::all_pairs(&fps, scene.tol);
-    scene.count(tests);
-    for (a, b) in pairs {
-        if owner[a] != owner[b] {
-            conflict[a * words + b / 64] |= 1 << (b % 64);
-            conflict[b * words + a / 64] |= 1 << (a % 64);
-        }
-    }
-    let clash = |a: usize, b: usize| conflict[a * words + b / 64] >> (b % 64) & 1 == 1;
+    let inst = cx.scene.instance;
+    let cands = Candidates::new(&cx.scene, candidate_poses(inst, start, goal));
+    let (poses, offset) = (&cands.poses, &cands.offset);
+    let clash = |a: usize, b: usize| cands.clash(a, b);
 
     // State: global candidate index per object.
     let mut root: State = [0; MAX_OBJECTS];
@@ -139,7 +171,7 @@ pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> R
         closed[id] = true;
         cx.work.expansions += 1;
         if states[id] == target {
-            return Ok(path(&states, &parent, id, &poses, &offset));
+            return Ok(path(&states, &parent, id, poses, offset));
         }
         let s = states[id];
         for i in 0..n {
