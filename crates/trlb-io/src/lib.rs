@@ -4,7 +4,9 @@
 //! - `trlb-plan/1` plans: [`plan_to_json`], [`plan_from_json`], [`read_plan_file`];
 //! - importers of the published benchmark files: TRLB arrangement pairs
 //!   ([`trlb_pair_from_json`]) and heteTORO instances ([`hetetoro_from_json`]);
-//! - the CLI's `INSTANCE` argument: [`load_instance`].
+//! - the CLI's `INSTANCE` argument: [`load_instance`];
+//! - the statistics of a run in file form (plan files, bench records, the Python dict):
+//!   [`PlanStats`], [`RunStats`].
 //!
 //! Every error is an [`IoError`] whose message names the file (when known), the object(s) and
 //! the reason. Every instance returned has been validated by [`trlb::Instance::new`].
@@ -16,6 +18,7 @@ mod instance;
 mod json;
 mod load;
 mod plan;
+mod stats;
 mod trlb_pairs;
 
 pub use error::IoError;
@@ -23,4 +26,5 @@ pub use hetetoro::hetetoro_from_json;
 pub use instance::{INSTANCE_FORMAT, instance_from_json, instance_to_json};
 pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
 pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
+pub use stats::{PlanStats, RunStats, f64_or_nan};
 pub use trlb_pairs::trlb_pair_from_json;

@@ -8,12 +8,13 @@ use trlb::{Action, ActionKind, Instance, Plan, Pose};
 use crate::IoError;
 use crate::instance::{check_format, pose_array};
 use crate::json::{self, as_object, describe, field};
+use crate::stats::PlanStats;
 
 /// The `format` tag of plan files.
 pub const PLAN_FORMAT: &str = "trlb-plan/1";
 
 /// Writes a plan as `trlb-plan/1`: actions name objects by id, `instance` is written when
-/// `instance_label` is given, `stats` holds the fields of [`trlb::Stats`] (`planner`, `seed`,
+/// `instance_label` is given, `stats` is [`PlanStats`] (`planner`, `seed`,
 /// `time_s`, `actions`, `buffers`, `collision_checks`, `lower_bound`, `lower_bound_exact`,
 /// `running_buffer`, `tree_nodes`, `expansions`). One action a line; deterministic: the same
 /// plan and stats give the same text, and two runs with the same seed give files that differ
@@ -48,26 +49,11 @@ pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) 
         }
         out.push_str("  ],\n");
     }
-    let s = &plan.stats;
-    let fields = [
-        ("planner", json::string(&s.planner)),
-        ("seed", s.seed.to_string()),
-        ("time_s", json::num(s.time_s)),
-        ("actions", s.actions.to_string()),
-        ("buffers", s.buffers.to_string()),
-        ("collision_checks", s.collision_checks.to_string()),
-        ("lower_bound", s.lower_bound.to_string()),
-        ("lower_bound_exact", s.lower_bound_exact.to_string()),
-        ("running_buffer", s.running_buffer.to_string()),
-        ("tree_nodes", s.tree_nodes.to_string()),
-        ("expansions", s.expansions.to_string()),
-    ];
-    out.push_str("  \"stats\": {\n");
-    for (k, (key, val)) in fields.iter().enumerate() {
-        let sep = if k + 1 < fields.len() { "," } else { "" };
-        out.push_str(&format!("    \"{key}\": {val}{sep}\n"));
-    }
-    out.push_str("  }\n}\n");
+    // The stats object as serde_json's pretty printer lays it out, indented one level.
+    let stats = serde_json::to_string_pretty(&PlanStats::from(&plan.stats)).expect("statistics serialise");
+    out.push_str("  \"stats\": ");
+    out.push_str(&stats.replace('\n', "\n  "));
+    out.push_str("\n}\n");
     out
 }
 

@@ -7,6 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trlb::{ActionKind, Outcome, Stats};
+use trlb_io::RunStats;
 
 use crate::instance::PyInstance;
 use crate::render_default;
@@ -21,23 +22,14 @@ pub struct PySolveResult {
     pub outcome: Outcome,
 }
 
-/// The statistics as a dict, with the keys of plan files' `stats` plus `peak_rss_bytes` (the
-/// process's peak resident set size when the run ended, or `None`; not in plan files).
+/// The statistics as a dict: [`trlb_io::RunStats`], the keys of plan files' `stats` plus
+/// `peak_rss_bytes` (the process's peak resident set size when the run ended, or `None`; not
+/// in plan files), in that order. Made by Python's `json.loads` of the serde text, so the
+/// keys and values are those of the files, mapped once.
 pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("planner", &s.planner)?;
-    d.set_item("seed", s.seed)?;
-    d.set_item("time_s", s.time_s)?;
-    d.set_item("actions", s.actions)?;
-    d.set_item("buffers", s.buffers)?;
-    d.set_item("collision_checks", s.collision_checks)?;
-    d.set_item("lower_bound", s.lower_bound)?;
-    d.set_item("lower_bound_exact", s.lower_bound_exact)?;
-    d.set_item("running_buffer", s.running_buffer)?;
-    d.set_item("tree_nodes", s.tree_nodes)?;
-    d.set_item("expansions", s.expansions)?;
-    d.set_item("peak_rss_bytes", s.peak_rss_bytes)?;
-    Ok(d)
+    let text = RunStats::from(s).to_json();
+    let value = py.import("json")?.call_method1("loads", (text,))?;
+    Ok(value.cast_into::<PyDict>()?)
 }
 
 impl PySolveResult {

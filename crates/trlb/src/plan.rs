@@ -1,5 +1,6 @@
 //! The result of planning: pick-n-place actions, statistics and a status.
 
+use crate::Status;
 use crate::model::Pose;
 
 /// Whether an action places an object at its goal or somewhere temporary.
@@ -110,9 +111,47 @@ fn parse_vm_hwm(status: &str) -> Option<u64> {
     value.checked_mul(1024)
 }
 
+impl Status {
+    /// Every status, in declaration order (what [`Status::from_str`](std::str::FromStr) accepts).
+    pub const ALL: [Status; 5] = [
+        Status::Solved,
+        Status::TimeLimit,
+        Status::ExpansionLimit,
+        Status::NodeLimit,
+        Status::AttemptsExhausted,
+    ];
+}
+
+/// A name that is not the [`Status::as_str`] of any status.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit or attempts_exhausted)"
+)]
+pub struct UnknownStatus(pub String);
+
+/// Parses the names written by [`Status::as_str`] (files hold statuses by these names).
+impl std::str::FromStr for Status {
+    type Err = UnknownStatus;
+
+    fn from_str(s: &str) -> Result<Status, UnknownStatus> {
+        Status::ALL
+            .into_iter()
+            .find(|x| x.as_str() == s)
+            .ok_or_else(|| UnknownStatus(s.to_string()))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn statuses_parse_back_from_their_names() {
+        for st in Status::ALL {
+            assert_eq!(st.as_str().parse::<Status>(), Ok(st));
+        }
+        assert_eq!("Solved".parse::<Status>(), Err(UnknownStatus("Solved".into())));
+    }
 
     #[test]
     fn vm_hwm_is_parsed_in_bytes() {

@@ -51,8 +51,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use trlb::{Budget, PlannerConfig};
 
 use crate::{Failure, bad_input};
-use record::{LineWriter, Record, read_records, rewrite};
+use record::{LineWriter, Record, RunStatus, read_records, rewrite};
 use sets::{BenchInstance, load_sets};
+use trlb_io::RunStats;
 
 /// Flags of `trlb bench`.
 #[derive(Args)]
@@ -162,31 +163,53 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
 
     if args.sets.is_empty() {
-        // Summary only: the file is read, never written.
-        if args.overwrite {
-            return Err(bad_input(
-                "--overwrite needs sets to run: without sets bench only summarises OUTPUT",
-            ));
-        }
-        let c = read_records(&args.output)?;
-        if c.records.is_empty() {
-            return Err(bad_input(format!(
-                "no sets given and {} holds no runs to summarise",
-                args.output.display()
-            )));
-        }
-        if !c.bad_lines.is_empty() {
-            crate::note!(
-                "trlb: {}: ignoring {} line(s) that are not records (first: line {})",
-                args.output.display(),
-                c.bad_lines.len(),
-                c.bad_lines[0]
-            );
-        }
-        return finish(&args, &c.records, 0, None);
+        return summarise_only(&args);
     }
+    let loaded = load_checked(&args)?;
+    let existing = prepare_output(&args)?;
+    let (started, started_unix) = (Instant::now(), now_unix());
+    let queue = queue_missing(&args, &loaded.instances, &configs, &seeds, &existing);
+    let limit = Duration::from_secs_f64(args.time_limit);
+    let sweep = Sweep {
+        instances: &loaded.instances,
+        configs: &configs,
+        queue: &queue,
+        jobs,
+        limit,
+    };
+    let mut all = existing;
+    let internal_errors = sweep.run(&args, &mut all)?;
+    finish(&args, &all, internal_errors, Some((started, started_unix)))
+}
 
-    // Everything that can be refused is checked before OUTPUT is touched.
+/// `trlb bench` without sets: the summary of OUTPUT, which is read, never written.
+fn summarise_only(args: &BenchArgs) -> Result<(), Failure> {
+    if args.overwrite {
+        return Err(bad_input(
+            "--overwrite needs sets to run: without sets bench only summarises OUTPUT",
+        ));
+    }
+    let c = read_records(&args.output)?;
+    if c.records.is_empty() {
+        return Err(bad_input(format!(
+            "no sets given and {} holds no runs to summarise",
+            args.output.display()
+        )));
+    }
+    if !c.bad_lines.is_empty() {
+        crate::note!(
+            "trlb: {}: ignoring {} line(s) that are not records (first: line {})",
+            args.output.display(),
+            c.bad_lines.len(),
+            c.bad_lines[0]
+        );
+    }
+    finish(args, &c.records, 0, None)
+}
+
+/// Loads the sets and refuses outputs that are also inputs: everything that can be refused
+/// is checked before OUTPUT is touched.
+fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
     let loaded = load_sets(&args.sets, args.instances, args.shapes.as_deref())?;
     for (file, reason) in &loaded.skipped {
         crate::note!("trlb: skipped {file}: {reason}");
@@ -203,6 +226,12 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     if loaded.instances.is_empty() {
         return Err(bad_input("the sets hold no usable instance"));
     }
+    Ok(loaded)
+}
+
+/// Reads OUTPUT, refuses it unless it may be continued or replaced, and cleans it (torn last
+/// line, repeated keys) before anything is appended; returns the runs kept.
+fn prepare_output(args: &BenchArgs) -> Result<Vec<Record>, Failure> {
     let contents = read_records(&args.output)?;
     let mut existing = contents.records.clone();
     if !args.overwrite {
@@ -241,25 +270,38 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         }
         rewrite(&args.output, &existing)?;
     }
+    Ok(existing)
+}
 
-    let (started, started_unix) = (Instant::now(), now_unix());
-    let mut all = existing.clone();
-    let mut internal_errors = 0usize;
+/// The runs (instance x planner x seed) not in `existing`, each once.
+fn queue_missing(
+    args: &BenchArgs,
+    instances: &[BenchInstance],
+    configs: &[PlannerConfig],
+    seeds: &[u64],
+    existing: &[Record],
+) -> Vec<Job> {
     // Runs are keyed by the instance's content hash; lines written before hashes were
     // recorded are matched by the instance's label, as they were keyed then.
     let done: HashSet<(String, String, u64)> = existing.iter().map(Record::key).collect();
     let done_by_label: HashSet<(String, String, u64)> = existing
         .iter()
         .filter(|r| r.instance_hash.is_none())
-        .map(|r| (r.instance.clone(), r.planner.clone(), r.seed))
+        .map(|r| {
+            (
+                r.instance.clone(),
+                r.stats.plan.planner.clone(),
+                r.stats.plan.seed,
+            )
+        })
         .collect();
     let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
     let mut queue = Vec::new();
     let mut seen = HashSet::new();
     let (mut already, mut repeated) = (0usize, 0usize);
-    for (i, inst) in loaded.instances.iter().enumerate() {
+    for (i, inst) in instances.iter().enumerate() {
         for (p, name) in names.iter().enumerate() {
-            for &seed in &seeds {
+            for &seed in seeds {
                 let key = (inst.hash.clone(), name.clone(), seed);
                 let label_key = (inst.label.clone(), name.clone(), seed);
                 if !seen.insert(key.clone()) {
@@ -288,57 +330,79 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
             "trlb: {repeated} runs repeat an instance given more than once (same content): done once"
         );
     }
-    let mut output = LineWriter::append(&args.output)?;
-    let bar = progress(queue.len() as u64, args.quiet);
-    let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<Record>();
-    let limit = Duration::from_secs_f64(args.time_limit);
-    let mut io_error = None;
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.min(queue.len()) {
-            let tx = tx.clone();
-            let (queue, next, loaded, configs) = (&queue, &next, &loaded.instances, &configs);
-            scope.spawn(move || {
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = queue.get(k) else { break };
-                    let r = run_one(&loaded[job.instance], &configs[job.planner], job.seed, limit);
-                    if tx.send(r).is_err() {
-                        break;
+    queue
+}
+
+/// The runs to do and how: `jobs` worker threads, each run bounded by `limit`.
+struct Sweep<'a> {
+    instances: &'a [BenchInstance],
+    configs: &'a [PlannerConfig],
+    queue: &'a [Job],
+    jobs: usize,
+    limit: Duration,
+}
+
+impl Sweep<'_> {
+    /// Does the queued runs, appending each record to OUTPUT (and to `all`) as it arrives;
+    /// returns the number of internal errors.
+    fn run(&self, args: &BenchArgs, all: &mut Vec<Record>) -> Result<usize, Failure> {
+        let mut output = LineWriter::append(&args.output)?;
+        let bar = progress(self.queue.len() as u64, args.quiet);
+        let next = AtomicUsize::new(0);
+        let (tx, rx) = mpsc::channel::<Record>();
+        let mut internal_errors = 0usize;
+        let mut io_error = None;
+        std::thread::scope(|scope| {
+            for _ in 0..self.jobs.min(self.queue.len()) {
+                let tx = tx.clone();
+                let next = &next;
+                scope.spawn(move || {
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        let Some(job) = self.queue.get(k) else { break };
+                        let config = &self.configs[job.planner];
+                        let r = run_one(&self.instances[job.instance], config, job.seed, self.limit);
+                        if tx.send(r).is_err() {
+                            break;
+                        }
                     }
-                }
-            });
-        }
-        drop(tx);
-        for r in rx {
-            if r.status == "error" {
-                internal_errors += 1;
-                bar.suspend(|| {
-                    crate::note!(
-                        "trlb: internal error on {}: {}",
-                        r.instance,
-                        r.error.as_deref().unwrap_or("")
-                    )
                 });
             }
-            // Only this thread writes, one line at a time; after a failed write nothing
-            // more is written (a torn line stays last, for the next resume to drop).
-            if io_error.is_none()
-                && let Err(e) = output.write(&r)
-            {
-                io_error = Some(e);
+            drop(tx);
+            for r in rx {
+                if r.status == RunStatus::Error {
+                    internal_errors += 1;
+                    bar.suspend(|| {
+                        crate::note!(
+                            "trlb: internal error on {}: {}",
+                            r.instance,
+                            r.error.as_deref().unwrap_or("")
+                        )
+                    });
+                }
+                // Only this thread writes, one line at a time; after a failed write nothing
+                // more is written (a torn line stays last, for the next resume to drop).
+                if io_error.is_none()
+                    && let Err(e) = output.write(&r)
+                {
+                    io_error = Some(e);
+                }
+                let status = r.status.as_str();
+                bar.set_message(format!(
+                    "{} {status} {}",
+                    r.stats.plan.planner,
+                    short(&r.instance)
+                ));
+                bar.inc(1);
+                all.push(r);
             }
-            bar.set_message(format!("{} {} {}", r.planner, r.status, short(&r.instance)));
-            bar.inc(1);
-            all.push(r);
+        });
+        bar.finish_and_clear();
+        if let Some(e) = io_error.or_else(|| output.sync().err()) {
+            return Err(bad_input(format!("{}: cannot write: {e}", args.output.display())));
         }
-    });
-    bar.finish_and_clear();
-    if let Some(e) = io_error.or_else(|| output.sync().err()) {
-        return Err(bad_input(format!("{}: cannot write: {e}", args.output.display())));
+        Ok(internal_errors)
     }
-    drop(output);
-    finish(&args, &all, internal_errors, Some((started, started_unix)))
 }
 
 /// The summary table, plots and OMPL logs of `all`, then the exit status.
@@ -404,52 +468,37 @@ fn progress(len: u64, quiet: bool) -> ProgressBar {
 fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Duration) -> Record {
     let budget = Budget::with_time_limit(limit);
     let i = &inst.instance;
-    let mut r = Record {
+    let (status, stats, error) = match trlb::solve(i, config, seed, &budget) {
+        Ok(out) => {
+            let mut stats = RunStats::from(&out.stats);
+            if out.plan.is_none() {
+                stats.plan = stats.plan.without_plan();
+            }
+            (RunStatus::Planned(out.status), stats, None)
+        }
+        Err(e) => {
+            let failed = trlb::Stats {
+                planner: config.name(),
+                seed,
+                time_s: budget.elapsed().as_secs_f64(),
+                peak_rss_bytes: trlb::plan::peak_rss_bytes(),
+                ..trlb::Stats::default()
+            };
+            let mut stats = RunStats::from(&failed);
+            stats.plan = stats.plan.without_plan();
+            (RunStatus::Error, stats, Some(e.to_string()))
+        }
+    };
+    Record {
         instance: inst.label.clone(),
         instance_hash: Some(inst.hash.clone()),
         set: inst.set.clone(),
         n: i.len(),
         density: i.density(),
         class: inst.class.clone(),
-        planner: config.name(),
-        seed,
-        status: String::new(),
-        time_s: 0.0,
+        status,
         time_limit_s: limit.as_secs_f64(),
-        actions: None,
-        lower_bound: 0,
-        lower_bound_exact: false,
-        buffers: None,
-        running_buffer: None,
-        collision_checks: 0,
-        tree_nodes: 0,
-        expansions: 0,
-        peak_rss_bytes: None,
-        error: None,
-    };
-    match trlb::solve(i, config, seed, &budget) {
-        Ok(out) => {
-            let st = &out.stats;
-            r.status = out.status.as_str().to_string();
-            r.time_s = st.time_s;
-            r.lower_bound = st.lower_bound;
-            r.lower_bound_exact = st.lower_bound_exact;
-            r.collision_checks = st.collision_checks;
-            r.tree_nodes = st.tree_nodes;
-            r.expansions = st.expansions;
-            r.peak_rss_bytes = st.peak_rss_bytes;
-            if let Some(plan) = &out.plan {
-                r.actions = Some(plan.stats.actions);
-                r.buffers = Some(plan.stats.buffers);
-                r.running_buffer = Some(plan.stats.running_buffer);
-            }
-        }
-        Err(e) => {
-            r.status = "error".into();
-            r.time_s = budget.elapsed().as_secs_f64();
-            r.peak_rss_bytes = trlb::plan::peak_rss_bytes();
-            r.error = Some(e.to_string());
-        }
+        stats,
+        error,
     }
-    r
 }

@@ -30,7 +30,7 @@ pub fn logs(records: &[Record], started_unix: u64, total_s: f64) -> Vec<(String,
         groups
             .entry((k.class, k.density_pct, k.n))
             .or_default()
-            .entry(r.planner.clone())
+            .entry(r.stats.plan.planner.clone())
             .or_default()
             .push(r);
     }
@@ -74,20 +74,20 @@ pub fn logs(records: &[Record], started_unix: u64, total_s: f64) -> Vec<(String,
                     let _ = writeln!(
                         s,
                         "{}; {}; {}; {}; {}; {}; {}; {}; {}; {}; ",
-                        r.time_s,
+                        r.stats.plan.time_s,
                         // OMPL's memory property is in MB (the process's peak, see Record).
-                        r.peak_rss_bytes.map_or(String::new(), |b| format!(
+                        r.stats.peak_rss_bytes.map_or(String::new(), |b| format!(
                             "{:.1}",
                             b as f64 / f64::from(1u32 << 20)
                         )),
                         u8::from(r.solved()),
-                        opt(r.actions),
+                        opt(r.stats.plan.actions),
                         r.actions_per_object().map_or(String::new(), |v| v.to_string()),
-                        opt(r.buffers),
-                        r.lower_bound,
-                        r.collision_checks,
-                        r.tree_nodes,
-                        r.seed
+                        opt(r.stats.plan.buffers),
+                        r.stats.plan.lower_bound,
+                        r.stats.plan.collision_checks,
+                        r.stats.plan.tree_nodes,
+                        r.stats.plan.seed
                     );
                 }
                 let _ = writeln!(s, ".");

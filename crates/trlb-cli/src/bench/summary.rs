@@ -25,7 +25,7 @@ impl CellKey {
             class: r.class.clone(),
             density_pct: (r.density * 100.0).round() as u32,
             n: r.n,
-            planner: r.planner.clone(),
+            planner: r.stats.plan.planner.clone(),
         }
     }
 
@@ -97,17 +97,21 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
         .into_iter()
         .map(|(k, rs)| {
             let solved: Vec<&&Record> = rs.iter().filter(|r| r.solved()).collect();
-            let times: Vec<f64> = solved.iter().map(|r| r.time_s).collect();
+            let times: Vec<f64> = solved.iter().map(|r| r.stats.plan.time_s).collect();
             let apo: Vec<f64> = solved.iter().filter_map(|r| r.actions_per_object()).collect();
             let gaps: Vec<f64> = solved
                 .iter()
-                .filter(|r| r.lower_bound > 0)
+                .filter(|r| r.stats.plan.lower_bound > 0)
                 .filter_map(|r| {
-                    r.actions
-                        .map(|a| (a as f64 - r.lower_bound as f64) / r.lower_bound as f64)
+                    r.stats.plan.actions.map(|a| {
+                        (a as f64 - r.stats.plan.lower_bound as f64) / r.stats.plan.lower_bound as f64
+                    })
                 })
                 .collect();
-            let checks: Vec<f64> = solved.iter().map(|r| r.collision_checks as f64).collect();
+            let checks: Vec<f64> = solved
+                .iter()
+                .map(|r| r.stats.plan.collision_checks as f64)
+                .collect();
             let cell = Cell {
                 runs: rs.len(),
                 solved: solved.len(),
@@ -116,7 +120,10 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
                 actions_per_object: mean(&apo),
                 gap: mean(&gaps),
                 collision_checks: mean(&checks),
-                errors: rs.iter().filter(|r| r.status == "error").count(),
+                errors: rs
+                    .iter()
+                    .filter(|r| r.status == super::record::RunStatus::Error)
+                    .count(),
             };
             (k, cell)
         })

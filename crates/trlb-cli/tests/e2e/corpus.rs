@@ -110,7 +110,7 @@ fn scratch(name: &str) -> PathBuf {
 /// `inspect`, `solve` (default planner), `check` and `convert` on one instance argument; the
 /// converted trlb-instance/1 file plans to the same plan.
 fn through_the_binary(arg: &str, extra: &[&str], what: &str) {
-    let mut with = |args: &[&str]| {
+    let with = |args: &[&str]| {
         let mut v = args.to_vec();
         v.extend_from_slice(extra);
         trlb(&v)

@@ -1,0 +1,155 @@
+//! The statistics of a planning run in file form: the one mapping of [`trlb::Stats`] to keys,
+//! used by plan files (`stats`), `trlb bench` records and the Python `SolveResult.stats` dict.
+
+use serde::{Deserialize, Serialize};
+use trlb::Stats;
+
+/// The `stats` object of a `trlb-plan/1` file: every field of [`trlb::Stats`] but the
+/// process's peak memory (see [`crate::plan_to_json`] for why), keys in this order.
+///
+/// `actions`, `buffers` and `running_buffer` describe a plan: plan files always have them;
+/// a `trlb bench` record of a run without a plan has `null`. Reading is lenient like the
+/// bench reader always was: the counters default to 0 when missing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanStats {
+    /// Planner name in the paper's notation.
+    pub planner: String,
+    /// Planner seed.
+    pub seed: u64,
+    /// Wall seconds of planning (`null` when not finite).
+    #[serde(deserialize_with = "f64_or_nan")]
+    pub time_s: f64,
+    /// Actions of the plan.
+    pub actions: Option<usize>,
+    /// Buffer actions of the plan.
+    pub buffers: Option<usize>,
+    /// Narrow-phase collision tests.
+    #[serde(default)]
+    pub collision_checks: u64,
+    /// Lower bound on actions.
+    #[serde(default)]
+    pub lower_bound: usize,
+    /// Whether the lower bound is the exact value of its formula.
+    #[serde(default)]
+    pub lower_bound_exact: bool,
+    /// Running buffer of the plan.
+    pub running_buffer: Option<usize>,
+    /// Search-tree nodes.
+    #[serde(default)]
+    pub tree_nodes: usize,
+    /// Local-planner calls.
+    #[serde(default)]
+    pub expansions: u64,
+}
+
+/// [`PlanStats`] and the process's peak resident set size when the run ended
+/// ([`trlb::Stats::peak_rss_bytes`], `null` where not reported or in bench lines written
+/// before it was recorded): the measurements of `trlb bench` records and the Python stats
+/// dict, keys in this order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunStats {
+    /// The plan file's statistics.
+    #[serde(flatten)]
+    pub plan: PlanStats,
+    /// Peak resident set size of the whole process, bytes.
+    #[serde(default)]
+    pub peak_rss_bytes: Option<u64>,
+}
+
+impl From<&Stats> for PlanStats {
+    fn from(s: &Stats) -> PlanStats {
+        PlanStats {
+            planner: s.planner.clone(),
+            seed: s.seed,
+            time_s: s.time_s,
+            actions: Some(s.actions),
+            buffers: Some(s.buffers),
+            collision_checks: s.collision_checks,
+            lower_bound: s.lower_bound,
+            lower_bound_exact: s.lower_bound_exact,
+            running_buffer: Some(s.running_buffer),
+            tree_nodes: s.tree_nodes,
+            expansions: s.expansions,
+        }
+    }
+}
+
+impl PlanStats {
+    /// These statistics for a run that returned no plan: no `actions`, `buffers` or
+    /// `running_buffer`.
+    pub fn without_plan(self) -> PlanStats {
+        PlanStats {
+            actions: None,
+            buffers: None,
+            running_buffer: None,
+            ..self
+        }
+    }
+}
+
+impl From<&Stats> for RunStats {
+    fn from(s: &Stats) -> RunStats {
+        RunStats {
+            plan: PlanStats::from(s),
+            peak_rss_bytes: s.peak_rss_bytes,
+        }
+    }
+}
+
+impl RunStats {
+    /// The JSON object text, keys in field order (one line).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("statistics serialise")
+    }
+}
+
+/// Reads a number or `null` as an `f64` (`null` is NaN): serde_json writes a non-finite
+/// `f64` as `null`, since JSON has no NaN. For `#[serde(deserialize_with)]`.
+pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stats() -> Stats {
+        Stats {
+            planner: "RBM-SP-BST".into(),
+            seed: 3,
+            time_s: 0.125,
+            actions: 7,
+            buffers: 2,
+            collision_checks: 99,
+            lower_bound: 6,
+            lower_bound_exact: true,
+            running_buffer: 1,
+            tree_nodes: 4,
+            expansions: 5,
+            peak_rss_bytes: Some(1 << 20),
+        }
+    }
+
+    #[test]
+    fn keys_come_in_the_documented_order_and_read_back() {
+        let r = RunStats::from(&stats());
+        assert_eq!(
+            r.to_json(),
+            "{\"planner\":\"RBM-SP-BST\",\"seed\":3,\"time_s\":0.125,\"actions\":7,\"buffers\":2,\
+             \"collision_checks\":99,\"lower_bound\":6,\"lower_bound_exact\":true,\"running_buffer\":1,\
+             \"tree_nodes\":4,\"expansions\":5,\"peak_rss_bytes\":1048576}"
+        );
+        assert_eq!(serde_json::from_str::<RunStats>(&r.to_json()).unwrap(), r);
+    }
+
+    #[test]
+    fn missing_counters_default_and_null_time_is_nan() {
+        let r: RunStats = serde_json::from_str(r#"{"planner":"OS","seed":0,"time_s":null}"#).unwrap();
+        assert!(r.plan.time_s.is_nan());
+        assert_eq!(
+            (r.plan.actions, r.plan.collision_checks, r.peak_rss_bytes),
+            (None, 0, None)
+        );
+        assert!(serde_json::from_str::<RunStats>(r#"{"seed":0,"time_s":1}"#).is_err());
+    }
+}
