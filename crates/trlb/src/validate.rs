@@ -32,12 +32,14 @@ pub enum ViolationReason {
         depth: f64,
     },
     /// `kind` says goal but the pose is not the goal, or the reverse.
-    #[error("kind is {kind} but the pose {is} the object's goal")]
+    #[error(
+        "kind is {} but the pose {} the object's goal",
+        kind.as_str(),
+        if *kind == ActionKind::Goal { "is not" } else { "is" }
+    )]
     WrongKind {
-        /// The kind written in the plan.
-        kind: &'static str,
-        /// "is" or "is not".
-        is: &'static str,
+        /// The kind written in the plan (the pose is the goal exactly when it is `Buffer`).
+        kind: ActionKind,
     },
     /// Objects not at their goal after the last action.
     #[error("after the last action, objects {} are not at their goal", id_list(.0))]
@@ -116,26 +118,8 @@ pub fn validate(instance: &Instance, actions: &[Action]) -> Result<Summary, Viol
             return Err(fail(Some(id), ViolationReason::NonFinite));
         }
         let at_goal = a.to.approx_eq(&objs[i].goal, tol);
-        match (a.kind, at_goal) {
-            (ActionKind::Goal, false) => {
-                return Err(fail(
-                    Some(id),
-                    ViolationReason::WrongKind {
-                        kind: "goal",
-                        is: "is not",
-                    },
-                ));
-            }
-            (ActionKind::Buffer, true) => {
-                return Err(fail(
-                    Some(id),
-                    ViolationReason::WrongKind {
-                        kind: "buffer",
-                        is: "is",
-                    },
-                ));
-            }
-            _ => {}
+        if (a.kind == ActionKind::Goal) != at_goal {
+            return Err(fail(Some(id), ViolationReason::WrongKind { kind: a.kind }));
         }
         let f = instance.footprint(i, a.to);
         let by = geometry::outside_by(&f, &ws);
@@ -281,10 +265,7 @@ mod tests {
             (
                 vec![act(0, 8.5, 2.0, Goal)],
                 Some(0),
-                ViolationReason::WrongKind {
-                    kind: "goal",
-                    is: "is not",
-                },
+                ViolationReason::WrongKind { kind: Goal },
             ),
         ];
         for (plan, action, reason) in cases {

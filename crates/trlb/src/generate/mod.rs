@@ -40,7 +40,7 @@ use rand::seq::SliceRandom;
 pub use shapes::{library_names, library_polygon};
 
 use crate::geometry::ShapeGeometry;
-use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Workspace, display_number};
+use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace, display_number};
 use crate::rng::rng_from_seed;
 use packing::{PackOptions, pack};
 
@@ -343,8 +343,8 @@ pub enum GenerateError {
     PackingFailed {
         /// The spec, in text form.
         spec: String,
-        /// `start` or `goal`.
-        side: &'static str,
+        /// The arrangement that could not be packed.
+        side: Side,
         /// Restarts made.
         attempts: usize,
     },
@@ -401,15 +401,15 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
         }
         let rotate = !matches!(spec.family, Family::Discs | Family::DenseSmall) || spec.sizes == Sizes::Mixed;
         let opts = PackOptions::default();
-        let mut arrangement = |side: &'static str| {
+        let mut arrangement = |side: Side| {
             pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
                 spec: name.clone(),
                 side,
                 attempts: opts.attempts,
             })
         };
-        let start = arrangement("start")?;
-        let goal = arrangement("goal")?;
+        let start = arrangement(Side::Start)?;
+        let goal = arrangement(Side::Goal)?;
         (shapes, start, goal)
     };
     let objects = shapes

@@ -34,7 +34,7 @@
 
 use std::sync::Arc;
 
-use crate::model::{Pose, Shape, Workspace};
+use crate::model::{Pose, Shape, Workspace, display_number};
 
 mod kernels;
 mod shape;
@@ -107,10 +107,91 @@ impl Aabb {
     }
 }
 
-/// Why a shape is unusable.
+/// Why a shape is unusable. Vertex and edge numbers count from 0, as the vertices were given.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct ShapeError(pub String);
+pub enum ShapeError {
+    /// A size (`field`: radius, length, width) is not a positive finite number.
+    #[error("{field} must be positive and finite, got {}", display_number(*value))]
+    NotPositive {
+        /// The size's name.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A size is below [`MIN_SIZE`].
+    #[error("{field} {} is below the smallest supported size {}", display_number(*value), display_number(MIN_SIZE))]
+    BelowMinSize {
+        /// The size's name.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A polygon with fewer than 3 vertices.
+    #[error("polygon needs at least 3 vertices, got {0}")]
+    TooFewVertices(usize),
+    /// A polygon vertex with a non-finite coordinate.
+    #[error("polygon vertex {index} is not finite: [{}, {}]", point[0], point[1])]
+    NonFiniteVertex {
+        /// The vertex.
+        index: usize,
+        /// Its coordinates.
+        point: [f64; 2],
+    },
+    /// Two consecutive vertices are equal (`j == 0`: the first vertex repeated at the end).
+    #[error(
+        "polygon vertices {i} and {j} are equal ([{}, {}]){}",
+        display_number(point[0]),
+        display_number(point[1]),
+        if *j == 0 { " (do not repeat the first vertex at the end)" } else { "" }
+    )]
+    EqualVertices {
+        /// The first vertex.
+        i: usize,
+        /// The next one.
+        j: usize,
+        /// Their coordinates.
+        point: [f64; 2],
+    },
+    /// The polygon's bounding box is smaller than [`MIN_SIZE`] both ways.
+    #[error("polygon extent {} is below the smallest supported size {}", display_number(*.0), display_number(MIN_SIZE))]
+    ExtentBelowMinSize(f64),
+    /// Every vertex is on one line.
+    #[error("polygon has zero area: all vertices are collinear")]
+    Collinear,
+    /// The outline turns back along itself at `vertex` (its neighbours are `before`, `after`).
+    #[error(
+        "polygon folds back on itself at vertex {vertex} (edges {before}-{vertex} and {vertex}-{after} overlap)"
+    )]
+    FoldsBack {
+        /// The vertex where it turns back.
+        vertex: usize,
+        /// The vertex before it.
+        before: usize,
+        /// The vertex after it.
+        after: usize,
+    },
+    /// Two non-adjacent edges share a point (`how`: they cross, touch, ...).
+    #[error("polygon edges {}-{} and {}-{} {how}", edges[0][0], edges[0][1], edges[1][0], edges[1][1])]
+    EdgesMeet {
+        /// The two edges, as vertex pairs.
+        edges: [[usize; 2]; 2],
+        /// How they meet.
+        how: &'static str,
+    },
+    /// The (simple) polygon's area is too small to be trusted.
+    #[error("polygon has (almost) zero area {0}")]
+    TinyArea(f64),
+    /// Triangulation lost area (an internal limit of the partition).
+    #[error("polygon could not be triangulated ({triangles} triangles of total area {sum} for area {area})")]
+    NotTriangulated {
+        /// Triangles found.
+        triangles: usize,
+        /// Their total area.
+        sum: f64,
+        /// The polygon's area.
+        area: f64,
+    },
+}
 
 /// A shape with its precomputed convex parts, area and bounding radius (object frame).
 ///

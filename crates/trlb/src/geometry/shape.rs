@@ -5,7 +5,6 @@ use std::sync::Arc;
 
 use super::vec::{cross, dot, norm, sub};
 use super::{MIN_SIZE, ShapeError};
-use crate::model::display_number;
 use crate::tolerance::{COLLINEAR_SINE, PARTITION_AREA, ZERO_AREA};
 
 /// Precomputed local-frame geometry of a shape.
@@ -30,21 +29,14 @@ pub(crate) enum Local {
 }
 
 /// Validates a size (radius, side, axis).
-pub(crate) fn check_size(name: &str, x: f64) -> Result<f64, ShapeError> {
-    if !(x.is_finite() && x > 0.0) {
-        return Err(ShapeError(format!(
-            "{name} must be positive and finite, got {}",
-            display_number(x)
-        )));
+pub(crate) fn check_size(field: &'static str, value: f64) -> Result<f64, ShapeError> {
+    if !(value.is_finite() && value > 0.0) {
+        return Err(ShapeError::NotPositive { field, value });
     }
-    if x < MIN_SIZE {
-        return Err(ShapeError(format!(
-            "{name} {} is below the smallest supported size {}",
-            display_number(x),
-            display_number(MIN_SIZE)
-        )));
+    if value < MIN_SIZE {
+        return Err(ShapeError::BelowMinSize { field, value });
     }
-    Ok(x)
+    Ok(value)
 }
 
 /// Outward unit normal of the CCW edge `p -> q`.
@@ -124,29 +116,21 @@ pub(crate) struct PolygonGeometry {
 pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError> {
     let m = points.len();
     if m < 3 {
-        return Err(ShapeError(format!("polygon needs at least 3 vertices, got {m}")));
+        return Err(ShapeError::TooFewVertices(m));
     }
     for (i, p) in points.iter().enumerate() {
         if !(p[0].is_finite() && p[1].is_finite()) {
-            return Err(ShapeError(format!(
-                "polygon vertex {i} is not finite: [{}, {}]",
-                p[0], p[1]
-            )));
+            return Err(ShapeError::NonFiniteVertex { index: i, point: *p });
         }
     }
     for i in 0..m {
         let j = (i + 1) % m;
         if points[i] == points[j] {
-            let hint = if j == 0 {
-                " (do not repeat the first vertex at the end)"
-            } else {
-                ""
-            };
-            return Err(ShapeError(format!(
-                "polygon vertices {i} and {j} are equal ([{}, {}]){hint}",
-                display_number(points[i][0]),
-                display_number(points[i][1])
-            )));
+            return Err(ShapeError::EqualVertices {
+                i,
+                j,
+                point: points[i],
+            });
         }
     }
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -158,11 +142,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
     }
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     if extent < MIN_SIZE {
-        return Err(ShapeError(format!(
-            "polygon extent {} is below the smallest supported size {}",
-            display_number(extent),
-            display_number(MIN_SIZE)
-        )));
+        return Err(ShapeError::ExtentBelowMinSize(extent));
     }
     // All on one line: say so rather than report the first fold.
     let p0 = points[0];
@@ -176,9 +156,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
         .iter()
         .all(|&p| cross(axis, sub(p, p0)).abs() <= COLLINEAR_SINE * norm(axis) * norm(sub(p, p0)))
     {
-        return Err(ShapeError(
-            "polygon has zero area: all vertices are collinear".into(),
-        ));
+        return Err(ShapeError::Collinear);
     }
     // Remove collinear middle vertices (keep original indices for messages).
     let mut idx: Vec<usize> = (0..m).collect();
@@ -195,14 +173,11 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             let (e1, e2) = (sub(b, a), sub(c, b));
             if cross(e1, e2).abs() <= COLLINEAR_SINE * norm(e1) * norm(e2) {
                 if dot(e1, e2) < 0.0 {
-                    return Err(ShapeError(format!(
-                        "polygon folds back on itself at vertex {} (edges {}-{} and {}-{} overlap)",
-                        idx[t],
-                        idx[(t + k - 1) % k],
-                        idx[t],
-                        idx[t],
-                        idx[(t + 1) % k]
-                    )));
+                    return Err(ShapeError::FoldsBack {
+                        vertex: idx[t],
+                        before: idx[(t + k - 1) % k],
+                        after: idx[(t + 1) % k],
+                    });
                 }
                 idx.remove(t);
                 removed = true;
@@ -214,9 +189,7 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
         }
     }
     if idx.len() < 3 {
-        return Err(ShapeError(
-            "polygon has zero area: all vertices are collinear".into(),
-        ));
+        return Err(ShapeError::Collinear);
     }
     let mut v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
     let k = v.len();
@@ -229,22 +202,16 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             let (a, b) = (v[i], v[(i + 1) % k]);
             let (c, d) = (v[j], v[(j + 1) % k]);
             if let Some(how) = segments_meet(a, b, c, d) {
-                return Err(ShapeError(format!(
-                    "polygon edges {}-{} and {}-{} {how}",
-                    idx[i],
-                    idx[(i + 1) % k],
-                    idx[j],
-                    idx[(j + 1) % k]
-                )));
+                return Err(ShapeError::EdgesMeet {
+                    edges: [[idx[i], idx[(i + 1) % k]], [idx[j], idx[(j + 1) % k]]],
+                    how,
+                });
             }
         }
     }
     let mut a2 = signed_area2(&v);
     if a2.abs() <= ZERO_AREA * extent * extent {
-        return Err(ShapeError(format!(
-            "polygon has (almost) zero area {}",
-            a2.abs() / 2.0
-        )));
+        return Err(ShapeError::TinyArea(a2.abs() / 2.0));
     }
     if a2 < 0.0 {
         v.reverse();
@@ -311,10 +278,11 @@ fn convex_partition(v: &[[f64; 2]], area: f64) -> Result<Vec<Vec<usize>>, ShapeE
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let slack = PARTITION_AREA * area + 8.0 * k as f64 * f64::EPSILON * extent * extent;
     if pieces.len() != k - 2 || (sum - area).abs() > slack {
-        return Err(ShapeError(format!(
-            "polygon could not be triangulated ({} triangles of total area {sum} for area {area})",
-            pieces.len()
-        )));
+        return Err(ShapeError::NotTriangulated {
+            triangles: pieces.len(),
+            sum,
+            area,
+        });
     }
     let mut owner: HashMap<(usize, usize), usize> = HashMap::new();
     for (p, piece) in pieces.iter().enumerate() {

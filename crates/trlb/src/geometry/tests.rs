@@ -40,7 +40,7 @@ fn u_shape() -> Shape {
     ])
 }
 fn err(s: Shape) -> String {
-    ShapeGeometry::new(&s).expect_err("must be rejected").0
+    ShapeGeometry::new(&s).expect_err("must be rejected").to_string()
 }
 
 // ---------------------------------------------------------------- small cases

@@ -332,6 +332,53 @@ pub fn plan_from_order(g: &Digraph, order: &[usize]) -> PrimitivePlan {
     }
 }
 
+/// Why a sequence of primitive actions is not a valid primitive plan (see
+/// [`check_primitive_plan`]); `action` is the action's index, `vertex` a vertex of the graph.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PrimitivePlanError {
+    /// The action names a vertex the graph does not have.
+    #[error("action {action}: vertex {vertex} out of range (n = {n})")]
+    OutOfRange {
+        /// The action.
+        action: usize,
+        /// The vertex named.
+        vertex: usize,
+        /// Vertices of the graph.
+        n: usize,
+    },
+    /// `StartToBuffer` of a vertex that already left its start.
+    #[error("action {action}: vertex {vertex} is not at its start")]
+    NotAtStart {
+        /// The action.
+        action: usize,
+        /// The vertex.
+        vertex: usize,
+    },
+    /// A vertex goes to its goal while a successor is still at its start.
+    #[error("action {action}: vertex {vertex} goes to its goal while {blocker} still blocks it")]
+    Blocked {
+        /// The action.
+        action: usize,
+        /// The vertex.
+        vertex: usize,
+        /// The successor still at its start.
+        blocker: usize,
+    },
+    /// A move from where the vertex is not (`StartToGoal` from a buffer, a second goal move, ...).
+    #[error("action {action}: {movement:?} of vertex {vertex} from the wrong place")]
+    WrongPlace {
+        /// The action.
+        action: usize,
+        /// The move.
+        movement: PrimitiveMove,
+        /// The vertex.
+        vertex: usize,
+    },
+    /// After the last action the vertex is not at its goal.
+    #[error("vertex {0} never reaches its goal")]
+    NeverAtGoal(usize),
+}
+
 /// Checks that `actions` is a valid primitive plan for `g`: every vertex has exactly one goal
 /// action, at most one earlier `StartToBuffer` (and `BufferToGoal` exactly when it has one), and
 /// when a vertex goes to its goal every successor has left its start.
@@ -344,7 +391,7 @@ pub fn plan_from_order(g: &Digraph, order: &[usize]) -> PrimitivePlan {
 /// assert!(check_primitive_plan(&g, &[go(1), go(0)]).is_ok());
 /// assert!(check_primitive_plan(&g, &[go(0), go(1)]).is_err());
 /// ```
-pub fn check_primitive_plan(g: &Digraph, actions: &[PrimitiveAction]) -> Result<(), String> {
+pub fn check_primitive_plan(g: &Digraph, actions: &[PrimitiveAction]) -> Result<(), PrimitivePlanError> {
     #[derive(Clone, Copy, PartialEq)]
     enum At {
         Start,
@@ -356,26 +403,38 @@ pub fn check_primitive_plan(g: &Digraph, actions: &[PrimitiveAction]) -> Result<
     for (t, a) in actions.iter().enumerate() {
         let v = a.vertex;
         if v >= n {
-            return Err(format!("action {t}: vertex {v} out of range (n = {n})"));
+            return Err(PrimitivePlanError::OutOfRange {
+                action: t,
+                vertex: v,
+                n,
+            });
         }
         match (a.movement, at[v]) {
             (PrimitiveMove::StartToBuffer, At::Start) => at[v] = At::Buffer,
             (PrimitiveMove::StartToBuffer, _) => {
-                return Err(format!("action {t}: vertex {v} is not at its start"));
+                return Err(PrimitivePlanError::NotAtStart { action: t, vertex: v });
             }
             (PrimitiveMove::StartToGoal, At::Start) | (PrimitiveMove::BufferToGoal, At::Buffer) => {
                 if let Some(&w) = g.successors(v).iter().find(|&&w| at[w] == At::Start) {
-                    return Err(format!(
-                        "action {t}: vertex {v} goes to its goal while {w} still blocks it"
-                    ));
+                    return Err(PrimitivePlanError::Blocked {
+                        action: t,
+                        vertex: v,
+                        blocker: w,
+                    });
                 }
                 at[v] = At::Goal;
             }
-            (m, _) => return Err(format!("action {t}: {m:?} of vertex {v} from the wrong place")),
+            (movement, _) => {
+                return Err(PrimitivePlanError::WrongPlace {
+                    action: t,
+                    movement,
+                    vertex: v,
+                });
+            }
         }
     }
     match at.iter().position(|&p| p != At::Goal) {
-        Some(v) => Err(format!("vertex {v} never reaches its goal")),
+        Some(v) => Err(PrimitivePlanError::NeverAtGoal(v)),
         None => Ok(()),
     }
 }

@@ -233,11 +233,27 @@ fn checker_rejects_bad_plans() {
     let a = |vertex, movement| PrimitiveAction { vertex, movement };
     use PrimitiveMove::*;
     assert!(check_primitive_plan(&g, &[a(1, StartToBuffer), a(0, StartToGoal), a(1, BufferToGoal)]).is_ok());
-    assert!(check_primitive_plan(&g, &[a(0, StartToGoal), a(1, StartToGoal)]).is_err());
-    assert!(check_primitive_plan(&g, &[a(1, StartToBuffer), a(0, StartToGoal), a(1, StartToGoal)]).is_err());
-    assert!(check_primitive_plan(&g, &[a(1, StartToBuffer), a(0, StartToGoal)]).is_err());
-    assert!(check_primitive_plan(&g, &[a(1, StartToBuffer), a(1, StartToBuffer)]).is_err());
-    assert!(check_primitive_plan(&g, &[a(2, StartToGoal)]).is_err());
+    let err = |plan: &[PrimitiveAction]| check_primitive_plan(&g, plan).unwrap_err().to_string();
+    assert_eq!(
+        err(&[a(0, StartToGoal), a(1, StartToGoal)]),
+        "action 0: vertex 0 goes to its goal while 1 still blocks it"
+    );
+    assert_eq!(
+        err(&[a(1, StartToBuffer), a(0, StartToGoal), a(1, StartToGoal)]),
+        "action 2: StartToGoal of vertex 1 from the wrong place"
+    );
+    assert_eq!(
+        err(&[a(1, StartToBuffer), a(0, StartToGoal)]),
+        "vertex 1 never reaches its goal"
+    );
+    assert_eq!(
+        err(&[a(1, StartToBuffer), a(1, StartToBuffer)]),
+        "action 1: vertex 1 is not at its start"
+    );
+    assert_eq!(
+        err(&[a(2, StartToGoal)]),
+        "action 0: vertex 2 out of range (n = 2)"
+    );
     assert!(
         check_primitive_plan(
             &g,
