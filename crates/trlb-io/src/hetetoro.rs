@@ -9,6 +9,7 @@ use trlb::{ObjectSpec, Pose, Shape, Workspace};
 use crate::IoError;
 use crate::instance::Parts;
 use crate::json::{self, as_object, describe, field, number_field, numbers};
+use crate::shape::json_points;
 
 /// Builds an instance from the text of a heteTORO instance file.
 ///
@@ -120,7 +121,7 @@ fn load_outline(
     }
     let text = shapes(name).map_err(|e| format!("cannot load the outline: {e}"))?;
     let v = json::parse(&text).map_err(|e| format!("bad shape file: {e}"))?;
-    let outline = (|| {
+    let outline = (|| -> Result<Vec<[f64; 2]>, String> {
         let top = as_object(&v, "a shape file")?;
         let center = match top.get("center") {
             None => [0.0, 0.0],
@@ -129,23 +130,11 @@ fn load_outline(
                 [c[0], c[1]]
             }
         };
-        let pts = field(top, "points")?;
-        let arr = pts
-            .as_array()
-            .ok_or_else(|| format!("\"points\" must be an array of [x, y], got {}", describe(pts)))?;
-        if arr.len() < 3 {
-            return Err(format!(
-                "\"points\" must have at least 3 vertices, got {}",
-                arr.len()
-            ));
-        }
-        arr.iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let xy = numbers(p, &format!("points[{i}]"), &[2], "[x, y]")?;
-                Ok([xy[0] - center[0], xy[1] - center[1]])
-            })
-            .collect::<Result<Vec<_>, String>>()
+        let points = json_points(field(top, "points")?)?;
+        Ok(points
+            .into_iter()
+            .map(|[x, y]| [x - center[0], y - center[1]])
+            .collect())
     })();
     outline.map_err(|m| format!("bad shape file: {m}"))
 }

@@ -7,6 +7,7 @@ use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
 
 use crate::IoError;
 use crate::json::{self, as_object, describe, field, number_field, numbers, uint};
+use crate::shape::{JsonShape, shape_from_fields};
 
 /// The `format` tag of instance files.
 pub const INSTANCE_FORMAT: &str = "trlb-instance/1";
@@ -149,47 +150,7 @@ fn parse_object(k: usize, v: &Value) -> Result<ObjectSpec, IoError> {
 /// A `shape` object.
 fn parse_shape(v: &Value) -> Result<Shape, String> {
     let s = as_object(v, "\"shape\"")?;
-    let kind = json::string_field(s, "kind")?;
-    Ok(match kind {
-        "disc" => Shape::Disc {
-            radius: number_field(s, "radius")?,
-        },
-        "rectangle" => Shape::Rectangle {
-            length: number_field(s, "length")?,
-            width: number_field(s, "width")?,
-        },
-        "ellipse" => Shape::Ellipse {
-            length: number_field(s, "length")?,
-            width: number_field(s, "width")?,
-        },
-        "polygon" => {
-            let pts = field(s, "points")?;
-            let arr = pts
-                .as_array()
-                .ok_or_else(|| format!("\"points\" must be an array of [x, y], got {}", describe(pts)))?;
-            if arr.len() < 3 {
-                return Err(format!(
-                    "\"points\" must have at least 3 vertices, got {}",
-                    arr.len()
-                ));
-            }
-            let points = arr
-                .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    let xy = numbers(p, &format!("points[{i}]"), &[2], "[x, y]")?;
-                    Ok([xy[0], xy[1]])
-                })
-                .collect::<Result<Vec<_>, String>>()?;
-            Shape::Polygon { points }
-        }
-        other => {
-            return Err(format!(
-                "unknown shape kind {:?} (expected \"disc\", \"rectangle\", \"ellipse\" or \"polygon\")",
-                other
-            ));
-        }
-    })
+    shape_from_fields(&JsonShape(s))
 }
 
 /// Writes an instance as `trlb-instance/1`.

@@ -18,6 +18,7 @@ mod instance;
 mod json;
 mod load;
 mod plan;
+pub mod shape;
 mod stats;
 mod trlb_pairs;
 

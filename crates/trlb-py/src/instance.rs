@@ -7,6 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use trlb::{ObjectSpec, Pose, Shape, Workspace};
+use trlb_io::shape::{ShapeFields, check_point_count, shape_from_fields};
 
 use crate::{bad_input, render_default};
 
@@ -55,7 +56,8 @@ pub fn shape_dict<'py>(py: Python<'py>, shape: &Shape) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
-/// A shape from Python: a number (a disc's radius) or a dict in the file format.
+/// A shape from Python: a number (a disc's radius) or a dict in the file format, read by
+/// [`trlb_io::shape::shape_from_fields`] like the files' shapes (Python's type names in errors).
 fn parse_shape(v: &Bound<'_, PyAny>) -> Result<Shape, String> {
     if let Ok(radius) = v.extract::<f64>() {
         return Ok(Shape::Disc { radius });
@@ -66,55 +68,42 @@ fn parse_shape(v: &Bound<'_, PyAny>) -> Result<Shape, String> {
             type_name(v)
         )
     })?;
-    let number = |key: &str| -> Result<f64, String> {
-        let x = d
+    shape_from_fields(&DictShape(d))
+}
+
+/// A shape dict.
+struct DictShape<'a, 'py>(&'a Bound<'py, PyDict>);
+
+impl DictShape<'_, '_> {
+    fn get(&self, key: &str) -> Result<Bound<'_, PyAny>, String> {
+        self.0
             .get_item(key)
             .map_err(|e| e.to_string())?
-            .ok_or_else(|| format!("missing field {key:?}"))?;
+            .ok_or_else(|| format!("missing field {key:?}"))
+    }
+}
+
+impl ShapeFields for DictShape<'_, '_> {
+    fn kind(&self) -> Result<String, String> {
+        let kind = self.get("kind")?;
+        kind.extract()
+            .map_err(|_| format!("\"kind\" must be a string, got {}", type_name(&kind)))
+    }
+
+    fn number(&self, key: &str) -> Result<f64, String> {
+        let x = self.get(key)?;
         x.extract::<f64>()
             .map_err(|_| format!("{key:?} must be a number, got {}", type_name(&x)))
-    };
-    let kind = d
-        .get_item("kind")
-        .map_err(|e| e.to_string())?
-        .ok_or("missing field \"kind\"")?;
-    let kind: String = kind
-        .extract()
-        .map_err(|_| format!("\"kind\" must be a string, got {}", type_name(&kind)))?;
-    Ok(match kind.as_str() {
-        "disc" => Shape::Disc {
-            radius: number("radius")?,
-        },
-        "rectangle" => Shape::Rectangle {
-            length: number("length")?,
-            width: number("width")?,
-        },
-        "ellipse" => Shape::Ellipse {
-            length: number("length")?,
-            width: number("width")?,
-        },
-        "polygon" => {
-            let pts = d
-                .get_item("points")
-                .map_err(|e| e.to_string())?
-                .ok_or("missing field \"points\"")?;
-            let points: Vec<[f64; 2]> = pts
-                .extract()
-                .map_err(|_| "\"points\" must be a sequence of [x, y] pairs of numbers".to_string())?;
-            if points.len() < 3 {
-                return Err(format!(
-                    "\"points\" must have at least 3 vertices, got {}",
-                    points.len()
-                ));
-            }
-            Shape::Polygon { points }
-        }
-        other => {
-            return Err(format!(
-                "unknown shape kind {other:?} (expected \"disc\", \"rectangle\", \"ellipse\" or \"polygon\")"
-            ));
-        }
-    })
+    }
+
+    fn points(&self) -> Result<Vec<[f64; 2]>, String> {
+        let points: Vec<[f64; 2]> = self
+            .get("points")?
+            .extract()
+            .map_err(|_| "\"points\" must be a sequence of [x, y] pairs of numbers".to_string())?;
+        check_point_count(points.len())?;
+        Ok(points)
+    }
 }
 
 /// The Python type name of `v`, for messages.
