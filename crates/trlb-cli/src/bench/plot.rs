@@ -55,44 +55,7 @@ pub fn svg(cells: &BTreeMap<CellKey, Cell>) -> String {
     );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
     for (row, ((class, dpct), cs)) in rows.iter().enumerate() {
-        let mut panels = [
-            Panel {
-                title: "time (s, mean of solved)",
-                log: true,
-                series: Series::new(),
-            },
-            Panel {
-                title: "success rate",
-                log: false,
-                series: Series::new(),
-            },
-            Panel {
-                title: "actions / n (mean of solved)",
-                log: false,
-                series: Series::new(),
-            },
-        ];
-        for (k, c) in cs {
-            if let Some(t) = c.mean_time {
-                panels[0]
-                    .series
-                    .entry(k.planner.clone())
-                    .or_default()
-                    .push((k.n, t.max(1e-6)));
-            }
-            panels[1]
-                .series
-                .entry(k.planner.clone())
-                .or_default()
-                .push((k.n, c.success()));
-            if let Some(a) = c.actions_per_object {
-                panels[2]
-                    .series
-                    .entry(k.planner.clone())
-                    .or_default()
-                    .push((k.n, a));
-            }
-        }
+        let panels = row_panels(cs);
         let ns: Vec<usize> = cs.iter().map(|(k, _)| k.n).collect();
         let (nmin, nmax) = (*ns.iter().min().unwrap_or(&0), *ns.iter().max().unwrap_or(&1));
         let y0 = row as f64 * ROW_H + MARGIN_T;
@@ -108,7 +71,56 @@ pub fn svg(cells: &BTreeMap<CellKey, Cell>) -> String {
             draw_panel(&mut s, p, x0, y0, nmin, nmax, &colour);
         }
     }
-    let ly = rows.len() as f64 * ROW_H + 10.0;
+    legend(&mut s, &planners, rows.len() as f64 * ROW_H + 10.0, &colour);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The three panels of one (class, density) row.
+fn row_panels(cs: &[(&CellKey, &Cell)]) -> [Panel; 3] {
+    let mut panels = [
+        Panel {
+            title: "time (s, mean of solved)",
+            log: true,
+            series: Series::new(),
+        },
+        Panel {
+            title: "success rate",
+            log: false,
+            series: Series::new(),
+        },
+        Panel {
+            title: "actions / n (mean of solved)",
+            log: false,
+            series: Series::new(),
+        },
+    ];
+    for (k, c) in cs {
+        if let Some(t) = c.mean_time {
+            panels[0]
+                .series
+                .entry(k.planner.clone())
+                .or_default()
+                .push((k.n, t.max(1e-6)));
+        }
+        panels[1]
+            .series
+            .entry(k.planner.clone())
+            .or_default()
+            .push((k.n, c.success()));
+        if let Some(a) = c.actions_per_object {
+            panels[2]
+                .series
+                .entry(k.planner.clone())
+                .or_default()
+                .push((k.n, a));
+        }
+    }
+    panels
+}
+
+/// One line of colour and name per planner, three a row, from height `ly`.
+fn legend(s: &mut String, planners: &[String], ly: f64, colour: &dyn Fn(&str) -> &'static str) {
     for (i, p) in planners.iter().enumerate() {
         let (x, y) = (MARGIN_L + (i % 3) as f64 * 220.0, ly + 22.0 * (i / 3) as f64);
         let _ = writeln!(
@@ -121,8 +133,65 @@ pub fn svg(cells: &BTreeMap<CellKey, Cell>) -> String {
             esc(p)
         );
     }
-    s.push_str("</svg>\n");
-    s
+}
+
+/// Where a panel's points go: its corner, the n range and the value range.
+struct Axes {
+    x0: f64,
+    y0: f64,
+    nmin: usize,
+    span_n: f64,
+    lo: f64,
+    hi: f64,
+    log: bool,
+}
+
+impl Axes {
+    /// The axes of `p` at (`x0`, `y0`), value range rounded out (decades on a log axis).
+    fn new(p: &Panel, x0: f64, y0: f64, nmin: usize, nmax: usize) -> Axes {
+        let values: Vec<f64> = p.series.values().flatten().map(|&(_, v)| v).collect();
+        let (mut lo, mut hi) = if p.title == "success rate" || values.is_empty() {
+            (0.0, 1.0)
+        } else {
+            let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        };
+        if p.log {
+            lo = 10f64.powf(lo.max(1e-6).log10().floor());
+            hi = 10f64.powf(hi.max(lo * 10.0).log10().ceil());
+        } else if p.title != "success rate" {
+            lo = lo.min(1.0).floor();
+            hi = if hi <= lo {
+                lo + 1.0
+            } else {
+                (hi * 10.0).ceil() / 10.0
+            };
+        }
+        Axes {
+            x0,
+            y0,
+            nmin,
+            span_n: (nmax - nmin).max(1) as f64,
+            lo,
+            hi,
+            log: p.log,
+        }
+    }
+
+    fn px(&self, n: usize) -> f64 {
+        self.x0 + (n - self.nmin) as f64 / self.span_n * PANEL_W
+    }
+
+    fn py(&self, v: f64) -> f64 {
+        let (lo, hi) = (self.lo, self.hi);
+        let t = if self.log {
+            (v.log10() - lo.log10()) / (hi.log10() - lo.log10())
+        } else {
+            (v - lo) / (hi - lo)
+        };
+        self.y0 + PANEL_H - t.clamp(0.0, 1.0) * PANEL_H
+    }
 }
 
 fn draw_panel(
@@ -134,35 +203,7 @@ fn draw_panel(
     nmax: usize,
     colour: &dyn Fn(&str) -> &'static str,
 ) {
-    let values: Vec<f64> = p.series.values().flatten().map(|&(_, v)| v).collect();
-    let (mut lo, mut hi) = if p.title == "success rate" || values.is_empty() {
-        (0.0, 1.0)
-    } else {
-        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        (lo, hi)
-    };
-    if p.log {
-        lo = 10f64.powf(lo.max(1e-6).log10().floor());
-        hi = 10f64.powf(hi.max(lo * 10.0).log10().ceil());
-    } else if p.title != "success rate" {
-        lo = lo.min(1.0).floor();
-        hi = if hi <= lo {
-            lo + 1.0
-        } else {
-            (hi * 10.0).ceil() / 10.0
-        };
-    }
-    let span_n = (nmax - nmin).max(1) as f64;
-    let px = |n: usize| x0 + (n - nmin) as f64 / span_n * PANEL_W;
-    let py = |v: f64| {
-        let t = if p.log {
-            (v.log10() - lo.log10()) / (hi.log10() - lo.log10())
-        } else {
-            (v - lo) / (hi - lo)
-        };
-        y0 + PANEL_H - t.clamp(0.0, 1.0) * PANEL_H
-    };
+    let ax = Axes::new(p, x0, y0, nmin, nmax);
     let _ = writeln!(
         s,
         r##"<rect x="{x0:.1}" y="{y0:.1}" width="{PANEL_W}" height="{PANEL_H}" fill="none" stroke="#333"/>"##
@@ -174,16 +215,45 @@ fn draw_panel(
         y0 - 4.0,
         p.title
     );
-    // y ticks: decades on the log axis, five steps otherwise.
-    let ticks: Vec<f64> = if p.log {
+    y_ticks(s, &ax);
+    x_ticks(s, p, &ax);
+    for (planner, pts) in &p.series {
+        let mut pts = pts.clone();
+        pts.sort_by_key(|&(n, _)| n);
+        let c = colour(planner);
+        let path: Vec<String> = pts
+            .iter()
+            .map(|&(n, v)| format!("{:.1},{:.1}", ax.px(n), ax.py(v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"/>"#,
+            path.join(" ")
+        );
+        for &(n, v) in &pts {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{c}"><title>{} n={n}: {v:.4}</title></circle>"#,
+                ax.px(n),
+                ax.py(v),
+                esc(planner)
+            );
+        }
+    }
+}
+
+/// Grid lines and labels of the value axis: decades on the log axis, five steps otherwise.
+fn y_ticks(s: &mut String, ax: &Axes) {
+    let (lo, hi, x0) = (ax.lo, ax.hi, ax.x0);
+    let ticks: Vec<f64> = if ax.log {
         let (a, b) = (lo.log10().round() as i32, hi.log10().round() as i32);
         (a..=b).map(|e| 10f64.powi(e)).collect()
     } else {
         (0..=5).map(|k| lo + (hi - lo) * k as f64 / 5.0).collect()
     };
     for t in ticks {
-        let y = py(t);
-        let label = if p.log {
+        let y = ax.py(t);
+        let label = if ax.log {
             format!("1e{}", t.log10().round() as i32)
         } else {
             format!("{t:.2}")
@@ -196,6 +266,10 @@ fn draw_panel(
             y + 4.0
         );
     }
+}
+
+/// Labels of the n axis (at most about 8) and its title.
+fn x_ticks(s: &mut String, p: &Panel, ax: &Axes) {
     let mut ns: Vec<usize> = p.series.values().flatten().map(|&(n, _)| n).collect();
     ns.sort_unstable();
     ns.dedup();
@@ -204,37 +278,14 @@ fn draw_panel(
         let _ = writeln!(
             s,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{n}</text>"#,
-            px(*n),
-            y0 + PANEL_H + 14.0
+            ax.px(*n),
+            ax.y0 + PANEL_H + 14.0
         );
     }
     let _ = writeln!(
         s,
         r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">n (objects)</text>"#,
-        x0 + PANEL_W / 2.0,
-        y0 + PANEL_H + 30.0
+        ax.x0 + PANEL_W / 2.0,
+        ax.y0 + PANEL_H + 30.0
     );
-    for (planner, pts) in &p.series {
-        let mut pts = pts.clone();
-        pts.sort_by_key(|&(n, _)| n);
-        let c = colour(planner);
-        let path: Vec<String> = pts
-            .iter()
-            .map(|&(n, v)| format!("{:.1},{:.1}", px(n), py(v)))
-            .collect();
-        let _ = writeln!(
-            s,
-            r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"/>"#,
-            path.join(" ")
-        );
-        for &(n, v) in &pts {
-            let _ = writeln!(
-                s,
-                r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{c}"><title>{} n={n}: {v:.4}</title></circle>"#,
-                px(n),
-                py(v),
-                esc(planner)
-            );
-        }
-    }
 }
