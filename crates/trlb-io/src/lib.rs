@@ -6,12 +6,13 @@
 //!   ([`trlb_pair_from_json`]) and heteTORO instances ([`hetetoro_from_json`]);
 //! - the CLI's `INSTANCE` argument: [`load_instance`];
 //! - the statistics of a run in file form (plan files, bench records, the Python dict):
-//!   [`PlanStats`], [`RunStats`].
+//!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`].
 //!
 //! Every error is an [`IoError`] whose message names the file (when known), the object(s) and
 //! the reason. Every instance returned has been validated by [`trlb::Instance::new`].
 #![deny(missing_docs)]
 
+pub mod bench;
 mod error;
 mod hetetoro;
 mod instance;
@@ -27,5 +28,5 @@ pub use hetetoro::hetetoro_from_json;
 pub use instance::{INSTANCE_FORMAT, instance_from_json, instance_to_json};
 pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
 pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
-pub use stats::{PlanStats, RunStats, f64_or_nan};
+pub use stats::{PlanStats, RunStats};
 pub use trlb_pairs::trlb_pair_from_json;

@@ -105,7 +105,7 @@ impl RunStats {
 
 /// Reads a number or `null` as an `f64` (`null` is NaN): serde_json writes a non-finite
 /// `f64` as `null`, since JSON has no NaN. For `#[serde(deserialize_with)]`.
-pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 

@@ -6,138 +6,9 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-use trlb::Status;
-use trlb_io::RunStats;
+pub use trlb_io::bench::{Record, RunStatus};
 
 use crate::{Failure, bad_input};
-
-/// How a run ended: the planner's [`Status`], or an internal error (a planner bug, see
-/// [`Record::error`]). Written as [`Status::as_str`] or `error`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RunStatus {
-    /// The planner returned this status.
-    Planned(Status),
-    /// The planner failed with an internal error.
-    Error,
-}
-
-impl RunStatus {
-    /// The name in records: [`Status::as_str`], or `error`.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            RunStatus::Planned(s) => s.as_str(),
-            RunStatus::Error => "error",
-        }
-    }
-}
-
-impl std::str::FromStr for RunStatus {
-    type Err = trlb::plan::UnknownStatus;
-
-    fn from_str(s: &str) -> Result<RunStatus, Self::Err> {
-        match s {
-            "error" => Ok(RunStatus::Error),
-            _ => s.parse().map(RunStatus::Planned),
-        }
-    }
-}
-
-impl Serialize for RunStatus {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.as_str())
-    }
-}
-
-impl<'de> Deserialize<'de> for RunStatus {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<RunStatus, D::Error> {
-        String::deserialize(d)?.parse().map_err(serde::de::Error::custom)
-    }
-}
-
-/// The measurements of one run (instance x planner x seed): the run's key fields and the
-/// planner's [`RunStats`], flattened into one JSON object a line.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Record {
-    /// The instance's label: its name, or the argument it was loaded from.
-    pub instance: String,
-    /// What identifies the instance: [`instance_hash`] of its content (`None` in lines written
-    /// before it was recorded; those are keyed by `instance`).
-    #[serde(default)]
-    pub instance_hash: Option<String>,
-    /// The set argument the instance came from.
-    #[serde(default)]
-    pub set: String,
-    /// Objects.
-    pub n: usize,
-    /// Density of the instance.
-    pub density: f64,
-    /// Shape class.
-    #[serde(default)]
-    pub class: String,
-    /// How the run ended.
-    pub status: RunStatus,
-    /// Per-run limit, seconds.
-    #[serde(default = "nan", deserialize_with = "trlb_io::f64_or_nan")]
-    pub time_limit_s: f64,
-    /// What the planner measured (`planner`, `seed`, `time_s`, ...). `actions`, `buffers`
-    /// and `running_buffer` are set for solved runs only. `peak_rss_bytes` is the peak of the
-    /// whole `trlb bench` process when the run ended: with several `--jobs` an upper bound
-    /// for the run, since other runs shared the process.
-    #[serde(flatten)]
-    pub stats: RunStats,
-    /// The internal error, when status is `error`.
-    #[serde(default)]
-    pub error: Option<String>,
-}
-
-fn nan() -> f64 {
-    f64::NAN
-}
-
-/// A line as written: the record and two fields derived from it, for readers of the file.
-#[derive(Serialize)]
-struct Line<'a> {
-    #[serde(flatten)]
-    record: &'a Record,
-    solved: bool,
-    actions_per_object: Option<f64>,
-}
-
-impl Record {
-    /// True when the run found a plan.
-    pub fn solved(&self) -> bool {
-        self.status == RunStatus::Planned(Status::Solved)
-    }
-
-    /// Actions divided by the number of objects (solved runs only).
-    pub fn actions_per_object(&self) -> Option<f64> {
-        self.stats.plan.actions.map(|a| a as f64 / self.n as f64)
-    }
-
-    /// The resume key: (content hash, or the label in old lines; planner; seed).
-    pub fn key(&self) -> (String, String, u64) {
-        let id = self.instance_hash.as_ref().unwrap_or(&self.instance);
-        (id.clone(), self.stats.plan.planner.clone(), self.stats.plan.seed)
-    }
-
-    /// The JSON line (no newline), keys sorted (they always were).
-    pub fn to_line(&self) -> String {
-        let line = Line {
-            record: self,
-            solved: self.solved(),
-            actions_per_object: self.actions_per_object(),
-        };
-        // Through a `Value`: its object sorts the keys.
-        let v = serde_json::to_value(&line).expect("records serialise");
-        serde_json::to_string(&v).expect("JSON values serialise")
-    }
-
-    /// Parses a line written by [`Record::to_line`]; `None` when it is not one.
-    pub fn from_line(line: &str) -> Option<Record> {
-        serde_json::from_str(line).ok()
-    }
-}
 
 /// What identifies an instance in a sweep: 16 hex digits of the 64-bit FNV-1a hash of its
 /// `trlb-instance/1` text (name included). The text is canonical (fixed layout, shortest
@@ -261,6 +132,8 @@ impl LineWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use trlb::Status;
+    use trlb_io::RunStats;
 
     fn record(instance: &str, seed: u64) -> Record {
         Record {
@@ -290,52 +163,6 @@ mod tests {
             },
             error: None,
         }
-    }
-
-    /// A line as the string-keyed writer before the serde type wrote it (keys sorted).
-    const OLD_LINE: &str = r#"{"actions":5,"actions_per_object":1.25,"buffers":1,"class":"discs","collision_checks":31,"density":0.3,"error":null,"expansions":1,"instance":"gen:discs:n=4:density=0.3:seed=0","instance_hash":"47cbdcc2c65ef68c","lower_bound":5,"lower_bound_exact":true,"n":4,"peak_rss_bytes":11251712,"planner":"RBM-SP-BST","running_buffer":1,"seed":0,"set":"discs:n=4:density=0.3","solved":true,"status":"solved","time_limit_s":0.5,"time_s":0.00036739,"tree_nodes":2}"#;
-
-    #[test]
-    fn lines_keep_the_old_writers_text() {
-        let r = Record::from_line(OLD_LINE).expect("an old line is a record");
-        assert_eq!(r.to_line(), OLD_LINE);
-        let mut failed = r.clone();
-        failed.status = RunStatus::Error;
-        failed.stats.plan.actions = None;
-        failed.error = Some("boom".into());
-        let v: serde_json::Value = serde_json::from_str(&failed.to_line()).unwrap();
-        assert_eq!(v["status"], "error");
-        assert_eq!(v["solved"], false);
-        assert!(v["actions"].is_null() && v["actions_per_object"].is_null());
-        assert_eq!(Record::from_line(&failed.to_line()), Some(failed));
-    }
-
-    #[test]
-    fn statuses_are_read_by_name_and_unknown_ones_are_not_records() {
-        for st in Status::ALL {
-            let mut r = record("a", 0);
-            r.status = RunStatus::Planned(st);
-            assert_eq!(Record::from_line(&r.to_line()).unwrap().status, r.status);
-            assert_eq!(r.solved(), st == Status::Solved);
-        }
-        let bad = OLD_LINE.replace("\"status\":\"solved\"", "\"status\":\"exploded\"");
-        assert_eq!(Record::from_line(&bad), None);
-    }
-
-    #[test]
-    fn lines_round_trip_and_old_lines_lack_the_memory() {
-        let r = record("caf\u{e9}", 1);
-        assert_eq!(Record::from_line(&r.to_line()), Some(r.clone()));
-        let mut v: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
-        v.as_object_mut().unwrap().remove("peak_rss_bytes");
-        v.as_object_mut().unwrap().remove("instance_hash");
-        let old = Record::from_line(&v.to_string()).unwrap();
-        assert_eq!(old.stats.peak_rss_bytes, None);
-        assert_eq!(
-            old.key(),
-            ("caf\u{e9}".to_string(), r.stats.plan.planner.clone(), 1)
-        );
-        assert_ne!(old.key(), r.key(), "new lines are keyed by the hash");
     }
 
     #[test]
