@@ -137,6 +137,21 @@ pub enum ShapeError {
         /// Its coordinates.
         point: [f64; 2],
     },
+    /// A vertex too far from the origin for the kernels' arithmetic (`limit`: the largest
+    /// magnitude accepted).
+    #[error(
+        "coordinates too large to compute with: vertex {index} is [{:e}, {:e}] (at most {limit:e} in magnitude)",
+        point[0],
+        point[1]
+    )]
+    CoordinateTooLarge {
+        /// The vertex.
+        index: usize,
+        /// Its coordinates.
+        point: [f64; 2],
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// Two consecutive vertices are equal (`j == 0`: the first vertex repeated at the end).
     #[error(
         "polygon vertices {i} and {j} are equal ([{}, {}]){}",
