@@ -189,7 +189,14 @@ mod tests {
 
     #[test]
     fn statuses_are_read_by_name_and_unknown_ones_are_not_records() {
-        for st in Status::ALL {
+        let names = [
+            "solved",
+            "time_limit",
+            "expansion_limit",
+            "node_limit",
+            "attempts_exhausted",
+        ];
+        for st in names.map(|n| n.parse::<Status>().unwrap()) {
             let mut r = record("a", 0);
             r.status = RunStatus::Planned(st);
             assert_eq!(Record::from_line(&r.to_line()).unwrap().status, r.status);

@@ -111,16 +111,14 @@ fn parse_vm_hwm(status: &str) -> Option<u64> {
     value.checked_mul(1024)
 }
 
-impl Status {
-    /// Every status, in declaration order (what [`Status::from_str`](std::str::FromStr) accepts).
-    pub const ALL: [Status; 5] = [
-        Status::Solved,
-        Status::TimeLimit,
-        Status::ExpansionLimit,
-        Status::NodeLimit,
-        Status::AttemptsExhausted,
-    ];
-}
+/// Every status, for parsing their names.
+const STATUSES: [Status; 5] = [
+    Status::Solved,
+    Status::TimeLimit,
+    Status::ExpansionLimit,
+    Status::NodeLimit,
+    Status::AttemptsExhausted,
+];
 
 /// A name that is not the [`Status::as_str`] of any status.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -134,7 +132,7 @@ impl std::str::FromStr for Status {
     type Err = UnknownStatus;
 
     fn from_str(s: &str) -> Result<Status, UnknownStatus> {
-        Status::ALL
+        STATUSES
             .into_iter()
             .find(|x| x.as_str() == s)
             .ok_or_else(|| UnknownStatus(s.to_string()))
@@ -147,7 +145,7 @@ mod tests {
 
     #[test]
     fn statuses_parse_back_from_their_names() {
-        for st in Status::ALL {
+        for st in STATUSES {
             assert_eq!(st.as_str().parse::<Status>(), Ok(st));
         }
         assert_eq!("Solved".parse::<Status>(), Err(UnknownStatus("Solved".into())));
