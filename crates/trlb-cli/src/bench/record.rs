@@ -6,141 +6,9 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::Path;
 
-use serde_json::{Value, json};
+pub use trlb_io::bench::{Record, RunStatus};
 
 use crate::{Failure, bad_input};
-
-/// The measurements of one run (instance x planner x seed).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Record {
-    /// The instance's label: its name, or the argument it was loaded from.
-    pub instance: String,
-    /// What identifies the instance: [`instance_hash`] of its content (`None` in lines written
-    /// before it was recorded; those are keyed by `instance`).
-    pub instance_hash: Option<String>,
-    /// The set argument the instance came from.
-    pub set: String,
-    /// Objects.
-    pub n: usize,
-    /// Density of the instance.
-    pub density: f64,
-    /// Shape class.
-    pub class: String,
-    /// Planner name.
-    pub planner: String,
-    /// Planner seed.
-    pub seed: u64,
-    /// `solved`, `time_limit`, ... or `error` (a planner bug, see `error`).
-    pub status: String,
-    /// Wall seconds of planning.
-    pub time_s: f64,
-    /// Per-run limit, seconds.
-    pub time_limit_s: f64,
-    /// Actions of the plan (solved runs only).
-    pub actions: Option<usize>,
-    /// Lower bound on actions.
-    pub lower_bound: usize,
-    /// Whether the lower bound is the exact value of its formula.
-    pub lower_bound_exact: bool,
-    /// Buffer actions (solved runs only).
-    pub buffers: Option<usize>,
-    /// Running buffer of the plan (solved runs only).
-    pub running_buffer: Option<usize>,
-    /// Narrow-phase collision tests.
-    pub collision_checks: u64,
-    /// Search-tree nodes.
-    pub tree_nodes: usize,
-    /// Local-planner calls.
-    pub expansions: u64,
-    /// Peak resident set size of the whole `trlb bench` process when the run ended, bytes
-    /// (`None` where not reported, and in lines written before it was recorded). With several
-    /// `--jobs` it is an upper bound for the run: other runs shared the process.
-    pub peak_rss_bytes: Option<u64>,
-    /// The internal error, when status is `error`.
-    pub error: Option<String>,
-}
-
-impl Record {
-    /// True when the run found a plan.
-    pub fn solved(&self) -> bool {
-        self.status == "solved"
-    }
-
-    /// Actions divided by the number of objects (solved runs only).
-    pub fn actions_per_object(&self) -> Option<f64> {
-        self.actions.map(|a| a as f64 / self.n as f64)
-    }
-
-    /// The resume key: (content hash, or the label in old lines; planner; seed).
-    pub fn key(&self) -> (String, String, u64) {
-        let id = self.instance_hash.as_ref().unwrap_or(&self.instance);
-        (id.clone(), self.planner.clone(), self.seed)
-    }
-
-    /// The JSON line (no newline).
-    pub fn to_line(&self) -> String {
-        let v = json!({
-            "instance": self.instance,
-            "instance_hash": self.instance_hash,
-            "set": self.set,
-            "n": self.n,
-            "density": self.density,
-            "class": self.class,
-            "planner": self.planner,
-            "seed": self.seed,
-            "status": self.status,
-            "solved": self.solved(),
-            "time_s": self.time_s,
-            "time_limit_s": self.time_limit_s,
-            "actions": self.actions,
-            "actions_per_object": self.actions_per_object(),
-            "lower_bound": self.lower_bound,
-            "lower_bound_exact": self.lower_bound_exact,
-            "buffers": self.buffers,
-            "running_buffer": self.running_buffer,
-            "collision_checks": self.collision_checks,
-            "tree_nodes": self.tree_nodes,
-            "expansions": self.expansions,
-            "peak_rss_bytes": self.peak_rss_bytes,
-            "error": self.error,
-        });
-        serde_json::to_string(&v).expect("JSON values serialise")
-    }
-
-    /// Parses a line written by [`Record::to_line`]; `None` when it is not one.
-    pub fn from_line(line: &str) -> Option<Record> {
-        let v: Value = serde_json::from_str(line).ok()?;
-        let s = |k: &str| v.get(k)?.as_str().map(str::to_string);
-        let u = |k: &str| v.get(k)?.as_u64();
-        let f = |k: &str| v.get(k)?.as_f64();
-        Some(Record {
-            instance: s("instance")?,
-            instance_hash: s("instance_hash"),
-            set: s("set").unwrap_or_default(),
-            n: u("n")? as usize,
-            density: f("density")?,
-            class: s("class").unwrap_or_default(),
-            planner: s("planner")?,
-            seed: u("seed")?,
-            status: s("status")?,
-            time_s: f("time_s")?,
-            time_limit_s: f("time_limit_s").unwrap_or(f64::NAN),
-            actions: u("actions").map(|x| x as usize),
-            lower_bound: u("lower_bound").unwrap_or(0) as usize,
-            lower_bound_exact: v
-                .get("lower_bound_exact")
-                .and_then(Value::as_bool)
-                .unwrap_or(false),
-            buffers: u("buffers").map(|x| x as usize),
-            running_buffer: u("running_buffer").map(|x| x as usize),
-            collision_checks: u("collision_checks").unwrap_or(0),
-            tree_nodes: u("tree_nodes").unwrap_or(0) as usize,
-            expansions: u("expansions").unwrap_or(0),
-            peak_rss_bytes: u("peak_rss_bytes"),
-            error: s("error"),
-        })
-    }
-}
 
 /// What identifies an instance in a sweep: 16 hex digits of the 64-bit FNV-1a hash of its
 /// `trlb-instance/1` text (name included). The text is canonical (fixed layout, shortest
@@ -264,6 +132,8 @@ impl LineWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use trlb::Status;
+    use trlb_io::RunStats;
 
     fn record(instance: &str, seed: u64) -> Record {
         Record {
@@ -273,35 +143,26 @@ mod tests {
             n: 5,
             density: 0.5,
             class: "discs".into(),
-            planner: "RBM-SP-BST".into(),
-            seed,
-            status: "solved".into(),
-            time_s: 0.25,
+            status: RunStatus::Planned(Status::Solved),
             time_limit_s: 1.0,
-            actions: Some(7),
-            lower_bound: 6,
-            lower_bound_exact: true,
-            buffers: Some(1),
-            running_buffer: Some(1),
-            collision_checks: 99,
-            tree_nodes: 3,
-            expansions: 2,
-            peak_rss_bytes: Some(12 << 20),
+            stats: RunStats {
+                plan: trlb_io::PlanStats {
+                    planner: "RBM-SP-BST".into(),
+                    seed,
+                    time_s: 0.25,
+                    actions: Some(7),
+                    buffers: Some(1),
+                    collision_checks: 99,
+                    lower_bound: 6,
+                    lower_bound_exact: true,
+                    running_buffer: Some(1),
+                    tree_nodes: 3,
+                    expansions: 2,
+                },
+                peak_rss_bytes: Some(12 << 20),
+            },
             error: None,
         }
-    }
-
-    #[test]
-    fn lines_round_trip_and_old_lines_lack_the_memory() {
-        let r = record("caf\u{e9}", 1);
-        assert_eq!(Record::from_line(&r.to_line()), Some(r.clone()));
-        let mut v: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
-        v.as_object_mut().unwrap().remove("peak_rss_bytes");
-        v.as_object_mut().unwrap().remove("instance_hash");
-        let old = Record::from_line(&v.to_string()).unwrap();
-        assert_eq!(old.peak_rss_bytes, None);
-        assert_eq!(old.key(), ("caf\u{e9}".to_string(), r.planner.clone(), 1));
-        assert_ne!(old.key(), r.key(), "new lines are keyed by the hash");
     }
 
     #[test]
