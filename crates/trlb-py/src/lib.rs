@@ -59,7 +59,8 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 /// Plans a rearrangement of `instance` and returns a `SolveResult`.
 ///
 /// `planner` is a name in the paper's notation (`RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS`,
-/// suffixes `-PP`, `-FB`; also `fmRS-BiRRT`, `MCTS`); `seed` makes the run reproducible
+/// suffix `-PP`), with our extensions as `+near`, `+presample`, `+repair`, `+fallback`; also
+/// `fmRS-BiRRT`, `MCTS`); `seed` makes the run reproducible
 /// (same instance, planner and seed: same plan, unless the time limit cuts the search);
 /// `time_limit` is in seconds. The GIL is released while planning, so other Python threads
 /// run meanwhile. A limit reached is a status of the result, not an exception.
@@ -79,10 +80,10 @@ fn solve(
         )));
     }
     let inst = std::sync::Arc::clone(&instance.inner);
-    let limit = Duration::from_secs_f64(time_limit);
-    // The budget (not Sync) is made on the planning side; its clock starts there.
+    // The budget (not Sync) is made on the planning side; its clock starts there. A limit too
+    // large for the clock (1e300) means no deadline, never a panic.
     let outcome = py
-        .detach(|| trlb::solve(&inst, &config, seed, &Budget::with_time_limit(limit)))
+        .detach(|| trlb::solve(&inst, &config, seed, &Budget::with_time_limit_secs(time_limit)))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(PySolveResult {
         instance: inst,
@@ -127,9 +128,8 @@ fn inspect<'py>(py: Python<'py>, instance: &PyInstance, time_limit: f64) -> PyRe
             "time_limit must be a positive number of seconds, got {time_limit}"
         )));
     }
-    let limit = Duration::from_secs_f64(time_limit);
     let inst = std::sync::Arc::clone(&instance.inner);
-    let r = py.detach(|| trlb::inspect(&inst, &Budget::with_time_limit(limit)));
+    let r = py.detach(|| trlb::inspect(&inst, &Budget::with_time_limit_secs(time_limit)));
     let d = PyDict::new(py);
     d.set_item("objects", r.objects)?;
     d.set_item("moving", r.moving)?;

@@ -259,6 +259,13 @@ def test_bad_solve_and_generate_arguments():
         trlb.solve(inst, planner="XYZ")
     with pytest.raises(ValueError, match=r"time_limit must be a positive number of seconds"):
         trlb.solve(inst, time_limit=0.0)
+    # A limit too large for the clock is no limit, never a panic.
+    assert trlb.solve(inst, time_limit=1e300).solved
+    assert trlb.inspect(inst, time_limit=1e300)["lower_bound"] == 2
+    # Paper names carry no extension; ours are named.
+    assert trlb.solve(inst, planner="RBM-SP-BST").stats["planner"] == "RBM-SP-BST"
+    assert trlb.DEFAULT_PLANNER == "RBM-SP-BST+near+repair+fallback"
+    assert trlb.solve(inst, planner="rbm-sp-bst-fb").stats["planner"] == "RBM-SP-BST+fallback"
     with pytest.raises(ValueError, match=r"invalid generator spec"):
         trlb.generate("discs:density=0.5")
     with pytest.raises(ValueError, match=r"unknown key"):

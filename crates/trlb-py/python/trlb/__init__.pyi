@@ -8,7 +8,7 @@ import numpy.typing as npt
 
 __version__: str
 DEFAULT_PLANNER: str
-"""The planner used when none is named (paper notation, e.g. ``RBM-SP-BST-FB``)."""
+"""The planner used when none is named (paper notation with our extensions: ``RBM-SP-BST+near+repair+fallback``)."""
 
 ShapeLike = Union[float, Mapping[str, Any]]
 """A disc radius, or a dict of the instance format: ``{"kind": "disc", "radius": r}``,
