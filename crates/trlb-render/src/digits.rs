@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use crate::svg::num;
+use crate::number::num;
 
 /// Strokes of a glyph in a box 0.6 wide and 1 high, y down; `None` for an unknown character.
 fn strokes(c: char) -> Option<&'static [&'static [(f64, f64)]]> {

@@ -27,10 +27,12 @@
 #![deny(missing_docs)]
 
 mod digits;
+mod number;
 mod state;
 mod svg;
 
+pub use number::num;
 pub use state::{
     DEFAULT_PANEL_WIDTH, DEFAULT_WIDTH, MAX_PANELS, State, action_label, default_columns, grid_steps,
 };
-pub use svg::{Labels, Look, Moving, frame_svg, grid_svg, instance_svg, num, snapshot_svg};
+pub use svg::{Labels, Look, Moving, frame_svg, grid_svg, instance_svg, snapshot_svg};

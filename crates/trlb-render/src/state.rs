@@ -2,7 +2,7 @@
 
 use trlb::{Action, ActionKind, Instance, Pose};
 
-use crate::svg::num;
+use crate::number::num;
 
 /// Default width of a picture in pixels.
 pub const DEFAULT_WIDTH: u32 = 800;
@@ -63,9 +63,10 @@ impl State {
         self.at_buffer[a.object] = a.kind == ActionKind::Buffer;
     }
 
-    /// True when object `i` is at its goal pose (within the workspace tolerance).
+    /// True when object `i` is at its goal pose ([`Instance::same_pose`]: within the
+    /// instance's tolerance, a disc at any angle).
     pub fn at_goal(&self, inst: &Instance, i: usize) -> bool {
-        self.poses[i].approx_eq(&inst.objects()[i].goal, inst.workspace().tolerance())
+        inst.same_pose(i, &self.poses[i], &inst.objects()[i].goal)
     }
 }
 

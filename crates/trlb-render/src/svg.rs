@@ -11,6 +11,7 @@ use std::fmt::Write;
 use trlb::{Action, ActionKind, Instance, Pose, Shape};
 
 use crate::digits;
+use crate::number::num;
 use crate::state::{State, action_label};
 
 /// How ids and captions are written.
@@ -20,17 +21,6 @@ pub enum Labels {
     Text,
     /// Stroked digit paths (for rasterising without fonts); captions keep only numbers.
     Strokes,
-}
-
-/// A number with at most 3 decimals and no trailing zeros; never `-0`.
-pub fn num(v: f64) -> String {
-    let s = format!("{v:.3}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &s
-    };
-    if s == "-0" { "0".to_string() } else { s.to_string() }
 }
 
 /// Text made safe for XML content and attributes: markup characters escaped, and the
@@ -737,21 +727,6 @@ mod tests {
             xml_escape("a\u{1}b\u{1b}[31m\t<&>\"\u{ffff}\u{85}"),
             "ab[31m\t&lt;&amp;&gt;&quot;\u{85}"
         );
-    }
-
-    #[test]
-    fn numbers_have_at_most_three_decimals_and_no_negative_zero() {
-        for (v, s) in [
-            (1.0, "1"),
-            (2.5, "2.5"),
-            (1.23456, "1.235"),
-            (-0.0001, "0"),
-            (-3.1, "-3.1"),
-            (100.0, "100"),
-            (0.0, "0"),
-        ] {
-            assert_eq!(num(v), s, "{v}");
-        }
     }
 
     #[test]

@@ -21,7 +21,7 @@ fn inst(spec: &str) -> Instance {
 }
 
 fn dependency_graph(i: &Instance) -> Digraph {
-    let tol = i.workspace().tolerance();
+    let tol = i.tolerance();
     let (pairs, _) = cross_pairs(&i.footprints(Side::Goal), &i.footprints(Side::Start), tol);
     let mut g = Digraph::new(i.len());
     for (a, b) in pairs {
@@ -52,7 +52,7 @@ fn geometry(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(2));
     for spec in SPECS {
         let i = inst(spec);
-        let tol = i.workspace().tolerance();
+        let tol = i.tolerance();
         let fps = i.footprints(Side::Start);
         group.bench_with_input(BenchmarkId::new("all_pairs", spec), &fps, |b, f| {
             b.iter(|| black_box(all_pairs(f, tol)))

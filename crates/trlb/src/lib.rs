@@ -48,13 +48,15 @@ pub mod rng;
 mod scene;
 pub(crate) mod search;
 pub mod tolerance;
+mod types;
 pub mod validate;
 
 pub use budget::Budget;
 pub use config::{BufferMethod, HighLevel, PlannerConfig};
 pub use inspect::{Inspection, inspect};
-pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
+pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
 pub use search::{FALLBACK_AFTER_EXPANSIONS, Outcome, SolveError, Status, solve};
+pub use types::{Pose, Shape, Workspace};
 pub use validate::{Summary, Violation, validate};

@@ -1,5 +1,8 @@
 //! Every numerical tolerance of trlb, in one place.
 //!
+//! The bottom of the module graph: it imports nothing and names its users in plain text
+//! (a link to them would be a dependency on the layers above).
+//!
 //! Lengths are in the user's unit (millimetres in the published benchmarks, metres on a real
 //! 0.6 x 0.9 m table): every length tolerance below is **relative** to the workspace or to
 //! the objects, so the same instance in metres and in millimetres gives the same plan up to
@@ -8,11 +11,11 @@
 //!
 //! | what | value | relative to | used by |
 //! |---|---|---|---|
-//! | overlap, excursion and "same position" tolerance `tol` ([`crate::Instance::tolerance`]) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension ([`crate::Shape::min_size`]) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
-//! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | [`crate::Instance::same_pose`]: goals reached, no-op moves dropped; not for discs, whose angle is irrelevant |
+//! | overlap, excursion and "same position" tolerance `tol` (`Instance::tolerance`) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension (`Shape::min_size`) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
+//! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | `Instance::same_pose`: goals reached, no-op moves dropped; not for discs, whose angle is irrelevant |
 //! | largest workspace side, largest polygon vertex coordinate | [`MAX_COORDINATE`] = 1e50 | absolute | instance validation ("coordinates too large to compute with") |
 //! | smallest object relative to the workspace | [`MIN_RELATIVE_SIZE`] = 1e-8 | `max(width, height)` | instance validation (same message): keeps `tol` far above coordinate rounding |
-//! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation ([`crate::geometry::ShapeGeometry::new`]) |
+//! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation (`ShapeGeometry::new`) |
 //! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
 //! | polygon of zero area (rejected) | twice the area `<=` [`ZERO_AREA`] = 1e-14 | extent squared | polygon validation |
 //! | concave partition check (pieces must add up to the area) | [`PARTITION_AREA`] = 1e-9, plus rounding (8 k ulp x extent squared) | polygon area | polygon validation |
@@ -38,11 +41,11 @@
 //! ```
 
 /// Length tolerance relative to the workspace's longer side: see
-/// [`crate::Workspace::tolerance`].
+/// `Workspace::tolerance`.
 pub const RELATIVE_TOLERANCE: f64 = 1e-7;
 
 /// Length tolerance relative to the smallest object's smallest dimension: the tolerance
-/// never exceeds this fraction of any object (see [`crate::Instance::tolerance`]).
+/// never exceeds this fraction of any object (see `Instance::tolerance`).
 pub const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
 
 /// Largest accepted workspace side and polygon vertex coordinate (absolute): every point of a

@@ -66,7 +66,7 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
         .count();
     json!({
         "name": inst.name(),
-        "workspace": { "width": ws.width, "height": ws.height, "tolerance": ws.tolerance() },
+        "workspace": { "width": ws.width, "height": ws.height, "tolerance": inst.tolerance() },
         "labelSize": (0.75 * look.median_radius).min(0.04 * ws.width.max(ws.height)),
         "objects": objects,
         "actions": acts,

@@ -44,8 +44,9 @@
     const d = (((a - b) % (2 * Math.PI)) + 2 * Math.PI) % (2 * Math.PI);
     return Math.min(d, 2 * Math.PI - d);
   }
-  function samePose(p, q) {
-    return Math.abs(p[0] - q[0]) <= TOL && Math.abs(p[1] - q[1]) <= TOL && angleDistance(p[2], q[2]) <= ANGLE_TOL;
+  // As Instance::same_pose: a disc's angle is irrelevant.
+  function samePose(p, q, disc) {
+    return Math.abs(p[0] - q[0]) <= TOL && Math.abs(p[1] - q[1]) <= TOL && (disc || angleDistance(p[2], q[2]) <= ANGLE_TOL);
   }
 
   // The board.
@@ -116,7 +117,7 @@
       b.shadow.setAttribute("transform", "translate(" + 0.01 * M * lift + " " + -0.01 * M * lift + ")");
       const parent = flying ? airLayer : bodyLayer;
       if (b.body.parentNode !== parent) parent.appendChild(b.body);
-      const done = !flying && samePose(poses[i], b.o.goal);
+      const done = !flying && samePose(poses[i], b.o.goal, b.o.shape.kind === "disc");
       b.goal.setAttribute("display", done ? "none" : "inline");
       b.goalLabel.setAttribute("display", done || flying ? "none" : "inline");
       b.body.setAttribute("class", "body " + (flying ? "moving" : buf ? "buffer" : done ? "at-goal" : "start"));

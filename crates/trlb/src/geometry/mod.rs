@@ -34,7 +34,7 @@
 
 use std::sync::Arc;
 
-use crate::model::{Pose, Shape, Workspace};
+use crate::types::{Pose, Shape, Workspace};
 
 mod kernels;
 mod shape;

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use super::vec::{cross, dot, norm, sub};
 use super::{MIN_SIZE, ShapeError};
-use crate::model::display_number;
 use crate::tolerance::{COLLINEAR_SINE, PARTITION_AREA, ZERO_AREA};
+use crate::types::display_number;
 
 /// Precomputed local-frame geometry of a shape.
 #[derive(Debug, Clone)]

@@ -4,146 +4,11 @@
 //! TORO instance (every footprint inside the workspace, no two start or two goal footprints
 //! overlapping), so nothing downstream re-checks it.
 
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 use crate::geometry::{self, Footprint, ShapeGeometry};
-
-/// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Workspace {
-    /// Extent along x, in the user's length unit.
-    pub width: f64,
-    /// Extent along y, in the user's length unit.
-    pub height: f64,
-}
-
-impl Workspace {
-    /// The workspace-relative part of the tolerance: `1e-7 x max(width, height)` (see
-    /// docs/formats.md and [`crate::tolerance`]). Tests on an instance use
-    /// [`Instance::tolerance`], which is also at most `1e-5 x` its smallest object.
-    pub fn tolerance(&self) -> f64 {
-        crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
-    }
-
-    /// Area of the workspace.
-    pub fn area(&self) -> f64 {
-        self.width * self.height
-    }
-}
-
-/// An SE(2) pose: the shape's reference point at `(x, y)`, turned counter-clockwise by `theta`
-/// radians about it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// x of the reference point.
-    pub x: f64,
-    /// y of the reference point.
-    pub y: f64,
-    /// Counter-clockwise rotation in radians (any range).
-    pub theta: f64,
-}
-
 pub use crate::tolerance::ANGLE_TOLERANCE;
-
-impl Pose {
-    /// A pose from its three numbers.
-    pub const fn new(x: f64, y: f64, theta: f64) -> Self {
-        Pose { x, y, theta }
-    }
-
-    /// True when all three numbers are finite.
-    pub fn is_finite(&self) -> bool {
-        self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
-    }
-
-    /// Same placement within `tol` in position and [`ANGLE_TOLERANCE`] in angle (modulo 2 pi).
-    /// Rotational symmetry of the shape is deliberately ignored: a checker cannot know it.
-    pub fn approx_eq(&self, other: &Pose, tol: f64) -> bool {
-        (self.x - other.x).abs() <= tol
-            && (self.y - other.y).abs() <= tol
-            && angle_distance(self.theta, other.theta) <= ANGLE_TOLERANCE
-    }
-}
-
-/// Distance between two angles on the circle, in `[0, pi]`.
-pub fn angle_distance(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(2.0 * PI);
-    d.min(2.0 * PI - d)
-}
-
-/// An object's footprint in its own frame.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Shape {
-    /// A disc centred at the origin.
-    Disc {
-        /// Radius.
-        radius: f64,
-    },
-    /// A rectangle centred at the origin.
-    Rectangle {
-        /// Side along the object's x axis.
-        length: f64,
-        /// Side along the object's y axis.
-        width: f64,
-    },
-    /// An ellipse centred at the origin.
-    Ellipse {
-        /// Full axis along the object's x axis.
-        length: f64,
-        /// Full axis along the object's y axis.
-        width: f64,
-    },
-    /// A simple polygon (convex or concave), vertices in order, either orientation.
-    Polygon {
-        /// At least three vertices in the object's frame.
-        points: Vec<[f64; 2]>,
-    },
-}
-
-impl Shape {
-    /// The kind's name as written in files (`disc`, `rectangle`, `ellipse`, `polygon`).
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Shape::Disc { .. } => "disc",
-            Shape::Rectangle { .. } => "rectangle",
-            Shape::Ellipse { .. } => "ellipse",
-            Shape::Polygon { .. } => "polygon",
-        }
-    }
-
-    /// True when turning the shape about its reference point changes nothing (a disc): its
-    /// angle is then irrelevant to "at the goal" and to the plan.
-    pub fn is_rotation_symmetric(&self) -> bool {
-        matches!(self, Shape::Disc { .. })
-    }
-
-    /// The shape's smallest dimension: a disc's diameter, a rectangle's or ellipse's shorter
-    /// side, a polygon's shorter bounding-box side (in its own frame).
-    ///
-    /// ```
-    /// use trlb::Shape;
-    /// assert_eq!(Shape::Rectangle { length: 4.0, width: 1.0 }.min_size(), 1.0);
-    /// assert_eq!(Shape::Disc { radius: 2.0 }.min_size(), 4.0);
-    /// ```
-    pub fn min_size(&self) -> f64 {
-        match self {
-            Shape::Disc { radius } => 2.0 * radius,
-            Shape::Rectangle { length, width } | Shape::Ellipse { length, width } => length.min(*width),
-            Shape::Polygon { points } => {
-                let span = |k: usize| {
-                    let (lo, hi) = points
-                        .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                            (lo.min(p[k]), hi.max(p[k]))
-                        });
-                    hi - lo
-                };
-                span(0).min(span(1))
-            }
-        }
-    }
-}
+pub use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
 
 /// One object of an instance, as given by the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -173,28 +38,6 @@ impl std::fmt::Display for Side {
             Side::Start => "start",
             Side::Goal => "goal",
         })
-    }
-}
-
-/// A length for messages: six decimals, or scientific notation when huge (a footprint
-/// placed at 1e308 must not print a 300-digit number).
-pub fn display_length(x: f64) -> String {
-    if x.abs() < 1e9 {
-        format!("{x:.6}")
-    } else {
-        format!("{x:.6e}")
-    }
-}
-
-/// A number for messages and names: its shortest form that reads back as the same f64 when
-/// that is short (`0.5`, `1000`, `0.000000001`), else scientific notation (`5e-320`,
-/// `1.5e300`), so a denormal or huge input never prints a 300-digit number.
-pub fn display_number(x: f64) -> String {
-    let plain = format!("{x}");
-    if plain.len() <= 20 {
-        plain
-    } else {
-        format!("{x:e}")
     }
 }
 
