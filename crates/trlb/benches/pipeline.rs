@@ -23,13 +23,7 @@ fn inst(spec: &str) -> Instance {
 fn dependency_graph(i: &Instance) -> Digraph {
     let tol = i.tolerance();
     let (pairs, _) = cross_pairs(&i.footprints(Side::Goal), &i.footprints(Side::Start), tol);
-    let mut g = Digraph::new(i.len());
-    for (a, b) in pairs {
-        if a != b {
-            g.add_edge(a, b);
-        }
-    }
-    g
+    Digraph::from_edges(i.len(), &pairs)
 }
 
 fn budget() -> Budget {

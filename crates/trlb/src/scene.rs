@@ -95,10 +95,6 @@ impl<'a> Scene<'a> {
         target: &Arrangement,
         objects: &[usize],
     ) -> Digraph {
-        let mut g = Digraph::new(objects.len());
-        for (k, l) in self.blocking_pairs(current, target, objects) {
-            g.add_edge(k, l);
-        }
-        g
+        Digraph::from_edges(objects.len(), &self.blocking_pairs(current, target, objects))
     }
 }

@@ -23,18 +23,28 @@ impl Digraph {
     /// ```
     pub fn from_edges(n: usize, edges: &[(usize, usize)]) -> Self {
         let mut g = Digraph::new(n);
+        // Collect, then sort and deduplicate each list once (not once per edge).
         for &(i, j) in edges {
-            g.add_edge(i, j);
+            assert!(j < n, "vertex {j} out of range");
+            if i != j {
+                g.succ[i].push(j);
+            }
+        }
+        for s in &mut g.succ {
+            s.sort_unstable();
+            s.dedup();
         }
         g
     }
 
     /// Adds `i -> j` (ignored when `i == j` or already present). Panics when out of range.
+    /// The successor list stays sorted by a binary search and one insertion.
     pub fn add_edge(&mut self, i: usize, j: usize) {
         assert!(j < self.succ.len(), "vertex {j} out of range");
-        if i != j && !self.succ[i].contains(&j) {
-            self.succ[i].push(j);
-            self.succ[i].sort_unstable();
+        if i != j
+            && let Err(at) = self.succ[i].binary_search(&j)
+        {
+            self.succ[i].insert(at, j);
         }
     }
 

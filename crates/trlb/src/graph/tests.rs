@@ -133,3 +133,32 @@ fn fvs_small_cases() {
     let f = minimum_feedback_vertex_set(&dag, &b);
     assert!(f.vertices.is_empty() && f.exact && f.lower_bound == 0);
 }
+
+proptest! {
+    /// Edges added one by one (in any order, repeated) or all at once give the same graph:
+    /// sorted successor lists without self-loops or duplicates.
+    #[test]
+    fn edges_one_by_one_and_all_at_once_agree(
+        n in 1usize..12,
+        raw in proptest::collection::vec((0usize..12, 0usize..12), 0..80),
+    ) {
+        let edges: Vec<(usize, usize)> = raw.into_iter().map(|(i, j)| (i % n, j % n)).collect();
+        let mut one = Digraph::new(n);
+        for &(i, j) in edges.iter().rev() {
+            one.add_edge(i, j);
+        }
+        let all = Digraph::from_edges(n, &edges);
+        prop_assert_eq!(&one, &all);
+        for i in 0..n {
+            let s = all.successors(i);
+            prop_assert!(s.windows(2).all(|w| w[0] < w[1]), "{:?}", s);
+            prop_assert!(!s.contains(&i));
+            for &j in s {
+                prop_assert!(edges.contains(&(i, j)));
+            }
+        }
+        let distinct: std::collections::BTreeSet<_> =
+            edges.iter().filter(|(i, j)| i != j).collect();
+        prop_assert_eq!(all.edge_count(), distinct.len());
+    }
+}

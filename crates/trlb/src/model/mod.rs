@@ -4,6 +4,7 @@
 //! TORO instance (every footprint inside the workspace, no two start or two goal footprints
 //! overlapping), so nothing downstream re-checks it.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::{self, Footprint, ShapeGeometry};
@@ -154,6 +155,8 @@ pub struct Instance {
     objects: Vec<ObjectSpec>,
     geometry: Vec<Arc<ShapeGeometry>>,
     tol: f64,
+    /// id -> index, built once: plans and files address objects by id on every action.
+    index: HashMap<u64, usize>,
 }
 
 /// `min(workspace part, object part)`, see [`Instance::tolerance`].
@@ -208,6 +211,7 @@ impl Instance {
         if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
             return Err(InstanceError::DuplicateId { id: w[0] });
         }
+        let index = objects.iter().enumerate().map(|(k, o)| (o.id, k)).collect();
         let mut geometry = Vec::with_capacity(objects.len());
         for o in &objects {
             for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
@@ -240,6 +244,7 @@ impl Instance {
             objects,
             geometry,
             tol,
+            index,
         };
         for side in [Side::Start, Side::Goal] {
             let fps = inst.footprints(side);
@@ -318,9 +323,9 @@ impl Instance {
         self.objects.is_empty()
     }
 
-    /// Index of the object with user id `id`.
+    /// Index of the object with user id `id` (a map lookup).
     pub fn index_of(&self, id: u64) -> Option<usize> {
-        self.objects.iter().position(|o| o.id == id)
+        self.index.get(&id).copied()
     }
 
     /// Precomputed geometry (convex parts, area) of object `index`'s shape.
@@ -460,6 +465,24 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(e, InstanceError::Overlap { .. }), "{e}");
+    }
+
+    #[test]
+    fn objects_are_found_by_id() {
+        let ws = Workspace {
+            width: 100.0,
+            height: 10.0,
+        };
+        let objs = vec![
+            disc(42, 1.0, 5.0, 5.0),
+            disc(7, 1.0, 10.0, 5.0),
+            disc(u64::MAX, 1.0, 15.0, 5.0),
+        ];
+        let inst = Instance::new(None, ws, objs).unwrap();
+        assert_eq!(inst.index_of(42), Some(0));
+        assert_eq!(inst.index_of(7), Some(1));
+        assert_eq!(inst.index_of(u64::MAX), Some(2));
+        assert_eq!(inst.index_of(8), None);
     }
 
     #[test]
