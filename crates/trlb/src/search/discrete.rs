@@ -18,7 +18,7 @@ use crate::geometry::{self, Footprint};
 use crate::model::{Arrangement, Pose};
 
 /// Largest instance the fallback is used for.
-pub(crate) const MAX_OBJECTS: usize = 12;
+pub(crate) const FALLBACK_MAX_OBJECTS: usize = 12;
 /// Upper bound on candidate poses over all objects (bit matrix of `MAX_CANDIDATES^2` bits).
 const MAX_CANDIDATES: usize = 4096;
 /// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
@@ -26,19 +26,19 @@ const WEIGHT: u32 = 3;
 /// States kept before giving up (memory bound), whatever the node cap says; the solved shared
 /// dense-small pairs need up to ~240,000. A state costs about 100 bytes (its fixed-size key
 /// twice, parent, cost, open-list entries), so the search stays near 100 MiB.
-const MAX_STATES: usize = 1_000_000;
+const FALLBACK_MAX_STATES: usize = 1_000_000;
 
 /// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
 /// so states live inline in the arena and the index (no allocation per state).
-type State = [u16; MAX_OBJECTS];
+type State = [u16; FALLBACK_MAX_OBJECTS];
 
 /// Runs the search within `cx.budget`.
 pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
     let n = start.len();
-    if n > MAX_OBJECTS {
+    if n > FALLBACK_MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
-    let max_states = MAX_STATES.min(cx.config.node_cap(n));
+    let max_states = FALLBACK_MAX_STATES.min(cx.config.node_cap(n));
     let scene = &cx.scene;
     let inst = scene.instance;
     let ws = inst.workspace();
@@ -111,8 +111,8 @@ pub(crate) fn search(cx: &mut Context, start: &Arrangement, goal: &Arrangement) 
     let clash = |a: usize, b: usize| conflict[a * words + b / 64] >> (b % 64) & 1 == 1;
 
     // State: global candidate index per object.
-    let mut root: State = [0; MAX_OBJECTS];
-    let mut target: State = [0; MAX_OBJECTS];
+    let mut root: State = [0; FALLBACK_MAX_OBJECTS];
+    let mut target: State = [0; FALLBACK_MAX_OBJECTS];
     for i in 0..n {
         root[i] = offset[i] as u16;
         let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));

@@ -171,7 +171,7 @@ pub fn solve(
         tree_nodes: 0,
         expansion_cap: u64::MAX,
     };
-    let fallback = config.fallback && instance.len() <= discrete::MAX_OBJECTS;
+    let fallback = config.fallback && instance.len() <= discrete::FALLBACK_MAX_OBJECTS;
     if fallback {
         cx.expansion_cap = FALLBACK_AFTER_EXPANSIONS;
     }

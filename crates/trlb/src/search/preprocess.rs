@@ -26,7 +26,7 @@ use crate::model::Arrangement;
 use crate::rng::Rng;
 
 /// States explored by one unlabeled search before falling back to the greedy order.
-const MAX_STATES: usize = 50_000;
+const UNLABELED_MAX_STATES: usize = 50_000;
 
 /// The local planner with preprocessing, component by component in dependency order.
 pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Arrangement) -> Allocation {
@@ -205,7 +205,7 @@ impl Unlabeled<'_> {
             filled: vec![false; n],
             vacated: vec![false; n],
         };
-        let mut budget = MAX_STATES;
+        let mut budget = UNLABELED_MAX_STATES;
         for limit in 0..n {
             let mut seen = HashSet::new();
             let mut order = Vec::new();
