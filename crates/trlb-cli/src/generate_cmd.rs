@@ -53,32 +53,8 @@ pub fn file_name(spec: &GeneratorSpec) -> String {
     format!("{s}.json")
 }
 
-/// Refuses what the library's spec parser would accept silently: a key given twice
-/// (`discs:n=5:n=6`, where the last would win) and a key with an empty value (`shapes=`).
-pub fn check_spec_text(spec: &str) -> Result<(), Failure> {
-    let mut seen = std::collections::HashSet::new();
-    for part in spec.trim().split(':').skip(1) {
-        let Some((key, value)) = part.split_once('=') else {
-            continue; // the parser names a part that is not key=value
-        };
-        let key = key.trim();
-        if value.trim().is_empty() {
-            return Err(bad_input(format!(
-                "invalid generator spec: {key}= has no value in {spec:?}"
-            )));
-        }
-        if !seen.insert(key.to_ascii_lowercase()) {
-            return Err(bad_input(format!(
-                "invalid generator spec: {key} is given twice in {spec:?}"
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// Parses a generator spec after [`check_spec_text`].
+/// Parses a generator spec (repeated and empty keys are refused by the library's parser).
 pub fn parse_spec(spec: &str) -> Result<GeneratorSpec, Failure> {
-    check_spec_text(spec)?;
     spec.parse().map_err(failure)
 }
 

@@ -81,7 +81,7 @@ fn spec_has_seed(set: &str) -> bool {
 /// A spec whose `n=` is a list (`n=10,20,30`) or a range (`n=10..40/10`, end inclusive, step
 /// after the slash) stands for one spec per count.
 pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, Failure> {
-    crate::generate_cmd::check_spec_text(set)?;
+    trlb::generate::check_spec_keys(set).map_err(crate::generate_cmd::failure)?;
     let parts: Vec<&str> = set.split(':').collect();
     let Some(k) = parts.iter().position(|p| p.starts_with("n=")) else {
         return Ok(vec![set.parse().map_err(crate::generate_cmd::failure)?]);

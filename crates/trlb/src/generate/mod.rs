@@ -256,11 +256,42 @@ impl fmt::Display for GeneratorSpec {
     }
 }
 
+/// Refuses what the key/value parser would otherwise accept silently: a key given twice
+/// (`discs:n=5:n=6`, where the last would win) and a key with an empty value (`shapes=`).
+/// Part of [`GeneratorSpec`]'s `from_str`; public for callers that check a spec text before
+/// expanding it (`trlb bench` sets with `n=10,20`).
+///
+/// ```
+/// use trlb::generate::{GeneratorSpec, check_spec_keys};
+/// assert!(check_spec_keys("discs:n=5:n=6").is_err());
+/// assert!("polygons:n=3:shapes=".parse::<GeneratorSpec>().is_err());
+/// assert!(check_spec_keys("discs:n=10,20:density=0.5").is_ok());
+/// ```
+pub fn check_spec_keys(spec: &str) -> Result<(), GenerateError> {
+    let mut seen = std::collections::HashSet::new();
+    for part in spec.trim().split(':').skip(1) {
+        let Some((key, value)) = part.split_once('=') else {
+            continue; // the parser names a part that is not key=value
+        };
+        let key = key.trim();
+        if value.trim().is_empty() {
+            return Err(GenerateError::BadSpec(format!("{key}= has no value in {spec:?}")));
+        }
+        if !seen.insert(key.to_ascii_lowercase()) {
+            return Err(GenerateError::BadSpec(format!(
+                "{key} is given twice in {spec:?}"
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl FromStr for GeneratorSpec {
     type Err = GenerateError;
 
     /// Parses `FAMILY:key=value:...` (see the module docs); `n` is required.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
+        check_spec_keys(s)?;
         let bad = |m: String| GenerateError::BadSpec(m);
         let mut parts = s.trim().split(':');
         let fam = parts.next().unwrap_or("");

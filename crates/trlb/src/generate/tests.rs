@@ -124,3 +124,29 @@ fn impossible_specs_fail_with_a_reason() {
     let e = generate(&spec("discs:n=2:density=0.6"));
     assert!(matches!(e, Err(GenerateError::PackingFailed { .. })), "{e:?}");
 }
+
+#[test]
+fn repeated_and_empty_keys_are_refused_by_the_parser() {
+    for (s, msg) in [
+        (
+            "discs:n=5:n=6",
+            "invalid generator spec: n is given twice in \"discs:n=5:n=6\"",
+        ),
+        (
+            "discs:n=5:Seed=1:seed=2",
+            "invalid generator spec: seed is given twice",
+        ),
+        (
+            "polygons:n=3:shapes=",
+            "invalid generator spec: shapes= has no value in \"polygons:n=3:shapes=\"",
+        ),
+        (
+            "discs:n=5:density= ",
+            "invalid generator spec: density= has no value",
+        ),
+    ] {
+        let e = s.parse::<GeneratorSpec>().unwrap_err().to_string();
+        assert!(e.starts_with(msg), "{s}: {e}");
+    }
+    assert_eq!(spec("discs:n=5:seed=2").seed, 2);
+}

@@ -1,7 +1,7 @@
 //! Geometry: the only module that knows shapes. Everything above asks "do these footprints
 //! overlap?", "how deep?", "is it inside the workspace?".
 //!
-//! API CONTRACT (skeleton written by the lead; the geometry helper owns the implementation):
+//! What it offers:
 //! - [`ShapeGeometry::new`] validates a shape and precomputes its convex parts (exact convex
 //!   partition for concave polygons), area and bounding radius, once per shape.
 //! - [`Footprint::new`] places it at a pose (world frame) with its axis-aligned bounding box.
@@ -11,7 +11,6 @@
 //! - [`outside_by`]: how far a footprint sticks out of the workspace (<= 0 when inside).
 //! - [`all_pairs`], [`cross_pairs`]: broad phase (sort and sweep) + narrow phase, returning the
 //!   overlapping pairs and the number of narrow-phase tests made.
-
 //!
 //! ## Conventions
 //!

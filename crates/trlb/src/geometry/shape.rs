@@ -221,6 +221,34 @@ pub(crate) struct PolygonGeometry {
 /// same direction are removed (they do not change the region); an edge folding straight back
 /// onto the previous one is rejected.
 pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError> {
+    let extent = check_vertices(points)?;
+    reject_all_collinear(points)?;
+    let idx = drop_collinear_vertices(points)?;
+    let mut v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
+    check_simple(&v, &idx)?;
+    let mut a2 = signed_area2(&v);
+    if a2.abs() <= ZERO_AREA * extent * extent {
+        return Err(ShapeError(format!(
+            "polygon has (almost) zero area {}",
+            a2.abs() / 2.0
+        )));
+    }
+    if a2 < 0.0 {
+        v.reverse();
+        a2 = -a2;
+    }
+    let area = a2 / 2.0;
+    let local = convex_parts(&v, area)?;
+    Ok(PolygonGeometry {
+        outline: v,
+        local,
+        area,
+    })
+}
+
+/// At least three finite vertices, none too large, no two consecutive ones equal, an extent
+/// of at least [`MIN_SIZE`]; returns the extent (the bounding box's longer side).
+fn check_vertices(points: &[[f64; 2]]) -> Result<f64, ShapeError> {
     let m = points.len();
     if m < 3 {
         return Err(ShapeError(format!("polygon needs at least 3 vertices, got {m}")));
@@ -274,7 +302,11 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             display_number(MIN_SIZE)
         )));
     }
-    // All on one line: say so rather than report the first fold.
+    Ok(extent)
+}
+
+/// All vertices on one line: say so rather than report the first fold.
+fn reject_all_collinear(points: &[[f64; 2]]) -> Result<(), ShapeError> {
     let p0 = points[0];
     let far = points
         .iter()
@@ -290,7 +322,13 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             "polygon has zero area: all vertices are collinear".into(),
         ));
     }
-    // Remove collinear middle vertices (keep original indices for messages).
+    Ok(())
+}
+
+/// Indices of the vertices kept once collinear middle vertices are removed (original
+/// indices, for messages); an edge folding straight back is an error.
+fn drop_collinear_vertices(points: &[[f64; 2]]) -> Result<Vec<usize>, ShapeError> {
+    let m = points.len();
     let mut idx: Vec<usize> = (0..m).collect();
     loop {
         let k = idx.len();
@@ -328,17 +366,21 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             "polygon has zero area: all vertices are collinear".into(),
         ));
     }
-    let mut v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
+    Ok(idx)
+}
+
+/// Simplicity: no two non-adjacent edges of `v` may share a point. Edges that meet have
+/// intersecting bounding boxes, so only pairs sharing a grid cell are tested; the first
+/// pair (i, j) in lexicographic order is reported, as a test of all pairs would. `idx` maps
+/// `v`'s vertices to the user's indices.
+fn check_simple(v: &[[f64; 2]], idx: &[usize]) -> Result<(), ShapeError> {
     let k = v.len();
-    // Simplicity: no two non-adjacent edges may share a point. Edges that meet have
-    // intersecting bounding boxes, so only pairs sharing a grid cell are tested; the first
-    // pair (i, j) in lexicographic order is reported, as a test of all pairs would.
-    let grid = EdgeGrid::new(&v);
+    let grid = EdgeGrid::new(v);
     let mut stamp = vec![usize::MAX; k];
     let mut near = Vec::new();
     for i in 0..k {
         near.clear();
-        grid.near(&v, i, &mut stamp, &mut near);
+        grid.near(v, i, &mut stamp, &mut near);
         near.retain(|&j| j >= i + 2 && !(i == 0 && j == k - 1));
         near.sort_unstable();
         for &j in &near {
@@ -355,26 +397,21 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             }
         }
     }
-    let mut a2 = signed_area2(&v);
-    if a2.abs() <= ZERO_AREA * extent * extent {
-        return Err(ShapeError(format!(
-            "polygon has (almost) zero area {}",
-            a2.abs() / 2.0
-        )));
-    }
-    if a2 < 0.0 {
-        v.reverse();
-        a2 = -a2;
-    }
-    let area = a2 / 2.0;
+    Ok(())
+}
+
+/// The convex parts of the simple CCW polygon `v`: itself when convex, else its exact
+/// convex partition.
+fn convex_parts(v: &[[f64; 2]], area: f64) -> Result<Local, ShapeError> {
+    let k = v.len();
     let convex = (0..k).all(|i| turn(v[(i + k - 1) % k], v[i], v[(i + 1) % k]) > 0.0);
-    let local = if convex {
+    Ok(if convex {
         Local::Convex {
-            n: normals_of(&v),
-            v: v.clone(),
+            n: normals_of(v),
+            v: v.to_vec(),
         }
     } else {
-        let pieces = convex_partition(&v, area)?;
+        let pieces = convex_partition(v, area)?;
         let mut pv = Vec::new();
         let mut pn = Vec::new();
         let mut parts = Vec::new();
@@ -390,11 +427,6 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
             n: pn,
             parts: parts.into(),
         }
-    };
-    Ok(PolygonGeometry {
-        outline: v,
-        local,
-        area,
     })
 }
 
