@@ -108,4 +108,41 @@ mod tests {
             assert_eq!(default_columns(panels), cols, "{panels}");
         }
     }
+
+    #[test]
+    fn a_disc_is_at_its_goal_at_any_angle_a_rectangle_is_not() {
+        use trlb::{ObjectSpec, Shape, Workspace};
+        let obj = |id, shape| ObjectSpec {
+            id,
+            shape,
+            start: Pose::new(2.0 + 4.0 * id as f64, 2.0, 0.0),
+            goal: Pose::new(2.0 + 4.0 * id as f64, 6.0, 0.0),
+        };
+        let ws = Workspace {
+            width: 10.0,
+            height: 8.0,
+        };
+        let objects = vec![
+            obj(0, Shape::Disc { radius: 1.0 }),
+            obj(
+                1,
+                Shape::Rectangle {
+                    length: 1.0,
+                    width: 1.0,
+                },
+            ),
+        ];
+        let inst = Instance::new(None, ws, objects).unwrap();
+        let mut s = State::start(&inst);
+        assert!(!s.at_goal(&inst, 0));
+        for (object, x) in [(0, 2.0), (1, 6.0)] {
+            s.apply(&Action {
+                object,
+                to: Pose::new(x, 6.0, 1.0),
+                kind: ActionKind::Goal,
+            });
+        }
+        assert!(s.at_goal(&inst, 0));
+        assert!(!s.at_goal(&inst, 1));
+    }
 }
