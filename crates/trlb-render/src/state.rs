@@ -2,7 +2,7 @@
 
 use trlb::{Action, ActionKind, Instance, Pose};
 
-use crate::svg::num;
+use crate::number::num;
 
 /// Default width of a picture in pixels.
 pub const DEFAULT_WIDTH: u32 = 800;
@@ -63,9 +63,10 @@ impl State {
         self.at_buffer[a.object] = a.kind == ActionKind::Buffer;
     }
 
-    /// True when object `i` is at its goal pose (within the workspace tolerance).
+    /// True when object `i` is at its goal pose ([`Instance::same_pose`]: within the
+    /// instance's tolerance, a disc at any angle).
     pub fn at_goal(&self, inst: &Instance, i: usize) -> bool {
-        self.poses[i].approx_eq(&inst.objects()[i].goal, inst.workspace().tolerance())
+        inst.same_pose(i, &self.poses[i], &inst.objects()[i].goal)
     }
 }
 
@@ -106,5 +107,42 @@ mod tests {
         for (panels, cols) in [(1, 1), (2, 2), (4, 2), (5, 3), (36, 6)] {
             assert_eq!(default_columns(panels), cols, "{panels}");
         }
+    }
+
+    #[test]
+    fn a_disc_is_at_its_goal_at_any_angle_a_rectangle_is_not() {
+        use trlb::{ObjectSpec, Shape, Workspace};
+        let obj = |id, shape| ObjectSpec {
+            id,
+            shape,
+            start: Pose::new(2.0 + 4.0 * id as f64, 2.0, 0.0),
+            goal: Pose::new(2.0 + 4.0 * id as f64, 6.0, 0.0),
+        };
+        let ws = Workspace {
+            width: 10.0,
+            height: 8.0,
+        };
+        let objects = vec![
+            obj(0, Shape::Disc { radius: 1.0 }),
+            obj(
+                1,
+                Shape::Rectangle {
+                    length: 1.0,
+                    width: 1.0,
+                },
+            ),
+        ];
+        let inst = Instance::new(None, ws, objects).unwrap();
+        let mut s = State::start(&inst);
+        assert!(!s.at_goal(&inst, 0));
+        for (object, x) in [(0, 2.0), (1, 6.0)] {
+            s.apply(&Action {
+                object,
+                to: Pose::new(x, 6.0, 1.0),
+                kind: ActionKind::Goal,
+            });
+        }
+        assert!(s.at_goal(&inst, 0));
+        assert!(!s.at_goal(&inst, 1));
     }
 }

@@ -52,14 +52,16 @@ mod scene;
 mod search;
 mod solve;
 pub mod tolerance;
+mod types;
 pub mod validate;
 
 pub use budget::Budget;
 pub use config::{Baseline, BufferMethod, FALLBACK_AFTER_EXPANSIONS, HighLevel, PlannerConfig};
 pub use inspect::{Inspection, inspect};
-pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
+pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
 pub use run::Status;
 pub use solve::{Outcome, SolveError, solve};
+pub use types::{Pose, Shape, Workspace};
 pub use validate::{Summary, Violation, validate};

@@ -18,7 +18,7 @@ use crate::model::{Arrangement, Pose};
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
-pub(crate) const MAX_OBJECTS: usize = 12;
+pub(crate) const FALLBACK_MAX_OBJECTS: usize = 12;
 /// Upper bound on candidate poses over all objects (bit matrix of `MAX_CANDIDATES^2` bits).
 const MAX_CANDIDATES: usize = 4096;
 /// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
@@ -26,11 +26,11 @@ const WEIGHT: u32 = 3;
 /// States kept before giving up (memory bound), whatever the node cap says; the solved shared
 /// dense-small pairs need up to ~240,000. A state costs about 100 bytes (its fixed-size key
 /// twice, parent, cost, open-list entries), so the search stays near 100 MiB.
-const MAX_STATES: usize = 1_000_000;
+const FALLBACK_MAX_STATES: usize = 1_000_000;
 
 /// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
 /// so states live inline in the arena and the index (no allocation per state).
-type State = [u16; MAX_OBJECTS];
+type State = [u16; FALLBACK_MAX_OBJECTS];
 
 /// Candidate poses of every object: index 0 its start, 1 its goal, then a grid over the
 /// workspace (spacing a quarter of its size, coarsened until all objects' grids fit
@@ -133,18 +133,18 @@ impl Candidates {
 /// Runs the search within the run's budget (its expansions count as the run's).
 pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
     let n = start.len();
-    if n > MAX_OBJECTS {
+    if n > FALLBACK_MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
-    let max_states = MAX_STATES.min(cx.budget.node_cap(n));
+    let max_states = FALLBACK_MAX_STATES.min(cx.budget.node_cap(n));
     let inst = cx.scene.instance;
     let cands = Candidates::new(&cx.scene, candidate_poses(inst, start, goal));
     let (poses, offset) = (&cands.poses, &cands.offset);
     let clash = |a: usize, b: usize| cands.clash(a, b);
 
     // State: global candidate index per object.
-    let mut root: State = [0; MAX_OBJECTS];
-    let mut target: State = [0; MAX_OBJECTS];
+    let mut root: State = [0; FALLBACK_MAX_OBJECTS];
+    let mut target: State = [0; FALLBACK_MAX_OBJECTS];
     for i in 0..n {
         root[i] = offset[i] as u16;
         let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));

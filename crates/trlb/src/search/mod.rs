@@ -1,7 +1,7 @@
 //! The paper's planners (§IV-B): one-shot (OS), forward search tree (ST) and bidirectional
 //! search tree (BST, Algorithm 2), all over the same local planner, with optional
 //! preprocessing (PP, §IV-C); plus our `+fallback` search for small instances and the plan
-//! clean-up. They share the run's state ([`Run`]) with the baselines; [`crate::solve`] picks.
+//! clean-up. They share the run's state ([`Run`]) with the baselines; `solve` picks.
 
 pub(crate) mod cleanup;
 mod discrete;
@@ -9,7 +9,7 @@ mod local;
 mod preprocess;
 mod trees;
 
-pub(crate) use discrete::{MAX_OBJECTS as FALLBACK_MAX_OBJECTS, search as fallback};
+pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
 
 use crate::buffers::{GenerationOptions, Move};
 use crate::config::{HighLevel, PlannerConfig};
