@@ -287,3 +287,104 @@ impl Budget {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn work(expansions: u64, nodes: usize, iterations: u64) -> Work {
+        Work {
+            expansions,
+            nodes,
+            iterations,
+        }
+    }
+
+    #[test]
+    fn check_names_time_then_expansions_then_nodes_then_iterations() {
+        let caps = |b: Budget| b.with_max_expansions(5).with_max_nodes(7).with_max_iterations(3);
+        let all = work(5, 7, 3);
+        // Every limit reached at once: the order decides.
+        let expired = caps(Budget::with_time_limit(Duration::ZERO));
+        assert_eq!(expired.check(&all, 1), Some(Limit::Time));
+        // Time beats everything even with no work done.
+        assert_eq!(expired.check(&Work::default(), 1), Some(Limit::Time));
+        let b = caps(Budget::unlimited());
+        assert_eq!(b.check(&all, 1), Some(Limit::Expansions));
+        assert_eq!(b.check(&work(4, 7, 3), 1), Some(Limit::Nodes));
+        assert_eq!(b.check(&work(4, 6, 3), 1), Some(Limit::Iterations));
+        assert_eq!(b.check(&work(4, 6, 2), 1), None);
+        // Caps are reached at equality, not one past it.
+        assert_eq!(b.check(&work(5, 0, 0), 1), Some(Limit::Expansions));
+        assert_eq!(b.check(&work(0, 7, 0), 1), Some(Limit::Nodes));
+        assert_eq!(b.check(&work(0, 0, 3), 1), Some(Limit::Iterations));
+    }
+
+    #[test]
+    fn unlimited_budget_stops_only_on_the_memory_caps() {
+        let b = Budget::unlimited();
+        assert_eq!(b.check(&work(u64::MAX, 0, u64::MAX), 10), None);
+        assert_eq!(b.check(&work(0, DEFAULT_MAX_NODES - 1, 0), 10), None);
+        assert_eq!(b.check(&work(0, DEFAULT_MAX_NODES, 0), 10), Some(Limit::Nodes));
+        // The pose budget caps large instances below the default node cap.
+        let n = 1000;
+        assert_eq!(b.check(&work(0, TREE_POSE_BUDGET / n, 0), n), Some(Limit::Nodes));
+        assert_eq!(b.check(&work(0, TREE_POSE_BUDGET / n - 1, 0), n), None);
+        // Even an explicit larger node cap does not lift the pose budget.
+        let big = Budget::unlimited().with_max_nodes(usize::MAX);
+        assert_eq!(big.node_cap(n), TREE_POSE_BUDGET / n);
+        // A zero node cap is read as one (a search always holds its root).
+        assert_eq!(Budget::unlimited().with_max_nodes(0).node_cap(3), 1);
+    }
+
+    #[test]
+    fn with_max_keeps_the_lower_cap_in_either_order() {
+        let b = Budget::unlimited().with_max_expansions(5).with_max_expansions(10);
+        assert_eq!(b.max_expansions, Some(5));
+        let b = Budget::unlimited().with_max_expansions(10).with_max_expansions(5);
+        assert_eq!(b.max_expansions, Some(5));
+        let b = Budget::unlimited().with_max_nodes(4).with_max_nodes(9);
+        assert_eq!(b.max_nodes, Some(4));
+        let b = Budget::unlimited().with_max_nodes(9).with_max_nodes(4);
+        assert_eq!(b.max_nodes, Some(4));
+        let b = Budget::unlimited().with_max_iterations(2).with_max_iterations(8);
+        assert_eq!(b.max_iterations, Some(2));
+        let b = Budget::unlimited().with_max_iterations(8).with_max_iterations(2);
+        assert_eq!(b.max_iterations, Some(2));
+    }
+
+    #[test]
+    fn share_and_reserving_keep_every_cap_and_never_extend_the_deadline() {
+        let b = Budget::with_time_limit(Duration::from_secs(100))
+            .with_max_expansions(5)
+            .with_max_nodes(6)
+            .with_max_iterations(7);
+        for derived in [b.share(0.5), b.share(2.0), b.reserving(Duration::from_secs(10))] {
+            assert_eq!(derived.max_expansions, Some(5));
+            assert_eq!(derived.max_nodes, Some(6));
+            assert_eq!(derived.max_iterations, Some(7));
+            assert!(derived.deadline().unwrap() <= b.deadline().unwrap());
+            // A phase asking for more gets the run's cap, never more.
+            assert_eq!(derived.clone().with_max_expansions(50).max_expansions, Some(5));
+        }
+        // A share of an expired budget is expired; a negative fraction is an empty share.
+        let gone = Budget::with_time_limit(Duration::ZERO);
+        assert!(gone.share(1.0).expired_precise());
+        assert!(b.share(-1.0).expired_precise());
+        // A fraction above one is the whole of the time left, not more.
+        assert!(b.share(5.0).remaining().unwrap() <= Duration::from_secs(100));
+    }
+
+    #[test]
+    fn expiry_is_sticky_and_polled() {
+        let t0 = Instant::now() - Duration::from_secs(1);
+        let b = Budget::with_time_limit_from(t0, Duration::from_millis(10));
+        // The cheap check reads the clock only every POLL calls.
+        let polls = (0..Budget::POLL).filter(|_| b.expired()).count();
+        assert_eq!(polls, 1);
+        // Once seen, expiry stays without reading the clock again.
+        assert!(b.expired());
+        assert!(b.reserving(Duration::ZERO).expired());
+        assert!(!Budget::unlimited().expired() && !Budget::unlimited().expired_precise());
+    }
+}
