@@ -10,6 +10,8 @@
 mod allocation;
 mod optimization;
 mod sampling;
+#[cfg(test)]
+mod tests;
 
 pub(crate) use allocation::{Allocation, Move, Step, allocate};
 

@@ -1,0 +1,459 @@
+//! Lazy buffer allocation on hand-made primitive plans: every executed prefix is replayed
+//! and checked move by move.
+
+use std::rc::Rc;
+
+use super::*;
+use crate::model::{Arrangement, Instance, ObjectSpec, Pose, Shape, Side, Workspace};
+use crate::rng::rng_from_seed;
+
+fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
+    ObjectSpec {
+        id,
+        shape: Shape::Disc { radius: 1.0 },
+        start: Pose::new(sx, sy, 0.0),
+        goal: Pose::new(gx, gy, 0.0),
+    }
+}
+
+/// Unit discs on one row of a workspace two high: each object has one admissible `y`.
+fn row(width: f64, objects: &[(f64, f64)]) -> Instance {
+    let objs = objects
+        .iter()
+        .enumerate()
+        .map(|(i, &(s, g))| disc(i as u64, (s, 1.0), (g, 1.0)))
+        .collect();
+    Instance::new(None, Workspace { width, height: 2.0 }, objs).unwrap()
+}
+
+fn opts(method: BufferMethod, near: bool, repair: bool) -> GenerationOptions {
+    GenerationOptions {
+        method,
+        samples_per_buffer: 64,
+        rounds: 8,
+        optimization_starts: 24,
+        near,
+        presample: false,
+        repair,
+    }
+}
+
+/// Replays `moves` from `from`: each starts where its object is, ends inside the workspace
+/// and overlaps no other object where it stands. Returns the arrangement reached.
+fn replay(scene: &Scene, from: &Arrangement, moves: &[Move]) -> Arrangement {
+    let mut state = from.clone();
+    for (k, m) in moves.iter().enumerate() {
+        assert_eq!(
+            m.from,
+            state.pose(m.object),
+            "move {k} starts where its object is"
+        );
+        let f = scene.footprint(m.object, m.to);
+        assert!(scene.inside(&f), "move {k} ({m:?}) leaves the workspace");
+        for j in (0..state.len()).filter(|&j| j != m.object) {
+            let g = scene.footprint(j, state.pose(j));
+            assert!(!scene.overlap(&f, &g), "move {k} ({m:?}) hits object {j}");
+        }
+        state.0[m.object] = m.to;
+    }
+    state
+}
+
+fn run(inst: &Instance, steps: &[Step], o: GenerationOptions, seed: u64) -> Allocation {
+    let scene = Scene::new(inst);
+    let start = inst.arrangement(Side::Start);
+    let goal = inst.arrangement(Side::Goal);
+    let mut rng = rng_from_seed(seed);
+    let a = allocate(&scene, &start, &goal, steps, &o, &mut rng, &Budget::unlimited());
+    let reached = replay(&scene, &start, &a.moves);
+    assert_eq!(reached, a.reached, "the reported arrangement is the replayed one");
+    a
+}
+
+use Step::{BufferToGoal, StartToGoal, ToBuffer};
+
+/// Two discs swapping in a row with a gap of slack `s` next to the second one, closed by a
+/// third disc touching the right wall: the only buffer for disc 0 is the gap.
+fn tight_gap(s: f64) -> Instance {
+    let x2 = 7.1 + s;
+    row(x2 + 1.0, &[(1.0, 3.1), (3.1, 1.0), (x2, x2)])
+}
+
+/// The repair case: at creation disc 0's buffer fits only at the far right (or at its own
+/// start, which disc 2 fills next); disc 1 then fills the far right. Only the space disc 2
+/// vacated is left, which the buffer's lifetime constraints forbid: a relocation is needed.
+fn needs_relocation() -> Instance {
+    row(9.5, &[(1.0, 3.5), (3.5, 8.5), (6.0, 1.0)])
+}
+
+const SWAP: [Step; 3] = [ToBuffer(0), StartToGoal(1), BufferToGoal(0)];
+
+#[test]
+fn allocation_table() {
+    use BufferMethod::{Optimization as Opt, Sampling as Sp};
+    let roomy = Instance::new(
+        None,
+        Workspace {
+            width: 10.0,
+            height: 10.0,
+        },
+        vec![disc(0, (3.0, 5.0), (6.0, 5.0)), disc(1, (6.0, 5.0), (3.0, 5.0))],
+    )
+    .unwrap();
+    // A swap with no room for a buffer but at disc 0's own start, which disc 1's goal
+    // takes: disc 0 steps aside in place and the walk stops at disc 1's step.
+    let packed = row(4.2, &[(1.0, 3.2), (3.2, 1.0)]);
+    // Disc 2 can shift right first; then disc 0's only buffer is at its own start, which
+    // disc 1's goal takes: the walk stops at that step.
+    let packed_after_shift = row(6.6, &[(1.0, 3.2), (3.2, 1.0), (5.4, 5.6)]);
+    let shift_then_swap = [StartToGoal(2), ToBuffer(0), StartToGoal(1), BufferToGoal(0)];
+    let relocation = [ToBuffer(0), StartToGoal(2), StartToGoal(1), BufferToGoal(0)];
+    struct Case<'a> {
+        name: &'a str,
+        inst: &'a Instance,
+        steps: &'a [Step],
+        method: BufferMethod,
+        repair: bool,
+        complete: bool,
+        /// Moves executed (replayed and checked by `run`).
+        moves: usize,
+        /// Objects the executed prefix must not have touched.
+        untouched: &'a [usize],
+    }
+    let table = [
+        Case {
+            name: "roomy swap SP",
+            inst: &roomy,
+            steps: &SWAP,
+            method: Sp,
+            repair: false,
+            complete: true,
+            moves: 3,
+            untouched: &[],
+        },
+        Case {
+            name: "roomy swap OPT",
+            inst: &roomy,
+            steps: &SWAP,
+            method: Opt,
+            repair: false,
+            complete: true,
+            moves: 3,
+            untouched: &[],
+        },
+        Case {
+            name: "packed SP",
+            inst: &packed,
+            steps: &SWAP,
+            method: Sp,
+            repair: false,
+            complete: false,
+            moves: 1,
+            untouched: &[1],
+        },
+        Case {
+            name: "packed OPT",
+            inst: &packed,
+            steps: &SWAP,
+            method: Opt,
+            repair: false,
+            complete: false,
+            moves: 1,
+            untouched: &[1],
+        },
+        Case {
+            name: "packed SP+repair",
+            inst: &packed,
+            steps: &SWAP,
+            method: Sp,
+            repair: true,
+            complete: false,
+            moves: 1,
+            untouched: &[1],
+        },
+        Case {
+            name: "shift then packed SP",
+            inst: &packed_after_shift,
+            steps: &shift_then_swap,
+            method: Sp,
+            repair: false,
+            complete: false,
+            moves: 2,
+            untouched: &[1],
+        },
+        Case {
+            name: "shift then packed OPT+repair",
+            inst: &packed_after_shift,
+            steps: &shift_then_swap,
+            method: Opt,
+            repair: true,
+            complete: false,
+            moves: 2,
+            untouched: &[1],
+        },
+        Case {
+            name: "relocation needed SP",
+            inst: &needs_relocation(),
+            steps: &relocation,
+            method: Sp,
+            repair: false,
+            complete: false,
+            moves: 2,
+            untouched: &[1],
+        },
+        Case {
+            name: "relocation needed OPT",
+            inst: &needs_relocation(),
+            steps: &relocation,
+            method: Opt,
+            repair: false,
+            complete: false,
+            moves: 2,
+            untouched: &[1],
+        },
+        Case {
+            name: "relocation SP+repair",
+            inst: &needs_relocation(),
+            steps: &relocation,
+            method: Sp,
+            repair: true,
+            complete: true,
+            moves: 5,
+            untouched: &[],
+        },
+        Case {
+            name: "relocation OPT+repair",
+            inst: &needs_relocation(),
+            steps: &relocation,
+            method: Opt,
+            repair: true,
+            complete: true,
+            moves: 5,
+            untouched: &[],
+        },
+    ];
+    for c in table {
+        for seed in 0..3 {
+            let a = run(c.inst, c.steps, opts(c.method, false, c.repair), seed);
+            assert_eq!(a.complete, c.complete, "{} (seed {seed}): {:?}", c.name, a.moves);
+            assert_eq!(a.moves.len(), c.moves, "{} (seed {seed}): {:?}", c.name, a.moves);
+            if c.complete {
+                let at_goal = c.inst.arrangement(Side::Goal);
+                assert!(
+                    Scene::new(c.inst).moving(&a.reached, &at_goal).is_empty(),
+                    "{}",
+                    c.name
+                );
+            }
+            if c.complete {
+                let at_goal = c.inst.arrangement(Side::Goal);
+                assert!(
+                    Scene::new(c.inst).moving(&a.reached, &at_goal).is_empty(),
+                    "{}",
+                    c.name
+                );
+            }
+            for &o in c.untouched {
+                assert!(a.moves.iter().all(|m| m.object != o), "{}: {o} moved", c.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn repair_moves_the_buffer_once_into_the_space_just_vacated() {
+    let inst = needs_relocation();
+    let steps = [ToBuffer(0), StartToGoal(2), StartToGoal(1), BufferToGoal(0)];
+    let a = run(&inst, &steps, opts(BufferMethod::Sampling, false, true), 4);
+    let objects: Vec<usize> = a.moves.iter().map(|m| m.object).collect();
+    assert_eq!(objects, [0, 2, 0, 1, 0]);
+    // First buffer at the far right, relocated between disc 1's goal and disc 2's goal.
+    assert!(a.moves[0].to.x >= 8.0 - 1e-6, "{:?}", a.moves[0]);
+    let relocated = a.moves[2].to.x;
+    assert!((5.5 - 1e-6..=6.5 + 1e-6).contains(&relocated), "{relocated}");
+}
+
+#[test]
+fn optimisation_finds_a_tight_gap_that_uniform_sampling_misses() {
+    let inst = tight_gap(1e-3);
+    let (mut sp, mut opt) = (0, 0);
+    let seeds = 8;
+    for seed in 0..seeds {
+        let a = run(&inst, &SWAP, opts(BufferMethod::Sampling, false, false), seed);
+        sp += usize::from(a.complete);
+        let b = run(&inst, &SWAP, opts(BufferMethod::Optimization, false, false), seed);
+        if b.complete {
+            opt += 1;
+            let x = b.moves[0].to.x;
+            assert!(
+                (5.1 - 1e-6..=5.101 + 1e-6).contains(&x),
+                "the buffer is the gap: {x}"
+            );
+        }
+    }
+    assert_eq!(opt, seeds, "OPT slides into the gap from any start");
+    assert!(
+        sp <= 2,
+        "uniform SP hit a gap of 1/6000 of the row {sp} times in 8"
+    );
+}
+
+#[test]
+fn a_buffer_still_valid_is_kept_when_a_later_step_does_not_touch_it() {
+    // Disc 2 moves far from wherever disc 0 is buffered: the buffer is not re-chosen, so the
+    // same seed gives the same buffer pose with or without that step.
+    let inst = Instance::new(
+        None,
+        Workspace {
+            width: 30.0,
+            height: 10.0,
+        },
+        vec![
+            disc(0, (3.0, 5.0), (6.0, 5.0)),
+            disc(1, (6.0, 5.0), (3.0, 5.0)),
+            disc(2, (28.0, 1.5), (28.0, 8.5)),
+        ],
+    )
+    .unwrap();
+    for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
+        for seed in 0..4 {
+            let o = opts(method, false, false);
+            let alone = run(&inst, &[ToBuffer(0)], o, seed);
+            let with_step = run(&inst, &[ToBuffer(0), StartToGoal(2)], o, seed);
+            let buffer = alone.moves[0].to;
+            if buffer.x < 25.0 {
+                assert_eq!(with_step.moves[0].to, buffer, "{method:?} seed {seed}");
+            }
+        }
+    }
+}
+
+#[test]
+fn generation_keeps_valid_poses_and_places_the_rest() {
+    let inst = Instance::new(
+        None,
+        Workspace {
+            width: 10.0,
+            height: 10.0,
+        },
+        vec![
+            disc(0, (2.0, 2.0), (8.0, 8.0)),
+            disc(1, (8.0, 8.0), (2.0, 2.0)),
+            disc(2, (5.0, 5.0), (5.0, 5.0)),
+        ],
+    )
+    .unwrap();
+    let scene = Scene::new(&inst);
+    let obstacle = scene.footprint(2, Pose::new(5.0, 5.0, 0.0));
+    let kept = Pose::new(2.0, 8.0, 0.0);
+    let buffer = |object, pose| LiveBuffer {
+        object,
+        pose,
+        avoid: vec![obstacle.clone()],
+        hints: [inst.objects()[object].start, inst.objects()[object].goal],
+        prefer_avoid: Rc::new(Vec::new()),
+    };
+    for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
+        let mut live = vec![buffer(0, Some(kept)), buffer(1, None)];
+        let mut rng = rng_from_seed(1);
+        assert!(generate(
+            &scene,
+            &mut live,
+            &opts(method, false, false),
+            &mut rng,
+            &Budget::unlimited()
+        ));
+        assert_eq!(live[0].pose, Some(kept), "{method:?}: a valid buffer stays");
+        let p = live[1].pose.expect("placed");
+        let f = scene.footprint(1, p);
+        assert!(scene.inside(&f) && !scene.overlap(&f, &obstacle));
+        assert!(
+            !scene.overlap(&f, &scene.footprint(0, kept)),
+            "{method:?}: buffers apart"
+        );
+    }
+    // An expired budget places nothing and leaves the poses as they were.
+    let mut live = vec![buffer(0, None)];
+    let mut rng = rng_from_seed(1);
+    let gone = Budget::with_time_limit(std::time::Duration::ZERO);
+    assert!(!generate(
+        &scene,
+        &mut live,
+        &opts(BufferMethod::Sampling, false, false),
+        &mut rng,
+        &gone
+    ));
+    assert_eq!(live[0].pose, None);
+}
+
+#[test]
+fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
+    // A full-width slab moves from the bottom band to the top band after the swap; the top
+    // band is free while disc 0 is buffered, so only the soft constraint keeps it away.
+    let slab = ObjectSpec {
+        id: 2,
+        shape: Shape::Rectangle {
+            length: 10.0,
+            width: 3.0,
+        },
+        start: Pose::new(5.25, 1.5, 0.0),
+        goal: Pose::new(5.25, 10.5, 0.0),
+    };
+    let inst = Instance::new(
+        None,
+        Workspace {
+            width: 10.5,
+            height: 12.0,
+        },
+        vec![
+            disc(0, (3.0, 6.0), (7.0, 6.0)),
+            disc(1, (7.0, 6.0), (3.0, 6.0)),
+            slab,
+        ],
+    )
+    .unwrap();
+    let scene = Scene::new(&inst);
+    let slab_goal = scene.footprint(2, inst.objects()[2].goal);
+    let steps = [ToBuffer(0), StartToGoal(1), BufferToGoal(0), StartToGoal(2)];
+    let mut plain_obstructs = 0;
+    for seed in 0..12 {
+        let near = run(&inst, &steps, opts(BufferMethod::Sampling, true, false), seed);
+        assert!(near.complete);
+        let f = scene.footprint(0, near.moves[0].to);
+        assert!(
+            !scene.overlap(&f, &slab_goal),
+            "+near (seed {seed}): {:?}",
+            near.moves[0]
+        );
+        let plain = run(&inst, &steps, opts(BufferMethod::Sampling, false, false), seed);
+        assert!(plain.complete);
+        let f = scene.footprint(0, plain.moves[0].to);
+        plain_obstructs += usize::from(scene.overlap(&f, &slab_goal));
+    }
+    assert!(
+        plain_obstructs > 0,
+        "uniform SP never used the top band: the case tests nothing"
+    );
+}
+
+#[test]
+fn an_expired_budget_executes_nothing() {
+    let inst = needs_relocation();
+    let scene = Scene::new(&inst);
+    let start = inst.arrangement(Side::Start);
+    let goal = inst.arrangement(Side::Goal);
+    let mut rng = rng_from_seed(0);
+    let gone = Budget::with_time_limit(std::time::Duration::ZERO);
+    let steps = [StartToGoal(1), StartToGoal(0), StartToGoal(2)];
+    let a = allocate(
+        &scene,
+        &start,
+        &goal,
+        &steps,
+        &opts(BufferMethod::Sampling, false, false),
+        &mut rng,
+        &gone,
+    );
+    assert!(!a.complete && a.moves.is_empty());
+    assert_eq!(a.reached, start);
+}
