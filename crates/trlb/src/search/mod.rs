@@ -7,6 +7,8 @@ pub(crate) mod cleanup;
 mod discrete;
 mod local;
 mod preprocess;
+#[cfg(test)]
+mod tests;
 mod trees;
 
 pub(crate) use discrete::{MAX_OBJECTS as FALLBACK_MAX_OBJECTS, search as fallback};
@@ -75,74 +77,5 @@ impl Context<'_, '_> {
             }
         }
         Err(self.run.limit().unwrap_or(Status::AttemptsExhausted))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use crate::model::{Instance, ObjectSpec, Pose, Shape, Workspace};
-    use crate::{Budget, PlannerConfig, Status, solve};
-
-    #[test]
-    fn a_disc_turned_at_its_goal_costs_no_action() {
-        // Disc 0 only differs in angle between start and goal; disc 1 really moves.
-        let disc = |id, s: Pose, g: Pose| ObjectSpec {
-            id,
-            shape: Shape::Disc { radius: 1.0 },
-            start: s,
-            goal: g,
-        };
-        let ws = Workspace {
-            width: 10.0,
-            height: 4.0,
-        };
-        let inst = Instance::new(
-            None,
-            ws,
-            vec![
-                disc(0, Pose::new(2.0, 2.0, 0.0), Pose::new(2.0, 2.0, 1.3)),
-                disc(1, Pose::new(5.0, 2.0, 0.2), Pose::new(8.0, 2.0, 0.9)),
-            ],
-        )
-        .unwrap();
-        for planner in ["RBM-SP-BST", "RO-SP-OS", "RBM-SP-BST+fallback"] {
-            let config: PlannerConfig = planner.parse().unwrap();
-            let out = solve(&inst, &config, 0, &Budget::unlimited()).unwrap();
-            let plan = out.plan.expect("solved");
-            assert_eq!(plan.actions.len(), 1, "{planner}: {:?}", plan.actions);
-            assert_eq!(plan.actions[0].object, 1);
-            assert_eq!(plan.stats.lower_bound, 1, "{planner}");
-        }
-    }
-
-    #[test]
-    fn the_tolerance_stays_far_below_the_objects_in_a_very_tall_workspace() {
-        // Objects of size ~100 in a 1000 x 1e9 workspace: 1e-7 x 1e9 would be 100.
-        let o = |id, x: f64, gx: f64| ObjectSpec {
-            id,
-            shape: Shape::Rectangle {
-                length: 100.0,
-                width: 80.0,
-            },
-            start: Pose::new(x, 100.0, 0.0),
-            goal: Pose::new(gx, 100.0, 0.0),
-        };
-        let ws = Workspace {
-            width: 1000.0,
-            height: 1e9,
-        };
-        let inst = Instance::new(None, ws, vec![o(0, 100.0, 300.0), o(1, 300.0, 100.0)]).unwrap();
-        assert!(inst.tolerance() <= 1e-5 * 80.0 + 1e-15);
-        // Two rectangles overlapping by 1 (far above the tolerance) are rejected.
-        assert!(Instance::new(None, ws, vec![o(0, 100.0, 300.0), o(1, 199.0, 500.0)]).is_err());
-        let config: PlannerConfig = "RO-SP-ST".parse().unwrap();
-        let out = solve(
-            &inst,
-            &config,
-            1,
-            &Budget::with_time_limit(std::time::Duration::from_secs(5)),
-        )
-        .unwrap();
-        assert_eq!(out.status, Status::Solved);
     }
 }
