@@ -12,6 +12,8 @@
 
 mod fmrs;
 mod mcts;
+#[cfg(test)]
+mod tests;
 
 pub(crate) use fmrs::fmrs_birrt;
 pub(crate) use mcts::mcts;
