@@ -5,6 +5,8 @@
 //! `search` (the paper's planners) and `baselines` sit side by side over this module; `solve`
 //! sits over all three.
 
+#[cfg(test)]
+mod tests;
 mod tree;
 
 pub(crate) use tree::Tree;

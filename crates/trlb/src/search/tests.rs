@@ -249,6 +249,23 @@ fn trees_stop_at_the_node_cap() {
 }
 
 #[test]
+fn growing_trees_stop_at_the_node_cap() {
+    // On the packed swap every failed call still moves a disc aside within its own start's
+    // slack, a new node each time: the trees grow until the node cap stops them.
+    for planner in ["RBM-SP-ST", "RBM-SP-BST", "RBM-SP-BST-PP", "RBM-OPT-BST"] {
+        let budget = Budget::unlimited().with_max_nodes(6).with_max_expansions(500);
+        let out = solve_with(&packed(), planner, 0, &budget);
+        assert_eq!(out.status, Status::NodeLimit, "{planner}: {:?}", out.stats);
+        assert!(out.stats.tree_nodes <= 6, "{planner}: {:?}", out.stats);
+        assert!(
+            out.stats.expansions >= 3,
+            "{planner}: the trees grew: {:?}",
+            out.stats
+        );
+    }
+}
+
+#[test]
 #[ignore = "bug: a bidirectional search starts with two roots, so max_nodes = 1 reports NodeLimit with tree_nodes = 2 > 1"]
 fn bidirectional_trees_respect_a_node_cap_of_one() {
     for planner in ["RBM-SP-BST", "fmRS-BiRRT"] {

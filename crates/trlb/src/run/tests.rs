@@ -1,0 +1,65 @@
+//! The run's one limit check and the statuses it maps limits to.
+
+use std::collections::HashSet;
+use std::time::Duration;
+
+use super::*;
+use crate::budget::TREE_POSE_BUDGET;
+use crate::model::{Instance, ObjectSpec, Pose, Shape, Workspace};
+use crate::rng::rng_from_seed;
+
+fn instance(n: usize) -> Instance {
+    let objs = (0..n)
+        .map(|i| {
+            let p = Pose::new(1.0 + 2.5 * i as f64, 1.0, 0.0);
+            ObjectSpec {
+                id: i as u64,
+                shape: Shape::Disc { radius: 1.0 },
+                start: p,
+                goal: p,
+            }
+        })
+        .collect();
+    let ws = Workspace {
+        width: 2.5 * n as f64,
+        height: 2.0,
+    };
+    Instance::new(None, ws, objs).unwrap()
+}
+
+#[test]
+fn each_limit_maps_to_its_status_and_names_are_distinct() {
+    assert_eq!(Status::from(Limit::Time), Status::TimeLimit);
+    assert_eq!(Status::from(Limit::Expansions), Status::ExpansionLimit);
+    assert_eq!(Status::from(Limit::Nodes), Status::NodeLimit);
+    assert_eq!(Status::from(Limit::Iterations), Status::AttemptsExhausted);
+    let names: HashSet<&str> = Status::ALL.iter().map(Status::as_str).collect();
+    let sentences: HashSet<&str> = Status::ALL.iter().map(Status::describe).collect();
+    assert_eq!((names.len(), sentences.len()), (5, 5));
+}
+
+#[test]
+fn run_limit_checks_the_work_done_against_the_instance_size() {
+    let inst = instance(4);
+    let budget = Budget::unlimited().with_max_expansions(10).with_max_iterations(2);
+    let mut run = Run::new(Scene::new(&inst), budget, rng_from_seed(0));
+    assert_eq!(run.limit(), None);
+    run.work.iterations = 2;
+    assert_eq!(run.limit(), Some(Status::AttemptsExhausted));
+    run.work.nodes = TREE_POSE_BUDGET / 4;
+    assert_eq!(
+        run.limit(),
+        Some(Status::NodeLimit),
+        "the pose budget of 4 objects"
+    );
+    run.work.expansions = 10;
+    assert_eq!(run.limit(), Some(Status::ExpansionLimit));
+    run.budget = Budget::with_time_limit(Duration::ZERO);
+    assert_eq!(run.limit(), Some(Status::TimeLimit));
+    // Picks stay in range and follow the seed.
+    let mut other = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+    let a: Vec<usize> = (0..20).map(|_| run.pick(3)).collect();
+    let b: Vec<usize> = (0..20).map(|_| other.pick(3)).collect();
+    assert_eq!(a, b);
+    assert!(a.iter().all(|&k| k < 3));
+}
