@@ -230,6 +230,25 @@ fn every_trlb_planner_stops_at_the_expansion_cap() {
 }
 
 #[test]
+fn the_fallback_phase_counts_on_from_the_first_phase_and_keeps_the_run_cap() {
+    // OS gives up after its 60 attempts, far below the phase's 2000; the fallback search then
+    // runs within the run's cap, its expansions added to the first phase's.
+    let inst = packed();
+    let full = solve_with(&inst, "RBM-SP-OS+fallback", 0, &Budget::unlimited());
+    assert_eq!(full.status, Status::AttemptsExhausted);
+    let total = full.stats.expansions;
+    assert!(total > 60, "the fallback search ran after OS: {:?}", full.stats);
+    let capped = solve_with(
+        &inst,
+        "RBM-SP-OS+fallback",
+        0,
+        &Budget::unlimited().with_max_expansions(total - 1),
+    );
+    assert_eq!(capped.status, Status::ExpansionLimit, "{:?}", capped.stats);
+    assert!(capped.stats.expansions <= total - 1, "{:?}", capped.stats);
+}
+
+#[test]
 fn trees_stop_at_the_node_cap() {
     // Caps at the size the trees start with: the search must stop before it expands.
     for (planner, k) in [
