@@ -245,7 +245,7 @@ fn the_fallback_phase_counts_on_from_the_first_phase_and_keeps_the_run_cap() {
         &Budget::unlimited().with_max_expansions(total - 1),
     );
     assert_eq!(capped.status, Status::ExpansionLimit, "{:?}", capped.stats);
-    assert!(capped.stats.expansions <= total - 1, "{:?}", capped.stats);
+    assert!(capped.stats.expansions < total, "{:?}", capped.stats);
 }
 
 #[test]
