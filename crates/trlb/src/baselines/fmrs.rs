@@ -167,6 +167,7 @@ fn stitch(cx: &mut Run, trees: &[Tree; 2], ta: usize, a: usize, b: usize) -> Vec
 /// of the other tree. Each fmRS call is one expansion; stops on the time limit, the expansion
 /// cap or the node cap (both trees together).
 pub(crate) fn fmrs_birrt(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+    cx.room_for_two_roots()?;
     let mut trees = [Tree::new(start.clone()), Tree::new(goal.clone())];
     let mut side = 0;
     let mut pending: Option<Arrangement> = Some(goal.clone());

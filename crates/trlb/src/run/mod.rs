@@ -104,6 +104,18 @@ impl<'a> Run<'a> {
             .map(Status::from)
     }
 
+    /// For a bidirectional search, before it makes its two roots: `NodeLimit` when the node
+    /// cap cannot hold them (a cap of 1), so no search ever holds more nodes than its cap.
+    pub(crate) fn room_for_two_roots(&self) -> Result<(), Status> {
+        if let Some(s) = self.limit() {
+            return Err(s);
+        }
+        if self.budget.node_cap(self.scene.instance.len()) < 2 {
+            return Err(Status::NodeLimit);
+        }
+        Ok(())
+    }
+
     /// A uniformly random index below `n`.
     pub(crate) fn pick(&mut self, n: usize) -> usize {
         self.rng.random_range(0..n)

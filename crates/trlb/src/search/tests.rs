@@ -285,7 +285,6 @@ fn growing_trees_stop_at_the_node_cap() {
 }
 
 #[test]
-#[ignore = "bug: a bidirectional search starts with two roots, so max_nodes = 1 reports NodeLimit with tree_nodes = 2 > 1"]
 fn bidirectional_trees_respect_a_node_cap_of_one() {
     for planner in ["RBM-SP-BST", "fmRS-BiRRT"] {
         let out = solve_with(&cycle3(), planner, 0, &Budget::unlimited().with_max_nodes(1));

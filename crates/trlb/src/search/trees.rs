@@ -45,6 +45,7 @@ pub(super) fn bidirectional(
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
     // trees[0] is rooted at the start, trees[1] at the goal.
+    cx.run.room_for_two_roots()?;
     let mut trees = [Tree::new(start.clone()), Tree::new(goal.clone())];
     let mut side = 0usize;
     loop {
