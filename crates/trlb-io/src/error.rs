@@ -6,7 +6,7 @@ use std::path::Path;
 /// Why a file could not be read, parsed or turned into a valid instance or plan.
 ///
 /// `file` is `None` when the text did not come from a file (the `*_from_json` functions); the
-/// file-level functions ([`crate::load_instance`], [`crate::read_plan_file`]) fill it in.
+/// file-level functions (`load_instance`, `read_plan_file`) fill it in.
 /// The `Display` form is one line: `FILE: what: reason`.
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use trlb::Stats;
 
 /// The `stats` object of a `trlb-plan/1` file: every field of [`trlb::Stats`] but the
-/// process's peak memory (see [`crate::plan_to_json`] for why), keys in this order.
+/// process's peak memory (see `plan_to_json` for why), keys in this order.
 ///
 /// `actions`, `buffers` and `running_buffer` describe a plan: plan files always have them;
 /// a `trlb bench` record of a run without a plan has `null`. Reading is lenient like the

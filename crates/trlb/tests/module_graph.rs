@@ -120,7 +120,9 @@ fn module_graph(src: &Path) -> Graph {
         }
     };
     let modules: BTreeSet<String> = files.iter().filter_map(|p| module_of(p)).collect();
-    let lib = fs::read_to_string(src.join("lib.rs")).expect("lib.rs");
+    let lib = fs::read_to_string(src.join("lib.rs"))
+        .or_else(|_| fs::read_to_string(src.join("main.rs")))
+        .expect("lib.rs or main.rs");
     let reexports = root_reexports(&lib, &modules);
     let mut graph = Graph::new();
     for f in &files {
@@ -212,6 +214,13 @@ fn the_library_modules_form_no_cycle() {
 #[test]
 fn the_render_modules_form_no_cycle() {
     assert_acyclic("trlb-render");
+}
+
+#[test]
+fn the_io_cli_and_python_modules_form_no_cycle() {
+    for name in ["trlb-io", "trlb-cli", "trlb-py"] {
+        assert_acyclic(name);
+    }
 }
 
 #[test]
