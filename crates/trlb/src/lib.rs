@@ -39,6 +39,8 @@ mod baselines;
 pub mod budget;
 mod buffers;
 pub mod config;
+#[cfg(test)]
+mod fixtures;
 pub mod generate;
 pub mod geometry;
 pub mod graph;

@@ -4,64 +4,16 @@
 use std::time::Duration;
 
 use super::*;
+use crate::ActionKind;
 use crate::budget::Budget;
-use crate::model::{Arrangement, Instance, ObjectSpec, Side, Workspace};
+use crate::fixtures::{cycle3, on_slots, packed, solve_with};
+use crate::model::{Arrangement, Instance, Side};
 use crate::rng::rng_from_seed;
 use crate::run::{Run, Status};
-use crate::{ActionKind, Outcome, PlannerConfig, solve};
-
-fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
-    ObjectSpec {
-        id,
-        shape: Shape::Disc { radius: 1.0 },
-        start: Pose::new(sx, sy, 0.0),
-        goal: Pose::new(gx, gy, 0.0),
-    }
-}
-
-/// Unit discs between the slots of a 3 x 2 grid (2.5 apart) in a 7.5 x 5 workspace:
-/// `(start slot, goal slot)` per object.
-fn on_slots(moves: &[(usize, usize)]) -> Instance {
-    let slot = |k: usize| (1.25 + 2.5 * (k % 3) as f64, 1.25 + 2.5 * (k / 3) as f64);
-    let objs = moves
-        .iter()
-        .enumerate()
-        .map(|(i, &(a, b))| disc(i as u64, slot(a), slot(b)))
-        .collect();
-    let ws = Workspace {
-        width: 7.5,
-        height: 5.0,
-    };
-    Instance::new(None, ws, objs).unwrap()
-}
 
 /// A chain into the free corner, one disc staying put: monotone, order 2, 1, 0.
 fn chain() -> Instance {
     on_slots(&[(0, 1), (1, 2), (2, 5), (3, 3)])
-}
-
-/// A 3-cycle with the top row free: every object needs another moved first.
-fn cycle3() -> Instance {
-    on_slots(&[(0, 1), (1, 2), (2, 0)])
-}
-
-/// A swap with no room for a buffer: infeasible.
-fn packed() -> Instance {
-    let ws = Workspace {
-        width: 4.2,
-        height: 2.0,
-    };
-    Instance::new(
-        None,
-        ws,
-        vec![disc(0, (1.0, 1.0), (3.2, 1.0)), disc(1, (3.2, 1.0), (1.0, 1.0))],
-    )
-    .unwrap()
-}
-
-fn solve_with(inst: &Instance, planner: &str, seed: u64, budget: &Budget) -> Outcome {
-    let config: PlannerConfig = planner.parse().unwrap();
-    solve(inst, &config, seed, budget).unwrap_or_else(|e| panic!("{planner}: {e}"))
 }
 
 /// Runs a baseline directly on a fresh run; returns the result and the work counted.

@@ -4,17 +4,9 @@
 use std::rc::Rc;
 
 use super::*;
+use crate::fixtures::disc;
 use crate::model::{Arrangement, Instance, ObjectSpec, Pose, Shape, Side, Workspace};
 use crate::rng::rng_from_seed;
-
-fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
-    ObjectSpec {
-        id,
-        shape: Shape::Disc { radius: 1.0 },
-        start: Pose::new(sx, sy, 0.0),
-        goal: Pose::new(gx, gy, 0.0),
-    }
-}
 
 /// Unit discs on one row of a workspace two high: each object has one admissible `y`.
 fn row(width: f64, objects: &[(f64, f64)]) -> Instance {

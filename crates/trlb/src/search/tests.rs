@@ -7,68 +7,15 @@ use std::time::Duration;
 use super::*;
 use crate::budget::Budget;
 use crate::config::DEFAULT_PLANNER;
+use crate::fixtures::{cycle3, disc, on_slots, packed, slots, solve_with};
 use crate::model::{Instance, ObjectSpec, Pose, Shape, Side, Workspace};
 use crate::rng::rng_from_seed;
 use crate::scene::Scene;
-use crate::{Outcome, solve};
-
-fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
-    ObjectSpec {
-        id,
-        shape: Shape::Disc { radius: 1.0 },
-        start: Pose::new(sx, sy, 0.0),
-        goal: Pose::new(gx, gy, 0.0),
-    }
-}
-
-/// Slot centres of a 3 x 2 grid of unit discs, 2.5 apart, in a 7.5 x 5 workspace.
-fn slots() -> Vec<(f64, f64)> {
-    let mut s = Vec::new();
-    for y in [1.25, 3.75] {
-        for x in [1.25, 3.75, 6.25] {
-            s.push((x, y));
-        }
-    }
-    s
-}
-
-/// Unit discs moving between grid slots: `(start slot, goal slot)` per object.
-fn on_slots(moves: &[(usize, usize)]) -> Instance {
-    let s = slots();
-    let objs = moves
-        .iter()
-        .enumerate()
-        .map(|(i, &(a, b))| disc(i as u64, s[a], s[b]))
-        .collect();
-    let ws = Workspace {
-        width: 7.5,
-        height: 5.0,
-    };
-    Instance::new(None, ws, objs).unwrap()
-}
-
-/// A 3-cycle on the bottom row, the top row free: optimum 4 actions.
-fn cycle3() -> Instance {
-    on_slots(&[(0, 1), (1, 2), (2, 0)])
-}
+use crate::solve;
 
 /// Two swaps, two slots free: optimum 6 actions.
 fn two_swaps() -> Instance {
     on_slots(&[(0, 1), (1, 0), (2, 3), (3, 2)])
-}
-
-/// Two discs swapping in a row with no room for a buffer: infeasible.
-fn packed() -> Instance {
-    let ws = Workspace {
-        width: 4.2,
-        height: 2.0,
-    };
-    Instance::new(
-        None,
-        ws,
-        vec![disc(0, (1.0, 1.0), (3.2, 1.0)), disc(1, (3.2, 1.0), (1.0, 1.0))],
-    )
-    .unwrap()
 }
 
 /// Fewest pick-n-places from start to goal when every object stands on one of `slots`
@@ -114,11 +61,6 @@ fn bfs_optimum(inst: &Instance, slots: &[(f64, f64)]) -> Option<usize> {
         }
     }
     None
-}
-
-fn solve_with(inst: &Instance, planner: &str, seed: u64, budget: &Budget) -> Outcome {
-    let config: PlannerConfig = planner.parse().unwrap();
-    solve(inst, &config, seed, budget).unwrap_or_else(|e| panic!("{planner}: {e}"))
 }
 
 const TRLB: [&str; 7] = [
