@@ -63,6 +63,7 @@ pub(crate) struct Deadline {
     limit: Duration,
     max_expansions: Option<u64>,
     max_nodes: Option<usize>,
+    first_plan: bool,
 }
 
 impl Deadline {
@@ -72,6 +73,7 @@ impl Deadline {
             limit: check_secs(secs)?,
             max_expansions: None,
             max_nodes: None,
+            first_plan: false,
         })
     }
 
@@ -79,6 +81,12 @@ impl Deadline {
     pub(crate) fn with_caps(mut self, max_expansions: Option<u64>, max_nodes: Option<usize>) -> Self {
         self.max_expansions = max_expansions;
         self.max_nodes = max_nodes;
+        self
+    }
+
+    /// With `--first-plan`: the anytime planner stops at its first plan.
+    pub(crate) fn with_first_plan(mut self, first_plan: bool) -> Self {
+        self.first_plan = first_plan;
         self
     }
 
@@ -137,6 +145,9 @@ impl Deadline {
         }
         if let Some(cap) = self.max_nodes {
             b = b.with_max_nodes(cap);
+        }
+        if self.first_plan {
+            b = b.with_first_plan_only();
         }
         b
     }

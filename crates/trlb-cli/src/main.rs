@@ -77,6 +77,9 @@ enum Command {
         /// Cap on search-tree nodes (memory bound).
         #[arg(long)]
         max_tree_nodes: Option<usize>,
+        /// Stop at the first plan (the anytime planner `auto` skips its improvement phase).
+        #[arg(long)]
+        first_plan: bool,
         /// Plan file to write.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -182,11 +185,14 @@ fn run(command: Command) -> Result<(), Failure> {
             time_limit,
             max_expansions,
             max_tree_nodes,
+            first_plan,
             output,
             shapes,
         } => {
             let config: PlannerConfig = planner.parse().map_err(bad_input)?;
-            let deadline = limit::Deadline::new(time_limit)?.with_caps(max_expansions, max_tree_nodes);
+            let deadline = limit::Deadline::new(time_limit)?
+                .with_caps(max_expansions, max_tree_nodes)
+                .with_first_plan(first_plan);
             if let Some(path) = &output {
                 out::refuse_inputs(path, &out::instance_files(&instance))?;
             }
@@ -302,11 +308,12 @@ fn solve(
     match &out.plan {
         Some(plan) => {
             note!(
-                "trlb: {} actions ({} to buffers, lower bound {}) with {config} seed {seed}: {:.3} s, {} expansions, {} tree nodes{}",
+                "trlb: {} actions ({} to buffers), {} with {config} seed {seed}: {:.3} s{}, {} expansions, {} tree nodes{}",
                 st.actions,
                 st.buffers,
-                st.lower_bound,
+                certificate(st),
                 st.time_s,
+                first_plan_note(st),
                 st.expansions,
                 st.tree_nodes,
                 peak_memory(st)
@@ -326,6 +333,28 @@ fn solve(
                 peak_memory(st)
             ),
         }),
+    }
+}
+
+/// `lower bound 72, gap 4.2 %` or `lower bound 72, proven optimal`.
+fn certificate(st: &trlb::Stats) -> String {
+    if st.proven_optimal {
+        format!("lower bound {}, proven optimal", st.lower_bound)
+    } else {
+        format!("lower bound {}, gap {:.1} %", st.lower_bound, 100.0 * st.gap())
+    }
+}
+
+/// ` (first plan 0.004 s, 3 improvements)` when the run improved on its first plan.
+fn first_plan_note(st: &trlb::Stats) -> String {
+    match st.improvements.as_slice() {
+        [first, _, ..] => format!(
+            " (first plan {} actions at {:.3} s, {} improvements)",
+            first.actions,
+            first.time_s,
+            st.improvements.len() - 1
+        ),
+        _ => String::new(),
     }
 }
 

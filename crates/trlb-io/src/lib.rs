@@ -28,5 +28,5 @@ pub use hetetoro::hetetoro_from_json;
 pub use instance::{INSTANCE_FORMAT, instance_from_json, instance_to_json};
 pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
 pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
-pub use stats::{PlanStats, RunStats};
+pub use stats::{ImprovementStat, PlanStats, RunStats};
 pub use trlb_pairs::trlb_pair_from_json;

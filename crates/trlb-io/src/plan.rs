@@ -16,9 +16,10 @@ pub const PLAN_FORMAT: &str = "trlb-plan/1";
 /// Writes a plan as `trlb-plan/1`: actions name objects by id, `instance` is written when
 /// `instance_label` is given, `stats` is [`PlanStats`] (`planner`, `seed`,
 /// `time_s`, `actions`, `buffers`, `collision_checks`, `lower_bound`, `lower_bound_exact`,
-/// `running_buffer`, `tree_nodes`, `expansions`). One action a line; deterministic: the same
-/// plan and stats give the same text, and two runs with the same seed give files that differ
-/// only in `time_s`.
+/// `running_buffer`, `tree_nodes`, `expansions`, and the certificate: `gap`, `proven_optimal`,
+/// `improvements`). One action a line; deterministic: the same plan and stats give the same
+/// text, and two runs with the same seed and no time cut give files that differ only in the
+/// times (`time_s`, and the `time_s` of each improvement).
 ///
 /// [`trlb::Stats::peak_rss_bytes`] is not written: it is a high-water mark of the whole
 /// process (in a sweep or a Python session it counts other work too), not a property of the

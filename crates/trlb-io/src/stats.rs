@@ -40,6 +40,27 @@ pub struct PlanStats {
     /// Local-planner calls.
     #[serde(default)]
     pub expansions: u64,
+    /// The certificate's gap, `(actions - lower_bound) / lower_bound`; `null` without a plan.
+    #[serde(default)]
+    pub gap: Option<f64>,
+    /// Whether the plan has as many actions as the lower bound (no plan has fewer).
+    #[serde(default)]
+    pub proven_optimal: bool,
+    /// Every plan that became the run's best, first to last (the anytime curve).
+    #[serde(default)]
+    pub improvements: Vec<ImprovementStat>,
+}
+
+/// One entry of the improvement trace: `{"time_s":..., "actions":..., "by":"..."}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImprovementStat {
+    /// Seconds since the run began.
+    #[serde(deserialize_with = "f64_or_nan")]
+    pub time_s: f64,
+    /// Actions of the plan.
+    pub actions: usize,
+    /// The method that found it.
+    pub by: String,
 }
 
 /// [`PlanStats`] and the process's peak resident set size when the run ended
@@ -70,6 +91,17 @@ impl From<&Stats> for PlanStats {
             running_buffer: Some(s.running_buffer),
             tree_nodes: s.tree_nodes,
             expansions: s.expansions,
+            gap: Some(s.gap()).filter(|g| g.is_finite()),
+            proven_optimal: s.proven_optimal,
+            improvements: s
+                .improvements
+                .iter()
+                .map(|i| ImprovementStat {
+                    time_s: i.time_s,
+                    actions: i.actions,
+                    by: i.by.clone(),
+                })
+                .collect(),
         }
     }
 }
@@ -82,6 +114,9 @@ impl PlanStats {
             actions: None,
             buffers: None,
             running_buffer: None,
+            gap: None,
+            proven_optimal: false,
+            improvements: Vec::new(),
             ..self
         }
     }
@@ -127,6 +162,12 @@ mod tests {
             tree_nodes: 4,
             expansions: 5,
             peak_rss_bytes: Some(1 << 20),
+            proven_optimal: false,
+            improvements: vec![trlb::Improvement {
+                time_s: 0.125,
+                actions: 7,
+                by: "RBM-SP-BST".into(),
+            }],
         }
     }
 
@@ -137,7 +178,8 @@ mod tests {
             r.to_json(),
             "{\"planner\":\"RBM-SP-BST\",\"seed\":3,\"time_s\":0.125,\"actions\":7,\"buffers\":2,\
              \"collision_checks\":99,\"lower_bound\":6,\"lower_bound_exact\":true,\"running_buffer\":1,\
-             \"tree_nodes\":4,\"expansions\":5,\"peak_rss_bytes\":1048576}"
+             \"tree_nodes\":4,\"expansions\":5,\"gap\":0.16666666666666666,\"proven_optimal\":false,\
+             \"improvements\":[{\"time_s\":0.125,\"actions\":7,\"by\":\"RBM-SP-BST\"}],\"peak_rss_bytes\":1048576}"
         );
         assert_eq!(serde_json::from_str::<RunStats>(&r.to_json()).unwrap(), r);
     }

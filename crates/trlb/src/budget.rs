@@ -41,6 +41,8 @@ pub struct Budget {
     pub max_nodes: Option<usize>,
     /// Maximum number of MCTS iterations; `None` for no cap.
     pub max_iterations: Option<u64>,
+    /// Stop at the first plan: the anytime planner (`auto`) skips its improvement phase.
+    pub first_plan: bool,
     /// Polled `expired()` calls; the clock is read only every [`Budget::POLL`] calls.
     polls: Cell<u32>,
     hit: Cell<bool>,
@@ -82,6 +84,7 @@ impl Budget {
             max_expansions: None,
             max_nodes: None,
             max_iterations: None,
+            first_plan: false,
             polls: Cell::new(0),
             hit: Cell::new(false),
         }
@@ -130,6 +133,7 @@ impl Budget {
             max_expansions: None,
             max_nodes: None,
             max_iterations: None,
+            first_plan: false,
             polls: Cell::new(0),
             hit: Cell::new(false),
         }
@@ -152,6 +156,12 @@ impl Budget {
     /// Sets the MCTS iteration cap; a lower cap already set stays.
     pub fn with_max_iterations(mut self, cap: u64) -> Self {
         self.max_iterations = Some(self.max_iterations.map_or(cap, |c| c.min(cap)));
+        self
+    }
+
+    /// Asks the anytime planner for its first plan only (`trlb solve --first-plan`).
+    pub fn with_first_plan_only(mut self) -> Self {
+        self.first_plan = true;
         self
     }
 
@@ -235,6 +245,7 @@ impl Budget {
             max_expansions: self.max_expansions,
             max_nodes: self.max_nodes,
             max_iterations: self.max_iterations,
+            first_plan: self.first_plan,
             polls: Cell::new(0),
             hit: Cell::new(self.hit.get()),
         }

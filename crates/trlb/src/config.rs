@@ -12,6 +12,9 @@
 //! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over (`-FB` is read as `+fallback`) |
 //!
 //! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
+//! `auto` (the default, [`DEFAULT_PLANNER`]) is ours too: an anytime portfolio over TRLB
+//! configurations with extensions, which names the member behind every plan it keeps in the
+//! statistics' improvement trace.
 
 use std::fmt;
 use std::str::FromStr;
@@ -96,6 +99,12 @@ pub struct PlannerConfig {
     pub buffer_repair: bool,
     /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
+    /// `auto` (ours, the default): the anytime planner, a portfolio of TRLB configurations
+    /// chosen from the instance, then plan improvement (docs/planners.md). The fields above
+    /// are then unused; the effort settings below are its members'.
+    pub auto: bool,
+    /// `auto`: improvement rounds in a row without a shorter plan before it stops early.
+    pub improvement_patience: usize,
     /// One-shot attempts per object (the paper: 30).
     pub one_shot_attempts_per_object: usize,
     /// Per-call effort cap of the exact primitive-plan search (states).
@@ -110,19 +119,23 @@ pub struct PlannerConfig {
     pub mcts_exploration: f64,
 }
 
-/// The default planner: RBM-SP-BST (the paper's recommendation) with all four of our
-/// extensions, the configuration that solved every benchmark cell we measured
-/// (docs/RESULTS.md); docs/planners.md says what each part adds.
-pub const DEFAULT_PLANNER: &str = "RBM-SP-BST+near+repair+fallback";
+/// The default planner: `auto`, our anytime planner over the paper's components (a first
+/// plan from a portfolio chosen from the instance, then shorter plans until the lower bound,
+/// the limit or its patience ends); docs/planners.md says what it runs.
+pub const DEFAULT_PLANNER: &str = "auto";
+
+/// The default before `auto`: RBM-SP-BST (the paper's recommendation) with our extensions.
+pub const FIXED_PIPELINE_PLANNER: &str = "RBM-SP-BST+near+repair+fallback";
 
 /// One planner of each family: one-shot with SP and with OPT buffers, ST, BST, BST with PP,
-/// the default, and the two baselines (the planners the limit measurements and tests cover).
-pub const PLANNER_FAMILIES: [&str; 8] = [
+/// the fixed pipeline, the default (`auto`), and the two baselines (the planners the limit measurements and tests cover).
+pub const PLANNER_FAMILIES: [&str; 9] = [
     "RBM-SP-OS",
     "RBM-OPT-OS",
     "RBM-SP-ST",
     "RBM-SP-BST",
     "RBM-SP-BST-PP",
+    FIXED_PIPELINE_PLANNER,
     DEFAULT_PLANNER,
     "fmRS-BiRRT",
     "MCTS",
@@ -150,12 +163,27 @@ impl PlannerConfig {
             presample: false,
             buffer_repair: false,
             fallback: false,
+            auto: false,
+            improvement_patience: 32,
             one_shot_attempts_per_object: 30,
             primitive_max_states: 200_000,
             samples_per_buffer: 64,
             sampling_rounds: 8,
             optimization_starts: 24,
             mcts_exploration: 1.0,
+        }
+    }
+
+    /// `auto`, the anytime planner, with default settings.
+    pub fn auto() -> Self {
+        PlannerConfig {
+            auto: true,
+            ..PlannerConfig::new(
+                PrimitiveKind::Rbm,
+                BufferMethod::Sampling,
+                HighLevel::BidirectionalTree,
+                false,
+            )
         }
     }
 
@@ -207,6 +235,9 @@ impl PlannerConfig {
 
 impl fmt::Display for PlannerConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.auto {
+            return f.write_str("auto");
+        }
         match self.baseline {
             Some(b) => f.write_str(b.as_str())?,
             None => {
@@ -233,7 +264,7 @@ impl fmt::Display for PlannerConfig {
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS; then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -247,6 +278,9 @@ impl FromStr for PlannerConfig {
         let err = || ConfigError {
             name: name.to_string(),
         };
+        if name.trim().eq_ignore_ascii_case("auto") {
+            return Ok(PlannerConfig::auto());
+        }
         let mut pieces = name.trim().split('+');
         let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
         let (mut c, fb) = parse_base(&base).ok_or_else(err)?;
@@ -333,8 +367,12 @@ mod tests {
             assert_eq!(c.to_string(), name);
             assert_eq!(c.name().to_lowercase().parse::<PlannerConfig>().unwrap(), c);
         }
-        let d: PlannerConfig = DEFAULT_PLANNER.parse().unwrap();
+        let d: PlannerConfig = FIXED_PIPELINE_PLANNER.parse().unwrap();
         assert!(d.fallback && d.buffer_repair && d.near_sampling);
+        let a: PlannerConfig = "Auto".parse().unwrap();
+        assert!(a.auto && a == PlannerConfig::default());
+        assert_eq!(a.to_string(), DEFAULT_PLANNER);
+        assert!("auto+repair".parse::<PlannerConfig>().is_err());
     }
 
     #[test]

@@ -35,10 +35,12 @@
 //! ```
 #![deny(missing_docs)]
 
+mod auto;
 mod baselines;
 pub mod budget;
 mod buffers;
 pub mod config;
+mod finish;
 #[cfg(test)]
 mod fixtures;
 pub mod generate;
@@ -61,7 +63,7 @@ pub use budget::Budget;
 pub use config::{Baseline, BufferMethod, FALLBACK_AFTER_EXPANSIONS, HighLevel, PlannerConfig};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Side};
-pub use plan::{Action, ActionKind, Plan, Stats};
+pub use plan::{Action, ActionKind, Improvement, Plan, Stats};
 pub use rng::{Rng, rng_from_seed};
 pub use run::Status;
 pub use solve::{Outcome, SolveError, solve};

@@ -69,6 +69,34 @@ pub struct Stats {
     /// Like `time_s` it is a measurement, not a result: two runs with the same seed may report
     /// different values.
     pub peak_rss_bytes: Option<u64>,
+    /// True when the plan has as many actions as `lower_bound`: no plan has fewer.
+    pub proven_optimal: bool,
+    /// Every plan that became the best of the run, first to last, each with strictly fewer
+    /// actions: one entry for a one-plan planner, the anytime trace for `auto`.
+    pub improvements: Vec<Improvement>,
+}
+
+impl Stats {
+    /// The certificate's gap, `(actions - lower_bound) / lower_bound` (0 when both are 0):
+    /// how far above optimal the plan can be at most, as a fraction.
+    pub fn gap(&self) -> f64 {
+        if self.lower_bound == 0 {
+            if self.actions == 0 { 0.0 } else { f64::INFINITY }
+        } else {
+            (self.actions as f64 - self.lower_bound as f64) / self.lower_bound as f64
+        }
+    }
+}
+
+/// One better plan found during a run: when, how long, and by which method.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Improvement {
+    /// Seconds since the run began.
+    pub time_s: f64,
+    /// Actions of the plan.
+    pub actions: usize,
+    /// The method that found it (a planner name, `buffer-visit removal`, `window re-plan (...)`).
+    pub by: String,
 }
 
 /// A validated plan and its statistics.

@@ -3,18 +3,20 @@
 //! the `+fallback` phase when asked, cleans the plan up and has the independent validator
 //! check it.
 
+use crate::auto::{self, Best, Stop};
 use crate::baselines;
 use crate::budget::Budget;
 use crate::buffers::Move;
 use crate::config::{Baseline, FALLBACK_AFTER_EXPANSIONS, PlannerConfig};
+use crate::finish::{Checked, check_moves};
 use crate::graph;
 use crate::model::{Arrangement, Instance, Side};
-use crate::plan::{Action, ActionKind, Plan, Stats};
+use crate::plan::{Improvement, Plan, Stats};
 use crate::rng::rng_from_seed;
 use crate::run::{Run, Status};
 use crate::scene::Scene;
 use crate::search;
-use crate::validate::{Violation, validate_within};
+use crate::validate::Violation;
 
 /// What a planning run produced: a validated plan, or a status saying why there is none.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,6 +82,8 @@ pub fn solve(
         tree_nodes: 0,
         expansions: 0,
         peak_rss_bytes: None,
+        proven_optimal: false,
+        improvements: Vec::new(),
     };
     let ended = |mut stats: Stats, status| {
         stats.time_s = budget.elapsed().as_secs_f64();
@@ -109,40 +113,70 @@ pub fn solve(
     stats.lower_bound_exact = lower.exact;
 
     let mut run = Run::new(scene, budget.clone(), rng_from_seed(seed));
-    let result = plan(&mut run, config, budget, &start, &goal);
+    let result = if config.auto {
+        let facts = auto::Facts::of(&run, moving.len(), &g);
+        auto::plan(&mut run, config, &start, &goal, &facts, lower.value)
+    } else {
+        one_plan(&mut run, config, budget, &start, &goal)
+    };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
     stats.expansions = run.work.expansions;
-    let moves = match result {
-        Ok(moves) => moves,
-        Err(status) => return ended(stats, status),
+    let best = match result {
+        Ok(best) => best,
+        Err(Stop::NoPlan(status)) => return ended(stats, status),
+        Err(Stop::Invalid(violation, by)) => {
+            return Err(SolveError {
+                planner: if by == stats.planner {
+                    by
+                } else {
+                    format!("{} ({by})", stats.planner)
+                },
+                seed,
+                violation,
+            });
+        }
     };
-    let actions = to_actions(
-        instance,
-        search::cleanup::clean_up(moves, |o, a, b| instance.same_pose(o, a, b)),
-    );
-    // The check is part of the run: a plan it cannot finish checking in time is not returned.
-    let Ok(checked) = validate_within(instance, &actions, budget) else {
-        return ended(stats, Status::TimeLimit);
-    };
-    let summary = checked.map_err(|violation| SolveError {
-        planner: config.name(),
-        seed,
-        violation,
-    })?;
-    stats.actions = summary.actions;
-    stats.buffers = summary.buffers;
-    stats.running_buffer = summary.running_buffer;
+    stats.actions = best.summary.actions;
+    stats.buffers = best.summary.buffers;
+    stats.running_buffer = best.summary.running_buffer;
+    stats.proven_optimal = stats.actions == stats.lower_bound;
+    stats.improvements = best.trace;
     stats.time_s = budget.elapsed().as_secs_f64();
     stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
     Ok(Outcome {
         status: Status::Solved,
         plan: Some(Plan {
-            actions,
+            actions: best.actions,
             stats: stats.clone(),
         }),
         stats,
     })
+}
+
+/// A configuration other than `auto`: its one plan, cleaned up and checked.
+fn one_plan(
+    run: &mut Run,
+    config: &PlannerConfig,
+    budget: &Budget,
+    start: &Arrangement,
+    goal: &Arrangement,
+) -> Result<Best, Stop> {
+    let moves = plan(run, config, budget, start, goal).map_err(Stop::NoPlan)?;
+    // The check is part of the run: a plan it cannot finish checking in time is not returned.
+    match check_moves(run.scene.instance, moves, budget) {
+        Checked::Valid(actions, summary) => Ok(Best {
+            trace: vec![Improvement {
+                time_s: budget.elapsed().as_secs_f64(),
+                actions: summary.actions,
+                by: config.name(),
+            }],
+            actions,
+            summary,
+        }),
+        Checked::Invalid(v) => Err(Stop::Invalid(v, config.name())),
+        Checked::TimedOut => Err(Stop::NoPlan(Status::TimeLimit)),
+    }
 }
 
 /// The planner proper; with `+fallback` on a small instance, its first phase gets
@@ -177,25 +211,4 @@ fn plan(
             other
         }
     }
-}
-
-/// Moves -> actions, the kind decided by whether the pose is the object's goal.
-fn to_actions(instance: &Instance, moves: Vec<Move>) -> Vec<Action> {
-    moves
-        .into_iter()
-        .map(|m| {
-            let goal = instance.objects()[m.object].goal;
-            let at_goal = instance.same_pose(m.object, &m.to, &goal);
-            Action {
-                object: m.object,
-                // Snap to the exact goal so that files carry the goal pose bit for bit.
-                to: if at_goal { goal } else { m.to },
-                kind: if at_goal {
-                    ActionKind::Goal
-                } else {
-                    ActionKind::Buffer
-                },
-            }
-        })
-        .collect()
 }

@@ -42,6 +42,12 @@ fn plan(inst: &Instance) -> Plan {
             tree_nodes: 4,
             expansions: 3,
             peak_rss_bytes: Some(50 << 20),
+            proven_optimal: false,
+            improvements: vec![trlb::Improvement {
+                time_s: 0.012,
+                actions: 3,
+                by: "RBM-SP-BST".into(),
+            }],
         },
         actions,
     }

@@ -85,6 +85,10 @@ pub(crate) struct Run<'a> {
     pub rng: Rng,
     /// Work done so far, as the budget counts it.
     pub work: Work,
+    /// A phase's cap on the scene's collision-check counter (absolute), `None` for none: a
+    /// deterministic measure of effort that `auto` gives each attempt beside its expansions.
+    /// Reaching it reads as [`Status::ExpansionLimit`] (a work cap of the phase).
+    pub check_cap: Option<u64>,
 }
 
 impl<'a> Run<'a> {
@@ -94,14 +98,17 @@ impl<'a> Run<'a> {
             budget,
             rng,
             work: Work::default(),
+            check_cap: None,
         }
     }
 
     /// The one limit check of every search: `Some(status)` when the run must stop now.
     pub(crate) fn limit(&self) -> Option<Status> {
+        let over_checks = self.check_cap.is_some_and(|c| self.scene.collision_checks() >= c);
         self.budget
             .check(&self.work, self.scene.instance.len())
             .map(Status::from)
+            .or(over_checks.then_some(Status::ExpansionLimit))
     }
 
     /// For a bidirectional search, before it makes its two roots: `NodeLimit` when the node

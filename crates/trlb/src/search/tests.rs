@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use super::*;
 use crate::budget::Budget;
-use crate::config::DEFAULT_PLANNER;
+use crate::config::{DEFAULT_PLANNER, FIXED_PIPELINE_PLANNER};
 use crate::fixtures::{cycle3, disc, on_slots, packed, slots, solve_with};
 use crate::model::{Instance, ObjectSpec, Pose, Shape, Side, Workspace};
 use crate::rng::rng_from_seed;
@@ -197,14 +197,14 @@ fn trees_stop_at_the_node_cap() {
         ("RBM-SP-ST", 1),
         ("RBM-SP-BST", 2),
         ("RBM-SP-BST-PP", 2),
-        (DEFAULT_PLANNER, 2),
+        (FIXED_PIPELINE_PLANNER, 2),
     ] {
         let out = solve_with(&cycle3(), planner, 0, &Budget::unlimited().with_max_nodes(k));
         assert_eq!(out.status, Status::NodeLimit, "{planner}");
         assert!(out.stats.tree_nodes <= k, "{planner}: {:?}", out.stats);
         // The trees stop before expanding; the default planner's fallback search then gets
         // its own nodes (the trees are gone) and stops on the cap after one expansion.
-        let expansions = if planner == DEFAULT_PLANNER { 1 } else { 0 };
+        let expansions = if planner == FIXED_PIPELINE_PLANNER { 1 } else { 0 };
         assert_eq!(out.stats.expansions, expansions, "{planner}");
     }
 }

@@ -1,0 +1,253 @@
+//! The improvement phase of `auto`: shorter valid plans from the incumbent until it meets the
+//! lower bound, the budget ends or `improvement_patience` rounds in a row find nothing.
+//!
+//! Three operators, each producing a candidate that the validator replays before it may
+//! replace the incumbent:
+//! - **buffer-visit removal**: an object that goes to a buffer and later on moves either
+//!   straight to its next pose at once, or stays where it was until that later move, when the
+//!   actions in between allow it (checked pose against pose, then the whole plan replayed);
+//! - **window re-plan**: the arrangements before and after a stretch of the plan around a
+//!   buffer visit are planned between afresh, and a shorter stretch is spliced in;
+//! - **re-plan**: a member of the portfolio plans the whole instance again with a fresh seed.
+
+use rand::RngExt;
+
+use super::{Auto, Best, Effort, Member};
+use crate::buffers::Move;
+use crate::finish::{Checked, check_actions, to_actions, to_moves};
+use crate::model::{Arrangement, Instance, Pose};
+use crate::plan::{Action, ActionKind, Improvement};
+use crate::search::cleanup::clean_up;
+
+/// Expansion cap of one window re-plan (its check cap: what the first plan used).
+const WINDOW_EXPANSIONS: u64 = 24;
+/// A member's first whole re-plan may use this many times the effort the first plan needed
+/// (at least [`MIN_REPLAN`]); each re-plan of it that finds nothing shorter doubles its
+/// cap, so a member that needs long gets it in time, and a futile one costs a bounded share.
+const REPLAN_FACTOR: u64 = 4;
+/// Smallest caps of a whole re-plan.
+const MIN_REPLAN: Effort = Effort {
+    expansions: 8,
+    checks: 20_000,
+};
+
+/// Improves `best` (found with `first_cost` expansions) as far as the budget and the
+/// patience allow; never returns a plan with more actions than `best`.
+pub(super) fn improve(
+    auto: &mut Auto,
+    portfolio: &[Member],
+    mut best: Best,
+    first_cost: Effort,
+    start: &Arrangement,
+    goal: &Arrangement,
+    lower_bound: usize,
+) -> Best {
+    let mut replan_caps = vec![first_cost.times(REPLAN_FACTOR).max(MIN_REPLAN); portfolio.len()];
+    let window_cap = Effort {
+        expansions: WINDOW_EXPANSIONS,
+        checks: first_cost.checks.max(MIN_REPLAN.checks / 4),
+    };
+    let trlb: Vec<&Member> = portfolio
+        .iter()
+        .filter(|m| matches!(m, Member::Trlb(_)))
+        .collect();
+    let mut stale = 0usize;
+    let mut round = 0usize;
+    let mut removal_tried = false;
+    while stale < auto.config.improvement_patience
+        && best.summary.actions > lower_bound
+        && auto.limit().is_none()
+    {
+        round += 1;
+        let candidate = if !removal_tried {
+            removal_tried = true;
+            let a = polished(auto, best.actions.clone());
+            (a.len() < best.actions.len()).then(|| (a, "buffer-visit removal".to_string()))
+        } else if round % 2 == 0 && !trlb.is_empty() {
+            let member = trlb[(round / 2) % trlb.len()];
+            window(auto, member, &best.actions, window_cap)
+                .map(|a| (a, format!("window re-plan ({})", member.label())))
+        } else {
+            let k = (round / 2) % portfolio.len();
+            let found = replan(
+                auto,
+                &portfolio[k],
+                start,
+                goal,
+                replan_caps[k],
+                best.actions.len(),
+            );
+            if found.is_none() {
+                replan_caps[k] = replan_caps[k].times(2);
+            }
+            found.map(|a| (a, format!("re-plan ({})", portfolio[k].label())))
+        };
+        match candidate.and_then(|(a, by)| accept(auto, a, best.summary.actions).map(|c| (c, by))) {
+            Some(((actions, summary), by)) => {
+                best.trace.push(Improvement {
+                    time_s: auto.elapsed_s(),
+                    actions: summary.actions,
+                    by,
+                });
+                best.actions = actions;
+                best.summary = summary;
+                stale = 0;
+                removal_tried = false;
+            }
+            None => stale += 1,
+        }
+    }
+    best
+}
+
+/// The validator's verdict on a candidate with fewer than `incumbent` actions: its actions
+/// and summary when valid and shorter.
+fn accept(auto: &Auto, actions: Vec<Action>, incumbent: usize) -> Option<(Vec<Action>, crate::Summary)> {
+    if actions.len() >= incumbent {
+        return None;
+    }
+    match check_actions(auto.run.scene.instance, actions, &auto.base) {
+        Checked::Valid(a, s) if s.actions < incumbent => Some((a, s)),
+        Checked::Invalid(v) => {
+            // A bug of an operator; the incumbent stays (tests run with debug assertions).
+            debug_assert!(false, "auto produced an invalid candidate: {v}");
+            None
+        }
+        _ => None,
+    }
+}
+
+/// Clean-up (drop no-op moves, merge consecutive moves of one object) on actions.
+fn cleaned(instance: &Instance, actions: &[Action]) -> Vec<Action> {
+    to_actions(
+        instance,
+        clean_up(to_moves(instance, actions), |o, a, b| instance.same_pose(o, a, b)),
+    )
+}
+
+/// Removes buffer visits where the actions around them allow; `None` when none can go.
+pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Vec<Action>> {
+    let instance = auto.run.scene.instance;
+    let scene = &auto.run.scene;
+    let mut acts = actions.to_vec();
+    let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
+    // `o` at `pose` is clear of every action placed in acts[from..to].
+    let clear_of_placements = |acts: &[Action], o: usize, pose: Pose, from: usize, to: usize| {
+        let f = scene.footprint(o, pose);
+        acts[from..to]
+            .iter()
+            .all(|a| a.object == o || !scene.overlap(&f, &scene.footprint(a.object, a.to)))
+    };
+    let mut removed = false;
+    let mut k = 0;
+    while k < acts.len() {
+        if auto.limit().is_some() {
+            break;
+        }
+        let a = acts[k];
+        let next = (a.kind == ActionKind::Buffer)
+            .then(|| (k + 1..acts.len()).find(|&t| acts[t].object == a.object))
+            .flatten();
+        if let Some(l) = next {
+            let o = a.object;
+            let q = acts[l].to;
+            let fq = scene.footprint(o, q);
+            let q_free_now = poses
+                .iter()
+                .enumerate()
+                .all(|(u, &p)| u == o || !scene.overlap(&fq, &scene.footprint(u, p)));
+            if q_free_now && clear_of_placements(&acts, o, q, k + 1, l) {
+                // Straight to the next pose now; the later move goes.
+                acts[k] = acts[l];
+                acts.remove(l);
+                removed = true;
+                continue;
+            }
+            if clear_of_placements(&acts, o, poses[o], k + 1, l) {
+                // Stay put until the later move.
+                acts.remove(k);
+                removed = true;
+                continue;
+            }
+        }
+        poses[a.object] = a.to;
+        k += 1;
+    }
+    removed.then(|| cleaned(instance, &acts))
+}
+
+/// The arrangement after the first `steps` actions.
+fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> Arrangement {
+    let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
+    for a in &actions[..steps] {
+        poses[a.object] = a.to;
+    }
+    Arrangement(poses)
+}
+
+/// Re-plans a random stretch of `actions` around a buffer visit with `member`; the plan
+/// with the shorter stretch spliced in, or `None`.
+fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> Option<Vec<Action>> {
+    let instance = auto.run.scene.instance;
+    let m = actions.len();
+    let buffers: Vec<usize> = (0..m)
+        .filter(|&t| actions[t].kind == ActionKind::Buffer)
+        .collect();
+    if buffers.is_empty() {
+        return None;
+    }
+    let b = buffers[auto.run.rng.random_range(0..buffers.len())];
+    let next = (b + 1..m)
+        .find(|&t| actions[t].object == actions[b].object)
+        .unwrap_or(m - 1);
+    let reach = (m / 8).max(2);
+    let i = b.saturating_sub(auto.run.rng.random_range(0..=reach));
+    let j = (next + 1 + auto.run.rng.random_range(0..=reach)).min(m);
+    let (from, to) = (
+        arrangement_after(instance, actions, i),
+        arrangement_after(instance, actions, j),
+    );
+    let differ = (0..instance.len())
+        .filter(|&o| !instance.same_pose(o, &from.pose(o), &to.pose(o)))
+        .count();
+    // A stretch that moves every object it touches once cannot get shorter.
+    if j - i <= differ {
+        return None;
+    }
+    let moves: Vec<Move> = auto.search(member, &from, &to, cap).ok()?.ok()?;
+    let moves = clean_up(moves, |o, a, b| instance.same_pose(o, a, b));
+    if moves.len() >= j - i {
+        return None;
+    }
+    let mut out = actions[..i].to_vec();
+    out.extend(to_actions(instance, moves));
+    out.extend_from_slice(&actions[j..]);
+    Some(polished(auto, cleaned(instance, &out)))
+}
+
+/// `actions` after buffer-visit removal until none applies.
+pub(super) fn polished(auto: &Auto, mut actions: Vec<Action>) -> Vec<Action> {
+    while let Some(shorter) = remove_buffer_visits(auto, &actions) {
+        if shorter.len() >= actions.len() {
+            break;
+        }
+        actions = shorter;
+    }
+    actions
+}
+
+/// A whole re-plan by `member` with a fresh seed; `None` unless shorter than `incumbent`.
+fn replan(
+    auto: &mut Auto,
+    member: &Member,
+    start: &Arrangement,
+    goal: &Arrangement,
+    cap: Effort,
+    incumbent: usize,
+) -> Option<Vec<Action>> {
+    let instance = auto.run.scene.instance;
+    let moves = auto.search(member, start, goal, cap).ok()?.ok()?;
+    let actions = to_actions(instance, clean_up(moves, |o, a, b| instance.same_pose(o, a, b)));
+    let actions = polished(auto, actions);
+    (actions.len() < incumbent).then_some(actions)
+}

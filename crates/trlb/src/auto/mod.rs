@@ -1,0 +1,383 @@
+//! `auto` (ours, not the paper's): the anytime default planner.
+//!
+//! **First plan.** A portfolio of TRLB configurations (and the `+fallback` search on small
+//! instances), ordered from cheap facts of the instance ([`Facts`]: size, density, largest
+//! dependency component), runs in rounds of doubling expansion caps: round `r` gives every
+//! member `FIRST_CAP x 2^r` local-planner calls, so a member that would search for long
+//! cannot starve one that finds a plan at once, and the total effort is at most a small
+//! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
+//! run's generator, so the same instance, seed and expansion budget give the same plan.
+//!
+//! **Improvement** ([`improve`]). Until the plan meets the lower bound (then it is proven
+//! optimal), the budget ends, or [`PlannerConfig::improvement_patience`] rounds in a row find
+//! nothing shorter: buffer-visit removal, re-planning a window of the plan between two of its
+//! own arrangements, and whole re-plans by the members with fresh seeds. Every candidate is
+//! validated before it replaces the incumbent; the statistics keep the trace of improvements.
+
+mod improve;
+#[cfg(test)]
+mod tests;
+
+use rand::RngExt;
+
+use crate::budget::{Budget, Work};
+use crate::buffers::Move;
+use crate::config::PlannerConfig;
+use crate::finish::{Checked, check_moves};
+use crate::graph::{Digraph, strongly_connected_components};
+use crate::model::Arrangement;
+use crate::plan::{Action, Improvement};
+use crate::primitive::PrimitiveKind;
+use crate::rng::rng_from_seed;
+use crate::run::{Run, Status};
+use crate::search;
+use crate::validate::{Summary, Violation};
+
+/// Expansion cap of every member in the first round.
+const FIRST_EXPANSIONS: u64 = 4;
+/// Collision-check cap of every member in the first round: this plus
+/// [`FIRST_CHECKS_PER_OBJECT`] per object. Checks are the deterministic measure of effort
+/// that bounds an attempt whose few expansions are each slow (dense tables).
+const FIRST_CHECKS: u64 = 4096;
+/// See [`FIRST_CHECKS`].
+const FIRST_CHECKS_PER_OBJECT: u64 = 64;
+/// The `+fallback` search counts expanded states, far cheaper than a local-planner call:
+/// its cap in a round is this many times the round's cap.
+const FALLBACK_STATES_PER_EXPANSION: u64 = 256;
+/// Density from which the portfolio leads with PP (measured: at 0.6 PP finds first plans in
+/// milliseconds where plain BST takes seconds or fails, docs/planners.md).
+const DENSE: f64 = 0.55;
+/// A dependency component at least this large gets a TBM member (minimum total buffers).
+const LARGE_COMPONENT: usize = 24;
+
+/// Cheap facts of an instance that order the portfolio.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Facts {
+    /// Objects.
+    pub objects: usize,
+    /// Objects off their goal.
+    pub moving: usize,
+    /// Total footprint area over workspace area.
+    pub density: f64,
+    /// Vertices of the largest strongly connected component of the dependency graph.
+    pub largest_component: usize,
+}
+
+impl Facts {
+    pub(crate) fn of(run: &Run, moving: usize, graph: &Digraph) -> Facts {
+        let largest_component = strongly_connected_components(graph)
+            .iter()
+            .map(Vec::len)
+            .max()
+            .unwrap_or(0);
+        Facts {
+            objects: run.scene.instance.len(),
+            moving,
+            density: run.scene.instance.density(),
+            largest_component,
+        }
+    }
+}
+
+/// One method of the portfolio.
+#[derive(Debug, Clone)]
+pub(crate) enum Member {
+    /// A TRLB configuration (BST, PP, TBM, ...).
+    Trlb(PlannerConfig),
+    /// The `+fallback` discrete search (instances of at most `FALLBACK_MAX_OBJECTS` objects).
+    Fallback,
+}
+
+impl Member {
+    /// The name the improvement trace gives it.
+    pub(crate) fn label(&self) -> String {
+        match self {
+            Member::Trlb(c) => c.name(),
+            Member::Fallback => "fallback".to_string(),
+        }
+    }
+}
+
+/// The effort an attempt may spend: local-planner calls and narrow-phase collision tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Effort {
+    pub expansions: u64,
+    pub checks: u64,
+}
+
+impl Effort {
+    /// The first round's caps for an instance of `objects` objects.
+    fn first(objects: usize) -> Effort {
+        Effort {
+            expansions: FIRST_EXPANSIONS,
+            checks: FIRST_CHECKS + FIRST_CHECKS_PER_OBJECT * objects as u64,
+        }
+    }
+
+    /// Both caps times `k`.
+    pub(crate) fn times(self, k: u64) -> Effort {
+        Effort {
+            expansions: self.expansions.saturating_mul(k),
+            checks: self.checks.saturating_mul(k),
+        }
+    }
+
+    /// The larger of each cap.
+    pub(crate) fn max(self, o: Effort) -> Effort {
+        Effort {
+            expansions: self.expansions.max(o.expansions),
+            checks: self.checks.max(o.checks),
+        }
+    }
+}
+
+/// The members for `facts`, in the order they are tried in each round; `base` carries the
+/// effort settings (samples, attempts, state caps) every TRLB member uses. The improvement
+/// phase uses them all, and TBM (minimum total buffers) besides when it is not among them.
+pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
+    let trlb = |primitive, preprocess| trlb_member(base, primitive, preprocess);
+    let bst = trlb(PrimitiveKind::Rbm, false);
+    let pp = trlb(PrimitiveKind::Rbm, true);
+    let tbm = trlb(PrimitiveKind::Tbm, false);
+    let mut out = if facts.density >= DENSE {
+        vec![pp, bst]
+    } else {
+        vec![bst, pp]
+    };
+    if facts.objects <= search::FALLBACK_MAX_OBJECTS {
+        out.push(Member::Fallback);
+    }
+    if facts.largest_component >= LARGE_COMPONENT {
+        out.push(tbm);
+    }
+    out
+}
+
+/// The members the improvement phase re-plans with: the portfolio, TBM added.
+pub(crate) fn improvers(portfolio: &[Member], base: &PlannerConfig) -> Vec<Member> {
+    let mut out = portfolio.to_vec();
+    let has_tbm = out
+        .iter()
+        .any(|m| matches!(m, Member::Trlb(c) if c.primitive == PrimitiveKind::Tbm));
+    if !has_tbm {
+        out.push(trlb_member(base, PrimitiveKind::Tbm, false));
+    }
+    out
+}
+
+/// A BST member with `+near+repair` and `base`'s effort settings.
+fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool) -> Member {
+    let mut c = base.clone();
+    c.auto = false;
+    c.baseline = None;
+    c.primitive = primitive;
+    c.search = crate::config::HighLevel::BidirectionalTree;
+    c.preprocess = preprocess;
+    c.near_sampling = true;
+    c.buffer_repair = true;
+    c.fallback = false;
+    Member::Trlb(c)
+}
+
+/// The best plan of a run and how it was found.
+pub(crate) struct Best {
+    pub actions: Vec<Action>,
+    pub summary: Summary,
+    /// Every plan that became the incumbent, first to last (strictly fewer actions each).
+    pub trace: Vec<Improvement>,
+}
+
+/// Why `auto` ends without a plan.
+pub(crate) enum Stop {
+    /// No plan within the budget, or none exists for any member.
+    NoPlan(Status),
+    /// A member produced a plan the validator rejects: a bug, reported, never returned.
+    Invalid(Violation, String),
+}
+
+/// How one attempt of a member ended.
+enum Attempt {
+    /// A valid plan.
+    Plan(Vec<Action>, Summary),
+    /// The attempt used its cap: a larger cap may succeed.
+    Capped,
+    /// The member cannot succeed with more effort (node cap, proven no plan).
+    Done(Status),
+}
+
+/// The portfolio's state over one run: the run's own budget, the work of every attempt.
+pub(crate) struct Auto<'r, 'a> {
+    pub run: &'r mut Run<'a>,
+    /// The run's budget; each attempt narrows a copy of it.
+    base: Budget,
+    pub config: &'r PlannerConfig,
+    /// Work summed over all attempts (nodes: the most any attempt held).
+    total: Work,
+}
+
+/// Plans with `auto`: a first plan, then improvement (unless the budget asks for the first
+/// plan only). `lower_bound` is a valid lower bound on the actions of any plan.
+pub(crate) fn plan(
+    run: &mut Run,
+    config: &PlannerConfig,
+    start: &Arrangement,
+    goal: &Arrangement,
+    facts: &Facts,
+    lower_bound: usize,
+) -> Result<Best, Stop> {
+    let base = run.budget.clone();
+    let mut auto = Auto {
+        run,
+        base,
+        config,
+        total: Work::default(),
+    };
+    let portfolio = members(facts, config);
+    let result = auto
+        .first_plan(&portfolio, start, goal)
+        .and_then(|(best, spent)| {
+            if auto.base.first_plan || best.summary.actions <= lower_bound {
+                return Ok(best);
+            }
+            let improvers = improvers(&portfolio, config);
+            Ok(improve::improve(
+                &mut auto,
+                &improvers,
+                best,
+                spent,
+                start,
+                goal,
+                lower_bound,
+            ))
+        });
+    auto.run.budget = auto.base.clone();
+    auto.run.work = auto.total;
+    result
+}
+
+impl Auto<'_, '_> {
+    /// Seconds since the run began.
+    pub(crate) fn elapsed_s(&self) -> f64 {
+        self.base.elapsed().as_secs_f64()
+    }
+
+    /// The run's own limit over the work of all attempts so far.
+    pub(crate) fn limit(&self) -> Option<Status> {
+        self.base
+            .check(&self.total, self.run.scene.instance.len())
+            .map(Status::from)
+    }
+
+    /// Rounds of doubling caps over `portfolio` until a member finds a plan: the plan and the
+    /// effort its attempt used.
+    fn first_plan(
+        &mut self,
+        portfolio: &[Member],
+        start: &Arrangement,
+        goal: &Arrangement,
+    ) -> Result<(Best, Effort), Stop> {
+        let mut alive = vec![true; portfolio.len()];
+        let mut ended = Status::AttemptsExhausted;
+        let mut cap = Effort::first(self.run.scene.instance.len());
+        while alive.iter().any(|&a| a) {
+            for (k, member) in portfolio.iter().enumerate() {
+                if !alive[k] {
+                    continue;
+                }
+                let before = (self.total.expansions, self.run.scene.collision_checks());
+                match self.attempt(member, start, goal, cap)? {
+                    Attempt::Plan(actions, summary) => {
+                        let trace = vec![Improvement {
+                            time_s: self.elapsed_s(),
+                            actions: summary.actions,
+                            by: member.label(),
+                        }];
+                        let best = Best {
+                            actions,
+                            summary,
+                            trace,
+                        };
+                        let spent = Effort {
+                            expansions: self.total.expansions - before.0,
+                            checks: self.run.scene.collision_checks() - before.1,
+                        };
+                        return Ok((best, spent));
+                    }
+                    Attempt::Capped => {}
+                    Attempt::Done(status) => {
+                        alive[k] = false;
+                        ended = status;
+                    }
+                }
+            }
+            cap = cap.times(2);
+        }
+        Err(Stop::NoPlan(ended))
+    }
+
+    /// One fresh attempt of `member` from `from` to `to` within `cap` (the fallback: its
+    /// expansions times `FALLBACK_STATES_PER_EXPANSION` states) and a seed drawn from the
+    /// run. Stops the whole run (`Err`) when the run's own budget is spent.
+    fn attempt(
+        &mut self,
+        member: &Member,
+        from: &Arrangement,
+        to: &Arrangement,
+        cap: Effort,
+    ) -> Result<Attempt, Stop> {
+        let moves = self.search(member, from, to, cap)?;
+        let moves = match moves {
+            Ok(m) => m,
+            Err(Status::ExpansionLimit) => return Ok(Attempt::Capped),
+            Err(s) => return Ok(Attempt::Done(s)),
+        };
+        match check_moves(self.run.scene.instance, moves, &self.base) {
+            Checked::Valid(actions, summary) => Ok(Attempt::Plan(actions, summary)),
+            Checked::Invalid(v) => Err(Stop::Invalid(v, member.label())),
+            Checked::TimedOut => Err(Stop::NoPlan(Status::TimeLimit)),
+        }
+    }
+
+    /// Runs `member` once from `from` to `to` within `cap`: its moves or its status; `Err`
+    /// when the run's own budget is spent.
+    pub(crate) fn search(
+        &mut self,
+        member: &Member,
+        from: &Arrangement,
+        to: &Arrangement,
+        cap: Effort,
+    ) -> Result<Result<Vec<Move>, Status>, Stop> {
+        if let Some(s) = self.limit() {
+            return Err(Stop::NoPlan(s));
+        }
+        let expansions = match member {
+            Member::Trlb(_) => cap.expansions,
+            Member::Fallback => cap.expansions.saturating_mul(FALLBACK_STATES_PER_EXPANSION),
+        };
+        let left = self
+            .base
+            .max_expansions
+            .map_or(u64::MAX, |m| m - self.total.expansions.min(m));
+        self.run.budget = self.base.clone().with_max_expansions(expansions.min(left));
+        self.run.check_cap = Some(self.run.scene.collision_checks().saturating_add(cap.checks));
+        self.run.work = Work::default();
+        self.run.rng = rng_from_seed(self.run.rng.random());
+        let result = match member {
+            Member::Trlb(c) => search::plan(self.run, c, from, to),
+            Member::Fallback => search::fallback(self.run, from, to),
+        };
+        self.run.check_cap = None;
+        self.total.expansions += self.run.work.expansions;
+        self.total.iterations += self.run.work.iterations;
+        self.total.nodes = self.total.nodes.max(self.run.work.nodes);
+        // Only the nodes of a live search count against the node cap: this one is over.
+        let done = Work {
+            nodes: 0,
+            ..self.total
+        };
+        if let Some(s) = self.base.check(&done, self.run.scene.instance.len()) {
+            return Err(Stop::NoPlan(Status::from(s)));
+        }
+        Ok(result)
+    }
+}
