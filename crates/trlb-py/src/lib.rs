@@ -58,20 +58,22 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 
 /// Plans a rearrangement of `instance` and returns a `SolveResult`.
 ///
-/// `planner` is a name in the paper's notation (`RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS`,
-/// suffix `-PP`), with our extensions as `+near`, `+presample`, `+repair`, `+fallback`; also
-/// `fmRS-BiRRT`, `MCTS`); `seed` makes the run reproducible
-/// (same instance, planner and seed: same plan, unless the time limit cuts the search);
-/// `time_limit` is in seconds. The GIL is released while planning, so other Python threads
+/// `planner` is `auto` (the default, our anytime planner) or a name in the paper's notation
+/// (`RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS`, suffix `-PP`), with our extensions as `+near`,
+/// `+presample`, `+repair`, `+fallback`; also `fmRS-BiRRT`, `MCTS`); `seed` makes the run
+/// reproducible (same instance, planner and seed: same plan, unless the time limit cuts the
+/// search); `time_limit` is in seconds; `first_plan=True` stops `auto` at its first plan.
+/// The GIL is released while planning, so other Python threads
 /// run meanwhile. A limit reached is a status of the result, not an exception.
 #[pyfunction]
-#[pyo3(signature = (instance, planner = trlb::config::DEFAULT_PLANNER, seed = 0, time_limit = 10.0))]
+#[pyo3(signature = (instance, planner = trlb::config::DEFAULT_PLANNER, seed = 0, time_limit = 10.0, first_plan = false))]
 fn solve(
     py: Python<'_>,
     instance: &PyInstance,
     planner: &str,
     seed: u64,
     time_limit: f64,
+    first_plan: bool,
 ) -> PyResult<PySolveResult> {
     let config: PlannerConfig = planner.parse().map_err(bad_input)?;
     if !(time_limit.is_finite() && time_limit > 0.0) {
@@ -83,7 +85,13 @@ fn solve(
     // The budget (not Sync) is made on the planning side; its clock starts there. A limit too
     // large for the clock (1e300) means no deadline, never a panic.
     let outcome = py
-        .detach(|| trlb::solve(&inst, &config, seed, &Budget::with_time_limit_secs(time_limit)))
+        .detach(|| {
+            let mut budget = Budget::with_time_limit_secs(time_limit);
+            if first_plan {
+                budget = budget.with_first_plan_only();
+            }
+            trlb::solve(&inst, &config, seed, &budget)
+        })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(PySolveResult {
         instance: inst,

@@ -324,6 +324,8 @@ def test_same_seed_same_plan():
         trlb.check(inst, r)
         doc = json.loads(r.to_json())
         del doc["stats"]["time_s"]
+        for step in doc["stats"]["improvements"]:
+            del step["time_s"]
         return r.actions, doc
 
     first = plan(5)

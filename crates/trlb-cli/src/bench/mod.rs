@@ -34,6 +34,7 @@
 //! every line: after a power failure the last lines may be missing (those runs are done
 //! again), which the rules above already cover.
 
+mod anytime;
 mod ompl;
 mod plot;
 pub mod record;
@@ -92,6 +93,10 @@ pub struct BenchArgs {
     /// Write the three-panel plots (time, success rate, actions / n against n) as SVG.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Write anytime curves (mean gap to the lower bound of the best plan by each time, per
+    /// cell and planner) as SVG.
+    #[arg(long)]
+    pub anytime_plot: Option<PathBuf>,
     /// Write OMPL benchmark logs (one per class, density and n) into this folder.
     #[arg(long)]
     pub ompl: Option<PathBuf>,
@@ -215,7 +220,7 @@ fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
         .flat_map(|i| i.files.iter().cloned())
         .collect();
     crate::out::refuse_inputs(&args.output, &inputs)?;
-    if let Some(plot) = &args.plot {
+    for plot in args.plot.iter().chain(&args.anytime_plot) {
         crate::out::refuse_inputs(plot, &inputs)?;
     }
     if loaded.instances.is_empty() {
@@ -411,6 +416,10 @@ fn finish(
     crate::out::stdout(summary::table(&cells))?;
     if let Some(path) = &args.plot {
         crate::write(path, &plot::svg(&cells))?;
+        crate::note!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.anytime_plot {
+        crate::write(path, &anytime::svg(all))?;
         crate::note!("wrote {}", path.display());
     }
     if let Some(dir) = &args.ompl {

@@ -53,6 +53,11 @@ pub struct Cell {
     pub gap: Option<f64>,
     /// Mean collision checks of solved runs.
     pub collision_checks: Option<f64>,
+    /// Median time to the first plan of solved runs (the first entry of the improvement
+    /// trace; the planning time when a record has no trace), seconds.
+    pub median_first_time: Option<f64>,
+    /// Solved runs whose plan is proven optimal (actions = lower bound).
+    pub proven_optimal: usize,
     /// Runs that hit an internal error.
     pub errors: usize,
 }
@@ -112,6 +117,16 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
                 .iter()
                 .map(|r| r.stats.plan.collision_checks as f64)
                 .collect();
+            let first: Vec<f64> = solved
+                .iter()
+                .map(|r| {
+                    r.stats
+                        .plan
+                        .improvements
+                        .first()
+                        .map_or(r.stats.plan.time_s, |i| i.time_s)
+                })
+                .collect();
             let cell = Cell {
                 runs: rs.len(),
                 solved: solved.len(),
@@ -120,6 +135,8 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
                 actions_per_object: mean(&apo),
                 gap: mean(&gaps),
                 collision_checks: mean(&checks),
+                median_first_time: median(&first),
+                proven_optimal: solved.iter().filter(|r| r.stats.plan.proven_optimal).count(),
                 errors: rs
                     .iter()
                     .filter(|r| r.status == super::record::RunStatus::Error)
@@ -150,11 +167,11 @@ pub fn fmt_time(t: f64) -> String {
 pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
     let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("–".to_string(), f);
     let mut s = String::from(
-        "| class | D | n | planner | solved | median s | mean s | actions / n | gap to LB | checks |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| class | D | n | planner | solved | first plan s | median s | mean s | actions / n | gap to LB | proven optimal | checks |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, c) in cells {
         s.push_str(&format!(
-            "| {} | {:.2} | {} | {} | {}/{}{} | {} | {} | {} | {} | {} |\n",
+            "| {} | {:.2} | {} | {} | {}/{}{} | {} | {} | {} | {} | {} | {} | {} |\n",
             k.class,
             k.density(),
             k.n,
@@ -166,10 +183,12 @@ pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
             } else {
                 String::new()
             },
+            opt(c.median_first_time, &fmt_time),
             opt(c.median_time, &fmt_time),
             opt(c.mean_time, &fmt_time),
             opt(c.actions_per_object, &|x| format!("{x:.3}")),
             opt(c.gap, &|x| format!("{:.1} %", 100.0 * x)),
+            c.proven_optimal,
             opt(c.collision_checks, &|x| format!("{x:.0}")),
         ));
     }

@@ -160,6 +160,9 @@ fn same_plan_twice(inst: &Instance, what: &str) {
         let strip = |p: &trlb::Plan| {
             let mut p = p.clone();
             p.stats.time_s = 0.0;
+            for i in &mut p.stats.improvements {
+                i.time_s = 0.0;
+            }
             trlb_io::plan_to_json(inst, &p, None)
         };
         assert_eq!(strip(&a), strip(&b), "{name} on {what}: plan files differ");

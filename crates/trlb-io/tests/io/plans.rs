@@ -85,6 +85,9 @@ fn plan_round_trips() {
         "running_buffer",
         "tree_nodes",
         "expansions",
+        "gap",
+        "proven_optimal",
+        "improvements",
     ] {
         assert!(v["stats"].get(key).is_some(), "stats lacks {key}");
     }

@@ -105,9 +105,12 @@ class SolveResult:
     def __len__(self) -> int: ...
     def _repr_svg_(self) -> str: ...
 
-def solve(instance: Instance, planner: str = ..., seed: int = 0, time_limit: float = 10.0) -> SolveResult:
-    """Plans (GIL released). ``planner`` in paper notation (default ``DEFAULT_PLANNER``),
-    ``time_limit`` in seconds. A limit reached is a status, not an exception."""
+def solve(
+    instance: Instance, planner: str = ..., seed: int = 0, time_limit: float = 10.0, first_plan: bool = False
+) -> SolveResult:
+    """Plans (GIL released). ``planner``: ``auto`` (``DEFAULT_PLANNER``, the anytime planner)
+    or paper notation; ``time_limit`` in seconds; ``first_plan`` stops ``auto`` at its first
+    plan. A limit reached is a status, not an exception."""
 
 def check(instance: Instance, plan: PlanLike) -> Dict[str, Any]:
     """Replays the plan; returns actions, buffers, running_buffer, moved_more_than_once, or
