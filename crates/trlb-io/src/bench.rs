@@ -178,7 +178,17 @@ mod tests {
     #[test]
     fn lines_keep_the_old_writers_text() {
         let r = Record::from_line(OLD_LINE).expect("an old line is a record");
-        assert_eq!(r.to_line(), OLD_LINE);
+        // Written again it keeps every key and value, and gains the certificate's keys
+        // (recorded since `auto`) with their defaults.
+        let mut again: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
+        let gained = again.as_object_mut().unwrap();
+        assert_eq!(gained.remove("gap"), Some(serde_json::Value::Null));
+        assert_eq!(
+            gained.remove("proven_optimal"),
+            Some(serde_json::Value::Bool(false))
+        );
+        assert_eq!(gained.remove("improvements"), Some(serde_json::json!([])));
+        assert_eq!(serde_json::to_string(&again).unwrap(), OLD_LINE);
         let mut failed = r.clone();
         failed.status = RunStatus::Error;
         failed.stats.plan.actions = None;

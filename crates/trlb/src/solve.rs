@@ -114,7 +114,7 @@ pub fn solve(
 
     let mut run = Run::new(scene, budget.clone(), rng_from_seed(seed));
     let result = if config.auto {
-        let facts = auto::Facts::of(&run, moving.len(), &g);
+        let facts = auto::Facts::of(&run, &g);
         auto::plan(&mut run, config, &start, &goal, &facts, lower.value)
     } else {
         one_plan(&mut run, config, budget, &start, &goal)

@@ -117,7 +117,7 @@ fn tiny_sweep_writes_lines_that_match_its_summary_and_resume_skips_finished_runs
                     .map(|r| r["actions_per_object"].as_f64().unwrap())
                     .sum::<f64>()
                     / solved.len() as f64;
-                assert_eq!(c[7], format!("{mean:.3}"), "{table}");
+                assert_eq!(c[8], format!("{mean:.3}"), "{table}");
             }
         }
     }

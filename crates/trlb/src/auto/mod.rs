@@ -1,9 +1,10 @@
 //! `auto` (ours, not the paper's): the anytime default planner.
 //!
 //! **First plan.** A portfolio of TRLB configurations (and the `+fallback` search on small
-//! instances), ordered from cheap facts of the instance ([`Facts`]: size, density, largest
-//! dependency component), runs in rounds of doubling expansion caps: round `r` gives every
-//! member `FIRST_CAP x 2^r` local-planner calls, so a member that would search for long
+//! instances), chosen from cheap facts of the instance ([`Facts`]: its size and its largest
+//! dependency component), runs in rounds of doubling work caps: round `r` gives every member
+//! `FIRST_EXPANSIONS x 2^r` local-planner calls and `(FIRST_CHECKS + FIRST_CHECKS_PER_OBJECT
+//! x n) x 2^r` narrow-phase collision tests, so a member that would search for long
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
@@ -44,9 +45,6 @@ const FIRST_CHECKS_PER_OBJECT: u64 = 64;
 /// The `+fallback` search counts expanded states, far cheaper than a local-planner call:
 /// its cap in a round is this many times the round's cap.
 const FALLBACK_STATES_PER_EXPANSION: u64 = 256;
-/// Density from which the portfolio leads with PP (measured: at 0.6 PP finds first plans in
-/// milliseconds where plain BST takes seconds or fails, docs/planners.md).
-const DENSE: f64 = 0.55;
 /// A dependency component at least this large gets a TBM member (minimum total buffers).
 const LARGE_COMPONENT: usize = 24;
 
@@ -55,16 +53,12 @@ const LARGE_COMPONENT: usize = 24;
 pub(crate) struct Facts {
     /// Objects.
     pub objects: usize,
-    /// Objects off their goal.
-    pub moving: usize,
-    /// Total footprint area over workspace area.
-    pub density: f64,
     /// Vertices of the largest strongly connected component of the dependency graph.
     pub largest_component: usize,
 }
 
 impl Facts {
-    pub(crate) fn of(run: &Run, moving: usize, graph: &Digraph) -> Facts {
+    pub(crate) fn of(run: &Run, graph: &Digraph) -> Facts {
         let largest_component = strongly_connected_components(graph)
             .iter()
             .map(Vec::len)
@@ -72,8 +66,6 @@ impl Facts {
             .unwrap_or(0);
         Facts {
             objects: run.scene.instance.len(),
-            moving,
-            density: run.scene.instance.density(),
             largest_component,
         }
     }
@@ -139,11 +131,10 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
     let bst = trlb(PrimitiveKind::Rbm, false);
     let pp = trlb(PrimitiveKind::Rbm, true);
     let tbm = trlb(PrimitiveKind::Tbm, false);
-    let mut out = if facts.density >= DENSE {
-        vec![pp, bst]
-    } else {
-        vec![bst, pp]
-    };
+    // PP first: where it applies its first plans come in a fraction of BST's time (15x at
+    // density 0.5, seconds -> milliseconds at 0.6), and the improvement phase recovers its
+    // longer plans at once; on sparse tables the two are the same plan.
+    let mut out = vec![pp, bst];
     if facts.objects <= search::FALLBACK_MAX_OBJECTS {
         out.push(Member::Fallback);
     }

@@ -161,19 +161,13 @@ fn the_portfolio_follows_the_facts() {
     let names = |f: Facts| members(&f, &base).iter().map(Member::label).collect::<Vec<_>>();
     let sparse = Facts {
         objects: 100,
-        moving: 100,
-        density: 0.3,
         largest_component: 3,
     };
     assert_eq!(
         names(sparse),
         ["RBM-SP-BST+near+repair", "RBM-SP-BST-PP+near+repair"]
     );
-    let dense_small = Facts {
-        objects: 6,
-        density: 0.6,
-        ..sparse
-    };
+    let dense_small = Facts { objects: 6, ..sparse };
     assert_eq!(
         names(dense_small),
         ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair", "fallback"]
