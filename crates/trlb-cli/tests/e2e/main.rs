@@ -2,6 +2,7 @@
 //! files when found) through the library and the binary.
 //! One integration-test binary; modules by subject.
 
+mod anytime;
 mod bad_input;
 mod baselines;
 mod bench;

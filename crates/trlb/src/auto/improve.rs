@@ -63,7 +63,7 @@ pub(super) fn improve(
             removal_tried = true;
             let a = polished(auto, best.actions.clone());
             (a.len() < best.actions.len()).then(|| (a, "buffer-visit removal".to_string()))
-        } else if round % 2 == 0 && !trlb.is_empty() {
+        } else if round.is_multiple_of(2) && !trlb.is_empty() {
             let member = trlb[(round / 2) % trlb.len()];
             window(auto, member, &best.actions, window_cap)
                 .map(|a| (a, format!("window re-plan ({})", member.label())))

@@ -224,23 +224,13 @@ pub(crate) fn plan(
         total: Work::default(),
     };
     let portfolio = members(facts, config);
-    let result = auto
-        .first_plan(&portfolio, start, goal)
-        .and_then(|(best, spent)| {
-            if auto.base.first_plan || best.summary.actions <= lower_bound {
-                return Ok(best);
-            }
-            let improvers = improvers(&portfolio, config);
-            Ok(improve::improve(
-                &mut auto,
-                &improvers,
-                best,
-                spent,
-                start,
-                goal,
-                lower_bound,
-            ))
-        });
+    let result = auto.first_plan(&portfolio, start, goal).map(|(best, spent)| {
+        if auto.base.first_plan || best.summary.actions <= lower_bound {
+            return best;
+        }
+        let improvers = improvers(&portfolio, config);
+        improve::improve(&mut auto, &improvers, best, spent, start, goal, lower_bound)
+    });
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
     result
