@@ -42,19 +42,24 @@ impl<'a> Scene<'a> {
         self.instance.footprint(i, pose)
     }
 
-    /// Overlap test with bounding-box reject; only narrow-phase tests are counted.
-    pub fn overlap(&self, a: &Footprint, b: &Footprint) -> bool {
+    /// The bounding-box part of [`Scene::overlap`]: false when the boxes are apart by more
+    /// than the tolerance (then the footprints cannot overlap). Not counted.
+    pub fn boxes_near(&self, a: &Footprint, b: &Footprint) -> bool {
         let (p, q) = (a.aabb(), b.aabb());
         let t = self.tol;
-        if p.min[0] > q.max[0] + t
+        !(p.min[0] > q.max[0] + t
             || q.min[0] > p.max[0] + t
             || p.min[1] > q.max[1] + t
-            || q.min[1] > p.max[1] + t
-        {
+            || q.min[1] > p.max[1] + t)
+    }
+
+    /// Overlap test with bounding-box reject; only narrow-phase tests are counted.
+    pub fn overlap(&self, a: &Footprint, b: &Footprint) -> bool {
+        if !self.boxes_near(a, b) {
             return false;
         }
         self.count(1);
-        geometry::overlaps(a, b, t)
+        geometry::overlaps(a, b, self.tol)
     }
 
     /// True when `f` lies inside the workspace (within tolerance).

@@ -2,9 +2,10 @@
 //! generate buffers after every step, and execute the plan up to the first step where no
 //! feasible buffers exist (a feasible partial plan).
 
-use std::rc::Rc;
+use std::collections::BTreeMap;
 
-use super::{GenerationOptions, LiveBuffer, generate};
+use super::index::{Obstacles, Targets, Tick};
+use super::{Constraints, GenerationOptions, LiveBuffer, generate};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
@@ -53,9 +54,11 @@ pub(crate) fn allocate(
 ) -> Allocation {
     let mut state = current.clone();
     let mut moves = Vec::with_capacity(steps.len() + 8);
+    // Built at the first subproblem (a monotone plan never needs it); step t is tick t + 1.
+    let mut cons: Option<Constraints> = None;
     let mut t = 0;
     while t < steps.len() {
-        // Steps can cost O(n) collision tests each: read the clock at every one.
+        // A step can cost many collision tests: read the clock at every one.
         if budget.expired_precise() {
             return Allocation {
                 moves,
@@ -72,20 +75,32 @@ pub(crate) fn allocate(
                     to: target.pose(o),
                 });
                 state.0[o] = target.pose(o);
+                if let Some(c) = cons.as_mut() {
+                    c.obstacles.leave(o, t + 1);
+                    c.obstacles.fill(o, scene.footprint(o, target.pose(o)), t + 1);
+                    c.targets.fill(o, t + 1);
+                }
                 t += 1;
             }
             Step::ToBuffer(_) => {
                 let end = subproblem_end(steps, t);
-                let (done, ok) = allocate_subproblem(
+                let c = cons.get_or_insert_with(|| Constraints {
+                    obstacles: Obstacles::new(scene, &state),
+                    targets: Targets::new(scene, &state, target),
+                    since: 0,
+                });
+                c.since = t + 1;
+                let mut walk = Walk {
                     scene,
-                    &mut state,
                     target,
-                    &steps[t..end],
-                    opts,
-                    rng,
-                    budget,
-                    &mut moves,
-                );
+                    cons: c,
+                    live: Vec::new(),
+                    frozen: BTreeMap::new(),
+                    events: Vec::with_capacity(end - t),
+                };
+                let (done, ok) = walk.run(&state, &steps[t..end], t + 1, opts, rng, budget);
+                let executed = walk.execute(&mut state, &mut moves);
+                debug_assert_eq!(executed, done);
                 if !ok {
                     debug_assert!(done < end - t);
                     return Allocation {
@@ -129,252 +144,190 @@ enum Event {
     Relocate(usize),
 }
 
-/// Algorithm 1 on one subproblem; executes its successful prefix into `state`/`moves`.
-/// Returns (steps executed, whole subproblem succeeded).
-///
-/// With `opts.repair`, a step for which no buffers exist is retried after relocating one
-/// live buffer (buffer -> buffer move): the relocated buffer's constraints start afresh from
-/// the current arrangement, which has more free space than when it was created. The old
-/// buffer pose becomes fixed and the other live buffers must keep avoiding it.
-#[allow(clippy::too_many_arguments)]
-fn allocate_subproblem(
-    scene: &Scene,
-    state: &mut Arrangement,
-    target: &Arrangement,
-    sub: &[Step],
-    opts: &GenerationOptions,
-    rng: &mut Rng,
-    budget: &Budget,
-    moves: &mut Vec<Move>,
-) -> (usize, bool) {
-    let n = state.len();
-    let origin = state.clone();
-    // Where each object stands during the walk (None while in a buffer).
-    let mut standing: Vec<Option<Pose>> = origin.0.iter().copied().map(Some).collect();
-    let mut live: Vec<LiveBuffer> = Vec::new();
-    // Buffer poses each object has left for good (in order).
-    let mut frozen: Vec<Vec<Pose>> = vec![Vec::new(); n];
-    let mut events: Vec<Event> = Vec::with_capacity(sub.len());
-    let mut failed_at = None;
-    let prefer_avoid: Rc<Vec<(usize, Footprint)>> = Rc::new(
-        (0..n)
-            .filter(|&k| !scene.instance.same_pose(k, &origin.pose(k), &target.pose(k)))
-            .map(|k| (k, scene.footprint(k, target.pose(k))))
-            .collect(),
-    );
-    let avoid_now = |standing: &[Option<Pose>], o: usize| -> Vec<Footprint> {
-        (0..n)
-            .filter(|&k| k != o)
-            .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
-            .collect()
-    };
-    for (t, &step) in sub.iter().enumerate() {
-        if budget.expired_precise() {
-            failed_at = Some(t);
-            break;
-        }
-        let fresh = match step {
-            Step::ToBuffer(o) => {
-                live.push(LiveBuffer {
-                    object: o,
-                    pose: None,
-                    avoid: avoid_now(&standing, o),
-                    hints: [origin.pose(o), target.pose(o)],
-                    prefer_avoid: Rc::clone(&prefer_avoid),
-                });
-                Vec::new()
+/// Algorithm 1 on one subproblem: the walk's state.
+struct Walk<'w, 's> {
+    scene: &'w Scene<'s>,
+    target: &'w Arrangement,
+    cons: &'w mut Constraints,
+    live: Vec<LiveBuffer>,
+    /// Buffer poses each object has left for good, in order.
+    frozen: BTreeMap<usize, Vec<Pose>>,
+    events: Vec<Event>,
+}
+
+impl Walk<'_, '_> {
+    /// Walks `sub` (its step `k` at tick `first + k`) from `origin`; returns (steps that can be
+    /// executed, whole subproblem succeeded).
+    ///
+    /// With `opts.repair`, a step for which no buffers exist is retried after relocating one
+    /// live buffer (buffer -> buffer move): the relocated buffer's constraints start afresh
+    /// from the current arrangement, which has more free space than when it was created. The
+    /// old buffer pose becomes fixed and the other live buffers must keep avoiding it.
+    fn run(
+        &mut self,
+        origin: &Arrangement,
+        sub: &[Step],
+        first: Tick,
+        opts: &GenerationOptions,
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> (usize, bool) {
+        for (k, &step) in sub.iter().enumerate() {
+            if budget.expired_precise() {
+                return (k, false);
             }
-            Step::BufferToGoal(o) | Step::StartToGoal(o) => goal_filled(scene, &mut live, o, target),
-        };
-        // Only the buffers that got a new constraint (or no pose yet) can have become invalid.
-        let still_valid = live.iter().all(|b| match b.pose {
-            None => false,
-            Some(p) => {
-                !fresh.contains(&b.object) || {
-                    let f = scene.footprint(b.object, p);
-                    !scene.overlap(b.avoid.last().expect("constraint just added"), &f)
+            let tick = first + k;
+            let goal = match step {
+                Step::ToBuffer(o) => {
+                    self.live.push(LiveBuffer {
+                        object: o,
+                        pose: None,
+                        born: tick,
+                        hints: [origin.pose(o), self.target.pose(o)],
+                    });
+                    None
+                }
+                Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(self.goal_filled(o, tick)),
+            };
+            if !self.still_valid(goal.as_ref())
+                && !generate(self.scene, self.cons, &mut self.live, opts, rng, budget)
+            {
+                let goal_of_step = goal.map(|(o, _)| o);
+                match opts.repair {
+                    true => match self.repair(goal_of_step, tick, opts, rng, budget) {
+                        Some(b) => self.events.push(Event::Relocate(b)),
+                        None => return (k, false),
+                    },
+                    false => return (k, false),
                 }
             }
-        });
-        if !still_valid && !generate(scene, &mut live, opts, rng, budget) {
-            let goal_of_step = match step {
-                Step::ToBuffer(_) => None,
-                Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(o),
-            };
-            let relocated = if opts.repair {
-                repair(
-                    scene,
-                    &standing,
-                    &mut live,
-                    &mut frozen,
-                    goal_of_step,
-                    target,
-                    opts,
-                    rng,
-                    budget,
-                    &avoid_now,
-                )
-            } else {
-                None
-            };
-            match relocated {
-                Some(b) => events.push(Event::Relocate(b)),
-                None => {
-                    failed_at = Some(t);
-                    break;
-                }
-            }
+            self.events.push(Event::Step(step));
+            self.advance(step, tick);
         }
-        events.push(Event::Step(step));
-        advance(scene, step, &mut standing, &mut live, &mut frozen, target);
+        (sub.len(), true)
     }
-    let done = failed_at.unwrap_or(sub.len());
-    let executed = execute(&events, &frozen, &live, state, target, moves);
-    debug_assert_eq!(executed, done);
-    (done, failed_at.is_none())
-}
 
-/// A goal is filled by `o`: every other live buffer must avoid it from now on. Returns the
-/// buffers that got the new constraint.
-fn goal_filled(scene: &Scene, live: &mut [LiveBuffer], o: usize, target: &Arrangement) -> Vec<usize> {
-    let f = scene.footprint(o, target.pose(o));
-    let mut fresh = Vec::new();
-    for b in live.iter_mut().filter(|b| b.object != o) {
-        b.avoid.push(f.clone());
-        fresh.push(b.object);
+    /// A goal is filled by `o` at `tick`: every other live buffer must avoid it from now on.
+    fn goal_filled(&mut self, o: usize, tick: Tick) -> (usize, Footprint) {
+        let f = self.scene.footprint(o, self.target.pose(o));
+        self.cons.obstacles.fill(o, f.clone(), tick);
+        self.cons.targets.fill(o, tick);
+        (o, f)
     }
-    fresh
-}
 
-/// The walk's state after `step`: who stands where, which buffers are live, which are retired
-/// (the buffer an object leaves for good becomes an obstacle for the other live buffers).
-fn advance(
-    scene: &Scene,
-    step: Step,
-    standing: &mut [Option<Pose>],
-    live: &mut Vec<LiveBuffer>,
-    frozen: &mut [Vec<Pose>],
-    target: &Arrangement,
-) {
-    match step {
-        Step::ToBuffer(o) => standing[o] = None,
-        Step::BufferToGoal(o) => {
-            let k = live
-                .iter()
-                .position(|b| b.object == o)
-                .expect("buffered object is live");
-            let b = live.remove(k);
-            let p = b.pose.expect("live buffers have poses after generation");
-            let f = scene.footprint(o, p);
-            for other in live.iter_mut() {
-                other.avoid.push(f.clone());
+    /// Every live buffer has a pose, and the goal just filled (if any) misses the others: only
+    /// a new constraint can invalidate a pose.
+    fn still_valid(&self, goal: Option<&(usize, Footprint)>) -> bool {
+        self.live.iter().all(|b| match (b.pose, goal) {
+            (None, _) => false,
+            (Some(_), None) => true,
+            (Some(p), Some((o, g))) => {
+                b.object == *o || !self.scene.overlap(g, &self.scene.footprint(b.object, p))
             }
-            frozen[o].push(p);
-            standing[o] = Some(target.pose(o));
-        }
-        Step::StartToGoal(o) => standing[o] = Some(target.pose(o)),
-    }
-}
-
-/// Replays the walk's events as moves from `state` (updated), with the final buffer poses;
-/// returns the primitive steps executed.
-fn execute(
-    events: &[Event],
-    frozen: &[Vec<Pose>],
-    live: &[LiveBuffer],
-    state: &mut Arrangement,
-    target: &Arrangement,
-    moves: &mut Vec<Move>,
-) -> usize {
-    let n = state.len();
-    // The k-th buffer pose of object o: frozen ones first, then its live one.
-    let buffer_pose = |o: usize, k: usize| -> Pose {
-        frozen[o].get(k).copied().unwrap_or_else(|| {
-            live.iter()
-                .find(|b| b.object == o)
-                .and_then(|b| b.pose)
-                .expect("every executed buffer step has a pose")
         })
-    };
-    let mut visits = vec![0usize; n];
-    let mut executed = 0;
-    for e in events {
-        let (o, to) = match *e {
-            Event::Step(Step::ToBuffer(o)) => (o, buffer_pose(o, 0)),
-            Event::Relocate(o) => {
-                visits[o] += 1;
-                (o, buffer_pose(o, visits[o]))
+    }
+
+    /// The walk's state after `step`: which buffers are live, which are retired (the buffer an
+    /// object leaves for good becomes an obstacle for the other live buffers).
+    fn advance(&mut self, step: Step, tick: Tick) {
+        match step {
+            Step::ToBuffer(o) | Step::StartToGoal(o) => self.cons.obstacles.leave(o, tick),
+            Step::BufferToGoal(o) => {
+                let k = self
+                    .live
+                    .iter()
+                    .position(|b| b.object == o)
+                    .expect("buffered object is live");
+                let b = self.live.remove(k);
+                let p = b.pose.expect("live buffers have poses after generation");
+                self.cons.obstacles.freeze(o, self.scene.footprint(o, p), tick);
+                self.frozen.entry(o).or_default().push(p);
             }
-            Event::Step(Step::BufferToGoal(o) | Step::StartToGoal(o)) => (o, target.pose(o)),
+        }
+    }
+
+    /// Replays the walk's events as moves from `state` (updated), with the final buffer poses;
+    /// returns the primitive steps executed.
+    fn execute(&self, state: &mut Arrangement, moves: &mut Vec<Move>) -> usize {
+        // The k-th buffer pose of object o: frozen ones first, then its live one.
+        let buffer_pose = |o: usize, k: usize| -> Pose {
+            self.frozen
+                .get(&o)
+                .and_then(|v| v.get(k))
+                .copied()
+                .unwrap_or_else(|| {
+                    self.live
+                        .iter()
+                        .find(|b| b.object == o)
+                        .and_then(|b| b.pose)
+                        .expect("every executed buffer step has a pose")
+                })
         };
-        if let Event::Step(_) = e {
-            executed += 1;
-        }
-        moves.push(Move {
-            object: o,
-            from: state.pose(o),
-            to,
-        });
-        state.0[o] = to;
-    }
-    executed
-}
-
-/// Footprints that a buffer created now for object `o` must avoid.
-type AvoidNow<'a> = dyn Fn(&[Option<Pose>], usize) -> Vec<Footprint> + 'a;
-
-/// Tries relocating one live buffer (the ones overlapping the goal being filled first) so that
-/// generation succeeds; on success returns the relocated object, with `live` and `frozen`
-/// updated; on failure leaves them unchanged.
-#[allow(clippy::too_many_arguments)]
-fn repair(
-    scene: &Scene,
-    standing: &[Option<Pose>],
-    live: &mut Vec<LiveBuffer>,
-    frozen: &mut [Vec<Pose>],
-    goal_of_step: Option<usize>,
-    target: &Arrangement,
-    opts: &GenerationOptions,
-    rng: &mut Rng,
-    budget: &Budget,
-    avoid_now: &AvoidNow,
-) -> Option<usize> {
-    let goal_fp = goal_of_step.map(|o| scene.footprint(o, target.pose(o)));
-    let mut order: Vec<usize> = (0..live.len())
-        .filter(|&k| live[k].pose.is_some() && Some(live[k].object) != goal_of_step)
-        .collect();
-    // Buffers in the way of the goal being filled are the likely culprits.
-    order.sort_by_key(|&k| {
-        let f = scene.footprint(live[k].object, live[k].pose.expect("filtered"));
-        !goal_fp.as_ref().is_some_and(|g| scene.overlap(g, &f))
-    });
-    for k in order {
-        // Each trial copies every live buffer's constraints: O(live x n).
-        if budget.expired_precise() {
-            return None;
-        }
-        let mut trial = live.clone();
-        let old = trial[k].pose.expect("filtered");
-        let o = trial[k].object;
-        let old_fp = scene.footprint(o, old);
-        for (j, b) in trial.iter_mut().enumerate() {
-            if j != k {
-                b.avoid.push(old_fp.clone());
+        let mut visits: BTreeMap<usize, usize> = BTreeMap::new();
+        let mut executed = 0;
+        for e in &self.events {
+            let (o, to) = match *e {
+                Event::Step(Step::ToBuffer(o)) => (o, buffer_pose(o, 0)),
+                Event::Relocate(o) => {
+                    let v = visits.entry(o).or_default();
+                    *v += 1;
+                    (o, buffer_pose(o, *v))
+                }
+                Event::Step(Step::BufferToGoal(o) | Step::StartToGoal(o)) => (o, self.target.pose(o)),
+            };
+            if let Event::Step(_) = e {
+                executed += 1;
             }
+            moves.push(Move {
+                object: o,
+                from: state.pose(o),
+                to,
+            });
+            state.0[o] = to;
         }
-        let mut avoid = avoid_now(standing, o);
-        if let (Some(g), Some(x)) = (&goal_fp, goal_of_step)
-            && x != o
-        {
-            avoid.push(g.clone());
-        }
-        trial[k].avoid = avoid;
-        trial[k].pose = None;
-        if generate(scene, &mut trial, opts, rng, budget) {
-            frozen[o].push(old);
-            *live = trial;
-            return Some(o);
-        }
+        executed
     }
-    None
+
+    /// Tries relocating one live buffer (the ones overlapping the goal being filled first) so
+    /// that generation succeeds; on success returns the relocated object, with `live` and
+    /// `frozen` updated; on failure leaves them unchanged.
+    fn repair(
+        &mut self,
+        goal_of_step: Option<usize>,
+        tick: Tick,
+        opts: &GenerationOptions,
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> Option<usize> {
+        let (scene, live) = (self.scene, &self.live);
+        let goal_fp = goal_of_step.map(|o| scene.footprint(o, self.target.pose(o)));
+        let mut order: Vec<usize> = (0..live.len())
+            .filter(|&k| live[k].pose.is_some() && Some(live[k].object) != goal_of_step)
+            .collect();
+        // Buffers in the way of the goal being filled are the likely culprits.
+        order.sort_by_key(|&k| {
+            let f = scene.footprint(live[k].object, live[k].pose.expect("filtered"));
+            !goal_fp.as_ref().is_some_and(|g| scene.overlap(g, &f))
+        });
+        for k in order {
+            if budget.expired_precise() {
+                return None;
+            }
+            let mut trial = self.live.clone();
+            let old = trial[k].pose.expect("filtered");
+            let o = trial[k].object;
+            // The old pose stays an obstacle for the others; the relocated buffer is born now
+            // (it avoids what stands now, the goal being filled included).
+            let id = self.cons.obstacles.freeze(o, scene.footprint(o, old), tick);
+            trial[k].born = tick;
+            trial[k].pose = None;
+            if generate(scene, self.cons, &mut trial, opts, rng, budget) {
+                self.frozen.entry(o).or_default().push(old);
+                self.live = trial;
+                return Some(o);
+            }
+            self.cons.obstacles.pop(id);
+        }
+        None
+    }
 }

@@ -2,12 +2,15 @@
 //! pick-n-place actions by choosing buffer poses inside the workspace.
 //!
 //! A buffer's pose is fixed for its whole lifetime but may be re-chosen retroactively at any
-//! later step, so each live buffer carries the list of footprints it must avoid: everything
-//! that stood still when it was created, goals filled while it is occupied, and buffers that
-//! retired during its lifetime; live buffers must also avoid each other. Generation is by
-//! sampling ([`sampling`]) or by optimisation ([`optimization`]).
+//! later step, so each live buffer must avoid everything that stood still when it was
+//! created, goals filled while it is occupied, and buffers that retired during its lifetime;
+//! live buffers must also avoid each other. These lists are not stored per buffer: one
+//! spatial index of the walk's placements with their lifetimes answers them ([`index`]), so
+//! a candidate pose costs the footprints near it. Generation is by sampling ([`sampling`]) or
+//! by optimisation ([`optimization`]).
 
 mod allocation;
+mod index;
 mod optimization;
 mod sampling;
 #[cfg(test)]
@@ -15,29 +18,50 @@ mod tests;
 
 pub(crate) use allocation::{Allocation, Move, Step, allocate};
 
-use std::rc::Rc;
-
 use crate::budget::Budget;
 use crate::config::BufferMethod;
 use crate::geometry::Footprint;
 use crate::model::Pose;
 use crate::rng::Rng;
 use crate::scene::Scene;
+use index::{Obstacles, Targets, Tick};
 
-/// A buffer that is occupied now: its object, its current choice of pose and what it must
-/// avoid for its whole lifetime.
+/// A buffer that is occupied now: its object, its current choice of pose and when it was
+/// born (it must avoid every placement of the walk standing at or after that tick).
 #[derive(Debug, Clone)]
 pub(crate) struct LiveBuffer {
     pub object: usize,
     pub pose: Option<Pose>,
-    pub avoid: Vec<Footprint>,
+    pub born: Tick,
     /// Poses to sample near first (where the object is and where it is going).
     pub hints: [Pose; 2],
-    /// Soft constraints: targets still to be filled (object, footprint). Among free samples
-    /// the one overlapping the fewest of these is preferred, so that a buffer obstructs as
-    /// few upcoming placements as possible (the paper's "choose acquired constraints
-    /// carefully"); a sample overlapping none is taken at once.
-    pub prefer_avoid: Rc<Vec<(usize, Footprint)>>,
+}
+
+/// Everything buffers are tested against during one allocation walk: the fixed footprints
+/// (hard constraints) and the goals still to be filled (soft constraints: among free samples
+/// the one overlapping the fewest of these is preferred, so that a buffer obstructs as few
+/// upcoming placements as possible, the paper's "choose acquired constraints carefully"; a
+/// sample overlapping none is taken at once).
+#[derive(Debug)]
+pub(crate) struct Constraints {
+    pub obstacles: Obstacles,
+    pub targets: Targets,
+    /// Tick at which the current subproblem began: goals filled before it are no longer
+    /// upcoming.
+    pub since: Tick,
+}
+
+impl Constraints {
+    /// True when `f` (a pose of buffer `b`) overlaps something `b` must avoid.
+    fn blocked(&self, scene: &Scene, b: &LiveBuffer, f: &Footprint) -> bool {
+        self.obstacles
+            .any_near(scene, b.object, b.born, f, |a| scene.overlap(a, f))
+    }
+
+    /// How many upcoming placements a buffer of `b` at `f` would obstruct.
+    fn obstruction(&self, scene: &Scene, b: &LiveBuffer, f: &Footprint) -> usize {
+        self.targets.obstructed(scene, b.object, self.since, f)
+    }
 }
 
 /// Effort settings of buffer generation.
@@ -55,38 +79,40 @@ pub(crate) struct GenerationOptions {
     pub repair: bool,
 }
 
-/// Chooses poses for every live buffer so that each avoids its list and the others. On
+/// Chooses poses for every live buffer so that each avoids its constraints and the others. On
 /// success every `pose` is `Some` and valid; on failure (or when the budget expires) the
 /// poses are left as they were.
 pub(crate) fn generate(
     scene: &Scene,
+    cons: &Constraints,
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
     budget: &Budget,
 ) -> bool {
-    if all_valid(scene, live, budget) {
+    if all_valid(scene, cons, live, budget) {
         return true;
     }
     match opts.method {
-        crate::config::BufferMethod::Sampling => sampling::generate(scene, live, opts, rng, budget),
+        crate::config::BufferMethod::Sampling => sampling::generate(scene, cons, live, opts, rng, budget),
         crate::config::BufferMethod::Optimization => {
             (opts.presample
                 && sampling::generate(
                     scene,
+                    cons,
                     live,
                     &GenerationOptions { rounds: 1, ..*opts },
                     rng,
                     budget,
                 ))
-                || optimization::generate(scene, live, opts, rng, budget)
+                || optimization::generate(scene, cons, live, opts, rng, budget)
         }
     }
 }
 
-/// True when every live buffer has a pose that is inside, avoids its list and the others;
-/// false as soon as the budget has expired (each buffer costs O(its list) tests).
-fn all_valid(scene: &Scene, live: &[LiveBuffer], budget: &Budget) -> bool {
+/// True when every live buffer has a pose that is inside, avoids its constraints and the others;
+/// false as soon as the budget has expired (each buffer costs the footprints near it).
+fn all_valid(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], budget: &Budget) -> bool {
     let fps: Vec<Option<Footprint>> = live
         .iter()
         .map(|b| b.pose.map(|p| scene.footprint(b.object, p)))
@@ -96,7 +122,7 @@ fn all_valid(scene: &Scene, live: &[LiveBuffer], budget: &Budget) -> bool {
         if budget.expired_precise() {
             return false;
         }
-        if !scene.inside(f) || b.avoid.iter().any(|a| scene.overlap(a, f)) {
+        if !scene.inside(f) || cons.blocked(scene, b, f) {
             return false;
         }
         if fps[..k].iter().flatten().any(|g| scene.overlap(g, f)) {
@@ -106,9 +132,7 @@ fn all_valid(scene: &Scene, live: &[LiveBuffer], budget: &Budget) -> bool {
     true
 }
 
-/// Free of `avoid` and `placed`, and inside the workspace.
-fn is_free(scene: &Scene, f: &Footprint, avoid: &[Footprint], placed: &[Footprint]) -> bool {
-    scene.inside(f)
-        && !avoid.iter().any(|a| scene.overlap(a, f))
-        && !placed.iter().any(|a| scene.overlap(a, f))
+/// Inside the workspace, free of what `b` must avoid and of `placed`.
+fn is_free(scene: &Scene, cons: &Constraints, b: &LiveBuffer, f: &Footprint, placed: &[Footprint]) -> bool {
+    scene.inside(f) && !cons.blocked(scene, b, f) && !placed.iter().any(|a| scene.overlap(a, f))
 }

@@ -16,7 +16,7 @@
 use rand::RngExt;
 
 use super::sampling::sample_pose;
-use super::{GenerationOptions, LiveBuffer, all_valid};
+use super::{Constraints, GenerationOptions, LiveBuffer, all_valid};
 use crate::budget::Budget;
 use crate::geometry::{self, Footprint};
 use crate::model::{Pose, Shape};
@@ -28,6 +28,7 @@ const ITERATIONS: usize = 150;
 
 pub(super) fn generate(
     scene: &Scene,
+    cons: &Constraints,
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
@@ -53,7 +54,7 @@ pub(super) fn generate(
                 if budget.expired_precise() {
                     break;
                 }
-                if conflict(scene, live, &fps, k) > 0.0 {
+                if conflict(scene, cons, live, &fps, k) > 0.0 {
                     poses[k] = if start % 2 == 0 {
                         sample_pose(scene, &live[k], opts.near, rng)
                     } else {
@@ -73,11 +74,11 @@ pub(super) fn generate(
                 }
             }
         }
-        if relax(scene, live, &mut poses, budget) {
+        if relax(scene, cons, live, &mut poses, budget) {
             for (b, p) in live.iter_mut().zip(&poses) {
                 b.pose = Some(*p);
             }
-            if all_valid(scene, live, budget) {
+            if all_valid(scene, cons, live, budget) {
                 return true;
             }
         }
@@ -89,23 +90,33 @@ pub(super) fn generate(
 }
 
 /// Total penetration depth of buffer `k` against its list and the other buffers.
-fn conflict(scene: &Scene, live: &[LiveBuffer], fps: &[Footprint], k: usize) -> f64 {
+fn conflict(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], fps: &[Footprint], k: usize) -> f64 {
     let f = &fps[k];
     let mut total = 0.0;
-    for a in live[k]
-        .avoid
-        .iter()
-        .chain(fps.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, g)| g))
-    {
+    let mut add = |a: &Footprint| {
         if scene.overlap(a, f) {
             total += geometry::overlap_depth(a, f).max(scene.tol);
         }
+    };
+    cons.obstacles
+        .any_near(scene, live[k].object, live[k].born, f, |a| {
+            add(a);
+            false
+        });
+    for g in fps.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, g)| g) {
+        add(g);
     }
     total
 }
 
 /// Runs the relaxation from `poses`; true when no overlap remains.
-fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget) -> bool {
+fn relax(
+    scene: &Scene,
+    cons: &Constraints,
+    live: &[LiveBuffer],
+    poses: &mut [Pose],
+    budget: &Budget,
+) -> bool {
     let n = live.len();
     let margin = crate::tolerance::OPT_MARGIN * scene.tol;
     for it in 0..ITERATIONS {
@@ -118,18 +129,22 @@ fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget
         let mut push = vec![[0.0f64; 2]; n];
         let mut any = false;
         for k in 0..n {
-            // One buffer costs O(its list + live) tests; with thousands of buffers an
-            // iteration is long.
+            // One buffer costs the footprints near it + live tests; with thousands of
+            // buffers an iteration is long.
             if budget.expired_precise() {
                 return false;
             }
-            for a in &live[k].avoid {
-                if let Some((d, u)) = pushed(scene, a, &fps[k]) {
-                    push[k][0] += (d + margin) * u[0];
-                    push[k][1] += (d + margin) * u[1];
+            let (b, f) = (&live[k], &fps[k]);
+            let mut pk = push[k];
+            cons.obstacles.any_near(scene, b.object, b.born, f, |a| {
+                if let Some((d, u)) = pushed(scene, a, f) {
+                    pk[0] += (d + margin) * u[0];
+                    pk[1] += (d + margin) * u[1];
                     any = true;
                 }
-            }
+                false
+            });
+            push[k] = pk;
             for j in 0..k {
                 if let Some((d, u)) = pushed(scene, &fps[j], &fps[k]) {
                     let h = 0.5 * (d + margin);
@@ -159,7 +174,7 @@ fn relax(scene: &Scene, live: &[LiveBuffer], poses: &mut [Pose], budget: &Budget
                 if budget.expired_precise() {
                     return false;
                 }
-                next = best_rotation(scene, live, poses, k, next);
+                next = best_rotation(scene, cons, live, poses, k, next);
             }
             poses[k] = next;
         }
@@ -176,7 +191,14 @@ fn pushed(scene: &Scene, a: &Footprint, b: &Footprint) -> Option<(f64, [f64; 2])
 }
 
 /// Of the pose and two small rotations of it, the one with the least conflict.
-fn best_rotation(scene: &Scene, live: &[LiveBuffer], poses: &[Pose], k: usize, p: Pose) -> Pose {
+fn best_rotation(
+    scene: &Scene,
+    cons: &Constraints,
+    live: &[LiveBuffer],
+    poses: &[Pose],
+    k: usize,
+    p: Pose,
+) -> Pose {
     let mut best = p;
     let mut best_c = f64::INFINITY;
     for dt in [0.0, 0.15, -0.15] {
@@ -185,7 +207,7 @@ fn best_rotation(scene: &Scene, live: &[LiveBuffer], poses: &[Pose], k: usize, p
             .map(|j| scene.footprint(live[j].object, poses[j]))
             .collect();
         fps[k] = scene.footprint(live[k].object, q);
-        let c = conflict(scene, live, &fps, k);
+        let c = conflict(scene, cons, live, &fps, k);
         if c < best_c {
             best_c = c;
             best = q;

@@ -16,7 +16,7 @@ use std::f64::consts::TAU;
 use rand::RngExt;
 use rand::seq::SliceRandom;
 
-use super::{GenerationOptions, LiveBuffer, is_free};
+use super::{Constraints, GenerationOptions, LiveBuffer, is_free};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
 use crate::model::{Pose, Shape};
@@ -25,6 +25,7 @@ use crate::scene::Scene;
 
 pub(super) fn generate(
     scene: &Scene,
+    cons: &Constraints,
     live: &mut [LiveBuffer],
     opts: &GenerationOptions,
     rng: &mut Rng,
@@ -37,7 +38,7 @@ pub(super) fn generate(
         let mut chosen: Vec<(usize, Pose)> = Vec::with_capacity(live.len());
         let mut ok = true;
         for &k in &order {
-            // Checking a kept pose costs O(its list) tests: read the clock per buffer.
+            // Checking a kept pose costs the footprints near it: read the clock per buffer.
             if budget.expired_precise() {
                 return false;
             }
@@ -45,20 +46,24 @@ pub(super) fn generate(
             let kept = b
                 .pose
                 .map(|p| (p, scene.footprint(b.object, p)))
-                .filter(|(_, f)| is_free(scene, f, &b.avoid, &placed));
+                .filter(|(_, f)| is_free(scene, cons, b, f, &placed));
             let found = kept.or_else(|| {
                 let mut best: Option<(usize, Pose, Footprint)> = None;
                 for _ in 0..opts.samples_per_buffer {
-                    // A sample costs O(list + upcoming goals) tests: read the clock each time.
+                    // A sample costs the footprints and goals near it: read the clock each time.
                     if budget.expired_precise() {
                         break;
                     }
                     let p = sample_pose(scene, b, opts.near, rng);
                     let f = scene.footprint(b.object, p);
-                    if !is_free(scene, &f, &b.avoid, &placed) {
+                    if !is_free(scene, cons, b, &f, &placed) {
                         continue;
                     }
-                    let score = if opts.near { obstruction(scene, b, &f) } else { 0 };
+                    let score = if opts.near {
+                        cons.obstruction(scene, b, &f)
+                    } else {
+                        0
+                    };
                     if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
                         best = Some((score, p, f));
                     }
@@ -87,14 +92,6 @@ pub(super) fn generate(
         }
     }
     false
-}
-
-/// How many upcoming placements a buffer at `f` would obstruct.
-fn obstruction(scene: &Scene, b: &LiveBuffer, f: &Footprint) -> usize {
-    b.prefer_avoid
-        .iter()
-        .filter(|(o, g)| *o != b.object && scene.overlap(g, f))
-        .count()
 }
 
 /// One candidate buffer pose whose footprint is inside the workspace by construction: with

@@ -1,8 +1,7 @@
 //! Lazy buffer allocation on hand-made primitive plans: every executed prefix is replayed
 //! and checked move by move.
 
-use std::rc::Rc;
-
+use super::index::{Obstacles, Targets};
 use super::*;
 use crate::fixtures::disc;
 use crate::model::{Arrangement, Instance, ObjectSpec, Pose, Shape, Side, Workspace};
@@ -338,18 +337,29 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
     let scene = Scene::new(&inst);
     let obstacle = scene.footprint(2, Pose::new(5.0, 5.0, 0.0));
     let kept = Pose::new(2.0, 8.0, 0.0);
+    // Objects 0 and 1 left their starts at tick 1; the buffers are born at tick 2, so only
+    // object 2 is in their way.
+    let start = inst.arrangement(Side::Start);
+    let mut obstacles = Obstacles::new(&scene, &start);
+    obstacles.leave(0, 1);
+    obstacles.leave(1, 1);
+    let cons = Constraints {
+        obstacles,
+        targets: Targets::new(&scene, &start, &inst.arrangement(Side::Goal)),
+        since: 1,
+    };
     let buffer = |object, pose| LiveBuffer {
         object,
         pose,
-        avoid: vec![obstacle.clone()],
+        born: 2,
         hints: [inst.objects()[object].start, inst.objects()[object].goal],
-        prefer_avoid: Rc::new(Vec::new()),
     };
     for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
         let mut live = vec![buffer(0, Some(kept)), buffer(1, None)];
         let mut rng = rng_from_seed(1);
         assert!(generate(
             &scene,
+            &cons,
             &mut live,
             &opts(method, false, false),
             &mut rng,
@@ -370,6 +380,7 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
     let gone = Budget::with_time_limit(std::time::Duration::ZERO);
     assert!(!generate(
         &scene,
+        &cons,
         &mut live,
         &opts(BufferMethod::Sampling, false, false),
         &mut rng,
@@ -448,4 +459,105 @@ fn an_expired_budget_executes_nothing() {
     );
     assert!(!a.complete && a.moves.is_empty());
     assert_eq!(a.reached, start);
+}
+
+/// The spatial index visits, for any buffer and candidate, exactly the footprints (in the same
+/// order) that the per-buffer lists of a brute-force walk hold and that pass the box test:
+/// random walks of leaves, goal fills and retired buffers over generated mixed-shape tables.
+#[test]
+fn obstacle_index_matches_brute_force_lists() {
+    use rand::RngExt;
+    for seed in 0..12u64 {
+        let spec = format!("mixed:n={}:density=0.4:seed={seed}", 8 + 3 * seed);
+        let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+        let scene = Scene::new(&inst);
+        let n = inst.len();
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        let mut rng = rng_from_seed(seed);
+        let mut index = Obstacles::new(&scene, &start);
+        // Brute force: where each object stands (None: in a buffer) and each live buffer's
+        // list, built the way Algorithm 1 states it.
+        let mut standing: Vec<Option<Pose>> = start.0.iter().copied().map(Some).collect();
+        let mut live: Vec<(usize, usize, Vec<Footprint>, Pose)> = Vec::new(); // object, born, list, pose
+        let mut order: Vec<usize> = (0..n).collect();
+        rand::seq::SliceRandom::shuffle(&mut order[..], &mut rng);
+        let mut tick = 0;
+        for &o in &order {
+            tick += 1;
+            if rng.random_bool(0.5) {
+                // o -> buffer (at a random pose), later buffer -> goal.
+                let list = (0..n)
+                    .filter(|&k| k != o)
+                    .filter_map(|k| standing[k].map(|p| scene.footprint(k, p)))
+                    .collect();
+                let pose = Pose::new(
+                    rng.random_range(0.0..inst.workspace().width),
+                    rng.random_range(0.0..inst.workspace().height),
+                    0.3,
+                );
+                live.push((o, tick, list, pose));
+                index.leave(o, tick);
+                standing[o] = None;
+            } else {
+                let f = scene.footprint(o, goal.pose(o));
+                for b in live.iter_mut().filter(|b| b.0 != o) {
+                    b.2.push(f.clone());
+                }
+                index.fill(o, f, tick);
+                index.leave(o, tick);
+                standing[o] = Some(goal.pose(o));
+            }
+            // Now and then the oldest buffer retires (to its goal).
+            if !live.is_empty() && rng.random_bool(0.4) {
+                tick += 1;
+                let (b, _, _, pose) = live.remove(0);
+                let g = scene.footprint(b, goal.pose(b));
+                for other in live.iter_mut() {
+                    other.2.push(g.clone());
+                }
+                index.fill(b, g, tick);
+                let fb = scene.footprint(b, pose);
+                for other in live.iter_mut() {
+                    other.2.push(fb.clone());
+                }
+                index.freeze(b, fb, tick);
+                standing[b] = Some(goal.pose(b));
+            }
+            // Compare on random candidates of every live buffer.
+            for (b, born, list, _) in &live {
+                for _ in 0..6 {
+                    let p = Pose::new(
+                        rng.random_range(0.0..inst.workspace().width),
+                        rng.random_range(0.0..inst.workspace().height),
+                        rng.random_range(0.0..6.0),
+                    );
+                    let f = scene.footprint(*b, p);
+                    let expected: Vec<Aabbish> = list
+                        .iter()
+                        .filter(|a| scene.boxes_near(a, &f))
+                        .map(boxes)
+                        .collect();
+                    let mut got = Vec::new();
+                    index.any_near(&scene, *b, *born, &f, |a| {
+                        got.push(boxes(a));
+                        false
+                    });
+                    assert_eq!(got, expected, "{spec}: object {b} born {born} at tick {tick}");
+                }
+            }
+        }
+    }
+}
+
+type Aabbish = [u64; 4];
+
+/// A footprint's identity for the comparison: the bits of its bounding box.
+fn boxes(f: &Footprint) -> Aabbish {
+    let b = f.aabb();
+    [
+        b.min[0].to_bits(),
+        b.min[1].to_bits(),
+        b.max[0].to_bits(),
+        b.max[1].to_bits(),
+    ]
 }
