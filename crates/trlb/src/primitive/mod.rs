@@ -131,6 +131,8 @@ pub struct PrimitivePlanner {
     kind: PrimitiveKind,
     options: PrimitiveOptions,
     cache: rbm::RbmCache,
+    components: usize,
+    components_exact: usize,
 }
 
 impl fmt::Debug for PrimitivePlanner {
@@ -150,6 +152,8 @@ impl PrimitivePlanner {
             kind,
             options,
             cache: rbm::RbmCache::default(),
+            components: 0,
+            components_exact: 0,
         }
     }
 
@@ -184,11 +188,18 @@ impl PrimitivePlanner {
                         continue;
                     }
                     let local = g.induced(&comp);
-                    let r = rbm::solve_scc(&local, rng, budget, states_left, &mut self.cache);
-                    states_left = states_left.saturating_sub(r.states);
-                    optimal &= r.optimal;
-                    rb = rb.max(r.value);
-                    order.extend(r.order.iter().map(|&v| comp[v]));
+                    let (local_order, value, exact) = if comp.len() <= EXACT_MAX_VERTICES {
+                        let r = rbm::solve_scc(&local, rng, budget, states_left, &mut self.cache);
+                        states_left = states_left.saturating_sub(r.states);
+                        (r.order, r.value, r.optimal)
+                    } else {
+                        self.large_component(&local, rng, budget, &mut states_left)
+                    };
+                    self.components += 1;
+                    self.components_exact += usize::from(exact);
+                    optimal &= exact;
+                    rb = rb.max(value);
+                    order.extend(local_order.iter().map(|&v| comp[v]));
                 }
             }
             PrimitiveKind::Tbm => {
@@ -199,6 +210,8 @@ impl PrimitivePlanner {
                     }
                     let local = g.induced(&comp);
                     let f = feedback_vertex_set_with_limit(&local, budget, states_left as u64);
+                    self.components += 1;
+                    self.components_exact += usize::from(f.exact);
                     optimal &= f.exact;
                     let local_order = order_around_fvs(&local, &f.vertices, rng);
                     order.extend(local_order.iter().map(|&v| comp[v]));
@@ -210,7 +223,55 @@ impl PrimitivePlanner {
         debug_assert!(self.kind != PrimitiveKind::Rbm || plan.running_buffer == rb);
         plan
     }
+
+    /// RBM on a component of more than [`EXACT_MAX_VERTICES`] vertices: the exact search gets
+    /// [`LARGE_EXACT_STATES`] states (it either proves a level quickly or not for a long
+    /// time); without a proof, the better of the greedy order and an order around a
+    /// feedback vertex set found within [`LARGE_FVS_WORK`], by running buffer (within
+    /// a slack of half, at least 2) and then total buffers: on large components the greedy order
+    /// buys its running buffer with many more buffer visits, i.e. actions. Returns (order,
+    /// running buffer, proven optimal).
+    fn large_component(
+        &mut self,
+        local: &Digraph,
+        rng: &mut Rng,
+        budget: &Budget,
+        states_left: &mut usize,
+    ) -> (Vec<usize>, usize, bool) {
+        let cap = (*states_left).min(LARGE_EXACT_STATES);
+        let r = rbm::solve_scc(local, rng, budget, cap, &mut self.cache);
+        *states_left = states_left.saturating_sub(r.states);
+        if r.optimal {
+            return (r.order, r.value, true);
+        }
+        let nodes = (LARGE_FVS_WORK / local.len() as u64).clamp(16, 2_000);
+        let f = feedback_vertex_set_with_limit(local, budget, nodes);
+        let around = order_around_fvs(local, &f.vertices, rng);
+        let p = plan_from_order(local, &around);
+        let greedy_total = plan_from_order(local, &r.order).total_buffers;
+        let slack = (r.value / 2).max(2);
+        if p.running_buffer <= r.value + slack && p.total_buffers < greedy_total {
+            (around, p.running_buffer, p.running_buffer <= r.lower)
+        } else {
+            (r.order, r.value, false)
+        }
+    }
+
+    /// Strongly connected components of two or more vertices planned so far, over every
+    /// call (`(planned, solved exactly)`): exact means a proven minimum running buffer (RBM)
+    /// or minimum feedback vertex set (TBM).
+    pub fn components(&self) -> (usize, usize) {
+        (self.components, self.components_exact)
+    }
 }
+
+/// Components up to this size get the exact RBM search with the planner's whole state cap.
+pub const EXACT_MAX_VERTICES: usize = 64;
+/// State cap of the exact RBM search on a larger component.
+pub const LARGE_EXACT_STATES: usize = 5_000;
+/// Branch-and-bound work (nodes x vertices; at least 16, at most 2,000 nodes) of the feedback
+/// vertex set behind the order tried on a large component whose exact search ran out.
+pub const LARGE_FVS_WORK: u64 = 200_000;
 
 /// An order in which only vertices of the feedback vertex set `fvs` get buffered: the rest in
 /// a random topological order of `g - fvs` with sinks first; a vertex of `fvs` is placed as soon
