@@ -162,6 +162,8 @@ mod tests {
                     running_buffer: Some(1),
                     tree_nodes: 3,
                     expansions: 2,
+                    components: 1,
+                    components_exact: 1,
                 },
                 peak_rss_bytes: Some(12 << 20),
             },
@@ -175,7 +177,12 @@ mod tests {
     #[test]
     fn lines_keep_the_old_writers_text() {
         let r = Record::from_line(OLD_LINE).expect("an old line is a record");
-        assert_eq!(r.to_line(), OLD_LINE);
+        // Every old key and value is kept; keys added since read as 0.
+        let with_new_keys = OLD_LINE.replace(
+            "\"collision_checks\":31,",
+            "\"collision_checks\":31,\"components\":0,\"components_exact\":0,",
+        );
+        assert_eq!(r.to_line(), with_new_keys);
         let mut failed = r.clone();
         failed.status = RunStatus::Error;
         failed.stats.plan.actions = None;

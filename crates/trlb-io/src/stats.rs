@@ -40,6 +40,12 @@ pub struct PlanStats {
     /// Local-planner calls.
     #[serde(default)]
     pub expansions: u64,
+    /// Strongly connected components the primitive planner solved (summed over its calls).
+    #[serde(default)]
+    pub components: usize,
+    /// Of those, the ones solved exactly.
+    #[serde(default)]
+    pub components_exact: usize,
 }
 
 /// [`PlanStats`] and the process's peak resident set size when the run ended
@@ -70,6 +76,8 @@ impl From<&Stats> for PlanStats {
             running_buffer: Some(s.running_buffer),
             tree_nodes: s.tree_nodes,
             expansions: s.expansions,
+            components: s.components,
+            components_exact: s.components_exact,
         }
     }
 }
@@ -126,6 +134,8 @@ mod tests {
             running_buffer: 1,
             tree_nodes: 4,
             expansions: 5,
+            components: 3,
+            components_exact: 2,
             peak_rss_bytes: Some(1 << 20),
         }
     }
@@ -137,7 +147,7 @@ mod tests {
             r.to_json(),
             "{\"planner\":\"RBM-SP-BST\",\"seed\":3,\"time_s\":0.125,\"actions\":7,\"buffers\":2,\
              \"collision_checks\":99,\"lower_bound\":6,\"lower_bound_exact\":true,\"running_buffer\":1,\
-             \"tree_nodes\":4,\"expansions\":5,\"peak_rss_bytes\":1048576}"
+             \"tree_nodes\":4,\"expansions\":5,\"components\":3,\"components_exact\":2,\"peak_rss_bytes\":1048576}"
         );
         assert_eq!(serde_json::from_str::<RunStats>(&r.to_json()).unwrap(), r);
     }

@@ -97,7 +97,8 @@ impl PySolveResult {
     }
 
     /// What planning measured: planner, seed, time_s, actions, buffers, collision_checks,
-    /// lower_bound, lower_bound_exact, running_buffer, tree_nodes, expansions, and
+    /// lower_bound, lower_bound_exact, running_buffer, tree_nodes, expansions, components,
+    /// components_exact, and
     /// peak_rss_bytes: the peak resident set size of the whole Python process when the run
     /// ended (an upper bound for the run; None where the platform does not report it).
     #[getter]

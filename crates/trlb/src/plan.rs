@@ -60,6 +60,12 @@ pub struct Stats {
     pub tree_nodes: usize,
     /// Local-planner calls (tree expansions or one-shot attempts).
     pub expansions: u64,
+    /// Strongly connected components (of two or more objects) of the dependency graphs the
+    /// primitive planner solved, summed over its calls (0 for the baselines).
+    pub components: usize,
+    /// Of `components`, those solved exactly (proven minimum running buffer for RBM, minimum
+    /// feedback vertex set for TBM); large components get a heuristic order instead.
+    pub components_exact: usize,
     /// Peak resident set size of the whole process, in bytes, read when the run ended
     /// ([`peak_rss_bytes`]); `None` where the platform does not report it.
     ///

@@ -79,6 +79,8 @@ pub fn solve(
         running_buffer: 0,
         tree_nodes: 0,
         expansions: 0,
+        components: 0,
+        components_exact: 0,
         peak_rss_bytes: None,
     };
     let ended = |mut stats: Stats, status| {
@@ -113,6 +115,7 @@ pub fn solve(
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
     stats.expansions = run.work.expansions;
+    (stats.components, stats.components_exact) = run.components;
     let moves = match result {
         Ok(moves) => moves,
         Err(status) => return ended(stats, status),

@@ -158,6 +158,8 @@ mod tests {
                     running_buffer: Some(1),
                     tree_nodes: 3,
                     expansions: 2,
+                    components: 1,
+                    components_exact: 1,
                 },
                 peak_rss_bytes: Some(12 << 20),
             },

@@ -41,6 +41,8 @@ fn plan(inst: &Instance) -> Plan {
             running_buffer: 1,
             tree_nodes: 4,
             expansions: 3,
+            components: 1,
+            components_exact: 1,
             peak_rss_bytes: Some(50 << 20),
         },
         actions,

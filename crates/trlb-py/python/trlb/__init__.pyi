@@ -95,7 +95,8 @@ class SolveResult:
     @property
     def stats(self) -> Dict[str, Any]:
         """planner, seed, time_s, actions, buffers, collision_checks, lower_bound,
-        lower_bound_exact, running_buffer, tree_nodes, expansions, peak_rss_bytes (peak
+        lower_bound_exact, running_buffer, tree_nodes, expansions, components,
+        components_exact, peak_rss_bytes (peak
         resident set size of the whole process when the run ended, int or None; not written
         to plan files)."""
     @property

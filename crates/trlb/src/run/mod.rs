@@ -85,6 +85,9 @@ pub(crate) struct Run<'a> {
     pub rng: Rng,
     /// Work done so far, as the budget counts it.
     pub work: Work,
+    /// Strongly connected components of two or more objects the primitive planner solved,
+    /// over all its calls, and how many of them exactly (see `Stats::components`).
+    pub components: (usize, usize),
 }
 
 impl<'a> Run<'a> {
@@ -94,6 +97,7 @@ impl<'a> Run<'a> {
             budget,
             rng,
             work: Work::default(),
+            components: (0, 0),
         }
     }
 
