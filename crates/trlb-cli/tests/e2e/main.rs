@@ -16,4 +16,5 @@ mod memory;
 mod planners;
 mod render;
 mod robust_cli;
+mod scale;
 mod units;

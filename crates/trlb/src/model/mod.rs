@@ -43,7 +43,7 @@ impl std::fmt::Display for Side {
 }
 
 /// The largest instance accepted; larger ones are refused rather than planned for hours.
-pub const MAX_OBJECTS: usize = 20_000;
+pub const MAX_OBJECTS: usize = 100_000;
 
 /// Why an instance is not a valid TORO instance. Every variant names the object(s).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
