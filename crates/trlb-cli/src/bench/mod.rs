@@ -409,6 +409,10 @@ fn finish(
 ) -> Result<(), Failure> {
     let cells = summary::summarise(all);
     crate::out::stdout(summary::table(&cells))?;
+    let fits = summary::exponent_lines(&cells);
+    if !fits.is_empty() {
+        crate::out::stdout(format!("\n{fits}"))?;
+    }
     if let Some(path) = &args.plot {
         crate::write(path, &plot::svg(&cells))?;
         crate::note!("wrote {}", path.display());

@@ -1,6 +1,6 @@
 //! The paper's three-panel plots as hand-written SVG: mean time (log scale), success rate and
 //! mean actions / n against n, one polyline per planner; one row of panels per (class,
-//! density).
+//! density). The n axis is logarithmic when the counts span a factor of [`LOG_N_SPAN`] or more.
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -141,10 +141,16 @@ struct Axes {
     y0: f64,
     nmin: usize,
     span_n: f64,
+    /// n on a log axis: the counts span at least [`LOG_N_SPAN`] (scaling sweeps), so the
+    /// time panel is log-log and a power law is a straight line.
+    log_n: bool,
     lo: f64,
     hi: f64,
     log: bool,
 }
+
+/// Ratio of the largest to the smallest n from which the n axis is logarithmic.
+pub const LOG_N_SPAN: usize = 30;
 
 impl Axes {
     /// The axes of `p` at (`x0`, `y0`), value range rounded out (decades on a log axis).
@@ -173,6 +179,7 @@ impl Axes {
             y0,
             nmin,
             span_n: (nmax - nmin).max(1) as f64,
+            log_n: nmin > 0 && nmax >= LOG_N_SPAN * nmin,
             lo,
             hi,
             log: p.log,
@@ -180,6 +187,10 @@ impl Axes {
     }
 
     fn px(&self, n: usize) -> f64 {
+        if self.log_n {
+            let (a, b) = ((self.nmin as f64).ln(), (self.nmin as f64 + self.span_n).ln());
+            return self.x0 + ((n as f64).ln() - a) / (b - a) * PANEL_W;
+        }
         self.x0 + (n - self.nmin) as f64 / self.span_n * PANEL_W
     }
 

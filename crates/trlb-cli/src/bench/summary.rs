@@ -146,6 +146,60 @@ pub fn fmt_time(t: f64) -> String {
     }
 }
 
+/// Fitted exponents of the median time against n: per (class, density, planner) with solved
+/// runs at three or more counts, the least-squares slope of log(median time) on log(n), with
+/// the count range. A slope near 1 is linear scaling.
+pub fn exponents(cells: &BTreeMap<CellKey, Cell>) -> Vec<(String, u32, String, f64, usize, usize)> {
+    let mut series: BTreeMap<(String, u32, String), Vec<(f64, f64)>> = BTreeMap::new();
+    for (k, c) in cells {
+        if let Some(t) = c.median_time.filter(|&t| t > 0.0 && c.solved == c.runs) {
+            series
+                .entry((k.class.clone(), k.density_pct, k.planner.clone()))
+                .or_default()
+                .push(((k.n as f64).ln(), t.ln()));
+        }
+    }
+    let mut out = Vec::new();
+    for ((class, d, planner), pts) in series {
+        if pts.len() < 3 {
+            continue;
+        }
+        let m = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / m,
+            pts.iter().map(|p| p.1).sum::<f64>() / m,
+        );
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let lo = pts
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::INFINITY, f64::min)
+            .exp()
+            .round() as usize;
+        let hi = pts
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .exp()
+            .round() as usize;
+        out.push((class, d, planner, sxy / sxx, lo, hi));
+    }
+    out
+}
+
+/// The fitted exponents as lines after the table (empty without any series of 3 counts).
+pub fn exponent_lines(cells: &BTreeMap<CellKey, Cell>) -> String {
+    let mut s = String::new();
+    for (class, d, planner, e, lo, hi) in exponents(cells) {
+        s.push_str(&format!(
+            "scaling: {class} D={:.2} {planner}: median time ~ n^{e:.2} (n = {lo}..{hi}, all runs solved)\n",
+            f64::from(d) / 100.0
+        ));
+    }
+    s
+}
+
 /// The summary as a Markdown table (one row per cell).
 pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
     let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("–".to_string(), f);
@@ -174,4 +228,53 @@ pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
         ));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell(time: f64, solved: usize) -> Cell {
+        Cell {
+            runs: 5,
+            solved,
+            median_time: Some(time),
+            mean_time: Some(time),
+            actions_per_object: Some(1.0),
+            gap: Some(0.0),
+            collision_checks: Some(0.0),
+            errors: 0,
+        }
+    }
+
+    fn key(n: usize, planner: &str) -> CellKey {
+        CellKey {
+            class: "discs".into(),
+            density_pct: 30,
+            n,
+            planner: planner.into(),
+        }
+    }
+
+    #[test]
+    fn the_exponent_is_the_slope_of_log_time_on_log_n() {
+        let mut cells = BTreeMap::new();
+        for n in [100, 1000, 10000] {
+            cells.insert(key(n, "A"), cell(2e-6 * (n as f64).powf(1.5), 5));
+            // Two counts only, or an unsolved run: no fit.
+            if n != 100 {
+                cells.insert(key(n, "B"), cell(1e-3 * n as f64, 5));
+            }
+            cells.insert(key(n, "C"), cell(1e-3 * n as f64, if n == 1000 { 4 } else { 5 }));
+        }
+        let fits = exponents(&cells);
+        assert_eq!(fits.len(), 1, "{fits:?}");
+        let (class, d, planner, e, lo, hi) = &fits[0];
+        assert_eq!(
+            (class.as_str(), *d, planner.as_str(), *lo, *hi),
+            ("discs", 30, "A", 100, 10000)
+        );
+        assert!((e - 1.5).abs() < 1e-9, "{e}");
+        assert!(exponent_lines(&cells).contains("median time ~ n^1.50 (n = 100..10000"));
+    }
 }
