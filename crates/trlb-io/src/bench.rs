@@ -162,6 +162,8 @@ mod tests {
                     running_buffer: Some(1),
                     tree_nodes: 3,
                     expansions: 2,
+                    components: 1,
+                    components_exact: 1,
                     gap: Some(1.0 / 6.0),
                     proven_optimal: false,
                     improvements: Vec::new(),
@@ -178,10 +180,12 @@ mod tests {
     #[test]
     fn lines_keep_the_old_writers_text() {
         let r = Record::from_line(OLD_LINE).expect("an old line is a record");
-        // Written again it keeps every key and value, and gains the certificate's keys
-        // (recorded since `auto`) with their defaults.
+        // Written again it keeps every key and value, and gains the keys recorded since
+        // (components, and the certificate of `auto`) with their defaults.
         let mut again: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
         let gained = again.as_object_mut().unwrap();
+        assert_eq!(gained.remove("components"), Some(serde_json::json!(0)));
+        assert_eq!(gained.remove("components_exact"), Some(serde_json::json!(0)));
         assert_eq!(gained.remove("gap"), Some(serde_json::Value::Null));
         assert_eq!(
             gained.remove("proven_optimal"),

@@ -40,6 +40,12 @@ pub struct PlanStats {
     /// Local-planner calls.
     #[serde(default)]
     pub expansions: u64,
+    /// Strongly connected components the primitive planner solved (summed over its calls).
+    #[serde(default)]
+    pub components: usize,
+    /// Of those, the ones solved exactly.
+    #[serde(default)]
+    pub components_exact: usize,
     /// The certificate's gap, `(actions - lower_bound) / lower_bound`; `null` without a plan.
     #[serde(default)]
     pub gap: Option<f64>,
@@ -91,6 +97,8 @@ impl From<&Stats> for PlanStats {
             running_buffer: Some(s.running_buffer),
             tree_nodes: s.tree_nodes,
             expansions: s.expansions,
+            components: s.components,
+            components_exact: s.components_exact,
             gap: Some(s.gap()).filter(|g| g.is_finite()),
             proven_optimal: s.proven_optimal,
             improvements: s
@@ -161,6 +169,8 @@ mod tests {
             running_buffer: 1,
             tree_nodes: 4,
             expansions: 5,
+            components: 3,
+            components_exact: 2,
             peak_rss_bytes: Some(1 << 20),
             proven_optimal: false,
             improvements: vec![trlb::Improvement {
@@ -178,7 +188,8 @@ mod tests {
             r.to_json(),
             "{\"planner\":\"RBM-SP-BST\",\"seed\":3,\"time_s\":0.125,\"actions\":7,\"buffers\":2,\
              \"collision_checks\":99,\"lower_bound\":6,\"lower_bound_exact\":true,\"running_buffer\":1,\
-             \"tree_nodes\":4,\"expansions\":5,\"gap\":0.16666666666666666,\"proven_optimal\":false,\
+             \"tree_nodes\":4,\"expansions\":5,\"components\":3,\"components_exact\":2,\
+             \"gap\":0.16666666666666666,\"proven_optimal\":false,\
              \"improvements\":[{\"time_s\":0.125,\"actions\":7,\"by\":\"RBM-SP-BST\"}],\"peak_rss_bytes\":1048576}"
         );
         assert_eq!(serde_json::from_str::<RunStats>(&r.to_json()).unwrap(), r);

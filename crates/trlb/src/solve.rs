@@ -81,6 +81,8 @@ pub fn solve(
         running_buffer: 0,
         tree_nodes: 0,
         expansions: 0,
+        components: 0,
+        components_exact: 0,
         peak_rss_bytes: None,
         proven_optimal: false,
         improvements: Vec::new(),
@@ -122,6 +124,7 @@ pub fn solve(
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
     stats.expansions = run.work.expansions;
+    (stats.components, stats.components_exact) = run.components;
     let best = match result {
         Ok(best) => best,
         Err(Stop::NoPlan(status)) => return ended(stats, status),

@@ -158,6 +158,8 @@ mod tests {
                     running_buffer: Some(1),
                     tree_nodes: 3,
                     expansions: 2,
+                    components: 1,
+                    components_exact: 1,
                     gap: Some(1.0 / 6.0),
                     proven_optimal: false,
                     improvements: Vec::new(),

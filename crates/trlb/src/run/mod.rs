@@ -85,6 +85,9 @@ pub(crate) struct Run<'a> {
     pub rng: Rng,
     /// Work done so far, as the budget counts it.
     pub work: Work,
+    /// Strongly connected components of two or more objects the primitive planner solved,
+    /// over all its calls, and how many of them exactly (see `Stats::components`).
+    pub components: (usize, usize),
     /// A phase's cap on the scene's collision-check counter (absolute), `None` for none: a
     /// deterministic measure of effort that `auto` gives each attempt beside its expansions.
     /// Reaching it reads as [`Status::ExpansionLimit`] (a work cap of the phase).
@@ -98,6 +101,7 @@ impl<'a> Run<'a> {
             budget,
             rng,
             work: Work::default(),
+            components: (0, 0),
             check_cap: None,
         }
     }
