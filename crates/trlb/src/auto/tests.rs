@@ -165,7 +165,7 @@ fn the_portfolio_follows_the_facts() {
     };
     assert_eq!(
         names(sparse),
-        ["RBM-SP-BST+near+repair", "RBM-SP-BST-PP+near+repair"]
+        ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair"]
     );
     let dense_small = Facts { objects: 6, ..sparse };
     assert_eq!(
