@@ -85,6 +85,11 @@ pub struct Record {
     /// The internal error, when status is `error`.
     #[serde(default)]
     pub error: Option<String>,
+    /// The machine the run ran on (`trlb bench`: this host; the Python runner: the Ray
+    /// worker's host). Not part of the key: the same run gives the same plan anywhere.
+    /// Absent in lines written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
 }
 
 fn nan() -> f64 {
@@ -135,6 +140,53 @@ impl Record {
     }
 }
 
+/// What a JSON-lines file of records holds.
+#[derive(Debug, Default)]
+pub struct Contents {
+    /// The complete records, in file order, each key once (the first line of a key wins).
+    pub records: Vec<Record>,
+    /// The file ends without a newline: the line being written when the sweep was killed.
+    pub torn_tail: bool,
+    /// 1-based numbers of complete lines that are not records (a foreign or damaged file).
+    pub bad_lines: Vec<usize>,
+    /// Lines dropped because their key was already recorded above them.
+    pub duplicates: usize,
+}
+
+impl Contents {
+    /// True when rewriting the file with `records` would change it.
+    pub fn needs_cleaning(&self) -> bool {
+        self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
+    }
+}
+
+/// Splits the bytes of a JSON-lines file into records. Works on bytes: a line torn inside a
+/// multi-byte character (or any non-UTF-8 line) is dropped, never an error for the whole file.
+pub fn parse_records(bytes: &[u8]) -> Contents {
+    let mut c = Contents::default();
+    let complete = match bytes.iter().rposition(|&b| b == b'\n') {
+        Some(i) => &bytes[..=i],
+        None => &[][..],
+    };
+    c.torn_tail = complete.len() < bytes.len();
+    let mut keys = std::collections::HashSet::new();
+    for (k, line) in complete.split(|&b| b == b'\n').enumerate() {
+        let Ok(line) = std::str::from_utf8(line) else {
+            c.bad_lines.push(k + 1);
+            continue;
+        };
+        if line.trim().is_empty() {
+            continue;
+        }
+        match Record::from_line(line) {
+            Some(r) if keys.insert(r.key()) => c.records.push(r),
+            Some(_) => c.duplicates += 1,
+            None => c.bad_lines.push(k + 1),
+        }
+    }
+    c
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,6 +218,7 @@ mod tests {
                 peak_rss_bytes: Some(12 << 20),
             },
             error: None,
+            host: Some("lab-3".into()),
         }
     }
 

@@ -6,7 +6,9 @@
 //!   ([`trlb_pair_from_json`]) and heteTORO instances ([`hetetoro_from_json`]);
 //! - the CLI's `INSTANCE` argument: [`load_instance`];
 //! - the statistics of a run in file form (plan files, bench records, the Python dict):
-//!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`].
+//!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`]; what a sweep
+//!   consists of (sets, seeds, runs, shards, the record of a run): [`sweep`]; its summary
+//!   table: [`summary`].
 //!
 //! Every error is an [`IoError`] whose message names the file (when known), the object(s) and
 //! the reason. Every instance returned has been validated by [`trlb::Instance::new`].
@@ -21,6 +23,8 @@ mod load;
 mod plan;
 pub mod shape;
 mod stats;
+pub mod summary;
+pub mod sweep;
 mod trlb_pairs;
 
 pub use error::IoError;

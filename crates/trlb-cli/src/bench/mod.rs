@@ -34,11 +34,10 @@
 //! every line: after a power failure the last lines may be missing (those runs are done
 //! again), which the rules above already cover.
 
+mod merge;
 mod ompl;
 mod plot;
 pub mod record;
-mod sets;
-pub mod summary;
 
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -52,8 +51,8 @@ use trlb::{Budget, PlannerConfig};
 
 use crate::{Failure, bad_input};
 use record::{LineWriter, Record, RunStatus, read_records, rewrite};
-use sets::{BenchInstance, load_sets};
-use trlb_io::RunStats;
+use trlb_io::summary;
+use trlb_io::sweep::{self as sets, BenchInstance, RunResult, Shard, parse_seeds};
 
 /// Flags of `trlb bench`.
 #[derive(Args)]
@@ -65,8 +64,18 @@ pub struct BenchArgs {
     /// Without any, only summarises the existing OUTPUT.
     pub sets: Vec<String>,
     /// JSON-lines file the runs are appended to.
-    #[arg(short, long)]
-    pub output: PathBuf,
+    #[arg(short, long, required_unless_present = "merge", conflicts_with = "merge")]
+    pub output: Option<PathBuf>,
+    /// Do only the runs of share I of N (e.g. 2/8): a partition by the run's key (instance
+    /// content, planner, seed), so N processes with their own OUTPUT do disjoint shares whose
+    /// union is the sweep; merge their files with --merge.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Merge the files given as arguments (shards, Python runner outputs) into OUT: repeated
+    /// runs and torn last lines dropped, foreign files refused; prints the summary (and
+    /// --plot, --ompl) of the whole.
+    #[arg(long, value_name = "OUT", conflicts_with_all = ["shard", "planners", "seeds", "instances", "time_limit", "jobs", "shapes"])]
+    pub merge: Option<PathBuf>,
     /// Planners, comma separated, in the paper's notation.
     #[arg(long, default_value = trlb::config::DEFAULT_PLANNER, value_delimiter = ',')]
     pub planners: Vec<String>,
@@ -103,46 +112,33 @@ pub struct BenchArgs {
     pub quiet: bool,
 }
 
-/// Parses `0,1,2` or `A..B` (B excluded) or `A..=B`; a seed listed twice is refused (it
-/// would be one run, not two).
-pub fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
-    let seeds = parse_seed_list(s)?;
-    let mut seen = HashSet::new();
-    if let Some(d) = seeds.iter().find(|&&x| !seen.insert(x)) {
-        return Err(format!("--seeds: seed {d} is given twice in {s:?}"));
-    }
-    Ok(seeds)
-}
-
-fn parse_seed_list(s: &str) -> Result<Vec<u64>, String> {
-    let num = |x: &str| {
-        x.trim()
-            .parse::<u64>()
-            .map_err(|_| format!("--seeds: bad seed {x:?}"))
-    };
-    if let Some((a, b)) = s.split_once("..") {
-        let a = num(a)?;
-        let b = match b.strip_prefix('=') {
-            Some(b) => num(b)?.checked_add(1).ok_or("--seeds: range too large")?,
-            None => num(b)?,
-        };
-        if b <= a {
-            return Err(format!("--seeds: empty range {s:?}"));
-        }
-        Ok((a..b).collect())
-    } else {
-        s.split(',').map(num).collect()
-    }
-}
-
 struct Job {
     instance: usize,
     planner: usize,
     seed: u64,
 }
 
+impl BenchArgs {
+    /// The file written: OUTPUT, or OUT of --merge.
+    fn out(&self) -> &std::path::Path {
+        self.output
+            .as_deref()
+            .or(self.merge.as_deref())
+            .expect("clap requires -o or --merge")
+    }
+}
+
 /// Runs `trlb bench`.
 pub fn run(args: BenchArgs) -> Result<(), Failure> {
+    if args.merge.is_some() {
+        return merge::run(&args);
+    }
+    let shard: Option<Shard> = args
+        .shard
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .map_err(bad_input)?;
     let configs: Vec<PlannerConfig> = args
         .planners
         .iter()
@@ -158,12 +154,15 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
 
     if args.sets.is_empty() {
+        if shard.is_some() {
+            return Err(bad_input("--shard needs sets to run"));
+        }
         return summarise_only(&args);
     }
     let loaded = load_checked(&args)?;
     let existing = prepare_output(&args)?;
     let (started, started_unix) = (Instant::now(), now_unix());
-    let queue = queue_missing(&args, &loaded.instances, &configs, &seeds, &existing);
+    let queue = queue_missing(&args, &loaded.instances, &configs, &seeds, shard, &existing);
     let limit = crate::limit::duration(args.time_limit);
     let sweep = Sweep {
         instances: &loaded.instances,
@@ -171,6 +170,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         queue: &queue,
         jobs,
         limit,
+        host: trlb_io::sweep::host_name(),
     };
     let mut all = existing;
     let internal_errors = sweep.run(&args, &mut all)?;
@@ -184,17 +184,17 @@ fn summarise_only(args: &BenchArgs) -> Result<(), Failure> {
             "--overwrite needs sets to run: without sets bench only summarises OUTPUT",
         ));
     }
-    let c = read_records(&args.output)?;
+    let c = read_records(args.out())?;
     if c.records.is_empty() {
         return Err(bad_input(format!(
             "no sets given and {} holds no runs to summarise",
-            args.output.display()
+            args.out().display()
         )));
     }
     if !c.bad_lines.is_empty() {
         crate::note!(
             "trlb: {}: ignoring {} line(s) that are not records (first: line {})",
-            args.output.display(),
+            args.out().display(),
             c.bad_lines.len(),
             c.bad_lines[0]
         );
@@ -205,7 +205,8 @@ fn summarise_only(args: &BenchArgs) -> Result<(), Failure> {
 /// Loads the sets and refuses outputs that are also inputs: everything that can be refused
 /// is checked before OUTPUT is touched.
 fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
-    let loaded = load_sets(&args.sets, args.instances, args.shapes.as_deref())?;
+    let loaded =
+        sets::load_sets(&args.sets, args.instances, args.shapes.as_deref()).map_err(sweep_failure)?;
     for (file, reason) in &loaded.skipped {
         crate::note!("trlb: skipped {file}: {reason}");
     }
@@ -214,7 +215,7 @@ fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
         .iter()
         .flat_map(|i| i.files.iter().cloned())
         .collect();
-    crate::out::refuse_inputs(&args.output, &inputs)?;
+    crate::out::refuse_inputs(args.out(), &inputs)?;
     if let Some(plot) = &args.plot {
         crate::out::refuse_inputs(plot, &inputs)?;
     }
@@ -224,46 +225,52 @@ fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
     Ok(loaded)
 }
 
+/// The exit code of a set that cannot be expanded: a generated instance the library rejects
+/// is a bug (3), everything else bad input (2).
+fn sweep_failure(e: sets::SweepError) -> Failure {
+    match e {
+        sets::SweepError::Generate(g) => crate::generate_cmd::failure(g),
+        e => bad_input(e),
+    }
+}
+
 /// Reads OUTPUT, refuses it unless it may be continued or replaced, and cleans it (torn last
 /// line, repeated keys) before anything is appended; returns the runs kept.
 fn prepare_output(args: &BenchArgs) -> Result<Vec<Record>, Failure> {
-    let contents = read_records(&args.output)?;
+    let contents = read_records(args.out())?;
     let mut existing = contents.records.clone();
     if !args.overwrite {
         if let Some(&line) = contents.bad_lines.first() {
             return Err(bad_input(format!(
                 "{}: line {line} is not a trlb bench record ({} such lines): not a sweep's output? pass --overwrite to start afresh",
-                args.output.display(),
+                args.out().display(),
                 contents.bad_lines.len()
             )));
         }
         if !existing.is_empty() && !args.resume {
             return Err(bad_input(format!(
                 "{} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
-                args.output.display(),
+                args.out().display(),
                 existing.len()
             )));
         }
     }
     if args.overwrite {
         existing.clear();
-        rewrite(&args.output, &existing)?;
+        rewrite(args.out(), &existing)?;
     } else if contents.needs_cleaning() {
         if contents.torn_tail {
             // A sweep killed while writing a line: that run is done again.
-            crate::note!(
-                "trlb: {}: dropping an incomplete last line",
-                args.output.display()
-            );
+            crate::note!("trlb: {}: dropping an incomplete last line", args.out().display());
         }
         if contents.duplicates > 0 {
             crate::note!(
                 "trlb: {}: dropping {} repeated run(s) (the first line of each is kept)",
-                args.output.display(),
+                args.out().display(),
                 contents.duplicates
             );
         }
-        rewrite(&args.output, &existing)?;
+        rewrite(args.out(), &existing)?;
     }
     Ok(existing)
 }
@@ -274,6 +281,7 @@ fn queue_missing(
     instances: &[BenchInstance],
     configs: &[PlannerConfig],
     seeds: &[u64],
+    shard: Option<Shard>,
     existing: &[Record],
 ) -> Vec<Job> {
     // Runs are keyed by the instance's content hash; lines written before hashes were
@@ -293,7 +301,7 @@ fn queue_missing(
     let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
     let mut queue = Vec::new();
     let mut seen = HashSet::new();
-    let (mut already, mut repeated) = (0usize, 0usize);
+    let (mut already, mut repeated, mut elsewhere) = (0usize, 0usize, 0usize);
     for (i, inst) in instances.iter().enumerate() {
         for (p, name) in names.iter().enumerate() {
             for &seed in seeds {
@@ -302,6 +310,8 @@ fn queue_missing(
                 if !seen.insert(key.clone()) {
                     // The same instance given twice (the same file, or equal content).
                     repeated += 1;
+                } else if shard.is_some_and(|s| !s.holds(&key)) {
+                    elsewhere += 1;
                 } else if done.contains(&key) || done_by_label.contains(&label_key) {
                     already += 1;
                 } else {
@@ -314,10 +324,19 @@ fn queue_missing(
             }
         }
     }
+    if let Some(s) = shard {
+        crate::note!(
+            "trlb: shard {}/{}: {} of {} runs (the others belong to other shards)",
+            s.index,
+            s.count,
+            seen.len() - elsewhere,
+            seen.len()
+        );
+    }
     if already > 0 {
         crate::note!(
             "trlb: {already} runs already in {}: skipped",
-            args.output.display()
+            args.out().display()
         );
     }
     if repeated > 0 {
@@ -335,13 +354,15 @@ struct Sweep<'a> {
     queue: &'a [Job],
     jobs: usize,
     limit: Duration,
+    /// This machine, recorded in every line.
+    host: Option<String>,
 }
 
 impl Sweep<'_> {
     /// Does the queued runs, appending each record to OUTPUT (and to `all`) as it arrives;
     /// returns the number of internal errors.
     fn run(&self, args: &BenchArgs, all: &mut Vec<Record>) -> Result<usize, Failure> {
-        let mut output = LineWriter::append(&args.output)?;
+        let mut output = LineWriter::append(args.out())?;
         let bar = progress(self.queue.len() as u64, args.quiet);
         let next = AtomicUsize::new(0);
         let (tx, rx) = mpsc::channel::<Record>();
@@ -356,7 +377,13 @@ impl Sweep<'_> {
                         let k = next.fetch_add(1, Ordering::Relaxed);
                         let Some(job) = self.queue.get(k) else { break };
                         let config = &self.configs[job.planner];
-                        let r = run_one(&self.instances[job.instance], config, job.seed, self.limit);
+                        let r = run_one(
+                            &self.instances[job.instance],
+                            config,
+                            job.seed,
+                            self.limit,
+                            &self.host,
+                        );
                         if tx.send(r).is_err() {
                             break;
                         }
@@ -394,7 +421,7 @@ impl Sweep<'_> {
         });
         bar.finish_and_clear();
         if let Some(e) = io_error.or_else(|| output.sync().err()) {
-            return Err(bad_input(format!("{}: cannot write: {e}", args.output.display())));
+            return Err(bad_input(format!("{}: cannot write: {e}", args.out().display())));
         }
         Ok(internal_errors)
     }
@@ -460,40 +487,24 @@ fn progress(len: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Duration) -> Record {
+fn run_one(
+    inst: &BenchInstance,
+    config: &PlannerConfig,
+    seed: u64,
+    limit: Duration,
+    host: &Option<String>,
+) -> Record {
     let budget = Budget::with_time_limit(limit);
-    let i = &inst.instance;
-    let (status, stats, error) = match trlb::solve(i, config, seed, &budget) {
-        Ok(out) => {
-            let mut stats = RunStats::from(&out.stats);
-            if out.plan.is_none() {
-                stats.plan = stats.plan.without_plan();
-            }
-            (RunStatus::Planned(out.status), stats, None)
-        }
+    let (name, limit_s) = (config.name(), limit.as_secs_f64());
+    let host = host.clone();
+    match trlb::solve(&inst.instance, config, seed, &budget) {
+        Ok(out) => sets::record(inst, &name, seed, limit_s, RunResult::Planned(&out), host),
         Err(e) => {
-            let failed = trlb::Stats {
-                planner: config.name(),
-                seed,
+            let failed = RunResult::Failed {
+                error: e.to_string(),
                 time_s: budget.elapsed().as_secs_f64(),
-                peak_rss_bytes: trlb::plan::peak_rss_bytes(),
-                ..trlb::Stats::default()
             };
-            let mut stats = RunStats::from(&failed);
-            stats.plan = stats.plan.without_plan();
-            (RunStatus::Error, stats, Some(e.to_string()))
+            sets::record(inst, &name, seed, limit_s, failed, host)
         }
-    };
-    Record {
-        instance: inst.label.clone(),
-        instance_hash: Some(inst.hash.clone()),
-        set: inst.set.clone(),
-        n: i.len(),
-        density: i.density(),
-        class: inst.class.clone(),
-        status,
-        time_limit_s: limit.as_secs_f64(),
-        stats,
-        error,
     }
 }

@@ -1,74 +1,13 @@
 //! One JSON line per run: writing, reading back, and resuming (the guarantees are in the
 //! module docs of `bench`).
 
-use std::collections::HashSet;
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::Path;
 
-pub use trlb_io::bench::{Record, RunStatus};
+pub use trlb_io::bench::{Contents, Record, RunStatus, parse_records};
 
 use crate::{Failure, bad_input};
-
-/// What identifies an instance in a sweep: 16 hex digits of the 64-bit FNV-1a hash of its
-/// `trlb-instance/1` text (name included). The text is canonical (fixed layout, shortest
-/// numbers), so the same instance read from any file, path or format gets the same hash, and
-/// two different instances that carry the same name or file names get different ones.
-pub fn instance_hash(inst: &trlb::Instance) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in trlb_io::instance_to_json(inst).as_bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
-/// What a JSON-lines file holds.
-#[derive(Debug, Default)]
-pub struct Contents {
-    /// The complete records, in file order, each key once (the first line of a key wins).
-    pub records: Vec<Record>,
-    /// The file ends without a newline: the line being written when the sweep was killed.
-    pub torn_tail: bool,
-    /// 1-based numbers of complete lines that are not records (a foreign or damaged file).
-    pub bad_lines: Vec<usize>,
-    /// Lines dropped because their key was already recorded above them.
-    pub duplicates: usize,
-}
-
-impl Contents {
-    /// True when rewriting the file with `records` would change it.
-    pub fn needs_cleaning(&self) -> bool {
-        self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
-    }
-}
-
-/// Splits the bytes of a JSON-lines file into records. Works on bytes: a line torn inside a
-/// multi-byte character (or any non-UTF-8 line) is dropped, never an error for the whole file.
-pub fn parse_records(bytes: &[u8]) -> Contents {
-    let mut c = Contents::default();
-    let complete = match bytes.iter().rposition(|&b| b == b'\n') {
-        Some(i) => &bytes[..=i],
-        None => &[][..],
-    };
-    c.torn_tail = complete.len() < bytes.len();
-    let mut keys = HashSet::new();
-    for (k, line) in complete.split(|&b| b == b'\n').enumerate() {
-        let Ok(line) = std::str::from_utf8(line) else {
-            c.bad_lines.push(k + 1);
-            continue;
-        };
-        if line.trim().is_empty() {
-            continue;
-        }
-        match Record::from_line(line) {
-            Some(r) if keys.insert(r.key()) => c.records.push(r),
-            Some(_) => c.duplicates += 1,
-            None => c.bad_lines.push(k + 1),
-        }
-    }
-    c
-}
 
 /// Reads a JSON-lines file (a missing file holds nothing). A sweep appending to it at the same
 /// time is no obstacle: its line in progress is a torn tail.
@@ -162,6 +101,7 @@ mod tests {
                 peak_rss_bytes: Some(12 << 20),
             },
             error: None,
+            host: None,
         }
     }
 

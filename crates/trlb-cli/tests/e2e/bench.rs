@@ -522,3 +522,215 @@ fn two_sweeps_on_one_file_by_mistake_leave_whole_lines_and_a_resume_keeps_each_r
     assert_eq!(keys.len(), seen.len());
     assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), seen.len());
 }
+
+/// `trlb` with owned arguments.
+fn trlb_s(args: &[String]) -> std::process::Output {
+    trlb(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// The sweep of the shard tests: 2 counts x 3 instances x 2 planners x 2 seeds = 24 runs.
+fn shard_sweep_args(out: &Path, shard: Option<&str>) -> Vec<String> {
+    let mut args: Vec<String> = [
+        "bench",
+        "discs:n=6,10:density=0.4",
+        "--instances",
+        "3",
+        "--planners",
+        "RBM-SP-BST,RO-SP-OS",
+        "--seeds",
+        "0..2",
+        "--time-limit",
+        "5",
+        "--jobs",
+        "2",
+        "-q",
+        "-o",
+        out.to_str().unwrap(),
+    ]
+    .map(String::from)
+    .to_vec();
+    if let Some(s) = shard {
+        args.extend(["--shard".to_string(), s.to_string()]);
+    }
+    args
+}
+
+/// (instance hash, planner, seed) -> (status, actions) of a file's lines.
+fn outcomes(path: &Path) -> std::collections::BTreeMap<(String, String, u64), (String, Option<u64>)> {
+    lines(path)
+        .iter()
+        .map(|r| {
+            (
+                (
+                    r["instance_hash"].as_str().unwrap().to_string(),
+                    r["planner"].as_str().unwrap().to_string(),
+                    r["seed"].as_u64().unwrap(),
+                ),
+                (r["status"].as_str().unwrap().to_string(), r["actions"].as_u64()),
+            )
+        })
+        .collect()
+}
+
+/// The summary without its time columns (times differ from run to run).
+fn summary_without_times(stdout: &[u8]) -> Vec<String> {
+    String::from_utf8_lossy(stdout)
+        .lines()
+        .map(|l| {
+            let c: Vec<&str> = l.split('|').collect();
+            if c.len() > 8 {
+                [&c[..6], &c[8..]].concat().join("|")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn shards_are_disjoint_their_merge_is_the_unsharded_sweep_and_each_resumes() {
+    let whole = scratch("unsharded.jsonl");
+    let o = trlb_s(&shard_sweep_args(&whole, None));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let expected = outcomes(&whole);
+    assert_eq!(expected.len(), 24);
+
+    let mut union = std::collections::BTreeMap::new();
+    let mut parts = Vec::new();
+    for i in 1..=3 {
+        let part = scratch(&format!("shard{i}.jsonl"));
+        let shard = format!("{i}/3");
+        let o = trlb_s(&shard_sweep_args(&part, Some(&shard)));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let got = outcomes(&part);
+        assert!(
+            !got.is_empty() && got.len() < 24,
+            "shard {shard}: {} runs",
+            got.len()
+        );
+        for (k, v) in got {
+            assert!(union.insert(k.clone(), v).is_none(), "{k:?} in two shards");
+        }
+        for r in lines(&part) {
+            assert!(
+                r["host"].as_str().is_some_and(|h| !h.is_empty()),
+                "host recorded: {r}"
+            );
+        }
+        // A shard resumes on its own file: nothing to redo.
+        let mut resume = shard_sweep_args(&part, Some(&shard));
+        resume.push("--resume".into());
+        let before = std::fs::read(&part).unwrap();
+        let o = trlb_s(&resume);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            std::fs::read(&part).unwrap(),
+            before,
+            "a finished shard adds nothing"
+        );
+        parts.push(part);
+    }
+    assert_eq!(
+        union, expected,
+        "the shards' union is the sweep, with the same outcomes"
+    );
+
+    let merged = scratch("merged.jsonl");
+    let mut args = vec![
+        "bench".to_string(),
+        "-q".into(),
+        "--merge".into(),
+        merged.display().to_string(),
+    ];
+    args.extend(parts.iter().map(|p| p.display().to_string()));
+    let o = trlb_s(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(outcomes(&merged), expected);
+    let o_whole = trlb(&["bench", "-o", whole.to_str().unwrap()]);
+    assert_eq!(
+        summary_without_times(&o.stdout),
+        summary_without_times(&o_whole.stdout)
+    );
+
+    // Bad shard arguments are refused before anything runs.
+    for bad in ["0/3", "4/3", "1/0", "2"] {
+        let o = trlb_s(&shard_sweep_args(&scratch("badshard.jsonl"), Some(bad)));
+        assert_eq!(o.status.code(), Some(2), "--shard {bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--shard: expected I/N"));
+    }
+}
+
+#[test]
+fn merge_drops_a_torn_line_and_a_repeated_key_and_refuses_a_foreign_file() {
+    let (a, b) = (scratch("merge-a.jsonl"), scratch("merge-b.jsonl"));
+    for (p, s) in [(&a, "1/2"), (&b, "2/2")] {
+        let o = trlb_s(&shard_sweep_args(p, Some(s)));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let expected: std::collections::BTreeMap<_, _> = outcomes(&a).into_iter().chain(outcomes(&b)).collect();
+    let a_text = std::fs::read_to_string(&a).unwrap();
+    let first_a = a_text.lines().next().unwrap().to_string();
+    // b repeats a's first run and ends with a torn line.
+    let mut b_text = std::fs::read_to_string(&b).unwrap();
+    b_text.push_str(&first_a);
+    b_text.push('\n');
+    b_text.push_str(&first_a[..first_a.len() / 2]);
+    std::fs::write(&b, &b_text).unwrap();
+
+    let out = scratch("merge-out.jsonl");
+    let o = trlb(&[
+        "bench",
+        "-q",
+        "--merge",
+        out.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("dropping an incomplete last line"), "{err}");
+    assert!(err.contains("dropping 1 repeated run(s)"), "{err}");
+    assert_eq!(outcomes(&out), expected);
+    assert_eq!(lines(&out).len(), expected.len(), "every run once");
+    assert!(std::fs::read_to_string(&out).unwrap().lines().next() == Some(first_a.as_str()));
+
+    // OUT exists now: refused without --resume or --overwrite; --overwrite redoes it.
+    let args = [
+        "bench",
+        "-q",
+        "--merge",
+        out.to_str().unwrap(),
+        a.to_str().unwrap(),
+    ];
+    let o = trlb(&args);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = std::fs::read(&out).unwrap();
+
+    // A foreign file among the parts: refused, naming it, and OUT is left as it was.
+    let foreign = scratch("notes.txt");
+    std::fs::write(&foreign, "my notes\n").unwrap();
+    let o = trlb(&[
+        "bench",
+        "-q",
+        "--overwrite",
+        "--merge",
+        out.to_str().unwrap(),
+        a.to_str().unwrap(),
+        foreign.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!(
+            "{}: line 1 is not a trlb bench record",
+            foreign.display()
+        )),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), before, "OUT untouched");
+    // OUT among the parts, and no parts at all, are refused too.
+    let o = trlb(&["bench", "--merge", out.to_str().unwrap(), out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = trlb(&["bench", "--merge", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -5,9 +5,25 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use trlb::Instance;
-use trlb::generate::{GeneratorSpec, generate};
+use trlb::generate::{GenerateError, GeneratorSpec, generate};
 
-use crate::{Failure, bad_input};
+/// Why a set argument could not be expanded. The message is one line naming the set or file.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// An instance file could not be loaded.
+    #[error(transparent)]
+    Load(#[from] crate::IoError),
+    /// A generator spec is malformed, cannot be met, or (a bug) made an invalid instance.
+    #[error(transparent)]
+    Generate(#[from] GenerateError),
+    /// A set argument or flag value that is not understood.
+    #[error("{0}")]
+    Bad(String),
+}
+
+fn bad_input(m: impl Into<String>) -> SweepError {
+    SweepError::Bad(m.into())
+}
 
 /// One instance of a sweep.
 pub struct BenchInstance {
@@ -18,7 +34,7 @@ pub struct BenchInstance {
     /// Shape class: `discs`, `cuboids`, a heteTORO class, a generator family, or what the
     /// shapes are (`discs`, `rectangles`, `ellipses`, `polygons`, `mixed`).
     pub class: String,
-    /// What identifies it ([`super::record::instance_hash`]): the resume key.
+    /// What identifies it ([`instance_hash`]): the resume key.
     pub hash: String,
     /// The files it was read from (none for a generated instance).
     pub files: Vec<PathBuf>,
@@ -38,7 +54,7 @@ pub struct Loaded {
 /// Expands the set arguments. `limit`: at most this many instances per folder (TRLB pairs
 /// count as one) and exactly this many per generator spec without `seed=` (seeds 0..limit;
 /// default 10 for specs, all for folders).
-pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -> Result<Loaded, Failure> {
+pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -> Result<Loaded, SweepError> {
     let mut out = Loaded {
         instances: Vec::new(),
         skipped: Vec::new(),
@@ -48,7 +64,7 @@ pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -
         if path.is_dir() {
             load_folder(set, path, limit, shapes, &mut out)?;
         } else if path.is_file() || (set.contains('+') && set.to_ascii_lowercase().contains(".json")) {
-            let inst = trlb_io::load_instance(set, shapes).map_err(bad_input)?;
+            let inst = crate::load_instance(set, shapes)?;
             out.instances.push(entry(set, set, inst, None));
         } else if set.contains(':') || !set.contains('/') {
             for spec in expand_spec(set)? {
@@ -60,7 +76,7 @@ pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -
                         .collect()
                 };
                 for s in seeds {
-                    let inst = generate(&s).map_err(crate::generate_cmd::failure)?;
+                    let inst = generate(&s)?;
                     let class = s.family.as_str().to_string();
                     out.instances.push(entry(set, &s.to_string(), inst, Some(class)));
                 }
@@ -80,11 +96,11 @@ fn spec_has_seed(set: &str) -> bool {
 
 /// A spec whose `n=` is a list (`n=10,20,30`) or a range (`n=10..40/10`, end inclusive, step
 /// after the slash) stands for one spec per count.
-pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, Failure> {
-    trlb::generate::check_spec_keys(set).map_err(crate::generate_cmd::failure)?;
+pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, SweepError> {
+    trlb::generate::check_spec_keys(set)?;
     let parts: Vec<&str> = set.split(':').collect();
     let Some(k) = parts.iter().position(|p| p.starts_with("n=")) else {
-        return Ok(vec![set.parse().map_err(crate::generate_cmd::failure)?]);
+        return Ok(vec![set.parse()?]);
     };
     let counts = parse_counts(&parts[k][2..]).map_err(|m| bad_input(format!("{set}: {m}")))?;
     counts
@@ -93,7 +109,7 @@ pub fn expand_spec(set: &str) -> Result<Vec<GeneratorSpec>, Failure> {
             let mut p = parts.clone();
             let nn = format!("n={n}");
             p[k] = &nn;
-            p.join(":").parse().map_err(crate::generate_cmd::failure)
+            p.join(":").parse().map_err(SweepError::from)
         })
         .collect()
 }
@@ -123,14 +139,14 @@ fn entry(set: &str, arg: &str, inst: Instance, class: Option<String>) -> BenchIn
     // Only generated instances come with their class; they have no files.
     let files = match class {
         Some(_) => Vec::new(),
-        None => crate::out::instance_files(arg),
+        None => instance_files(arg),
     };
     let class = class.unwrap_or_else(|| class_of(&inst));
     BenchInstance {
         label,
         set: set.to_string(),
         class,
-        hash: super::record::instance_hash(&inst),
+        hash: instance_hash(&inst),
         files,
         instance: Arc::new(inst),
     }
@@ -176,7 +192,7 @@ fn file_kind(path: &Path) -> FileKind {
     use std::io::Read;
     let mut bytes = Vec::new();
     let read =
-        std::fs::File::open(path).and_then(|f| f.take(trlb_io::MAX_FILE_BYTES + 1).read_to_end(&mut bytes));
+        std::fs::File::open(path).and_then(|f| f.take(crate::MAX_FILE_BYTES + 1).read_to_end(&mut bytes));
     match (read, std::str::from_utf8(&bytes)) {
         (Ok(_), Ok(t)) if t.contains("\"point_list\"") && !t.contains("\"object_list\"") => {
             FileKind::TrlbArrangement
@@ -194,7 +210,7 @@ fn load_folder(
     limit: Option<usize>,
     shapes: Option<&Path>,
     out: &mut Loaded,
-) -> Result<(), Failure> {
+) -> Result<(), SweepError> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| bad_input(format!("{}: cannot read folder: {e}", dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -216,7 +232,7 @@ fn load_folder(
                     continue;
                 }
                 let arg = f.display().to_string();
-                match trlb_io::load_instance(&arg, shapes) {
+                match crate::load_instance(&arg, shapes) {
                     Ok(inst) => {
                         out.instances.push(entry(set, &arg, inst, None));
                         count += 1;
@@ -231,7 +247,7 @@ fn load_folder(
             break;
         }
         let arg = format!("{}+{}", pair[0].display(), pair[1].display());
-        match trlb_io::load_instance(&arg, shapes) {
+        match crate::load_instance(&arg, shapes) {
             Ok(inst) => {
                 out.instances.push(entry(set, &arg, inst, None));
                 count += 1;
@@ -261,4 +277,34 @@ fn id_prefix(p: &Path) -> (u64, u64) {
         Ok(v) => (0, v),
         Err(_) => (1, 0),
     }
+}
+
+/// The files of an instance argument: the file itself, or the two files of `START+GOAL`.
+pub fn instance_files(arg: &str) -> Vec<PathBuf> {
+    let whole = Path::new(arg);
+    if !whole.is_file()
+        && let Some((s, g)) = crate::split_pair(arg)
+    {
+        return vec![PathBuf::from(s), PathBuf::from(g)];
+    }
+    vec![whole.to_path_buf()]
+}
+
+/// 64-bit FNV-1a of some bytes: the hash of instances and of run keys (stable across
+/// platforms, versions and processes, unlike the standard library's hasher).
+pub(super) fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// What identifies an instance in a sweep: 16 hex digits of the 64-bit FNV-1a hash of its
+/// `trlb-instance/1` text (name included). The text is canonical (fixed layout, shortest
+/// numbers), so the same instance read from any file, path or format gets the same hash, and
+/// two different instances that carry the same name or file names get different ones.
+pub fn instance_hash(inst: &Instance) -> String {
+    format!("{:016x}", fnv1a(crate::instance_to_json(inst).as_bytes()))
 }

@@ -1,9 +1,9 @@
-//! Per-cell summaries of a sweep: success rate, median and mean time, actions / n, gap to
+//! Per-cell summaries of a sweep (`trlb bench` and the Python runner print the same table): success rate, median and mean time, actions / n, gap to
 //! the lower bound, collision checks.
 
 use std::collections::BTreeMap;
 
-use super::record::Record;
+use crate::bench::Record;
 
 /// A cell: shape class, density (rounded to 0.01), object count, planner.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -122,7 +122,7 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
                 collision_checks: mean(&checks),
                 errors: rs
                     .iter()
-                    .filter(|r| r.status == super::record::RunStatus::Error)
+                    .filter(|r| r.status == crate::bench::RunStatus::Error)
                     .count(),
             };
             (k, cell)

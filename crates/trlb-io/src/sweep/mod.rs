@@ -1,0 +1,218 @@
+//! What a `trlb bench` sweep consists of, shared by the CLI and the Python runner: instance
+//! sets (folders of TRLB arrangement pairs or heteTORO files, single instance arguments,
+//! generator specs), seed lists, the runs (instance x planner x seed), their keys and shards,
+//! and the record of a run.
+
+use std::sync::Arc;
+
+use trlb::Instance;
+
+mod sets;
+
+use sets::fnv1a;
+pub use sets::{
+    BenchInstance, Loaded, SweepError, class_of, expand_spec, instance_files, instance_hash, load_sets,
+    parse_counts,
+};
+
+/// Parses `0,1,2` or `A..B` (B excluded) or `A..=B`; a seed listed twice is refused (it
+/// would be one run, not two).
+pub fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    let seeds = parse_seed_list(s)?;
+    let mut seen = std::collections::HashSet::new();
+    if let Some(d) = seeds.iter().find(|&&x| !seen.insert(x)) {
+        return Err(format!("--seeds: seed {d} is given twice in {s:?}"));
+    }
+    Ok(seeds)
+}
+
+fn parse_seed_list(s: &str) -> Result<Vec<u64>, String> {
+    let num = |x: &str| {
+        x.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("--seeds: bad seed {x:?}"))
+    };
+    if let Some((a, b)) = s.split_once("..") {
+        let a = num(a)?;
+        let b = match b.strip_prefix('=') {
+            Some(b) => num(b)?.checked_add(1).ok_or("--seeds: range too large")?,
+            None => num(b)?,
+        };
+        if b <= a {
+            return Err(format!("--seeds: empty range {s:?}"));
+        }
+        Ok((a..b).collect())
+    } else {
+        s.split(',').map(num).collect()
+    }
+}
+
+/// One share of a sweep: `index` of `count` (1-based, as written `I/N`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which share, 1..=count.
+    pub index: u64,
+    /// How many shares.
+    pub count: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("--shard: expected I/N with 1 <= I <= N (e.g. 2/8), got {s:?}");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = match (i.trim().parse::<u64>(), n.trim().parse::<u64>()) {
+            (Ok(i), Ok(n)) => (i, n),
+            _ => return Err(bad()),
+        };
+        if count == 0 || index == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// True when the run with this key ([`crate::bench::Record::key`]) belongs to this share.
+    /// The share is FNV-1a of the key's fields modulo `count`: a function of the run alone
+    /// (not of the other runs, their order or the machine), so shards of one sweep are
+    /// disjoint, their union is the sweep, and a resumed shard does the same runs.
+    pub fn holds(&self, key: &(String, String, u64)) -> bool {
+        shard_of(key, self.count) + 1 == self.index
+    }
+}
+
+/// The 0-based share of a run key among `count` shares (see [`Shard::holds`]).
+pub fn shard_of(key: &(String, String, u64), count: u64) -> u64 {
+    let (id, planner, seed) = key;
+    // Fields separated by a byte that occurs in none of them.
+    let text = format!("{id}\u{0}{planner}\u{0}{seed}");
+    fnv1a(text.as_bytes()) % count.max(1)
+}
+
+/// The host name of this machine (`/proc/sys/kernel/hostname`, else `$HOSTNAME`), for
+/// [`crate::bench::Record::host`]; `None` when neither says.
+pub fn host_name() -> Option<String> {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|h| h.trim().to_string())
+        .filter(|h| !h.is_empty())
+}
+
+/// How a run ended, for [`record`]: the planner's outcome, or an internal error with the
+/// seconds spent before it.
+pub enum RunResult<'a> {
+    /// `trlb::solve` returned.
+    Planned(&'a trlb::Outcome),
+    /// `trlb::solve` failed (a planner bug): the message and the time spent.
+    Failed {
+        /// The error's message.
+        error: String,
+        /// Wall seconds until the failure.
+        time_s: f64,
+    },
+}
+
+/// The record of one run of `inst` by `planner` with `seed` under a limit of `limit_s`
+/// seconds: the one place where a run becomes a line, for `trlb bench` and the Python runner.
+pub fn record(
+    inst: &BenchInstance,
+    planner: &str,
+    seed: u64,
+    limit_s: f64,
+    result: RunResult<'_>,
+    host: Option<String>,
+) -> crate::bench::Record {
+    use crate::RunStats;
+    use crate::bench::RunStatus;
+    let (status, stats, error) = match result {
+        RunResult::Planned(out) => {
+            let mut stats = RunStats::from(&out.stats);
+            if out.plan.is_none() {
+                stats.plan = stats.plan.without_plan();
+            }
+            (RunStatus::Planned(out.status), stats, None)
+        }
+        RunResult::Failed { error, time_s } => {
+            let failed = trlb::Stats {
+                planner: planner.to_string(),
+                seed,
+                time_s,
+                peak_rss_bytes: trlb::plan::peak_rss_bytes(),
+                ..trlb::Stats::default()
+            };
+            let mut stats = RunStats::from(&failed);
+            stats.plan = stats.plan.without_plan();
+            (RunStatus::Error, stats, Some(error))
+        }
+    };
+    let i = &inst.instance;
+    crate::bench::Record {
+        instance: inst.label.clone(),
+        instance_hash: Some(inst.hash.clone()),
+        set: inst.set.clone(),
+        n: i.len(),
+        density: i.density(),
+        class: inst.class.clone(),
+        status,
+        time_limit_s: limit_s,
+        stats,
+        error,
+        host,
+    }
+}
+
+/// Wraps a loaded instance with what a sweep knows about it (for the Python runner, which
+/// receives the instance back from a worker): label, set, class, hash recomputed.
+pub fn bench_instance(label: &str, set: &str, class: &str, instance: Instance) -> BenchInstance {
+    BenchInstance {
+        label: label.to_string(),
+        set: set.to_string(),
+        class: class.to_string(),
+        hash: instance_hash(&instance),
+        files: Vec::new(),
+        instance: Arc::new(instance),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_partition_keys() {
+        assert_eq!("2/3".parse::<Shard>(), Ok(Shard { index: 2, count: 3 }));
+        for bad in ["0/3", "4/3", "1/0", "3", "a/b", ""] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        let shards: Vec<Shard> = (1..=3).map(|i| Shard { index: i, count: 3 }).collect();
+        let mut sizes = [0usize; 3];
+        for h in 0..50 {
+            for seed in 0..4 {
+                let key = (format!("{h:016x}"), "RBM-SP-BST".to_string(), seed);
+                let owners: Vec<usize> = (0..3).filter(|&s| shards[s].holds(&key)).collect();
+                assert_eq!(owners.len(), 1, "{key:?} in exactly one shard");
+                sizes[owners[0]] += 1;
+            }
+        }
+        assert!(sizes.iter().all(|&s| s > 40), "shares roughly even: {sizes:?}");
+        // A fixed value: the partition must not change between versions or machines.
+        assert_eq!(
+            shard_of(&("47cbdcc2c65ef68c".into(), "RBM-SP-BST".into(), 0), 1000),
+            FIXED
+        );
+    }
+
+    // FNV-1a of "47cbdcc2c65ef68c\0RBM-SP-BST\00", modulo 1000 (computed independently).
+    const FIXED: u64 = 860;
+
+    #[test]
+    fn seeds_parse() {
+        assert_eq!(parse_seeds("0..3"), Ok(vec![0, 1, 2]));
+        assert_eq!(parse_seeds("2..=3"), Ok(vec![2, 3]));
+        assert_eq!(parse_seeds("5,1"), Ok(vec![5, 1]));
+        assert!(parse_seeds("1,1").is_err() && parse_seeds("3..3").is_err());
+    }
+}
