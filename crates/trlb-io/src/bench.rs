@@ -158,6 +158,27 @@ impl Contents {
     pub fn needs_cleaning(&self) -> bool {
         self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
     }
+
+    /// Why a sweep may not append to the file `file` holding these contents, if it may not:
+    /// a line that is not a record (unless `overwrite`), or runs already there (unless
+    /// `resume` or `overwrite`). The same rule for `trlb bench` and the Python runner.
+    pub fn refusal(&self, file: &str, resume: bool, overwrite: bool) -> Option<String> {
+        if overwrite {
+            return None;
+        }
+        if let Some(&line) = self.bad_lines.first() {
+            return Some(format!(
+                "{file}: line {line} is not a trlb bench record ({} such lines): not a sweep's output? pass --overwrite to start afresh",
+                self.bad_lines.len()
+            ));
+        }
+        (!self.records.is_empty() && !resume).then(|| {
+            format!(
+                "{file} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
+                self.records.len()
+            )
+        })
+    }
 }
 
 /// Splits the bytes of a JSON-lines file into records. Works on bytes: a line torn inside a

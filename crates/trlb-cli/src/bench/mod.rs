@@ -39,7 +39,6 @@ mod ompl;
 mod plot;
 pub mod record;
 
-use std::collections::HashSet;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -52,7 +51,7 @@ use trlb::{Budget, PlannerConfig};
 use crate::{Failure, bad_input};
 use record::{LineWriter, Record, RunStatus, read_records, rewrite};
 use trlb_io::summary;
-use trlb_io::sweep::{self as sets, BenchInstance, RunResult, Shard, parse_seeds};
+use trlb_io::sweep::{self as sets, BenchInstance, RunResult, RunSpec, Shard, parse_seeds};
 
 /// Flags of `trlb bench`.
 #[derive(Args)]
@@ -110,12 +109,6 @@ pub struct BenchArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-struct Job {
-    instance: usize,
-    planner: usize,
-    seed: u64,
 }
 
 impl BenchArgs {
@@ -239,21 +232,8 @@ fn sweep_failure(e: sets::SweepError) -> Failure {
 fn prepare_output(args: &BenchArgs) -> Result<Vec<Record>, Failure> {
     let contents = read_records(args.out())?;
     let mut existing = contents.records.clone();
-    if !args.overwrite {
-        if let Some(&line) = contents.bad_lines.first() {
-            return Err(bad_input(format!(
-                "{}: line {line} is not a trlb bench record ({} such lines): not a sweep's output? pass --overwrite to start afresh",
-                args.out().display(),
-                contents.bad_lines.len()
-            )));
-        }
-        if !existing.is_empty() && !args.resume {
-            return Err(bad_input(format!(
-                "{} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
-                args.out().display(),
-                existing.len()
-            )));
-        }
+    if let Some(why) = contents.refusal(&args.out().display().to_string(), args.resume, args.overwrite) {
+        return Err(bad_input(why));
     }
     if args.overwrite {
         existing.clear();
@@ -275,7 +255,7 @@ fn prepare_output(args: &BenchArgs) -> Result<Vec<Record>, Failure> {
     Ok(existing)
 }
 
-/// The runs (instance x planner x seed) not in `existing`, each once.
+/// The runs (instance x planner x seed) of this shard not in `existing`, each once.
 fn queue_missing(
     args: &BenchArgs,
     instances: &[BenchInstance],
@@ -283,75 +263,39 @@ fn queue_missing(
     seeds: &[u64],
     shard: Option<Shard>,
     existing: &[Record],
-) -> Vec<Job> {
-    // Runs are keyed by the instance's content hash; lines written before hashes were
-    // recorded are matched by the instance's label, as they were keyed then.
-    let done: HashSet<(String, String, u64)> = existing.iter().map(Record::key).collect();
-    let done_by_label: HashSet<(String, String, u64)> = existing
-        .iter()
-        .filter(|r| r.instance_hash.is_none())
-        .map(|r| {
-            (
-                r.instance.clone(),
-                r.stats.plan.planner.clone(),
-                r.stats.plan.seed,
-            )
-        })
-        .collect();
+) -> Vec<RunSpec> {
     let names: Vec<String> = configs.iter().map(PlannerConfig::name).collect();
-    let mut queue = Vec::new();
-    let mut seen = HashSet::new();
-    let (mut already, mut repeated, mut elsewhere) = (0usize, 0usize, 0usize);
-    for (i, inst) in instances.iter().enumerate() {
-        for (p, name) in names.iter().enumerate() {
-            for &seed in seeds {
-                let key = (inst.hash.clone(), name.clone(), seed);
-                let label_key = (inst.label.clone(), name.clone(), seed);
-                if !seen.insert(key.clone()) {
-                    // The same instance given twice (the same file, or equal content).
-                    repeated += 1;
-                } else if shard.is_some_and(|s| !s.holds(&key)) {
-                    elsewhere += 1;
-                } else if done.contains(&key) || done_by_label.contains(&label_key) {
-                    already += 1;
-                } else {
-                    queue.push(Job {
-                        instance: i,
-                        planner: p,
-                        seed,
-                    });
-                }
-            }
-        }
-    }
+    let runs = sets::runs(instances, &names, seeds, shard, existing);
     if let Some(s) = shard {
         crate::note!(
             "trlb: shard {}/{}: {} of {} runs (the others belong to other shards)",
             s.index,
             s.count,
-            seen.len() - elsewhere,
-            seen.len()
+            runs.total - runs.elsewhere,
+            runs.total
         );
     }
-    if already > 0 {
+    if runs.already > 0 {
         crate::note!(
-            "trlb: {already} runs already in {}: skipped",
+            "trlb: {} runs already in {}: skipped",
+            runs.already,
             args.out().display()
         );
     }
-    if repeated > 0 {
+    if runs.repeated > 0 {
         crate::note!(
-            "trlb: {repeated} runs repeat an instance given more than once (same content): done once"
+            "trlb: {} runs repeat an instance given more than once (same content): done once",
+            runs.repeated
         );
     }
-    queue
+    runs.todo
 }
 
 /// The runs to do and how: `jobs` worker threads, each run bounded by `limit`.
 struct Sweep<'a> {
     instances: &'a [BenchInstance],
     configs: &'a [PlannerConfig],
-    queue: &'a [Job],
+    queue: &'a [RunSpec],
     jobs: usize,
     limit: Duration,
     /// This machine, recorded in every line.
@@ -495,16 +439,16 @@ fn run_one(
     host: &Option<String>,
 ) -> Record {
     let budget = Budget::with_time_limit(limit);
-    let (name, limit_s) = (config.name(), limit.as_secs_f64());
+    let name = config.name();
     let host = host.clone();
     match trlb::solve(&inst.instance, config, seed, &budget) {
-        Ok(out) => sets::record(inst, &name, seed, limit_s, RunResult::Planned(&out), host),
+        Ok(out) => sets::record(inst, &name, seed, limit, RunResult::Planned(&out), host),
         Err(e) => {
             let failed = RunResult::Failed {
                 error: e.to_string(),
                 time_s: budget.elapsed().as_secs_f64(),
             };
-            sets::record(inst, &name, seed, limit_s, failed, host)
+            sets::record(inst, &name, seed, limit, failed, host)
         }
     }
 }

@@ -91,6 +91,83 @@ pub fn shard_of(key: &(String, String, u64), count: u64) -> u64 {
     fnv1a(text.as_bytes()) % count.max(1)
 }
 
+/// One run of a sweep: indices into the sweep's instances and planners, and the seed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunSpec {
+    /// Index into the instances.
+    pub instance: usize,
+    /// Index into the planners.
+    pub planner: usize,
+    /// Planner seed.
+    pub seed: u64,
+}
+
+/// The runs of a sweep still to do, and how many of the others were left out and why.
+#[derive(Debug, Default)]
+pub struct Runs {
+    /// Runs to do, in sweep order (instances, then planners, then seeds).
+    pub todo: Vec<RunSpec>,
+    /// Distinct runs of the sweep (all shards).
+    pub total: usize,
+    /// Runs of this shard already recorded.
+    pub already: usize,
+    /// Runs that repeat an instance given more than once (equal content): done once.
+    pub repeated: usize,
+    /// Runs that belong to other shards.
+    pub elsewhere: usize,
+}
+
+/// The runs (instance x planner x seed, each distinct key once) of this `shard` not in
+/// `existing`. `planners` are planner names as recorded ([`trlb::PlannerConfig::name`]).
+/// Runs are keyed by the instance's content hash; lines written before hashes were recorded
+/// are matched by the instance's label, as they were keyed then.
+pub fn runs(
+    instances: &[BenchInstance],
+    planners: &[String],
+    seeds: &[u64],
+    shard: Option<Shard>,
+    existing: &[crate::bench::Record],
+) -> Runs {
+    use std::collections::HashSet;
+    let done: HashSet<(String, String, u64)> = existing.iter().map(|r| r.key()).collect();
+    let done_by_label: HashSet<(String, String, u64)> = existing
+        .iter()
+        .filter(|r| r.instance_hash.is_none())
+        .map(|r| {
+            (
+                r.instance.clone(),
+                r.stats.plan.planner.clone(),
+                r.stats.plan.seed,
+            )
+        })
+        .collect();
+    let mut out = Runs::default();
+    let mut seen = HashSet::new();
+    for (i, inst) in instances.iter().enumerate() {
+        for (p, name) in planners.iter().enumerate() {
+            for &seed in seeds {
+                let key = (inst.hash.clone(), name.clone(), seed);
+                let label_key = (inst.label.clone(), name.clone(), seed);
+                if !seen.insert(key.clone()) {
+                    out.repeated += 1;
+                } else if shard.is_some_and(|s| !s.holds(&key)) {
+                    out.elsewhere += 1;
+                } else if done.contains(&key) || done_by_label.contains(&label_key) {
+                    out.already += 1;
+                } else {
+                    out.todo.push(RunSpec {
+                        instance: i,
+                        planner: p,
+                        seed,
+                    });
+                }
+            }
+        }
+    }
+    out.total = seen.len();
+    out
+}
+
 /// The host name of this machine (`/proc/sys/kernel/hostname`, else `$HOSTNAME`), for
 /// [`crate::bench::Record::host`]; `None` when neither says.
 pub fn host_name() -> Option<String> {
@@ -115,13 +192,13 @@ pub enum RunResult<'a> {
     },
 }
 
-/// The record of one run of `inst` by `planner` with `seed` under a limit of `limit_s`
-/// seconds: the one place where a run becomes a line, for `trlb bench` and the Python runner.
+/// The record of one run of `inst` by `planner` with `seed` under a time limit of `limit`:
+/// the one place where a run becomes a line, for `trlb bench` and the Python runner.
 pub fn record(
     inst: &BenchInstance,
     planner: &str,
     seed: u64,
-    limit_s: f64,
+    limit: std::time::Duration,
     result: RunResult<'_>,
     host: Option<String>,
 ) -> crate::bench::Record {
@@ -157,7 +234,7 @@ pub fn record(
         density: i.density(),
         class: inst.class.clone(),
         status,
-        time_limit_s: limit_s,
+        time_limit_s: limit.as_secs_f64(),
         stats,
         error,
         host,
