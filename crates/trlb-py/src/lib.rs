@@ -25,6 +25,7 @@ use trlb::{Action, Budget, Instance, PlannerConfig};
 mod actions;
 mod instance;
 mod result;
+mod sweep;
 
 use instance::PyInstance;
 use result::PySolveResult;
@@ -287,5 +288,6 @@ fn _trlb(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inspect, m)?)?;
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(render_svg, m)?)?;
+    sweep::register(m)?;
     Ok(())
 }

@@ -3,10 +3,6 @@
 //! generator specs), seed lists, the runs (instance x planner x seed), their keys and shards,
 //! and the record of a run.
 
-use std::sync::Arc;
-
-use trlb::Instance;
-
 mod sets;
 
 use sets::fnv1a;
@@ -121,8 +117,8 @@ pub struct Runs {
 /// `existing`. `planners` are planner names as recorded ([`trlb::PlannerConfig::name`]).
 /// Runs are keyed by the instance's content hash; lines written before hashes were recorded
 /// are matched by the instance's label, as they were keyed then.
-pub fn runs(
-    instances: &[BenchInstance],
+pub fn runs<'a>(
+    instances: impl IntoIterator<Item = &'a BenchInstance>,
     planners: &[String],
     seeds: &[u64],
     shard: Option<Shard>,
@@ -143,7 +139,7 @@ pub fn runs(
         .collect();
     let mut out = Runs::default();
     let mut seen = HashSet::new();
-    for (i, inst) in instances.iter().enumerate() {
+    for (i, inst) in instances.into_iter().enumerate() {
         for (p, name) in planners.iter().enumerate() {
             for &seed in seeds {
                 let key = (inst.hash.clone(), name.clone(), seed);
@@ -238,19 +234,6 @@ pub fn record(
         stats,
         error,
         host,
-    }
-}
-
-/// Wraps a loaded instance with what a sweep knows about it (for the Python runner, which
-/// receives the instance back from a worker): label, set, class, hash recomputed.
-pub fn bench_instance(label: &str, set: &str, class: &str, instance: Instance) -> BenchInstance {
-    BenchInstance {
-        label: label.to_string(),
-        set: set.to_string(),
-        class: class.to_string(),
-        hash: instance_hash(&instance),
-        files: Vec::new(),
-        instance: Arc::new(instance),
     }
 }
 
