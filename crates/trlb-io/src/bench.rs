@@ -208,6 +208,26 @@ pub fn parse_records(bytes: &[u8]) -> Contents {
     c
 }
 
+/// Reads a sweep's JSON-lines file (a missing file holds nothing); the error is the message
+/// naming the file. A sweep appending to it at the same time is no obstacle: its line in
+/// progress is a torn tail. Refuses what is not a regular file: appending to a FIFO or a
+/// device cannot be resumed, and reading one may never end.
+pub fn read_file(path: &std::path::Path) -> Result<Contents, String> {
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+    {
+        return Err(format!(
+            "{}: the output of bench must be a regular file (it is read back to resume)",
+            path.display()
+        ));
+    }
+    match std::fs::read(path) {
+        Ok(bytes) => Ok(parse_records(&bytes)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Contents::default()),
+        Err(e) => Err(format!("{}: cannot read: {e}", path.display())),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

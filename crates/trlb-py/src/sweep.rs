@@ -10,7 +10,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use trlb::PlannerConfig;
-use trlb_io::bench::{Record, parse_records};
+use trlb_io::bench::Record;
 use trlb_io::sweep::{self, BenchInstance, RunResult, Shard, SweepError};
 
 use crate::bad_input;
@@ -261,19 +261,7 @@ fn read_bench_output<'py>(
     overwrite: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let shown = path.display().to_string();
-    if let Ok(m) = std::fs::metadata(&path)
-        && !m.is_file()
-    {
-        return Err(PyValueError::new_err(format!(
-            "{shown}: the output of bench must be a regular file (it is read back to resume)"
-        )));
-    }
-    let bytes = match std::fs::read(&path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(PyValueError::new_err(format!("{shown}: cannot read: {e}"))),
-    };
-    let c = parse_records(&bytes);
+    let c = trlb_io::bench::read_file(&path).map_err(PyValueError::new_err)?;
     if let Some(why) = c.refusal(&shown, resume, overwrite) {
         return Err(PyValueError::new_err(why));
     }

@@ -5,27 +5,13 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::Path;
 
-pub use trlb_io::bench::{Contents, Record, RunStatus, parse_records};
+pub use trlb_io::bench::{Contents, Record, RunStatus};
 
 use crate::{Failure, bad_input};
 
-/// Reads a JSON-lines file (a missing file holds nothing). A sweep appending to it at the same
-/// time is no obstacle: its line in progress is a torn tail.
+/// Reads a JSON-lines file ([`trlb_io::bench::read_file`]); exit 2 when it cannot be read.
 pub fn read_records(path: &Path) -> Result<Contents, Failure> {
-    // Appending to a FIFO or a device cannot be resumed, and reading one may never end.
-    if let Ok(m) = std::fs::metadata(path)
-        && !m.is_file()
-    {
-        return Err(bad_input(format!(
-            "{}: the output of bench must be a regular file (it is read back to resume)",
-            path.display()
-        )));
-    }
-    match std::fs::read(path) {
-        Ok(bytes) => Ok(parse_records(&bytes)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Contents::default()),
-        Err(e) => Err(bad_input(format!("{}: cannot read: {e}", path.display()))),
-    }
+    trlb_io::bench::read_file(path).map_err(bad_input)
 }
 
 /// Replaces `path` with exactly `records`, atomically ([`crate::write`]: a temporary file
@@ -73,6 +59,7 @@ mod tests {
     use super::*;
     use trlb::Status;
     use trlb_io::RunStats;
+    use trlb_io::bench::parse_records;
 
     fn record(instance: &str, seed: u64) -> Record {
         Record {
