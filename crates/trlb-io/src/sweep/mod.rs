@@ -269,6 +269,67 @@ mod tests {
     const FIXED: u64 = 860;
 
     #[test]
+    fn runs_skip_recorded_keys_repeated_instances_and_other_shards() {
+        let sets = [
+            "discs:n=5:density=0.3".to_string(),
+            "discs:n=5:density=0.3".to_string(),
+        ];
+        let loaded = load_sets(&sets, Some(2), None).unwrap();
+        assert_eq!(loaded.instances.len(), 4, "the set twice: its instances twice");
+        let planners = ["RBM-SP-BST".to_string(), "RO-SP-OS".to_string()];
+        let all = runs(&loaded.instances, &planners, &[0, 1], None, &[]);
+        assert_eq!((all.todo.len(), all.total, all.repeated), (8, 8, 8));
+        assert!(
+            all.todo.iter().all(|r| r.instance < 2),
+            "the first of equal instances runs"
+        );
+
+        // A recorded run (and an old line keyed by label) is not done again.
+        let out = trlb::solve(
+            &loaded.instances[0].instance,
+            &planners[0].parse().unwrap(),
+            1,
+            &trlb::Budget::with_time_limit_secs(5.0),
+        )
+        .unwrap();
+        let limit = std::time::Duration::from_secs(5);
+        let done = record(
+            &loaded.instances[0],
+            &planners[0],
+            1,
+            limit,
+            RunResult::Planned(&out),
+            None,
+        );
+        assert_eq!(done.time_limit_s, 5.0);
+        let mut old = record(
+            &loaded.instances[1],
+            &planners[1],
+            0,
+            limit,
+            RunResult::Planned(&out),
+            None,
+        );
+        old.instance_hash = None;
+        let rest = runs(&loaded.instances, &planners, &[0, 1], None, &[done, old]);
+        assert_eq!((rest.todo.len(), rest.already), (6, 2));
+
+        let shares: Vec<Runs> = (1..=3)
+            .map(|i| {
+                runs(
+                    &loaded.instances,
+                    &planners,
+                    &[0, 1],
+                    Some(Shard { index: i, count: 3 }),
+                    &[],
+                )
+            })
+            .collect();
+        assert_eq!(shares.iter().map(|s| s.todo.len()).sum::<usize>(), 8);
+        assert!(shares.iter().all(|s| s.todo.len() + s.elsewhere == 8));
+    }
+
+    #[test]
     fn seeds_parse() {
         assert_eq!(parse_seeds("0..3"), Ok(vec![0, 1, 2]));
         assert_eq!(parse_seeds("2..=3"), Ok(vec![2, 3]));

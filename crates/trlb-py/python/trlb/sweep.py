@@ -273,7 +273,9 @@ def run(
 def _stream(ray, instances, todo, time_limit, out, bar, lines) -> int:
     """Submits the runs (a bounded number in flight), writes each record as it arrives;
     returns the number of internal errors."""
-    remote = ray.remote(num_cpus=1, max_retries=0)(_run_one)
+    # Ray's default retries redo a run whose worker or node died: runs are deterministic, and
+    # only the driver writes, so a retried run is still recorded once.
+    remote = ray.remote(num_cpus=1)(_run_one)
     refs: Dict[int, Any] = {}
     cpus = int(ray.cluster_resources().get("CPU", 1))
     window = max(64, 8 * cpus)
@@ -304,7 +306,7 @@ def _stream(ray, instances, todo, time_limit, out, bar, lines) -> int:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """``python -m trlb.sweep``: the command line of :func:`run`; exit codes as ``trlb``
-    (0 ok, 2 bad input, 3 internal errors in runs or Ray missing)."""
+    (0 ok, 2 bad input, 3 internal errors in runs, Ray missing, or Ray failing)."""
     p = argparse.ArgumentParser(
         prog="python -m trlb.sweep",
         description="The runs of `trlb bench`, each a Ray task; writes trlb bench's JSON lines and prints its summary.",
@@ -345,6 +347,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except ValueError as e:
         _note(str(e))
         return 2
+    except Exception as e:  # Ray failures (a lost cluster, a task that could not run)
+        _note(f"the sweep stopped: {type(e).__name__}: {e} (the runs recorded so far are kept: --resume continues)")
+        return 3
     sys.stdout.write(res.summary)
     sys.stdout.flush()
     if res.internal_errors:
