@@ -6,6 +6,11 @@
 //! worker threads pull runs from a shared queue and hand each finished record to the main
 //! thread, the only writer.
 //!
+//! What a sweep consists of (sets, seeds, runs, keys, shards, the record of a run) is
+//! `trlb_io::sweep`, shared with the Python runner (`python -m trlb.sweep`), so both write the
+//! same lines. `--shard I/N` keeps the runs of one share (a function of the run's key);
+//! `--merge` ([`merge`]) joins the files of shards by the rules below.
+//!
 //! # What an interrupted sweep keeps
 //!
 //! A sweep killed at any moment (even `SIGKILL`) and resumed with `--resume`, as often as
