@@ -85,6 +85,11 @@ pub struct Record {
     /// The internal error, when status is `error`.
     #[serde(default)]
     pub error: Option<String>,
+    /// The machine the run ran on (`trlb bench`: this host; the Python runner: the Ray
+    /// worker's host). Not part of the key: the same run gives the same plan anywhere.
+    /// Absent in lines written before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
 }
 
 fn nan() -> f64 {
@@ -135,6 +140,94 @@ impl Record {
     }
 }
 
+/// What a JSON-lines file of records holds.
+#[derive(Debug, Default)]
+pub struct Contents {
+    /// The complete records, in file order, each key once (the first line of a key wins).
+    pub records: Vec<Record>,
+    /// The file ends without a newline: the line being written when the sweep was killed.
+    pub torn_tail: bool,
+    /// 1-based numbers of complete lines that are not records (a foreign or damaged file).
+    pub bad_lines: Vec<usize>,
+    /// Lines dropped because their key was already recorded above them.
+    pub duplicates: usize,
+}
+
+impl Contents {
+    /// True when rewriting the file with `records` would change it.
+    pub fn needs_cleaning(&self) -> bool {
+        self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
+    }
+
+    /// Why a sweep may not append to the file `file` holding these contents, if it may not:
+    /// a line that is not a record (unless `overwrite`), or runs already there (unless
+    /// `resume` or `overwrite`). The same rule for `trlb bench` and the Python runner.
+    pub fn refusal(&self, file: &str, resume: bool, overwrite: bool) -> Option<String> {
+        if overwrite {
+            return None;
+        }
+        if let Some(&line) = self.bad_lines.first() {
+            return Some(format!(
+                "{file}: line {line} is not a trlb bench record ({} such lines): not a sweep's output? pass --overwrite to start afresh",
+                self.bad_lines.len()
+            ));
+        }
+        (!self.records.is_empty() && !resume).then(|| {
+            format!(
+                "{file} already holds {} runs: pass --resume to continue the sweep or --overwrite to start afresh",
+                self.records.len()
+            )
+        })
+    }
+}
+
+/// Splits the bytes of a JSON-lines file into records. Works on bytes: a line torn inside a
+/// multi-byte character (or any non-UTF-8 line) is dropped, never an error for the whole file.
+pub fn parse_records(bytes: &[u8]) -> Contents {
+    let mut c = Contents::default();
+    let complete = match bytes.iter().rposition(|&b| b == b'\n') {
+        Some(i) => &bytes[..=i],
+        None => &[][..],
+    };
+    c.torn_tail = complete.len() < bytes.len();
+    let mut keys = std::collections::HashSet::new();
+    for (k, line) in complete.split(|&b| b == b'\n').enumerate() {
+        let Ok(line) = std::str::from_utf8(line) else {
+            c.bad_lines.push(k + 1);
+            continue;
+        };
+        if line.trim().is_empty() {
+            continue;
+        }
+        match Record::from_line(line) {
+            Some(r) if keys.insert(r.key()) => c.records.push(r),
+            Some(_) => c.duplicates += 1,
+            None => c.bad_lines.push(k + 1),
+        }
+    }
+    c
+}
+
+/// Reads a sweep's JSON-lines file (a missing file holds nothing); the error is the message
+/// naming the file. A sweep appending to it at the same time is no obstacle: its line in
+/// progress is a torn tail. Refuses what is not a regular file: appending to a FIFO or a
+/// device cannot be resumed, and reading one may never end.
+pub fn read_file(path: &std::path::Path) -> Result<Contents, String> {
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+    {
+        return Err(format!(
+            "{}: the output of bench must be a regular file (it is read back to resume)",
+            path.display()
+        ));
+    }
+    match std::fs::read(path) {
+        Ok(bytes) => Ok(parse_records(&bytes)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Contents::default()),
+        Err(e) => Err(format!("{}: cannot read: {e}", path.display())),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,6 +264,7 @@ mod tests {
                 peak_rss_bytes: Some(12 << 20),
             },
             error: None,
+            host: Some("lab-3".into()),
         }
     }
 
