@@ -3,7 +3,7 @@
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
-#                                            (default: all)
+#                                            anytime-1s anytime-10s (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -43,6 +43,15 @@ bench() { # bench NAME PLANNERS SETS...
 
 small() { cells disks 0.3 10 20 30 40; cells disks 0.5 10 20 30 40; }
 
+anytime() { # anytime NAME LIMIT SETS...: auto against the configurations it is made of
+  local name="$1" lim="$2"; shift 2
+  echo "== $name"
+  "$trlb" bench "$@" --planners auto,RBM-SP-BST+near+repair+fallback,RBM-SP-BST-PP+near+repair,RBM-SP-BST,TBM-SP-BST+near+repair \
+    --instances "${INSTANCES:-5}" --seeds 0 --time-limit "$lim" --jobs "$jobs" --resume -o "$out/$name.jsonl" \
+    --plot "$out/$name.svg" --anytime-plot "$out/$name-curves.svg" > "$out/$name.md"
+  cat "$out/$name.md"
+}
+
 run() {
   case "$1" in
     primitive) bench primitive RBM-SP-BST,TBM-SP-BST,RO-SP-BST $(small) ;;
@@ -56,12 +65,14 @@ run() {
     lattice) INSTANCES=5 bench lattice RBM-SP-ST,RBM-SP-BST "lattice:n=3,6,9,12,15,20,25,30,35" ;;
     cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
       "rectangles:n=10,30,50:density=0.4:aspect=0.3" ;;
+    anytime-1s) INSTANCES=10 anytime anytime-1s 1 $(cells disks 0.5 60) $(cells disks 0.3 100) "discs:n=1000:density=0.3" ;;
+    anytime-10s) anytime anytime-10s 10 "discs:n=20,40,60,100:density=0.6" "dense-small:n=5,6,7,8:density=0.6" ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

@@ -577,9 +577,10 @@ fn summary_without_times(stdout: &[u8]) -> Vec<String> {
     String::from_utf8_lossy(stdout)
         .lines()
         .map(|l| {
+            // Cells 6..9: first plan s, median s, mean s.
             let c: Vec<&str> = l.split('|').collect();
-            if c.len() > 8 {
-                [&c[..6], &c[8..]].concat().join("|")
+            if c.len() > 9 {
+                [&c[..6], &c[9..]].concat().join("|")
             } else {
                 l.to_string()
             }

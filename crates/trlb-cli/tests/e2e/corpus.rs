@@ -119,7 +119,19 @@ fn through_the_binary(arg: &str, extra: &[&str], what: &str) {
     assert_eq!(o.status.code(), Some(0), "{what}: {}", stderr(&o));
     let facts: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let plan = scratch(&format!("{what}.plan.json"));
-    let o = with(&["solve", arg, "--seed", "2", "-o", plan.to_str().unwrap()]);
+    // The fixed pipeline: `auto` may use the whole time limit on a dense table, and then its
+    // plan depends on the machine's speed; this test is about the files, not the planner.
+    let fixed = trlb::config::FIXED_PIPELINE_PLANNER;
+    let o = with(&[
+        "solve",
+        arg,
+        "--planner",
+        fixed,
+        "--seed",
+        "2",
+        "-o",
+        plan.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0), "{what}: {}", stderr(&o));
     let o = with(&["check", arg, plan.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{what}: {}", stderr(&o));
@@ -140,6 +152,8 @@ fn through_the_binary(arg: &str, extra: &[&str], what: &str) {
     let o = trlb(&[
         "solve",
         converted.to_str().unwrap(),
+        "--planner",
+        fixed,
         "--seed",
         "2",
         "-o",

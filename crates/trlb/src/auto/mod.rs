@@ -1,8 +1,8 @@
 //! `auto` (ours, not the paper's): the anytime default planner.
 //!
 //! **First plan.** A portfolio of TRLB configurations (and the `+fallback` search on small
-//! instances), chosen from cheap facts of the instance ([`Facts`]: its size and its largest
-//! dependency component), runs in rounds of doubling work caps: round `r` gives every member
+//! instances), chosen from cheap facts of the instance ([`Facts`]: its size, density and
+//! largest dependency component), runs in rounds of doubling work caps: round `r` gives every member
 //! `FIRST_EXPANSIONS x 2^r` local-planner calls and `(FIRST_CHECKS + FIRST_CHECKS_PER_OBJECT
 //! x n) x 2^r` narrow-phase collision tests, so a member that would search for long
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
@@ -45,7 +45,10 @@ const FIRST_CHECKS_PER_OBJECT: u64 = 64;
 /// The `+fallback` search counts expanded states, far cheaper than a local-planner call:
 /// its cap in a round is this many times the round's cap.
 const FALLBACK_STATES_PER_EXPANSION: u64 = 256;
-/// A dependency component at least this large gets a TBM member (minimum total buffers).
+/// Below this density TBM leads the portfolio.
+const SPARSE: f64 = 0.4;
+/// On denser tables, a dependency component at least this large gets a TBM member too
+/// (minimum total buffers).
 const LARGE_COMPONENT: usize = 24;
 
 /// Cheap facts of an instance that order the portfolio.
@@ -53,6 +56,8 @@ const LARGE_COMPONENT: usize = 24;
 pub(crate) struct Facts {
     /// Objects.
     pub objects: usize,
+    /// Total footprint area over workspace area.
+    pub density: f64,
     /// Vertices of the largest strongly connected component of the dependency graph.
     pub largest_component: usize,
 }
@@ -66,6 +71,7 @@ impl Facts {
             .unwrap_or(0);
         Facts {
             objects: run.scene.instance.len(),
+            density: run.scene.instance.density(),
             largest_component,
         }
     }
@@ -131,14 +137,19 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
     let bst = trlb(PrimitiveKind::Rbm, false);
     let pp = trlb(PrimitiveKind::Rbm, true);
     let tbm = trlb(PrimitiveKind::Tbm, false);
-    // PP first: where it applies its first plans come in a fraction of BST's time (15x at
-    // density 0.5, seconds -> milliseconds at 0.6), and the improvement phase recovers its
-    // longer plans at once; on sparse tables the two are the same plan.
-    let mut out = vec![pp, bst];
+    // Sparse tables: TBM first, the fastest first plan and the fewest buffers measured there
+    // (0.16 ms at 100 discs, 2.5 ms at 1000, density 0.3; docs/RESULTS.md). Denser ones: PP
+    // first, its first plans come in a fraction of BST's time (15x at density 0.5, seconds ->
+    // milliseconds at 0.6), and the improvement phase recovers its longer plans at once.
+    let mut out = if facts.density < SPARSE {
+        vec![tbm.clone(), pp, bst]
+    } else {
+        vec![pp, bst]
+    };
     if facts.objects <= search::FALLBACK_MAX_OBJECTS {
         out.push(Member::Fallback);
     }
-    if facts.largest_component >= LARGE_COMPONENT {
+    if facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT {
         out.push(tbm);
     }
     out
@@ -242,10 +253,15 @@ impl Auto<'_, '_> {
         self.base.elapsed().as_secs_f64()
     }
 
-    /// The run's own limit over the work of all attempts so far.
+    /// The run's own limit over the work of all attempts so far (the nodes of finished
+    /// attempts are freed: only a live search's nodes count against the node cap).
     pub(crate) fn limit(&self) -> Option<Status> {
+        let done = Work {
+            nodes: 0,
+            ..self.total
+        };
         self.base
-            .check(&self.total, self.run.scene.instance.len())
+            .check(&done, self.run.scene.instance.len())
             .map(Status::from)
     }
 
@@ -351,13 +367,8 @@ impl Auto<'_, '_> {
         self.total.expansions += self.run.work.expansions;
         self.total.iterations += self.run.work.iterations;
         self.total.nodes = self.total.nodes.max(self.run.work.nodes);
-        // Only the nodes of a live search count against the node cap: this one is over.
-        let done = Work {
-            nodes: 0,
-            ..self.total
-        };
-        if let Some(s) = self.base.check(&done, self.run.scene.instance.len()) {
-            return Err(Stop::NoPlan(Status::from(s)));
+        if let Some(s) = self.limit() {
+            return Err(Stop::NoPlan(s));
         }
         Ok(result)
     }

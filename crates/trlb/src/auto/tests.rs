@@ -161,24 +161,41 @@ fn the_portfolio_follows_the_facts() {
     let names = |f: Facts| members(&f, &base).iter().map(Member::label).collect::<Vec<_>>();
     let sparse = Facts {
         objects: 100,
+        density: 0.3,
         largest_component: 3,
     };
     assert_eq!(
         names(sparse),
+        [
+            "TBM-SP-BST+near+repair",
+            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST+near+repair"
+        ]
+    );
+    let dense = Facts {
+        density: 0.5,
+        ..sparse
+    };
+    assert_eq!(
+        names(dense),
         ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair"]
     );
-    let dense_small = Facts { objects: 6, ..sparse };
+    let dense_small = Facts {
+        objects: 6,
+        density: 0.6,
+        ..sparse
+    };
     assert_eq!(
         names(dense_small),
         ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair", "fallback"]
     );
     let big_component = Facts {
         largest_component: 50,
-        ..sparse
+        ..dense
     };
     assert_eq!(names(big_component).last().unwrap(), "TBM-SP-BST+near+repair");
     // The improvers always include TBM, once.
-    for f in [sparse, dense_small, big_component] {
+    for f in [sparse, dense, dense_small, big_component] {
         let m = improvers(&members(&f, &base), &base);
         let tbm = m.iter().filter(|m| m.label().starts_with("TBM")).count();
         assert_eq!(tbm, 1);
