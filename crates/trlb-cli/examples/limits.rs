@@ -13,7 +13,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use trlb::config::PLANNER_FAMILIES;
+use trlb::PLANNER_FAMILIES;
 use trlb::generate::{GeneratorSpec, generate};
 use trlb::{Budget, Instance, PlannerConfig, Status, solve};
 
@@ -40,7 +40,7 @@ fn main() {
     table(&large, &names, &[0.2, 1.0, 2.0]);
     let small: Vec<Instance> = (0..3).map(|s| make("discs:n=10:density=0.5", s)).collect();
     println!("\nfallback: 10 discs at density 0.5 (seeds 0, 1, 2)");
-    table(&small, &[trlb::config::DEFAULT_PLANNER], &[0.3, 1.0, 2.0, 4.0]);
+    table(&small, &[trlb::DEFAULT_PLANNER], &[0.3, 1.0, 2.0, 4.0]);
 }
 
 /// Worst overrun per planner and limit over `instances`.

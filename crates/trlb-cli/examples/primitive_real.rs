@@ -10,9 +10,9 @@
 
 use std::time::{Duration, Instant};
 
-use trlb::graph::{Digraph, action_lower_bound, strongly_connected_components};
+use trlb::graph::{action_lower_bound, strongly_connected_components};
 use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner};
-use trlb::{Budget, rng_from_seed};
+use trlb::{Budget, Side, dependency_graph, rng_from_seed};
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -54,15 +54,11 @@ fn main() {
                 dir.join(format!("{}_{n}_{density}.json", 2 * k + 1)).display()
             );
             let inst = trlb_io::load_instance(&arg, None).unwrap_or_else(|e| panic!("{e}"));
-            let report = trlb::inspect(&inst, &Budget::with_time_limit(Duration::from_secs(1)));
-            let ids: Vec<u64> = report.components.iter().flatten().copied().collect();
-            let pos = |id: u64| {
-                ids.iter()
-                    .position(|&x| x == id)
-                    .expect("edge ends are moving objects")
-            };
-            let edges: Vec<(usize, usize)> = report.edges.iter().map(|&(a, b)| (pos(a), pos(b))).collect();
-            let g = Digraph::from_edges(ids.len(), &edges);
+            let (_, g) = dependency_graph(
+                &inst,
+                &inst.arrangement(Side::Start),
+                &inst.arrangement(Side::Goal),
+            );
             scc = scc.max(
                 strongly_connected_components(&g)
                     .iter()

@@ -63,7 +63,7 @@ enum Command {
         /// Instance file, heteTORO file, or START.json+GOAL.json.
         instance: String,
         /// Planner in the paper's notation, e.g. RBM-SP-BST, TBM-OPT-ST, RO-SP-OS, RBM-SP-BST-PP.
-        #[arg(long, default_value = trlb::config::DEFAULT_PLANNER)]
+        #[arg(long, default_value = trlb::DEFAULT_PLANNER)]
         planner: String,
         /// Seed: the same instance, planner and seed give the same plan.
         #[arg(long, default_value_t = 0)]

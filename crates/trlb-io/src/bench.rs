@@ -28,7 +28,7 @@ impl RunStatus {
 }
 
 impl std::str::FromStr for RunStatus {
-    type Err = trlb::plan::UnknownStatus;
+    type Err = trlb::UnknownStatus;
 
     fn from_str(s: &str) -> Result<RunStatus, Self::Err> {
         match s {

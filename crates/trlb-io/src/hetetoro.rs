@@ -55,7 +55,7 @@ pub(crate) fn hetetoro_from_value(
     })?;
     // Outlines in the shape's own units, parsed once per name.
     let mut library: HashMap<String, Vec<[f64; 2]>> = HashMap::new();
-    let mut objects = Vec::with_capacity(list.len().min(trlb::model::MAX_OBJECTS));
+    let mut objects = Vec::with_capacity(list.len().min(trlb::MAX_OBJECTS));
     for (k, o) in list.iter().enumerate() {
         let err = |m: String| IoError::format(format!("object {k}: {m}"));
         let obj = as_object(o, "an object").map_err(err)?;

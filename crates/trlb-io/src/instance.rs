@@ -97,7 +97,7 @@ pub(crate) fn parse_instance_value(v: &Value) -> Result<Parts, IoError> {
     let list = list
         .as_array()
         .ok_or_else(|| IoError::format(format!("\"objects\" must be an array, got {}", describe(list))))?;
-    let mut objects = Vec::with_capacity(list.len().min(trlb::model::MAX_OBJECTS));
+    let mut objects = Vec::with_capacity(list.len().min(trlb::MAX_OBJECTS));
     let mut seen: HashMap<u64, usize> = HashMap::new();
     for (k, o) in list.iter().enumerate() {
         let spec = parse_object(k, o)?;

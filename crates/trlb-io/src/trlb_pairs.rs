@@ -2,7 +2,7 @@
 //! file; an instance is a (start file, goal file) pair of the same folder.
 
 use serde_json::Value;
-use trlb::model::display_number;
+use trlb::display_number;
 use trlb::{InstanceError, ObjectSpec, Pose, Shape, Side, Workspace};
 
 use crate::IoError;

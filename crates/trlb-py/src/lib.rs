@@ -65,7 +65,7 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 /// `time_limit` is in seconds. The GIL is released while planning, so other Python threads
 /// run meanwhile. A limit reached is a status of the result, not an exception.
 #[pyfunction]
-#[pyo3(signature = (instance, planner = trlb::config::DEFAULT_PLANNER, seed = 0, time_limit = 10.0))]
+#[pyo3(signature = (instance, planner = trlb::DEFAULT_PLANNER, seed = 0, time_limit = 10.0))]
 fn solve(
     py: Python<'_>,
     instance: &PyInstance,
@@ -280,7 +280,7 @@ fn _trlb(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyInstance>()?;
     m.add_class::<PySolveResult>()?;
     m.add("InvalidPlanError", m.py().get_type::<InvalidPlanError>())?;
-    m.add("DEFAULT_PLANNER", trlb::config::DEFAULT_PLANNER)?;
+    m.add("DEFAULT_PLANNER", trlb::DEFAULT_PLANNER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;

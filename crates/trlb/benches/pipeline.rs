@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use trlb::generate::{GeneratorSpec, generate};
-use trlb::geometry::{all_pairs, cross_pairs};
+use trlb::geometry::all_pairs;
 use trlb::graph::Digraph;
 use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner};
 use trlb::{Budget, Instance, PlannerConfig, Side, inspect, rng_from_seed, solve};
@@ -20,10 +20,9 @@ fn inst(spec: &str) -> Instance {
     generate(&s).expect("generates")
 }
 
+/// The start-to-goal dependency graph, as the planners build it.
 fn dependency_graph(i: &Instance) -> Digraph {
-    let tol = i.tolerance();
-    let (pairs, _) = cross_pairs(&i.footprints(Side::Goal), &i.footprints(Side::Start), tol);
-    Digraph::from_edges(i.len(), &pairs)
+    trlb::dependency_graph(i, &i.arrangement(Side::Start), &i.arrangement(Side::Goal)).1
 }
 
 fn budget() -> Budget {

@@ -13,16 +13,16 @@ use std::time::{Duration, Instant};
 
 /// Nodes a search may hold in all, counted in poses (a pose is 24 bytes: about 480 MB),
 /// whatever [`Budget::max_nodes`] says: a tree node keeps a whole arrangement.
-pub const TREE_POSE_BUDGET: usize = 20_000_000;
+pub(crate) const TREE_POSE_BUDGET: usize = 20_000_000;
 
 /// The node cap when none is given.
-pub const DEFAULT_MAX_NODES: usize = 2_000_000;
+pub(crate) const DEFAULT_MAX_NODES: usize = 2_000_000;
 
 /// Time and work limits of one planning call.
 ///
 /// ```
 /// use std::time::Duration;
-/// use trlb::budget::{Limit, Work};
+/// use trlb::{Limit, Work};
 /// let b = trlb::Budget::with_time_limit(Duration::from_secs(60)).with_max_expansions(3);
 /// assert!(!b.expired());
 /// assert_eq!(b.check(&Work { expansions: 2, ..Work::default() }, 10), None);
@@ -36,8 +36,8 @@ pub struct Budget {
     /// expanded by the `+fallback` search, baseline expansions; `None` for no cap.
     pub max_expansions: Option<u64>,
     /// Maximum number of nodes a search keeps (tree nodes, fallback states); `None` for
-    /// [`DEFAULT_MAX_NODES`]. The cap in force is also at most [`TREE_POSE_BUDGET`]` / n`
-    /// ([`Budget::node_cap`]).
+    /// 2,000,000. The cap in force is also at most `20,000,000 / n` for n objects (a node
+    /// keeps a whole arrangement; [`Budget::node_cap`]).
     pub max_nodes: Option<usize>,
     /// Maximum number of MCTS iterations; `None` for no cap.
     pub max_iterations: Option<u64>,
@@ -72,7 +72,7 @@ pub enum Limit {
 
 impl Budget {
     /// How many `expired()` calls share one clock read (hot loops poll often).
-    pub const POLL: u32 = 64;
+    pub(crate) const POLL: u32 = 64;
 
     /// A budget without any limit.
     pub fn unlimited() -> Self {
@@ -251,7 +251,7 @@ impl Budget {
     }
 
     /// True once the deadline has passed; cheap enough for inner loops (reads the clock every
-    /// [`Budget::POLL`] calls) and sticky once true.
+    /// 64 calls) and sticky once true.
     pub fn expired(&self) -> bool {
         if self.hit.get() {
             return true;

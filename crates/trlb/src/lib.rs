@@ -25,7 +25,7 @@
 //! };
 //! let ws = Workspace { width: 10.0, height: 6.0 };
 //! let inst = Instance::new(None, ws, vec![disc(0, 2.0, 4.2), disc(1, 4.2, 6.4), disc(2, 6.4, 2.0)])?;
-//! let config: PlannerConfig = trlb::config::DEFAULT_PLANNER.parse()?;
+//! let config: PlannerConfig = trlb::DEFAULT_PLANNER.parse()?;
 //! let out = trlb::solve(&inst, &config, 0, &Budget::with_time_limit(std::time::Duration::from_secs(5)))?;
 //! assert_eq!(out.status, Status::Solved);
 //! let plan = out.plan.unwrap();
@@ -35,35 +35,43 @@
 //! ```
 #![deny(missing_docs)]
 
+// Every module is private; the crate root re-exports the API. Four modules are public as
+// groups of an API of their own (each exposes only that API): `generate` (instance
+// generators), `geometry` (shapes, footprints, overlap tests), `graph` (dependency graphs,
+// SCCs, the lower bound) and `primitive` (primitive plans with external buffers).
 mod baselines;
-pub mod budget;
+mod budget;
 mod buffers;
-pub mod config;
+mod config;
 #[cfg(test)]
 mod fixtures;
 pub mod generate;
 pub mod geometry;
 pub mod graph;
 mod inspect;
-pub mod model;
-pub mod plan;
+mod model;
+mod plan;
 pub mod primitive;
-pub mod rng;
+mod rng;
 mod run;
 mod scene;
 mod search;
 mod solve;
-pub mod tolerance;
+mod tolerance;
 mod types;
-pub mod validate;
+mod validate;
 
-pub use budget::Budget;
-pub use config::{Baseline, BufferMethod, FALLBACK_AFTER_EXPANSIONS, HighLevel, PlannerConfig};
+pub use budget::{Budget, Limit, Work};
+pub use config::{
+    Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, HighLevel,
+    PLANNER_FAMILIES, PlannerConfig,
+};
 pub use inspect::{Inspection, inspect};
-pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Side};
-pub use plan::{Action, ActionKind, Plan, Stats};
+pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
+pub use plan::{Action, ActionKind, Plan, Stats, UnknownStatus, peak_rss_bytes};
 pub use rng::{Rng, rng_from_seed};
 pub use run::Status;
+pub use scene::dependency_graph;
 pub use solve::{Outcome, SolveError, solve};
-pub use types::{Pose, Shape, Workspace};
-pub use validate::{Summary, Violation, validate};
+pub use types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
+pub use validate::{Summary, Violation, ViolationReason, validate};

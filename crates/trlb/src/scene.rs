@@ -9,17 +9,17 @@ use crate::model::{Arrangement, Instance, Pose};
 
 /// An instance plus the collision-test counter of one planning run.
 #[derive(Debug)]
-pub struct Scene<'a> {
+pub(crate) struct Scene<'a> {
     /// The instance planned on.
-    pub instance: &'a Instance,
+    pub(crate) instance: &'a Instance,
     /// Geometric tolerance (see [`crate::Instance::tolerance`]).
-    pub tol: f64,
+    pub(crate) tol: f64,
     checks: Cell<u64>,
 }
 
 impl<'a> Scene<'a> {
     /// A scene with a zeroed counter.
-    pub fn new(instance: &'a Instance) -> Self {
+    pub(crate) fn new(instance: &'a Instance) -> Self {
         Scene {
             instance,
             tol: instance.tolerance(),
@@ -28,22 +28,22 @@ impl<'a> Scene<'a> {
     }
 
     /// Number of narrow-phase tests made so far.
-    pub fn collision_checks(&self) -> u64 {
+    pub(crate) fn collision_checks(&self) -> u64 {
         self.checks.get()
     }
 
     /// Adds `k` narrow-phase tests to the counter.
-    pub fn count(&self, k: u64) {
+    pub(crate) fn count(&self, k: u64) {
         self.checks.set(self.checks.get() + k);
     }
 
     /// Footprint of object `i` at `pose`.
-    pub fn footprint(&self, i: usize, pose: Pose) -> Footprint {
+    pub(crate) fn footprint(&self, i: usize, pose: Pose) -> Footprint {
         self.instance.footprint(i, pose)
     }
 
     /// Overlap test with bounding-box reject; only narrow-phase tests are counted.
-    pub fn overlap(&self, a: &Footprint, b: &Footprint) -> bool {
+    pub(crate) fn overlap(&self, a: &Footprint, b: &Footprint) -> bool {
         let (p, q) = (a.aabb(), b.aabb());
         let t = self.tol;
         if p.min[0] > q.max[0] + t
@@ -58,12 +58,12 @@ impl<'a> Scene<'a> {
     }
 
     /// True when `f` lies inside the workspace (within tolerance).
-    pub fn inside(&self, f: &Footprint) -> bool {
+    pub(crate) fn inside(&self, f: &Footprint) -> bool {
         geometry::outside_by(f, &self.instance.workspace()) <= self.tol
     }
 
     /// Objects whose pose in `current` differs from `target`.
-    pub fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
+    pub(crate) fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
         (0..current.len())
             .filter(|&i| !self.instance.same_pose(i, &current.pose(i), &target.pose(i)))
             .collect()
@@ -72,7 +72,7 @@ impl<'a> Scene<'a> {
     /// Pairs `(k, l)` of indices into `objects` whose target footprint of `objects[k]` overlaps
     /// the current footprint of `objects[l]` (`k == l` included). Broad phase first, so it
     /// costs about n log n plus the true pairs.
-    pub fn blocking_pairs(
+    pub(crate) fn blocking_pairs(
         &self,
         current: &Arrangement,
         target: &Arrangement,
@@ -89,7 +89,7 @@ impl<'a> Scene<'a> {
     /// The dependency graph on `objects` (vertex `k` is object `objects[k]`): an edge
     /// `k -> l` when the target footprint of `objects[k]` overlaps the current footprint of
     /// `objects[l]`.
-    pub fn dependency_graph(
+    pub(crate) fn dependency_graph(
         &self,
         current: &Arrangement,
         target: &Arrangement,
@@ -97,4 +97,44 @@ impl<'a> Scene<'a> {
     ) -> Digraph {
         Digraph::from_edges(objects.len(), &self.blocking_pairs(current, target, objects))
     }
+}
+
+/// The dependency graph from `current` to `target`: its vertices are the objects
+/// not at their target, in index order (vertex `k` is object `objects[k]` of the returned
+/// list), and an edge `k -> l` says that object `objects[k]`'s target footprint overlaps
+/// object `objects[l]`'s current one: `objects[l]` has to leave before `objects[k]` can
+/// arrive (no self-loops: an object never blocks itself). This is the graph
+/// the planners and `inspect` work on.
+///
+/// Cost: a sort-and-sweep broad phase over the moving objects' footprints, about n log n
+/// plus the overlapping pairs.
+///
+/// ```
+/// use trlb::{Instance, ObjectSpec, Pose, Shape, Side, Workspace, dependency_graph};
+/// use trlb::graph::strongly_connected_components;
+/// // Disc 0 goes where disc 1 starts; disc 2 stays put.
+/// let disc = |id, sx: f64, gx: f64| ObjectSpec {
+///     id,
+///     shape: Shape::Disc { radius: 1.0 },
+///     start: Pose::new(sx, 3.0, 0.0),
+///     goal: Pose::new(gx, 3.0, 0.0),
+/// };
+/// let ws = Workspace { width: 12.0, height: 6.0 };
+/// let inst = Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 5.0, 8.0), disc(2, 10.5, 10.5)])?;
+/// let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+/// let (objects, g) = dependency_graph(&inst, &start, &goal);
+/// assert_eq!(objects, [0, 1]);
+/// assert_eq!(g.edges().collect::<Vec<_>>(), [(0, 1)]);
+/// assert_eq!(strongly_connected_components(&g).len(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn dependency_graph(
+    instance: &Instance,
+    current: &Arrangement,
+    target: &Arrangement,
+) -> (Vec<usize>, Digraph) {
+    let scene = Scene::new(instance);
+    let objects = scene.moving(current, target);
+    let g = scene.dependency_graph(current, target, &objects);
+    (objects, g)
 }

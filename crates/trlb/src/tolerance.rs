@@ -42,41 +42,41 @@
 
 /// Length tolerance relative to the workspace's longer side: see
 /// `Workspace::tolerance`.
-pub const RELATIVE_TOLERANCE: f64 = 1e-7;
+pub(crate) const RELATIVE_TOLERANCE: f64 = 1e-7;
 
 /// Length tolerance relative to the smallest object's smallest dimension: the tolerance
 /// never exceeds this fraction of any object (see `Instance::tolerance`).
-pub const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
+pub(crate) const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
 
 /// Largest accepted workspace side and polygon vertex coordinate (absolute): every point of a
 /// valid instance then has coordinates of at most this magnitude, so squared distances and the
 /// kernels' products (up to fourth powers of lengths) neither overflow nor lose their meaning.
-pub const MAX_COORDINATE: f64 = 1e50;
+pub(crate) const MAX_COORDINATE: f64 = 1e50;
 
 /// Smallest accepted ratio of an object's smallest dimension to the workspace's longer side:
 /// below it the tolerance would drown in the rounding of the coordinates (about 2e-16 of
 /// them).
-pub const MIN_RELATIVE_SIZE: f64 = 1e-8;
+pub(crate) const MIN_RELATIVE_SIZE: f64 = 1e-8;
 
 /// Angle tolerance for "same orientation", radians, modulo 2 pi (docs/formats.md: 1e-9 rad).
-pub const ANGLE_TOLERANCE: f64 = 1e-9;
+pub(crate) const ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Smallest accepted size (radius, side, axis, polygon extent), in absolute length units.
 /// Anything smaller is almost certainly a unit error, and relative rounding would dominate.
 pub const MIN_SIZE: f64 = 1e-9;
 
 /// Polygon vertices whose two edges make an angle with `|sin| <=` this are collinear.
-pub const COLLINEAR_SINE: f64 = 1e-12;
+pub(crate) const COLLINEAR_SINE: f64 = 1e-12;
 
 /// A polygon whose doubled signed area is at most this times its extent squared has zero area.
-pub const ZERO_AREA: f64 = 1e-14;
+pub(crate) const ZERO_AREA: f64 = 1e-14;
 
 /// A concave polygon's convex partition must reproduce its area within this fraction.
-pub const PARTITION_AREA: f64 = 1e-9;
+pub(crate) const PARTITION_AREA: f64 = 1e-9;
 
 /// OPT buffer generation pushes overlapping buffers this many `tol` beyond contact.
-pub const OPT_MARGIN: f64 = 4.0;
+pub(crate) const OPT_MARGIN: f64 = 4.0;
 
 /// Gap that instance generation leaves between packed neighbours, relative to the
 /// workspace's longer side.
-pub const PACKING_SEPARATION: f64 = 2e-6;
+pub(crate) const PACKING_SEPARATION: f64 = 2e-6;

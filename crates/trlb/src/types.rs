@@ -18,7 +18,7 @@ pub struct Workspace {
 
 impl Workspace {
     /// The workspace-relative part of the tolerance: `1e-7 x max(width, height)` (see
-    /// docs/formats.md and [`crate::tolerance`]). Tests on an instance use
+    /// docs/formats.md). Tests on an instance use
     /// `Instance::tolerance`, which is also at most `1e-5 x` its smallest object.
     pub fn tolerance(&self) -> f64 {
         crate::tolerance::RELATIVE_TOLERANCE * self.width.max(self.height)
@@ -53,7 +53,8 @@ impl Pose {
         self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
     }
 
-    /// Same placement within `tol` in position and [`ANGLE_TOLERANCE`] in angle (modulo 2 pi).
+    /// Same placement within `tol` in position and 1e-9 rad in angle (modulo 2 pi;
+    /// the same angle tolerance as every test of the library).
     /// Rotational symmetry of the shape is deliberately ignored: a checker cannot know it.
     pub fn approx_eq(&self, other: &Pose, tol: f64) -> bool {
         (self.x - other.x).abs() <= tol

@@ -68,7 +68,7 @@ pub struct BenchArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Planners, comma separated, in the paper's notation.
-    #[arg(long, default_value = trlb::config::DEFAULT_PLANNER, value_delimiter = ',')]
+    #[arg(long, default_value = trlb::DEFAULT_PLANNER, value_delimiter = ',')]
     pub planners: Vec<String>,
     /// Planner seeds: a list (0,1,2) or a range (0..3, end excluded).
     #[arg(long, default_value = "0")]
@@ -476,7 +476,7 @@ fn run_one(inst: &BenchInstance, config: &PlannerConfig, seed: u64, limit: Durat
                 planner: config.name(),
                 seed,
                 time_s: budget.elapsed().as_secs_f64(),
-                peak_rss_bytes: trlb::plan::peak_rss_bytes(),
+                peak_rss_bytes: trlb::peak_rss_bytes(),
                 ..trlb::Stats::default()
             };
             let mut stats = RunStats::from(&failed);

@@ -39,12 +39,7 @@ fn solve_on_large_instances_keeps_the_time_limit_end_to_end() {
     let limit = 0.3;
     let out_file = scratch("plan.json");
     for (inst, path) in large("end-to-end") {
-        for planner in [
-            trlb::config::DEFAULT_PLANNER,
-            "RBM-SP-ST",
-            "TBM-SP-BST",
-            "RO-OPT-BST",
-        ] {
+        for planner in [trlb::DEFAULT_PLANNER, "RBM-SP-ST", "TBM-SP-BST", "RO-OPT-BST"] {
             // The library alone.
             let config: PlannerConfig = planner.parse().unwrap();
             let t0 = Instant::now();

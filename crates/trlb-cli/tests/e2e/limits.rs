@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use trlb::config::PLANNER_FAMILIES;
+use trlb::PLANNER_FAMILIES;
 use trlb::{Budget, Status, solve};
 
 use crate::common::{pair_args, sources, stderr, trlb};

@@ -80,7 +80,7 @@ fn default_planner_solves_every_disc_density_and_cuboids() {
     for (src, (family, d, n)) in srcs.iter().flat_map(|s| cells.map(|c| (s, c))) {
         for pair in [(0, 1), (2, 3)] {
             let inst = src.pair(family, d, n, pair.0, pair.1);
-            let out = run(&inst, trlb::config::DEFAULT_PLANNER, 1, 20.0);
+            let out = run(&inst, trlb::DEFAULT_PLANNER, 1, 20.0);
             let what = format!("{} {family} D={d} n={n} {pair:?}", src.name);
             assert_solved(&inst, &out, &what);
         }
@@ -118,7 +118,7 @@ fn hetetoro_classes_solve(src: &Source, classes: &[&str]) {
             let Ok(inst) = trlb_io::load_instance(f.to_str().unwrap(), None) else {
                 continue;
             };
-            let out = run(&inst, trlb::config::DEFAULT_PLANNER, 0, 10.0);
+            let out = run(&inst, trlb::DEFAULT_PLANNER, 0, 10.0);
             assert_solved(&inst, &out, &format!("{}", f.display()));
             solved += 1;
         }
@@ -261,12 +261,7 @@ fn time_limits_hold_on_dense_mixed_shapes() {
 }
 
 fn limits_hold(inst: &Instance) {
-    for name in [
-        "RBM-OPT-BST-PP",
-        "RBM-OPT-OS",
-        trlb::config::DEFAULT_PLANNER,
-        "TBM-SP-ST",
-    ] {
+    for name in ["RBM-OPT-BST-PP", "RBM-OPT-OS", trlb::DEFAULT_PLANNER, "TBM-SP-ST"] {
         let t = Instant::now();
         let out = run(inst, name, 0, 0.4);
         let took = t.elapsed();

@@ -470,7 +470,7 @@ fn demo_also_writes_an_html_player_of_its_plan() {
         html.contains(&format!("Action {n}/{n}: object ")),
         "the player holds the plan"
     );
-    let planner = format!(r#""planner":"{}""#, trlb::config::DEFAULT_PLANNER);
+    let planner = format!(r#""planner":"{}""#, trlb::DEFAULT_PLANNER);
     assert!(html.contains(&planner), "and its stats");
 }
 

@@ -61,7 +61,7 @@ fn assert_same_up_to_scale(inst: &Instance, s: f64, planner: &str, seed: u64, wh
         assert!(
             (x.to.x - back.x).abs() <= tol
                 && (x.to.y - back.y).abs() <= tol
-                && trlb::model::angle_distance(x.to.theta, back.theta) <= 1e-9,
+                && trlb::angle_distance(x.to.theta, back.theta) <= 1e-9,
             "{what}: action {k}: {:?} in mm vs {:?} in m (scaled back {back:?})",
             x.to,
             y.to

@@ -52,10 +52,10 @@ fn fmrs(cx: &Run, current: &Arrangement, target: &Arrangement) -> Extension {
             let o = moving[k];
             moves.push(Move {
                 object: o,
-                from: reached.0[o],
-                to: target.0[o],
+                from: reached.pose(o),
+                to: target.pose(o),
             });
-            reached.0[o] = target.0[o];
+            reached.set(o, target.pose(o));
             for &p in &preds[k] {
                 blockers[p] -= 1;
                 if blockers[p] == 0 {
@@ -88,7 +88,7 @@ fn random_arrangement(cx: &mut Run, goal: &Arrangement) -> Option<Arrangement> {
                 if cx.budget.expired() {
                     return None;
                 }
-                let p = sample_inside(&cx.scene, &mut cx.rng, i, goal.0[i].theta);
+                let p = sample_inside(&cx.scene, &mut cx.rng, i, goal.pose(i).theta);
                 let f = cx.scene.footprint(i, p);
                 if cx.scene.inside(&f) && !placed.iter().any(|q| cx.scene.overlap(q, &f)) {
                     found = Some((p, f));
@@ -101,7 +101,7 @@ fn random_arrangement(cx: &mut Run, goal: &Arrangement) -> Option<Arrangement> {
             poses.push(p);
             placed.push(f);
         }
-        return Some(Arrangement(poses));
+        return Some(Arrangement::new(poses));
     }
 }
 
@@ -113,9 +113,8 @@ fn nearest(cx: &Run, tree: &Tree, arr: &Arrangement) -> usize {
     let mut best = (f64::INFINITY, 0);
     for (k, node) in tree.nodes.iter().enumerate() {
         let d: f64 = node
-            .0
             .iter()
-            .zip(&arr.0)
+            .zip(arr.iter())
             .enumerate()
             .map(|(i, (p, q))| {
                 let r = inst.shape_geometry(i).bounding_radius() * angle_distance(p.theta, q.theta);

@@ -91,7 +91,8 @@ impl Search<'_> {
             .into_iter()
             .rev()
             .map(|(object, to)| {
-                let from = std::mem::replace(&mut state.0[object], to);
+                let from = state.pose(object);
+                state.set(object, to);
                 Move { object, from, to }
             })
             .collect()
@@ -250,7 +251,7 @@ pub(crate) fn mcts(
             match s.select(node) {
                 Some(ch) => {
                     let (o, p) = s.nodes[ch].step;
-                    state.0[o] = p;
+                    state.set(o, p);
                     node = ch;
                 }
                 None => {
@@ -289,7 +290,7 @@ pub(crate) fn mcts(
             }
             continue;
         };
-        state.0[o] = p;
+        state.set(o, p);
         let off = s.off_goal(cx, &state).len();
         let id = s.nodes.len();
         s.nodes.push(Node::new(node, (o, p), off));

@@ -71,7 +71,7 @@ pub(crate) fn allocate(
                     from: state.pose(o),
                     to: target.pose(o),
                 });
-                state.0[o] = target.pose(o);
+                state.set(o, target.pose(o));
                 t += 1;
             }
             Step::ToBuffer(_) => {
@@ -150,7 +150,7 @@ fn allocate_subproblem(
     let n = state.len();
     let origin = state.clone();
     // Where each object stands during the walk (None while in a buffer).
-    let mut standing: Vec<Option<Pose>> = origin.0.iter().copied().map(Some).collect();
+    let mut standing: Vec<Option<Pose>> = origin.iter().copied().map(Some).collect();
     let mut live: Vec<LiveBuffer> = Vec::new();
     // Buffer poses each object has left for good (in order).
     let mut frozen: Vec<Vec<Pose>> = vec![Vec::new(); n];
@@ -315,7 +315,7 @@ fn execute(
             from: state.pose(o),
             to,
         });
-        state.0[o] = to;
+        state.set(o, to);
     }
     executed
 }

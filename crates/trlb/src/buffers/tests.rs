@@ -46,7 +46,7 @@ fn replay(scene: &Scene, from: &Arrangement, moves: &[Move]) -> Arrangement {
             let g = scene.footprint(j, state.pose(j));
             assert!(!scene.overlap(&f, &g), "move {k} ({m:?}) hits object {j}");
         }
-        state.0[m.object] = m.to;
+        state.set(m.object, m.to);
     }
     state
 }

@@ -393,7 +393,7 @@ pub enum GenerateError {
 
 /// Packing restarts x objects allowed per arrangement (at least one attempt, at most the
 /// default twelve): 1000 objects or more get one attempt, 500 get two, 83 or fewer twelve.
-pub const MAX_PACKING_WORK: usize = 1000;
+pub(crate) const MAX_PACKING_WORK: usize = 1000;
 
 /// Generates the instance described by `spec`: deterministic in the spec (same spec, same
 /// instance, on every platform), validated with [`Instance::new`], named by the spec's text form

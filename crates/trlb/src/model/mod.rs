@@ -8,8 +8,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::{self, Footprint, ShapeGeometry};
-pub use crate::tolerance::ANGLE_TOLERANCE;
-pub use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
+pub(crate) use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
 
 /// One object of an instance, as given by the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -274,7 +273,7 @@ impl Instance {
     /// The length tolerance of every test on this instance (overlap, excursion, "same
     /// position"): `min(1e-7 x max(width, height), 1e-5 x smallest object size)`, so that it
     /// stays far below every object whatever the workspace's aspect ratio, and scales with
-    /// the unit (see [`crate::tolerance`]).
+    /// the unit (docs/formats.md, "Units, angles and tolerances").
     ///
     /// ```
     /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
@@ -288,7 +287,7 @@ impl Instance {
     }
 
     /// True when object `index` at `a` and at `b` is the same placement: positions within
-    /// [`Instance::tolerance`], angles within [`crate::tolerance::ANGLE_TOLERANCE`] unless the
+    /// [`Instance::tolerance`], angles within 1e-9 rad (modulo 2 pi) unless the
     /// shape is rotation-symmetric (a disc), whose angle is irrelevant.
     pub fn same_pose(&self, index: usize, a: &Pose, b: &Pose) -> bool {
         if self.objects[index].shape.is_rotation_symmetric() {
@@ -354,8 +353,7 @@ impl Instance {
     /// Footprints of every object in the start (or goal) arrangement.
     pub fn footprints(&self, side: Side) -> Vec<Footprint> {
         let arr = self.arrangement(side);
-        arr.0
-            .iter()
+        arr.iter()
             .enumerate()
             .map(|(i, &p)| self.footprint(i, p))
             .collect()
@@ -368,13 +366,41 @@ impl Instance {
 }
 
 /// One pose per object, indexed like the instance's objects.
+///
+/// ```
+/// use trlb::{Arrangement, Pose};
+/// let a = Arrangement::new(vec![Pose::new(1.0, 2.0, 0.0), Pose::new(3.0, 4.0, 0.5)]);
+/// assert_eq!((a.len(), a.pose(1).theta), (2, 0.5));
+/// assert_eq!(a.iter().map(|p| p.x).sum::<f64>(), 4.0);
+/// assert_eq!(a.into_poses()[0], Pose::new(1.0, 2.0, 0.0));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct Arrangement(pub Vec<Pose>);
+pub struct Arrangement(Vec<Pose>);
 
 impl Arrangement {
-    /// Pose of object `index`.
+    /// The arrangement with `poses[i]` for object `i`.
+    pub fn new(poses: Vec<Pose>) -> Self {
+        Arrangement(poses)
+    }
+
+    /// Pose of object `index` (panics when out of range, like slice indexing).
     pub fn pose(&self, index: usize) -> Pose {
         self.0[index]
+    }
+
+    /// All poses, indexed by object.
+    pub fn poses(&self) -> &[Pose] {
+        &self.0
+    }
+
+    /// The poses in object order.
+    pub fn iter(&self) -> std::slice::Iter<'_, Pose> {
+        self.0.iter()
+    }
+
+    /// The poses, by value.
+    pub fn into_poses(self) -> Vec<Pose> {
+        self.0
     }
 
     /// Number of poses.
@@ -385,6 +411,11 @@ impl Arrangement {
     /// True when there are no poses.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
+    }
+
+    /// Places object `index` at `pose`.
+    pub(crate) fn set(&mut self, index: usize, pose: Pose) {
+        self.0[index] = pose;
     }
 }
 

@@ -40,7 +40,7 @@ impl Tree {
 
     fn hash(&self, arr: &Arrangement) -> u64 {
         let mut h = self.hasher.build_hasher();
-        for p in &arr.0 {
+        for p in arr.iter() {
             h.write_u64(p.x.to_bits());
             h.write_u64(p.y.to_bits());
             h.write_u64(p.theta.to_bits());
@@ -65,7 +65,7 @@ impl Tree {
         bucket
             .iter()
             .copied()
-            .find(|&k| self.nodes[k].0.iter().zip(&arr.0).all(|(a, b)| same_bits(a, b)))
+            .find(|&k| self.nodes[k].iter().zip(arr.iter()).all(|(a, b)| same_bits(a, b)))
     }
 
     /// Adds a node unless an equal arrangement exists; returns (node, was new).
@@ -73,9 +73,9 @@ impl Tree {
         if let Some(k) = self.find(&arr) {
             return (k, false);
         }
-        let from = &self.nodes[parent].0;
+        let from = self.nodes[parent].poses();
         let changed = (0..arr.len())
-            .filter(|&o| !same_bits(&from[o], &arr.0[o]))
+            .filter(|&o| !same_bits(&from[o], &arr.poses()[o]))
             .collect();
         (self.push(arr, parent, moves, changed), true)
     }
@@ -105,8 +105,8 @@ impl Tree {
     /// Parents come before their children, so each node's distance is its parent's corrected
     /// for the objects its edge changed: O(nodes + changed poses), not O(nodes x objects).
     pub(crate) fn nearest(&self, arr: &Arrangement) -> usize {
-        let target = &arr.0;
-        let differs = |k: usize, o: usize| !same_bits(&self.nodes[k].0[o], &target[o]);
+        let target = arr.poses();
+        let differs = |k: usize, o: usize| !same_bits(&self.nodes[k].poses()[o], &target[o]);
         let mut dist = Vec::with_capacity(self.nodes.len());
         dist.push((0..target.len()).filter(|&o| differs(0, o)).count());
         let mut best = (dist[0], 0);
@@ -130,14 +130,14 @@ mod tests {
     use super::*;
 
     fn arr(xs: &[f64]) -> Arrangement {
-        Arrangement(xs.iter().map(|&x| Pose::new(x, 0.0, 0.0)).collect())
+        Arrangement::new(xs.iter().map(|&x| Pose::new(x, 0.0, 0.0)).collect())
     }
 
     /// The brute-force distance the tree's nearest must agree with.
     fn brute_nearest(t: &Tree, a: &Arrangement) -> usize {
         let mut best = (usize::MAX, 0);
         for (k, n) in t.nodes.iter().enumerate() {
-            let d = n.0.iter().zip(&a.0).filter(|(p, q)| !same_bits(p, q)).count();
+            let d = n.iter().zip(a.iter()).filter(|(p, q)| !same_bits(p, q)).count();
             if d < best.0 {
                 best = (d, k);
             }
@@ -177,7 +177,7 @@ mod tests {
             let mut t = Tree::new(arr(&poses(&mut rng)));
             for _ in 0..rng.random_range(0..30) {
                 let parent = rng.random_range(0..t.nodes.len());
-                let mut xs: Vec<f64> = t.nodes[parent].0.iter().map(|p| p.x).collect();
+                let mut xs: Vec<f64> = t.nodes[parent].iter().map(|p| p.x).collect();
                 let o = rng.random_range(0..n);
                 xs[o] = rng.random_range(0..3) as f64;
                 t.add(arr(&xs), parent, Vec::new());

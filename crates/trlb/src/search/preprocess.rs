@@ -367,7 +367,7 @@ fn reduce(
     let mut slot_target = target.clone();
     for (k, &o) in objects.iter().enumerate() {
         debug_assert!(slot_of[k] != usize::MAX, "every object fills a slot");
-        slot_target.0[o] = target.pose(objects[slot_of[k]]);
+        slot_target.set(o, target.pose(objects[slot_of[k]]));
     }
     Some((slot_target, steps))
 }
