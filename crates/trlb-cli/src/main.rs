@@ -204,20 +204,7 @@ fn run(command: Command) -> Result<(), Failure> {
             instance,
             plan,
             shapes,
-        } => {
-            let inst = load(&instance, shapes.as_deref())?;
-            let actions = trlb_io::read_plan_file(&inst, &plan).map_err(bad_input)?;
-            match trlb::validate(&inst, &actions) {
-                Ok(s) => out::stdout_line(format_args!(
-                    "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
-                    s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
-                )),
-                Err(v) => Err(Failure {
-                    code: 1,
-                    message: format!("invalid plan: {v}"),
-                }),
-            }
-        }
+        } => check(&instance, &plan, shapes.as_deref()),
         Command::Generate(args) => generate_cmd::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Render(args) => {
@@ -227,51 +214,70 @@ fn run(command: Command) -> Result<(), Failure> {
             })?;
             out::stdout_line(summary)
         }
-        Command::Demo { output, html } => {
-            let inst = trlb_io::instance_from_json(DEMO_INSTANCE).map_err(|e| Failure {
-                code: 3,
-                message: e.to_string(),
-            })?;
-            out::stdout(inspect_report(&inst, false))?;
-            let config = PlannerConfig::default();
-            let text = solve(
-                &inst,
-                &config,
-                0,
-                limit::Deadline::new(10.0)?,
-                "examples/demo.json",
-            )?;
-            write(&output, &text)?;
-            let actions = trlb_io::read_plan_file(&inst, &output).map_err(bad_input)?;
-            let s = trlb::validate(&inst, &actions).map_err(|v| Failure {
-                code: 3,
-                message: v.to_string(),
-            })?;
-            out::stdout_line(format_args!(
-                "planned with {config}: {} actions, {} buffers; checked valid; wrote {}",
-                s.actions,
-                s.buffers,
-                output.display()
-            ))?;
-            let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
-            let stats = serde_json::from_str::<serde_json::Value>(&text)
-                .ok()
-                .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take));
-            write(
-                &html,
-                &render::player_html(
-                    &inst,
-                    &actions,
-                    stats.as_ref(),
-                    inst.name().unwrap_or("trlb demo"),
-                ),
-            )?;
-            out::stdout_line(format_args!(
-                "wrote the HTML player {} (open it in a browser)",
-                html.display()
-            ))
-        }
+        Command::Demo { output, html } => demo(&output, html),
     }
+}
+
+/// `trlb check`: replays the plan file with the independent checker.
+fn check(instance: &str, plan: &Path, shapes: Option<&Path>) -> Result<(), Failure> {
+    let inst = load(instance, shapes)?;
+    let actions = trlb_io::read_plan_file(&inst, plan).map_err(bad_input)?;
+    match trlb::validate(&inst, &actions) {
+        Ok(s) => out::stdout_line(format_args!(
+            "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
+            s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
+        )),
+        Err(v) => Err(Failure {
+            code: 1,
+            message: format!("invalid plan: {v}"),
+        }),
+    }
+}
+
+/// `trlb demo`: plans the built-in instance, checks the plan and writes it with an HTML player.
+fn demo(output: &Path, html: Option<PathBuf>) -> Result<(), Failure> {
+    let inst = trlb_io::instance_from_json(DEMO_INSTANCE).map_err(|e| Failure {
+        code: 3,
+        message: e.to_string(),
+    })?;
+    out::stdout(inspect_report(&inst, false))?;
+    let config = PlannerConfig::default();
+    let text = solve(
+        &inst,
+        &config,
+        0,
+        limit::Deadline::new(10.0)?,
+        "examples/demo.json",
+    )?;
+    write(output, &text)?;
+    let actions = trlb_io::read_plan_file(&inst, output).map_err(bad_input)?;
+    let s = trlb::validate(&inst, &actions).map_err(|v| Failure {
+        code: 3,
+        message: v.to_string(),
+    })?;
+    out::stdout_line(format_args!(
+        "planned with {config}: {} actions, {} buffers; checked valid; wrote {}",
+        s.actions,
+        s.buffers,
+        output.display()
+    ))?;
+    let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
+    let stats = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take));
+    write(
+        &html,
+        &render::player_html(
+            &inst,
+            &actions,
+            stats.as_ref(),
+            inst.name().unwrap_or("trlb demo"),
+        ),
+    )?;
+    out::stdout_line(format_args!(
+        "wrote the HTML player {} (open it in a browser)",
+        html.display()
+    ))
 }
 
 /// A failed `solve -o PATH` does not touch `PATH`; when it holds an earlier file, the message

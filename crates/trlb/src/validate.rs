@@ -122,100 +122,152 @@ fn replay(
     actions: &[Action],
     budget: Option<&Budget>,
 ) -> Result<Result<Summary, Violation>, TimedOut> {
-    let ws = instance.workspace();
-    let tol = instance.tolerance();
-    let objs = instance.objects();
-    let n = objs.len();
-    let mut poses: Vec<Pose> = objs.iter().map(|o| o.start).collect();
-    let mut fps: Vec<Footprint> = (0..n).map(|i| instance.footprint(i, poses[i])).collect();
-    let mut grid = Grid::new(instance);
-    for (i, f) in fps.iter().enumerate() {
-        grid.insert(i, &f.aabb());
-    }
-    let mut stamp = vec![usize::MAX; n];
-    let mut picks = vec![0usize; n];
-    let mut buffers = 0;
-    let mut running = 0;
-    let off = |i: usize, p: &Pose| {
-        !instance.same_pose(i, p, &objs[i].start) && !instance.same_pose(i, p, &objs[i].goal)
-    };
-    let mut in_buffer = 0usize;
+    let mut r = Replay::new(instance);
     for (k, a) in actions.iter().enumerate() {
         // An action costs O(objects) tests: read the clock at every one.
         if budget.is_some_and(Budget::expired_precise) {
             return Err(TimedOut);
         }
+        if let Err(v) = r.step(k, a) {
+            return Ok(Err(v));
+        }
+    }
+    Ok(r.finish(actions.len()))
+}
+
+/// The state of a replay: where every object is, its footprint in the grid, and the counts
+/// the [`Summary`] reports.
+struct Replay<'a> {
+    instance: &'a Instance,
+    tol: f64,
+    poses: Vec<Pose>,
+    fps: Vec<Footprint>,
+    grid: Grid,
+    /// Per object, the last grid query that returned it (see [`Grid::near`]).
+    stamp: Vec<usize>,
+    picks: Vec<usize>,
+    buffers: usize,
+    /// Objects now at neither their start nor their goal, and the most there ever were.
+    in_buffer: usize,
+    running: usize,
+}
+
+impl<'a> Replay<'a> {
+    /// Every object at its start.
+    fn new(instance: &'a Instance) -> Self {
+        let n = instance.len();
+        let poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
+        let fps: Vec<Footprint> = (0..n).map(|i| instance.footprint(i, poses[i])).collect();
+        let mut grid = Grid::new(instance);
+        for (i, f) in fps.iter().enumerate() {
+            grid.insert(i, &f.aabb());
+        }
+        Replay {
+            instance,
+            tol: instance.tolerance(),
+            poses,
+            fps,
+            grid,
+            stamp: vec![usize::MAX; n],
+            picks: vec![0; n],
+            buffers: 0,
+            in_buffer: 0,
+            running: 0,
+        }
+    }
+
+    /// Checks action `k` against the current state and, when it is valid, performs it.
+    fn step(&mut self, k: usize, a: &Action) -> Result<(), Violation> {
         let fail = |object: Option<u64>, reason| Violation {
             action: Some(k),
             object,
             reason,
         };
+        let objs = self.instance.objects();
         let i = a.object;
-        if i >= n {
-            return Ok(Err(fail(None, ViolationReason::UnknownObject(i))));
+        if i >= objs.len() {
+            return Err(fail(None, ViolationReason::UnknownObject(i)));
         }
         let id = objs[i].id;
         if !a.to.is_finite() {
-            return Ok(Err(fail(Some(id), ViolationReason::NonFinite)));
+            return Err(fail(Some(id), ViolationReason::NonFinite));
         }
         // A disc's angle is irrelevant: at its goal position it is at its goal.
-        let at_goal = instance.same_pose(i, &a.to, &objs[i].goal);
+        let at_goal = self.instance.same_pose(i, &a.to, &objs[i].goal);
         if (a.kind == ActionKind::Goal) != at_goal {
-            return Ok(Err(fail(Some(id), ViolationReason::WrongKind { kind: a.kind })));
+            return Err(fail(Some(id), ViolationReason::WrongKind { kind: a.kind }));
         }
-        let f = instance.footprint(i, a.to);
-        let by = geometry::outside_by(&f, &ws);
-        if by > tol {
-            return Ok(Err(fail(Some(id), ViolationReason::Outside { by })));
+        let f = self.instance.footprint(i, a.to);
+        let by = geometry::outside_by(&f, &self.instance.workspace());
+        if by > self.tol {
+            return Err(fail(Some(id), ViolationReason::Outside { by }));
         }
-        grid.remove(i, &fps[i].aabb());
-        // The lowest index hit, as a scan of all objects in order would report.
-        let hit = grid
-            .near(&f.aabb(), &mut stamp, k)
-            .filter(|&j| geometry::overlaps(&f, &fps[j], tol))
-            .min();
-        if let Some(j) = hit {
-            let depth = geometry::overlap_depth(&f, &fps[j]);
-            return Ok(Err(fail(
-                Some(id),
-                ViolationReason::Overlap {
-                    other: objs[j].id,
-                    depth,
-                },
-            )));
+        self.grid.remove(i, &self.fps[i].aabb());
+        if let Some((other, depth)) = self.first_overlap(&f, k) {
+            return Err(fail(Some(id), ViolationReason::Overlap { other, depth }));
         }
+        self.place(i, a, f);
+        Ok(())
+    }
+
+    /// The id of the lowest-indexed object (as a scan of all objects in order would report)
+    /// that `f` overlaps, and the depth; grid query number `k`.
+    fn first_overlap(&mut self, f: &Footprint, k: usize) -> Option<(u64, f64)> {
+        let (fps, tol) = (&self.fps, self.tol);
+        let j = self
+            .grid
+            .near(&f.aabb(), &mut self.stamp, k)
+            .filter(|&j| geometry::overlaps(f, &fps[j], tol))
+            .min()?;
+        Some((self.instance.objects()[j].id, geometry::overlap_depth(f, &fps[j])))
+    }
+
+    /// Moves object `i` to `a.to` (footprint `f`, already checked) and counts the action.
+    fn place(&mut self, i: usize, a: &Action, f: Footprint) {
+        let o = &self.instance.objects()[i];
+        let off =
+            |p: &Pose| !self.instance.same_pose(i, p, &o.start) && !self.instance.same_pose(i, p, &o.goal);
         if a.kind == ActionKind::Buffer {
-            buffers += 1;
+            self.buffers += 1;
         }
-        if off(i, &poses[i]) {
-            in_buffer -= 1;
+        if off(&self.poses[i]) {
+            self.in_buffer -= 1;
         }
-        if off(i, &a.to) {
-            in_buffer += 1;
+        if off(&a.to) {
+            self.in_buffer += 1;
         }
-        running = running.max(in_buffer);
-        picks[i] += 1;
-        poses[i] = a.to;
-        grid.insert(i, &f.aabb());
-        fps[i] = f;
+        self.running = self.running.max(self.in_buffer);
+        self.picks[i] += 1;
+        self.poses[i] = a.to;
+        self.grid.insert(i, &f.aabb());
+        self.fps[i] = f;
     }
-    let missing: Vec<u64> = (0..n)
-        .filter(|&i| !instance.same_pose(i, &poses[i], &objs[i].goal))
-        .map(|i| objs[i].id)
-        .collect();
-    if !missing.is_empty() {
-        return Ok(Err(Violation {
-            action: None,
-            object: None,
-            reason: ViolationReason::NotAtGoal(missing),
-        }));
+
+    /// The verdict after the last of `actions` actions: every object must be at its goal.
+    fn finish(self, actions: usize) -> Result<Summary, Violation> {
+        let objs = self.instance.objects();
+        let n = objs.len();
+        let missing: Vec<u64> = (0..n)
+            .filter(|&i| !self.instance.same_pose(i, &self.poses[i], &objs[i].goal))
+            .map(|i| objs[i].id)
+            .collect();
+        if !missing.is_empty() {
+            return Err(Violation {
+                action: None,
+                object: None,
+                reason: ViolationReason::NotAtGoal(missing),
+            });
+        }
+        Ok(Summary {
+            actions,
+            buffers: self.buffers,
+            moved_more_than_once: (0..n)
+                .filter(|&i| self.picks[i] > 1)
+                .map(|i| objs[i].id)
+                .collect(),
+            running_buffer: self.running,
+        })
     }
-    Ok(Ok(Summary {
-        actions: actions.len(),
-        buffers,
-        moved_more_than_once: (0..n).filter(|&i| picks[i] > 1).map(|i| objs[i].id).collect(),
-        running_buffer: running,
-    }))
 }
 
 /// A uniform grid over the workspace: each cell lists the objects whose bounding box touches
