@@ -137,6 +137,29 @@ pub const GIF_MAX_WORK: usize = 250_000;
 /// Runs `trlb render`: loads, draws, writes atomically; returns a one-line summary.
 pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     let format = Format::from_path(&args.output)?;
+    check_flags(args, format)?;
+    let mut inputs = crate::out::instance_files(&args.instance);
+    inputs.extend(args.plan.clone());
+    crate::out::refuse_inputs(&args.output, &inputs).map_err(RenderError::from)?;
+    let inst =
+        trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
+    let plan = match &args.plan {
+        Some(path) => Some(LoadedPlan::read(&inst, path)?),
+        None => None,
+    };
+    if let Some(p) = &plan
+        && let Err(v) = trlb::validate(&inst, &p.actions)
+    {
+        crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
+    }
+    let (bytes, what) = draw(format, &inst, plan.as_ref(), args)?;
+    crate::out::write_bytes(&args.output, &bytes).map_err(RenderError::from)?;
+    Ok(format!("wrote {} ({what})", args.output.display()))
+}
+
+/// The flags' own rules and their combinations with the output format and the plan, before
+/// anything is read.
+fn check_flags(args: &RenderArgs, format: Format) -> Result<(), RenderError> {
     if let Some(w) = args.width
         && !(64..=8192).contains(&w)
     {
@@ -166,60 +189,36 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             "an animated .gif needs a PLAN file (draw the instance alone as .svg or .png)",
         ));
     }
-    let mut inputs = crate::out::instance_files(&args.instance);
-    inputs.extend(args.plan.clone());
-    crate::out::refuse_inputs(&args.output, &inputs).map_err(RenderError::from)?;
-    let inst =
-        trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
-    let plan = match &args.plan {
-        Some(path) => Some(LoadedPlan::read(&inst, path)?),
-        None => None,
-    };
-    if let Some(p) = &plan
-        && let Err(v) = trlb::validate(&inst, &p.actions)
-    {
-        crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
-    }
+    Ok(())
+}
+
+/// The output file's bytes and what they show (for the summary line).
+fn draw(
+    format: Format,
+    inst: &Instance,
+    plan: Option<&LoadedPlan>,
+    args: &RenderArgs,
+) -> Result<(Vec<u8>, String), RenderError> {
     let labels = match format {
         Format::Svg => svg::Labels::Text,
         _ => svg::Labels::Strokes,
     };
-    let (bytes, what) = match (format, &plan) {
+    let drawn = match (format, plan) {
         (Format::Html, _) => {
-            let (actions, stats) = match &plan {
+            let (actions, stats) = match plan {
                 Some(p) => (&p.actions[..], p.stats.as_ref()),
                 None => (&[][..], None),
             };
-            let title = html_title(&inst, &args.instance);
+            let title = html_title(inst, &args.instance);
             (
-                player_html(&inst, actions, stats, &title).into_bytes(),
+                player_html(inst, actions, stats, &title).into_bytes(),
                 format!("HTML player, {} actions", actions.len()),
             )
         }
-        (Format::Gif, Some(p)) => {
-            let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
-            let frames = 1 + p.actions.len() * args.frames_per_action;
-            let work = frames.saturating_mul(inst.len() + 15);
-            if work > GIF_MAX_WORK {
-                return Err(RenderError::bad_input(format!(
-                    "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x ({} objects + 15) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
-                    args.output.display(),
-                    p.actions.len(),
-                    inst.len(),
-                    args.frames_per_action,
-                    inst.len()
-                )));
-            }
-            let gif = raster::animate(&inst, &p.actions, width, args.frames_per_action)
-                .map_err(RenderError::internal)?;
-            (
-                gif.bytes,
-                format!("{} frames of {}x{} px", gif.frames, gif.width, gif.height),
-            )
-        }
-        (Format::Gif, None) => unreachable!("checked above"),
+        (Format::Gif, Some(p)) => gif(inst, p, args)?,
+        (Format::Gif, None) => unreachable!("check_flags refuses a GIF without a plan"),
         (Format::Svg | Format::Png, _) => {
-            let picture = picture_svg(&inst, plan.as_ref(), args, labels)?;
+            let picture = picture_svg(inst, plan, args, labels)?;
             if format == Format::Svg {
                 (picture.svg.into_bytes(), picture.what)
             } else {
@@ -228,8 +227,30 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
             }
         }
     };
-    crate::out::write_bytes(&args.output, &bytes).map_err(RenderError::from)?;
-    Ok(format!("wrote {} ({what})", args.output.display()))
+    Ok(drawn)
+}
+
+/// The animated GIF of `p`, refused beyond [`GIF_MAX_WORK`].
+fn gif(inst: &Instance, p: &LoadedPlan, args: &RenderArgs) -> Result<(Vec<u8>, String), RenderError> {
+    let width = args.width.unwrap_or(DEFAULT_GIF_WIDTH);
+    let frames = 1 + p.actions.len() * args.frames_per_action;
+    let work = frames.saturating_mul(inst.len() + 15);
+    if work > GIF_MAX_WORK {
+        return Err(RenderError::bad_input(format!(
+            "{}: a GIF of {} actions of {} objects at {} frames per action is {frames} frames x ({} objects + 15) = {work} units of drawing; the limit is {GIF_MAX_WORK} (about 30 s): use fewer --frames-per-action (3 at least), draw single steps with --step K as .png, or write the .html player, which has no limit",
+            args.output.display(),
+            p.actions.len(),
+            inst.len(),
+            args.frames_per_action,
+            inst.len()
+        )));
+    }
+    let gif =
+        raster::animate(inst, &p.actions, width, args.frames_per_action).map_err(RenderError::internal)?;
+    Ok((
+        gif.bytes,
+        format!("{} frames of {}x{} px", gif.frames, gif.width, gif.height),
+    ))
 }
 
 /// A plan file: its actions and its free-form `stats` object, if any.
