@@ -76,79 +76,110 @@ pub(crate) fn animate(
     let mut state = State::start(inst);
     let first = rasterise(&svg::frame_svg(inst, &look, &state, 0, n, None, width))?;
     let (w, h) = (first.width(), first.height());
-    let (w16, h16) = match (u16::try_from(w), u16::try_from(h)) {
-        (Ok(a), Ok(b)) => (a, b),
-        _ => return Err(format!("a {w}x{h} frame is too large for GIF")),
-    };
     let mut bytes = Vec::new();
-    let mut frames = 0;
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some((1 + n * per_action) as u64),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} GIF frames  {elapsed_precise} (eta {eta})",
-    ) {
-        bar.set_style(style);
-    }
-    {
-        let mut enc = gif::Encoder::new(&mut bytes, w16, h16, &[]).map_err(|e| e.to_string())?;
-        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
-        let mut previous: Option<Vec<u8>> = None;
-        let mut emit = |pixmap: tiny_skia::Pixmap, delay: u16| -> Result<(), String> {
-            if (pixmap.width(), pixmap.height()) != (w, h) {
-                return Err("frames differ in size (a bug)".to_string());
-            }
-            // Opaque pixels: premultiplied RGBA equals straight RGBA.
-            let rgba = pixmap.take();
-            // Only the rectangle that changed is encoded, over the kept previous frame: an
-            // action moves one object, so files and quantisation time shrink many times.
-            let (x0, y0, x1, y1) = match &previous {
-                None => (0, 0, w, h),
-                Some(prev) => changed_box(prev, &rgba, w, h).unwrap_or((0, 0, 1, 1)),
+    let mut out = FrameWriter::new(&mut bytes, (w, h), 1 + n * per_action)?;
+    out.emit(first, if n == 0 { DELAY_LAST } else { DELAY_FIRST })?;
+    for (k, a) in actions.iter().enumerate() {
+        let from = state.poses[a.object];
+        for j in 1..per_action {
+            let (pose, lift) = in_flight(from, a.to, j as f64 / per_action as f64);
+            let moving = Moving {
+                object: a.object,
+                pose,
+                lift,
+                to: a.to,
+                kind: a.kind,
             };
-            let mut sub = crop(&rgba, w, (x0, y0, x1, y1));
-            let mut frame = gif::Frame::from_rgba_speed((x1 - x0) as u16, (y1 - y0) as u16, &mut sub, 10);
-            frame.left = x0 as u16;
-            frame.top = y0 as u16;
-            frame.dispose = gif::DisposalMethod::Keep;
-            frame.delay = delay;
-            enc.write_frame(&frame).map_err(|e| e.to_string())?;
-            previous = Some(rgba);
-            frames += 1;
-            bar.inc(1);
-            Ok(())
-        };
-        emit(first, if n == 0 { DELAY_LAST } else { DELAY_FIRST })?;
-        for (k, a) in actions.iter().enumerate() {
-            let from = state.poses[a.object];
-            for j in 1..per_action {
-                let (pose, lift) = in_flight(from, a.to, j as f64 / per_action as f64);
-                let moving = Moving {
-                    object: a.object,
-                    pose,
-                    lift,
-                    to: a.to,
-                    kind: a.kind,
-                };
-                let svg_text = svg::frame_svg(inst, &look, &state, k, n, Some(moving), width);
-                emit(rasterise(&svg_text)?, DELAY_MOTION)?;
-            }
-            state.apply(a);
-            let svg_text = svg::frame_svg(inst, &look, &state, k + 1, n, None, width);
-            emit(
-                rasterise(&svg_text)?,
-                if k + 1 == n { DELAY_LAST } else { DELAY_LANDED },
-            )?;
+            let svg_text = svg::frame_svg(inst, &look, &state, k, n, Some(moving), width);
+            out.emit(rasterise(&svg_text)?, DELAY_MOTION)?;
         }
+        state.apply(a);
+        let svg_text = svg::frame_svg(inst, &look, &state, k + 1, n, None, width);
+        out.emit(
+            rasterise(&svg_text)?,
+            if k + 1 == n { DELAY_LAST } else { DELAY_LANDED },
+        )?;
     }
-    bar.finish_and_clear();
+    let frames = out.finish();
     Ok(Gif {
         bytes,
         frames,
         width: w,
         height: h,
     })
+}
+
+/// Writes the frames of one GIF, each as the rectangle that changed since the previous
+/// frame, and counts them on a progress bar.
+struct FrameWriter<'a> {
+    enc: gif::Encoder<&'a mut Vec<u8>>,
+    /// The previous frame's RGBA pixels.
+    previous: Option<Vec<u8>>,
+    size: (u32, u32),
+    frames: usize,
+    bar: indicatif::ProgressBar,
+}
+
+impl<'a> FrameWriter<'a> {
+    /// A looping GIF of `size` frames into `bytes`, `total` frames expected (for the bar).
+    fn new(bytes: &'a mut Vec<u8>, size: (u32, u32), total: usize) -> Result<Self, String> {
+        let (w, h) = size;
+        let (w16, h16) = match (u16::try_from(w), u16::try_from(h)) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => return Err(format!("a {w}x{h} frame is too large for GIF")),
+        };
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(total as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} GIF frames  {elapsed_precise} (eta {eta})",
+        ) {
+            bar.set_style(style);
+        }
+        let mut enc = gif::Encoder::new(bytes, w16, h16, &[]).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        Ok(FrameWriter {
+            enc,
+            previous: None,
+            size,
+            frames: 0,
+            bar,
+        })
+    }
+
+    /// Appends `pixmap`, shown for `delay` hundredths of a second.
+    fn emit(&mut self, pixmap: tiny_skia::Pixmap, delay: u16) -> Result<(), String> {
+        let (w, h) = self.size;
+        if (pixmap.width(), pixmap.height()) != (w, h) {
+            return Err("frames differ in size (a bug)".to_string());
+        }
+        // Opaque pixels: premultiplied RGBA equals straight RGBA.
+        let rgba = pixmap.take();
+        // Only the rectangle that changed is encoded, over the kept previous frame: an
+        // action moves one object, so files and quantisation time shrink many times.
+        let (x0, y0, x1, y1) = match &self.previous {
+            None => (0, 0, w, h),
+            Some(prev) => changed_box(prev, &rgba, w, h).unwrap_or((0, 0, 1, 1)),
+        };
+        let mut sub = crop(&rgba, w, (x0, y0, x1, y1));
+        let mut frame = gif::Frame::from_rgba_speed((x1 - x0) as u16, (y1 - y0) as u16, &mut sub, 10);
+        frame.left = x0 as u16;
+        frame.top = y0 as u16;
+        frame.dispose = gif::DisposalMethod::Keep;
+        frame.delay = delay;
+        self.enc.write_frame(&frame).map_err(|e| e.to_string())?;
+        self.previous = Some(rgba);
+        self.frames += 1;
+        self.bar.inc(1);
+        Ok(())
+    }
+
+    /// Ends the file (the encoder writes the trailer when dropped); returns the frame count.
+    fn finish(self) -> usize {
+        self.bar.finish_and_clear();
+        self.frames
+    }
 }
 
 /// The smallest box `(x0, y0, x1, y1)` (end exclusive) holding every pixel that differs
