@@ -381,10 +381,46 @@ impl<'a> Board<'a> {
         );
     }
 
-    /// Draws the arrangement `state` and the overlay.
+    /// Draws the arrangement `state` and the overlay, in layers from the bottom up: the
+    /// workspace, goal outlines, the buffer target, resting footprints, the last move,
+    /// dependency arrows, the object in flight, and the labels on top.
     fn draw(&self, out: &mut String, state: &State, overlay: &Overlay<'_>) {
+        self.draw_workspace(out);
+        let dash = format!("{} {}", num(5.0 * self.u.max(0.5)), num(3.5 * self.u.max(0.5)));
+        let dots = format!("{} {}", num(0.1), num(3.0 * self.u.max(0.5)));
+        self.draw_goals(out, state, &dash);
+        if let Some(m) = &overlay.moving
+            && m.kind == ActionKind::Buffer
+        {
+            let attrs = format!(
+                r##"class="buffer-target" data-id="{}" fill="none" stroke="#222222" stroke-width="{}" stroke-dasharray="{dots}" stroke-linecap="round""##,
+                self.inst.objects()[m.object].id,
+                num(self.stroke_width())
+            );
+            self.shape(out, m.object, m.to, 1.0, &attrs);
+        }
+        let moving = overlay.moving.as_ref().map(|m| m.object);
+        self.draw_resting(out, state, moving, &dots);
+        if let Some((i, from)) = overlay.previous {
+            self.draw_previous(out, state, i, from);
+        }
+        for &(a, b) in overlay.edges {
+            let (Some(ia), Some(ib)) = (self.inst.index_of(a), self.inst.index_of(b)) else {
+                continue;
+            };
+            let pa = self.label_at(ia, state.poses[ia]);
+            let pb = self.label_at(ib, state.poses[ib]);
+            self.arrow(out, pa, pb, 0.12, 0.8 * self.font, "dependency");
+        }
+        if let Some(m) = &overlay.moving {
+            self.draw_in_flight(out, m);
+        }
+        self.draw_labels(out, state, overlay.moving.as_ref());
+    }
+
+    /// The workspace's rectangle.
+    fn draw_workspace(&self, out: &mut String) {
         let ws = self.inst.workspace();
-        let sw = self.stroke_width();
         let (x0, y0) = self.view.pt(0.0, ws.height);
         let _ = writeln!(
             out,
@@ -393,14 +429,14 @@ impl<'a> Board<'a> {
             num(y0),
             num(ws.width * self.view.scale),
             num(ws.height * self.view.scale),
-            num(sw)
+            num(self.stroke_width())
         );
-        let moving = overlay.moving.as_ref().map(|m| m.object);
-        let dash = format!("{} {}", num(5.0 * self.u.max(0.5)), num(3.5 * self.u.max(0.5)));
-        let dots = format!("{} {}", num(0.1), num(3.0 * self.u.max(0.5)));
-        let n = self.inst.len();
-        // Goals first, dashed, so footprints lie on top of them.
-        for i in 0..n {
+    }
+
+    /// Goal outlines (dashed) of the objects not at their goal, below every footprint.
+    fn draw_goals(&self, out: &mut String, state: &State, dash: &str) {
+        let sw = self.stroke_width();
+        for i in 0..self.inst.len() {
             if !state.at_goal(self.inst, i) {
                 let attrs = format!(
                     r#"class="goal" data-id="{}" fill="none" stroke="{}" stroke-width="{}" stroke-dasharray="{dash}""#,
@@ -411,17 +447,13 @@ impl<'a> Board<'a> {
                 self.shape(out, i, self.inst.objects()[i].goal, 1.0, &attrs);
             }
         }
-        if let Some(m) = &overlay.moving
-            && m.kind == ActionKind::Buffer
-        {
-            let attrs = format!(
-                r##"class="buffer-target" data-id="{}" fill="none" stroke="#222222" stroke-width="{}" stroke-dasharray="{dots}" stroke-linecap="round""##,
-                self.inst.objects()[m.object].id,
-                num(sw)
-            );
-            self.shape(out, m.object, m.to, 1.0, &attrs);
-        }
-        for i in 0..n {
+    }
+
+    /// Every object at rest (all but `moving`): faint and dotted in a buffer, solid at its
+    /// start or goal.
+    fn draw_resting(&self, out: &mut String, state: &State, moving: Option<usize>, dots: &str) {
+        let sw = self.stroke_width();
+        for i in 0..self.inst.len() {
             if Some(i) == moving {
                 continue;
             }
@@ -447,51 +479,51 @@ impl<'a> Board<'a> {
             );
             self.shape(out, i, pose, 1.0, &attrs);
         }
-        if let Some((i, from)) = overlay.previous {
-            let attrs = format!(
-                r#"class="previous" data-id="{}" fill="none" stroke="{}" stroke-width="{}" stroke-opacity="0.7" stroke-dasharray="{}""#,
-                self.inst.objects()[i].id,
-                self.look.stroke[i],
-                num(sw),
-                num(2.0 * self.u.max(0.5))
-            );
-            self.shape(out, i, from, 1.0, &attrs);
-            let a = self.label_at(i, from);
-            let b = self.label_at(i, state.poses[i]);
-            self.arrow(out, a, b, 0.0, 0.8 * self.font, "last-move");
-        }
-        for &(a, b) in overlay.edges {
-            let (Some(ia), Some(ib)) = (self.inst.index_of(a), self.inst.index_of(b)) else {
-                continue;
-            };
-            let pa = self.label_at(ia, state.poses[ia]);
-            let pb = self.label_at(ib, state.poses[ib]);
-            self.arrow(out, pa, pb, 0.12, 0.8 * self.font, "dependency");
-        }
-        if let Some(m) = &overlay.moving {
-            let i = m.object;
-            let k = 1.0 + 0.12 * m.lift;
-            let off = 5.0 * self.u.max(0.4) * m.lift;
-            let _ = writeln!(out, r#"<g transform="translate({} {})">"#, num(off), num(off));
-            let attrs = format!(
-                r##"class="shadow" fill="#000000" fill-opacity="{}""##,
-                num(0.25 * m.lift)
-            );
-            self.shape(out, i, m.pose, k, &attrs);
-            out.push_str("</g>\n");
-            let attrs = format!(
-                r#"class="moving" data-id="{}" fill="{}" fill-opacity="0.9" stroke="{}" stroke-width="{}""#,
-                self.inst.objects()[i].id,
-                self.look.fill[i],
-                self.look.stroke[i],
-                num(sw * k)
-            );
-            self.shape(out, i, m.pose, k, &attrs);
-        }
-        // Labels last, above every footprint: goal ids in the object's colour, current ids dark.
+    }
+
+    /// The last move: object `i`'s outline where it came `from` and an arrow to where it is.
+    fn draw_previous(&self, out: &mut String, state: &State, i: usize, from: Pose) {
+        let attrs = format!(
+            r#"class="previous" data-id="{}" fill="none" stroke="{}" stroke-width="{}" stroke-opacity="0.7" stroke-dasharray="{}""#,
+            self.inst.objects()[i].id,
+            self.look.stroke[i],
+            num(self.stroke_width()),
+            num(2.0 * self.u.max(0.5))
+        );
+        self.shape(out, i, from, 1.0, &attrs);
+        let a = self.label_at(i, from);
+        let b = self.label_at(i, state.poses[i]);
+        self.arrow(out, a, b, 0.0, 0.8 * self.font, "last-move");
+    }
+
+    /// The object in flight, lifted: enlarged, over a shadow offset by the lift.
+    fn draw_in_flight(&self, out: &mut String, m: &Moving) {
+        let i = m.object;
+        let k = 1.0 + 0.12 * m.lift;
+        let off = 5.0 * self.u.max(0.4) * m.lift;
+        let _ = writeln!(out, r#"<g transform="translate({} {})">"#, num(off), num(off));
+        let attrs = format!(
+            r##"class="shadow" fill="#000000" fill-opacity="{}""##,
+            num(0.25 * m.lift)
+        );
+        self.shape(out, i, m.pose, k, &attrs);
+        out.push_str("</g>\n");
+        let attrs = format!(
+            r#"class="moving" data-id="{}" fill="{}" fill-opacity="0.9" stroke="{}" stroke-width="{}""#,
+            self.inst.objects()[i].id,
+            self.look.fill[i],
+            self.look.stroke[i],
+            num(self.stroke_width() * k)
+        );
+        self.shape(out, i, m.pose, k, &attrs);
+    }
+
+    /// Labels, above every footprint: goal ids in the object's colour, current ids dark.
+    fn draw_labels(&self, out: &mut String, state: &State, moving: Option<&Moving>) {
+        let n = self.inst.len();
         for i in 0..n {
             let o = &self.inst.objects()[i];
-            if !state.at_goal(self.inst, i) && Some(i) != moving {
+            if !state.at_goal(self.inst, i) && moving.map(|m| m.object) != Some(i) {
                 let (x, y) = self.label_at(i, o.goal);
                 self.label(
                     out,
@@ -505,7 +537,7 @@ impl<'a> Board<'a> {
         }
         for i in 0..n {
             let o = &self.inst.objects()[i];
-            let pose = match &overlay.moving {
+            let pose = match moving {
                 Some(m) if m.object == i => m.pose,
                 _ => state.poses[i],
             };
