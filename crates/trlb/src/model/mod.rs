@@ -189,53 +189,10 @@ impl Instance {
         workspace: Workspace,
         objects: Vec<ObjectSpec>,
     ) -> Result<Instance, InstanceError> {
-        let Workspace { width, height } = workspace;
-        if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
-            return Err(InstanceError::BadWorkspace { width, height });
-        }
-        if width.max(height) > crate::tolerance::MAX_COORDINATE {
-            return Err(InstanceError::WorkspaceTooLarge { width, height });
-        }
-        if objects.is_empty() {
-            return Err(InstanceError::Empty);
-        }
-        if objects.len() > MAX_OBJECTS {
-            return Err(InstanceError::TooLarge {
-                count: objects.len(),
-                limit: MAX_OBJECTS,
-            });
-        }
-        let mut ids: Vec<u64> = objects.iter().map(|o| o.id).collect();
-        ids.sort_unstable();
-        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
-            return Err(InstanceError::DuplicateId { id: w[0] });
-        }
+        check_workspace(&workspace)?;
+        check_objects(&objects)?;
+        let geometry = shape_geometries(&workspace, &objects)?;
         let index = objects.iter().enumerate().map(|(k, o)| (o.id, k)).collect();
-        let mut geometry = Vec::with_capacity(objects.len());
-        for o in &objects {
-            for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
-                if !p.is_finite() {
-                    return Err(InstanceError::NonFinitePose { id: o.id, side });
-                }
-            }
-            let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
-                id: o.id,
-                kind: o.shape.kind(),
-                reason: e.to_string(),
-            })?;
-            geometry.push(Arc::new(g));
-        }
-        let side = width.max(height);
-        if let Some(o) = objects
-            .iter()
-            .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
-        {
-            return Err(InstanceError::TooSmallForWorkspace {
-                id: o.id,
-                size: o.shape.min_size(),
-                side,
-            });
-        }
         let tol = instance_tolerance(&workspace, &objects);
         let inst = Instance {
             name,
@@ -245,29 +202,35 @@ impl Instance {
             tol,
             index,
         };
+        inst.check_placements()?;
+        Ok(inst)
+    }
+
+    /// Every object inside the workspace and no two overlapping, in the start and in the goal.
+    fn check_placements(&self) -> Result<(), InstanceError> {
         for side in [Side::Start, Side::Goal] {
-            let fps = inst.footprints(side);
+            let fps = self.footprints(side);
             for (i, f) in fps.iter().enumerate() {
-                let by = geometry::outside_by(f, &workspace);
-                if by > tol {
+                let by = geometry::outside_by(f, &self.workspace);
+                if by > self.tol {
                     return Err(InstanceError::Outside {
-                        id: inst.objects[i].id,
+                        id: self.objects[i].id,
                         side,
                         by,
                     });
                 }
             }
-            let (pairs, _) = geometry::all_pairs(&fps, tol);
+            let (pairs, _) = geometry::all_pairs(&fps, self.tol);
             if let Some(&(a, b)) = pairs.iter().min() {
                 return Err(InstanceError::Overlap {
-                    a: inst.objects[a].id,
-                    b: inst.objects[b].id,
+                    a: self.objects[a].id,
+                    b: self.objects[b].id,
                     side,
                     depth: geometry::overlap_depth(&fps[a], &fps[b]),
                 });
             }
         }
-        Ok(inst)
+        Ok(())
     }
 
     /// The length tolerance of every test on this instance (overlap, excursion, "same
@@ -363,6 +326,71 @@ impl Instance {
     pub fn density(&self) -> f64 {
         self.geometry.iter().map(|g| g.area()).sum::<f64>() / self.workspace.area()
     }
+}
+
+/// Finite, positive sides, not beyond the largest coordinate.
+fn check_workspace(workspace: &Workspace) -> Result<(), InstanceError> {
+    let Workspace { width, height } = *workspace;
+    if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
+        return Err(InstanceError::BadWorkspace { width, height });
+    }
+    if width.max(height) > crate::tolerance::MAX_COORDINATE {
+        return Err(InstanceError::WorkspaceTooLarge { width, height });
+    }
+    Ok(())
+}
+
+/// At least one object, at most [`MAX_OBJECTS`], ids distinct.
+fn check_objects(objects: &[ObjectSpec]) -> Result<(), InstanceError> {
+    if objects.is_empty() {
+        return Err(InstanceError::Empty);
+    }
+    if objects.len() > MAX_OBJECTS {
+        return Err(InstanceError::TooLarge {
+            count: objects.len(),
+            limit: MAX_OBJECTS,
+        });
+    }
+    let mut ids: Vec<u64> = objects.iter().map(|o| o.id).collect();
+    ids.sort_unstable();
+    if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+        return Err(InstanceError::DuplicateId { id: w[0] });
+    }
+    Ok(())
+}
+
+/// Each object's validated shape geometry, after checking that its poses are finite; then
+/// that no object is too small for the workspace (the tolerance would drown in rounding).
+fn shape_geometries(
+    workspace: &Workspace,
+    objects: &[ObjectSpec],
+) -> Result<Vec<Arc<ShapeGeometry>>, InstanceError> {
+    let mut geometry = Vec::with_capacity(objects.len());
+    for o in objects {
+        for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
+            if !p.is_finite() {
+                return Err(InstanceError::NonFinitePose { id: o.id, side });
+            }
+        }
+        let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
+            id: o.id,
+            kind: o.shape.kind(),
+            reason: e.to_string(),
+        })?;
+        geometry.push(Arc::new(g));
+    }
+    let side = workspace.width.max(workspace.height);
+    if let Some(o) = objects
+        .iter()
+        .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
+    {
+        return Err(InstanceError::TooSmallForWorkspace {
+            id: o.id,
+            size: o.shape.min_size(),
+            side,
+        });
+    }
+    Ok(geometry)
 }
 
 /// One pose per object, indexed like the instance's objects.
