@@ -444,6 +444,38 @@ const BRENT_MAX_ITERS: usize = 60;
 pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     let f = |u: [f64; 2]| a.support(u) + b.support(neg(u));
     let mut best = (f64::INFINITY, [1.0, 0.0]);
+    if try_candidates(a, b, &f, stop, &mut best) {
+        return best;
+    }
+    let mut us = uniform_directions();
+    if search_samples(&f, &us, stop, &mut best) {
+        return best;
+    }
+    // A thin ellipse's support changes on a scale of b/a radians around its minor-axis
+    // direction, finer than the uniform samples there: sample again, densely there.
+    for p in [a, b] {
+        if let Part::Ellipse(e) = p
+            && e.a.max(e.b) > THIN * e.a.min(e.b)
+        {
+            ellipse_directions(e, &mut us);
+            if search_samples(&f, &us, stop, &mut best) {
+                return best;
+            }
+        }
+    }
+    best
+}
+
+/// The candidate directions of [`depth_ellipse`]: the centre line (alone first, the usual
+/// separating direction), the coordinate axes, the polygons' edge normals and the ellipses'
+/// axes. Updates `best`; true when it reached `stop`.
+fn try_candidates(
+    a: Part,
+    b: Part,
+    f: &impl Fn([f64; 2]) -> f64,
+    stop: f64,
+    best: &mut (f64, [f64; 2]),
+) -> bool {
     let consider = |u: [f64; 2], best: &mut (f64, [f64; 2])| {
         let val = f(u);
         if val < best.0 {
@@ -453,76 +485,68 @@ pub(crate) fn depth_ellipse(a: Part, b: Part, stop: f64) -> (f64, [f64; 2]) {
     let d = sub(b.centre(), a.centre());
     let l = norm(d);
     if l > 0.0 {
-        consider([d[0] / l, d[1] / l], &mut best);
+        consider([d[0] / l, d[1] / l], best);
         if best.0 <= stop {
-            return best;
+            return true;
         }
     }
     for u in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
-        consider(u, &mut best);
+        consider(u, best);
     }
     if let Some((_, n)) = a.as_poly() {
         for &u in n {
-            consider(u, &mut best);
+            consider(u, best);
         }
     }
     if let Some((_, n)) = b.as_poly() {
         for &u in n {
-            consider(neg(u), &mut best);
+            consider(neg(u), best);
         }
     }
     for p in [a, b] {
         if let Part::Ellipse(e) = p {
             let ay = [-e.ax[1], e.ax[0]];
             for u in [e.ax, neg(e.ax), ay, neg(ay)] {
-                consider(u, &mut best);
+                consider(u, best);
             }
         }
     }
-    if best.0 <= stop {
-        return best;
-    }
-    // Dense sampling by exact rotation recurrence (no trig per sample).
+    best.0 <= stop
+}
+
+/// `SAMPLES` equally spaced unit directions, by exact rotation recurrence (no trig per
+/// sample, re-anchored every 16 against drift).
+fn uniform_directions() -> [[f64; 2]; SAMPLES] {
     let step = std::f64::consts::TAU / SAMPLES as f64;
     let (cs, sn) = (step.cos(), step.sin());
     let mut us = [[0.0; 2]; SAMPLES];
     let mut u = [1.0, 0.0];
     for (k, slot) in us.iter_mut().enumerate() {
         if k % 16 == 0 {
-            // re-anchor to avoid drift of the recurrence
             let t = k as f64 * step;
             u = [t.cos(), t.sin()];
         }
         *slot = u;
         u = [cs * u[0] - sn * u[1], sn * u[0] + cs * u[1]];
     }
-    if search_samples(&f, &us, stop, &mut best) {
-        return best;
+    us
+}
+
+/// `SAMPLES` directions uniform in the ellipse's own parameter s, u(s) ∝ ax cos(s) / a +
+/// ay sin(s) / b (the directions normal to the points at parameter s): dense around the
+/// minor-axis direction, where the support varies fastest.
+fn ellipse_directions(e: &Ell, us: &mut [[f64; 2]; SAMPLES]) {
+    let step = std::f64::consts::TAU / SAMPLES as f64;
+    let ay = [-e.ax[1], e.ax[0]];
+    for (k, slot) in us.iter_mut().enumerate() {
+        let (sk, ck) = (k as f64 * step).sin_cos();
+        let w = [
+            e.ax[0] * ck / e.a + ay[0] * sk / e.b,
+            e.ax[1] * ck / e.a + ay[1] * sk / e.b,
+        ];
+        let l = norm(w);
+        *slot = [w[0] / l, w[1] / l];
     }
-    // A thin ellipse's support changes on a scale of b/a radians around its minor-axis
-    // direction, finer than the uniform samples there. Sample again uniformly in the
-    // ellipse's own parameter s, u(s) ∝ ax cos(s) / a + ay sin(s) / b (the directions normal
-    // to the points at parameter s), which is dense exactly there.
-    for p in [a, b] {
-        if let Part::Ellipse(e) = p
-            && e.a.max(e.b) > THIN * e.a.min(e.b)
-        {
-            let ay = [-e.ax[1], e.ax[0]];
-            for (k, slot) in us.iter_mut().enumerate() {
-                let (sk, ck) = (k as f64 * step).sin_cos();
-                let w = [
-                    e.ax[0] * ck / e.a + ay[0] * sk / e.b,
-                    e.ax[1] * ck / e.a + ay[1] * sk / e.b,
-                ];
-                let l = norm(w);
-                *slot = [w[0] / l, w[1] / l];
-            }
-            if search_samples(&f, &us, stop, &mut best) {
-                return best;
-            }
-        }
-    }
-    best
 }
 
 /// Ellipses more elongated than this get a second, ellipse-adapted sampling.
