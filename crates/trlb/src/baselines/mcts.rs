@@ -123,6 +123,54 @@ impl Search<'_> {
         best.map(|(_, ch)| ch)
     }
 
+    /// Selection: down the fully expanded part of the tree from the root, replaying the moves
+    /// on a copy of the start. Returns the node reached and its arrangement, or `None` when a
+    /// fully expanded node had no live child (it is buried).
+    fn descend(&mut self) -> Option<(usize, Arrangement)> {
+        let mut state = self.start.clone();
+        let mut node = 0;
+        while self.nodes[node].fully_expanded() {
+            let Some(ch) = self.select(node) else {
+                self.bury(node);
+                return None;
+            };
+            let (o, p) = self.nodes[ch].step;
+            state.set(o, p);
+            node = ch;
+        }
+        Some((node, state))
+    }
+
+    /// Expansion: tries the untried actions of `node` (at `state`), in random order, until
+    /// one makes a child; returns its move, or `None` when every action failed.
+    fn expand(
+        &mut self,
+        cx: &mut Run,
+        node: usize,
+        state: &Arrangement,
+    ) -> Result<Option<(usize, Pose)>, Status> {
+        let fps: Vec<Footprint> = (0..state.len())
+            .map(|i| cx.scene.footprint(i, state.pose(i)))
+            .collect();
+        let mut untried: Vec<usize> = self
+            .off_goal(cx, state)
+            .into_iter()
+            .filter(|o| !self.nodes[node].tried.contains(o))
+            .collect();
+        while !untried.is_empty() {
+            if let Some(st) = limit(cx, self.nodes.len(), false) {
+                return Err(st);
+            }
+            let k = untried.swap_remove(cx.rng.random_range(0..untried.len()));
+            self.nodes[node].tried.push(k);
+            cx.work.expansions += 1;
+            if let Some(step) = action(cx, state, &fps, self.goal, k)? {
+                return Ok(Some(step));
+            }
+        }
+        Ok(None)
+    }
+
     /// Marks `node` dead and every ancestor that thereby has no live way forward.
     fn bury(&mut self, mut node: usize) {
         loop {
@@ -243,48 +291,10 @@ pub(crate) fn mcts(
             return Err(Status::AttemptsExhausted);
         }
         cx.work.iterations += 1;
-        // Selection: down the fully expanded part of the tree, replaying the moves.
-        let mut state = start.clone();
-        let mut node = 0;
-        let mut stuck = false;
-        while s.nodes[node].fully_expanded() {
-            match s.select(node) {
-                Some(ch) => {
-                    let (o, p) = s.nodes[ch].step;
-                    state.set(o, p);
-                    node = ch;
-                }
-                None => {
-                    s.bury(node);
-                    stuck = true;
-                    break;
-                }
-            }
-        }
-        if stuck {
+        let Some((node, mut state)) = s.descend() else {
             continue;
-        }
-        // Expansion: try untried actions of `node` until one makes a child.
-        let fps: Vec<Footprint> = (0..n).map(|i| cx.scene.footprint(i, state.pose(i))).collect();
-        let mut untried: Vec<usize> = s
-            .off_goal(cx, &state)
-            .into_iter()
-            .filter(|o| !s.nodes[node].tried.contains(o))
-            .collect();
-        let mut child = None;
-        while !untried.is_empty() {
-            if let Some(st) = limit(cx, s.nodes.len(), false) {
-                return Err(st);
-            }
-            let k = untried.swap_remove(cx.rng.random_range(0..untried.len()));
-            s.nodes[node].tried.push(k);
-            cx.work.expansions += 1;
-            if let Some(step) = action(cx, &state, &fps, goal, k)? {
-                child = Some(step);
-                break;
-            }
-        }
-        let Some((o, p)) = child else {
+        };
+        let Some((o, p)) = s.expand(cx, node, &state)? else {
             if s.nodes[node].children.is_empty() {
                 s.bury(node);
             }
