@@ -10,7 +10,7 @@
 
 use std::time::{Duration, Instant};
 
-use trlb::graph::{action_lower_bound, strongly_connected_components};
+use trlb::graph::{Digraph, action_lower_bound, strongly_connected_components};
 use trlb::primitive::{PrimitiveKind, PrimitiveOptions, PrimitivePlanner};
 use trlb::{Budget, Side, dependency_graph, rng_from_seed};
 
@@ -29,16 +29,7 @@ fn main() {
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks").into())
         .join(format!("trlb/disks/D={density}"));
-    let mut ns: Vec<usize> = std::fs::read_dir(&root)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (set TRLB_BENCHMARKS to a folder with trlb/disks/)",
-                root.display()
-            )
-        })
-        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_prefix("n=")?.parse().ok())
-        .collect();
-    ns.sort_unstable();
+    let ns = object_counts(&root);
     println!(
         "| n | largest SCC | RBM median ms | RBM max ms | MRB | RBM exact | TBM median ms | TBM max ms | TBM exact | LB median ms | LB exact |"
     );
@@ -66,31 +57,14 @@ fn main() {
                     .max()
                     .unwrap_or(0),
             );
-            let budget = || Budget::with_time_limit(Duration::from_secs(10));
-            let options = PrimitiveOptions {
-                max_states: usize::MAX,
-            };
-            let t = Instant::now();
-            let p = PrimitivePlanner::new(PrimitiveKind::Rbm, options).plan(
-                &g,
-                &mut rng_from_seed(k as u64),
-                &budget(),
-            );
-            rbm_t.push(t.elapsed().as_secs_f64() * 1e3);
-            mrb.push(p.running_buffer);
-            rbm_exact += usize::from(p.optimal);
-            let t = Instant::now();
-            let p = PrimitivePlanner::new(PrimitiveKind::Tbm, options).plan(
-                &g,
-                &mut rng_from_seed(k as u64),
-                &budget(),
-            );
-            tbm_t.push(t.elapsed().as_secs_f64() * 1e3);
-            tbm_exact += usize::from(p.optimal);
-            let t = Instant::now();
-            let lb = action_lower_bound(&g, &budget());
-            lb_t.push(t.elapsed().as_secs_f64() * 1e3);
-            lb_exact += usize::from(lb.exact);
+            let m = measure(&g, k as u64);
+            rbm_t.push(m.rbm_ms);
+            mrb.push(m.running_buffer);
+            rbm_exact += usize::from(m.rbm_exact);
+            tbm_t.push(m.tbm_ms);
+            tbm_exact += usize::from(m.tbm_exact);
+            lb_t.push(m.lb_ms);
+            lb_exact += usize::from(m.lb_exact);
         }
         let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
         println!(
@@ -103,5 +77,58 @@ fn main() {
             max(&tbm_t),
             median(&mut lb_t.clone()),
         );
+    }
+}
+
+/// The `n=` folders under `root`, by object count.
+fn object_counts(root: &std::path::Path) -> Vec<usize> {
+    let mut ns: Vec<usize> = std::fs::read_dir(root)
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (set TRLB_BENCHMARKS to a folder with trlb/disks/)",
+                root.display()
+            )
+        })
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_prefix("n=")?.parse().ok())
+        .collect();
+    ns.sort_unstable();
+    ns
+}
+
+/// One graph's timings (milliseconds) and results.
+struct Measured {
+    rbm_ms: f64,
+    running_buffer: usize,
+    rbm_exact: bool,
+    tbm_ms: f64,
+    tbm_exact: bool,
+    lb_ms: f64,
+    lb_exact: bool,
+}
+
+/// Times one RBM call, one TBM call (fresh planners, seed `seed`, no state cap) and the
+/// exact lower bound on `g`, each with a 10 s budget.
+fn measure(g: &Digraph, seed: u64) -> Measured {
+    let budget = || Budget::with_time_limit(Duration::from_secs(10));
+    let options = PrimitiveOptions {
+        max_states: usize::MAX,
+    };
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let rbm = PrimitivePlanner::new(PrimitiveKind::Rbm, options).plan(g, &mut rng_from_seed(seed), &budget());
+    let rbm_ms = ms(t);
+    let t = Instant::now();
+    let tbm = PrimitivePlanner::new(PrimitiveKind::Tbm, options).plan(g, &mut rng_from_seed(seed), &budget());
+    let tbm_ms = ms(t);
+    let t = Instant::now();
+    let lb = action_lower_bound(g, &budget());
+    Measured {
+        rbm_ms,
+        running_buffer: rbm.running_buffer,
+        rbm_exact: rbm.optimal,
+        tbm_ms,
+        tbm_exact: tbm.optimal,
+        lb_ms: ms(t),
+        lb_exact: lb.exact,
     }
 }
