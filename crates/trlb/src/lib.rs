@@ -73,5 +73,5 @@ pub use rng::{Rng, rng_from_seed};
 pub use run::Status;
 pub use scene::dependency_graph;
 pub use solve::{Outcome, SolveError, solve};
-pub use types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
+pub use types::{Pose, Shape, Workspace, angle_distance, display_number};
 pub use validate::{Summary, Violation, ViolationReason, validate};
