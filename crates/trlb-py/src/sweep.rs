@@ -176,7 +176,7 @@ impl PySweep {
         instances: Option<usize>,
         shapes: Option<std::path::PathBuf>,
     ) -> PyResult<PySweep> {
-        let planners = planners.unwrap_or_else(|| vec![trlb::config::DEFAULT_PLANNER.to_string()]);
+        let planners = planners.unwrap_or_else(|| vec![trlb::DEFAULT_PLANNER.to_string()]);
         let names = planners
             .iter()
             .map(|p| p.parse::<PlannerConfig>().map(|c| c.name()).map_err(bad_input))

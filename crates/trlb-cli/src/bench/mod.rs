@@ -82,7 +82,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "OUT", conflicts_with_all = ["shard", "planners", "seeds", "instances", "time_limit", "jobs", "shapes"])]
     pub merge: Option<PathBuf>,
     /// Planners, comma separated, in the paper's notation.
-    #[arg(long, default_value = trlb::config::DEFAULT_PLANNER, value_delimiter = ',')]
+    #[arg(long, default_value = trlb::DEFAULT_PLANNER, value_delimiter = ',')]
     pub planners: Vec<String>,
     /// Planner seeds: a list (0,1,2) or a range (0..3, end excluded).
     #[arg(long, default_value = "0")]

@@ -159,7 +159,7 @@ fn an_instance_over_the_object_limit_is_refused_quickly_with_the_limit() {
         r#"{{"format": "trlb-instance/1", "workspace": {{"width": 1000, "height": 1000}}, "objects": ["#
     )
     .unwrap();
-    let n = trlb::model::MAX_OBJECTS + 1;
+    let n = trlb::MAX_OBJECTS + 1;
     for i in 0..n {
         // A grid of tiny discs, 400 a row: a feasible instance but for its size.
         let (x, y) = (1.0 + (i % 400) as f64 * 2.5, 1.0 + (i / 400) as f64 * 2.5);

@@ -121,7 +121,7 @@ fn through_the_binary(arg: &str, extra: &[&str], what: &str) {
     let plan = scratch(&format!("{what}.plan.json"));
     // The fixed pipeline: `auto` may use the whole time limit on a dense table, and then its
     // plan depends on the machine's speed; this test is about the files, not the planner.
-    let fixed = trlb::config::FIXED_PIPELINE_PLANNER;
+    let fixed = trlb::FIXED_PIPELINE_PLANNER;
     let o = with(&[
         "solve",
         arg,

@@ -11,7 +11,7 @@ use trlb::{Budget, PlannerConfig, Status, solve, validate};
 fn twenty_thousand_discs_are_planned_and_the_plan_checks() {
     let spec: GeneratorSpec = "discs:n=20000:density=0.3".parse().unwrap();
     let inst = generate(&spec.with_seed(1)).unwrap();
-    let config: PlannerConfig = trlb::config::DEFAULT_PLANNER.parse().unwrap();
+    let config: PlannerConfig = trlb::DEFAULT_PLANNER.parse().unwrap();
     let out = solve(
         &inst,
         &config,

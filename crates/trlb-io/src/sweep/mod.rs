@@ -213,7 +213,7 @@ pub fn record(
                 planner: planner.to_string(),
                 seed,
                 time_s,
-                peak_rss_bytes: trlb::plan::peak_rss_bytes(),
+                peak_rss_bytes: trlb::peak_rss_bytes(),
                 ..trlb::Stats::default()
             };
             let mut stats = RunStats::from(&failed);

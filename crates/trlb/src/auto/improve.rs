@@ -182,7 +182,7 @@ fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> A
     for a in &actions[..steps] {
         poses[a.object] = a.to;
     }
-    Arrangement(poses)
+    Arrangement::new(poses)
 }
 
 /// Re-plans a random stretch of `actions` around a buffer visit with `member`; the plan

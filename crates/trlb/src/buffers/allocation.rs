@@ -74,7 +74,7 @@ pub(crate) fn allocate(
                     from: state.pose(o),
                     to: target.pose(o),
                 });
-                state.0[o] = target.pose(o);
+                state.set(o, target.pose(o));
                 if let Some(c) = cons.as_mut() {
                     c.obstacles.leave(o, t + 1);
                     c.obstacles.fill(o, scene.footprint(o, target.pose(o)), t + 1);
@@ -283,7 +283,7 @@ impl Walk<'_, '_> {
                 from: state.pose(o),
                 to,
             });
-            state.0[o] = to;
+            state.set(o, to);
         }
         executed
     }

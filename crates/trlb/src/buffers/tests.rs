@@ -45,7 +45,7 @@ fn replay(scene: &Scene, from: &Arrangement, moves: &[Move]) -> Arrangement {
             let g = scene.footprint(j, state.pose(j));
             assert!(!scene.overlap(&f, &g), "move {k} ({m:?}) hits object {j}");
         }
-        state.0[m.object] = m.to;
+        state.set(m.object, m.to);
     }
     state
 }
@@ -477,7 +477,7 @@ fn obstacle_index_matches_brute_force_lists() {
         let mut index = Obstacles::new(&scene, &start);
         // Brute force: where each object stands (None: in a buffer) and each live buffer's
         // list, built the way Algorithm 1 states it.
-        let mut standing: Vec<Option<Pose>> = start.0.iter().copied().map(Some).collect();
+        let mut standing: Vec<Option<Pose>> = start.iter().copied().map(Some).collect();
         let mut live: Vec<(usize, usize, Vec<Footprint>, Pose)> = Vec::new(); // object, born, list, pose
         let mut order: Vec<usize> = (0..n).collect();
         rand::seq::SliceRandom::shuffle(&mut order[..], &mut rng);

@@ -8,8 +8,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::{self, Footprint, ShapeGeometry};
-pub use crate::tolerance::ANGLE_TOLERANCE;
-pub use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
+pub(crate) use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
 
 /// One object of an instance, as given by the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -190,53 +189,10 @@ impl Instance {
         workspace: Workspace,
         objects: Vec<ObjectSpec>,
     ) -> Result<Instance, InstanceError> {
-        let Workspace { width, height } = workspace;
-        if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
-            return Err(InstanceError::BadWorkspace { width, height });
-        }
-        if width.max(height) > crate::tolerance::MAX_COORDINATE {
-            return Err(InstanceError::WorkspaceTooLarge { width, height });
-        }
-        if objects.is_empty() {
-            return Err(InstanceError::Empty);
-        }
-        if objects.len() > MAX_OBJECTS {
-            return Err(InstanceError::TooLarge {
-                count: objects.len(),
-                limit: MAX_OBJECTS,
-            });
-        }
-        let mut ids: Vec<u64> = objects.iter().map(|o| o.id).collect();
-        ids.sort_unstable();
-        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
-            return Err(InstanceError::DuplicateId { id: w[0] });
-        }
+        check_workspace(&workspace)?;
+        check_objects(&objects)?;
+        let geometry = shape_geometries(&workspace, &objects)?;
         let index = objects.iter().enumerate().map(|(k, o)| (o.id, k)).collect();
-        let mut geometry = Vec::with_capacity(objects.len());
-        for o in &objects {
-            for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
-                if !p.is_finite() {
-                    return Err(InstanceError::NonFinitePose { id: o.id, side });
-                }
-            }
-            let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
-                id: o.id,
-                kind: o.shape.kind(),
-                reason: e.to_string(),
-            })?;
-            geometry.push(Arc::new(g));
-        }
-        let side = width.max(height);
-        if let Some(o) = objects
-            .iter()
-            .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
-        {
-            return Err(InstanceError::TooSmallForWorkspace {
-                id: o.id,
-                size: o.shape.min_size(),
-                side,
-            });
-        }
         let tol = instance_tolerance(&workspace, &objects);
         let inst = Instance {
             name,
@@ -246,35 +202,41 @@ impl Instance {
             tol,
             index,
         };
+        inst.check_placements()?;
+        Ok(inst)
+    }
+
+    /// Every object inside the workspace and no two overlapping, in the start and in the goal.
+    fn check_placements(&self) -> Result<(), InstanceError> {
         for side in [Side::Start, Side::Goal] {
-            let fps = inst.footprints(side);
+            let fps = self.footprints(side);
             for (i, f) in fps.iter().enumerate() {
-                let by = geometry::outside_by(f, &workspace);
-                if by > tol {
+                let by = geometry::outside_by(f, &self.workspace);
+                if by > self.tol {
                     return Err(InstanceError::Outside {
-                        id: inst.objects[i].id,
+                        id: self.objects[i].id,
                         side,
                         by,
                     });
                 }
             }
-            let (pairs, _) = geometry::all_pairs(&fps, tol);
+            let (pairs, _) = geometry::all_pairs(&fps, self.tol);
             if let Some(&(a, b)) = pairs.iter().min() {
                 return Err(InstanceError::Overlap {
-                    a: inst.objects[a].id,
-                    b: inst.objects[b].id,
+                    a: self.objects[a].id,
+                    b: self.objects[b].id,
                     side,
                     depth: geometry::overlap_depth(&fps[a], &fps[b]),
                 });
             }
         }
-        Ok(inst)
+        Ok(())
     }
 
     /// The length tolerance of every test on this instance (overlap, excursion, "same
     /// position"): `min(1e-7 x max(width, height), 1e-5 x smallest object size)`, so that it
     /// stays far below every object whatever the workspace's aspect ratio, and scales with
-    /// the unit (see [`crate::tolerance`]).
+    /// the unit (docs/formats.md, "Units, angles and tolerances").
     ///
     /// ```
     /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
@@ -288,7 +250,7 @@ impl Instance {
     }
 
     /// True when object `index` at `a` and at `b` is the same placement: positions within
-    /// [`Instance::tolerance`], angles within [`crate::tolerance::ANGLE_TOLERANCE`] unless the
+    /// [`Instance::tolerance`], angles within 1e-9 rad (modulo 2 pi) unless the
     /// shape is rotation-symmetric (a disc), whose angle is irrelevant.
     pub fn same_pose(&self, index: usize, a: &Pose, b: &Pose) -> bool {
         if self.objects[index].shape.is_rotation_symmetric() {
@@ -354,8 +316,7 @@ impl Instance {
     /// Footprints of every object in the start (or goal) arrangement.
     pub fn footprints(&self, side: Side) -> Vec<Footprint> {
         let arr = self.arrangement(side);
-        arr.0
-            .iter()
+        arr.iter()
             .enumerate()
             .map(|(i, &p)| self.footprint(i, p))
             .collect()
@@ -367,14 +328,107 @@ impl Instance {
     }
 }
 
+/// Finite, positive sides, not beyond the largest coordinate.
+fn check_workspace(workspace: &Workspace) -> Result<(), InstanceError> {
+    let Workspace { width, height } = *workspace;
+    if !(width.is_finite() && height.is_finite() && width > 0.0 && height > 0.0) {
+        return Err(InstanceError::BadWorkspace { width, height });
+    }
+    if width.max(height) > crate::tolerance::MAX_COORDINATE {
+        return Err(InstanceError::WorkspaceTooLarge { width, height });
+    }
+    Ok(())
+}
+
+/// At least one object, at most [`MAX_OBJECTS`], ids distinct.
+fn check_objects(objects: &[ObjectSpec]) -> Result<(), InstanceError> {
+    if objects.is_empty() {
+        return Err(InstanceError::Empty);
+    }
+    if objects.len() > MAX_OBJECTS {
+        return Err(InstanceError::TooLarge {
+            count: objects.len(),
+            limit: MAX_OBJECTS,
+        });
+    }
+    let mut ids: Vec<u64> = objects.iter().map(|o| o.id).collect();
+    ids.sort_unstable();
+    if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+        return Err(InstanceError::DuplicateId { id: w[0] });
+    }
+    Ok(())
+}
+
+/// Each object's validated shape geometry, after checking that its poses are finite; then
+/// that no object is too small for the workspace (the tolerance would drown in rounding).
+fn shape_geometries(
+    workspace: &Workspace,
+    objects: &[ObjectSpec],
+) -> Result<Vec<Arc<ShapeGeometry>>, InstanceError> {
+    let mut geometry = Vec::with_capacity(objects.len());
+    for o in objects {
+        for (side, p) in [(Side::Start, o.start), (Side::Goal, o.goal)] {
+            if !p.is_finite() {
+                return Err(InstanceError::NonFinitePose { id: o.id, side });
+            }
+        }
+        let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
+            id: o.id,
+            kind: o.shape.kind(),
+            reason: e.to_string(),
+        })?;
+        geometry.push(Arc::new(g));
+    }
+    let side = workspace.width.max(workspace.height);
+    if let Some(o) = objects
+        .iter()
+        .find(|o| o.shape.min_size() < crate::tolerance::MIN_RELATIVE_SIZE * side)
+    {
+        return Err(InstanceError::TooSmallForWorkspace {
+            id: o.id,
+            size: o.shape.min_size(),
+            side,
+        });
+    }
+    Ok(geometry)
+}
+
 /// One pose per object, indexed like the instance's objects.
+///
+/// ```
+/// use trlb::{Arrangement, Pose};
+/// let a = Arrangement::new(vec![Pose::new(1.0, 2.0, 0.0), Pose::new(3.0, 4.0, 0.5)]);
+/// assert_eq!((a.len(), a.pose(1).theta), (2, 0.5));
+/// assert_eq!(a.iter().map(|p| p.x).sum::<f64>(), 4.0);
+/// assert_eq!(a.into_poses()[0], Pose::new(1.0, 2.0, 0.0));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct Arrangement(pub Vec<Pose>);
+pub struct Arrangement(Vec<Pose>);
 
 impl Arrangement {
-    /// Pose of object `index`.
+    /// The arrangement with `poses[i]` for object `i`.
+    pub fn new(poses: Vec<Pose>) -> Self {
+        Arrangement(poses)
+    }
+
+    /// Pose of object `index` (panics when out of range, like slice indexing).
     pub fn pose(&self, index: usize) -> Pose {
         self.0[index]
+    }
+
+    /// All poses, indexed by object.
+    pub fn poses(&self) -> &[Pose] {
+        &self.0
+    }
+
+    /// The poses in object order.
+    pub fn iter(&self) -> std::slice::Iter<'_, Pose> {
+        self.0.iter()
+    }
+
+    /// The poses, by value.
+    pub fn into_poses(self) -> Vec<Pose> {
+        self.0
     }
 
     /// Number of poses.
@@ -385,6 +439,11 @@ impl Arrangement {
     /// True when there are no poses.
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
+    }
+
+    /// Places object `index` at `pose`.
+    pub(crate) fn set(&mut self, index: usize, pose: Pose) {
+        self.0[index] = pose;
     }
 }
 
