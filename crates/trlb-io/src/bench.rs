@@ -195,6 +195,7 @@ mod tests {
             "expansion_limit",
             "node_limit",
             "attempts_exhausted",
+            "no_plan_at_resolution",
         ];
         for st in names.map(|n| n.parse::<Status>().unwrap()) {
             let mut r = record("a", 0);

@@ -114,7 +114,7 @@ fn parse_vm_hwm(status: &str) -> Option<u64> {
 /// A name that is not the [`Status::as_str`] of any status.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit or attempts_exhausted)"
+    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit, attempts_exhausted or no_plan_at_resolution)"
 )]
 pub struct UnknownStatus(pub String);
 

@@ -80,7 +80,8 @@ class SolveResult:
 
     @property
     def status(self) -> str:
-        """``solved``, ``time_limit``, ``expansion_limit``, ``node_limit`` or ``attempts_exhausted``."""
+        """``solved``, ``time_limit``, ``expansion_limit``, ``node_limit``, ``attempts_exhausted`` or
+        ``no_plan_at_resolution``."""
     @property
     def solved(self) -> bool: ...
     @property

@@ -31,16 +31,20 @@ pub enum Status {
     /// The one-shot planner used all its attempts, MCTS its iterations, or MCTS found every
     /// action impossible.
     AttemptsExhausted,
+    /// The `+fallback` search proved that no plan exists among the candidate poses of its
+    /// finest resolution (not a proof that the instance has no plan).
+    NoPlanAtResolution,
 }
 
 impl Status {
     /// Every status, in documentation order.
-    pub const ALL: [Status; 5] = [
+    pub const ALL: [Status; 6] = [
         Status::Solved,
         Status::TimeLimit,
         Status::ExpansionLimit,
         Status::NodeLimit,
         Status::AttemptsExhausted,
+        Status::NoPlanAtResolution,
     ];
 
     /// Short machine-readable name (`solved`, `time_limit`, ...).
@@ -51,6 +55,7 @@ impl Status {
             Status::ExpansionLimit => "expansion_limit",
             Status::NodeLimit => "node_limit",
             Status::AttemptsExhausted => "attempts_exhausted",
+            Status::NoPlanAtResolution => "no_plan_at_resolution",
         }
     }
 
@@ -62,6 +67,9 @@ impl Status {
             Status::ExpansionLimit => "no plan found within the expansion limit",
             Status::NodeLimit => "no plan found before the search trees reached their node limit",
             Status::AttemptsExhausted => "no plan found in the allowed attempts (one-shot, MCTS iterations)",
+            Status::NoPlanAtResolution => {
+                "no plan exists among the candidate poses tried (finest resolution)"
+            }
         }
     }
 }

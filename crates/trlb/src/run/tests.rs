@@ -35,7 +35,7 @@ fn each_limit_maps_to_its_status_and_names_are_distinct() {
     assert_eq!(Status::from(Limit::Iterations), Status::AttemptsExhausted);
     let names: HashSet<&str> = Status::ALL.iter().map(Status::as_str).collect();
     let sentences: HashSet<&str> = Status::ALL.iter().map(Status::describe).collect();
-    assert_eq!((names.len(), sentences.len()), (5, 5));
+    assert_eq!((names.len(), sentences.len()), (6, 6));
 }
 
 #[test]

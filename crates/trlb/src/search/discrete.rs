@@ -1,81 +1,421 @@
 //! A complete-in-the-limit fallback for small, very dense instances: weighted best-first
-//! search over arrangements whose poses are drawn from a fixed candidate set per object (its
-//! start, its goal and a grid of poses inside the workspace).
+//! search over arrangements whose poses are drawn from a candidate set per object, refined
+//! level by level until a plan is found or the budget is spent.
 //!
 //! The TRLB trees only move objects along primitive plans, whose buffers must stay valid for
-//! their whole lifetime; in tiny dense workspaces ("dense-small": 5 discs at density 0.5) a
+//! their whole lifetime; in tiny dense workspaces ("dense-small": 5 discs at density 0.6) a
 //! plan often has to shuffle several objects aside first, which the trees find only by luck.
 //! Here every single pick-n-place to a free candidate is an edge, and states are ordered by
 //! `actions so far + W x objects off their goal`. Collision tests between candidates are done
-//! once, up front, into a bit matrix.
+//! once per level, up front, into a bit matrix.
+//!
+//! Candidates of an object at every level: its start and goal; *contact poses* against the
+//! other objects' start and goal footprints and the walls (for a disc, every pose touching
+//! two of them: the vertices of its free space whatever subset of the others is in place; for
+//! other shapes, poses slid along rays from each footprint until they touch it); seeded random
+//! poses over the other objects' start and goal regions (free once those objects moved); and
+//! a grid over the workspace. [`LEVELS`] says which of these each level holds: finer grids,
+//! more samples and rays, more candidates in all, level after level. A level ends when
+//! its open list empties (no plan among its candidates) or it holds [`FALLBACK_MAX_STATES`]
+//! states; the search then goes on at the next level. After the last (finest) level the
+//! status says which: [`Status::NoPlanAtResolution`] or [`Status::NodeLimit`]. Any limit of
+//! the run's budget ends the search at once with that limit's status.
+//!
+//! Memory: at most [`FALLBACK_MAX_STATES`] states of about 100 bytes (their fixed-size key
+//! twice, parent, cost, open-list entries) plus the conflict matrix of
+//! `MAX_CANDIDATES^2` bits (18 MiB) at the finest level: about 130 MiB at most, one level at
+//! a time.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
+
+use rand::RngExt;
 
 use crate::buffers::Move;
-use crate::geometry::{self, Footprint};
-use crate::model::{Arrangement, Pose};
+use crate::geometry;
+use crate::model::{Arrangement, Instance, Pose, Shape};
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
 pub(crate) const FALLBACK_MAX_OBJECTS: usize = 12;
-/// Upper bound on candidate poses over all objects (bit matrix of `MAX_CANDIDATES^2` bits).
-const MAX_CANDIDATES: usize = 4096;
+/// What one refinement level puts in the candidate sets.
+struct Level {
+    /// Upper bound on candidate poses over all objects (bit matrix of `cap^2` bits).
+    cap: usize,
+    /// Contact poses against the others' start and goal footprints and the walls.
+    contacts: bool,
+    /// Random poses per anchor footprint (and rays per anchor for non-disc contacts, x4).
+    samples: usize,
+    /// Grid spacing as a fraction of the object's size before coarsening (0: no grid).
+    spacing: f64,
+    /// Grid shifted by half a step (poses the previous grid missed).
+    shifted: bool,
+}
+
+/// The refinement levels, in order; the last one is the finest resolution the search tries.
+/// Level 0 is the cheapest set that covers the workspace (a grid only); level 1 only the
+/// contact poses (few candidates, so its state space is searched out fast); then contacts,
+/// random poses and grids twice as fine at each level.
+const LEVELS: [Level; 4] = [
+    Level {
+        cap: 4096,
+        contacts: true,
+        samples: 0,
+        spacing: 0.0,
+        shifted: false,
+    },
+    Level {
+        cap: 4096,
+        contacts: true,
+        samples: 4,
+        spacing: 0.25,
+        shifted: false,
+    },
+    Level {
+        cap: 8192,
+        contacts: true,
+        samples: 8,
+        spacing: 0.125,
+        shifted: true,
+    },
+    Level {
+        cap: 12288,
+        contacts: true,
+        samples: 16,
+        spacing: 0.0625,
+        shifted: false,
+    },
+];
+/// The largest cap of [`LEVELS`] (indices fit a `u16`).
+const MAX_CANDIDATES: usize = 12288;
 /// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
 const WEIGHT: u32 = 3;
-/// States kept before giving up (memory bound), whatever the node cap says; the solved shared
-/// dense-small pairs need up to ~240,000. A state costs about 100 bytes (its fixed-size key
-/// twice, parent, cost, open-list entries), so the search stays near 100 MiB.
+/// States kept by one level before it gives up (memory bound), whatever the node cap says;
+/// the solved shared dense-small pairs need up to ~240,000.
 const FALLBACK_MAX_STATES: usize = 1_000_000;
+/// Rays per anchor footprint for the contact poses of a non-disc object, per sample of the
+/// level (at least 16).
+const RAYS_PER_SAMPLE: usize = 4;
+/// Candidate indices checked between two budget checks while the conflicts are computed.
+const CHUNK: usize = 256;
 
 /// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
 /// so states live inline in the arena and the index (no allocation per state).
 type State = [u16; FALLBACK_MAX_OBJECTS];
 
-/// Candidate poses of every object: index 0 its start, 1 its goal, then a grid over the
-/// workspace (spacing a quarter of its size, coarsened until all objects' grids fit
-/// [`MAX_CANDIDATES`]; the orientations of its start and goal).
-fn candidate_poses(inst: &crate::model::Instance, start: &Arrangement, goal: &Arrangement) -> Vec<Vec<Pose>> {
+/// A multiply-rotate hash for states (a few u16 words): several times faster than the
+/// default SipHash on the search's hot path; states are not adversarial input.
+#[derive(Default)]
+struct StateHasher(u64);
+
+impl Hasher for StateHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.0 = (self.0.rotate_left(5) ^ u64::from_le_bytes(word)).wrapping_mul(0x517c_c1b7_2722_0a95);
+        }
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// How one level of the search ended without a plan.
+enum LevelEnd {
+    /// The open list emptied: no plan among this level's candidates.
+    Exhausted,
+    /// The level's state cap was reached.
+    Capped,
+    /// A limit of the run's budget.
+    Limit(Status),
+}
+
+/// Runs the search within the run's budget (its expansions count as the run's): level after
+/// level of [`LEVELS`] until a plan is found, a limit of the budget is reached, or the finest
+/// level ends. Returns as soon as `run.limit()` names a limit, with that limit's status.
+pub(crate) fn search(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+    search_levels(run, start, goal, &LEVELS).map(|(moves, _)| moves)
+}
+
+/// [`search`] over the given levels; a plan comes with the index of the level that found it.
+fn search_levels(
+    run: &mut Run,
+    start: &Arrangement,
+    goal: &Arrangement,
+    levels: &[Level],
+) -> Result<(Vec<Move>, usize), Status> {
     let n = start.len();
+    if n > FALLBACK_MAX_OBJECTS {
+        return Err(Status::AttemptsExhausted);
+    }
+    // One state below the cap, so that the run's own node check never fires on a level that
+    // is only full: a full level refines, the run's limits end the search.
+    let max_states = FALLBACK_MAX_STATES
+        .min(run.budget.node_cap(n))
+        .saturating_sub(1)
+        .max(1);
+    let mut last = Status::NoPlanAtResolution;
+    for (k, level) in levels.iter().enumerate() {
+        // The previous level's states are gone.
+        run.work.nodes = 0;
+        if let Some(s) = run.limit() {
+            return Err(s);
+        }
+        let poses = candidate_poses(run, start, goal, level);
+        let cands = Candidates::new(run, poses)?;
+        match search_level(run, &cands, start, goal, max_states) {
+            Ok(moves) => return Ok((moves, k)),
+            Err(LevelEnd::Limit(s)) => return Err(s),
+            Err(LevelEnd::Exhausted) => last = Status::NoPlanAtResolution,
+            Err(LevelEnd::Capped) => last = Status::NodeLimit,
+        }
+    }
+    Err(last)
+}
+
+/// The radius of object `i` when it is a disc (an ellipse with equal axes included).
+fn disc_radius(inst: &Instance, i: usize) -> Option<f64> {
+    match inst.objects()[i].shape {
+        Shape::Disc { radius } => Some(radius),
+        Shape::Ellipse { length, width } if length == width => Some(0.5 * length),
+        _ => None,
+    }
+}
+
+/// The box of reference points at which object `i` turned by `theta` lies in the workspace:
+/// `[lx, hx, ly, hy]`, `None` when it fits nowhere.
+fn pose_box(inst: &Instance, i: usize, theta: f64) -> Option<[f64; 4]> {
     let ws = inst.workspace();
-    let total_grid_budget = MAX_CANDIDATES.saturating_sub(2 * n) / n.max(1);
-    (0..n)
-        .map(|i| {
-            let g = inst.shape_geometry(i);
-            let mut c = vec![start.pose(i), goal.pose(i)];
-            let thetas: Vec<f64> = if start.pose(i).theta == goal.pose(i).theta {
-                vec![goal.pose(i).theta]
-            } else {
-                vec![start.pose(i).theta, goal.pose(i).theta]
-            };
-            let mut step = 0.25 * g.bounding_radius();
-            loop {
-                let per = ((ws.width / step).ceil() as usize + 1) * ((ws.height / step).ceil() as usize + 1);
-                if per * thetas.len() <= total_grid_budget.max(16) {
-                    break;
+    let [x0, x1, y0, y1] = inst.shape_geometry(i).extents(theta);
+    let b = [-x0, ws.width - x1, -y0, ws.height - y1];
+    (b[0] <= b[1] && b[2] <= b[3]).then_some(b)
+}
+
+/// `(x, y)` moved into `b` when it is outside by at most `slack` (rounding of contact
+/// computations), `None` when farther out.
+fn into_box(b: [f64; 4], x: f64, y: f64, slack: f64) -> Option<(f64, f64)> {
+    let ok = x >= b[0] - slack && x <= b[1] + slack && y >= b[2] - slack && y <= b[3] + slack;
+    ok.then(|| (x.clamp(b[0], b[1]), y.clamp(b[2], b[3])))
+}
+
+/// Candidate poses of every object at `level`: index 0 its start, 1 its goal, then contact
+/// poses, random poses over the others' regions and a grid, at most
+/// `LEVEL_CANDIDATES[level] / n` in all (the orientations of its start and goal).
+fn candidate_poses(run: &mut Run, start: &Arrangement, goal: &Arrangement, level: &Level) -> Vec<Vec<Pose>> {
+    let inst = run.scene.instance;
+    let n = start.len();
+    let per_object = level.cap / n.max(1);
+    let mut all = Vec::with_capacity(n);
+    for i in 0..n {
+        let g = inst.shape_geometry(i);
+        let size = g.bounding_radius();
+        let thetas: Vec<f64> = if start.pose(i).theta == goal.pose(i).theta {
+            vec![goal.pose(i).theta]
+        } else {
+            vec![start.pose(i).theta, goal.pose(i).theta]
+        };
+        // Other objects' start and goal poses: what contact and random poses are built around.
+        let anchors: Vec<(usize, Pose)> = (0..n)
+            .filter(|&j| j != i)
+            .flat_map(|j| [(j, start.pose(j)), (j, goal.pose(j))])
+            .collect();
+        let mut c = vec![start.pose(i), goal.pose(i)];
+        for &th in thetas.iter().filter(|_| level.contacts) {
+            let Some(b) = pose_box(inst, i, th) else { continue };
+            match disc_radius(inst, i) {
+                Some(r) => disc_contacts(inst, r, b, &anchors, th, &mut c),
+                None => {
+                    let rays = (RAYS_PER_SAMPLE * level.samples).max(16);
+                    slid_contacts(run, i, b, &anchors, th, rays, &mut c)
                 }
-                step *= 1.25;
             }
-            for &th in &thetas {
-                let [x0, x1, y0, y1] = g.extents(th);
-                let (lx, hx, ly, hy) = (-x0, ws.width - x1, -y0, ws.height - y1);
-                if lx > hx || ly > hy {
-                    continue;
-                }
-                let nx = ((hx - lx) / step).floor() as usize;
-                let ny = ((hy - ly) / step).floor() as usize;
-                // Centre the grid so that it touches neither wall more than the other.
-                let ox = lx + 0.5 * ((hx - lx) - nx as f64 * step);
-                let oy = ly + 0.5 * ((hy - ly) - ny as f64 * step);
-                for a in 0..=nx {
-                    for b in 0..=ny {
-                        c.push(Pose::new(ox + a as f64 * step, oy + b as f64 * step, th));
-                    }
+        }
+        for &(j, q) in &anchors {
+            let reach = inst.shape_geometry(j).bounding_radius();
+            for _ in 0..level.samples {
+                let th = thetas[run.pick(thetas.len())];
+                let Some(b) = pose_box(inst, i, th) else { continue };
+                let x = run.rng.random_range(-reach..=reach);
+                let y = run.rng.random_range(-reach..=reach);
+                let (x, y) = ((q.x + x).clamp(b[0], b[1]), (q.y + y).clamp(b[2], b[3]));
+                c.push(Pose::new(x, y, th));
+            }
+        }
+        dedupe(&mut c, 1e-3 * size);
+        c.truncate(per_object.max(2));
+        if level.spacing > 0.0 {
+            let budget = per_object.saturating_sub(c.len());
+            grid(
+                inst,
+                i,
+                &thetas,
+                level.spacing * size,
+                level.shifted,
+                budget,
+                &mut c,
+            );
+        }
+        all.push(c);
+    }
+    all
+}
+
+/// Poses of a disc of radius `r` touching two of: the anchors' footprints (discs only) and the
+/// walls. The free space of the disc among any subset of the anchors is the box `b` minus
+/// discs of radius `r + r_j`; when it is not empty it has such a vertex (a corner of the box,
+/// or a crossing of two of these circles or of one with a side), so these poses cover every
+/// free region, whichever of the others are in place.
+fn disc_contacts(
+    inst: &Instance,
+    r: f64,
+    b: [f64; 4],
+    anchors: &[(usize, Pose)],
+    th: f64,
+    out: &mut Vec<Pose>,
+) {
+    let circles: Vec<([f64; 2], f64)> = anchors
+        .iter()
+        .filter_map(|&(j, q)| disc_radius(inst, j).map(|rj| ([q.x, q.y], r + rj)))
+        .collect();
+    let slack = 1e-9 * (b[1] - b[0] + b[3] - b[2] + r);
+    let mut push = |x: f64, y: f64| {
+        if let Some((x, y)) = into_box(b, x, y, slack) {
+            out.push(Pose::new(x, y, th));
+        }
+    };
+    for &(x, y) in &[(b[0], b[2]), (b[1], b[2]), (b[0], b[3]), (b[1], b[3])] {
+        push(x, y);
+    }
+    for (k, &(c1, r1)) in circles.iter().enumerate() {
+        // With the sides x = const and y = const.
+        for (axis, v) in [(0, b[0]), (0, b[1]), (1, b[2]), (1, b[3])] {
+            let d = v - c1[axis];
+            let h2 = r1 * r1 - d * d;
+            if h2 < 0.0 {
+                continue;
+            }
+            let h = h2.sqrt();
+            for s in [-h, h] {
+                if axis == 0 {
+                    push(v, c1[1] + s);
+                } else {
+                    push(c1[0] + s, v);
                 }
             }
-            c
-        })
-        .collect()
+        }
+        for &(c2, r2) in &circles[k + 1..] {
+            let (dx, dy) = (c2[0] - c1[0], c2[1] - c1[1]);
+            let d2 = dx * dx + dy * dy;
+            let d = d2.sqrt();
+            if d == 0.0 || d > r1 + r2 || d < (r1 - r2).abs() {
+                continue;
+            }
+            let a = (r1 * r1 - r2 * r2 + d2) / (2.0 * d);
+            let h = (r1 * r1 - a * a).max(0.0).sqrt();
+            let (mx, my) = (c1[0] + a * dx / d, c1[1] + a * dy / d);
+            let (ux, uy) = (-dy / d, dx / d);
+            push(mx + h * ux, my + h * uy);
+            push(mx - h * ux, my - h * uy);
+        }
+    }
+}
+
+/// Poses of object `i` (turned by `th`) touching an anchor's footprint: from the anchor's
+/// reference point along `rays` directions, the nearest pose free of that footprint (by
+/// bisection; starting beyond both bounding radii, where they cannot touch). Poses outside
+/// the workspace are moved into it along the walls (they may touch a wall instead).
+fn slid_contacts(
+    run: &Run,
+    i: usize,
+    b: [f64; 4],
+    anchors: &[(usize, Pose)],
+    th: f64,
+    rays: usize,
+    out: &mut Vec<Pose>,
+) {
+    let scene = &run.scene;
+    let inst = scene.instance;
+    let ri = inst.shape_geometry(i).bounding_radius();
+    for &(j, q) in anchors {
+        let fj = scene.footprint(j, q);
+        let far = ri + inst.shape_geometry(j).bounding_radius();
+        for k in 0..rays {
+            let a = std::f64::consts::TAU * (k as f64 + 0.5) / rays as f64;
+            let (ux, uy) = (a.cos(), a.sin());
+            let at = |t: f64| Pose::new(q.x + t * ux, q.y + t * uy, th);
+            let (mut lo, mut hi) = (0.0, far);
+            for _ in 0..24 {
+                let mid = 0.5 * (lo + hi);
+                if scene.overlap(&scene.footprint(i, at(mid)), &fj) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let p = at(hi);
+            out.push(Pose::new(p.x.clamp(b[0], b[1]), p.y.clamp(b[2], b[3]), th));
+        }
+    }
+}
+
+/// Drops poses within `cell` of an earlier one (same orientation), keeping the order.
+fn dedupe(c: &mut Vec<Pose>, cell: f64) {
+    let mut seen = HashSet::new();
+    c.retain(|p| {
+        let key = (
+            (p.x / cell).round() as i64,
+            (p.y / cell).round() as i64,
+            p.theta.to_bits(),
+        );
+        seen.insert(key)
+    });
+}
+
+/// A grid over the workspace for object `i` (spacing `step`, coarsened until it fits
+/// `budget`; shifted by half a step when asked).
+fn grid(
+    inst: &Instance,
+    i: usize,
+    thetas: &[f64],
+    mut step: f64,
+    shifted: bool,
+    budget: usize,
+    c: &mut Vec<Pose>,
+) {
+    let boxes: Vec<(f64, [f64; 4])> = thetas
+        .iter()
+        .filter_map(|&th| pose_box(inst, i, th).map(|b| (th, b)))
+        .collect();
+    let points = |step: f64| -> usize {
+        let axis = |lo: f64, hi: f64| ((hi - lo) / step).floor() as usize + 1;
+        boxes
+            .iter()
+            .map(|(_, b)| axis(b[0], b[1]) * axis(b[2], b[3]))
+            .sum()
+    };
+    while points(step) > budget.max(16) {
+        step *= 1.25;
+    }
+    let shift = if shifted { 0.5 } else { 0.0 };
+    let before = c.len();
+    for &(th, [lx, hx, ly, hy]) in &boxes {
+        let nx = ((hx - lx) / step).floor() as usize;
+        let ny = ((hy - ly) / step).floor() as usize;
+        // Centre the grid so that it touches neither wall more than the other.
+        let ox = lx + 0.5 * ((hx - lx) - nx as f64 * step);
+        let oy = ly + 0.5 * ((hy - ly) - ny as f64 * step);
+        for a in 0..=nx {
+            for b in 0..=ny {
+                let x = (ox + (a as f64 + shift) * step).min(hx);
+                let y = (oy + (b as f64 + shift) * step).min(hy);
+                c.push(Pose::new(x, y, th));
+            }
+        }
+    }
+    c.truncate(before + budget);
 }
 
 /// All objects' candidates numbered globally, with the conflicts between candidates of
@@ -89,7 +429,11 @@ struct Candidates {
 }
 
 impl Candidates {
-    fn new(scene: &crate::scene::Scene, poses: Vec<Vec<Pose>>) -> Self {
+    /// Tests every pair of candidates of different objects, checking the run's limits every
+    /// [`CHUNK`] candidates (a fine level takes tens of millions of box tests).
+    fn new(run: &Run, poses: Vec<Vec<Pose>>) -> Result<Self, Status> {
+        let scene = &run.scene;
+        let inst = scene.instance;
         let n = poses.len();
         let offset: Vec<usize> = poses
             .iter()
@@ -100,49 +444,72 @@ impl Candidates {
             })
             .collect();
         let total: usize = poses.iter().map(Vec::len).sum();
-        let owner: Vec<usize> = (0..n)
-            .flat_map(|i| std::iter::repeat_n(i, poses[i].len()))
+        debug_assert!(total <= MAX_CANDIDATES);
+        let fps: Vec<Vec<geometry::Footprint>> = (0..n)
+            .map(|i| poses[i].iter().map(|&p| scene.footprint(i, p)).collect())
             .collect();
-        let fps: Vec<Footprint> = (0..n)
-            .flat_map(|i| poses[i].iter().map(move |&p| (i, p)))
-            .map(|(i, p)| scene.footprint(i, p))
-            .collect();
-        let words = total.div_ceil(64);
+        let words = total.div_ceil(64).max(1);
         let mut conflict = vec![0u64; total * words];
-        let (pairs, tests) = geometry::all_pairs(&fps, scene.tol);
-        scene.count(tests);
-        for (a, b) in pairs {
-            if owner[a] != owner[b] {
-                conflict[a * words + b / 64] |= 1 << (b % 64);
-                conflict[b * words + a / 64] |= 1 << (a % 64);
+        for i in 0..n {
+            for (k, block) in fps[i].chunks(CHUNK).enumerate() {
+                if let Some(s) = run.limit() {
+                    return Err(s);
+                }
+                for j in i + 1..n {
+                    let mut set = |a: usize, b: usize| {
+                        let (a, b) = (offset[i] + k * CHUNK + a, offset[j] + b);
+                        conflict[a * words + b / 64] |= 1 << (b % 64);
+                        conflict[b * words + a / 64] |= 1 << (a % 64);
+                    };
+                    if let (Some(ri), Some(rj)) = (disc_radius(inst, i), disc_radius(inst, j)) {
+                        // Discs: the test of `geometry::overlaps` (penetration above the
+                        // tolerance), without its dispatch: fine levels test ~10^8 pairs.
+                        let reach = ri + rj - scene.tol;
+                        let block = &poses[i][k * CHUNK..(k * CHUNK + CHUNK).min(poses[i].len())];
+                        for (a, p) in block.iter().enumerate() {
+                            for (b, q) in poses[j].iter().enumerate() {
+                                let (dx, dy) = (q.x - p.x, q.y - p.y);
+                                if reach > 0.0 && reach * reach > dx * dx + dy * dy {
+                                    set(a, b);
+                                }
+                            }
+                        }
+                        scene.count((block.len() * poses[j].len()) as u64);
+                    } else {
+                        let (pairs, tests) = geometry::cross_pairs(block, &fps[j], scene.tol);
+                        scene.count(tests);
+                        for (a, b) in pairs {
+                            set(a, b);
+                        }
+                    }
+                }
             }
         }
-        Candidates {
+        Ok(Candidates {
             poses,
             offset,
             words,
             conflict,
-        }
+        })
     }
 
-    fn clash(&self, a: usize, b: usize) -> bool {
-        self.conflict[a * self.words + b / 64] >> (b % 64) & 1 == 1
+    fn row(&self, a: usize) -> &[u64] {
+        &self.conflict[a * self.words..(a + 1) * self.words]
     }
 }
 
-/// Runs the search within the run's budget (its expansions count as the run's).
-pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+/// Weighted best-first search over this level's candidates.
+fn search_level(
+    run: &mut Run,
+    cands: &Candidates,
+    start: &Arrangement,
+    goal: &Arrangement,
+    max_states: usize,
+) -> Result<Vec<Move>, LevelEnd> {
     let n = start.len();
-    if n > FALLBACK_MAX_OBJECTS {
-        return Err(Status::AttemptsExhausted);
-    }
-    let max_states = FALLBACK_MAX_STATES.min(cx.budget.node_cap(n));
-    let inst = cx.scene.instance;
-    let cands = Candidates::new(&cx.scene, candidate_poses(inst, start, goal));
+    let inst = run.scene.instance;
     let (poses, offset) = (&cands.poses, &cands.offset);
-    let clash = |a: usize, b: usize| cands.clash(a, b);
 
-    // State: global candidate index per object.
     let mut root: State = [0; FALLBACK_MAX_OBJECTS];
     let mut target: State = [0; FALLBACK_MAX_OBJECTS];
     for i in 0..n {
@@ -155,28 +522,38 @@ pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> R
     let mut parent: Vec<usize> = vec![usize::MAX];
     let mut cost: Vec<u32> = vec![0];
     // Sized once for the cap: growing a table of a million keys would stall for a rehash.
-    let mut index: HashMap<State, usize> = HashMap::with_capacity(max_states.min(1 << 20));
+    let mut index: HashMap<State, usize, BuildHasherDefault<StateHasher>> =
+        HashMap::with_capacity_and_hasher(max_states.min(1 << 20), Default::default());
     index.insert(root, 0);
     let mut open = BinaryHeap::new();
     open.push(Reverse((WEIGHT * off_goal(&root), 0u32, 0usize)));
     let mut closed = vec![false];
+    // Candidates blocked by the current state (any object's candidate conflicting with it).
+    let mut occupied = vec![0u64; cands.words];
     while let Some(Reverse((_, g, id))) = open.pop() {
-        cx.work.nodes = states.len();
-        if let Some(s) = cx.limit() {
-            return Err(s);
+        run.work.nodes = states.len();
+        if let Some(s) = run.limit() {
+            return Err(LevelEnd::Limit(s));
         }
         if closed[id] || g > cost[id] {
             continue;
         }
         closed[id] = true;
-        cx.work.expansions += 1;
+        run.work.expansions += 1;
         if states[id] == target {
             return Ok(path(&states, &parent, id, poses, offset));
         }
         let s = states[id];
+        occupied.fill(0);
+        for &c in &s[..n] {
+            for (o, w) in occupied.iter_mut().zip(cands.row(c as usize)) {
+                *o |= w;
+            }
+        }
         for i in 0..n {
+            // A candidate of `i` never conflicts with `i`'s own: its free ones are the clear bits.
             for c in offset[i]..offset[i] + poses[i].len() {
-                if c == s[i] as usize || (0..n).any(|j| j != i && clash(c, s[j] as usize)) {
+                if c == s[i] as usize || occupied[c / 64] >> (c % 64) & 1 == 1 {
                     continue;
                 }
                 let mut t = s;
@@ -194,7 +571,7 @@ pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> R
                     }
                     None => {
                         if states.len() >= max_states {
-                            return Err(Status::NodeLimit);
+                            return Err(LevelEnd::Capped);
                         }
                         let k = states.len();
                         index.insert(t, k);
@@ -209,7 +586,7 @@ pub(crate) fn search(cx: &mut Run, start: &Arrangement, goal: &Arrangement) -> R
             }
         }
     }
-    Err(Status::AttemptsExhausted)
+    Err(LevelEnd::Exhausted)
 }
 
 /// Moves along the parent chain from the root to `id`.
@@ -237,4 +614,161 @@ fn path(
     }
     moves.reverse();
     moves
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::budget::Budget;
+    use crate::fixtures::{cycle3, disc, packed};
+    use crate::model::{Side, Workspace};
+    use crate::rng::rng_from_seed;
+    use crate::scene::Scene;
+
+    /// Two unit discs swapping in a 6 x 2 corridor: one of them must wait at the far end
+    /// (centre x = 5, touching the wall and the other disc's start), the only free spot.
+    fn corridor() -> Instance {
+        let ws = Workspace {
+            width: 6.0,
+            height: 2.0,
+        };
+        Instance::new(
+            None,
+            ws,
+            vec![disc(0, (1.0, 1.0), (3.0, 1.0)), disc(1, (3.0, 1.0), (1.0, 1.0))],
+        )
+        .unwrap()
+    }
+
+    fn run_levels<'a>(
+        inst: &'a Instance,
+        levels: &[Level],
+        budget: Budget,
+    ) -> (Result<(Vec<Move>, usize), Status>, Run<'a>) {
+        let mut run = Run::new(Scene::new(inst), budget, rng_from_seed(0));
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        (search_levels(&mut run, &start, &goal, levels), run)
+    }
+
+    /// Replays `moves` from the start: every move from the object's current pose to a pose
+    /// inside the workspace and free of the others; ends at the goal.
+    fn assert_valid(inst: &Instance, moves: &[Move]) {
+        let scene = Scene::new(inst);
+        let mut at: Vec<Pose> = inst.objects().iter().map(|o| o.start).collect();
+        for m in moves {
+            assert_eq!(at[m.object], m.from, "{m:?}");
+            let f = scene.footprint(m.object, m.to);
+            assert!(scene.inside(&f), "{m:?}");
+            for (j, &p) in at.iter().enumerate() {
+                assert!(
+                    j == m.object || !scene.overlap(&f, &scene.footprint(j, p)),
+                    "{m:?}"
+                );
+            }
+            at[m.object] = m.to;
+        }
+        for (i, o) in inst.objects().iter().enumerate() {
+            assert!(
+                inst.same_pose(i, &at[i], &o.goal),
+                "object {i} ends at {:?}",
+                at[i]
+            );
+        }
+    }
+
+    /// One grid pose per object (the centre of its free box) and nothing else.
+    const COARSE: Level = Level {
+        cap: 64,
+        contacts: false,
+        samples: 0,
+        spacing: 1e6,
+        shifted: false,
+    };
+    const CONTACTS: Level = Level {
+        cap: 64,
+        contacts: true,
+        samples: 0,
+        spacing: 0.0,
+        shifted: false,
+    };
+
+    #[test]
+    fn a_coarse_level_without_a_plan_hands_over_to_a_finer_one() {
+        let inst = corridor();
+        // The centre of the corridor is taken: no plan at this resolution alone.
+        let (r, _) = run_levels(&inst, &[COARSE], Budget::unlimited());
+        assert_eq!(r.map(|(m, _)| m), Err(Status::NoPlanAtResolution));
+        // Refined, the contact poses hold the far end of the corridor.
+        let (r, run) = run_levels(&inst, &[COARSE, CONTACTS], Budget::unlimited());
+        let (moves, level) = r.expect("solved after refinement");
+        assert_eq!(level, 1);
+        assert_eq!(moves.len(), 3, "{moves:?}");
+        assert_valid(&inst, &moves);
+        assert!(run.work.expansions > 1);
+    }
+
+    #[test]
+    fn the_real_levels_solve_the_corridor_and_cycle() {
+        for inst in [corridor(), cycle3()] {
+            let (r, _) = run_levels(&inst, &LEVELS, Budget::unlimited());
+            let (moves, _) = r.expect("solvable");
+            assert_valid(&inst, &moves);
+        }
+    }
+
+    #[test]
+    fn no_plan_at_the_finest_level_is_reported_after_every_level() {
+        // The packed swap has no plan at all: each level is searched out (the discs can only
+        // shift within their slack), then the finest one names the resolution.
+        let inst = packed();
+        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited());
+        assert_eq!(r.map(|(m, _)| m), Err(Status::NoPlanAtResolution));
+        let full = run.work.expansions;
+        assert!(full >= LEVELS.len() as u64 && full < 100_000, "{full} expansions");
+        // A cap below that work ends the search on the cap, not on the resolution.
+        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_expansions(full - 1));
+        assert_eq!(r.map(|(m, _)| m), Err(Status::ExpansionLimit));
+        assert_eq!(run.work.expansions, full - 1);
+        let (r, _) = run_levels(&inst, &LEVELS, Budget::with_time_limit(std::time::Duration::ZERO));
+        assert_eq!(r.map(|(m, _)| m), Err(Status::TimeLimit));
+    }
+
+    #[test]
+    fn a_full_level_refines_and_the_last_one_ends_on_the_node_cap() {
+        // 50 nodes cannot hold the cycle's search at any level: every level fills up, the
+        // last one reports the cap; the run's node count never passes it.
+        let inst = cycle3();
+        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_nodes(50));
+        assert_eq!(r.map(|(m, _)| m), Err(Status::NodeLimit));
+        assert!(
+            run.work.nodes < 50 && run.work.expansions >= LEVELS.len() as u64,
+            "{:?}",
+            run.work
+        );
+    }
+
+    #[test]
+    fn candidates_stay_within_each_level_cap_and_are_seeded() {
+        assert!(LEVELS.iter().all(|l| l.cap <= MAX_CANDIDATES) && MAX_CANDIDATES <= 1 << 16);
+        assert_eq!(LEVELS.iter().map(|l| l.cap).max(), Some(MAX_CANDIDATES));
+        let inst = cycle3();
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        let poses = |seed: u64, level: &Level| {
+            let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(seed));
+            candidate_poses(&mut run, &start, &goal, level)
+        };
+        for level in &LEVELS {
+            let c = poses(0, level);
+            assert!(c.iter().map(Vec::len).sum::<usize>() <= level.cap);
+            for (i, ci) in c.iter().enumerate() {
+                assert_eq!((ci[0], ci[1]), (start.pose(i), goal.pose(i)));
+                let scene = Scene::new(&inst);
+                assert!(ci.iter().all(|&p| scene.inside(&scene.footprint(i, p))));
+            }
+            assert_eq!(c, poses(0, level), "same seed, same candidates");
+            if level.samples > 0 {
+                assert_ne!(c, poses(1, level), "the random poses follow the seed");
+            }
+        }
+    }
 }

@@ -112,11 +112,11 @@ fn the_fallback_search_finds_the_optimum_of_small_instances() {
         assert_eq!(moves.len(), opt, "{moves:?}");
         assert!(run.work.expansions > 0 && run.work.nodes > 1);
     }
-    // Infeasible: the whole discrete space is searched and found wanting.
+    // Infeasible: the whole discrete space of every level is searched and found wanting.
     let inst = packed();
     let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-    assert_eq!(fallback(&mut run, &start, &goal), Err(Status::AttemptsExhausted));
+    assert_eq!(fallback(&mut run, &start, &goal), Err(Status::NoPlanAtResolution));
 }
 
 #[test]
@@ -177,7 +177,7 @@ fn the_fallback_phase_counts_on_from_the_first_phase_and_keeps_the_run_cap() {
     // runs within the run's cap, its expansions added to the first phase's.
     let inst = packed();
     let full = solve_with(&inst, "RBM-SP-OS+fallback", 0, &Budget::unlimited());
-    assert_eq!(full.status, Status::AttemptsExhausted);
+    assert_eq!(full.status, Status::NoPlanAtResolution);
     let total = full.stats.expansions;
     assert!(total > 60, "the fallback search ran after OS: {:?}", full.stats);
     let capped = solve_with(
@@ -203,8 +203,9 @@ fn trees_stop_at_the_node_cap() {
         assert_eq!(out.status, Status::NodeLimit, "{planner}");
         assert!(out.stats.tree_nodes <= k, "{planner}: {:?}", out.stats);
         // The trees stop before expanding; the default planner's fallback search then gets
-        // its own nodes (the trees are gone) and stops on the cap after one expansion.
-        let expansions = if planner == DEFAULT_PLANNER { 1 } else { 0 };
+        // its own nodes (the trees are gone): each of its levels fills its cap after one
+        // expansion and hands over to the next, the last ends on the cap.
+        let expansions = if planner == DEFAULT_PLANNER { 4 } else { 0 };
         assert_eq!(out.stats.expansions, expansions, "{planner}");
     }
 }
