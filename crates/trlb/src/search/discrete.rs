@@ -164,7 +164,7 @@ fn search_levels(
         if let Some(s) = run.limit() {
             return Err(s);
         }
-        let poses = candidate_poses(run, start, goal, level);
+        let poses = candidate_poses(run, start, goal, level)?;
         let cands = Candidates::new(run, poses)?;
         match search_level(run, &cands, start, goal, max_states) {
             Ok(moves) => return Ok((moves, k)),
@@ -203,13 +203,22 @@ fn into_box(b: [f64; 4], x: f64, y: f64, slack: f64) -> Option<(f64, f64)> {
 
 /// Candidate poses of every object at `level`: index 0 its start, 1 its goal, then contact
 /// poses, random poses over the others' regions and a grid, at most
-/// `LEVEL_CANDIDATES[level] / n` in all (the orientations of its start and goal).
-fn candidate_poses(run: &mut Run, start: &Arrangement, goal: &Arrangement, level: &Level) -> Vec<Vec<Pose>> {
+/// `level.cap / n` in all (the orientations of its start and goal).
+/// Checks the run's limits before each object (slid contacts cost thousands of tests).
+fn candidate_poses(
+    run: &mut Run,
+    start: &Arrangement,
+    goal: &Arrangement,
+    level: &Level,
+) -> Result<Vec<Vec<Pose>>, Status> {
     let inst = run.scene.instance;
     let n = start.len();
     let per_object = level.cap / n.max(1);
     let mut all = Vec::with_capacity(n);
     for i in 0..n {
+        if let Some(s) = run.limit() {
+            return Err(s);
+        }
         let g = inst.shape_geometry(i);
         let size = g.bounding_radius();
         let thetas: Vec<f64> = if start.pose(i).theta == goal.pose(i).theta {
@@ -225,12 +234,19 @@ fn candidate_poses(run: &mut Run, start: &Arrangement, goal: &Arrangement, level
         let mut c = vec![start.pose(i), goal.pose(i)];
         for &th in thetas.iter().filter(|_| level.contacts) {
             let Some(b) = pose_box(inst, i, th) else { continue };
+            let rays = (RAYS_PER_SAMPLE * level.samples).max(16);
             match disc_radius(inst, i) {
-                Some(r) => disc_contacts(inst, r, b, &anchors, th, &mut c),
-                None => {
-                    let rays = (RAYS_PER_SAMPLE * level.samples).max(16);
-                    slid_contacts(run, i, b, &anchors, th, rays, &mut c)
+                Some(r) => {
+                    disc_contacts(inst, r, b, &anchors, th, &mut c);
+                    // Anchors of other shapes: slid contacts.
+                    let others: Vec<(usize, Pose)> = anchors
+                        .iter()
+                        .copied()
+                        .filter(|&(j, _)| disc_radius(inst, j).is_none())
+                        .collect();
+                    slid_contacts(run, i, b, &others, th, rays, &mut c);
                 }
+                None => slid_contacts(run, i, b, &anchors, th, rays, &mut c),
             }
         }
         for &(j, q) in &anchors {
@@ -260,14 +276,14 @@ fn candidate_poses(run: &mut Run, start: &Arrangement, goal: &Arrangement, level
         }
         all.push(c);
     }
-    all
+    Ok(all)
 }
 
 /// Poses of a disc of radius `r` touching two of: the anchors' footprints (discs only) and the
 /// walls. The free space of the disc among any subset of the anchors is the box `b` minus
 /// discs of radius `r + r_j`; when it is not empty it has such a vertex (a corner of the box,
-/// or a crossing of two of these circles or of one with a side), so these poses cover every
-/// free region, whichever of the others are in place.
+/// or a crossing of two of these circles or of one with a side), so these poses meet every
+/// free region whenever the other objects (discs) stand at their starts or goals.
 fn disc_contacts(
     inst: &Instance,
     r: f64,
@@ -621,7 +637,7 @@ mod tests {
     use super::*;
     use crate::budget::Budget;
     use crate::fixtures::{cycle3, disc, packed};
-    use crate::model::{Side, Workspace};
+    use crate::model::{ObjectSpec, Side, Workspace};
     use crate::rng::rng_from_seed;
     use crate::scene::Scene;
 
@@ -708,6 +724,30 @@ mod tests {
     }
 
     #[test]
+    fn squares_get_slid_contact_poses() {
+        // The corridor with 2 x 2 squares: the far end is found by sliding along a ray.
+        let mut inst = corridor();
+        let objs = inst
+            .objects()
+            .iter()
+            .map(|o| ObjectSpec {
+                shape: Shape::Rectangle {
+                    length: 2.0,
+                    width: 2.0,
+                },
+                ..o.clone()
+            })
+            .collect();
+        inst = Instance::new(None, inst.workspace(), objs).unwrap();
+        let (r, _) = run_levels(&inst, &[COARSE], Budget::unlimited());
+        assert_eq!(r.map(|(m, _)| m), Err(Status::NoPlanAtResolution));
+        let (r, _) = run_levels(&inst, &[COARSE, CONTACTS], Budget::unlimited());
+        let (moves, level) = r.expect("solved after refinement");
+        assert_eq!((moves.len(), level), (3, 1), "{moves:?}");
+        assert_valid(&inst, &moves);
+    }
+
+    #[test]
     fn the_real_levels_solve_the_corridor_and_cycle() {
         for inst in [corridor(), cycle3()] {
             let (r, _) = run_levels(&inst, &LEVELS, Budget::unlimited());
@@ -755,7 +795,7 @@ mod tests {
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
         let poses = |seed: u64, level: &Level| {
             let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(seed));
-            candidate_poses(&mut run, &start, &goal, level)
+            candidate_poses(&mut run, &start, &goal, level).unwrap()
         };
         for level in &LEVELS {
             let c = poses(0, level);
