@@ -97,8 +97,9 @@ const FALLBACK_MAX_STATES: usize = 1_000_000;
 /// Rays per anchor footprint for the contact poses of a non-disc object, per sample of the
 /// level (at least 16).
 const RAYS_PER_SAMPLE: usize = 4;
-/// Candidate indices checked between two budget checks while the conflicts are computed.
-const CHUNK: usize = 256;
+/// Candidates of one object tested against another object's between two budget checks while
+/// the conflicts are computed (at most ~200,000 pairs: milliseconds even for polygons).
+const CHUNK: usize = 64;
 
 /// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
 /// so states live inline in the arena and the index (no allocation per state).
@@ -446,7 +447,7 @@ struct Candidates {
 
 impl Candidates {
     /// Tests every pair of candidates of different objects, checking the run's limits every
-    /// [`CHUNK`] candidates (a fine level takes tens of millions of box tests).
+    /// [`CHUNK`] x (one object's) candidates (a fine level takes tens of millions of tests).
     fn new(run: &Run, poses: Vec<Vec<Pose>>) -> Result<Self, Status> {
         let scene = &run.scene;
         let inst = scene.instance;
@@ -468,10 +469,10 @@ impl Candidates {
         let mut conflict = vec![0u64; total * words];
         for i in 0..n {
             for (k, block) in fps[i].chunks(CHUNK).enumerate() {
-                if let Some(s) = run.limit() {
-                    return Err(s);
-                }
                 for j in i + 1..n {
+                    if let Some(s) = run.limit() {
+                        return Err(s);
+                    }
                     let mut set = |a: usize, b: usize| {
                         let (a, b) = (offset[i] + k * CHUNK + a, offset[j] + b);
                         conflict[a * words + b / 64] |= 1 << (b % 64);
