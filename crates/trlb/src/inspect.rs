@@ -50,7 +50,14 @@ pub fn inspect(instance: &Instance, budget: &Budget) -> Inspection {
             .map(|c| c.into_iter().map(id).collect())
             .collect(),
         monotone: graph::is_monotone(&g),
-        lower_bound: graph::action_lower_bound(&g, budget),
+        lower_bound: graph::tightened(
+            graph::action_lower_bound(&g, budget),
+            instance,
+            &start,
+            &goal,
+            &moving,
+            &g,
+        ),
         collision_checks: scene.collision_checks(),
     }
 }

@@ -105,6 +105,7 @@ pub fn solve(
         return ended(stats, Status::TimeLimit);
     }
     let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
+    let lower = graph::tightened(lower, instance, &start, &goal, &moving, &g);
     stats.lower_bound = lower.value;
     stats.lower_bound_exact = lower.exact;
 
