@@ -72,20 +72,7 @@ pub fn solve(
     let mut stats = Stats {
         planner: config.name(),
         seed,
-        time_s: 0.0,
-        actions: 0,
-        buffers: 0,
-        collision_checks: 0,
-        lower_bound: 0,
-        lower_bound_exact: false,
-        running_buffer: 0,
-        tree_nodes: 0,
-        expansions: 0,
-        components: 0,
-        components_exact: 0,
-        peak_rss_bytes: None,
-        proven_optimal: false,
-        improvements: Vec::new(),
+        ..Stats::default()
     };
     let ended = |mut stats: Stats, status| {
         stats.time_s = budget.elapsed().as_secs_f64();
@@ -141,6 +128,11 @@ pub fn solve(
             });
         }
     };
+    Ok(solved(stats, best, budget))
+}
+
+/// The outcome of a run that found `best`: its figures and the certificate in `stats`.
+fn solved(mut stats: Stats, best: Best, budget: &Budget) -> Outcome {
     stats.actions = best.summary.actions;
     stats.buffers = best.summary.buffers;
     stats.running_buffer = best.summary.running_buffer;
@@ -148,14 +140,14 @@ pub fn solve(
     stats.improvements = best.trace;
     stats.time_s = budget.elapsed().as_secs_f64();
     stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
-    Ok(Outcome {
+    Outcome {
         status: Status::Solved,
         plan: Some(Plan {
             actions: best.actions,
             stats: stats.clone(),
         }),
         stats,
-    })
+    }
 }
 
 /// A configuration other than `auto`: its one plan, cleaned up and checked.

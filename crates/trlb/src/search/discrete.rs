@@ -515,6 +515,24 @@ impl Candidates {
     }
 }
 
+/// The states of `start` and `goal`: every object at its candidate 0 (its start), and at 1
+/// (its goal) unless it starts there.
+fn root_and_target(
+    inst: &crate::model::Instance,
+    offset: &[usize],
+    start: &Arrangement,
+    goal: &Arrangement,
+) -> (State, State) {
+    let mut root: State = [0; FALLBACK_MAX_OBJECTS];
+    let mut target: State = [0; FALLBACK_MAX_OBJECTS];
+    for i in 0..start.len() {
+        root[i] = offset[i] as u16;
+        let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));
+        target[i] = (offset[i] + usize::from(!at_goal)) as u16;
+    }
+    (root, target)
+}
+
 /// Weighted best-first search over this level's candidates.
 fn search_level(
     run: &mut Run,
@@ -524,16 +542,8 @@ fn search_level(
     max_states: usize,
 ) -> Result<Vec<Move>, LevelEnd> {
     let n = start.len();
-    let inst = run.scene.instance;
     let (poses, offset) = (&cands.poses, &cands.offset);
-
-    let mut root: State = [0; FALLBACK_MAX_OBJECTS];
-    let mut target: State = [0; FALLBACK_MAX_OBJECTS];
-    for i in 0..n {
-        root[i] = offset[i] as u16;
-        let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));
-        target[i] = (offset[i] + usize::from(!at_goal)) as u16;
-    }
+    let (root, target) = root_and_target(run.scene.instance, offset, start, goal);
     let off_goal = |s: &State| s.iter().zip(&target).filter(|(a, b)| a != b).count() as u32;
     let mut states: Vec<State> = vec![root];
     let mut parent: Vec<usize> = vec![usize::MAX];
