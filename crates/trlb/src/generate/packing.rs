@@ -11,7 +11,7 @@
 
 use rand::RngExt;
 
-use crate::geometry::{Footprint, ShapeGeometry, all_pairs, push_out};
+use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
 use crate::rng::Rng;
 
@@ -159,7 +159,7 @@ fn relax(
         let fps: Vec<Footprint> = (0..n)
             .map(|i| Footprint::new(&geoms[i], Pose::new(xy[i][0], xy[i][1], thetas[i])))
             .collect();
-        let (pairs, _) = all_pairs(&fps, 0.0);
+        let pairs = overlapping_pairs(&fps);
         if pairs.is_empty() {
             return true;
         }
@@ -207,4 +207,83 @@ fn relax(
         clamp(xy, ext, ws);
     }
     false
+}
+
+/// The overlapping pairs `(i, j)`, `i < j`, sorted: the pairs of [`all_pairs`] with tolerance
+/// 0, found through a uniform grid of box centres (cells as large as the largest box), so a
+/// sweep over many objects costs about n, not the n^1.5 of a one-axis sweep. Each pair is
+/// tested with the footprint of smaller box `min x` first, as the sweep does.
+pub(crate) fn overlapping_pairs(fps: &[Footprint]) -> Vec<(usize, usize)> {
+    let n = fps.len();
+    if n < 64 {
+        return all_pairs(fps, 0.0).0;
+    }
+    let boxes: Vec<Aabb> = fps.iter().map(|f| f.aabb()).collect();
+    let centre = |b: &Aabb| [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])];
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut size: f64 = 0.0;
+    for b in &boxes {
+        let c = centre(b);
+        for a in 0..2 {
+            lo[a] = lo[a].min(c[a]);
+            hi[a] = hi[a].max(c[a]);
+            size = size.max(b.max[a] - b.min[a]);
+        }
+    }
+    // Two overlapping boxes have centres less than `cell` apart along each axis: neighbours.
+    let mut cell = size.max(f64::MIN_POSITIVE);
+    let span = [hi[0] - lo[0], hi[1] - lo[1]];
+    if (span[0] / cell + 1.0) * (span[1] / cell + 1.0) > 4.0 * n as f64 {
+        cell = ((span[0] + cell) * (span[1] + cell) / (4.0 * n as f64))
+            .sqrt()
+            .max(cell);
+    }
+    let cols = (span[0] / cell) as usize + 1;
+    let rows = (span[1] / cell) as usize + 1;
+    let slot = |b: &Aabb| {
+        let c = centre(b);
+        let (x, y) = (((c[0] - lo[0]) / cell) as usize, ((c[1] - lo[1]) / cell) as usize);
+        (x.min(cols - 1), y.min(rows - 1))
+    };
+    // Cells as one array of indices (counting sort by cell).
+    let mut start = vec![0usize; cols * rows + 1];
+    let slots: Vec<(usize, usize)> = boxes.iter().map(slot).collect();
+    for &(x, y) in &slots {
+        start[y * cols + x + 1] += 1;
+    }
+    for k in 1..start.len() {
+        start[k] += start[k - 1];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0usize; n];
+    for (i, &(x, y)) in slots.iter().enumerate() {
+        members[fill[y * cols + x]] = i;
+        fill[y * cols + x] += 1;
+    }
+    let boxes_overlap = |p: &Aabb, q: &Aabb| {
+        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        let x = lt(p.max[0] - q.min[0], q.max[0] - p.min[0]);
+        let y = lt(p.max[1] - q.min[1], q.max[1] - p.min[1]);
+        lt(x, y) > 0.0
+    };
+    let mut out = Vec::new();
+    for (i, &(x, y)) in slots.iter().enumerate() {
+        for yy in y.saturating_sub(1)..=(y + 1).min(rows - 1) {
+            for xx in x.saturating_sub(1)..=(x + 1).min(cols - 1) {
+                let c = yy * cols + xx;
+                for &j in &members[start[c]..start[c + 1]] {
+                    if j <= i || !boxes_overlap(&boxes[i], &boxes[j]) {
+                        continue;
+                    }
+                    let first_i = boxes[i].min[0] <= boxes[j].min[0];
+                    let (a, b) = if first_i { (i, j) } else { (j, i) };
+                    if overlaps(&fps[a], &fps[b], 0.0) {
+                        out.push((i, j));
+                    }
+                }
+            }
+        }
+    }
+    out.sort_unstable();
+    out
 }

@@ -150,3 +150,44 @@ fn repeated_and_empty_keys_are_refused_by_the_parser() {
     }
     assert_eq!(spec("discs:n=5:seed=2").seed, 2);
 }
+
+/// The grid pair finder of the packing gives exactly the pairs of the sweep, on random scenes
+/// of mixed shapes (overlaps on purpose: about as many objects as fit, scattered).
+#[test]
+fn grid_pairs_equal_the_sweep_pairs() {
+    use crate::geometry::{Footprint, ShapeGeometry, all_pairs};
+    use crate::model::Shape;
+    use rand::RngExt;
+    let mut rng = crate::rng::rng_from_seed(5);
+    for round in 0..20 {
+        let n = 64 + 40 * round;
+        let side = (n as f64).sqrt() * if round % 2 == 0 { 1.5 } else { 4.0 };
+        let fps: Vec<Footprint> = (0..n)
+            .map(|k| {
+                let shape = match k % 3 {
+                    0 => Shape::Disc {
+                        radius: rng.random_range(0.2..1.0),
+                    },
+                    1 => Shape::Rectangle {
+                        length: rng.random_range(0.3..2.5),
+                        width: rng.random_range(0.1..0.8),
+                    },
+                    _ => Shape::Ellipse {
+                        length: rng.random_range(0.4..2.4),
+                        width: rng.random_range(0.2..1.0),
+                    },
+                };
+                let g = ShapeGeometry::new(&shape).unwrap();
+                let pose = Pose::new(
+                    rng.random_range(0.0..side),
+                    rng.random_range(0.0..side),
+                    rng.random_range(0.0..6.3),
+                );
+                Footprint::new(&g, pose)
+            })
+            .collect();
+        let grid = super::packing::overlapping_pairs(&fps);
+        assert_eq!(grid, all_pairs(&fps, 0.0).0, "round {round}");
+        assert!(!grid.is_empty());
+    }
+}
