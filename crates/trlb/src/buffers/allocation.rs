@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::index::{Obstacles, Targets, Tick};
+use super::index::{self, Obstacles, Targets, Tick};
 use super::{Constraints, GenerationOptions, LiveBuffer, generate};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
@@ -88,6 +88,7 @@ pub(crate) fn allocate(
                     obstacles: Obstacles::new(scene, &state),
                     targets: Targets::new(scene, &state, target),
                     since: 0,
+                    cell: index::cell_size(scene),
                 });
                 c.since = t + 1;
                 let mut walk = Walk {

@@ -106,7 +106,7 @@ impl Grid {
 }
 
 /// Cell size for an instance's objects: the largest bounding diameter.
-fn cell_size(scene: &Scene) -> f64 {
+pub(crate) fn cell_size(scene: &Scene) -> f64 {
     let inst = scene.instance;
     2.0 * (0..inst.len())
         .map(|i| inst.shape_geometry(i).bounding_radius())
@@ -210,6 +210,46 @@ impl Obstacles {
         });
         found.sort_unstable();
         found.iter().any(|&(_, id)| visit(&self.fps[id as usize]))
+    }
+}
+
+/// Footprints placed one by one (the buffers of one generation round), with a grid so that a
+/// candidate is tested against the ones near it only, in the order they were placed (so the
+/// tests made are those of a scan of the list).
+#[derive(Debug)]
+pub(crate) struct Placed {
+    grid: Grid,
+    fps: Vec<Footprint>,
+    scratch: Vec<u32>,
+}
+
+impl Placed {
+    /// Room for about `expected` footprints of objects at most `cell` across.
+    pub(crate) fn new(scene: &Scene, cell: f64, expected: usize) -> Self {
+        Placed {
+            grid: Grid::new(&scene.instance.workspace(), cell, expected),
+            fps: Vec::with_capacity(expected),
+            scratch: Vec::new(),
+        }
+    }
+
+    /// Adds `f`.
+    pub(crate) fn push(&mut self, f: Footprint) {
+        self.grid.insert(self.fps.len() as u32, &f.aabb());
+        self.fps.push(f);
+    }
+
+    /// True when `f` overlaps a placed footprint ([`Scene::overlap`]).
+    pub(crate) fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
+        let (fps, found) = (&self.fps, &mut self.scratch);
+        found.clear();
+        self.grid.near(&f.aabb(), scene.tol, |id| {
+            if scene.boxes_near(&fps[id as usize], f) {
+                found.push(id);
+            }
+        });
+        found.sort_unstable();
+        found.iter().any(|&id| scene.overlap(&fps[id as usize], f))
     }
 }
 

@@ -24,7 +24,7 @@ use crate::geometry::Footprint;
 use crate::model::Pose;
 use crate::rng::Rng;
 use crate::scene::Scene;
-use index::{Obstacles, Targets, Tick};
+use index::{Obstacles, Placed, Targets, Tick};
 
 /// A buffer that is occupied now: its object, its current choice of pose and when it was
 /// born (it must avoid every placement of the walk standing at or after that tick).
@@ -49,6 +49,8 @@ pub(crate) struct Constraints {
     /// Tick at which the current subproblem began: goals filled before it are no longer
     /// upcoming.
     pub since: Tick,
+    /// Grid cell size for the instance's objects ([`index::cell_size`], computed once).
+    pub cell: f64,
 }
 
 impl Constraints {
@@ -113,26 +115,26 @@ pub(crate) fn generate(
 /// True when every live buffer has a pose that is inside, avoids its constraints and the others;
 /// false as soon as the budget has expired (each buffer costs the footprints near it).
 fn all_valid(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], budget: &Budget) -> bool {
-    let fps: Vec<Option<Footprint>> = live
-        .iter()
-        .map(|b| b.pose.map(|p| scene.footprint(b.object, p)))
-        .collect();
-    for (k, b) in live.iter().enumerate() {
-        let Some(f) = &fps[k] else { return false };
+    // The buffers before k, behind a grid: the test of k against them is not O(live).
+    let mut before = Placed::new(scene, cons.cell, live.len());
+    for b in live {
+        let Some(p) = b.pose else { return false };
+        let f = scene.footprint(b.object, p);
         if budget.expired_precise() {
             return false;
         }
-        if !scene.inside(f) || cons.blocked(scene, b, f) {
+        if !scene.inside(&f) || cons.blocked(scene, b, &f) {
             return false;
         }
-        if fps[..k].iter().flatten().any(|g| scene.overlap(g, f)) {
+        if before.any_overlap(scene, &f) {
             return false;
         }
+        before.push(f);
     }
     true
 }
 
 /// Inside the workspace, free of what `b` must avoid and of `placed`.
-fn is_free(scene: &Scene, cons: &Constraints, b: &LiveBuffer, f: &Footprint, placed: &[Footprint]) -> bool {
-    scene.inside(f) && !cons.blocked(scene, b, f) && !placed.iter().any(|a| scene.overlap(a, f))
+fn is_free(scene: &Scene, cons: &Constraints, b: &LiveBuffer, f: &Footprint, placed: &mut Placed) -> bool {
+    scene.inside(f) && !cons.blocked(scene, b, f) && !placed.any_overlap(scene, f)
 }

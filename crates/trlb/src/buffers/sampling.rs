@@ -16,6 +16,7 @@ use std::f64::consts::TAU;
 use rand::RngExt;
 use rand::seq::SliceRandom;
 
+use super::index::Placed;
 use super::{Constraints, GenerationOptions, LiveBuffer, is_free};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
@@ -34,7 +35,7 @@ pub(super) fn generate(
     let mut order: Vec<usize> = (0..live.len()).collect();
     for _ in 0..opts.rounds.max(1) {
         order.shuffle(rng);
-        let mut placed: Vec<Footprint> = Vec::with_capacity(live.len());
+        let mut placed = Placed::new(scene, cons.cell, live.len());
         let mut chosen: Vec<(usize, Pose)> = Vec::with_capacity(live.len());
         let mut ok = true;
         for &k in &order {
@@ -46,7 +47,7 @@ pub(super) fn generate(
             let kept = b
                 .pose
                 .map(|p| (p, scene.footprint(b.object, p)))
-                .filter(|(_, f)| is_free(scene, cons, b, f, &placed));
+                .filter(|(_, f)| is_free(scene, cons, b, f, &mut placed));
             let found = kept.or_else(|| {
                 let mut best: Option<(usize, Pose, Footprint)> = None;
                 for _ in 0..opts.samples_per_buffer {
@@ -56,7 +57,7 @@ pub(super) fn generate(
                     }
                     let p = sample_pose(scene, b, opts.near, rng);
                     let f = scene.footprint(b.object, p);
-                    if !is_free(scene, cons, b, &f, &placed) {
+                    if !is_free(scene, cons, b, &f, &mut placed) {
                         continue;
                     }
                     let score = if opts.near {

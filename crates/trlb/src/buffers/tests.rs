@@ -347,6 +347,7 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
         obstacles,
         targets: Targets::new(&scene, &start, &inst.arrangement(Side::Goal)),
         since: 1,
+        cell: super::index::cell_size(&scene),
     };
     let buffer = |object, pose| LiveBuffer {
         object,
