@@ -3,7 +3,7 @@
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
-#                                            (default: all)
+#                                            scaling (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -56,12 +56,21 @@ run() {
     lattice) INSTANCES=5 bench lattice RBM-SP-ST,RBM-SP-BST "lattice:n=3,6,9,12,15,20,25,30,35" ;;
     cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
       "rectangles:n=10,30,50:density=0.4:aspect=0.3" ;;
+    scaling) # Issue 18: the default planner from 100 to 10,000 generated discs (instance seeds
+      # 0..4, planner seed 0, one job so times do not compete), fitted exponents printed.
+      echo "== scaling"
+      "$trlb" bench "discs:n=100,300,1000,3000,10000:density=0.3" \
+        "discs:n=100,300,1000,3000,10000:density=0.5" \
+        "rectangles:n=1000:density=0.3" "rectangles:n=1000:density=0.5" \
+        --instances 5 --seeds 0 --time-limit "$limit" --jobs 1 --resume -q \
+        -o "$out/scaling.jsonl" --plot "$out/scaling.svg" > "$out/scaling.md"
+      cat "$out/scaling.md" ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids scaling
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done
