@@ -150,7 +150,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 #[test]
-fn an_instance_of_100000_objects_is_refused_quickly_with_the_limit() {
+fn an_instance_of_100001_objects_is_refused_quickly_with_the_limit() {
     let dir = scratch("huge");
     let path = dir.join("huge.json");
     let mut f = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
@@ -159,9 +159,9 @@ fn an_instance_of_100000_objects_is_refused_quickly_with_the_limit() {
         r#"{{"format": "trlb-instance/1", "workspace": {{"width": 1000, "height": 1000}}, "objects": ["#
     )
     .unwrap();
-    let n = 100_000;
+    let n = 100_001;
     for i in 0..n {
-        // A 400 x 250 grid of tiny discs: a feasible instance but for its size.
+        // A 400-wide grid of tiny discs (251 rows): a feasible instance but for its size.
         let (x, y) = (1.0 + (i % 400) as f64 * 2.5, 1.0 + (i / 400) as f64 * 2.5);
         let sep = if i + 1 < n { "," } else { "" };
         writeln!(
@@ -178,7 +178,7 @@ fn an_instance_of_100000_objects_is_refused_quickly_with_the_limit() {
             &out,
             took,
             2,
-            "huge.json: invalid instance: instance has 100000 objects; the limit is 20000",
+            "huge.json: invalid instance: instance has 100001 objects; the limit is 100000",
             &format!("trlb {cmd} huge.json"),
         );
         assert!(took < Duration::from_secs(10), "{cmd} took {took:?}");

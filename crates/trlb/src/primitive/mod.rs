@@ -35,7 +35,9 @@ use std::str::FromStr;
 /// Which primitive planner to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PrimitiveKind {
-    /// Running-buffer minimisation: fewest objects in buffers at the same time (exact).
+    /// Running-buffer minimisation: fewest objects in buffers at the same time (exact on
+    /// components of up to [`EXACT_MAX_VERTICES`] objects within the state cap; larger ones
+    /// see [`PrimitivePlanner::plan`]).
     Rbm,
     /// Total-buffer minimisation: fewest buffer visits (minimum feedback vertex set).
     Tbm,
@@ -166,7 +168,10 @@ impl PrimitivePlanner {
     ///
     /// Components are solved in dependency order (sinks first) and concatenated; buffers are
     /// empty between components. The plan is exact (`optimal`) when every component was solved
-    /// within `max_states` and the budget; otherwise the best plan found is returned. RBM and TBM
+    /// within `max_states` and the budget; otherwise the best plan found is returned. RBM
+    /// components of more than [`EXACT_MAX_VERTICES`] objects get a short exact search and then
+    /// a heuristic order (`large_component`: the greedy order or one around a feedback vertex
+    /// set, whichever needs fewer buffer visits at a similar running buffer). RBM and TBM
     /// break ties randomly from `rng` (the same seed gives the same plan); RO is a uniformly
     /// random order.
     pub fn plan(&mut self, g: &Digraph, rng: &mut Rng, budget: &Budget) -> PrimitivePlan {
