@@ -305,6 +305,24 @@ fn exact<const W: usize>(
     plan
 }
 
+/// A parked or stacked state: (placed set, buffered set, cost floor of its children).
+type Parked<const W: usize> = (Bits<W>, Bits<W>, u32);
+
+/// The state of [`bucketed`]'s search.
+struct Levels<'c, const W: usize> {
+    ctx: &'c Ctx<W>,
+    local: &'c Digraph,
+    g_order: Vec<usize>,
+    g_value: usize,
+    /// State -> (parent state, placement that led to it).
+    visited: HashMap<Bits<W>, (Bits<W>, u32), FastBuild>,
+    buckets: Vec<Vec<Parked<W>>>,
+    stack: Vec<Parked<W>>,
+    kids: Kids<W>,
+    level: usize,
+    jumped: bool,
+}
+
 /// Level-by-level search (bottleneck Dijkstra with depth-first levels); see the module docs.
 #[allow(clippy::too_many_arguments)]
 fn bucketed<const W: usize>(
@@ -320,100 +338,140 @@ fn bucketed<const W: usize>(
     let empty = Bits::<W>::EMPTY;
     let mut visited: HashMap<Bits<W>, (Bits<W>, u32), FastBuild> = HashMap::default();
     visited.insert(empty, (empty, NONE));
-    let mut buckets: Vec<Vec<(Bits<W>, Bits<W>, u32)>> = vec![Vec::new(); g_value];
-    let mut stack: Vec<(Bits<W>, Bits<W>, u32)> = vec![(empty, empty, NONE)];
-    let mut kids: Kids<W> = Vec::new();
-    let mut level = lb;
-    let mut jumped = local.len() <= BALL;
+    let mut search = Levels {
+        ctx,
+        local,
+        g_order,
+        g_value,
+        visited,
+        buckets: vec![Vec::new(); g_value],
+        stack: vec![(empty, empty, NONE)],
+        kids: Vec::new(),
+        level: lb,
+        jumped: local.len() <= BALL,
+    };
     loop {
-        while let Some((s, buf, lo)) = stack.pop() {
-            if visited.len() > max_states || budget.expired() {
-                return SccPlan {
-                    order: g_order,
-                    value: g_value,
-                    optimal: g_value <= level,
-                    lower: level.min(g_value),
-                    states: visited.len(),
-                };
+        while let Some((s, buf, lo)) = search.stack.pop() {
+            if search.visited.len() > max_states || budget.expired() {
+                let level = search.level;
+                return search.greedy(level);
             }
-            if !jumped && visited.len() >= JUMP_AT {
-                // The search is getting long: a lower bound from small induced subgraphs may let
-                // it skip levels (everything parked in buckets up to the bound joins this level).
-                jumped = true;
-                let bound = subgraph_lower_bound(local, rng, budget);
-                if bound >= g_value {
-                    return SccPlan {
-                        order: g_order,
-                        value: g_value,
-                        optimal: true,
-                        lower: g_value,
-                        states: visited.len(),
-                    };
-                }
-                if bound > level {
-                    for b in &mut buckets[level + 1..=bound] {
-                        stack.append(b);
-                    }
-                    level = bound;
-                }
+            if let Some(done) = search.maybe_jump(rng, budget) {
+                return done;
             }
-            let mut deferred = usize::MAX;
-            kids.clear();
-            for x in ctx.full.andnot(s).ones() {
-                let c = ctx.cost(s, buf, x);
-                if c > level {
-                    if c < g_value {
-                        deferred = deferred.min(c);
-                    }
-                    continue;
-                }
-                if lo != NONE && c <= lo as usize {
-                    continue;
-                }
-                let (mut t, mut tb) = (s, buf);
-                ctx.place(&mut t, &mut tb, x, None);
-                if visited.contains_key(&t) {
-                    continue;
-                }
-                visited.insert(t, (s, x as u32));
-                if t == ctx.full {
-                    let mut xs = Vec::new();
-                    let mut cur = t;
-                    loop {
-                        let (p, x) = visited[&cur];
-                        if x == NONE {
-                            break;
-                        }
-                        xs.push(x as usize);
-                        cur = p;
-                    }
-                    xs.reverse();
-                    return ctx.proven(&xs, level, visited.len());
-                }
-                let key = ((tb.count() as u64) << 32) | u64::from(rng.random::<u32>());
-                kids.push((key, t, tb, x as u32));
+            if let Some(done) = search.expand(s, buf, lo, rng) {
+                return done;
             }
-            if deferred != usize::MAX {
-                buckets[deferred].push((s, buf, level as u32));
-            }
-            // Largest key first on the stack, so the smallest buffer is explored next.
-            kids.sort_unstable_by_key(|k| Reverse(k.0));
-            stack.extend(kids.drain(..).map(|(_, t, tb, _)| (t, tb, NONE)));
         }
-        match (level + 1..g_value).find(|&l| !buckets[l].is_empty()) {
+        if let Some(done) = search.next_level() {
+            return done;
+        }
+    }
+}
+
+impl<const W: usize> Levels<'_, W> {
+    /// The greedy plan, proven optimal when `proven_below` (every level below it exhausted, or
+    /// a lower bound) reaches its value.
+    fn greedy(&mut self, proven_below: usize) -> SccPlan {
+        SccPlan {
+            order: std::mem::take(&mut self.g_order),
+            value: self.g_value,
+            optimal: self.g_value <= proven_below,
+            lower: proven_below.min(self.g_value),
+            states: self.visited.len(),
+        }
+    }
+
+    /// Once the search is getting long: a lower bound from small induced subgraphs may let it
+    /// skip levels (everything parked in buckets up to the bound joins this level), or prove
+    /// the greedy plan optimal.
+    fn maybe_jump(&mut self, rng: &mut Rng, budget: &Budget) -> Option<SccPlan> {
+        if self.jumped || self.visited.len() < JUMP_AT {
+            return None;
+        }
+        self.jumped = true;
+        let bound = subgraph_lower_bound(self.local, rng, budget);
+        if bound >= self.g_value {
+            let g = self.g_value;
+            return Some(self.greedy(g));
+        }
+        if bound > self.level {
+            for b in &mut self.buckets[self.level + 1..=bound] {
+                self.stack.append(b);
+            }
+            self.level = bound;
+        }
+        None
+    }
+
+    /// Expands `s` at the current level: children within it are stacked (smallest buffer
+    /// next), dearer ones park `s` in the bucket of the cheapest such cost. Returns the proven
+    /// plan when a child is the full set.
+    fn expand(&mut self, s: Bits<W>, buf: Bits<W>, lo: u32, rng: &mut Rng) -> Option<SccPlan> {
+        let (ctx, level) = (self.ctx, self.level);
+        let mut deferred = usize::MAX;
+        self.kids.clear();
+        for x in ctx.full.andnot(s).ones() {
+            let c = ctx.cost(s, buf, x);
+            if c > level {
+                if c < self.g_value {
+                    deferred = deferred.min(c);
+                }
+                continue;
+            }
+            if lo != NONE && c <= lo as usize {
+                continue;
+            }
+            let (mut t, mut tb) = (s, buf);
+            ctx.place(&mut t, &mut tb, x, None);
+            if self.visited.contains_key(&t) {
+                continue;
+            }
+            self.visited.insert(t, (s, x as u32));
+            if t == ctx.full {
+                return Some(ctx.proven(&self.path_to(t), level, self.visited.len()));
+            }
+            let key = ((tb.count() as u64) << 32) | u64::from(rng.random::<u32>());
+            self.kids.push((key, t, tb, x as u32));
+        }
+        if deferred != usize::MAX {
+            self.buckets[deferred].push((s, buf, level as u32));
+        }
+        // Largest key first on the stack, so the smallest buffer is explored next.
+        self.kids.sort_unstable_by_key(|k| Reverse(k.0));
+        self.stack
+            .extend(self.kids.drain(..).map(|(_, t, tb, _)| (t, tb, NONE)));
+        None
+    }
+
+    /// The placements from the empty set to `t`, by the parent links.
+    fn path_to(&self, t: Bits<W>) -> Vec<usize> {
+        let mut xs = Vec::new();
+        let mut cur = t;
+        loop {
+            let (p, x) = self.visited[&cur];
+            if x == NONE {
+                break;
+            }
+            xs.push(x as usize);
+            cur = p;
+        }
+        xs.reverse();
+        xs
+    }
+
+    /// Opens the next non-empty bucket below the greedy value; when there is none, every
+    /// level below the greedy value is exhausted: the greedy plan is optimal.
+    fn next_level(&mut self) -> Option<SccPlan> {
+        match (self.level + 1..self.g_value).find(|&l| !self.buckets[l].is_empty()) {
             Some(l) => {
-                level = l;
-                stack = std::mem::take(&mut buckets[l]);
+                self.level = l;
+                self.stack = std::mem::take(&mut self.buckets[l]);
+                None
             }
             None => {
-                // Every level below the greedy value is exhausted: the greedy plan is optimal.
-                return SccPlan {
-                    order: g_order,
-                    value: g_value,
-                    optimal: true,
-                    lower: g_value,
-                    states: visited.len(),
-                };
+                let g = self.g_value;
+                Some(self.greedy(g))
             }
         }
     }
