@@ -526,6 +526,44 @@ fn subgraph_lower_bound(g: &Digraph, rng: &mut Rng, budget: &Budget) -> usize {
     best
 }
 
+/// The children of `s` within `level` that are neither visited nor dead, the full set first,
+/// then by buffer size with random tie-breaks (one draw per child, in vertex order).
+fn level_kids<const W: usize>(
+    ctx: &Ctx<W>,
+    level: usize,
+    s: Bits<W>,
+    rng: &mut Rng,
+    visited: &HashSet<Bits<W>, FastBuild>,
+    dead: &HashSet<Bits<W>, FastBuild>,
+) -> Kids<W> {
+    let buf = {
+        let mut n = Bits::EMPTY;
+        for v in s.ones() {
+            n = n.or(ctx.out[v]);
+        }
+        n.andnot(s)
+    };
+    let mut kids = Vec::new();
+    for x in ctx.full.andnot(s).ones() {
+        if ctx.cost(s, buf, x) > level {
+            continue;
+        }
+        let (mut t, mut tb) = (s, buf);
+        ctx.place(&mut t, &mut tb, x, None);
+        if visited.contains(&t) || dead.contains(&t) {
+            continue;
+        }
+        let key = if t == ctx.full {
+            0
+        } else {
+            ((tb.count() as u64 + 1) << 32) | u64::from(rng.random::<u32>())
+        };
+        kids.push((key, t, tb, x as u32));
+    }
+    kids.sort_unstable_by_key(|k| k.0);
+    kids
+}
+
 struct Frame<const W: usize> {
     s: Bits<W>,
     x: u32,
@@ -554,38 +592,11 @@ fn single_level<const W: usize>(
         return cached;
     };
     let mut visited: HashSet<Bits<W>, FastBuild> = HashSet::default();
-    let expand = |s: Bits<W>,
-                  rng: &mut Rng,
-                  visited: &HashSet<Bits<W>, FastBuild>,
-                  dead: &HashSet<Bits<W>, FastBuild>|
-     -> Kids<W> {
-        let buf = {
-            let mut n = Bits::EMPTY;
-            for v in s.ones() {
-                n = n.or(ctx.out[v]);
-            }
-            n.andnot(s)
-        };
-        let mut kids = Vec::new();
-        for x in ctx.full.andnot(s).ones() {
-            if ctx.cost(s, buf, x) > level {
-                continue;
-            }
-            let (mut t, mut tb) = (s, buf);
-            ctx.place(&mut t, &mut tb, x, None);
-            if visited.contains(&t) || dead.contains(&t) {
-                continue;
-            }
-            let key = if t == ctx.full {
-                0
-            } else {
-                ((tb.count() as u64 + 1) << 32) | u64::from(rng.random::<u32>())
-            };
-            kids.push((key, t, tb, x as u32));
-        }
-        kids.sort_unstable_by_key(|k| k.0);
-        kids
-    };
+    let expand =
+        |s: Bits<W>,
+         rng: &mut Rng,
+         visited: &HashSet<Bits<W>, FastBuild>,
+         dead: &HashSet<Bits<W>, FastBuild>| { level_kids(ctx, level, s, rng, visited, dead) };
     let root = Bits::EMPTY;
     let mut frames = vec![Frame {
         s: root,
