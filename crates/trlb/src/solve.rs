@@ -97,16 +97,28 @@ pub fn solve(
         stats.collision_checks = scene.collision_checks();
         return ended(stats, Status::TimeLimit);
     }
-    let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
-    let lower = graph::tightened(lower, instance, &start, &goal, &moving, &g);
-    stats.lower_bound = lower.value;
-    stats.lower_bound_exact = lower.exact;
-
-    let mut run = Run::new(scene, budget.clone(), rng_from_seed(seed));
+    let bound = || {
+        let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
+        graph::tightened(lower, instance, &start, &goal, &moving, &g)
+    };
+    let mut run;
     let result = if config.auto {
+        // `auto` needs the bound only once it has a plan to stop improving: its first plan
+        // does not wait for the bound's share of the time.
+        run = Run::new(scene, budget.clone(), rng_from_seed(seed));
         let facts = auto::Facts::of(&run, &g);
-        auto::plan(&mut run, config, &start, &goal, &facts, lower.value)
+        let mut lower = None;
+        let result = auto::plan(&mut run, config, &start, &goal, &facts, &mut || {
+            *lower.get_or_insert_with(bound)
+        });
+        if let Some(l) = lower {
+            (stats.lower_bound, stats.lower_bound_exact) = (l.value, l.exact);
+        }
+        result
     } else {
+        let lower = bound();
+        (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
+        run = Run::new(scene, budget.clone(), rng_from_seed(seed));
         one_plan(&mut run, config, budget, &start, &goal)
     };
     stats.collision_checks = run.scene.collision_checks();

@@ -218,14 +218,15 @@ pub(crate) struct Auto<'r, 'a> {
 }
 
 /// Plans with `auto`: a first plan, then improvement (unless the budget asks for the first
-/// plan only). `lower_bound` is a valid lower bound on the actions of any plan.
+/// plan only). `lower_bound` gives a valid lower bound on the actions of any plan; it is
+/// asked once there is a plan (it takes its share of the time then, not before the first).
 pub(crate) fn plan(
     run: &mut Run,
     config: &PlannerConfig,
     start: &Arrangement,
     goal: &Arrangement,
     facts: &Facts,
-    lower_bound: usize,
+    lower_bound: &mut dyn FnMut() -> crate::graph::LowerBound,
 ) -> Result<Best, Stop> {
     let base = run.budget.clone();
     let mut auto = Auto {
@@ -236,6 +237,7 @@ pub(crate) fn plan(
     };
     let portfolio = members(facts, config);
     let result = auto.first_plan(&portfolio, start, goal).map(|(best, spent)| {
+        let lower_bound = lower_bound().value;
         if auto.base.first_plan || best.summary.actions <= lower_bound {
             return best;
         }
