@@ -259,6 +259,9 @@ mod tests {
                     components_exact: 1,
                     gap: Some(1.0 / 6.0),
                     proven_optimal: false,
+                    travel: Some(40.0),
+                    execution_time_s: Some(94.0),
+                    weighted_actions: Some(7.0),
                     improvements: Vec::new(),
                 },
                 peak_rss_bytes: Some(12 << 20),
@@ -275,7 +278,7 @@ mod tests {
     fn lines_keep_the_old_writers_text() {
         let r = Record::from_line(OLD_LINE).expect("an old line is a record");
         // Written again it keeps every key and value, and gains the keys recorded since
-        // (components, and the certificate of `auto`) with their defaults.
+        // (components, the certificate of `auto`, the execution figures) with their defaults.
         let mut again: serde_json::Value = serde_json::from_str(&r.to_line()).unwrap();
         let gained = again.as_object_mut().unwrap();
         assert_eq!(gained.remove("components"), Some(serde_json::json!(0)));
@@ -286,6 +289,9 @@ mod tests {
             Some(serde_json::Value::Bool(false))
         );
         assert_eq!(gained.remove("improvements"), Some(serde_json::json!([])));
+        for k in ["travel", "execution_time_s", "weighted_actions"] {
+            assert_eq!(gained.remove(k), Some(serde_json::Value::Null), "{k}");
+        }
         assert_eq!(serde_json::to_string(&again).unwrap(), OLD_LINE);
         let mut failed = r.clone();
         failed.status = RunStatus::Error;

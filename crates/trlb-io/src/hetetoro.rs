@@ -96,6 +96,7 @@ pub(crate) fn hetetoro_from_value(
             shape,
             start,
             goal,
+            weight: 1.0,
         });
     }
     Parts {

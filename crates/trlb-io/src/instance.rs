@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 
 use serde_json::{Map, Value};
-use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+use trlb::{Instance, ObjectSpec, Pose, RobotModel, Shape, Workspace};
 
 use crate::IoError;
 use crate::json::{self, as_object, describe, field, number_field, numbers, uint};
@@ -54,7 +54,38 @@ pub fn instance_from_json(text: &str) -> Result<Instance, IoError> {
 
 /// [`instance_from_json`] on an already parsed value.
 pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
-    parse_instance_value(v)?.build()
+    let inst = parse_instance_value(v)?.build()?;
+    let top = as_object(v, "an instance file").map_err(IoError::format)?;
+    match top.get("robot") {
+        None | Some(Value::Null) => Ok(inst),
+        Some(r) => {
+            let robot = parse_robot(r, *inst.robot()).map_err(|m| IoError::format(format!("robot: {m}")))?;
+            inst.with_robot(robot).map_err(IoError::instance)
+        }
+    }
+}
+
+/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, each
+/// optional (the default's value when missing).
+fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
+    let r = as_object(v, "\"robot\"")?;
+    let opt = |key: &str, d: f64| match r.get(key) {
+        None => Ok(d),
+        Some(_) => number_field(r, key),
+    };
+    let home = match r.get("home") {
+        None => default.home,
+        Some(h) => {
+            let p = numbers(h, "home", &[2], "[x, y]")?;
+            (p[0], p[1])
+        }
+    };
+    Ok(RobotModel {
+        home,
+        speed: opt("speed", default.speed)?,
+        pick_s: opt("pick_time", default.pick_s)?,
+        place_s: opt("place_time", default.place_s)?,
+    })
 }
 
 /// Checks the `format` tag of a top-level object.
@@ -139,11 +170,17 @@ fn parse_object(k: usize, v: &Value) -> Result<ObjectSpec, IoError> {
     };
     let start = pose("start").map_err(err)?;
     let goal = pose("goal").map_err(err)?;
+    // The range (positive, finite) is the model's check, which names the object.
+    let weight = match obj.get("weight") {
+        None => 1.0,
+        Some(_) => number_field(obj, "weight").map_err(err)?,
+    };
     Ok(ObjectSpec {
         id,
         shape,
         start,
         goal,
+        weight,
     })
 }
 
@@ -160,7 +197,21 @@ fn parse_shape(v: &Value) -> Result<Shape, String> {
 /// `instance_to_json(instance_from_json(instance_to_json(i)))` is byte-identical to
 /// `instance_to_json(i)`. Every pose is written with its theta.
 pub fn instance_to_json(inst: &Instance) -> String {
-    write_instance(inst.name(), inst.workspace(), inst.objects())
+    let text = write_instance(inst.name(), inst.workspace(), inst.objects());
+    let robot = *inst.robot();
+    if robot == RobotModel::default_for(&inst.workspace()) {
+        return text;
+    }
+    // The robot goes after the workspace: a line of its own, only when not the default.
+    let line = format!(
+        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {} }},\n",
+        json::num_array(&[robot.home.0, robot.home.1]),
+        json::num(robot.speed),
+        json::num(robot.pick_s),
+        json::num(robot.place_s)
+    );
+    let at = text.find("  \"objects\"").expect("the writer writes objects");
+    format!("{}{line}{}", &text[..at], &text[at..])
 }
 
 /// The writer behind [`instance_to_json`], usable on unvalidated parts.
@@ -182,8 +233,14 @@ pub(crate) fn write_instance(name: Option<&str>, workspace: Workspace, objects: 
         out.push_str("  \"objects\": [\n");
         for (k, o) in objects.iter().enumerate() {
             let sep = if k + 1 < objects.len() { "," } else { "" };
+            // A weight is written only when it is not the default 1.
+            let weight = if o.weight == 1.0 {
+                String::new()
+            } else {
+                format!(", \"weight\": {}", json::num(o.weight))
+            };
             out.push_str(&format!(
-                "    {{ \"id\": {}, \"shape\": {}, \"start\": {}, \"goal\": {} }}{sep}\n",
+                "    {{ \"id\": {}, \"shape\": {}, \"start\": {}, \"goal\": {}{weight} }}{sep}\n",
                 o.id,
                 write_shape(&o.shape),
                 pose_array(o.start),
@@ -222,6 +279,52 @@ fn write_shape(s: &Shape) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const WEIGHTED: &str = r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 4},
+      "robot": {"home": [0, -1], "speed": 0.25},
+      "objects": [
+        {"id": 5, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [8, 2], "weight": 2.5},
+        {"id": 6, "shape": {"kind": "disc", "radius": 1}, "start": [5, 2], "goal": [5, 2]}]}"#;
+
+    #[test]
+    fn weights_and_the_robot_are_read_written_and_checked() {
+        let inst = instance_from_json(WEIGHTED).unwrap();
+        assert_eq!(inst.objects()[0].weight, 2.5);
+        assert_eq!(inst.objects()[1].weight, 1.0);
+        let r = inst.robot();
+        assert_eq!(
+            (r.home, r.speed, r.pick_s, r.place_s),
+            ((0.0, -1.0), 0.25, 1.0, 1.0)
+        );
+        let text = instance_to_json(&inst);
+        assert!(
+            text.contains("\"weight\": 2.5") && text.contains("\"robot\": {"),
+            "{text}"
+        );
+        let again = instance_from_json(&text).unwrap();
+        assert_eq!(instance_to_json(&again), text);
+        assert_eq!(again.robot(), inst.robot());
+        for (bad, says) in [
+            (
+                "\"weight\": 2.5",
+                "object 5: weight 0 is invalid: it must be positive and finite",
+            ),
+            ("\"weight\": 2.5", "object 0 (id 5): \"weight\" must be a number"),
+            ("\"speed\": 0.25", "robot: speed -1 must be positive and finite"),
+            ("\"home\": [0, -1]", "robot: \"home\" must be [x, y]"),
+        ] {
+            let with = match says {
+                s if s.contains("weight 0") => "\"weight\": 0",
+                s if s.contains("a number") => "\"weight\": \"heavy\"",
+                s if s.contains("speed") => "\"speed\": -1",
+                _ => "\"home\": [0]",
+            };
+            let e = instance_from_json(&WEIGHTED.replace(bad, with))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{e}");
+        }
+    }
 
     fn parts(text: &str) -> Result<Parts, IoError> {
         parse_instance_value(&json::parse(text)?)

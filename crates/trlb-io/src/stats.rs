@@ -52,6 +52,16 @@ pub struct PlanStats {
     /// Whether the plan has as many actions as the lower bound (no plan has fewer).
     #[serde(default)]
     pub proven_optimal: bool,
+    /// End-effector travel of the plan (length units, docs/formats.md "Execution figures");
+    /// `null` without a plan or in files written before it was recorded.
+    #[serde(default)]
+    pub travel: Option<f64>,
+    /// Execution time of the plan, seconds (same definition).
+    #[serde(default)]
+    pub execution_time_s: Option<f64>,
+    /// Sum of the moved objects' weights over the plan's actions.
+    #[serde(default)]
+    pub weighted_actions: Option<f64>,
     /// Every plan that became the run's best, first to last (the anytime curve).
     #[serde(default)]
     pub improvements: Vec<ImprovementStat>,
@@ -101,6 +111,9 @@ impl From<&Stats> for PlanStats {
             components_exact: s.components_exact,
             gap: Some(s.gap()).filter(|g| g.is_finite()),
             proven_optimal: s.proven_optimal,
+            travel: Some(s.travel),
+            execution_time_s: Some(s.execution_time_s),
+            weighted_actions: Some(s.weighted_actions),
             improvements: s
                 .improvements
                 .iter()
@@ -124,6 +137,9 @@ impl PlanStats {
             running_buffer: None,
             gap: None,
             proven_optimal: false,
+            travel: None,
+            execution_time_s: None,
+            weighted_actions: None,
             improvements: Vec::new(),
             ..self
         }
@@ -173,6 +189,9 @@ mod tests {
             components_exact: 2,
             peak_rss_bytes: Some(1 << 20),
             proven_optimal: false,
+            travel: 12.5,
+            execution_time_s: 39.0,
+            weighted_actions: 7.0,
             improvements: vec![trlb::Improvement {
                 time_s: 0.125,
                 actions: 7,
@@ -190,6 +209,7 @@ mod tests {
              \"collision_checks\":99,\"lower_bound\":6,\"lower_bound_exact\":true,\"running_buffer\":1,\
              \"tree_nodes\":4,\"expansions\":5,\"components\":3,\"components_exact\":2,\
              \"gap\":0.16666666666666666,\"proven_optimal\":false,\
+             \"travel\":12.5,\"execution_time_s\":39.0,\"weighted_actions\":7.0,\
              \"improvements\":[{\"time_s\":0.125,\"actions\":7,\"by\":\"RBM-SP-BST\"}],\"peak_rss_bytes\":1048576}"
         );
         assert_eq!(serde_json::from_str::<RunStats>(&r.to_json()).unwrap(), r);

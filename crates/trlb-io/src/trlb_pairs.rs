@@ -77,6 +77,7 @@ pub(crate) fn trlb_pair_from_values(
             shape: s.shape.clone(),
             start,
             goal,
+            weight: 1.0,
         })
         .collect();
     let parts = Parts {

@@ -256,6 +256,7 @@ impl PyInstance {
                 shape,
                 start,
                 goal,
+                weight: 1.0,
             });
         }
         trlb::Instance::new(name, workspace, objects)

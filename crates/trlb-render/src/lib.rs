@@ -16,7 +16,7 @@
 //! ```
 //! use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
 //! let disc = ObjectSpec { id: 7, shape: Shape::Disc { radius: 1.0 },
-//!     start: Pose::new(2.0, 2.0, 0.0), goal: Pose::new(8.0, 2.0, 0.0) };
+//!     start: Pose::new(2.0, 2.0, 0.0), goal: Pose::new(8.0, 2.0, 0.0), weight: 1.0 };
 //! let inst = Instance::new(None, Workspace { width: 10.0, height: 4.0 }, vec![disc]).unwrap();
 //! let svg = trlb_render::instance_svg(&inst, &[], 400, trlb_render::Labels::Text);
 //! assert!(svg.starts_with("<svg") && svg.contains(r#"class="goal" data-id="7""#));

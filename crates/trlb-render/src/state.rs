@@ -117,6 +117,7 @@ mod tests {
             shape,
             start: Pose::new(2.0 + 4.0 * id as f64, 2.0, 0.0),
             goal: Pose::new(2.0 + 4.0 * id as f64, 6.0, 0.0),
+            weight: 1.0,
         };
         let ws = Workspace {
             width: 10.0,

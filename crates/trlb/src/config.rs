@@ -19,6 +19,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use crate::execution::Objective;
 use crate::primitive::PrimitiveKind;
 
 /// How buffer poses are generated inside lazy buffer allocation (paper §IV-A.2).
@@ -103,6 +104,10 @@ pub struct PlannerConfig {
     /// chosen from the instance, then plan improvement (docs/planners.md). The fields above
     /// are then unused; the effort settings below are its members'.
     pub auto: bool,
+    /// What the plan is optimised for (`@name` in the planner's name unless `actions`): `auto`
+    /// compares candidate plans by it and runs the travel pass; the other planners' plan gets
+    /// the travel pass.
+    pub objective: Objective,
     /// `auto`: improvement rounds in a row without a shorter plan before it stops early.
     pub improvement_patience: usize,
     /// One-shot attempts per object (the paper: 30).
@@ -164,6 +169,7 @@ impl PlannerConfig {
             buffer_repair: false,
             fallback: false,
             auto: false,
+            objective: Objective::Actions,
             improvement_patience: 32,
             one_shot_attempts_per_object: 30,
             primitive_max_states: 200_000,
@@ -236,8 +242,19 @@ impl PlannerConfig {
 impl fmt::Display for PlannerConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.auto {
-            return f.write_str("auto");
+            f.write_str("auto")?;
+        } else {
+            self.write_planner(f)?;
         }
+        if self.objective != Objective::Actions {
+            write!(f, "@{}", self.objective)?;
+        }
+        Ok(())
+    }
+}
+
+impl PlannerConfig {
+    fn write_planner(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.baseline {
             Some(b) => f.write_str(b.as_str())?,
             None => {
@@ -264,7 +281,7 @@ impl fmt::Display for PlannerConfig {
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -278,27 +295,38 @@ impl FromStr for PlannerConfig {
         let err = || ConfigError {
             name: name.to_string(),
         };
-        if name.trim().eq_ignore_ascii_case("auto") {
-            return Ok(PlannerConfig::auto());
-        }
-        let mut pieces = name.trim().split('+');
-        let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
-        let (mut c, fb) = parse_base(&base).ok_or_else(err)?;
-        c.fallback = fb;
-        for ext in pieces {
-            let ext = ext.to_ascii_lowercase();
-            let meaningful = match ext.as_str() {
-                "presample" => c.baseline.is_none() && c.buffers == BufferMethod::Optimization,
-                "near" | "repair" => c.baseline.is_none(),
-                _ => true,
-            };
-            match c.extension(&ext) {
-                Some(flag) if !*flag && meaningful => *flag = true,
-                _ => return Err(err()),
-            }
-        }
+        let (planner, objective) = match name.trim().split_once('@') {
+            Some((p, o)) => (p, o.parse::<Objective>().map_err(|_| err())?),
+            None => (name.trim(), Objective::Actions),
+        };
+        let mut c = parse_planner(planner).ok_or_else(err)?;
+        c.objective = objective;
         Ok(c)
     }
+}
+
+/// A planner name without its `@objective`.
+fn parse_planner(name: &str) -> Option<PlannerConfig> {
+    if name.trim().eq_ignore_ascii_case("auto") {
+        return Some(PlannerConfig::auto());
+    }
+    let mut pieces = name.trim().split('+');
+    let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
+    let (mut c, fb) = parse_base(&base)?;
+    c.fallback = fb;
+    for ext in pieces {
+        let ext = ext.to_ascii_lowercase();
+        let meaningful = match ext.as_str() {
+            "presample" => c.baseline.is_none() && c.buffers == BufferMethod::Optimization,
+            "near" | "repair" => c.baseline.is_none(),
+            _ => true,
+        };
+        match c.extension(&ext) {
+            Some(flag) if !*flag && meaningful => *flag = true,
+            _ => return None,
+        }
+    }
+    Some(c)
 }
 
 /// `RBM-SP-BST[-PP][-FB]` or a baseline name, upper case: the configuration and whether the
@@ -373,6 +401,24 @@ mod tests {
         assert!(a.auto && a == PlannerConfig::default());
         assert_eq!(a.to_string(), DEFAULT_PLANNER);
         assert!("auto+repair".parse::<PlannerConfig>().is_err());
+    }
+
+    #[test]
+    fn objectives_are_part_of_the_name() {
+        for name in ["auto@travel", "RBM-SP-BST-PP+near@time", "MCTS@weighted", "auto"] {
+            let c: PlannerConfig = name.parse().unwrap();
+            assert_eq!(c.to_string(), name);
+        }
+        let c: PlannerConfig = "auto@TRAVEL".parse().unwrap();
+        assert!(c.auto && c.objective == Objective::Travel);
+        // The default objective is not printed.
+        assert_eq!(
+            "RBM-SP-BST@actions".parse::<PlannerConfig>().unwrap().to_string(),
+            "RBM-SP-BST"
+        );
+        for bad in ["auto@", "auto@speed", "@travel", "auto@travel@time"] {
+            assert!(bad.parse::<PlannerConfig>().is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -12,6 +12,7 @@ pub(crate) fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> Objec
         shape: Shape::Disc { radius: 1.0 },
         start: Pose::new(sx, sy, 0.0),
         goal: Pose::new(gx, gy, 0.0),
+        weight: 1.0,
     }
 }
 

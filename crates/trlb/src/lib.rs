@@ -22,6 +22,7 @@
 //!     shape: Shape::Disc { radius: 1.0 },
 //!     start: Pose::new(sx, 3.0, 0.0),
 //!     goal: Pose::new(gx, 3.0, 0.0),
+//!     weight: 1.0,
 //! };
 //! let ws = Workspace { width: 10.0, height: 6.0 };
 //! let inst = Instance::new(None, ws, vec![disc(0, 2.0, 4.2), disc(1, 4.2, 6.4), disc(2, 6.4, 2.0)])?;
@@ -40,6 +41,7 @@ mod baselines;
 pub mod budget;
 mod buffers;
 pub mod config;
+pub mod execution;
 mod finish;
 #[cfg(test)]
 mod fixtures;
@@ -61,6 +63,7 @@ pub mod validate;
 
 pub use budget::Budget;
 pub use config::{Baseline, BufferMethod, FALLBACK_AFTER_EXPANSIONS, HighLevel, PlannerConfig};
+pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Improvement, Plan, Stats};

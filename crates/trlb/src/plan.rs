@@ -77,6 +77,13 @@ pub struct Stats {
     pub peak_rss_bytes: Option<u64>,
     /// True when the plan has as many actions as `lower_bound`: no plan has fewer.
     pub proven_optimal: bool,
+    /// End-effector travel of the plan with the instance's robot model, length units
+    /// ([`crate::execution`]; 0 without a plan).
+    pub travel: f64,
+    /// Execution time of the plan with the instance's robot model, seconds.
+    pub execution_time_s: f64,
+    /// Sum of the moved objects' weights over the plan's actions.
+    pub weighted_actions: f64,
     /// Every plan that became the best of the run, first to last, each with strictly fewer
     /// actions: one entry for a one-plan planner, the anytime trace for `auto`.
     pub improvements: Vec<Improvement>,

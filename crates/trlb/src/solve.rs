@@ -54,7 +54,7 @@ const LOWER_BOUND_SHARE: f64 = 0.125;
 /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace, Budget, PlannerConfig, solve};
 /// // Two discs swapping places in a roomy workspace: one of them must use a buffer.
 /// let disc = |id, sx: f64, gx: f64| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
-///     start: Pose::new(sx, 5.0, 0.0), goal: Pose::new(gx, 5.0, 0.0) };
+///     start: Pose::new(sx, 5.0, 0.0), goal: Pose::new(gx, 5.0, 0.0), weight: 1.0 };
 /// let ws = Workspace { width: 10.0, height: 10.0 };
 /// let inst = Instance::new(None, ws, vec![disc(0, 3.0, 6.0), disc(1, 6.0, 3.0)]).unwrap();
 /// let config: PlannerConfig = "RBM-SP-BST".parse().unwrap();
@@ -85,6 +85,9 @@ pub fn solve(
         components_exact: 0,
         peak_rss_bytes: None,
         proven_optimal: false,
+        travel: 0.0,
+        execution_time_s: 0.0,
+        weighted_actions: 0.0,
         improvements: Vec::new(),
     };
     let ended = |mut stats: Stats, status| {
@@ -120,6 +123,7 @@ pub fn solve(
         auto::plan(&mut run, config, &start, &goal, &facts, lower.value)
     } else {
         one_plan(&mut run, config, budget, &start, &goal)
+            .and_then(|best| auto::for_objective(&run, config, best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
@@ -144,6 +148,10 @@ pub fn solve(
     stats.buffers = best.summary.buffers;
     stats.running_buffer = best.summary.running_buffer;
     stats.proven_optimal = stats.actions == stats.lower_bound;
+    let figures = crate::execution::measure(instance, &best.actions);
+    stats.travel = figures.travel;
+    stats.execution_time_s = figures.time_s;
+    stats.weighted_actions = figures.weighted_actions;
     stats.improvements = best.trace;
     stats.time_s = budget.elapsed().as_secs_f64();
     stats.peak_rss_bytes = crate::plan::peak_rss_bytes();

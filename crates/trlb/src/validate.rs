@@ -328,6 +328,7 @@ mod tests {
             shape: Shape::Disc { radius: 1.0 },
             start: Pose::new(sx, 2.0, 0.0),
             goal: Pose::new(gx, 2.0, 0.0),
+            weight: 1.0,
         };
         Instance::new(
             None,
@@ -462,6 +463,7 @@ mod tests {
                 },
                 start: Pose::new(2.0, 2.0, 0.0),
                 goal: Pose::new(6.0, 2.0, 0.0),
+                weight: 1.0,
             }],
         )
         .unwrap();
@@ -479,6 +481,7 @@ mod tests {
                 shape: Shape::Disc { radius: 0.4 },
                 start: Pose::new(0.5 + k as f64, 0.5, 0.0),
                 goal: Pose::new(0.5 + k as f64, 1.5, 0.0),
+                weight: 1.0,
             })
             .collect();
         objects.push(ObjectSpec {
@@ -486,6 +489,7 @@ mod tests {
             shape: Shape::Disc { radius: 3.0 },
             start: Pose::new(20.0, 6.0, 0.0),
             goal: Pose::new(30.0, 6.0, 0.0),
+            weight: 1.0,
         });
         let inst = Instance::new(
             None,

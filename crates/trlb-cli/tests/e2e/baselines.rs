@@ -53,6 +53,7 @@ fn object(id: u64, shape: Shape, start: (f64, f64, f64), goal: (f64, f64, f64)) 
         shape,
         start: Pose::new(start.0, start.1, start.2),
         goal: Pose::new(goal.0, goal.1, goal.2),
+        weight: 1.0,
     }
 }
 

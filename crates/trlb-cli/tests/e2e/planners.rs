@@ -181,6 +181,7 @@ fn hopeless_instance_returns_no_plan_within_the_limit() {
         },
         start: Pose::new(sx, 0.5, 0.0),
         goal: Pose::new(gx, 0.5, 0.0),
+        weight: 1.0,
     };
     let inst = Instance::new(
         None,
@@ -214,6 +215,7 @@ fn optimisation_finds_a_buffer_in_a_tight_gap() {
         shape: Shape::Disc { radius: 0.5 },
         start: Pose::new(s.0, s.1, 0.0),
         goal: Pose::new(g.0, g.1, 0.0),
+        weight: 1.0,
     };
     let mut objects = vec![disc(0, (0.5, 0.5), (1.5, 0.5)), disc(1, (1.5, 0.5), (0.5, 0.5))];
     // Fill everything except a pocket of width 1.004 at x = 4.5, y = 1.5.

@@ -31,6 +31,7 @@ fn scaled(inst: &Instance, s: f64) -> Instance {
             },
             start: pose(o.start),
             goal: pose(o.goal),
+            weight: 1.0,
         })
         .collect();
     let ws = Workspace {

@@ -45,6 +45,9 @@ fn plan(inst: &Instance) -> Plan {
             components_exact: 1,
             peak_rss_bytes: Some(50 << 20),
             proven_optimal: false,
+            travel: 0.0,
+            execution_time_s: 0.0,
+            weighted_actions: 3.0,
             improvements: vec![trlb::Improvement {
                 time_s: 0.012,
                 actions: 3,

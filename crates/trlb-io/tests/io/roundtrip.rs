@@ -46,6 +46,7 @@ fn awkward_numbers_survive_exactly() {
             },
             start: Pose::new(50.0 + 150.0 * k as f64 + x / 100.0, 100.0, x - 1e-17),
             goal: Pose::new(50.0 + 150.0 * k as f64, 900.0 - x / 10.0, -x),
+            weight: 1.0,
         })
         .collect();
     let ws = trlb::Workspace {

@@ -18,6 +18,7 @@
 mod improve;
 #[cfg(test)]
 mod tests;
+mod travel;
 
 use rand::RngExt;
 
@@ -160,6 +161,7 @@ pub(crate) fn improvers(portfolio: &[Member], base: &PlannerConfig) -> Vec<Membe
 fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool) -> Member {
     let mut c = base.clone();
     c.auto = false;
+    c.objective = crate::execution::Objective::Actions;
     c.baseline = None;
     c.primitive = primitive;
     c.search = crate::config::HighLevel::BidirectionalTree;
@@ -231,9 +233,34 @@ pub(crate) fn plan(
         let improvers = improvers(&portfolio, config);
         improve::improve(&mut auto, &improvers, best, spent, start, goal, lower_bound)
     });
+    let result = result.and_then(|best| for_objective(auto.run, config, best, &auto.base));
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
     result
+}
+
+/// `best` after the travel pass when `config`'s objective gains by it (see [`travel`]), the
+/// pass recorded in the trace; shared by `auto` and the paper's planners.
+pub(crate) fn for_objective(
+    run: &Run,
+    config: &PlannerConfig,
+    mut best: Best,
+    budget: &Budget,
+) -> Result<Best, Stop> {
+    match travel::improve_for(&run.scene, config.objective, &best.actions, budget) {
+        Ok(Some((actions, summary))) => {
+            best.trace.push(Improvement {
+                time_s: budget.elapsed().as_secs_f64(),
+                actions: summary.actions,
+                by: "travel pass".to_string(),
+            });
+            best.actions = actions;
+            best.summary = summary;
+            Ok(best)
+        }
+        Ok(None) => Ok(best),
+        Err(v) => Err(Stop::Invalid(v, "travel pass".to_string())),
+    }
 }
 
 impl Auto<'_, '_> {

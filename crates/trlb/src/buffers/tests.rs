@@ -401,6 +401,7 @@ fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
         },
         start: Pose::new(5.25, 1.5, 0.0),
         goal: Pose::new(5.25, 10.5, 0.0),
+        weight: 1.0,
     };
     let inst = Instance::new(
         None,

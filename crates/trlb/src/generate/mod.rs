@@ -462,6 +462,7 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
             shape,
             start,
             goal,
+            weight: 1.0,
         })
         .collect();
     Instance::new(Some(format!("gen:{name}")), ws, objects).map_err(|error| GenerateError::Invalid {

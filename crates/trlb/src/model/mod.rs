@@ -7,6 +7,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use crate::execution::RobotModel;
 use crate::geometry::{self, Footprint, ShapeGeometry};
 pub use crate::tolerance::ANGLE_TOLERANCE;
 pub use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
@@ -22,6 +23,9 @@ pub struct ObjectSpec {
     pub start: Pose,
     /// Pose in the goal arrangement.
     pub goal: Pose,
+    /// Cost of one action on this object for the `weighted` objective (heteTORO's effort or
+    /// risk): positive and finite; 1 when the input does not say.
+    pub weight: f64,
 }
 
 /// Which of the two given arrangements an error is about.
@@ -109,6 +113,20 @@ pub enum InstanceError {
         /// Which pose.
         side: Side,
     },
+    /// A weight that is not positive and finite.
+    #[error("object {id}: weight {} is invalid: it must be positive and finite", display_number(*.weight))]
+    BadWeight {
+        /// Object id.
+        id: u64,
+        /// Given weight.
+        weight: f64,
+    },
+    /// The robot model is unusable (see [`crate::execution::RobotModel`]).
+    #[error("robot: {reason}")]
+    BadRobot {
+        /// What is wrong.
+        reason: String,
+    },
     /// The shape is unusable (non-finite or non-positive size, bad polygon).
     #[error("object {id}: invalid {kind}: {reason}")]
     BadShape {
@@ -157,6 +175,8 @@ pub struct Instance {
     tol: f64,
     /// id -> index, built once: plans and files address objects by id on every action.
     index: HashMap<u64, usize>,
+    /// The robot that executes plans (travel and execution-time figures, objectives).
+    robot: RobotModel,
 }
 
 /// `min(workspace part, object part)`, see [`Instance::tolerance`].
@@ -180,7 +200,7 @@ impl Instance {
     /// ```
     /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
     /// let disc = |id, sx, gx| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
-    ///     start: Pose::new(sx, 2.0, 0.0), goal: Pose::new(gx, 2.0, 0.0) };
+    ///     start: Pose::new(sx, 2.0, 0.0), goal: Pose::new(gx, 2.0, 0.0), weight: 1.0 };
     /// let ws = Workspace { width: 10.0, height: 4.0 };
     /// assert!(Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 5.0, 8.0)]).is_ok());
     /// assert!(Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 2.5, 8.0)]).is_err());
@@ -219,6 +239,12 @@ impl Instance {
                     return Err(InstanceError::NonFinitePose { id: o.id, side });
                 }
             }
+            if !(o.weight.is_finite() && o.weight > 0.0) {
+                return Err(InstanceError::BadWeight {
+                    id: o.id,
+                    weight: o.weight,
+                });
+            }
             let g = ShapeGeometry::new(&o.shape).map_err(|e| InstanceError::BadShape {
                 id: o.id,
                 kind: o.shape.kind(),
@@ -245,6 +271,7 @@ impl Instance {
             geometry,
             tol,
             index,
+            robot: RobotModel::default_for(&workspace),
         };
         for side in [Side::Start, Side::Goal] {
             let fps = inst.footprints(side);
@@ -271,6 +298,21 @@ impl Instance {
         Ok(inst)
     }
 
+    /// The robot model plans are measured with ([`crate::execution`]): the default for the
+    /// workspace unless [`Instance::with_robot`] set one.
+    pub fn robot(&self) -> &RobotModel {
+        &self.robot
+    }
+
+    /// This instance with `robot` as its robot model, checked by [`RobotModel::check`].
+    pub fn with_robot(mut self, robot: RobotModel) -> Result<Instance, InstanceError> {
+        robot
+            .check()
+            .map_err(|reason| InstanceError::BadRobot { reason })?;
+        self.robot = robot;
+        Ok(self)
+    }
+
     /// The length tolerance of every test on this instance (overlap, excursion, "same
     /// position"): `min(1e-7 x max(width, height), 1e-5 x smallest object size)`, so that it
     /// stays far below every object whatever the workspace's aspect ratio, and scales with
@@ -279,7 +321,7 @@ impl Instance {
     /// ```
     /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
     /// let o = ObjectSpec { id: 0, shape: Shape::Disc { radius: 50.0 },
-    ///     start: Pose::new(100.0, 100.0, 0.0), goal: Pose::new(300.0, 100.0, 0.0) };
+    ///     start: Pose::new(100.0, 100.0, 0.0), goal: Pose::new(300.0, 100.0, 0.0), weight: 1.0 };
     /// let tall = Instance::new(None, Workspace { width: 1000.0, height: 1e9 }, vec![o]).unwrap();
     /// assert!((tall.tolerance() - 1e-3).abs() < 1e-15); // not 100 = 1e-7 x 1e9
     /// ```
@@ -398,6 +440,7 @@ mod tests {
             shape: Shape::Disc { radius: r },
             start: Pose::new(x, y, 0.0),
             goal: Pose::new(x, y, 0.0),
+            weight: 1.0,
         }
     }
 
@@ -435,6 +478,7 @@ mod tests {
             shape: Shape::Polygon { points: big },
             start: Pose::new(5.0, 5.0, 0.0),
             goal: Pose::new(5.0, 5.0, 0.0),
+            weight: 1.0,
         };
         let ws = Workspace {
             width: 10.0,

@@ -17,6 +17,7 @@ fn instance(n: usize) -> Instance {
                 shape: Shape::Disc { radius: 1.0 },
                 start: p,
                 goal: p,
+                weight: 1.0,
             }
         })
         .collect();

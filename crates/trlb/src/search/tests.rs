@@ -275,6 +275,7 @@ fn cleanup_drops_a_disc_turned_in_place_but_keeps_a_rectangle_turned() {
         },
         start: Pose::new(4.0, 4.0, 0.0),
         goal: Pose::new(4.0, 4.0, 1.0),
+        weight: 1.0,
     });
     let inst = Instance::new(
         None,
@@ -316,6 +317,7 @@ mod solve_level {
             shape: Shape::Disc { radius: 1.0 },
             start: s,
             goal: g,
+            weight: 1.0,
         };
         let ws = Workspace {
             width: 10.0,
@@ -351,6 +353,7 @@ mod solve_level {
             },
             start: Pose::new(x, 100.0, 0.0),
             goal: Pose::new(gx, 100.0, 0.0),
+            weight: 1.0,
         };
         let ws = Workspace {
             width: 1000.0,

@@ -1,0 +1,349 @@
+//! What executing a plan costs a robot: the end effector's travel, the execution time, and the
+//! weighted action count; the [`Objective`] a planner optimises.
+//!
+//! **Definitions** (docs/formats.md repeats them so that anyone can recompute them from a plan
+//! file). The end effector starts at the robot's `home`, goes to the centre (pose position) of
+//! the object picked by action 1 where that object stands, carries it to the action's pose,
+//! goes on to the pick of action 2, and so on; after the last place it returns home. Travel is
+//! the sum of the straight-line (planar, Euclidean) segment lengths; lifting is a fixed cost
+//! inside the pick and place durations. Execution time = travel / speed + actions x pick
+//! duration + actions x place duration. The weighted action count is the sum of the moved
+//! objects' weights over the actions (an object moved twice counts twice).
+//!
+//! Lengths are in the instance's unit and times in seconds: the default speed 0.5 is 0.5
+//! m/s when the instance is in metres; give the speed in your unit per second otherwise.
+
+use crate::model::Instance;
+use crate::plan::Action;
+use crate::types::{Workspace, display_number};
+
+/// Default end-effector speed: length units (metres in a metre instance) per second.
+pub const DEFAULT_SPEED: f64 = 0.5;
+/// Default duration of one pick, seconds.
+pub const DEFAULT_PICK_S: f64 = 1.0;
+/// Default duration of one place, seconds.
+pub const DEFAULT_PLACE_S: f64 = 1.0;
+
+/// The robot that executes a plan: where its end effector rests, how fast it moves, how long
+/// a pick and a place take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotModel {
+    /// The end effector's home position `(x, y)`, where the tour starts and ends (it may be
+    /// outside the workspace: a robot usually stands beside the table).
+    pub home: (f64, f64),
+    /// Travel speed, length units per second (positive).
+    pub speed: f64,
+    /// Duration of one pick, seconds (0 or more).
+    pub pick_s: f64,
+    /// Duration of one place, seconds (0 or more).
+    pub place_s: f64,
+}
+
+impl RobotModel {
+    /// The default robot for `workspace`: home at the middle of its lower edge
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    pub fn default_for(workspace: &Workspace) -> RobotModel {
+        RobotModel {
+            home: (workspace.width / 2.0, 0.0),
+            speed: DEFAULT_SPEED,
+            pick_s: DEFAULT_PICK_S,
+            place_s: DEFAULT_PLACE_S,
+        }
+    }
+
+    /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
+    /// and finite, or a duration that is negative or not finite.
+    pub fn check(&self) -> Result<(), String> {
+        let (x, y) = self.home;
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(format!(
+                "home ({}, {}) must be finite",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return Err(format!(
+                "speed {} must be positive and finite",
+                display_number(self.speed)
+            ));
+        }
+        for (name, v) in [("pick time", self.pick_s), ("place time", self.place_s)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "{name} {} must be finite and at least 0",
+                    display_number(v)
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The execution figures of a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Execution {
+    /// End-effector travel, length units (see the module's definition).
+    pub travel: f64,
+    /// Execution time, seconds.
+    pub time_s: f64,
+    /// Sum of the moved objects' weights over the actions.
+    pub weighted_actions: f64,
+}
+
+/// The end effector's travel for `actions` on `instance` with `robot`: home, then each
+/// action's pick (where the object stands) and place, then home.
+///
+/// ```
+/// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace, Action, ActionKind};
+/// use trlb::execution::{RobotModel, travel};
+/// let o = ObjectSpec { id: 0, shape: Shape::Disc { radius: 1.0 },
+///     start: Pose::new(3.0, 4.0, 0.0), goal: Pose::new(7.0, 4.0, 0.0), weight: 1.0 };
+/// let inst = Instance::new(None, Workspace { width: 10.0, height: 10.0 }, vec![o]).unwrap();
+/// let plan = [Action { object: 0, to: Pose::new(7.0, 4.0, 0.0), kind: ActionKind::Goal }];
+/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0 };
+/// // (0,0) -> (3,4): 5, -> (7,4): 4, -> (0,0): sqrt(65).
+/// assert!((travel(&inst, &plan, &robot) - (9.0 + 65f64.sqrt())).abs() < 1e-12);
+/// ```
+pub fn travel(instance: &Instance, actions: &[Action], robot: &RobotModel) -> f64 {
+    if actions.is_empty() {
+        return 0.0;
+    }
+    let mut at: Vec<(f64, f64)> = instance
+        .objects()
+        .iter()
+        .map(|o| (o.start.x, o.start.y))
+        .collect();
+    let mut here = robot.home;
+    let mut sum = 0.0;
+    for a in actions {
+        let pick = at[a.object];
+        let place = (a.to.x, a.to.y);
+        sum += dist(here, pick) + dist(pick, place);
+        at[a.object] = place;
+        here = place;
+    }
+    sum + dist(here, robot.home)
+}
+
+/// Execution time for `actions`: travel / speed + a pick and a place per action.
+pub fn execution_time(instance: &Instance, actions: &[Action], robot: &RobotModel) -> f64 {
+    time_of(travel(instance, actions, robot), actions.len(), robot)
+}
+
+/// The sum of the moved objects' weights over `actions`.
+pub fn weighted_actions(instance: &Instance, actions: &[Action]) -> f64 {
+    actions.iter().map(|a| instance.objects()[a.object].weight).sum()
+}
+
+/// All three figures of `actions` with the instance's own robot model.
+pub fn measure(instance: &Instance, actions: &[Action]) -> Execution {
+    let robot = instance.robot();
+    let travel = travel(instance, actions, robot);
+    Execution {
+        travel,
+        time_s: time_of(travel, actions.len(), robot),
+        weighted_actions: weighted_actions(instance, actions),
+    }
+}
+
+fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
+    travel / robot.speed + actions as f64 * (robot.pick_s + robot.place_s)
+}
+
+pub(crate) fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
+    (a.0 - b.0).hypot(a.1 - b.1)
+}
+
+/// What a planner optimises; the action count breaks ties of the others.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Objective {
+    /// Fewest actions (the paper's objective, the default).
+    #[default]
+    Actions,
+    /// Shortest end-effector travel.
+    Travel,
+    /// Shortest execution time.
+    Time,
+    /// Smallest weighted action count.
+    Weighted,
+}
+
+impl Objective {
+    /// Every objective, the default first.
+    pub const ALL: [Objective; 4] = [
+        Objective::Actions,
+        Objective::Travel,
+        Objective::Time,
+        Objective::Weighted,
+    ];
+
+    /// The name used on the command line and in planner names (`actions`, `travel`, `time`,
+    /// `weighted`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Objective::Actions => "actions",
+            Objective::Travel => "travel",
+            Objective::Time => "time",
+            Objective::Weighted => "weighted",
+        }
+    }
+
+    /// The plan's cost under this objective, lower is better: `(primary, actions)`, compared
+    /// lexicographically (actions break ties).
+    pub fn cost(&self, instance: &Instance, actions: &[Action]) -> (f64, usize) {
+        let primary = match self {
+            Objective::Actions => actions.len() as f64,
+            Objective::Travel => travel(instance, actions, instance.robot()),
+            Objective::Time => execution_time(instance, actions, instance.robot()),
+            Objective::Weighted => weighted_actions(instance, actions),
+        };
+        (primary, actions.len())
+    }
+}
+
+/// A name that is not an objective's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown objective {0:?} (expected actions, travel, time or weighted)")]
+pub struct UnknownObjective(pub String);
+
+impl std::str::FromStr for Objective {
+    type Err = UnknownObjective;
+
+    fn from_str(s: &str) -> Result<Objective, UnknownObjective> {
+        Objective::ALL
+            .into_iter()
+            .find(|o| o.as_str().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| UnknownObjective(s.to_string()))
+    }
+}
+
+impl std::fmt::Display for Objective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::ActionKind;
+    use crate::types::{Pose, Shape};
+    use crate::{ObjectSpec, Workspace};
+
+    fn disc(id: u64, s: (f64, f64), g: (f64, f64), weight: f64) -> ObjectSpec {
+        ObjectSpec {
+            id,
+            shape: Shape::Disc { radius: 0.5 },
+            start: Pose::new(s.0, s.1, 0.0),
+            goal: Pose::new(g.0, g.1, 0.0),
+            weight,
+        }
+    }
+
+    #[test]
+    fn hand_computed_travel_time_and_weights() {
+        // Workspace 8 x 6: the default home is (4, 0).
+        let ws = Workspace {
+            width: 8.0,
+            height: 6.0,
+        };
+        let inst = Instance::new(
+            None,
+            ws,
+            vec![
+                disc(1, (1.0, 3.0), (7.0, 3.0), 2.0),
+                disc(2, (4.0, 3.0), (4.0, 5.0), 0.5),
+            ],
+        )
+        .unwrap();
+        assert_eq!(inst.robot().home, (4.0, 0.0));
+        let act = |object, x, y, kind| Action {
+            object,
+            to: Pose::new(x, y, 0.0),
+            kind,
+        };
+        // Object 2 to a buffer at (4, 1), object 1 to its goal, object 2 to its goal.
+        let plan = [
+            act(1, 4.0, 1.0, ActionKind::Buffer),
+            act(0, 7.0, 3.0, ActionKind::Goal),
+            act(1, 4.0, 5.0, ActionKind::Goal),
+        ];
+        // home (4,0) -> (4,3): 3; -> (4,1): 2; -> (1,3): sqrt(13); -> (7,3): 6;
+        // -> (4,1): sqrt(13); -> (4,5): 4; -> home (4,0): 5.
+        let want = 3.0 + 2.0 + 6.0 + 4.0 + 5.0 + 2.0 * 13f64.sqrt();
+        let m = measure(&inst, &plan);
+        assert!((m.travel - want).abs() < 1e-12, "{} vs {want}", m.travel);
+        // 0.5 units/s, 1 s per pick and per place: 2 x travel + 6.
+        assert!((m.time_s - (2.0 * want + 6.0)).abs() < 1e-12);
+        assert_eq!(m.weighted_actions, 0.5 + 2.0 + 0.5);
+        assert_eq!(measure(&inst, &[]), Execution::default());
+        let fast = RobotModel {
+            home: (0.0, 0.0),
+            speed: 2.0,
+            pick_s: 0.25,
+            place_s: 0.0,
+        };
+        let inst = inst.with_robot(fast).unwrap();
+        // From (0,0): 5 to (4,3) instead of 3, and back 4 from (4,5)... sqrt(41).
+        let want = want - 3.0 - 5.0 + 5.0 + 41f64.sqrt();
+        let m = measure(&inst, &plan);
+        assert!((m.travel - want).abs() < 1e-12);
+        assert!((m.time_s - (want / 2.0 + 0.75)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_robots_and_weights_are_refused_by_name() {
+        let ws = Workspace {
+            width: 8.0,
+            height: 6.0,
+        };
+        let inst = Instance::new(None, ws, vec![disc(1, (1.0, 3.0), (7.0, 3.0), 1.0)]).unwrap();
+        let base = *inst.robot();
+        for (bad, says) in [
+            (
+                RobotModel { speed: 0.0, ..base },
+                "robot: speed 0 must be positive",
+            ),
+            (
+                RobotModel { pick_s: -1.0, ..base },
+                "robot: pick time -1 must be finite",
+            ),
+            (
+                RobotModel {
+                    place_s: f64::NAN,
+                    ..base
+                },
+                "robot: place time NaN",
+            ),
+            (
+                RobotModel {
+                    home: (f64::INFINITY, 0.0),
+                    ..base
+                },
+                "robot: home (inf, 0) must be finite",
+            ),
+        ] {
+            let e = inst.clone().with_robot(bad).unwrap_err().to_string();
+            assert!(e.starts_with(says), "{e}");
+        }
+        for w in [0.0, -2.0, f64::NAN, f64::INFINITY] {
+            let e = Instance::new(None, ws, vec![disc(9, (1.0, 3.0), (7.0, 3.0), w)])
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("object 9: weight") && e.contains("positive and finite"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn objectives_parse_back() {
+        for o in Objective::ALL {
+            assert_eq!(o.as_str().parse::<Objective>(), Ok(o));
+        }
+        assert_eq!("Travel".parse::<Objective>(), Ok(Objective::Travel));
+        assert!("distance".parse::<Objective>().is_err());
+    }
+}
