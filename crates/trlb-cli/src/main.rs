@@ -17,6 +17,7 @@ mod generate_cmd;
 mod limit;
 mod out;
 mod render;
+mod robot;
 
 use out::write;
 
@@ -80,6 +81,12 @@ enum Command {
         /// Stop at the first plan (the anytime planner `auto` skips its improvement phase).
         #[arg(long)]
         first_plan: bool,
+        /// What to optimise: actions (default), travel, time or weighted (the planner's
+        /// name gets @OBJECTIVE).
+        #[arg(long)]
+        objective: Option<String>,
+        #[command(flatten)]
+        robot: robot::RobotArgs,
         /// Plan file to write.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -96,6 +103,8 @@ enum Command {
         /// Folder of heteTORO named shapes.
         #[arg(long)]
         shapes: Option<PathBuf>,
+        #[command(flatten)]
+        robot: robot::RobotArgs,
     },
     /// The main job on the bundled example: inspect, plan, check, write the plan and an HTML player.
     Demo {
@@ -186,10 +195,13 @@ fn run(command: Command) -> Result<(), Failure> {
             max_expansions,
             max_tree_nodes,
             first_plan,
+            objective,
+            robot,
             output,
             shapes,
         } => {
             let config: PlannerConfig = planner.parse().map_err(bad_input)?;
+            let config = robot::with_objective(config, objective.as_deref())?;
             let deadline = limit::Deadline::new(time_limit)?
                 .with_caps(max_expansions, max_tree_nodes)
                 .with_first_plan(first_plan);
@@ -198,6 +210,7 @@ fn run(command: Command) -> Result<(), Failure> {
             }
             let planned = deadline
                 .load(&instance, shapes)
+                .and_then(|inst| robot.apply(inst))
                 .and_then(|inst| solve(&inst, &config, seed, deadline, &instance));
             match (planned, output) {
                 (Ok(text), Some(path)) => write(&path, &text),
@@ -210,14 +223,25 @@ fn run(command: Command) -> Result<(), Failure> {
             instance,
             plan,
             shapes,
+            robot,
         } => {
-            let inst = load(&instance, shapes.as_deref())?;
+            let inst = robot.apply(load(&instance, shapes.as_deref())?)?;
             let actions = trlb_io::read_plan_file(&inst, &plan).map_err(bad_input)?;
             match trlb::validate(&inst, &actions) {
-                Ok(s) => out::stdout_line(format_args!(
-                    "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}",
-                    s.actions, s.buffers, s.running_buffer, s.moved_more_than_once
-                )),
+                Ok(s) => {
+                    let e = trlb::execution::measure(&inst, &actions);
+                    out::stdout_line(format_args!(
+                        "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}\n\
+                         travel {}, execution time {} s, weighted actions {}",
+                        s.actions,
+                        s.buffers,
+                        s.running_buffer,
+                        s.moved_more_than_once,
+                        trlb::model::display_number(e.travel),
+                        trlb::model::display_number(e.time_s),
+                        trlb::model::display_number(e.weighted_actions)
+                    ))
+                }
                 Err(v) => Err(Failure {
                     code: 1,
                     message: format!("invalid plan: {v}"),

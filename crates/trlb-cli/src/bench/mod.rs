@@ -116,6 +116,13 @@ pub struct BenchArgs {
     /// Folder of heteTORO named shapes.
     #[arg(long)]
     pub shapes: Option<PathBuf>,
+    /// Objective of every planner: actions (default), travel, time or weighted; the planner
+    /// names (the runs' keys) get @OBJECTIVE.
+    #[arg(long)]
+    pub objective: Option<String>,
+    /// The robot model of every instance (each flag over the instance file's robot).
+    #[command(flatten)]
+    pub robot: crate::robot::RobotArgs,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -145,7 +152,11 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     let configs: Vec<PlannerConfig> = args
         .planners
         .iter()
-        .map(|p| p.parse().map_err(bad_input))
+        .map(|p| {
+            p.parse()
+                .map_err(bad_input)
+                .and_then(|c| crate::robot::with_objective(c, args.objective.as_deref()))
+        })
         .collect::<Result<_, _>>()?;
     let seeds = parse_seeds(&args.seeds).map_err(bad_input)?;
     crate::limit::check_secs(args.time_limit)?;
@@ -162,7 +173,14 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         }
         return summarise_only(&args);
     }
-    let loaded = load_checked(&args)?;
+    let mut loaded = load_checked(&args)?;
+    if !args.robot.is_empty() {
+        for b in &mut loaded.instances {
+            b.instance = std::sync::Arc::new(args.robot.apply((*b.instance).clone())?);
+            // The robot model is part of what a run measured: part of its key too.
+            b.hash = trlb_io::sweep::instance_hash(&b.instance);
+        }
+    }
     let existing = prepare_output(&args)?;
     let (started, started_unix) = (Instant::now(), now_unix());
     let queue = queue_missing(&args, &loaded.instances, &configs, &seeds, shard, &existing);
