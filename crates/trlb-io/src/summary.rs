@@ -1,5 +1,5 @@
 //! Per-cell summaries of a sweep (`trlb bench` and the Python runner print the same table): success rate, median and mean time, actions / n, gap to
-//! the lower bound, collision checks.
+//! the lower bound, collision checks, end-effector travel and execution time.
 
 use std::collections::BTreeMap;
 
@@ -58,6 +58,10 @@ pub struct Cell {
     pub median_first_time: Option<f64>,
     /// Solved runs whose plan is proven optimal (actions = lower bound).
     pub proven_optimal: usize,
+    /// Mean end-effector travel of solved runs that recorded it (length units).
+    pub travel: Option<f64>,
+    /// Mean execution time of solved runs that recorded it, seconds.
+    pub execution_time: Option<f64>,
     /// Runs that hit an internal error.
     pub errors: usize,
 }
@@ -127,7 +131,14 @@ pub fn summarise(records: &[Record]) -> BTreeMap<CellKey, Cell> {
                         .map_or(r.stats.plan.time_s, |i| i.time_s)
                 })
                 .collect();
+            let travel: Vec<f64> = solved.iter().filter_map(|r| r.stats.plan.travel).collect();
+            let exec: Vec<f64> = solved
+                .iter()
+                .filter_map(|r| r.stats.plan.execution_time_s)
+                .collect();
             let cell = Cell {
+                travel: mean(&travel),
+                execution_time: mean(&exec),
                 runs: rs.len(),
                 solved: solved.len(),
                 median_time: median(&times),
@@ -221,11 +232,11 @@ pub fn exponent_lines(cells: &BTreeMap<CellKey, Cell>) -> String {
 pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
     let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("–".to_string(), f);
     let mut s = String::from(
-        "| class | D | n | planner | solved | first plan s | median s | mean s | actions / n | gap to LB | proven optimal | checks |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| class | D | n | planner | solved | first plan s | median s | mean s | actions / n | gap to LB | proven optimal | checks | travel | execution s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, c) in cells {
         s.push_str(&format!(
-            "| {} | {:.2} | {} | {} | {}/{}{} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {:.2} | {} | {} | {}/{}{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             k.class,
             k.density(),
             k.n,
@@ -244,6 +255,12 @@ pub fn table(cells: &BTreeMap<CellKey, Cell>) -> String {
             opt(c.gap, &|x| format!("{:.1} %", 100.0 * x)),
             c.proven_optimal,
             opt(c.collision_checks, &|x| format!("{x:.0}")),
+            opt(c.travel, &|x| if x >= 100.0 {
+                format!("{x:.0}")
+            } else {
+                format!("{x:.3}")
+            }),
+            opt(c.execution_time, &|x| format!("{x:.1}")),
         ));
     }
     s
@@ -264,6 +281,8 @@ mod tests {
             collision_checks: Some(0.0),
             median_first_time: Some(time),
             proven_optimal: 0,
+            travel: None,
+            execution_time: None,
             errors: 0,
         }
     }
