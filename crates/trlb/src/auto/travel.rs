@@ -9,14 +9,20 @@
 //! when `l`'s place is clear of `e`'s object where it stood before `e`, and `e`'s place is clear
 //! of `l`'s object at `l`'s place: exactly what makes the swapped pair valid when the original
 //! was (no other object moves in between, and an object's own actions keep their order, so
-//! every pick is where it was). The result is replayed by the validator before it is used.
+//! every pick is where it was). Two starts are searched: the plan's own order and a
+//! dependency-respecting nearest-neighbour order (the nearest pick among the actions that
+//! commute with every action still before them). Then buffer placements move toward their
+//! neighbouring stops on the tour when the new pose is inside the workspace, clear of every
+//! object where it stands when the buffer is placed and of every placement during the
+//! buffer's lifetime (so it is free throughout); reordering and buffer moves alternate until
+//! neither gains. The result is replayed by the validator before it is used.
 
 use crate::budget::Budget;
 use crate::execution::{Objective, dist};
 use crate::finish::{Checked, check_actions};
 use crate::geometry::Footprint;
 use crate::model::Pose;
-use crate::plan::Action;
+use crate::plan::{Action, ActionKind};
 use crate::scene::Scene;
 use crate::validate::{Summary, Violation};
 
@@ -54,24 +60,62 @@ const MAX_BLOCK: usize = 3;
 /// rounding never makes the pass cycle.
 const MIN_GAIN: f64 = 1e-9;
 
-/// The plan's actions reordered for a shorter tour, or `None` when no move shortens it.
-/// `stop` is polled between sweeps (the budget); the pass also ends when a sweep finds nothing.
+/// Rounds of (reorder, move buffers) at most.
+const MAX_ROUNDS: usize = 8;
+/// Fractions of the way from a buffer pose toward each anchor that a moved buffer may take.
+const BUFFER_STEPS: [f64; 4] = [1.0, 0.75, 0.5, 0.25];
+
+/// A plan with a shorter tour than `actions` (same length, same objects' order of moves), or
+/// `None` when the pass finds none. `stop` is polled between steps (the budget).
 pub(crate) fn shorten_tour(
     scene: &Scene,
     actions: &[Action],
     stop: &dyn Fn() -> bool,
 ) -> Option<Vec<Action>> {
     let instance = scene.instance;
-    let m = actions.len();
-    if m < 2 {
+    if actions.len() < 2 {
         return None;
     }
     let ws = instance.workspace();
     let min_gain = MIN_GAIN * ws.width.max(ws.height);
-    let home = instance.robot().home;
-    // Per action: its object, where the object stood before it, its place, and footprints.
-    let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
-    let mut nodes: Vec<Node> = actions
+    let robot = instance.robot();
+    let cost = |a: &[Action]| crate::execution::travel(instance, a, robot);
+    let first = cost(actions);
+    let (mut best, mut best_cost) = (actions.to_vec(), first);
+    for round in 0..MAX_ROUNDS {
+        let mut starts = vec![best.clone()];
+        if round == 0 {
+            // A second start: the dependency-respecting nearest-neighbour tour.
+            starts.push(nearest_first(scene, &best));
+        }
+        for s in starts {
+            if stop() {
+                break;
+            }
+            let c = or_opt(scene, &s, min_gain, stop);
+            let cc = cost(&c);
+            if cc < best_cost - min_gain {
+                (best, best_cost) = (c, cc);
+            }
+        }
+        if stop() {
+            break;
+        }
+        match move_buffers(scene, &best, min_gain) {
+            Some(moved) if cost(&moved) < best_cost - min_gain => {
+                best_cost = cost(&moved);
+                best = moved;
+            }
+            _ => break,
+        }
+    }
+    (best_cost < first - min_gain).then_some(best)
+}
+
+/// Nodes of `actions`: each action with its pick and its place, and their footprints.
+fn nodes_of(scene: &Scene, actions: &[Action]) -> Vec<Node> {
+    let mut poses: Vec<Pose> = scene.instance.objects().iter().map(|o| o.start).collect();
+    actions
         .iter()
         .map(|a| {
             let from = std::mem::replace(&mut poses[a.object], a.to);
@@ -83,17 +127,23 @@ pub(crate) fn shorten_tour(
                 fp_to: scene.footprint(a.object, a.to),
             }
         })
-        .collect();
-    let commute = |e: &Node, l: &Node| {
-        e.action.object != l.action.object
-            && !scene.overlap(&l.fp_to, &e.fp_from)
-            && !scene.overlap(&e.fp_to, &l.fp_to)
-    };
-    let mut improved = false;
-    loop {
-        if stop() {
-            break;
-        }
+        .collect()
+}
+
+/// Whether `e` (earlier) and `l` (later) may swap (see the module's definition).
+fn commute(scene: &Scene, e: &Node, l: &Node) -> bool {
+    e.action.object != l.action.object
+        && !scene.overlap(&l.fp_to, &e.fp_from)
+        && !scene.overlap(&e.fp_to, &l.fp_to)
+}
+
+/// Or-opt until no block move shortens the tour (or `stop`).
+fn or_opt(scene: &Scene, actions: &[Action], min_gain: f64, stop: &dyn Fn() -> bool) -> Vec<Action> {
+    let m = actions.len();
+    let home = scene.instance.robot().home;
+    let mut nodes = nodes_of(scene, actions);
+    let commute = |e: &Node, l: &Node| commute(scene, e, l);
+    while !stop() {
         let mut moved = false;
         for len in 1..=MAX_BLOCK.min(m - 1) {
             let mut i = 0;
@@ -111,9 +161,128 @@ pub(crate) fn shorten_tour(
         if !moved {
             break;
         }
-        improved = true;
     }
-    improved.then(|| nodes.into_iter().map(|n| n.action).collect())
+    nodes.into_iter().map(|n| n.action).collect()
+}
+
+/// The same actions in nearest-neighbour order: from where the end effector is, the action
+/// with the nearest pick among those that commute with every action still before them.
+fn nearest_first(scene: &Scene, actions: &[Action]) -> Vec<Action> {
+    let nodes = nodes_of(scene, actions);
+    let m = nodes.len();
+    // Commutation of (earlier, later), computed once per pair when first asked.
+    let mut memo: Vec<Option<bool>> = vec![None; m * m];
+    let mut left: Vec<usize> = (0..m).collect();
+    let mut here = scene.instance.robot().home;
+    let mut out = Vec::with_capacity(m);
+    while !left.is_empty() {
+        let mut pick: Option<(f64, usize)> = None;
+        for (p, &k) in left.iter().enumerate() {
+            let d = dist(here, nodes[k].pick);
+            if pick.is_some_and(|(b, _)| d >= b) {
+                continue;
+            }
+            let free = left[..p]
+                .iter()
+                .all(|&e| *memo[e * m + k].get_or_insert_with(|| commute(scene, &nodes[e], &nodes[k])));
+            if free {
+                pick = Some((d, p));
+            }
+        }
+        // The first action left always qualifies (nothing is before it).
+        let (_, p) = pick.expect("the first action left is free");
+        let k = left.remove(p);
+        here = nodes[k].place;
+        out.push(nodes[k].action);
+    }
+    out
+}
+
+/// Buffer placements moved toward the end effector's neighbouring stops where the pose is
+/// free during the buffer's whole lifetime; `None` when none moves.
+fn move_buffers(scene: &Scene, actions: &[Action], min_gain: f64) -> Option<Vec<Action>> {
+    let instance = scene.instance;
+    let mut acts = actions.to_vec();
+    let mut moved = false;
+    let m = acts.len();
+    for k in 0..m {
+        let a = acts[k];
+        if a.kind != ActionKind::Buffer {
+            continue;
+        }
+        let Some(l) = (k + 1..m).find(|&t| acts[t].object == a.object) else {
+            continue;
+        };
+        let o = a.object;
+        // The arrangement before action k (poses of the objects then).
+        let mut poses: Vec<Pose> = instance.objects().iter().map(|x| x.start).collect();
+        for b in &acts[..k] {
+            poses[b.object] = b.to;
+        }
+        let pick_k = (poses[o].x, poses[o].y);
+        let after_k = if k + 1 == l {
+            (acts[l].to.x, acts[l].to.y)
+        } else {
+            let nb = acts[k + 1];
+            let at = acts[..k + 1]
+                .iter()
+                .rev()
+                .find(|b| b.object == nb.object)
+                .map_or(instance.objects()[nb.object].start, |b| b.to);
+            (at.x, at.y)
+        };
+        let before_l = if k + 1 == l {
+            None
+        } else {
+            Some((acts[l - 1].to.x, acts[l - 1].to.y))
+        };
+        let place_l = (acts[l].to.x, acts[l].to.y);
+        // The buffer's share of the tour at position q.
+        let share = |q: (f64, f64)| match before_l {
+            None => dist(pick_k, q) + dist(q, place_l),
+            Some(bl) => dist(pick_k, q) + dist(q, after_k) + dist(bl, q) + dist(q, place_l),
+        };
+        let here = (a.to.x, a.to.y);
+        let now = share(here);
+        let mut anchors = vec![pick_k, after_k, place_l];
+        anchors.extend(before_l);
+        let c = anchors.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1));
+        anchors.push((c.0 / anchors.len() as f64, c.1 / anchors.len() as f64));
+        let mut candidates: Vec<((f64, f64), f64)> = anchors
+            .iter()
+            .flat_map(|t| {
+                BUFFER_STEPS
+                    .iter()
+                    .map(move |&f| (here.0 + f * (t.0 - here.0), here.1 + f * (t.1 - here.1)))
+            })
+            .map(|q| (q, share(q)))
+            .filter(|&(_, c)| c < now - min_gain)
+            .collect();
+        candidates.sort_by(|x, y| x.1.total_cmp(&y.1));
+        let goal = instance.objects()[o].goal;
+        let found = candidates
+            .into_iter()
+            .map(|(q, _)| Pose::new(q.0, q.1, a.to.theta))
+            .find(|&q| {
+                if instance.same_pose(o, &q, &goal) {
+                    return false;
+                }
+                let f = scene.footprint(o, q);
+                scene.inside(&f)
+                    && poses
+                        .iter()
+                        .enumerate()
+                        .all(|(u, &p)| u == o || !scene.overlap(&f, &scene.footprint(u, p)))
+                    && acts[k + 1..l]
+                        .iter()
+                        .all(|b| !scene.overlap(&f, &scene.footprint(b.object, b.to)))
+            });
+        if let Some(q) = found {
+            acts[k].to = q;
+            moved = true;
+        }
+    }
+    moved.then_some(acts)
 }
 
 struct Node {
