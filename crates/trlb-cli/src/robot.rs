@@ -14,13 +14,13 @@ pub struct RobotArgs {
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub home: Option<String>,
     /// End-effector speed, length units per second (default 0.5).
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub speed: Option<f64>,
     /// Seconds per pick (default 1).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub pick_time: Option<f64>,
     /// Seconds per place (default 1).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub place_time: Option<f64>,
 }
 

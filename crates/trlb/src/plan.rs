@@ -85,7 +85,9 @@ pub struct Stats {
     /// Sum of the moved objects' weights over the plan's actions.
     pub weighted_actions: f64,
     /// Every plan that became the best of the run, first to last, each with strictly fewer
-    /// actions: one entry for a one-plan planner, the anytime trace for `auto`.
+    /// actions: one entry for a one-plan planner, the anytime trace for `auto`; with an
+    /// objective other than actions, a last `travel pass` entry may have as many actions as
+    /// the one before (the same actions, a shorter tour).
     pub improvements: Vec<Improvement>,
 }
 

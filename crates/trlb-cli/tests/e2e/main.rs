@@ -14,6 +14,7 @@ mod graphs;
 mod large_limits;
 mod limits;
 mod memory;
+mod objectives;
 mod planners;
 mod render;
 mod robust_cli;

@@ -1,0 +1,165 @@
+//! Objectives, the robot model and the execution figures through the binary (docs/cli.md,
+//! docs/formats.md "Execution figures").
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use crate::common::{demo_path, stderr, trlb};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("trlb-e2e-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Travel recomputed from the files alone, as docs/formats.md defines it.
+fn travel_from_files(instance: &serde_json::Value, plan: &serde_json::Value, home: (f64, f64)) -> f64 {
+    let mut at: HashMap<u64, (f64, f64)> = instance["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| {
+            let s = &o["start"];
+            (
+                o["id"].as_u64().unwrap(),
+                (s[0].as_f64().unwrap(), s[1].as_f64().unwrap()),
+            )
+        })
+        .collect();
+    let d = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+    let (mut here, mut sum) = (home, 0.0);
+    for a in plan["actions"].as_array().unwrap() {
+        let id = a["object"].as_u64().unwrap();
+        let to = (a["to"][0].as_f64().unwrap(), a["to"][1].as_f64().unwrap());
+        sum += d(here, at[&id]) + d(at[&id], to);
+        at.insert(id, to);
+        here = to;
+    }
+    sum + d(here, home)
+}
+
+fn figure(line: &str, key: &str) -> f64 {
+    let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+    rest.trim_start()
+        .split([',', ' ', '\n'])
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn check_prints_the_travel_anyone_can_recompute() {
+    let demo = demo_path();
+    let inst = json(&demo);
+    for (objective, flags) in [
+        ("actions", vec![]),
+        ("travel", vec!["--home", "-1,2", "--speed", "2"]),
+    ] {
+        let plan_path = scratch(&format!("plan-{objective}.json"));
+        let mut args = vec![
+            "solve",
+            demo.to_str().unwrap(),
+            "--objective",
+            objective,
+            "-o",
+            plan_path.to_str().unwrap(),
+        ];
+        args.extend(&flags);
+        let o = trlb(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let plan = json(&plan_path);
+        let mut check = vec!["check", demo.to_str().unwrap(), plan_path.to_str().unwrap()];
+        check.extend(&flags);
+        let o = trlb(&check);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        let home = if flags.is_empty() { (5.0, 0.0) } else { (-1.0, 2.0) };
+        let speed = if flags.is_empty() { 0.5 } else { 2.0 };
+        let want = travel_from_files(&inst, &plan, home);
+        let printed = figure(&out, "travel ");
+        assert!(
+            (printed - want).abs() <= 1e-9 * want,
+            "{printed} vs {want}: {out}"
+        );
+        let stats = &plan["stats"];
+        assert!((stats["travel"].as_f64().unwrap() - want).abs() <= 1e-9 * want);
+        let actions = plan["actions"].as_array().unwrap().len() as f64;
+        let time = figure(&out, "execution time ");
+        assert!(
+            (time - (want / speed + 2.0 * actions)).abs() <= 1e-9 * time,
+            "{out}"
+        );
+        assert_eq!(figure(&out, "weighted actions "), actions);
+        let name = stats["planner"].as_str().unwrap();
+        assert_eq!(
+            name,
+            if objective == "travel" {
+                "auto@travel"
+            } else {
+                "auto"
+            }
+        );
+    }
+}
+
+#[test]
+fn the_travel_objective_keeps_the_actions_and_shortens_the_tour_reproducibly() {
+    let demo = demo_path();
+    let plans: Vec<serde_json::Value> = ["actions", "travel", "travel"]
+        .iter()
+        .enumerate()
+        .map(|(k, objective)| {
+            let path = scratch(&format!("repro-{k}.json"));
+            let o = trlb(&[
+                "solve",
+                demo.to_str().unwrap(),
+                "--objective",
+                objective,
+                "--max-expansions",
+                "2000",
+                "-o",
+                path.to_str().unwrap(),
+            ]);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            json(&path)
+        })
+        .collect();
+    assert_eq!(plans[1]["actions"], plans[2]["actions"], "same seed, same plan");
+    let (a, t) = (&plans[0]["stats"], &plans[1]["stats"]);
+    assert_eq!(a["actions"], t["actions"]);
+    assert!(t["travel"].as_f64().unwrap() <= a["travel"].as_f64().unwrap());
+}
+
+#[test]
+fn bad_objectives_and_robots_are_bad_input() {
+    let demo = demo_path();
+    let d = demo.to_str().unwrap();
+    for (args, says) in [
+        (
+            vec!["solve", d, "--objective", "speed"],
+            "unknown objective \"speed\"",
+        ),
+        (
+            vec!["solve", d, "--planner", "auto@time", "--objective", "travel"],
+            "contradicts",
+        ),
+        (
+            vec!["solve", d, "--speed", "-1"],
+            "robot: speed -1 must be positive and finite",
+        ),
+        (vec!["solve", d, "--home", "3"], "--home \"3\": expected X,Y"),
+        (
+            vec!["solve", d, "--pick-time", "-2"],
+            "robot: pick time -2 must be finite and at least 0",
+        ),
+    ] {
+        let o = trlb(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    }
+}
