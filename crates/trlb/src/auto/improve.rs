@@ -82,7 +82,7 @@ pub(super) fn improve(
             }
             found.map(|a| (a, format!("re-plan ({})", portfolio[k].label())))
         };
-        match candidate.and_then(|(a, by)| accept(auto, a, best.summary.actions).map(|c| (c, by))) {
+        match candidate.and_then(|(a, by)| accept(auto, a, &best.actions).map(|c| (c, by))) {
             Some(((actions, summary), by)) => {
                 best.trace.push(Improvement {
                     time_s: auto.elapsed_s(),
@@ -102,10 +102,13 @@ pub(super) fn improve(
 
 /// The validator's verdict on a candidate with fewer than `incumbent` actions: its actions
 /// and summary when valid and shorter.
-fn accept(auto: &Auto, actions: Vec<Action>, incumbent: usize) -> Option<(Vec<Action>, crate::Summary)> {
+fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Action>, crate::Summary)> {
+    let incumbent = best.len();
     if actions.len() >= incumbent {
         return None;
     }
+    // With an objective other than actions, also better for it (after its travel pass).
+    let actions = super::travel::for_objective(auto, actions, best)?;
     match check_actions(auto.run.scene.instance, actions, &auto.base) {
         Checked::Valid(a, s) if s.actions < incumbent => Some((a, s)),
         Checked::Invalid(v) => {

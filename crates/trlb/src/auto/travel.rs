@@ -60,6 +60,28 @@ const MAX_BLOCK: usize = 3;
 /// rounding never makes the pass cycle.
 const MIN_GAIN: f64 = 1e-9;
 
+/// `candidate` as `auto`'s improvement phase compares it under the run's objective: itself
+/// for `actions`; otherwise after the travel pass, and `None` unless better than `best` for
+/// the objective (the validator checks it afterwards like every candidate).
+pub(super) fn for_objective(
+    auto: &super::Auto,
+    candidate: Vec<Action>,
+    best: &[Action],
+) -> Option<Vec<Action>> {
+    let objective = auto.config.objective;
+    if objective == Objective::Actions {
+        return Some(candidate);
+    }
+    let scene = &auto.run.scene;
+    let shorter = match objective {
+        Objective::Travel | Objective::Time => shorten_tour(scene, &candidate, &|| auto.limit().is_some()),
+        _ => None,
+    };
+    let candidate = shorter.unwrap_or(candidate);
+    let instance = scene.instance;
+    (objective.cost(instance, &candidate) < objective.cost(instance, best)).then_some(candidate)
+}
+
 /// Rounds of (reorder, move buffers) at most.
 const MAX_ROUNDS: usize = 8;
 /// Fractions of the way from a buffer pose toward each anchor that a moved buffer may take.
@@ -455,5 +477,33 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn an_objective_gives_the_same_plan_for_the_same_seed_and_no_longer_tour() {
+        let spec = "discs:n=30:density=0.5:seed=2".parse().unwrap();
+        let inst = crate::generate::generate(&spec).unwrap();
+        let budget = || Budget::unlimited().with_max_expansions(400);
+        let run = |name: &str| {
+            let config: crate::PlannerConfig = name.parse().unwrap();
+            crate::solve(&inst, &config, 5, &budget()).unwrap().plan.unwrap()
+        };
+        let plain = run("auto");
+        let (a, b) = (run("auto@travel"), run("auto@travel"));
+        assert_eq!(a.actions, b.actions);
+        assert_eq!(a.stats.planner, "auto@travel");
+        assert!(
+            a.stats.travel < plain.stats.travel,
+            "{} vs {}",
+            a.stats.travel,
+            plain.stats.travel
+        );
+        // Actions may only grow a little (candidates are compared by travel first).
+        assert!(a.stats.actions * 100 <= plain.stats.actions * 110);
+        // A paper planner's one plan gets the pass too: same actions, no longer tour.
+        let paper = run("RBM-SP-BST");
+        let paper_t = run("RBM-SP-BST@travel");
+        assert_eq!(paper.stats.actions, paper_t.stats.actions);
+        assert!(paper_t.stats.travel <= paper.stats.travel);
     }
 }
