@@ -78,7 +78,7 @@ pub struct Stats {
     /// True when the plan has as many actions as `lower_bound`: no plan has fewer.
     pub proven_optimal: bool,
     /// End-effector travel of the plan with the instance's robot model, length units
-    /// ([`crate::execution`]; 0 without a plan).
+    /// (docs/formats.md, "Execution figures"; 0 without a plan).
     pub travel: f64,
     /// Execution time of the plan with the instance's robot model, seconds.
     pub execution_time_s: f64,

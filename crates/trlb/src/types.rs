@@ -162,3 +162,66 @@ pub fn display_number(x: f64) -> String {
         format!("{x:e}")
     }
 }
+
+/// Default end-effector speed: length units (metres in a metre instance) per second.
+pub const DEFAULT_SPEED: f64 = 0.5;
+/// Default duration of one pick, seconds.
+pub const DEFAULT_PICK_S: f64 = 1.0;
+/// Default duration of one place, seconds.
+pub const DEFAULT_PLACE_S: f64 = 1.0;
+
+/// The robot that executes a plan: where its end effector rests, how fast it moves, how long
+/// a pick and a place take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobotModel {
+    /// The end effector's home position `(x, y)`, where the tour starts and ends (it may be
+    /// outside the workspace: a robot usually stands beside the table).
+    pub home: (f64, f64),
+    /// Travel speed, length units per second (positive).
+    pub speed: f64,
+    /// Duration of one pick, seconds (0 or more).
+    pub pick_s: f64,
+    /// Duration of one place, seconds (0 or more).
+    pub place_s: f64,
+}
+
+impl RobotModel {
+    /// The default robot for `workspace`: home at the middle of its lower edge
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    pub fn default_for(workspace: &Workspace) -> RobotModel {
+        RobotModel {
+            home: (workspace.width / 2.0, 0.0),
+            speed: DEFAULT_SPEED,
+            pick_s: DEFAULT_PICK_S,
+            place_s: DEFAULT_PLACE_S,
+        }
+    }
+
+    /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
+    /// and finite, or a duration that is negative or not finite.
+    pub fn check(&self) -> Result<(), String> {
+        let (x, y) = self.home;
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(format!(
+                "home ({}, {}) must be finite",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return Err(format!(
+                "speed {} must be positive and finite",
+                display_number(self.speed)
+            ));
+        }
+        for (name, v) in [("pick time", self.pick_s), ("place time", self.place_s)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "{name} {} must be finite and at least 0",
+                    display_number(v)
+                ));
+            }
+        }
+        Ok(())
+    }
+}

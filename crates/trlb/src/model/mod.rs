@@ -7,10 +7,9 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use crate::execution::RobotModel;
 use crate::geometry::{self, Footprint, ShapeGeometry};
 pub use crate::tolerance::ANGLE_TOLERANCE;
-pub use crate::types::{Pose, Shape, Workspace, angle_distance, display_length, display_number};
+pub use crate::types::{Pose, RobotModel, Shape, Workspace, angle_distance, display_length, display_number};
 
 /// One object of an instance, as given by the user.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,7 +120,7 @@ pub enum InstanceError {
         /// Given weight.
         weight: f64,
     },
-    /// The robot model is unusable (see [`crate::execution::RobotModel`]).
+    /// The robot model is unusable (see [`RobotModel::check`]).
     #[error("robot: {reason}")]
     BadRobot {
         /// What is wrong.
@@ -298,7 +297,7 @@ impl Instance {
         Ok(inst)
     }
 
-    /// The robot model plans are measured with ([`crate::execution`]): the default for the
+    /// The robot model plans are measured with (travel, execution time): the default for the
     /// workspace unless [`Instance::with_robot`] set one.
     pub fn robot(&self) -> &RobotModel {
         &self.robot
