@@ -572,14 +572,14 @@ fn outcomes(path: &Path) -> std::collections::BTreeMap<(String, String, u64), (S
         .collect()
 }
 
-/// The summary without its time columns (times differ from run to run).
+/// The summary without its three time columns (first plan s, median s, mean s): they differ from run to run.
 fn summary_without_times(stdout: &[u8]) -> Vec<String> {
     String::from_utf8_lossy(stdout)
         .lines()
         .map(|l| {
             let c: Vec<&str> = l.split('|').collect();
-            if c.len() > 8 {
-                [&c[..6], &c[8..]].concat().join("|")
+            if c.len() > 9 {
+                [&c[..6], &c[9..]].concat().join("|")
             } else {
                 l.to_string()
             }
