@@ -87,15 +87,15 @@ def test_the_good_partners_are_good(monkeypatch):
     assert trlb.solve(inst, time_limit=5.0).solved
 
 
-def test_an_instance_of_100000_objects_is_refused_with_the_limit():
+def test_an_instance_over_the_object_limit_is_refused_with_the_limit():
     objects = ",".join(
         f'{{"id": {i}, "shape": {{"kind": "disc", "radius": 0.5}}, '
         f'"start": [{1 + (i % 400) * 2.5}, {1 + (i // 400) * 2.5}, 0], '
         f'"goal": [{1 + (i % 400) * 2.5}, {1 + (i // 400) * 2.5}, 0]}}'
-        for i in range(100_000)
+        for i in range(100_001)
     )
     text = f'{{"format": "trlb-instance/1", "workspace": {{"width": 1000, "height": 1000}}, "objects": [{objects}]}}'
-    with pytest.raises(ValueError, match=r"instance has 100000 objects; the limit is 20000"):
+    with pytest.raises(ValueError, match=r"instance has 100001 objects; the limit is 100000"):
         trlb.Instance.from_json(text)
 
 

@@ -29,6 +29,8 @@ def by_key(path):
         key = (r["instance_hash"], r["planner"], r["seed"])
         assert key not in out, f"{key} twice in {path}"
         out[key] = {k: v for k, v in r.items() if k not in VOLATILE}
+        # The improvement trace's times are measurements too.
+        out[key]["improvements"] = [{k: v for k, v in i.items() if k != "time_s"} for i in r.get("improvements", [])]
     return out
 
 
@@ -52,8 +54,8 @@ def test_a_sweep_through_ray_gives_the_records_of_trlb_bench(ray, cli, tmp_path)
     assert by_key(mine) == by_key(theirs)
     for r in res.records:
         assert r["host"] == _trlb.host_name()
-    # The same summary, but for the time columns.
-    strip = lambda t: ["|".join(c[:6] + c[8:]) for c in (l.split("|") for l in t.splitlines())]  # noqa: E731
+    # The same summary, but for the time columns (first plan s, median s, mean s).
+    strip = lambda t: ["|".join(c[:6] + c[9:]) for c in (l.split("|") for l in t.splitlines())]  # noqa: E731
     assert strip(res.summary) == strip(p.stdout)
     # trlb bench reads the file: its summary-only mode and --merge with the CLI's own file.
     merged = tmp_path / "merged.jsonl"

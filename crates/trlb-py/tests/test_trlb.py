@@ -264,7 +264,8 @@ def test_bad_solve_and_generate_arguments():
     assert trlb.inspect(inst, time_limit=1e300)["lower_bound"] == 2
     # Paper names carry no extension; ours are named.
     assert trlb.solve(inst, planner="RBM-SP-BST").stats["planner"] == "RBM-SP-BST"
-    assert trlb.DEFAULT_PLANNER == "RBM-SP-BST+near+repair+fallback"
+    assert trlb.DEFAULT_PLANNER == "auto"
+    assert trlb.solve(inst).stats["planner"] == "auto"
     assert trlb.solve(inst, planner="rbm-sp-bst-fb").stats["planner"] == "RBM-SP-BST+fallback"
     with pytest.raises(ValueError, match=r"invalid generator spec"):
         trlb.generate("discs:density=0.5")

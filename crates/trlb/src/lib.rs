@@ -22,6 +22,7 @@
 //!     shape: Shape::Disc { radius: 1.0 },
 //!     start: Pose::new(sx, 3.0, 0.0),
 //!     goal: Pose::new(gx, 3.0, 0.0),
+//!     weight: 1.0,
 //! };
 //! let ws = Workspace { width: 10.0, height: 6.0 };
 //! let inst = Instance::new(None, ws, vec![disc(0, 2.0, 4.2), disc(1, 4.2, 6.4), disc(2, 6.4, 2.0)])?;
@@ -44,6 +45,7 @@ mod baselines;
 mod budget;
 mod buffers;
 mod config;
+pub mod execution;
 mod finish;
 #[cfg(test)]
 mod fixtures;
@@ -68,6 +70,7 @@ pub use config::{
     Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER,
     HighLevel, PLANNER_FAMILIES, PlannerConfig,
 };
+pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Improvement, Plan, Stats, UnknownStatus, peak_rss_bytes};

@@ -54,7 +54,7 @@ const LOWER_BOUND_SHARE: f64 = 0.125;
 /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace, Budget, PlannerConfig, solve};
 /// // Two discs swapping places in a roomy workspace: one of them must use a buffer.
 /// let disc = |id, sx: f64, gx: f64| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
-///     start: Pose::new(sx, 5.0, 0.0), goal: Pose::new(gx, 5.0, 0.0) };
+///     start: Pose::new(sx, 5.0, 0.0), goal: Pose::new(gx, 5.0, 0.0), weight: 1.0 };
 /// let ws = Workspace { width: 10.0, height: 10.0 };
 /// let inst = Instance::new(None, ws, vec![disc(0, 3.0, 6.0), disc(1, 6.0, 3.0)]).unwrap();
 /// let config: PlannerConfig = "RBM-SP-BST".parse().unwrap();
@@ -120,6 +120,7 @@ pub fn solve(
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(scene, budget.clone(), rng_from_seed(seed));
         one_plan(&mut run, config, budget, &start, &goal)
+            .and_then(|best| auto::for_objective(&run, config, best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
@@ -140,15 +141,19 @@ pub fn solve(
             });
         }
     };
-    Ok(solved(stats, best, budget))
+    Ok(solved(instance, stats, best, budget))
 }
 
 /// The outcome of a run that found `best`: its figures and the certificate in `stats`.
-fn solved(mut stats: Stats, best: Best, budget: &Budget) -> Outcome {
+fn solved(instance: &Instance, mut stats: Stats, best: Best, budget: &Budget) -> Outcome {
     stats.actions = best.summary.actions;
     stats.buffers = best.summary.buffers;
     stats.running_buffer = best.summary.running_buffer;
     stats.proven_optimal = stats.actions == stats.lower_bound;
+    let figures = crate::execution::measure(instance, &best.actions);
+    stats.travel = figures.travel;
+    stats.execution_time_s = figures.time_s;
+    stats.weighted_actions = figures.weighted_actions;
     stats.improvements = best.trace;
     stats.time_s = budget.elapsed().as_secs_f64();
     stats.peak_rss_bytes = crate::plan::peak_rss_bytes();

@@ -572,7 +572,7 @@ fn outcomes(path: &Path) -> std::collections::BTreeMap<(String, String, u64), (S
         .collect()
 }
 
-/// The summary without its time columns (times differ from run to run).
+/// The summary without its three time columns (first plan s, median s, mean s): they differ from run to run.
 fn summary_without_times(stdout: &[u8]) -> Vec<String> {
     String::from_utf8_lossy(stdout)
         .lines()
