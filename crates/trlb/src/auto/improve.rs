@@ -31,7 +31,7 @@ const MIN_REPLAN: Effort = Effort {
     checks: 20_000,
 };
 
-/// Improves `best` (found with `first_cost` expansions) as far as the budget and the
+/// Improves `best` (found with `first_cost` of effort) as far as the budget and the
 /// patience allow; never returns a plan with more actions than `best`.
 pub(super) fn improve(
     auto: &mut Auto,
