@@ -123,6 +123,7 @@ impl<'a> Scene<'a> {
 ///     shape: Shape::Disc { radius: 1.0 },
 ///     start: Pose::new(sx, 3.0, 0.0),
 ///     goal: Pose::new(gx, 3.0, 0.0),
+///     weight: 1.0,
 /// };
 /// let ws = Workspace { width: 12.0, height: 6.0 };
 /// let inst = Instance::new(None, ws, vec![disc(0, 2.0, 5.0), disc(1, 5.0, 8.0), disc(2, 10.5, 10.5)])?;
