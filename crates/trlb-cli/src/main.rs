@@ -338,10 +338,11 @@ fn solve(
     match &out.plan {
         Some(plan) => {
             note!(
-                "trlb: {} actions ({} to buffers), {} with {config} seed {seed}: {:.3} s{}, {} expansions, {} tree nodes{}",
+                "trlb: {} actions ({} to buffers), {}{} with {config} seed {seed}: {:.3} s{}, {} expansions, {} tree nodes{}",
                 st.actions,
                 st.buffers,
                 certificate(st),
+                execution_note(config, st),
                 st.time_s,
                 first_plan_note(st),
                 st.expansions,
@@ -373,6 +374,20 @@ fn certificate(st: &trlb::Stats) -> String {
     } else {
         format!("lower bound {}, gap {:.1} %", st.lower_bound, 100.0 * st.gap())
     }
+}
+
+/// `, travel 1234.5, execution time 98.7 s` when the planner optimises an objective other
+/// than the action count (`@travel`, `@time`, `@weighted`).
+fn execution_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
+    if config.objective == trlb::Objective::Actions {
+        return String::new();
+    }
+    format!(
+        ", travel {:.1}, execution time {:.1} s, weighted actions {}",
+        st.travel,
+        st.execution_time_s,
+        trlb::display_number(st.weighted_actions)
+    )
 }
 
 /// ` (first plan 0.004 s, 3 improvements)` when the run improved on its first plan.

@@ -37,10 +37,11 @@
 #![deny(missing_docs)]
 
 mod auto;
-// Every module is private; the crate root re-exports the API. Four modules are public as
+// Every module is private; the crate root re-exports the API. Five modules are public as
 // groups of an API of their own (each exposes only that API): `generate` (instance
 // generators), `geometry` (shapes, footprints, overlap tests), `graph` (dependency graphs,
-// SCCs, the lower bound) and `primitive` (primitive plans with external buffers).
+// SCCs, the lower bound), `primitive` (primitive plans with external buffers) and
+// `execution` (the robot model and a plan's travel and execution time).
 mod baselines;
 mod budget;
 mod buffers;

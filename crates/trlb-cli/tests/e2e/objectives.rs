@@ -126,7 +126,19 @@ fn the_travel_objective_shortens_the_tour_reproducibly() {
                 path.to_str().unwrap(),
             ]);
             assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-            json(&path)
+            let plan = json(&path);
+            // The report line names the objective's figures, from the plan's own stats.
+            let said = stderr(&o);
+            let travel = plan["stats"]["travel"].as_f64().unwrap();
+            if *objective == "travel" {
+                assert!(
+                    (figure(&said, "travel") - travel).abs() <= 0.05 + 1e-9 * travel,
+                    "{said}"
+                );
+            } else {
+                assert!(!said.contains("travel"), "{said}");
+            }
+            plan
         })
         .collect();
     assert_eq!(plans[1]["actions"], plans[2]["actions"], "same seed, same plan");
