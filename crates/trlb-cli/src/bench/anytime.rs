@@ -8,16 +8,12 @@ use std::fmt::Write;
 
 use trlb_io::bench::Record;
 
-const PANEL_W: f64 = 300.0;
+use super::plot::{COLOURS, MARGIN_L, MARGIN_T, PANEL_W, esc};
+
 const PANEL_H: f64 = 180.0;
-const MARGIN_L: f64 = 58.0;
-const MARGIN_T: f64 = 34.0;
 const GAP_X: f64 = 40.0;
 const ROW_H: f64 = PANEL_H + 70.0;
 const COLS: usize = 3;
-const COLOURS: [&str; 8] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
-];
 /// Points per curve on the log time axis.
 const SAMPLES: usize = 48;
 
@@ -25,10 +21,6 @@ const SAMPLES: usize = 48;
 type PanelKey = (String, u32, usize);
 /// Per planner, every run's improvement steps `(time_s, gap)`.
 type Runs = BTreeMap<String, Vec<Vec<(f64, f64)>>>;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
-}
 
 /// The steps of a solved record with a positive lower bound: its trace, or its one plan.
 fn steps(r: &Record) -> Option<Vec<(f64, f64)>> {

@@ -7,13 +7,14 @@ use std::fmt::Write;
 
 use super::summary::{Cell, CellKey};
 
-const PANEL_W: f64 = 300.0;
+pub(super) const PANEL_W: f64 = 300.0;
 const PANEL_H: f64 = 210.0;
-const MARGIN_L: f64 = 58.0;
-const MARGIN_T: f64 = 34.0;
+pub(super) const MARGIN_L: f64 = 58.0;
+pub(super) const MARGIN_T: f64 = 34.0;
 const GAP_X: f64 = 40.0;
 const ROW_H: f64 = PANEL_H + 78.0;
-const COLOURS: [&str; 8] = [
+/// Line colours, one per planner (cycled); shared with the anytime curves.
+pub(super) const COLOURS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
 
@@ -26,7 +27,8 @@ struct Panel {
     series: Series,
 }
 
-fn esc(s: &str) -> String {
+/// Text escaped for SVG.
+pub(super) fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
