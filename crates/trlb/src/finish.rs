@@ -21,11 +21,16 @@ pub(crate) enum Checked {
 
 /// Cleans `moves` up, turns them into actions and has the validator replay them.
 pub(crate) fn check_moves(instance: &Instance, moves: Vec<Move>, budget: &Budget) -> Checked {
-    let actions = to_actions(
+    check_actions(instance, cleaned_actions(instance, moves), budget)
+}
+
+/// The plan clean-up on `moves` (drop no-op moves, merge consecutive moves of one object),
+/// as actions.
+pub(crate) fn cleaned_actions(instance: &Instance, moves: Vec<Move>) -> Vec<Action> {
+    to_actions(
         instance,
         search::cleanup::clean_up(moves, |o, a, b| instance.same_pose(o, a, b)),
-    );
-    check_actions(instance, actions, budget)
+    )
 }
 
 /// Has the validator replay `actions` within `budget`.

@@ -14,10 +14,9 @@ use rand::RngExt;
 
 use super::{Auto, Best, Effort, Member};
 use crate::buffers::Move;
-use crate::finish::{Checked, check_actions, to_actions, to_moves};
+use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::{Action, ActionKind, Improvement};
-use crate::search::cleanup::clean_up;
 
 /// Expansion cap of one window re-plan (its check cap: what the first plan used).
 const WINDOW_EXPANSIONS: u64 = 24;
@@ -122,10 +121,7 @@ fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Act
 
 /// Clean-up (drop no-op moves, merge consecutive moves of one object) on actions.
 fn cleaned(instance: &Instance, actions: &[Action]) -> Vec<Action> {
-    to_actions(
-        instance,
-        clean_up(to_moves(instance, actions), |o, a, b| instance.same_pose(o, a, b)),
-    )
+    cleaned_actions(instance, to_moves(instance, actions))
 }
 
 /// Removes buffer visits where the actions around them allow; `None` when none can go.
@@ -218,12 +214,12 @@ fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> 
         return None;
     }
     let moves: Vec<Move> = auto.search(member, &from, &to, cap).ok()?.ok()?;
-    let moves = clean_up(moves, |o, a, b| instance.same_pose(o, a, b));
-    if moves.len() >= j - i {
+    let stretch = cleaned_actions(instance, moves);
+    if stretch.len() >= j - i {
         return None;
     }
     let mut out = actions[..i].to_vec();
-    out.extend(to_actions(instance, moves));
+    out.extend(stretch);
     out.extend_from_slice(&actions[j..]);
     Some(polished(auto, cleaned(instance, &out)))
 }
@@ -250,7 +246,6 @@ fn replan(
 ) -> Option<Vec<Action>> {
     let instance = auto.run.scene.instance;
     let moves = auto.search(member, start, goal, cap).ok()?.ok()?;
-    let actions = to_actions(instance, clean_up(moves, |o, a, b| instance.same_pose(o, a, b)));
-    let actions = polished(auto, actions);
+    let actions = polished(auto, cleaned_actions(instance, moves));
     (actions.len() < incumbent).then_some(actions)
 }
