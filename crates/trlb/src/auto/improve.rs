@@ -1,5 +1,7 @@
 //! The improvement phase of `auto`: shorter valid plans from the incumbent until it meets the
-//! lower bound, the budget ends or `improvement_patience` rounds in a row find nothing.
+//! lower bound, the budget ends or `improvement_patience` rounds in a row find nothing. Under
+//! `weighted`, "shorter" is a smaller weighted action count (fewer actions breaking ties)
+//! and the bound is the weighted one.
 //!
 //! Three operators, each producing a candidate that the validator replays before it may
 //! replace the incumbent:
@@ -14,6 +16,7 @@ use rand::RngExt;
 
 use super::{Auto, Best, Effort, Member};
 use crate::buffers::Move;
+use crate::execution::{Objective, weighted_actions};
 use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::{Action, ActionKind, Improvement};
@@ -31,7 +34,8 @@ const MIN_REPLAN: Effort = Effort {
 };
 
 /// Improves `best` (found with `first_cost` of effort) as far as the budget and the
-/// patience allow; never returns a plan with more actions than `best`.
+/// patience allow, until it meets `bound`; never returns a worse plan than `best` (more
+/// actions; under `weighted`, a larger weighted action count, actions breaking ties).
 pub(super) fn improve(
     auto: &mut Auto,
     portfolio: &[Member],
@@ -39,7 +43,7 @@ pub(super) fn improve(
     first_cost: Effort,
     start: &Arrangement,
     goal: &Arrangement,
-    lower_bound: usize,
+    bound: &Bound,
 ) -> Best {
     let mut replan_caps = vec![first_cost.times(REPLAN_FACTOR).max(MIN_REPLAN); portfolio.len()];
     let window_cap = Effort {
@@ -54,7 +58,7 @@ pub(super) fn improve(
     let mut round = 0usize;
     let mut removal_tried = false;
     while stale < auto.config.improvement_patience
-        && best.summary.actions > lower_bound
+        && !bound.met(auto.run.scene.instance, &best.actions)
         && auto.limit().is_none()
     {
         round += 1;
@@ -68,14 +72,7 @@ pub(super) fn improve(
                 .map(|a| (a, format!("window re-plan ({})", member.label())))
         } else {
             let k = (round / 2) % portfolio.len();
-            let found = replan(
-                auto,
-                &portfolio[k],
-                start,
-                goal,
-                replan_caps[k],
-                best.actions.len(),
-            );
+            let found = replan(auto, &portfolio[k], start, goal, replan_caps[k], &best.actions);
             if found.is_none() {
                 replan_caps[k] = replan_caps[k].times(2);
             }
@@ -99,17 +96,58 @@ pub(super) fn improve(
     best
 }
 
-/// The validator's verdict on a candidate with fewer than `incumbent` actions: its actions
-/// and summary when valid and shorter.
+/// What the improvement phase stops at: the action lower bound, and under `weighted` the
+/// weighted one (objects off target plus a minimum-weight feedback vertex set's bound).
+pub(super) struct Bound {
+    /// A lower bound on any plan's actions.
+    pub actions: usize,
+    /// A lower bound on any plan's weighted action count (`weighted` only).
+    pub weighted: Option<f64>,
+}
+
+impl Bound {
+    /// True when `actions` is proven optimal for the run's objective by the bound.
+    pub(super) fn met(&self, instance: &Instance, actions: &[Action]) -> bool {
+        match self.weighted {
+            Some(w) => weighted_actions(instance, actions) <= w + margin(w),
+            None => actions.len() <= self.actions,
+        }
+    }
+}
+
+/// Slack of weighted comparisons (sums of floats in different orders).
+fn margin(w: f64) -> f64 {
+    1e-9 * w.abs().max(1.0)
+}
+
+/// True when `candidate` is better than `incumbent`: fewer actions; under `weighted`, a
+/// smaller weighted action count, fewer actions breaking ties.
+fn better(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
+    if auto.config.objective != Objective::Weighted {
+        return candidate.len() < incumbent.len();
+    }
+    let instance = auto.run.scene.instance;
+    let (c, i) = (
+        weighted_actions(instance, candidate),
+        weighted_actions(instance, incumbent),
+    );
+    c < i - margin(i) || (c <= i + margin(i) && candidate.len() < incumbent.len())
+}
+
+/// The validator's verdict on a candidate better than `best` (see [`better`]): its actions
+/// and summary when valid and still better.
 fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Action>, crate::Summary)> {
-    let incumbent = best.len();
-    if actions.len() >= incumbent {
+    if !better(auto, &actions, best) {
         return None;
     }
-    // With an objective other than actions, also better for it (after its travel pass).
-    let actions = super::travel::for_objective(auto, actions, best)?;
+    // With travel or time, also better for it (after its travel pass); reordering cannot
+    // change a weighted count.
+    let actions = match auto.config.objective {
+        Objective::Weighted => actions,
+        _ => super::travel::for_objective(auto, actions, best)?,
+    };
     match check_actions(auto.run.scene.instance, actions, &auto.base) {
-        Checked::Valid(a, s) if s.actions < incumbent => Some((a, s)),
+        Checked::Valid(a, s) if better(auto, &a, best) => Some((a, s)),
         Checked::Invalid(v) => {
             // A bug of an operator; the incumbent stays (tests run with debug assertions).
             debug_assert!(false, "auto produced an invalid candidate: {v}");
@@ -185,7 +223,7 @@ fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> A
 }
 
 /// Re-plans a random stretch of `actions` around a buffer visit with `member`; the plan
-/// with the shorter stretch spliced in, or `None`.
+/// with the better stretch (see [`better`]) spliced in, or `None`.
 fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> Option<Vec<Action>> {
     let instance = auto.run.scene.instance;
     let m = actions.len();
@@ -215,7 +253,7 @@ fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> 
     }
     let moves: Vec<Move> = auto.search(member, &from, &to, cap).ok()?.ok()?;
     let stretch = cleaned_actions(instance, moves);
-    if stretch.len() >= j - i {
+    if !better(auto, &stretch, &actions[i..j]) {
         return None;
     }
     let mut out = actions[..i].to_vec();
@@ -235,17 +273,18 @@ pub(super) fn polished(auto: &Auto, mut actions: Vec<Action>) -> Vec<Action> {
     actions
 }
 
-/// A whole re-plan by `member` with a fresh seed; `None` unless shorter than `incumbent`.
+/// A whole re-plan by `member` with a fresh seed; `None` unless better than `incumbent`
+/// (see [`better`]).
 fn replan(
     auto: &mut Auto,
     member: &Member,
     start: &Arrangement,
     goal: &Arrangement,
     cap: Effort,
-    incumbent: usize,
+    incumbent: &[Action],
 ) -> Option<Vec<Action>> {
     let instance = auto.run.scene.instance;
     let moves = auto.search(member, start, goal, cap).ok()?.ok()?;
     let actions = polished(auto, cleaned_actions(instance, moves));
-    (actions.len() < incumbent).then_some(actions)
+    better(auto, &actions, incumbent).then_some(actions)
 }

@@ -19,12 +19,15 @@ mod improve;
 #[cfg(test)]
 mod tests;
 mod travel;
+#[cfg(test)]
+mod weighted_tests;
 
 use rand::RngExt;
 
 use crate::budget::{Budget, Work};
 use crate::buffers::Move;
 use crate::config::PlannerConfig;
+use crate::execution::Objective;
 use crate::finish::{Checked, check_moves};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
@@ -131,8 +134,9 @@ impl Effort {
 }
 
 /// The members for `facts`, in the order they are tried in each round; `base` carries the
-/// effort settings (samples, attempts, state caps) every TRLB member uses. The improvement
-/// phase uses them all, and TBM (minimum total buffers) besides when it is not among them.
+/// effort settings (samples, attempts, state caps) every TRLB member uses, and its objective
+/// (`weighted` puts a weighted TBM first). The improvement phase uses them all, and TBM
+/// (minimum total buffers) besides when it is not among them.
 pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
     let trlb = |primitive, preprocess| trlb_member(base, primitive, preprocess);
     let bst = trlb(PrimitiveKind::Rbm, false);
@@ -153,15 +157,33 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
     if facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT {
         out.push(tbm);
     }
+    if base.objective == Objective::Weighted {
+        // `auto@weighted`: the TBM that buffers a minimum-weight feedback vertex set leads,
+        // so the first plan already sends light objects to buffers.
+        out.insert(0, weighted_tbm(base));
+    }
     out
 }
 
-/// The members the improvement phase re-plans with: the portfolio, TBM added.
+/// The TBM member of the `weighted` objective: its primitive plans buffer a feedback vertex
+/// set of least weight (`search::plan` gives the planner the weights under `@weighted`).
+fn weighted_tbm(base: &PlannerConfig) -> Member {
+    match trlb_member(base, PrimitiveKind::Tbm, false) {
+        Member::Trlb(mut c) => {
+            c.objective = Objective::Weighted;
+            Member::Trlb(c)
+        }
+        m => m,
+    }
+}
+
+/// The members the improvement phase re-plans with: the portfolio, TBM (minimum total
+/// buffers, unweighted) added.
 pub(crate) fn improvers(portfolio: &[Member], base: &PlannerConfig) -> Vec<Member> {
     let mut out = portfolio.to_vec();
     let has_tbm = out
         .iter()
-        .any(|m| matches!(m, Member::Trlb(c) if c.primitive == PrimitiveKind::Tbm));
+        .any(|m| matches!(m, Member::Trlb(c) if c.primitive == PrimitiveKind::Tbm && c.objective == Objective::Actions));
     if !has_tbm {
         out.push(trlb_member(base, PrimitiveKind::Tbm, false));
     }
@@ -172,7 +194,7 @@ pub(crate) fn improvers(portfolio: &[Member], base: &PlannerConfig) -> Vec<Membe
 fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool) -> Member {
     let mut c = base.clone();
     c.auto = false;
-    c.objective = crate::execution::Objective::Actions;
+    c.objective = Objective::Actions;
     c.baseline = None;
     c.primitive = primitive;
     c.search = crate::config::HighLevel::BidirectionalTree;
@@ -239,18 +261,41 @@ pub(crate) fn plan(
     };
     let portfolio = members(facts, config);
     let result = auto.first_plan(&portfolio, start, goal).map(|(best, spent)| {
-        let lower_bound = lower_bound().value;
-        if auto.base.first_plan || best.summary.actions <= lower_bound {
+        let bound = improve::Bound {
+            actions: lower_bound().value,
+            weighted: (config.objective == Objective::Weighted)
+                .then(|| weighted_bound(auto.run, &auto.base, start, goal)),
+        };
+        if auto.base.first_plan || bound.met(auto.run.scene.instance, &best.actions) {
             return best;
         }
         let improvers = improvers(&portfolio, config);
-        improve::improve(&mut auto, &improvers, best, spent, start, goal, lower_bound)
+        improve::improve(&mut auto, &improvers, best, spent, start, goal, &bound)
     });
     let result = result.and_then(|best| for_objective(auto.run, config, best, &auto.base));
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
     result
 }
+
+/// Branch-and-bound nodes of the weighted lower bound's feedback vertex set.
+const WEIGHTED_BOUND_NODES: u64 = 20_000;
+
+/// A lower bound on the weighted action count of any plan from `start` to `goal`: the weight
+/// of the objects off target plus a bound on a minimum-weight feedback vertex set (computed
+/// within a share of the run's time, like the action bound).
+fn weighted_bound(run: &Run, base: &Budget, start: &Arrangement, goal: &Arrangement) -> f64 {
+    let moving = run.scene.moving(start, goal);
+    let g = run.scene.dependency_graph(start, goal, &moving);
+    let objects = run.scene.instance.objects();
+    let weights: Vec<f64> = moving.iter().map(|&o| objects[o].weight).collect();
+    let budget = base.share(WEIGHTED_BOUND_SHARE);
+    let set = crate::graph::weighted_fvs_with_limit(&g, &weights, &budget, WEIGHTED_BOUND_NODES);
+    weights.iter().sum::<f64>() + set.lower_bound
+}
+
+/// Share of the remaining time the weighted bound may take.
+const WEIGHTED_BOUND_SHARE: f64 = 0.125;
 
 /// `best` after the travel pass when `config`'s objective gains by it (see [`travel`]), the
 /// pass recorded in the trace; shared by `auto` and the paper's planners.

@@ -1,6 +1,7 @@
 //! Dependency graphs: who blocks whom between a current and a target arrangement, its strongly
 //! connected components, minimum feedback vertex sets and the lower bound on actions (with
-//! its one proven tightening in `parking`).
+//! its one proven tightening in `parking`); minimum-weight feedback vertex sets for the
+//! `weighted` objective (`weighted`).
 
 mod digraph;
 mod fvs;
@@ -8,6 +9,7 @@ mod parking;
 mod scc;
 #[cfg(test)]
 pub(crate) mod tests;
+mod weighted;
 
 pub use digraph::Digraph;
 pub(crate) use fvs::acyclic_without;
@@ -15,3 +17,7 @@ pub(crate) use fvs::feedback_vertex_set_with_limit;
 pub use fvs::{FeedbackVertexSet, LowerBound, action_lower_bound, minimum_feedback_vertex_set};
 pub(crate) use parking::tightened;
 pub use scc::{is_monotone, strongly_connected_components};
+pub(crate) use weighted::weighted_fvs_with_limit;
+pub use weighted::{
+    WEIGHTED_EXACT_MAX_VERTICES, WeightedFeedbackVertexSet, WeightsError, minimum_weight_feedback_vertex_set,
+};

@@ -25,7 +25,10 @@ mod rbm;
 mod tests;
 
 use crate::budget::Budget;
-use crate::graph::{Digraph, feedback_vertex_set_with_limit, strongly_connected_components};
+use crate::graph::{
+    Digraph, WeightsError, feedback_vertex_set_with_limit, strongly_connected_components,
+    weighted_fvs_with_limit,
+};
 use crate::rng::Rng;
 use rand::RngExt;
 use rand::seq::SliceRandom;
@@ -39,7 +42,8 @@ pub enum PrimitiveKind {
     /// components of up to [`EXACT_MAX_VERTICES`] objects within the state cap; larger ones
     /// see [`PrimitivePlanner::plan`]).
     Rbm,
-    /// Total-buffer minimisation: fewest buffer visits (minimum feedback vertex set).
+    /// Total-buffer minimisation: fewest buffer visits (minimum feedback vertex set); with
+    /// weights ([`PrimitivePlanner::with_weights`]), the least weight of objects buffered.
     Tbm,
     /// A uniformly random order of all objects.
     Ro,
@@ -111,7 +115,8 @@ pub struct PrimitivePlan {
     /// Number of buffer visits (`StartToBuffer` actions).
     pub total_buffers: usize,
     /// True when the planner proved its objective optimal (RBM: running buffer; TBM: total
-    /// buffers). Always false for RO and for [`plan_from_order`].
+    /// buffers, or with weights the weight of the buffered objects). Always false for RO and
+    /// for [`plan_from_order`].
     pub optimal: bool,
 }
 
@@ -135,6 +140,8 @@ pub struct PrimitivePlanner {
     cache: rbm::RbmCache,
     components: usize,
     components_exact: usize,
+    /// Per-object weights (the `weighted` objective): TBM buffers a minimum-weight set.
+    weights: Option<Vec<f64>>,
 }
 
 impl fmt::Debug for PrimitivePlanner {
@@ -156,7 +163,37 @@ impl PrimitivePlanner {
             cache: rbm::RbmCache::default(),
             components: 0,
             components_exact: 0,
+            weights: None,
         }
+    }
+
+    /// The planner with per-object `weights` (positive and finite; object `k` is vertex `k`
+    /// of the graphs given to [`plan`](Self::plan), vertices beyond them weigh 1): TBM then
+    /// sends a feedback vertex set of least weight to buffers (the weighted action count of
+    /// its plans is the moving objects' weight plus that set's). RBM and RO ignore weights.
+    ///
+    /// ```
+    /// use trlb::{Budget, rng_from_seed};
+    /// use trlb::graph::Digraph;
+    /// use trlb::primitive::{PrimitiveKind, PrimitiveMove, PrimitiveOptions, PrimitivePlanner};
+    /// let g = Digraph::from_edges(2, &[(0, 1), (1, 0)]);
+    /// let mut planner = PrimitivePlanner::new(PrimitiveKind::Tbm, PrimitiveOptions::default())
+    ///     .with_weights(vec![1.0, 10.0])
+    ///     .unwrap();
+    /// let plan = planner.plan(&g, &mut rng_from_seed(7), &Budget::unlimited());
+    /// // The light object 0 waits in the buffer.
+    /// assert_eq!((plan.actions[0].vertex, plan.actions[0].movement), (0, PrimitiveMove::StartToBuffer));
+    /// ```
+    pub fn with_weights(mut self, weights: Vec<f64>) -> Result<Self, WeightsError> {
+        if let Some((vertex, &weight)) = weights
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && **w > 0.0))
+        {
+            return Err(WeightsError::NotPositive { vertex, weight });
+        }
+        self.weights = Some(weights);
+        Ok(self)
     }
 
     /// The planner's kind.
@@ -175,6 +212,27 @@ impl PrimitivePlanner {
     /// break ties randomly from `rng` (the same seed gives the same plan); RO is a uniformly
     /// random order.
     pub fn plan(&mut self, g: &Digraph, rng: &mut Rng, budget: &Budget) -> PrimitivePlan {
+        let identity: Vec<usize> = if self.weights.is_some() {
+            (0..g.len()).collect()
+        } else {
+            Vec::new()
+        };
+        self.plan_for(g, &identity, rng, budget)
+    }
+
+    /// [`plan`](Self::plan) where vertex `k` of `g` is object `objects[k]` (for the weights;
+    /// `objects` is not read without them).
+    pub(crate) fn plan_for(
+        &mut self,
+        g: &Digraph,
+        objects: &[usize],
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> PrimitivePlan {
+        let weights: Option<Vec<f64>> = self.weights.as_ref().map(|w| {
+            let of = |v: usize| objects.get(v).and_then(|&o| w.get(o)).copied().unwrap_or(1.0);
+            (0..g.len()).map(of).collect()
+        });
         let n = g.len();
         let mut order = Vec::with_capacity(n);
         let mut optimal = true;
@@ -214,11 +272,11 @@ impl PrimitivePlanner {
                         continue;
                     }
                     let local = g.induced(&comp);
-                    let f = feedback_vertex_set_with_limit(&local, budget, states_left as u64);
+                    let (fvs, exact) = tbm_set(&local, &comp, weights.as_deref(), budget, states_left as u64);
                     self.components += 1;
-                    self.components_exact += usize::from(f.exact);
-                    optimal &= f.exact;
-                    let local_order = order_around_fvs(&local, &f.vertices, rng);
+                    self.components_exact += usize::from(exact);
+                    optimal &= exact;
+                    let local_order = order_around_fvs(&local, &fvs, rng);
                     order.extend(local_order.iter().map(|&v| comp[v]));
                 }
             }
@@ -277,6 +335,33 @@ pub const LARGE_EXACT_STATES: usize = 5_000;
 /// Branch-and-bound work (nodes x vertices; at least 16, at most 2,000 nodes) of the feedback
 /// vertex set behind the order tried on a large component whose exact search ran out.
 pub const LARGE_FVS_WORK: u64 = 200_000;
+
+/// Branch-and-bound nodes of a weighted TBM component at most (each node's cycle-packing
+/// bound costs up to cubic time in the component's size, far more than an unweighted node).
+pub const WEIGHTED_TBM_NODES: u64 = 5_000;
+
+/// The set TBM buffers in the component `comp` of a graph (`local`: its induced graph): a
+/// minimum feedback vertex set, or with `weights` (by vertex of the whole graph) one of least
+/// weight; with whether it is proven.
+fn tbm_set(
+    local: &Digraph,
+    comp: &[usize],
+    weights: Option<&[f64]>,
+    budget: &Budget,
+    nodes: u64,
+) -> (Vec<usize>, bool) {
+    match weights {
+        Some(w) => {
+            let lw: Vec<f64> = comp.iter().map(|&v| w[v]).collect();
+            let f = weighted_fvs_with_limit(local, &lw, budget, nodes.min(WEIGHTED_TBM_NODES));
+            (f.vertices, f.exact)
+        }
+        None => {
+            let f = feedback_vertex_set_with_limit(local, budget, nodes);
+            (f.vertices, f.exact)
+        }
+    }
+}
 
 /// An order in which only vertices of the feedback vertex set `fvs` get buffered: the rest in
 /// a random topological order of `g - fvs` with sinks first; a vertex of `fvs` is placed as soon

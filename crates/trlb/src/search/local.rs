@@ -32,7 +32,9 @@ impl Context<'_, '_> {
 
     /// A primitive plan of `g` (vertex k = object `objects[k]`) as steps on objects.
     pub(crate) fn primitive_steps(&mut self, g: &Digraph, objects: &[usize]) -> Vec<Step> {
-        let plan: PrimitivePlan = self.primitive.plan(g, &mut self.run.rng, &self.run.budget);
+        let plan: PrimitivePlan = self
+            .primitive
+            .plan_for(g, objects, &mut self.run.rng, &self.run.budget);
         self.run.components = self.primitive.components();
         plan.actions
             .iter()

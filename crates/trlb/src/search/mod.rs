@@ -15,6 +15,7 @@ pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
 
 use crate::buffers::{GenerationOptions, Move};
 use crate::config::{HighLevel, PlannerConfig};
+use crate::execution::Objective;
 use crate::model::Arrangement;
 use crate::primitive::{PrimitiveOptions, PrimitivePlanner};
 use crate::run::{Run, Status};
@@ -27,15 +28,23 @@ pub(crate) fn plan(
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
+    let mut primitive = PrimitivePlanner::new(
+        config.primitive,
+        PrimitiveOptions {
+            max_states: config.primitive_max_states,
+        },
+    );
+    if config.objective == Objective::Weighted {
+        // `@weighted`: TBM buffers the lightest objects (weights are validated by `Instance`).
+        let weights = run.scene.instance.objects().iter().map(|o| o.weight).collect();
+        primitive = primitive
+            .with_weights(weights)
+            .expect("instance weights are positive");
+    }
     let mut cx = Context {
         run,
         config,
-        primitive: PrimitivePlanner::new(
-            config.primitive,
-            PrimitiveOptions {
-                max_states: config.primitive_max_states,
-            },
-        ),
+        primitive,
         generation: GenerationOptions {
             method: config.buffers,
             samples_per_buffer: config.samples_per_buffer,
