@@ -106,7 +106,8 @@ pub struct PlannerConfig {
     pub auto: bool,
     /// What the plan is optimised for (`@name` in the planner's name unless `actions`): `auto`
     /// compares candidate plans by it and runs the travel pass; the other planners' plan gets
-    /// the travel pass.
+    /// the travel pass. With `weighted`, TBM buffers a minimum-weight feedback vertex set and
+    /// `auto` leads with such a TBM member (docs/planners.md, "The weighted objective").
     pub objective: Objective,
     /// `auto`: improvement rounds in a row without a shorter plan before it stops early.
     pub improvement_patience: usize,

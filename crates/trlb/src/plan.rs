@@ -87,13 +87,15 @@ pub struct Stats {
     /// Every plan that became the best of the run, first to last, each with strictly fewer
     /// actions: one entry for a one-plan planner, the anytime trace for `auto`; with an
     /// objective other than actions, a last `travel pass` entry may have as many actions as
-    /// the one before (the same actions, a shorter tour).
+    /// the one before (the same actions, a shorter tour); with `weighted`, each entry has a
+    /// smaller weighted action count (or the same with fewer actions), perhaps more actions.
     pub improvements: Vec<Improvement>,
 }
 
 impl Stats {
     /// The certificate's gap, `(actions - lower_bound) / lower_bound` (0 when both are 0):
-    /// how far above optimal the plan can be at most, as a fraction.
+    /// how far above optimal the plan can be at most, as a fraction. It is about actions
+    /// whatever the objective (`weighted_actions` is not bounded here).
     pub fn gap(&self) -> f64 {
         if self.lower_bound == 0 {
             if self.actions == 0 { 0.0 } else { f64::INFINITY }

@@ -176,3 +176,71 @@ fn bad_objectives_and_robots_are_bad_input() {
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// A heavy disc (id 0, weight 10) in two 2-cycles with two light ones (ids 1 and 2, weight
+/// 1), as a `trlb-instance/1` file.
+const STAR: &str = r#"{
+  "format": "trlb-instance/1",
+  "workspace": { "width": 10.0, "height": 6.0 },
+  "objects": [
+    { "id": 0, "shape": { "kind": "disc", "radius": 1.2 }, "start": [5.0, 1.5, 0.0], "goal": [5.0, 4.5, 0.0], "weight": 10 },
+    { "id": 1, "shape": { "kind": "disc", "radius": 0.5 }, "start": [3.5, 4.5, 0.0], "goal": [4.2, 1.8, 0.0] },
+    { "id": 2, "shape": { "kind": "disc", "radius": 0.5 }, "start": [6.5, 4.5, 0.0], "goal": [5.8, 1.8, 0.0] }
+  ]
+}"#;
+
+#[test]
+fn the_weighted_objective_buffers_the_light_objects() {
+    let inst = scratch("star.json");
+    std::fs::write(&inst, STAR).unwrap();
+    let solve = |objective: &str| {
+        let path = scratch(&format!("star-{objective}.json"));
+        let o = trlb(&[
+            "solve",
+            inst.to_str().unwrap(),
+            "--objective",
+            objective,
+            "--max-expansions",
+            "400",
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        json(&path)
+    };
+    let (plain, weighted) = (solve("actions"), solve("weighted"));
+    let count = |p: &serde_json::Value| p["actions"].as_array().unwrap().len();
+    let buffered = |p: &serde_json::Value| -> Vec<u64> {
+        let mut ids: Vec<u64> = p["actions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|a| a["kind"] == "buffer")
+            .map(|a| a["object"].as_u64().unwrap())
+            .collect();
+        ids.sort_unstable();
+        ids
+    };
+    // Fewest actions: the heavy disc twice; fewest weight: the two light ones twice.
+    assert_eq!((count(&plain), buffered(&plain)), (4, vec![0]), "{plain}");
+    assert_eq!(
+        (count(&weighted), buffered(&weighted)),
+        (5, vec![1, 2]),
+        "{weighted}"
+    );
+    assert_eq!(plain["stats"]["weighted_actions"].as_f64(), Some(22.0));
+    assert_eq!(weighted["stats"]["weighted_actions"].as_f64(), Some(14.0));
+    assert_eq!(weighted["stats"]["planner"], "auto@weighted");
+    // A paper name with @weighted buffers by weight too.
+    let path = scratch("star-tbm.json");
+    let o = trlb(&[
+        "solve",
+        inst.to_str().unwrap(),
+        "--planner",
+        "TBM-SP-BST@weighted",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(buffered(&json(&path)), vec![1, 2]);
+}
