@@ -10,6 +10,7 @@ mod preprocess;
 #[cfg(test)]
 mod tests;
 mod trees;
+mod unlabeled;
 
 pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
 

@@ -14,19 +14,11 @@
 //! the buffer), so those fills are applied eagerly; the search (iterative deepening on the
 //! peak, with memory of visited states) branches only on the others.
 
-use std::collections::HashSet;
-
-use rand::seq::SliceRandom;
-
 use super::Context;
-use crate::budget::Budget;
+use super::unlabeled::{Fill, Unlabeled};
 use crate::buffers::{Allocation, Step, allocate};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
-use crate::rng::Rng;
-
-/// States explored by one unlabeled search before falling back to the greedy order.
-const UNLABELED_MAX_STATES: usize = 50_000;
 
 /// The local planner with preprocessing, component by component in dependency order.
 pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Arrangement) -> Allocation {
@@ -97,212 +89,6 @@ pub(crate) fn is_complex(g: &Digraph) -> bool {
     (0..g.len()).any(|v| g.successors(v).len() > 1)
 }
 
-/// How a slot gets its object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Fill {
-    /// The last of the new vacates goes straight in.
-    Direct,
-    /// From a buffer.
-    FromBuffer,
-    /// From its start (buffers empty, no new vacate): the object with this local index.
-    FromStart(usize),
-}
-
-/// Unlabeled search state: filled slots and vacated objects (local indices into `objects`).
-#[derive(Clone, PartialEq, Eq, Hash)]
-struct State {
-    filled: Vec<bool>,
-    vacated: Vec<bool>,
-}
-
-struct Unlabeled<'a> {
-    /// `blockers[g]`: objects whose current footprint overlaps slot g (goal of `objects[g]`).
-    blockers: Vec<Vec<usize>>,
-    /// Large components make every step O(n^2): the search stops when this expires.
-    budget: &'a Budget,
-}
-
-impl Unlabeled<'_> {
-    fn new_vacates(&self, s: &State, g: usize) -> usize {
-        self.blockers[g].iter().filter(|&&o| !s.vacated[o]).count()
-    }
-
-    fn buffered(s: &State) -> usize {
-        s.vacated.iter().filter(|&&v| v).count() - s.filled.iter().filter(|&&f| f).count()
-    }
-
-    /// Applies fill of slot g; returns the peak of the transition.
-    fn apply(&self, s: &mut State, g: usize, fill: Fill) -> usize {
-        let b = Self::buffered(s);
-        let k = self.new_vacates(s, g);
-        for &o in &self.blockers[g] {
-            s.vacated[o] = true;
-        }
-        if let Fill::FromStart(o) = fill {
-            s.vacated[o] = true;
-        }
-        s.filled[g] = true;
-        match fill {
-            Fill::Direct => b + k - 1,
-            Fill::FromBuffer | Fill::FromStart(_) => b,
-        }
-    }
-
-    /// The fill a slot would use from this state.
-    fn fill_for(&self, s: &State, g: usize, start_pick: impl Fn(&State) -> usize) -> Fill {
-        if self.new_vacates(s, g) > 0 {
-            Fill::Direct
-        } else if Self::buffered(s) > 0 {
-            Fill::FromBuffer
-        } else {
-            Fill::FromStart(start_pick(s))
-        }
-    }
-
-    /// Eager fills that never hurt; appends them to `order`. False when the budget expired
-    /// first (the state is then only partly closed).
-    fn close(&self, s: &mut State, order: &mut Vec<(usize, Fill)>) -> bool {
-        loop {
-            if self.budget.expired_precise() {
-                return false;
-            }
-            let free = (0..s.filled.len()).find(|&g| {
-                !s.filled[g] && {
-                    let k = self.new_vacates(s, g);
-                    k == 1 || (k == 0 && Self::buffered(s) > 0)
-                }
-            });
-            let Some(g) = free else { return true };
-            let fill = if self.new_vacates(s, g) == 1 {
-                Fill::Direct
-            } else {
-                Fill::FromBuffer
-            };
-            self.apply(s, g, fill);
-            order.push((g, fill));
-        }
-    }
-
-    /// With empty buffers and nothing to vacate: the object at start blocking most unfilled slots.
-    fn start_pick(&self, s: &State) -> usize {
-        let n = s.vacated.len();
-        let mut score = vec![0usize; n];
-        for g in (0..n).filter(|&g| !s.filled[g]) {
-            for &o in &self.blockers[g] {
-                score[o] += 1;
-            }
-        }
-        (0..n)
-            .filter(|&o| !s.vacated[o])
-            .max_by_key(|&o| (score[o], std::cmp::Reverse(o)))
-            .expect("an unfilled slot implies an object still at start")
-    }
-
-    /// Slot order with the fewest running buffers found (exact unless the state cap is hit);
-    /// `None` when the budget expired first.
-    fn search(&self, rng: &mut Rng) -> Option<Vec<(usize, Fill)>> {
-        let n = self.blockers.len();
-        let root = State {
-            filled: vec![false; n],
-            vacated: vec![false; n],
-        };
-        let mut budget = UNLABELED_MAX_STATES;
-        for limit in 0..n {
-            let mut seen = HashSet::new();
-            let mut order = Vec::new();
-            let mut s = root.clone();
-            if !self.close(&mut s, &mut order) {
-                return None;
-            }
-            if self.dfs(&mut s, limit, &mut order, &mut seen, &mut budget, rng) {
-                return Some(order);
-            }
-            if self.budget.expired_precise() {
-                return None;
-            }
-            if budget == 0 {
-                break;
-            }
-        }
-        self.greedy(rng)
-    }
-
-    fn dfs(
-        &self,
-        s: &mut State,
-        limit: usize,
-        order: &mut Vec<(usize, Fill)>,
-        seen: &mut HashSet<State>,
-        budget: &mut usize,
-        rng: &mut Rng,
-    ) -> bool {
-        if s.filled.iter().all(|&f| f) {
-            return true;
-        }
-        if *budget == 0 || self.budget.expired_precise() || !seen.insert(s.clone()) {
-            return false;
-        }
-        *budget -= 1;
-        let b = Self::buffered(s);
-        let mut cands: Vec<(usize, usize)> = (0..s.filled.len())
-            .filter(|&g| !s.filled[g])
-            .map(|g| {
-                let k = self.new_vacates(s, g);
-                (if k > 0 { b + k - 1 } else { b }, g)
-            })
-            .filter(|&(peak, _)| peak <= limit)
-            .collect();
-        cands.shuffle(rng);
-        cands.sort_by_key(|&(peak, _)| peak);
-        for (_, g) in cands {
-            let mut next = s.clone();
-            let mark = order.len();
-            let fill = self.fill_for(&next, g, |st| self.start_pick(st));
-            self.apply(&mut next, g, fill);
-            order.push((g, fill));
-            if !self.close(&mut next, order) {
-                return false;
-            }
-            if self.dfs(&mut next, limit, order, seen, budget, rng) {
-                *s = next;
-                return true;
-            }
-            order.truncate(mark);
-        }
-        false
-    }
-
-    /// Repeatedly the cheapest fill (used when the exact search gives up); `None` when the
-    /// budget expired first.
-    fn greedy(&self, rng: &mut Rng) -> Option<Vec<(usize, Fill)>> {
-        let n = self.blockers.len();
-        let mut s = State {
-            filled: vec![false; n],
-            vacated: vec![false; n],
-        };
-        let mut order = Vec::new();
-        loop {
-            if !self.close(&mut s, &mut order) {
-                return None;
-            }
-            let b = Self::buffered(&s);
-            let mut cands: Vec<(usize, usize)> = (0..n)
-                .filter(|&g| !s.filled[g])
-                .map(|g| (b + self.new_vacates(&s, g), g))
-                .collect();
-            if cands.is_empty() {
-                return Some(order);
-            }
-            cands.shuffle(rng);
-            cands.sort_by_key(|&(c, _)| c);
-            let g = cands[0].1;
-            let fill = self.fill_for(&s, g, |st| self.start_pick(st));
-            self.apply(&mut s, g, fill);
-            order.push((g, fill));
-        }
-    }
-}
-
 /// Solves component `objects` as an unlabeled problem. Returns the slot target (the target
 /// with each object of the component sent to the slot it fills) and the primitive steps
 /// toward it. Labels are chosen to leave as many objects as possible on their own goal.
@@ -317,10 +103,7 @@ fn reduce(
     for (g, o) in pairs {
         blockers[g].push(o);
     }
-    let problem = Unlabeled {
-        blockers,
-        budget: &cx.run.budget,
-    };
+    let problem = Unlabeled::new(blockers, &cx.run.budget);
     let order = problem.search(&mut cx.run.rng)?;
 
     let n = objects.len();
@@ -329,7 +112,8 @@ fn reduce(
     let mut slot_of = vec![usize::MAX; n];
     let mut steps = Vec::new();
     for (g, fill) in order {
-        let mut fresh: Vec<usize> = problem.blockers[g]
+        let mut fresh: Vec<usize> = problem
+            .blockers(g)
             .iter()
             .copied()
             .filter(|&o| !vacated[o])
