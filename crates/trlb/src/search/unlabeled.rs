@@ -9,6 +9,7 @@
 //! hashed by a Zobrist key kept up to date. The choices, and the generator's draws, are those
 //! of the plain formulation (checked against it in the tests below).
 
+use std::cmp::Reverse;
 use std::collections::{BTreeSet, HashSet};
 use std::hash::{Hash, Hasher};
 
@@ -52,6 +53,10 @@ struct State {
     unfilled: usize,
     /// Unfilled slots with `pending` 0, and with `pending` 1.
     ready: [BTreeSet<usize>; 2],
+    /// Per object: the unfilled slots it blocks.
+    score: Vec<u32>,
+    /// Objects at their start by (`score`, reversed index): the last is [`Unlabeled::start_pick`]'s.
+    at_start: BTreeSet<(u32, Reverse<usize>)>,
     /// Zobrist key of (`filled`, `vacated`).
     key: u64,
 }
@@ -120,6 +125,8 @@ impl<'a> Unlabeled<'a> {
                 ready[p as usize].insert(g);
             }
         }
+        let score: Vec<u32> = self.blocks.iter().map(|b| b.len() as u32).collect();
+        let at_start = (0..n).map(|o| (score[o], Reverse(o))).collect();
         State {
             filled: vec![false; n],
             vacated: vec![false; n],
@@ -127,6 +134,8 @@ impl<'a> Unlabeled<'a> {
             buffered: 0,
             unfilled: n,
             ready,
+            score,
+            at_start,
             key: 0,
         }
     }
@@ -144,12 +153,26 @@ impl<'a> Unlabeled<'a> {
         }
     }
 
+    /// Slot g was filled (`by` -1) or emptied again (+1): its blockers' scores change.
+    fn rescore(&self, s: &mut State, g: usize, by: i32) {
+        for &o in &self.blockers[g] {
+            let old = s.score[o];
+            let new = old.wrapping_add_signed(by);
+            s.score[o] = new;
+            if !s.vacated[o] {
+                s.at_start.remove(&(old, Reverse(o)));
+                s.at_start.insert((new, Reverse(o)));
+            }
+        }
+    }
+
     fn vacate(&self, s: &mut State, o: usize, log: &mut Vec<Change>) -> bool {
         if s.vacated[o] {
             return false;
         }
         s.vacated[o] = true;
         s.key ^= zobrist(2 * o + 1);
+        s.at_start.remove(&(s.score[o], Reverse(o)));
         for &g in &self.blocks[o] {
             let p = s.pending[g];
             s.pending[g] = p - 1;
@@ -166,6 +189,7 @@ impl<'a> Unlabeled<'a> {
                 Change::Vacated(o) => {
                     s.vacated[o] = false;
                     s.key ^= zobrist(2 * o + 1);
+                    s.at_start.insert((s.score[o], Reverse(o)));
                     for &g in &self.blocks[o] {
                         let p = s.pending[g];
                         s.pending[g] = p + 1;
@@ -181,6 +205,7 @@ impl<'a> Unlabeled<'a> {
                     if p <= 1 {
                         s.ready[p as usize].insert(g);
                     }
+                    self.rescore(s, g, 1);
                 }
             }
         }
@@ -202,6 +227,7 @@ impl<'a> Unlabeled<'a> {
             s.ready[p as usize].remove(&g);
         }
         s.filled[g] = true;
+        self.rescore(s, g, -1);
         s.key ^= zobrist(2 * g);
         s.unfilled -= 1;
         s.buffered = b + fresh - 1;
@@ -254,13 +280,11 @@ impl<'a> Unlabeled<'a> {
 
     /// With empty buffers and nothing to vacate: the object at start blocking most unfilled slots.
     fn start_pick(&self, s: &State) -> usize {
-        (0..s.vacated.len())
-            .filter(|&o| !s.vacated[o])
-            .max_by_key(|&o| {
-                let score = self.blocks[o].iter().filter(|&&g| !s.filled[g]).count();
-                (score, std::cmp::Reverse(o))
-            })
-            .expect("an unfilled slot implies an object still at start")
+        let &(_, Reverse(o)) = s
+            .at_start
+            .last()
+            .expect("an unfilled slot implies an object still at start");
+        o
     }
 
     fn seen_key(s: &State) -> Seen {
