@@ -6,7 +6,7 @@ use numpy::{AllowTypeChange, PyArray2, PyArrayLikeDyn, PyArrayMethods, PyUntyped
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use trlb::{ObjectSpec, Pose, Shape, Workspace};
+use trlb::{ObjectSpec, Pose, RobotModel, Shape, Workspace};
 use trlb_io::shape::{ShapeFields, check_point_count, shape_from_fields};
 
 use crate::{bad_input, render_default};
@@ -156,6 +156,77 @@ fn parse_workspace(v: &Bound<'_, PyAny>) -> PyResult<Workspace> {
     }
 }
 
+/// Per-object weights from a sequence or 1-d array of `n` numbers (checked for being positive
+/// by `Instance::new`, which names the object).
+fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
+    let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = v.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "weights must be a sequence of {n} numbers, got {}",
+            type_name(v)
+        ))
+    })?;
+    let shape = arr.shape().to_vec();
+    if shape != [n] {
+        return Err(PyValueError::new_err(format!(
+            "weights must be a sequence of {n} numbers (one per object), got shape {shape:?}"
+        )));
+    }
+    Ok(arr.as_array().iter().copied().collect())
+}
+
+/// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
+/// `place_time`, each optional: `default`'s value when missing); unknown keys are refused.
+fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
+    let bad = |m: String| PyValueError::new_err(format!("robot: {m}"));
+    let mut r = default;
+    for (k, v) in d.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| bad(format!("keys must be strings, got {}", type_name(&k))))?;
+        let number = || {
+            v.extract::<f64>()
+                .map_err(|_| bad(format!("{key:?} must be a number, got {}", type_name(&v))))
+        };
+        match key.as_str() {
+            "home" => {
+                r.home = match v.extract::<Vec<f64>>().ok().as_deref() {
+                    Some(&[x, y]) => (x, y),
+                    _ => return Err(bad(format!("\"home\" must be [x, y], got {}", type_name(&v)))),
+                }
+            }
+            "speed" => r.speed = number()?,
+            "pick_time" => r.pick_s = number()?,
+            "place_time" => r.place_s = number()?,
+            _ => {
+                return Err(bad(format!(
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time)"
+                )));
+            }
+        }
+    }
+    Ok(r)
+}
+
+/// Shapes for `n` objects: one shape (a number or a dict) for all, or a sequence of `n`.
+fn shapes_for<'py>(shapes: &Bound<'py, PyAny>, n: usize) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if shapes.extract::<f64>().is_ok() || shapes.cast::<PyDict>().is_ok() {
+        return Ok(vec![shapes.clone(); n]);
+    }
+    let list: Vec<Bound<'_, PyAny>> = shapes.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "shapes must be a shape or a sequence of {n} shapes, got {}",
+            type_name(shapes)
+        ))
+    })?;
+    if list.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "shapes has {} entries for {n} objects",
+            list.len()
+        )));
+    }
+    Ok(list)
+}
+
 #[pymethods]
 impl PyInstance {
     /// Reads a `trlb-instance/1` JSON text. Raises ValueError naming the object and reason.
@@ -197,11 +268,18 @@ impl PyInstance {
     ///   radius (a number) or a dict of the file format, e.g. `{"kind": "rectangle",
     ///   "length": 0.2, "width": 0.1}`, `{"kind": "polygon", "points": [[0, 0], ...]}`;
     /// - `start`, `goal`: `(n, 3)` array-likes of poses `[x, y, theta]` (theta in radians);
-    /// - `ids`: object ids (default `0..n`); `name`: optional.
+    /// - `ids`: object ids (default `0..n`); `name`: optional;
+    /// - `weights`: n positive numbers, each object's cost per action for the `weighted`
+    ///   objective (default all 1);
+    /// - `robot`: a dict of the file format's robot fields, each optional: `home` `(x, y)`,
+    ///   `speed`, `pick_time`, `place_time` (default: home at the middle of the lower edge,
+    ///   speed 0.5, 1 s per pick and per place).
     ///
-    /// Raises ValueError naming the object and reason (overlap, outside the workspace, ...).
+    /// Raises ValueError naming the object and reason (overlap, outside the workspace, a
+    /// weight that is not positive, ...) or the robot's field.
     #[staticmethod]
-    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None))]
+    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None))]
+    #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn from_arrays(
         workspace: &Bound<'_, PyAny>,
         shapes: &Bound<'_, PyAny>,
@@ -209,6 +287,8 @@ impl PyInstance {
         goal: &Bound<'_, PyAny>,
         ids: Option<Vec<u64>>,
         name: Option<String>,
+        weights: Option<&Bound<'_, PyAny>>,
+        robot: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyInstance> {
         let workspace = parse_workspace(workspace)?;
         let start = parse_poses(start, "start")?;
@@ -227,24 +307,10 @@ impl PyInstance {
                 ids.len()
             )));
         }
-        // One shape for all (a number or a dict), or one per object.
-        let single = shapes.extract::<f64>().is_ok() || shapes.cast::<PyDict>().is_ok();
-        let shape_of: Vec<Bound<'_, PyAny>> = if single {
-            vec![shapes.clone(); n]
-        } else {
-            let list: Vec<Bound<'_, PyAny>> = shapes.extract().map_err(|_| {
-                PyValueError::new_err(format!(
-                    "shapes must be a shape or a sequence of {n} shapes, got {}",
-                    type_name(shapes)
-                ))
-            })?;
-            if list.len() != n {
-                return Err(PyValueError::new_err(format!(
-                    "shapes has {} entries for {n} objects",
-                    list.len()
-                )));
-            }
-            list
+        let shape_of = shapes_for(shapes, n)?;
+        let weights = match weights {
+            Some(w) => parse_weights(w, n)?,
+            None => vec![1.0; n],
         };
         let mut objects = Vec::with_capacity(n);
         for (k, (s, (start, goal))) in shape_of.iter().zip(start.into_iter().zip(goal)).enumerate() {
@@ -256,12 +322,16 @@ impl PyInstance {
                 shape,
                 start,
                 goal,
-                weight: 1.0,
+                weight: weights[k],
             });
         }
-        trlb::Instance::new(name, workspace, objects)
-            .map(PyInstance::new)
-            .map_err(|source| bad_input(trlb_io::IoError::Instance { file: None, source }))
+        let invalid = |source| bad_input(trlb_io::IoError::Instance { file: None, source });
+        let mut inst = trlb::Instance::new(name, workspace, objects).map_err(invalid)?;
+        if let Some(d) = robot {
+            let model = parse_robot(d, *inst.robot())?;
+            inst = inst.with_robot(model).map_err(invalid)?;
+        }
+        Ok(PyInstance::new(inst))
     }
 
     /// The instance as `trlb-instance/1` JSON (exact: reading it back gives the same instance).
@@ -310,6 +380,24 @@ impl PyInstance {
     #[getter]
     fn goal<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         poses_array(py, self.inner.objects().iter().map(|o| o.goal))
+    }
+
+    /// Per-object weights (the `weighted` objective's cost per action), in object order.
+    #[getter]
+    fn weights(&self) -> Vec<f64> {
+        self.inner.objects().iter().map(|o| o.weight).collect()
+    }
+
+    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`.
+    #[getter]
+    fn robot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.inner.robot();
+        let d = PyDict::new(py);
+        d.set_item("home", r.home)?;
+        d.set_item("speed", r.speed)?;
+        d.set_item("pick_time", r.pick_s)?;
+        d.set_item("place_time", r.place_s)?;
+        Ok(d)
     }
 
     /// Total footprint area over workspace area.

@@ -432,3 +432,51 @@ def test_stats_report_the_peak_resident_memory_but_plan_files_do_not():
     else:
         assert peak is None or peak > 0
     assert "peak_rss_bytes" not in json.loads(done.to_json())["stats"]
+
+
+def swap(**kw):
+    """Two unit discs swapping places in a 10 x 6 workspace."""
+    return trlb.Instance.from_arrays((10, 6), 1.0, [[3, 3, 0], [7, 3, 0]], [[7, 3, 0], [3, 3, 0]], **kw)
+
+
+def test_weights_choose_the_object_that_waits():
+    for weights in ([10, 1], np.array([1.0, 10.0])):
+        inst = swap(weights=weights)
+        assert inst.weights == [float(w) for w in weights]
+        r = trlb.solve(inst, planner="auto@weighted", seed=0)
+        light = int(np.argmin(weights))
+        assert [a[0] for a in r.actions if a[4] == "buffer"] == [light]
+        assert r.stats["weighted_actions"] == 12.0
+        # Weights reach the file format and back.
+        assert trlb.Instance.from_json(inst.to_json()).weights == inst.weights
+    assert swap().weights == [1.0, 1.0]
+
+
+def test_robot_model_from_a_dict():
+    inst = swap(robot={"home": (0, 0), "speed": 2, "pick_time": 0.5})
+    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0}
+    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0}
+    r = trlb.solve(inst, seed=0)
+    t = r.stats["travel"]
+    assert abs(r.stats["execution_time_s"] - (t / 2 + 1.5 * len(r))) < 1e-9
+    assert '"robot"' in inst.to_json()
+
+
+@pytest.mark.parametrize(
+    "kw, says",
+    [
+        ({"weights": [1, 0]}, "object 1: weight 0 is invalid: it must be positive and finite"),
+        ({"weights": [1, float("nan")]}, "object 1: weight NaN is invalid"),
+        ({"weights": [1, 2, 3]}, "weights must be a sequence of 2 numbers (one per object), got shape [3]"),
+        ({"weights": "heavy"}, "weights must be a sequence of 2 numbers"),
+        ({"robot": {"speed": -1}}, "robot: speed -1 must be positive and finite"),
+        ({"robot": {"place_time": -2}}, "robot: place time -2 must be finite and at least 0"),
+        ({"robot": {"home": 3}}, 'robot: "home" must be [x, y]'),
+        ({"robot": {"sped": 1}}, 'robot: unknown field "sped"'),
+        ({"robot": {"speed": "fast"}}, 'robot: "speed" must be a number'),
+    ],
+)
+def test_bad_weights_and_robots_are_value_errors(kw, says):
+    with pytest.raises(ValueError) as e:
+        swap(**kw)
+    assert says in str(e.value), str(e.value)

@@ -48,9 +48,14 @@ class Instance:
         *,
         ids: Optional[Sequence[int]] = None,
         name: Optional[str] = None,
+        weights: Optional[npt.ArrayLike] = None,
+        robot: Optional[Mapping[str, Any]] = None,
     ) -> "Instance":
         """Builds an instance from ``(n, 3)`` pose arrays ``[x, y, theta]`` (radians), one
-        shape for all objects or one per object, and ``(width, height)``."""
+        shape for all objects or one per object, and ``(width, height)``; ``weights``: n
+        positive numbers (the ``weighted`` objective's cost per action, default 1);
+        ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed``, ``pick_time``,
+        ``place_time``. Bad values raise ValueError naming the object or the field."""
     def to_json(self) -> str:
         """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
     @property
@@ -69,6 +74,12 @@ class Instance:
     @property
     def goal(self) -> npt.NDArray[np.float64]:
         """``(n, 3)`` goal poses (a copy)."""
+    @property
+    def weights(self) -> List[float]:
+        """Per-object weights, in object order."""
+    @property
+    def robot(self) -> Dict[str, Any]:
+        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``."""
     @property
     def density(self) -> float:
         """Total footprint area over workspace area."""
