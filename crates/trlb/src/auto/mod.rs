@@ -8,6 +8,8 @@
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
+//! With the `travel` or `time` objective the first plan gets the travel pass at once
+//! ([`for_objective`]), so the trace holds an optimised plan early.
 //!
 //! **Improvement** ([`improve`]). Until the plan meets the lower bound (then it is proven
 //! optimal), the budget ends, or [`PlannerConfig::improvement_patience`] rounds in a row find
@@ -18,6 +20,7 @@
 mod improve;
 #[cfg(test)]
 mod tests;
+mod tour;
 mod travel;
 
 use rand::RngExt;
@@ -25,7 +28,8 @@ use rand::RngExt;
 use crate::budget::{Budget, Work};
 use crate::buffers::Move;
 use crate::config::PlannerConfig;
-use crate::finish::{Checked, check_moves};
+use crate::execution::Objective;
+use crate::finish::{Checked, check_actions, check_moves};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
 use crate::plan::{Action, Improvement};
@@ -238,18 +242,53 @@ pub(crate) fn plan(
         total: Work::default(),
     };
     let portfolio = members(facts, config);
-    let result = auto.first_plan(&portfolio, start, goal).map(|(best, spent)| {
-        let lower_bound = lower_bound().value;
-        if auto.base.first_plan || best.summary.actions <= lower_bound {
-            return best;
-        }
-        let improvers = improvers(&portfolio, config);
-        improve::improve(&mut auto, &improvers, best, spent, start, goal, lower_bound)
-    });
-    let result = result.and_then(|best| for_objective(auto.run, config, best, &auto.base));
+    let result = auto
+        .first_plan(&portfolio, start, goal)
+        .and_then(|(best, spent)| {
+            // The first plan gets the travel pass at once: a plan optimised for the objective
+            // early in the trace, and the incumbent the improvement phase has to beat. Buffer
+            // visits go first: reordering stretches their lifetimes, leaving fewer to remove.
+            let best = removed_visits_first(&auto, config, best);
+            let best = for_objective(auto.run, config, best, &auto.base)?;
+            let lower_bound = lower_bound().value;
+            if auto.base.first_plan || best.summary.actions <= lower_bound {
+                return Ok(best);
+            }
+            let improvers = improvers(&portfolio, config);
+            let found = best.trace.len();
+            let best = improve::improve(&mut auto, &improvers, best, spent, start, goal, lower_bound);
+            // Candidates had the pass before they were accepted; once more on the final plan
+            // (a pass cut short by the budget may have more to gain).
+            if best.trace.len() == found {
+                return Ok(best);
+            }
+            for_objective(auto.run, config, best, &auto.base)
+        });
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
     result
+}
+
+/// For an objective with a travel pass, `best` after buffer-visit removal when that is
+/// valid and shorter (recorded in the trace); `best` itself otherwise.
+fn removed_visits_first(auto: &Auto, config: &PlannerConfig, mut best: Best) -> Best {
+    if !matches!(config.objective, Objective::Travel | Objective::Time) {
+        return best;
+    }
+    let shorter = improve::polished(auto, best.actions.clone());
+    if shorter.len() >= best.actions.len() {
+        return best;
+    }
+    if let Checked::Valid(actions, summary) = check_actions(auto.run.scene.instance, shorter, &auto.base) {
+        best.trace.push(Improvement {
+            time_s: auto.elapsed_s(),
+            actions: summary.actions,
+            by: "buffer-visit removal".to_string(),
+        });
+        best.actions = actions;
+        best.summary = summary;
+    }
+    best
 }
 
 /// `best` after the travel pass when `config`'s objective gains by it (see [`travel`]), the

@@ -1,22 +1,17 @@
 //! The travel pass (ours): a shorter end-effector tour for a valid plan by reordering its
 //! actions, the number of actions and every pose unchanged.
 //!
-//! Each action is a node of a tour with an entry (the pick, where its object stands) and an
-//! exit (the place); the tour starts and ends at the robot's home. The pass is a
-//! dependency-respecting Or-opt local search: a block of 1 to [`MAX_BLOCK`] consecutive actions
-//! moves to another position when that shortens the tour and the block *commutes* with every
-//! action it passes. Two actions `e` (earlier) and `l` (later) of different objects commute
-//! when `l`'s place is clear of `e`'s object where it stood before `e`, and `e`'s place is clear
-//! of `l`'s object at `l`'s place: exactly what makes the swapped pair valid when the original
-//! was (no other object moves in between, and an object's own actions keep their order, so
-//! every pick is where it was). Two starts are searched: the plan's own order and a
-//! dependency-respecting nearest-neighbour order (the nearest pick among the actions that
-//! commute with every action still before them). Then buffer placements move toward their
+//! Each action is a stop of a tour with an entry (the pick, where its object stands) and an
+//! exit (the place); the tour starts and ends at the robot's home. Reordering is a
+//! dependency-respecting TSP over the plan's partial order ([`super::tour`]: precedences
+//! from the commute condition, nearest-neighbour starts over the ready set and by component,
+//! Or-opt, 2-opt and component moves). Then buffer placements move toward their
 //! neighbouring stops on the tour when the new pose is inside the workspace, clear of every
 //! object where it stands when the buffer is placed and of every placement during the
 //! buffer's lifetime (so it is free throughout); reordering and buffer moves alternate until
 //! neither gains. The result is replayed by the validator before it is used.
 
+use super::tour::{Poll, reorder};
 use crate::budget::Budget;
 use crate::execution::{Objective, dist};
 use crate::finish::{Checked, check_actions};
@@ -54,8 +49,6 @@ pub(crate) fn improve_for(
     }
 }
 
-/// Longest block of consecutive actions moved at once.
-const MAX_BLOCK: usize = 3;
 /// A move must shorten the tour by more than this fraction of the workspace's longer side:
 /// rounding never makes the pass cycle.
 const MIN_GAIN: f64 = 1e-9;
@@ -102,25 +95,17 @@ pub(crate) fn shorten_tour(
     let min_gain = MIN_GAIN * ws.width.max(ws.height);
     let robot = instance.robot();
     let cost = |a: &[Action]| crate::execution::travel(instance, a, robot);
+    let poll = Poll::new(stop);
     let first = cost(actions);
     let (mut best, mut best_cost) = (actions.to_vec(), first);
     for round in 0..MAX_ROUNDS {
-        let mut starts = vec![best.clone()];
-        if round == 0 {
-            // A second start: the dependency-respecting nearest-neighbour tour.
-            starts.push(nearest_first(scene, &best));
+        // Every start in the first round; afterwards the buffers moved, the best order.
+        let reordered = reorder(scene, &best, round == 0, min_gain, &poll);
+        let c = cost(&reordered);
+        if c < best_cost - min_gain {
+            (best, best_cost) = (reordered, c);
         }
-        for s in starts {
-            if stop() {
-                break;
-            }
-            let c = or_opt(scene, &s, min_gain, stop);
-            let cc = cost(&c);
-            if cc < best_cost - min_gain {
-                (best, best_cost) = (c, cc);
-            }
-        }
-        if stop() {
+        if poll.stop_now() {
             break;
         }
         match move_buffers(scene, &best, min_gain) {
@@ -134,92 +119,6 @@ pub(crate) fn shorten_tour(
     (best_cost < first - min_gain).then_some(best)
 }
 
-/// Nodes of `actions`: each action with its pick and its place, and their footprints.
-fn nodes_of(scene: &Scene, actions: &[Action]) -> Vec<Node> {
-    let mut poses: Vec<Pose> = scene.instance.objects().iter().map(|o| o.start).collect();
-    actions
-        .iter()
-        .map(|a| {
-            let from = std::mem::replace(&mut poses[a.object], a.to);
-            Node {
-                action: *a,
-                pick: (from.x, from.y),
-                place: (a.to.x, a.to.y),
-                fp_from: scene.footprint(a.object, from),
-                fp_to: scene.footprint(a.object, a.to),
-            }
-        })
-        .collect()
-}
-
-/// Whether `e` (earlier) and `l` (later) may swap (see the module's definition).
-fn commute(scene: &Scene, e: &Node, l: &Node) -> bool {
-    e.action.object != l.action.object
-        && !scene.overlap(&l.fp_to, &e.fp_from)
-        && !scene.overlap(&e.fp_to, &l.fp_to)
-}
-
-/// Or-opt until no block move shortens the tour (or `stop`).
-fn or_opt(scene: &Scene, actions: &[Action], min_gain: f64, stop: &dyn Fn() -> bool) -> Vec<Action> {
-    let m = actions.len();
-    let home = scene.instance.robot().home;
-    let mut nodes = nodes_of(scene, actions);
-    let commute = |e: &Node, l: &Node| commute(scene, e, l);
-    while !stop() {
-        let mut moved = false;
-        for len in 1..=MAX_BLOCK.min(m - 1) {
-            let mut i = 0;
-            while i + len <= m {
-                if let Some(j) = best_move(&nodes, i, len, home, min_gain, &commute) {
-                    let block: Vec<Node> = nodes.drain(i..i + len).collect();
-                    // `j` is the insertion index in the sequence without the block.
-                    let at = if j <= i { j } else { j - len };
-                    nodes.splice(at..at, block);
-                    moved = true;
-                }
-                i += 1;
-            }
-        }
-        if !moved {
-            break;
-        }
-    }
-    nodes.into_iter().map(|n| n.action).collect()
-}
-
-/// The same actions in nearest-neighbour order: from where the end effector is, the action
-/// with the nearest pick among those that commute with every action still before them.
-fn nearest_first(scene: &Scene, actions: &[Action]) -> Vec<Action> {
-    let nodes = nodes_of(scene, actions);
-    let m = nodes.len();
-    // Commutation of (earlier, later), computed once per pair when first asked.
-    let mut memo: Vec<Option<bool>> = vec![None; m * m];
-    let mut left: Vec<usize> = (0..m).collect();
-    let mut here = scene.instance.robot().home;
-    let mut out = Vec::with_capacity(m);
-    while !left.is_empty() {
-        let mut pick: Option<(f64, usize)> = None;
-        for (p, &k) in left.iter().enumerate() {
-            let d = dist(here, nodes[k].pick);
-            if pick.is_some_and(|(b, _)| d >= b) {
-                continue;
-            }
-            let free = left[..p]
-                .iter()
-                .all(|&e| *memo[e * m + k].get_or_insert_with(|| commute(scene, &nodes[e], &nodes[k])));
-            if free {
-                pick = Some((d, p));
-            }
-        }
-        // The first action left always qualifies (nothing is before it).
-        let (_, p) = pick.expect("the first action left is free");
-        let k = left.remove(p);
-        here = nodes[k].place;
-        out.push(nodes[k].action);
-    }
-    out
-}
-
 /// Buffer placements moved toward the end effector's neighbouring stops where the pose is
 /// free during the buffer's whole lifetime; `None` when none moves.
 fn move_buffers(scene: &Scene, actions: &[Action], min_gain: f64) -> Option<Vec<Action>> {
@@ -227,136 +126,91 @@ fn move_buffers(scene: &Scene, actions: &[Action], min_gain: f64) -> Option<Vec<
     let mut acts = actions.to_vec();
     let mut moved = false;
     let m = acts.len();
+    // The arrangement before action k, poses and footprints, kept as k advances.
+    let mut poses: Vec<Pose> = instance.objects().iter().map(|x| x.start).collect();
+    let mut fps: Vec<Footprint> = (0..poses.len()).map(|u| scene.footprint(u, poses[u])).collect();
+    let places: Vec<Footprint> = acts.iter().map(|b| scene.footprint(b.object, b.to)).collect();
     for k in 0..m {
         let a = acts[k];
-        if a.kind != ActionKind::Buffer {
-            continue;
-        }
-        let Some(l) = (k + 1..m).find(|&t| acts[t].object == a.object) else {
-            continue;
-        };
-        let o = a.object;
-        // The arrangement before action k (poses of the objects then).
-        let mut poses: Vec<Pose> = instance.objects().iter().map(|x| x.start).collect();
-        for b in &acts[..k] {
-            poses[b.object] = b.to;
-        }
-        let pick_k = (poses[o].x, poses[o].y);
-        let after_k = if k + 1 == l {
-            (acts[l].to.x, acts[l].to.y)
-        } else {
-            let nb = acts[k + 1];
-            let at = acts[..k + 1]
-                .iter()
-                .rev()
-                .find(|b| b.object == nb.object)
-                .map_or(instance.objects()[nb.object].start, |b| b.to);
-            (at.x, at.y)
-        };
-        let before_l = if k + 1 == l {
-            None
-        } else {
-            Some((acts[l - 1].to.x, acts[l - 1].to.y))
-        };
-        let place_l = (acts[l].to.x, acts[l].to.y);
-        // The buffer's share of the tour at position q.
-        let share = |q: (f64, f64)| match before_l {
-            None => dist(pick_k, q) + dist(q, place_l),
-            Some(bl) => dist(pick_k, q) + dist(q, after_k) + dist(bl, q) + dist(q, place_l),
-        };
-        let here = (a.to.x, a.to.y);
-        let now = share(here);
-        let mut anchors = vec![pick_k, after_k, place_l];
-        anchors.extend(before_l);
-        let c = anchors.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1));
-        anchors.push((c.0 / anchors.len() as f64, c.1 / anchors.len() as f64));
-        let mut candidates: Vec<((f64, f64), f64)> = anchors
-            .iter()
-            .flat_map(|t| {
-                BUFFER_STEPS
-                    .iter()
-                    .map(move |&f| (here.0 + f * (t.0 - here.0), here.1 + f * (t.1 - here.1)))
-            })
-            .map(|q| (q, share(q)))
-            .filter(|&(_, c)| c < now - min_gain)
-            .collect();
-        candidates.sort_by(|x, y| x.1.total_cmp(&y.1));
-        let goal = instance.objects()[o].goal;
-        let found = candidates
-            .into_iter()
-            .map(|(q, _)| Pose::new(q.0, q.1, a.to.theta))
-            .find(|&q| {
-                if instance.same_pose(o, &q, &goal) {
-                    return false;
-                }
-                let f = scene.footprint(o, q);
-                scene.inside(&f)
-                    && poses
-                        .iter()
-                        .enumerate()
-                        .all(|(u, &p)| u == o || !scene.overlap(&f, &scene.footprint(u, p)))
-                    && acts[k + 1..l]
-                        .iter()
-                        .all(|b| !scene.overlap(&f, &scene.footprint(b.object, b.to)))
-            });
-        if let Some(q) = found {
+        let next = (a.kind == ActionKind::Buffer)
+            .then(|| (k + 1..m).find(|&t| acts[t].object == a.object))
+            .flatten();
+        if let Some(l) = next
+            && let Some(q) = buffer_pose(scene, &acts, (k, l), &poses, &fps, &places[k + 1..l], min_gain)
+        {
             acts[k].to = q;
             moved = true;
         }
+        let o = acts[k].object;
+        poses[o] = acts[k].to;
+        fps[o] = scene.footprint(o, poses[o]);
     }
     moved.then_some(acts)
 }
 
-struct Node {
-    action: Action,
-    pick: (f64, f64),
-    place: (f64, f64),
-    fp_from: Footprint,
-    fp_to: Footprint,
-}
-
-/// The best improving destination of the block `nodes[i..i + len]`: an index `j` of the
-/// original sequence before which it goes (`j < i`: earlier; `j > i + len`: later, meaning
-/// before node `j`, `j = m` for the end), or `None`.
-fn best_move(
-    nodes: &[Node],
-    i: usize,
-    len: usize,
-    home: (f64, f64),
+/// A pose nearer the tour's neighbouring stops for the buffer placed by `acts[k]` and picked
+/// up by `acts[l]`, free from the arrangement before `k` (`poses`, footprints `fps`) to `l`
+/// (the placements in between: `between`); `None` when no candidate shortens the tour.
+fn buffer_pose(
+    scene: &Scene,
+    acts: &[Action],
+    (k, l): (usize, usize),
+    poses: &[Pose],
+    fps: &[Footprint],
+    between: &[Footprint],
     min_gain: f64,
-    commute: &dyn Fn(&Node, &Node) -> bool,
-) -> Option<usize> {
-    let m = nodes.len();
-    let last = i + len - 1;
-    let exit_before = |k: usize| if k == 0 { home } else { nodes[k - 1].place };
-    let entry_at = |k: usize| if k == m { home } else { nodes[k].pick };
-    let (first_pick, last_place) = (nodes[i].pick, nodes[last].place);
-    // What taking the block out saves.
-    let out = dist(exit_before(i), first_pick) + dist(last_place, entry_at(last + 1))
-        - dist(exit_before(i), entry_at(last + 1));
-    let cost_in = |x: (f64, f64), y: (f64, f64)| dist(x, first_pick) + dist(last_place, y) - dist(x, y);
-    let mut best: Option<(f64, usize)> = None;
-    // Earlier: the block passes nodes j..i, each must commute with every block node.
-    for j in (0..i).rev() {
-        if !nodes[i..=last].iter().all(|a| commute(&nodes[j], a)) {
-            break;
-        }
-        let gain = out - cost_in(exit_before(j), nodes[j].pick);
-        if gain > min_gain && best.is_none_or(|(g, _)| gain > g) {
-            best = Some((gain, j));
-        }
-    }
-    // Later: the block passes nodes last+1..j.
-    for j in last + 1..m {
-        if !nodes[i..=last].iter().all(|a| commute(a, &nodes[j])) {
-            break;
-        }
-        let gain = out - cost_in(nodes[j].place, entry_at(j + 1));
-        if gain > min_gain && best.is_none_or(|(g, _)| gain > g) {
-            best = Some((gain, j + 1));
-        }
-    }
-    best.map(|(_, j)| j)
+) -> Option<Pose> {
+    let instance = scene.instance;
+    let a = acts[k];
+    let o = a.object;
+    let pick_k = (poses[o].x, poses[o].y);
+    let place_l = (acts[l].to.x, acts[l].to.y);
+    // The next pick after the buffer is placed (its object is not `o`: `l` is later) and
+    // the place before the buffer is picked up again.
+    let (after_k, before_l) = if k + 1 == l {
+        (place_l, None)
+    } else {
+        let nb = poses[acts[k + 1].object];
+        ((nb.x, nb.y), Some((acts[l - 1].to.x, acts[l - 1].to.y)))
+    };
+    // The buffer's share of the tour at position q.
+    let share = |q: (f64, f64)| match before_l {
+        None => dist(pick_k, q) + dist(q, place_l),
+        Some(bl) => dist(pick_k, q) + dist(q, after_k) + dist(bl, q) + dist(q, place_l),
+    };
+    let here = (a.to.x, a.to.y);
+    let now = share(here);
+    let mut anchors = vec![pick_k, after_k, place_l];
+    anchors.extend(before_l);
+    let c = anchors.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1));
+    anchors.push((c.0 / anchors.len() as f64, c.1 / anchors.len() as f64));
+    let mut candidates: Vec<((f64, f64), f64)> = anchors
+        .iter()
+        .flat_map(|t| {
+            BUFFER_STEPS
+                .iter()
+                .map(move |&f| (here.0 + f * (t.0 - here.0), here.1 + f * (t.1 - here.1)))
+        })
+        .map(|q| (q, share(q)))
+        .filter(|&(_, c)| c < now - min_gain)
+        .collect();
+    candidates.sort_by(|x, y| x.1.total_cmp(&y.1));
+    let goal = instance.objects()[o].goal;
+    candidates
+        .into_iter()
+        .map(|(q, _)| Pose::new(q.0, q.1, a.to.theta))
+        .find(|&q| {
+            if instance.same_pose(o, &q, &goal) {
+                return false;
+            }
+            let f = scene.footprint(o, q);
+            scene.inside(&f)
+                && fps
+                    .iter()
+                    .enumerate()
+                    .all(|(u, g)| u == o || !scene.overlap(&f, g))
+                && between.iter().all(|b| !scene.overlap(&f, b))
+        })
 }
 
 #[cfg(test)]
