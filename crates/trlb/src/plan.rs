@@ -86,8 +86,9 @@ pub struct Stats {
     pub weighted_actions: f64,
     /// Every plan that became the best of the run, first to last, each with strictly fewer
     /// actions: one entry for a one-plan planner, the anytime trace for `auto`; with an
-    /// objective other than actions, a last `travel pass` entry may have as many actions as
-    /// the one before (the same actions, a shorter tour).
+    /// objective `travel` or `time`, a `travel pass` entry has as many actions as the one
+    /// before (the same actions, a shorter tour): `auto` gives one right after its first plan
+    /// (and its buffer-visit removal), and the last entry may be one.
     pub improvements: Vec<Improvement>,
 }
 

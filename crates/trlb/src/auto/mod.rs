@@ -191,7 +191,8 @@ fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool)
 pub(crate) struct Best {
     pub actions: Vec<Action>,
     pub summary: Summary,
-    /// Every plan that became the incumbent, first to last (strictly fewer actions each).
+    /// Every plan that became the incumbent, first to last (strictly fewer actions each,
+    /// but for `travel pass` entries: the same actions, a shorter tour).
     pub trace: Vec<Improvement>,
 }
 

@@ -334,6 +334,28 @@ mod tests {
     }
 
     #[test]
+    fn auto_at_travel_optimises_its_first_plan_at_once() {
+        let spec = "discs:n=40:density=0.5:seed=3".parse().unwrap();
+        let inst = crate::generate::generate(&spec).unwrap();
+        let run = |name: &str| {
+            let config: crate::PlannerConfig = name.parse().unwrap();
+            let budget = Budget::unlimited()
+                .with_max_expansions(400)
+                .with_first_plan_only();
+            crate::solve(&inst, &config, 1, &budget).unwrap().plan.unwrap()
+        };
+        let (plain, first) = (run("auto"), run("auto@travel"));
+        let trace = &first.stats.improvements;
+        // The member's plan, maybe its buffer-visit removal, then the pass on it.
+        assert_eq!(trace[0].by, plain.stats.improvements[0].by);
+        assert_eq!(trace.last().unwrap().by, "travel pass", "{trace:?}");
+        assert!(trace.len() <= 3);
+        assert!(first.actions.len() <= plain.actions.len());
+        assert!(first.stats.travel < plain.stats.travel);
+        assert_eq!(run("auto@travel").actions, first.actions);
+    }
+
+    #[test]
     fn an_objective_gives_the_same_plan_for_the_same_seed_and_no_longer_tour() {
         let spec = "discs:n=30:density=0.5:seed=2".parse().unwrap();
         let inst = crate::generate::generate(&spec).unwrap();
