@@ -8,6 +8,8 @@
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
+//! With the `travel` or `time` objective the first plan gets the travel pass at once
+//! ([`for_objective`]), so the trace holds an optimised plan early.
 //!
 //! **Improvement** ([`improve`]). Until the plan meets the lower bound (then it is proven
 //! optimal), the budget ends, or [`PlannerConfig::improvement_patience`] rounds in a row find
@@ -18,6 +20,7 @@
 mod improve;
 #[cfg(test)]
 mod tests;
+mod tour;
 mod travel;
 #[cfg(test)]
 mod weighted_tests;
@@ -28,7 +31,7 @@ use crate::budget::{Budget, Work};
 use crate::buffers::Move;
 use crate::config::PlannerConfig;
 use crate::execution::Objective;
-use crate::finish::{Checked, check_moves};
+use crate::finish::{Checked, check_actions, check_moves};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
 use crate::plan::{Action, Improvement};
@@ -209,7 +212,8 @@ fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool)
 pub(crate) struct Best {
     pub actions: Vec<Action>,
     pub summary: Summary,
-    /// Every plan that became the incumbent, first to last (strictly fewer actions each).
+    /// Every plan that became the incumbent, first to last (strictly fewer actions each,
+    /// but for `travel pass` entries: the same actions, a shorter tour).
     pub trace: Vec<Improvement>,
 }
 
@@ -260,19 +264,32 @@ pub(crate) fn plan(
         total: Work::default(),
     };
     let portfolio = members(facts, config);
-    let result = auto.first_plan(&portfolio, start, goal).map(|(best, spent)| {
-        let bound = improve::Bound {
-            actions: lower_bound().value,
-            weighted: (config.objective == Objective::Weighted)
-                .then(|| weighted_bound(auto.run, &auto.base, start, goal)),
-        };
-        if auto.base.first_plan || bound.met(auto.run.scene.instance, &best.actions) {
-            return best;
-        }
-        let improvers = improvers(&portfolio, config);
-        improve::improve(&mut auto, &improvers, best, spent, start, goal, &bound)
-    });
-    let result = result.and_then(|best| for_objective(auto.run, config, best, &auto.base));
+    let result = auto
+        .first_plan(&portfolio, start, goal)
+        .and_then(|(best, spent)| {
+            // The first plan gets the travel pass at once: a plan optimised for the objective
+            // early in the trace, and the incumbent the improvement phase has to beat. Buffer
+            // visits go first: reordering stretches their lifetimes, leaving fewer to remove.
+            let best = removed_visits_first(&auto, config, best);
+            let best = for_objective(auto.run, config, best, &auto.base)?;
+            let bound = improve::Bound {
+                actions: lower_bound().value,
+                weighted: (config.objective == Objective::Weighted)
+                    .then(|| weighted_bound(auto.run, &auto.base, start, goal)),
+            };
+            if auto.base.first_plan || bound.met(auto.run.scene.instance, &best.actions) {
+                return Ok(best);
+            }
+            let improvers = improvers(&portfolio, config);
+            let found = best.trace.len();
+            let best = improve::improve(&mut auto, &improvers, best, spent, start, goal, &bound);
+            // Candidates had the pass before they were accepted; once more on the final plan
+            // (a pass cut short by the budget may have more to gain).
+            if best.trace.len() == found {
+                return Ok(best);
+            }
+            for_objective(auto.run, config, best, &auto.base)
+        });
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
     result
@@ -296,6 +313,28 @@ fn weighted_bound(run: &Run, base: &Budget, start: &Arrangement, goal: &Arrangem
 
 /// Share of the remaining time the weighted bound may take.
 const WEIGHTED_BOUND_SHARE: f64 = 0.125;
+
+/// For an objective with a travel pass, `best` after buffer-visit removal when that is
+/// valid and shorter (recorded in the trace); `best` itself otherwise.
+fn removed_visits_first(auto: &Auto, config: &PlannerConfig, mut best: Best) -> Best {
+    if !matches!(config.objective, Objective::Travel | Objective::Time) {
+        return best;
+    }
+    let shorter = improve::polished(auto, best.actions.clone());
+    if shorter.len() >= best.actions.len() {
+        return best;
+    }
+    if let Checked::Valid(actions, summary) = check_actions(auto.run.scene.instance, shorter, &auto.base) {
+        best.trace.push(Improvement {
+            time_s: auto.elapsed_s(),
+            actions: summary.actions,
+            by: "buffer-visit removal".to_string(),
+        });
+        best.actions = actions;
+        best.summary = summary;
+    }
+    best
+}
 
 /// `best` after the travel pass when `config`'s objective gains by it (see [`travel`]), the
 /// pass recorded in the trace; shared by `auto` and the paper's planners.
