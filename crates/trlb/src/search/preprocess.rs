@@ -51,9 +51,15 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
             return done;
         }
         let mut objects: Vec<usize> = comp.iter().map(|&v| moving[v]).collect();
-        let mut sub = cx.run.scene.dependency_graph(&done.reached, target, &objects);
+        // Earlier components moved only their own objects: while this one's stand where they
+        // stood, its graph is the induced part of the whole one (no new collision tests).
+        let untouched = objects.iter().all(|&o| done.reached.pose(o) == current.pose(o));
+        let mut sub = match untouched {
+            true => g.induced(&comp),
+            false => cx.run.scene.dependency_graph(&done.reached, target, &objects),
+        };
         if is_complex(&sub) && same_shape(cx, &objects) {
-            let Some((slot_target, steps)) = reduce(cx, &done.reached, target, &objects) else {
+            let Some((slot_target, steps)) = reduce(cx, &done.reached, target, &objects, &sub) else {
                 // Out of time: stop here, like an allocation cut short.
                 done.complete = false;
                 return done;
@@ -89,20 +95,46 @@ pub(crate) fn is_complex(g: &Digraph) -> bool {
     (0..g.len()).any(|v| g.successors(v).len() > 1)
 }
 
+/// `blockers[g]`: the objects whose footprint in `state` overlaps slot g, in index order: the
+/// graph's successors of g, and g itself when its own start overlaps its goal (the graph
+/// drops self-loops).
+fn blockers(
+    cx: &Context,
+    state: &Arrangement,
+    target: &Arrangement,
+    objects: &[usize],
+    sub: &Digraph,
+) -> Vec<Vec<usize>> {
+    let scene = &cx.run.scene;
+    (0..objects.len())
+        .map(|g| {
+            let o = objects[g];
+            let own = scene.overlap(
+                &scene.footprint(o, target.pose(o)),
+                &scene.footprint(o, state.pose(o)),
+            );
+            let mut b = sub.successors(g).to_vec();
+            if own {
+                let at = b.partition_point(|&k| k < g);
+                b.insert(at, g);
+            }
+            b
+        })
+        .collect()
+}
+
 /// Solves component `objects` as an unlabeled problem. Returns the slot target (the target
 /// with each object of the component sent to the slot it fills) and the primitive steps
 /// toward it. Labels are chosen to leave as many objects as possible on their own goal.
+/// `sub` is the component's dependency graph from `state`.
 fn reduce(
     cx: &mut Context,
     state: &Arrangement,
     target: &Arrangement,
     objects: &[usize],
+    sub: &Digraph,
 ) -> Option<(Arrangement, Vec<Step>)> {
-    let pairs = cx.run.scene.blocking_pairs(state, target, objects);
-    let mut blockers = vec![Vec::new(); objects.len()];
-    for (g, o) in pairs {
-        blockers[g].push(o);
-    }
+    let blockers = blockers(cx, state, target, objects, sub);
     let problem = Unlabeled::new(blockers, &cx.run.budget);
     let order = problem.search(&mut cx.run.rng)?;
 
