@@ -180,12 +180,8 @@ impl Walk<'_, '_> {
             let tick = first + k;
             let goal = match step {
                 Step::ToBuffer(o) => {
-                    self.live.push(LiveBuffer {
-                        object: o,
-                        pose: None,
-                        born: tick,
-                        hints: [origin.pose(o), self.target.pose(o)],
-                    });
+                    self.live
+                        .push(LiveBuffer::new(o, tick, [origin.pose(o), self.target.pose(o)]));
                     None
                 }
                 Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(self.goal_filled(o, tick)),
@@ -223,7 +219,11 @@ impl Walk<'_, '_> {
             (None, _) => false,
             (Some(_), None) => true,
             (Some(p), Some((o, g))) => {
-                b.object == *o || !self.scene.overlap(g, &self.scene.footprint(b.object, p))
+                b.object == *o
+                    || match b.cached_footprint() {
+                        Some(f) => !self.scene.overlap(g, f),
+                        None => !self.scene.overlap(g, &self.scene.footprint(b.object, p)),
+                    }
             }
         })
     }

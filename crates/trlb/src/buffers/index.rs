@@ -22,6 +22,10 @@ pub(crate) type Tick = usize;
 /// A placement that has not left.
 const NEVER: Tick = Tick::MAX;
 
+/// Placements added since a check up to which [`Obstacles::any_since`] scans one by one
+/// rather than querying the grid.
+const SHORT_SUFFIX: usize = 32;
+
 /// Ids of boxes bucketed by the cell of their centre; a query visits the cells within the
 /// largest inserted half-extent of its box, so each id is seen at most once.
 #[derive(Debug, Clone)]
@@ -125,6 +129,10 @@ pub(crate) struct Obstacles {
     /// The tick after the last one the placement stood at; placement `k < n` is object `k`'s
     /// pose at tick 0.
     death: Vec<Tick>,
+    /// Per placement: its serial, increasing and never reused (a placement popped and another
+    /// pushed in its place get different serials), so that "placed since serial s" is exact.
+    serial: Vec<u64>,
+    next_serial: u64,
     /// (visit order key, placement) of one query; reused so a query allocates nothing.
     scratch: RefCell<Vec<(u64, u32)>>,
 }
@@ -139,6 +147,8 @@ impl Obstacles {
             object: Vec::with_capacity(n + 16),
             standing_since: Vec::with_capacity(n + 16),
             death: Vec::with_capacity(n + 16),
+            serial: Vec::with_capacity(n + 16),
+            next_serial: 0,
             scratch: RefCell::new(Vec::new()),
         };
         for k in 0..n {
@@ -154,7 +164,14 @@ impl Obstacles {
         self.object.push(object);
         self.standing_since.push(since);
         self.death.push(death);
+        self.serial.push(self.next_serial);
+        self.next_serial += 1;
         id
+    }
+
+    /// The serial the next placement will get: every placement standing now has a smaller one.
+    pub(crate) fn next_serial(&self) -> u64 {
+        self.next_serial
     }
 
     /// Object `o` leaves its pose of tick 0 at tick `t` (buffers born later need not avoid it).
@@ -181,6 +198,31 @@ impl Obstacles {
         self.object.pop();
         self.standing_since.pop();
         self.death.pop();
+        self.serial.pop();
+    }
+
+    /// Like [`Obstacles::any_near`], restricted to the placements with a serial of at least
+    /// `since` (those added after a check that covered the older ones): a short suffix is
+    /// scanned directly, a long one through the grid.
+    pub(crate) fn any_since(
+        &self,
+        scene: &Scene,
+        object: usize,
+        born: Tick,
+        f: &Footprint,
+        since: u64,
+        mut visit: impl FnMut(&Footprint) -> bool,
+    ) -> bool {
+        let first = self.serial.partition_point(|&s| s < since);
+        if self.fps.len() - first > SHORT_SUFFIX {
+            return self.any_near(scene, object, born, f, visit);
+        }
+        (first..self.fps.len()).any(|k| {
+            self.object[k] != object
+                && self.death[k] > born
+                && scene.boxes_near(&self.fps[k], f)
+                && visit(&self.fps[k])
+        })
     }
 
     /// Visits the footprints a buffer of `object` born at tick `born` must avoid and whose boxes

@@ -35,6 +35,42 @@ pub(crate) struct LiveBuffer {
     pub born: Tick,
     /// Poses to sample near first (where the object is and where it is going).
     pub hints: [Pose; 2],
+    /// What is known of `pose`: valid only while `pose` and `born` are those it records.
+    pub clear: Option<Clear>,
+}
+
+/// A buffer pose known to be inside the workspace and clear of every placement it must
+/// avoid with a serial below `upto` ([`index::Obstacles::next_serial`]): re-checking it
+/// costs the placements added since, not a query of everything near it. Placements only
+/// ever join a buffer's constraints (a placement leaving never frees a buffer already born),
+/// so what was clear stays clear of them.
+#[derive(Debug, Clone)]
+pub(crate) struct Clear {
+    pose: Pose,
+    born: Tick,
+    fp: Footprint,
+    upto: u64,
+}
+
+impl LiveBuffer {
+    /// A buffer of `object` born at `born`, with no pose yet.
+    pub(crate) fn new(object: usize, born: Tick, hints: [Pose; 2]) -> Self {
+        LiveBuffer {
+            object,
+            pose: None,
+            born,
+            hints,
+            clear: None,
+        }
+    }
+
+    /// The footprint at `pose` when the cache holds it.
+    pub(crate) fn cached_footprint(&self) -> Option<&Footprint> {
+        self.clear
+            .as_ref()
+            .filter(|c| Some(c.pose) == self.pose && c.born == self.born)
+            .map(|c| &c.fp)
+    }
 }
 
 /// Everything buffers are tested against during one allocation walk: the fixed footprints
@@ -58,6 +94,45 @@ impl Constraints {
     fn blocked(&self, scene: &Scene, b: &LiveBuffer, f: &Footprint) -> bool {
         self.obstacles
             .any_near(scene, b.object, b.born, f, |a| scene.overlap(a, f))
+    }
+
+    /// True when `b` has a pose that is inside and avoids what `b` must avoid (not other
+    /// buffers); answered from and recorded in `b.clear`.
+    fn clear(&self, scene: &Scene, b: &mut LiveBuffer) -> bool {
+        let Some(p) = b.pose else { return false };
+        let now = self.obstacles.next_serial();
+        let (object, born) = (b.object, b.born);
+        if let Some(c) = b.clear.as_mut().filter(|c| c.pose == p && c.born == born) {
+            if c.upto < now {
+                let fp = &c.fp;
+                if self
+                    .obstacles
+                    .any_since(scene, object, born, fp, c.upto, |a| scene.overlap(a, fp))
+                {
+                    return false;
+                }
+                c.upto = now;
+            }
+            return true;
+        }
+        let f = scene.footprint(object, p);
+        if !scene.inside(&f) || self.blocked(scene, b, &f) {
+            return false;
+        }
+        self.record(b, f);
+        true
+    }
+
+    /// Records that `b`'s pose, with footprint `f`, was just found inside and clear.
+    fn record(&self, b: &mut LiveBuffer, fp: Footprint) {
+        if let Some(pose) = b.pose {
+            b.clear = Some(Clear {
+                pose,
+                born: b.born,
+                fp,
+                upto: self.obstacles.next_serial(),
+            });
+        }
     }
 
     /// How many upcoming placements a buffer of `b` at `f` would obstruct.
@@ -92,7 +167,7 @@ pub(crate) fn generate(
     rng: &mut Rng,
     budget: &Budget,
 ) -> bool {
-    if all_valid(scene, cons, live, budget) {
+    if all_kept(scene, cons, live, budget) {
         return true;
     }
     match opts.method {
@@ -110,6 +185,31 @@ pub(crate) fn generate(
                 || optimization::generate(scene, cons, live, opts, rng, budget)
         }
     }
+}
+
+/// [`all_valid`] when the poses there are are known to avoid each other (every successful
+/// generation leaves them so, and a failed one leaves them unchanged): each buffer is tested
+/// against its constraints only, most of them answered by its [`Clear`] record.
+fn all_kept(scene: &Scene, cons: &Constraints, live: &mut [LiveBuffer], budget: &Budget) -> bool {
+    debug_assert!(live.len() > 32 || apart(scene, live), "kept buffer poses overlap");
+    for b in live.iter_mut() {
+        if budget.expired_precise() || !cons.clear(scene, b) {
+            return false;
+        }
+    }
+    true
+}
+
+/// No two posed buffers overlap (uncounted tests: a debug check of [`all_kept`]'s premise).
+fn apart(scene: &Scene, live: &[LiveBuffer]) -> bool {
+    live.iter().enumerate().all(|(k, a)| {
+        live[..k]
+            .iter()
+            .all(|b| match (a.cached_footprint(), b.cached_footprint()) {
+                (Some(fa), Some(fb)) => !crate::geometry::overlaps(fa, fb, scene.tol),
+                _ => true,
+            })
+    })
 }
 
 /// True when every live buffer has a pose that is inside, avoids its constraints and the others;

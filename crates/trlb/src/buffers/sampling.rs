@@ -36,48 +36,27 @@ pub(super) fn generate(
     for _ in 0..opts.rounds.max(1) {
         order.shuffle(rng);
         let mut placed = Placed::new(scene, cons.cell, live.len());
-        let mut chosen: Vec<(usize, Pose)> = Vec::with_capacity(live.len());
+        // The poses new in this round: a kept pose need only be tested against these, the
+        // kept ones avoid each other already (see `all_kept`).
+        let mut fresh = Placed::new(scene, cons.cell, 8);
+        let mut chosen: Vec<(usize, Pose, Footprint)> = Vec::new();
         let mut ok = true;
         for &k in &order {
-            // Checking a kept pose costs the footprints near it: read the clock per buffer.
+            // Checking a kept pose costs the placements added since it was last checked.
             if budget.expired_precise() {
                 return false;
             }
-            let b = &live[k];
-            let kept = b
-                .pose
-                .map(|p| (p, scene.footprint(b.object, p)))
-                .filter(|(_, f)| is_free(scene, cons, b, f, &mut placed));
-            let found = kept.or_else(|| {
-                let mut best: Option<(usize, Pose, Footprint)> = None;
-                for _ in 0..opts.samples_per_buffer {
-                    // A sample costs the footprints and goals near it: read the clock each time.
-                    if budget.expired_precise() {
-                        break;
-                    }
-                    let p = sample_pose(scene, b, opts.near, rng);
-                    let f = scene.footprint(b.object, p);
-                    if !is_free(scene, cons, b, &f, &mut placed) {
-                        continue;
-                    }
-                    let score = if opts.near {
-                        cons.obstruction(scene, b, &f)
-                    } else {
-                        0
-                    };
-                    if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
-                        best = Some((score, p, f));
-                    }
-                    if score == 0 {
-                        break;
-                    }
-                }
-                best.map(|(_, p, f)| (p, f))
-            });
-            match found {
+            let kept = cons.clear(scene, &mut live[k])
+                && !fresh.any_overlap(scene, live[k].cached_footprint().expect("just recorded"));
+            if kept {
+                placed.push(live[k].cached_footprint().expect("recorded").clone());
+                continue;
+            }
+            match sample_free(scene, cons, &live[k], opts, rng, budget, &mut placed) {
                 Some((p, f)) => {
-                    placed.push(f);
-                    chosen.push((k, p));
+                    placed.push(f.clone());
+                    fresh.push(f.clone());
+                    chosen.push((k, p, f));
                 }
                 None => {
                     ok = false;
@@ -86,13 +65,51 @@ pub(super) fn generate(
             }
         }
         if ok {
-            for (k, p) in chosen {
+            for (k, p, f) in chosen {
                 live[k].pose = Some(p);
+                cons.record(&mut live[k], f);
             }
             return true;
         }
     }
     false
+}
+
+/// Up to `samples_per_buffer` candidates for `b`: the first free one, or with `+near` the free
+/// one obstructing the fewest upcoming placements (one obstructing none at once).
+fn sample_free(
+    scene: &Scene,
+    cons: &Constraints,
+    b: &LiveBuffer,
+    opts: &GenerationOptions,
+    rng: &mut Rng,
+    budget: &Budget,
+    placed: &mut Placed,
+) -> Option<(Pose, Footprint)> {
+    let mut best: Option<(usize, Pose, Footprint)> = None;
+    for _ in 0..opts.samples_per_buffer {
+        // A sample costs the footprints and goals near it: read the clock each time.
+        if budget.expired_precise() {
+            break;
+        }
+        let p = sample_pose(scene, b, opts.near, rng);
+        let f = scene.footprint(b.object, p);
+        if !is_free(scene, cons, b, &f, placed) {
+            continue;
+        }
+        let score = if opts.near {
+            cons.obstruction(scene, b, &f)
+        } else {
+            0
+        };
+        if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
+            best = Some((score, p, f));
+        }
+        if score == 0 {
+            break;
+        }
+    }
+    best.map(|(_, p, f)| (p, f))
 }
 
 /// One candidate buffer pose whose footprint is inside the workspace by construction: with

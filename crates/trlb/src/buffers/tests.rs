@@ -350,10 +350,12 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
         cell: super::index::cell_size(&scene),
     };
     let buffer = |object, pose| LiveBuffer {
-        object,
         pose,
-        born: 2,
-        hints: [inst.objects()[object].start, inst.objects()[object].goal],
+        ..LiveBuffer::new(
+            object,
+            2,
+            [inst.objects()[object].start, inst.objects()[object].goal],
+        )
     };
     for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
         let mut live = vec![buffer(0, Some(kept)), buffer(1, None)];
