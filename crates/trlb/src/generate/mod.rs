@@ -27,6 +27,7 @@
 //! [`library_names`]), `gap=G` (lattice gap in radii, default 0.01), `width=W`, `height=H`
 //! (workspace, default 1000 x 1000).
 
+mod grid;
 mod packing;
 mod shapes;
 
@@ -399,8 +400,10 @@ pub(crate) const MAX_PACKING_WORK: usize = 1000;
 /// instance, on every platform), validated with [`Instance::new`], named by the spec's text form
 /// prefixed with `gen:`.
 ///
-/// Cost: a few hundred relaxation sweeps of O(n log n) each for dense specs (milliseconds to
-/// a second for n up to a few hundred).
+/// Cost: about 60 compression steps of O(n) each, plus relaxation sweeps that cost what the
+/// objects they move cost (2-core VM: 1000 mixed shapes at density 0.5 in under a second,
+/// 100,000 discs in about 1.5 s at density 0.3 and 5 s at 0.5; a spec too dense to pack
+/// fails within seconds).
 pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
     spec.check()?;
     let name = spec.to_string();
@@ -438,9 +441,9 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
         }
         let rotate = !matches!(spec.family, Family::Discs | Family::DenseSmall) || spec.sizes == Sizes::Mixed;
         let mut opts = PackOptions::default();
-        // An attempt costs ~4000 relaxation sweeps over all objects (1.6 s for 500 concave
-        // polygons): large instances get fewer restarts, so that a density too close to jamming
-        // fails within seconds with a clear error instead of running for minutes.
+        // A jammed attempt runs its 4000 final sweeps with most objects moving (2 s for 500
+        // concave polygons): large instances get fewer restarts, so that a density too close
+        // to jamming fails within seconds with a clear error instead of running for minutes.
         opts.attempts = (MAX_PACKING_WORK / geoms.len().max(1)).clamp(1, opts.attempts);
         let mut arrangement = |side: Side| {
             pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {

@@ -8,9 +8,16 @@
 //! translation (half each, Jacobi style), clamped inside the workspace. This is a soft-body
 //! compression in the spirit of Lubachevsky–Stillinger; it reaches disc densities well above
 //! 0.6 as long as a packing exists with some slack.
+//!
+//! A sweep finds the overlapping pairs again only around the objects that moved (a grid of
+//! box centres, [`CentreGrid`]): late sweeps move few objects, so they cost little even for
+//! 100,000 of them. Overlaps the sweeps cannot undo (an object caught in a concave polygon's
+//! notch is pushed into one arm, then back into the other) are repaired by moving one object
+//! of each such pair to a free spot, a few rounds at most.
 
 use rand::RngExt;
 
+use super::grid::{CentreGrid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
 use crate::rng::Rng;
@@ -26,8 +33,13 @@ pub(crate) struct PackOptions {
     pub steps: usize,
     /// Relaxation sweeps after each compression step.
     pub sweeps_per_step: usize,
-    /// Relaxation sweeps at the true size before a restart.
+    /// Relaxation sweeps at the true size before the repairs.
     pub final_sweeps: usize,
+    /// Repair rounds when the final sweeps leave overlaps: one object of every overlapping
+    /// pair is moved to a free spot, then the sweeps resume.
+    pub repairs: usize,
+    /// Relaxation sweeps after each repair.
+    pub repair_sweeps: usize,
 }
 
 impl Default for PackOptions {
@@ -38,6 +50,8 @@ impl Default for PackOptions {
             steps: 60,
             sweeps_per_step: 30,
             final_sweeps: 4000,
+            repairs: 10,
+            repair_sweeps: 400,
         }
     }
 }
@@ -46,6 +60,19 @@ impl Default for PackOptions {
 /// little apart, far above the validity tolerance (1e-7 x size), so float noise cannot make
 /// them overlap.
 const SEPARATION: f64 = crate::tolerance::PACKING_SEPARATION;
+
+/// Random spots a repair tries for an object before it takes the one with the fewest
+/// overlaps.
+const RELOCATION_TRIES: usize = 400;
+
+/// Most overlapping pairs a repair round handles (or 1 % of the objects, if more): beyond,
+/// the arrangement is jammed rather than caught, and the attempt fails without the rounds.
+const REPAIR_MAX_PAIRS: usize = 8;
+
+/// Below this many objects the pairs come from the one-axis sweep of [`all_pairs`] every
+/// sweep (the generator's historical broad phase, kept so small instances stay bit for bit
+/// the same; the test order of a pair can differ from the grid's when boxes tie).
+const GRID_MIN_OBJECTS: usize = 64;
 
 /// Packs the shapes into `ws` at random: returns one pose per shape, no two footprints
 /// overlapping, all inside; `None` when `opts.attempts` restarts all failed. `rotate`: whether
@@ -59,8 +86,7 @@ pub(crate) fn pack(
 ) -> Option<Vec<Pose>> {
     let area: f64 = geoms.iter().map(|g| g.area()).sum();
     let density = area / ws.area();
-    let size = ws.width.max(ws.height);
-    let sep = SEPARATION * size;
+    let sep = SEPARATION * ws.width.max(ws.height);
     for _ in 0..opts.attempts {
         let thetas: Vec<f64> = geoms
             .iter()
@@ -79,9 +105,47 @@ pub(crate) fn pack(
         {
             continue;
         }
+        let relaxed = Relaxation {
+            geoms,
+            thetas: &thetas,
+            ext: &ext,
+            sep,
+        };
+        if let Some(xy) = relaxed.compress(ws, density, rng, opts) {
+            return Some(
+                xy.iter()
+                    .zip(&thetas)
+                    .map(|(p, &t)| Pose::new(p[0], p[1], t))
+                    .collect(),
+            );
+        }
+    }
+    None
+}
+
+/// One attempt's fixed data: the shapes, their orientations and extents, the separation.
+struct Relaxation<'a> {
+    geoms: &'a [ShapeGeometry],
+    thetas: &'a [f64],
+    ext: &'a [[f64; 4]],
+    sep: f64,
+}
+
+impl Relaxation<'_> {
+    /// A random scatter in the enlarged workspace, compressed step by step to `ws` with
+    /// relaxation sweeps after each step, then repairs: the reference points of a feasible
+    /// arrangement, or `None`.
+    fn compress(
+        &self,
+        ws: Workspace,
+        density: f64,
+        rng: &mut Rng,
+        opts: PackOptions,
+    ) -> Option<Vec<[f64; 2]>> {
         // Linear scale of the enlarged workspace: its density is `density / scale^2`.
         let mut scale = (density / opts.start_density).sqrt().min(1.0);
-        let mut xy: Vec<[f64; 2]> = ext
+        let mut xy: Vec<[f64; 2]> = self
+            .ext
             .iter()
             .map(|e| {
                 let (w, h) = (ws.width / scale, ws.height / scale);
@@ -93,6 +157,7 @@ pub(crate) fn pack(
             .collect();
         let steps = if scale < 1.0 { opts.steps } else { 0 };
         let growth = (1.0 / scale).powf(1.0 / steps.max(1) as f64);
+        let mut scene: Option<Scene> = None;
         for k in 0..=steps {
             if k > 0 {
                 let next = if k == steps {
@@ -111,179 +176,409 @@ pub(crate) fn pack(
                 width: ws.width / scale,
                 height: ws.height / scale,
             };
-            clamp(&mut xy, &ext, virt);
-            let sweeps = if k == steps {
-                opts.final_sweeps
-            } else {
-                opts.sweeps_per_step
-            };
-            let done = relax(geoms, &thetas, &ext, &mut xy, virt, sep, sweeps, rng);
-            if done && k == steps {
-                return Some(
-                    xy.iter()
-                        .zip(&thetas)
-                        .map(|(p, &t)| Pose::new(p[0], p[1], t))
-                        .collect(),
-                );
+            for (p, e) in xy.iter_mut().zip(self.ext) {
+                clamp(p, e, virt);
             }
+            // The first workspace is the largest: the scene's grid covers every later one.
+            let scene = match &mut scene {
+                Some(s) => {
+                    s.place_all(&xy, virt);
+                    s
+                }
+                None => scene.insert(Scene::new(self, &xy, virt)),
+            };
+            if k < steps {
+                scene.relax(&mut xy, opts.sweeps_per_step, rng);
+                continue;
+            }
+            let mut done = scene.relax(&mut xy, opts.final_sweeps, rng);
+            for _ in 0..opts.repairs {
+                if done || !scene.relocate(&mut xy, rng) {
+                    break;
+                }
+                done = scene.relax(&mut xy, opts.repair_sweeps, rng);
+            }
+            return done.then_some(xy);
         }
-    }
-    None
-}
-
-/// Keeps every reference point where its footprint lies inside `ws`.
-fn clamp(xy: &mut [[f64; 2]], ext: &[[f64; 4]], ws: Workspace) {
-    for (p, e) in xy.iter_mut().zip(ext) {
-        p[0] = p[0].clamp(-e[0], ws.width - e[1]);
-        p[1] = p[1].clamp(-e[2], ws.height - e[3]);
+        None
     }
 }
 
-/// Up to `sweeps` relaxation sweeps; true as soon as no pair overlaps.
-#[allow(clippy::too_many_arguments)]
-fn relax(
-    geoms: &[ShapeGeometry],
-    thetas: &[f64],
-    ext: &[[f64; 4]],
-    xy: &mut [[f64; 2]],
+/// Keeps a reference point where its footprint (extents `e`) lies inside `ws`.
+fn clamp(p: &mut [f64; 2], e: &[f64; 4], ws: Workspace) {
+    p[0] = p[0].clamp(-e[0], ws.width - e[1]);
+    p[1] = p[1].clamp(-e[2], ws.height - e[3]);
+}
+
+/// The relaxation's state in one workspace: every footprint, the centre grid, and the
+/// overlapping pairs, found again each sweep only around the objects that moved (a pair of
+/// objects that both stayed put keeps its answer). The pairs are exactly those of a full
+/// search, so the result does not depend on how they were found.
+struct Scene<'a> {
+    data: &'a Relaxation<'a>,
     ws: Workspace,
-    sep: f64,
-    sweeps: usize,
-    rng: &mut Rng,
-) -> bool {
-    let n = xy.len();
-    let mut disp = vec![[0.0f64; 2]; n];
-    let mut stuck = 0usize;
-    let mut best = usize::MAX;
-    for _ in 0..sweeps {
-        let fps: Vec<Footprint> = (0..n)
-            .map(|i| Footprint::new(&geoms[i], Pose::new(xy[i][0], xy[i][1], thetas[i])))
-            .collect();
-        let pairs = overlapping_pairs(&fps);
-        if pairs.is_empty() {
-            return true;
-        }
-        // A plateau (the same overlaps for a long time) means a jammed cluster: shake it.
-        if pairs.len() < best {
-            best = pairs.len();
-            stuck = 0;
-        } else {
-            stuck += 1;
-        }
-        let shake = stuck > 200;
-        if shake {
-            stuck = 0;
-            best = usize::MAX;
-        }
-        disp.iter_mut().for_each(|d| *d = [0.0; 2]);
-        for &(i, j) in &pairs {
-            let (d, u) = match push_out(&fps[i], &fps[j]) {
-                Some(m) => m,
-                // Reported by the broad phase with depth at the noise level: separate along
-                // the line between the reference points.
-                None => {
-                    let (dx, dy) = (xy[j][0] - xy[i][0], xy[j][1] - xy[i][1]);
-                    let l = dx.hypot(dy).max(f64::MIN_POSITIVE);
-                    (0.0, [dx / l, dy / l])
-                }
-            };
-            let m = 0.5 * d + sep;
-            disp[i][0] -= u[0] * m;
-            disp[i][1] -= u[1] * m;
-            disp[j][0] += u[0] * m;
-            disp[j][1] += u[1] * m;
-            if shake {
-                let r = 0.5 * (geoms[i].bounding_radius() + geoms[j].bounding_radius()) * 0.2;
-                for k in [i, j] {
-                    disp[k][0] += rng.random_range(-r..r);
-                    disp[k][1] += rng.random_range(-r..r);
-                }
-            }
-        }
-        for (p, d) in xy.iter_mut().zip(&disp) {
-            p[0] += d[0];
-            p[1] += d[1];
-        }
-        clamp(xy, ext, ws);
-    }
-    false
+    fps: Vec<Footprint>,
+    /// `None` below [`GRID_MIN_OBJECTS`]: then every sweep runs [`all_pairs`].
+    grid: Option<CentreGrid>,
+    /// Overlapping pairs `(i, j)`, `i < j`, sorted, as of the last [`Scene::find_pairs`].
+    pairs: Vec<(usize, usize)>,
+    /// Objects moved since the last [`Scene::find_pairs`] (flags and list).
+    moved: Vec<bool>,
+    moved_list: Vec<usize>,
 }
 
-/// The overlapping pairs `(i, j)`, `i < j`, sorted: the pairs of [`all_pairs`] with tolerance
-/// 0, found through a uniform grid of box centres (cells as large as the largest box), so a
-/// sweep over many objects costs about n, not the n^1.5 of a one-axis sweep. Each pair is
-/// tested with the footprint of smaller box `min x` first, as the sweep does.
-pub(crate) fn overlapping_pairs(fps: &[Footprint]) -> Vec<(usize, usize)> {
-    let n = fps.len();
-    if n < 64 {
-        return all_pairs(fps, 0.0).0;
-    }
-    let boxes: Vec<Aabb> = fps.iter().map(|f| f.aabb()).collect();
-    let centre = |b: &Aabb| [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])];
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    let mut size: f64 = 0.0;
-    for b in &boxes {
-        let c = centre(b);
-        for a in 0..2 {
-            lo[a] = lo[a].min(c[a]);
-            hi[a] = hi[a].max(c[a]);
-            size = size.max(b.max[a] - b.min[a]);
+impl<'a> Scene<'a> {
+    /// A scene of the objects of `data` at reference points `xy` in `ws`, the largest
+    /// workspace it will hold (the grid covers it).
+    fn new(data: &'a Relaxation<'a>, xy: &[[f64; 2]], ws: Workspace) -> Self {
+        let fps: Vec<Footprint> = xy
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Footprint::new(&data.geoms[i], Pose::new(p[0], p[1], data.thetas[i])))
+            .collect();
+        let n = fps.len();
+        let grid = (n >= GRID_MIN_OBJECTS).then(|| {
+            let boxes: Vec<Aabb> = fps.iter().map(|f| f.aabb()).collect();
+            // Orientations are fixed within an attempt: so are the boxes' sizes.
+            let size = boxes
+                .iter()
+                .map(|b| (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]))
+                .fold(0.0, f64::max);
+            CentreGrid::new(&boxes, [0.0, 0.0], [ws.width, ws.height], size)
+        });
+        Scene {
+            data,
+            ws,
+            fps,
+            grid,
+            pairs: Vec::new(),
+            moved: vec![true; n],
+            moved_list: (0..n).collect(),
         }
     }
-    // Two overlapping boxes have centres less than `cell` apart along each axis: neighbours.
-    let mut cell = size.max(f64::MIN_POSITIVE);
-    let span = [hi[0] - lo[0], hi[1] - lo[1]];
-    if (span[0] / cell + 1.0) * (span[1] / cell + 1.0) > 4.0 * n as f64 {
-        cell = ((span[0] + cell) * (span[1] + cell) / (4.0 * n as f64))
-            .sqrt()
-            .max(cell);
+
+    /// Every object at its reference point `xy[i]`, in workspace `ws` (no larger than the
+    /// one the scene was made for); every pair is tested again at the next sweep.
+    fn place_all(&mut self, xy: &[[f64; 2]], ws: Workspace) {
+        self.ws = ws;
+        for (i, &p) in xy.iter().enumerate() {
+            self.set_position(i, p);
+        }
     }
-    let cols = (span[0] / cell) as usize + 1;
-    let rows = (span[1] / cell) as usize + 1;
-    let slot = |b: &Aabb| {
-        let c = centre(b);
-        let (x, y) = (((c[0] - lo[0]) / cell) as usize, ((c[1] - lo[1]) / cell) as usize);
-        (x.min(cols - 1), y.min(rows - 1))
-    };
-    // Cells as one array of indices (counting sort by cell).
-    let mut start = vec![0usize; cols * rows + 1];
-    let slots: Vec<(usize, usize)> = boxes.iter().map(slot).collect();
-    for &(x, y) in &slots {
-        start[y * cols + x + 1] += 1;
+
+    /// Object `i`'s reference point is now `p`.
+    fn set_position(&mut self, i: usize, p: [f64; 2]) {
+        let d = self.data;
+        self.fps[i] = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
+        if let Some(g) = &mut self.grid {
+            g.update(i, &self.fps[i].aabb());
+        }
+        if !self.moved[i] {
+            self.moved[i] = true;
+            self.moved_list.push(i);
+        }
     }
-    for k in 1..start.len() {
-        start[k] += start[k - 1];
+
+    /// Brings `pairs` up to date: the overlapping pairs (tolerance 0) of the current
+    /// footprints, sorted. Each pair is tested with the footprint of smaller box `min x`
+    /// first, as the sweep of [`all_pairs`] does.
+    fn find_pairs(&mut self) {
+        let Some(grid) = &self.grid else {
+            self.pairs = all_pairs(&self.fps, 0.0).0;
+            self.moved_list.clear();
+            self.moved.iter_mut().for_each(|m| *m = false);
+            return;
+        };
+        let (fps, moved) = (&self.fps, &self.moved);
+        self.pairs.retain(|&(i, j)| !moved[i] && !moved[j]);
+        let mut near = Vec::new();
+        for &i in &self.moved_list {
+            near.clear();
+            grid.near(&fps[i].aabb(), &mut near);
+            for &j in &near {
+                let j = j as usize;
+                // A pair of two moved objects is tested once, from its smaller index.
+                if j == i || (moved[j] && j < i) {
+                    continue;
+                }
+                let (a, b) = (i.min(j), i.max(j));
+                let (ba, bb) = (fps[a].aabb(), fps[b].aabb());
+                if !boxes_overlap(&ba, &bb) {
+                    continue;
+                }
+                let (p, q) = if ba.min[0] <= bb.min[0] { (a, b) } else { (b, a) };
+                if overlaps(&fps[p], &fps[q], 0.0) {
+                    self.pairs.push((a, b));
+                }
+            }
+        }
+        self.pairs.sort_unstable();
+        for &i in &self.moved_list {
+            self.moved[i] = false;
+        }
+        self.moved_list.clear();
     }
-    let mut fill = start.clone();
-    let mut members = vec![0usize; n];
-    for (i, &(x, y)) in slots.iter().enumerate() {
-        members[fill[y * cols + x]] = i;
-        fill[y * cols + x] += 1;
+
+    /// Up to `sweeps` relaxation sweeps (Jacobi: every overlapping pair pushed apart along
+    /// its minimum translation, half each); true as soon as no pair overlaps.
+    fn relax(&mut self, xy: &mut [[f64; 2]], sweeps: usize, rng: &mut Rng) -> bool {
+        let mut disp = vec![[0.0f64; 2]; xy.len()];
+        let mut touched = Vec::new();
+        let mut stuck = 0usize;
+        let mut best = usize::MAX;
+        for _ in 0..sweeps {
+            self.find_pairs();
+            if self.pairs.is_empty() {
+                return true;
+            }
+            // A plateau (the same overlaps for a long time) means a jammed cluster: shake it.
+            if self.pairs.len() < best {
+                best = self.pairs.len();
+                stuck = 0;
+            } else {
+                stuck += 1;
+            }
+            let shake = stuck > 200;
+            if shake {
+                stuck = 0;
+                best = usize::MAX;
+            }
+            for &(i, j) in &self.pairs {
+                self.push_apart(i, j, xy, &mut disp, shake, rng);
+                touched.extend([i, j]);
+            }
+            // Objects in no pair have no displacement: only the touched ones can move.
+            touched.sort_unstable();
+            touched.dedup();
+            for &i in &touched {
+                let old = xy[i];
+                let p = &mut xy[i];
+                p[0] += disp[i][0];
+                p[1] += disp[i][1];
+                clamp(p, &self.data.ext[i], self.ws);
+                disp[i] = [0.0; 2];
+                if p[0].to_bits() != old[0].to_bits() || p[1].to_bits() != old[1].to_bits() {
+                    let p = *p;
+                    self.set_position(i, p);
+                }
+            }
+            touched.clear();
+        }
+        false
     }
-    let boxes_overlap = |p: &Aabb, q: &Aabb| {
-        let lt = |a: f64, b: f64| if a < b { a } else { b };
-        let x = lt(p.max[0] - q.min[0], q.max[0] - p.min[0]);
-        let y = lt(p.max[1] - q.min[1], q.max[1] - p.min[1]);
-        lt(x, y) > 0.0
-    };
-    let mut out = Vec::new();
-    for (i, &(x, y)) in slots.iter().enumerate() {
-        for yy in y.saturating_sub(1)..=(y + 1).min(rows - 1) {
-            for xx in x.saturating_sub(1)..=(x + 1).min(cols - 1) {
-                let c = yy * cols + xx;
-                for &j in &members[start[c]..start[c + 1]] {
-                    if j <= i || !boxes_overlap(&boxes[i], &boxes[j]) {
-                        continue;
-                    }
-                    let first_i = boxes[i].min[0] <= boxes[j].min[0];
-                    let (a, b) = if first_i { (i, j) } else { (j, i) };
-                    if overlaps(&fps[a], &fps[b], 0.0) {
-                        out.push((i, j));
-                    }
+
+    /// Adds to `disp` the push separating overlapping pair `(i, j)`, and a random kick of a
+    /// fifth of their mean radius to both when `shake`.
+    fn push_apart(
+        &self,
+        i: usize,
+        j: usize,
+        xy: &[[f64; 2]],
+        disp: &mut [[f64; 2]],
+        shake: bool,
+        rng: &mut Rng,
+    ) {
+        let (d, u) = match push_out(&self.fps[i], &self.fps[j]) {
+            Some(m) => m,
+            // Reported by the broad phase with depth at the noise level: separate along
+            // the line between the reference points.
+            None => {
+                let (dx, dy) = (xy[j][0] - xy[i][0], xy[j][1] - xy[i][1]);
+                let l = dx.hypot(dy).max(f64::MIN_POSITIVE);
+                (0.0, [dx / l, dy / l])
+            }
+        };
+        let m = 0.5 * d + self.data.sep;
+        disp[i][0] -= u[0] * m;
+        disp[i][1] -= u[1] * m;
+        disp[j][0] += u[0] * m;
+        disp[j][1] += u[1] * m;
+        if shake {
+            let g = self.data.geoms;
+            let r = 0.5 * (g[i].bounding_radius() + g[j].bounding_radius()) * 0.2;
+            for k in [i, j] {
+                disp[k][0] += rng.random_range(-r..r);
+                disp[k][1] += rng.random_range(-r..r);
+            }
+        }
+    }
+
+    /// The repair: moves one object of every overlapping pair to a random spot where it
+    /// overlaps nothing (or, failing that after [`RELOCATION_TRIES`] spots, the fewest). The
+    /// relaxation leaves such pairs when an object is caught in a concave polygon's notch: the
+    /// deepest part pair's push sends it into the other arm, and back. The object moved is
+    /// the pair's convex one if the other is concave, else the smaller (then the later).
+    /// Returns false, moving nothing, when more than [`REPAIR_MAX_PAIRS`] (or 1 % of the
+    /// objects) pairs overlap: a jam, which random moves do not undo.
+    fn relocate(&mut self, xy: &mut [[f64; 2]], rng: &mut Rng) -> bool {
+        self.find_pairs();
+        if self.pairs.len() > REPAIR_MAX_PAIRS.max(self.fps.len() / 100) {
+            return false;
+        }
+        let g = self.data.geoms;
+        let key = |i: usize| (g[i].num_parts() == 1, std::cmp::Reverse(g[i].area().to_bits()), i);
+        let mut movers: Vec<usize> = self
+            .pairs
+            .iter()
+            .map(|&(i, j)| if key(i) > key(j) { i } else { j })
+            .collect();
+        movers.sort_unstable();
+        movers.dedup();
+        for i in movers {
+            let p = self.free_spot(i, rng);
+            xy[i] = p;
+            self.set_position(i, p);
+        }
+        true
+    }
+
+    /// A random reference point for object `i` inside the workspace: the first of up to
+    /// [`RELOCATION_TRIES`] where `i` overlaps no other object, else the one with the fewest
+    /// overlaps.
+    fn free_spot(&self, i: usize, rng: &mut Rng) -> [f64; 2] {
+        let (d, e, ws) = (self.data, self.data.ext[i], self.ws);
+        let mut best = ([0.0; 2], usize::MAX);
+        let mut near = Vec::new();
+        for _ in 0..RELOCATION_TRIES {
+            let p = [
+                rng.random_range(-e[0]..=(ws.width - e[1])),
+                rng.random_range(-e[2]..=(ws.height - e[3])),
+            ];
+            let fp = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
+            near.clear();
+            match &self.grid {
+                Some(grid) => grid.near(&fp.aabb(), &mut near),
+                None => near.extend(0..self.fps.len() as u32),
+            }
+            let hits = near
+                .iter()
+                .filter(|&&j| j as usize != i && overlaps(&fp, &self.fps[j as usize], 0.0))
+                .count();
+            if hits < best.1 {
+                best = (p, hits);
+                if hits == 0 {
+                    break;
+                }
+            }
+        }
+        best.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Shape;
+
+    /// The pairs the scene keeps up to date as objects move are those of the sweep over all
+    /// footprints, on random scenes of mixed shapes (overlaps on purpose: about as many
+    /// objects as fit, scattered), below and above the grid's threshold.
+    #[test]
+    fn scene_pairs_equal_the_sweep_pairs_as_objects_move() {
+        let mut rng = crate::rng::rng_from_seed(5);
+        for round in 0..16 {
+            let n = 20 + 40 * round;
+            let side = (n as f64).sqrt() * if round % 2 == 0 { 1.5 } else { 4.0 };
+            let ws = Workspace {
+                width: side,
+                height: side,
+            };
+            let geoms: Vec<ShapeGeometry> = (0..n)
+                .map(|k| {
+                    let shape = match k % 4 {
+                        0 => Shape::Disc {
+                            radius: rng.random_range(0.2..1.0),
+                        },
+                        1 => Shape::Rectangle {
+                            length: rng.random_range(0.3..2.5),
+                            width: rng.random_range(0.1..0.8),
+                        },
+                        2 => Shape::Ellipse {
+                            length: rng.random_range(0.4..2.4),
+                            width: rng.random_range(0.2..1.0),
+                        },
+                        _ => {
+                            let k = rng.random_range(0.5..1.5);
+                            let unit = super::super::library_polygon("U").unwrap();
+                            Shape::Polygon {
+                                points: unit.iter().map(|p| [p[0] * k, p[1] * k]).collect(),
+                            }
+                        }
+                    };
+                    ShapeGeometry::new(&shape).unwrap()
+                })
+                .collect();
+            let thetas: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..6.3)).collect();
+            let ext: Vec<[f64; 4]> = geoms.iter().zip(&thetas).map(|(g, &t)| g.extents(t)).collect();
+            let mut xy: Vec<[f64; 2]> = (0..n)
+                .map(|_| [rng.random_range(0.0..side), rng.random_range(0.0..side)])
+                .collect();
+            let data = Relaxation {
+                geoms: &geoms,
+                thetas: &thetas,
+                ext: &ext,
+                sep: 0.0,
+            };
+            let mut scene = Scene::new(&data, &xy, ws);
+            for step in 0..4 {
+                scene.find_pairs();
+                let expected = all_pairs(&scene.fps, 0.0).0;
+                assert_eq!(scene.pairs, expected, "round {round} step {step}");
+                assert!(!expected.is_empty());
+                // Move a fifth of the objects, some far, some a little.
+                for i in (0..n).filter(|i| (i + step) % 5 == 0) {
+                    let p = if i % 2 == 0 {
+                        [rng.random_range(0.0..side), rng.random_range(0.0..side)]
+                    } else {
+                        [
+                            xy[i][0] + rng.random_range(-0.3..0.3),
+                            xy[i][1] + rng.random_range(-0.3..0.3),
+                        ]
+                    };
+                    xy[i] = p;
+                    scene.set_position(i, p);
                 }
             }
         }
     }
-    out.sort_unstable();
-    out
+
+    /// A repair moves an object out of every overlap it can: after `relocate` on a scene
+    /// with room to spare, no pair overlaps.
+    #[test]
+    fn relocation_finds_free_spots() {
+        let mut rng = crate::rng::rng_from_seed(3);
+        let n = 100;
+        let ws = Workspace {
+            width: 100.0,
+            height: 100.0,
+        };
+        let geoms: Vec<ShapeGeometry> = (0..n)
+            .map(|_| ShapeGeometry::new(&Shape::Disc { radius: 2.0 }).unwrap())
+            .collect();
+        let thetas = vec![0.0; n];
+        let ext: Vec<[f64; 4]> = geoms.iter().map(|g| g.extents(0.0)).collect();
+        // Ten stacks of ten discs on one spot each, along the top.
+        let mut xy: Vec<[f64; 2]> = (0..n).map(|i| [5.0 + 9.0 * (i / 10) as f64, 97.0]).collect();
+        let data = Relaxation {
+            geoms: &geoms,
+            thetas: &thetas,
+            ext: &ext,
+            sep: 0.0,
+        };
+        let mut scene = Scene::new(&data, &xy, ws);
+        // 450 pairs: too many for a repair (a jam). Spread all but four pairs on a grid below:
+        // four pairs, which the repair separates.
+        assert!(!scene.relocate(&mut xy, &mut rng));
+        for i in (0..n).filter(|&i| i % 10 > 1 || i >= 40) {
+            xy[i] = [5.0 + 9.0 * (i % 10) as f64, 5.0 + 9.0 * (i / 10) as f64];
+            scene.set_position(i, xy[i]);
+        }
+        scene.find_pairs();
+        assert_eq!(scene.pairs.len(), 4);
+        assert!(scene.relocate(&mut xy, &mut rng));
+        scene.find_pairs();
+        assert!(scene.pairs.is_empty(), "{:?}", scene.pairs);
+        let again = Scene::new(&data, &xy, ws);
+        assert!(all_pairs(&again.fps, 0.0).0.is_empty());
+    }
 }

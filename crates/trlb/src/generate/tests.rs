@@ -151,43 +151,26 @@ fn repeated_and_empty_keys_are_refused_by_the_parser() {
     assert_eq!(spec("discs:n=5:seed=2").seed, 2);
 }
 
-/// The grid pair finder of the packing gives exactly the pairs of the sweep, on random scenes
-/// of mixed shapes (overlaps on purpose: about as many objects as fit, scattered).
+/// Mixed shapes at 300 objects and density 0.3: the sweeps alone leave a few objects caught in
+/// concave polygons' notches there (this failed before the repairs), and both arrangements
+/// must still come out feasible (`Instance::new` checked them); the same spec gives the same
+/// instance.
 #[test]
-fn grid_pairs_equal_the_sweep_pairs() {
-    use crate::geometry::{Footprint, ShapeGeometry, all_pairs};
-    use crate::model::Shape;
-    use rand::RngExt;
-    let mut rng = crate::rng::rng_from_seed(5);
-    for round in 0..20 {
-        let n = 64 + 40 * round;
-        let side = (n as f64).sqrt() * if round % 2 == 0 { 1.5 } else { 4.0 };
-        let fps: Vec<Footprint> = (0..n)
-            .map(|k| {
-                let shape = match k % 3 {
-                    0 => Shape::Disc {
-                        radius: rng.random_range(0.2..1.0),
-                    },
-                    1 => Shape::Rectangle {
-                        length: rng.random_range(0.3..2.5),
-                        width: rng.random_range(0.1..0.8),
-                    },
-                    _ => Shape::Ellipse {
-                        length: rng.random_range(0.4..2.4),
-                        width: rng.random_range(0.2..1.0),
-                    },
-                };
-                let g = ShapeGeometry::new(&shape).unwrap();
-                let pose = Pose::new(
-                    rng.random_range(0.0..side),
-                    rng.random_range(0.0..side),
-                    rng.random_range(0.0..6.3),
-                );
-                Footprint::new(&g, pose)
-            })
-            .collect();
-        let grid = super::packing::overlapping_pairs(&fps);
-        assert_eq!(grid, all_pairs(&fps, 0.0).0, "round {round}");
-        assert!(!grid.is_empty());
+fn mixed_shapes_pack_at_300_objects() {
+    for s in ["mixed:n=300:density=0.3:seed=0", "mixed:n=300:density=0.5:seed=1"] {
+        check_density(s);
     }
+    let a = gen_ok("mixed:n=300:density=0.3:seed=2");
+    let b = gen_ok("mixed:n=300:density=0.3:seed=2");
+    assert_eq!(a.objects(), b.objects());
+    let kinds: std::collections::BTreeSet<&str> = a.objects().iter().map(|o| o.shape.kind()).collect();
+    assert_eq!(kinds.len(), 4, "{kinds:?}");
+}
+
+/// Rectangles and polygons at a few hundred objects and density 0.5 (the grid of the
+/// relaxation and the repairs on other shapes than the mix).
+#[test]
+fn rectangles_and_polygons_pack_densely() {
+    check_density("rectangles:n=200:density=0.5:seed=0");
+    check_density("polygons:n=150:density=0.45:seed=0");
 }
