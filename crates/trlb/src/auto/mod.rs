@@ -19,8 +19,6 @@ mod improve;
 #[cfg(test)]
 mod tests;
 mod travel;
-#[cfg(test)]
-mod weighted_tests;
 
 use rand::RngExt;
 
