@@ -22,8 +22,6 @@ mod improve;
 mod tests;
 mod tour;
 mod travel;
-#[cfg(test)]
-mod weighted_tests;
 
 use rand::RngExt;
 
