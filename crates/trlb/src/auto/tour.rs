@@ -240,7 +240,7 @@ pub(super) fn reorder(
 ) -> Vec<Action> {
     let order = Order::of(scene, actions);
     // Neighbour lists only where Or-opt does not try every position.
-    let near = (order.len() > SCAN_ALL).then(|| Near::of(&order));
+    let near = (order.len() > SCAN_ALL).then(|| Near::of(&order, SCAN));
     let mut starts = vec![(0..order.len()).collect::<Vec<usize>>()];
     if all_starts {
         starts.push(nearest_ready(&order, false));
@@ -305,16 +305,19 @@ pub(super) fn nearest_ready(order: &Order, by_component: bool) -> Vec<usize> {
 /// For each action, the actions whose places are nearest its pick and those whose picks are
 /// nearest its place: where a block starting or ending with it may go.
 pub(super) struct Near {
+    /// Positions on each side that Or-opt tries, all of them ([`SCAN`]).
+    scan: usize,
     places_by_pick: Vec<Vec<usize>>,
     picks_by_place: Vec<Vec<usize>>,
 }
 
 impl Near {
-    fn of(order: &Order) -> Near {
+    fn of(order: &Order, scan: usize) -> Near {
         let places = Grid::new(&order.place);
         let picks = Grid::new(&order.pick);
         let m = order.len();
         Near {
+            scan,
             places_by_pick: (0..m).map(|k| places.nearest(order.pick[k], NEAR, k)).collect(),
             picks_by_place: (0..m).map(|k| picks.nearest(order.place[k], NEAR, k)).collect(),
         }
@@ -549,7 +552,7 @@ fn best_block_move(tour: &Tour, near: Option<&Near>, i: usize, len: usize, min_g
     };
     let (from, to) = match near {
         None => (lo, hi),
-        Some(_) => (lo.max(i.saturating_sub(SCAN)), hi.min(i + len + SCAN)),
+        Some(n) => (lo.max(i.saturating_sub(n.scan)), hi.min(i + len + n.scan)),
     };
     (from..i).for_each(|j| consider(earlier(j)));
     (i + len..to).for_each(|j| consider(later(j)));
@@ -707,8 +710,12 @@ mod tests {
     /// dependence), and a valid plan: every disc of a row to a buffer row, then to its goal,
     /// the two rows' actions interleaved at random.
     fn random_plan(seed: u64) -> (Instance, Vec<Action>) {
+        random_plan_of(seed, 4 + (seed % 4) as usize)
+    }
+
+    /// [`random_plan`] with `n` discs a row (`4 n` actions).
+    fn random_plan_of(seed: u64, n: usize) -> (Instance, Vec<Action>) {
         let mut rng = rng_from_seed(seed);
-        let n = 4 + (seed % 4) as usize;
         let mut objs = Vec::new();
         let mut rows: Vec<Vec<Action>> = Vec::new();
         for (r, y) in [(0usize, 1.0), (1, 9.0)] {
@@ -790,7 +797,8 @@ mod tests {
             check(&shuffled, "a random linear extension");
             check(&nearest_ready(&order, false), "nearest ready");
             check(&nearest_ready(&order, true), "nearest ready by component");
-            let near = Near::of(&order);
+            // A window of one position: the neighbour lists give the other candidates.
+            let near = Near::of(&order, 1);
             type Sweep = fn(&mut Tour, Option<&Near>, f64, &Poll) -> bool;
             let sweeps: [(&str, Sweep); 4] = [
                 ("or-opt", |t, _, g, p| or_opt_sweep(t, None, g, p)),
@@ -923,10 +931,24 @@ mod tests {
             let a = reorder(&scene, &plan, true, 1e-9, &poll);
             let b = reorder(&scene, &plan, true, 1e-9, &poll);
             assert_eq!(a, b);
-            let near = Near::of(&Order::of(&scene, &plan));
-            let again = Near::of(&Order::of(&scene, &plan));
+            let near = Near::of(&Order::of(&scene, &plan), SCAN);
+            let again = Near::of(&Order::of(&scene, &plan), SCAN);
             assert_eq!(near.places_by_pick, again.places_by_pick);
         }
+    }
+
+    #[test]
+    fn a_plan_longer_than_the_full_scan_takes_the_neighbour_lists_and_stays_valid() {
+        let (inst, plan) = random_plan_of(5, SCAN_ALL / 4 + 10);
+        assert!(plan.len() > SCAN_ALL);
+        let scene = Scene::new(&inst);
+        let never = || false;
+        let poll = Poll::new(&never);
+        let out = reorder(&scene, &plan, true, 1e-9, &poll);
+        let robot = inst.robot();
+        assert!(travel(&inst, &out, robot) < travel(&inst, &plan, robot));
+        assert!(valid(&inst, out.clone()));
+        assert_eq!(reorder(&scene, &plan, true, 1e-9, &poll), out);
     }
 
     #[test]
