@@ -20,18 +20,21 @@
 //! nearest-neighbour order).
 //!
 //! **Local search** from each start, the shortest kept, until no move gains:
-//! - *Or-opt*: a block of 1 to [`MAX_BLOCK`] consecutive actions moves to a position among
-//!   its neighbours in the tour and the stops nearest to its ends ([`NEAR`] of them, from a
-//!   grid), when no action it passes is ordered with it;
+//! - *Or-opt*: a block of 1 to [`MAX_BLOCK`] consecutive actions moves to a better position
+//!   when no action it passes is ordered with it: every allowed position in plans of up to
+//!   [`SCAN_ALL`] actions; in longer ones [`SCAN`] positions each side, the ends of the
+//!   allowed range and next to the stops nearest to the block's ends ([`NEAR`] of them, from
+//!   a grid);
 //! - *2-opt*: a segment of at most [`MAX_REVERSAL`] actions, no two of them ordered, is
 //!   reversed (the tour is directed: each action goes from its pick to its place, so the gain
 //!   is summed along the segment, incrementally);
 //! - *component moves*: every component's actions leave their places and go, in their order,
 //!   as one contiguous block to the best position of the remaining tour.
 //!
-//! Precedence checks are O(degree) from the actions' positions, a move's gain O(1) (the
-//! component move O(n)), so a sweep is about linear in the plan's length; the caller's clock
-//! is polled every few steps.
+//! Precedence checks are O(degree) from the actions' positions and a move's gain O(1), so an
+//! Or-opt or 2-opt sweep is quadratic in the plan's length up to [`SCAN_ALL`] actions and
+//! about linear beyond; a component move costs O(n) (one per component of two or more
+//! actions a sweep). The caller's clock is polled every few steps.
 
 use std::cell::Cell;
 
