@@ -87,16 +87,24 @@ impl CentreGrid {
         self.slot[i] = new as u32;
     }
 
-    /// Appends to `out` every object whose box may overlap `b` (those in the 3 x 3 cells
-    /// around `b`'s centre), each once, in no particular order; `b` must be no larger than the
-    /// size the grid was made for.
-    pub(crate) fn near(&self, b: &Aabb, out: &mut Vec<u32>) {
+    /// Calls `f` with every object whose box may overlap `b` (those in the 3 x 3 cells around
+    /// `b`'s centre), each once, in no particular order; `b` must be no larger than the size
+    /// the grid was made for.
+    #[inline]
+    pub(crate) fn for_each_near(&self, b: &Aabb, mut f: impl FnMut(usize)) {
         let (x, y) = self.coords(b);
         for yy in y.saturating_sub(1)..=(y + 1).min(self.rows - 1) {
             for xx in x.saturating_sub(1)..=(x + 1).min(self.cols - 1) {
-                out.extend_from_slice(&self.cells[yy * self.cols + xx]);
+                for &j in &self.cells[yy * self.cols + xx] {
+                    f(j as usize);
+                }
             }
         }
+    }
+
+    /// The objects of [`CentreGrid::for_each_near`], appended to `out`.
+    pub(crate) fn near(&self, b: &Aabb, out: &mut Vec<u32>) {
+        self.for_each_near(b, |j| out.push(j as u32));
     }
 }
 

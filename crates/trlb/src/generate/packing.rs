@@ -218,6 +218,8 @@ struct Scene<'a> {
     data: &'a Relaxation<'a>,
     ws: Workspace,
     fps: Vec<Footprint>,
+    /// The footprints' boxes, compact for the broad phase.
+    boxes: Vec<Aabb>,
     /// `None` below [`GRID_MIN_OBJECTS`]: then every sweep runs [`all_pairs`].
     grid: Option<CentreGrid>,
     /// Overlapping pairs `(i, j)`, `i < j`, sorted, as of the last [`Scene::find_pairs`].
@@ -237,8 +239,8 @@ impl<'a> Scene<'a> {
             .map(|(i, p)| Footprint::new(&data.geoms[i], Pose::new(p[0], p[1], data.thetas[i])))
             .collect();
         let n = fps.len();
+        let boxes: Vec<Aabb> = fps.iter().map(|f| f.aabb()).collect();
         let grid = (n >= GRID_MIN_OBJECTS).then(|| {
-            let boxes: Vec<Aabb> = fps.iter().map(|f| f.aabb()).collect();
             // Orientations are fixed within an attempt: so are the boxes' sizes.
             let size = boxes
                 .iter()
@@ -250,6 +252,7 @@ impl<'a> Scene<'a> {
             data,
             ws,
             fps,
+            boxes,
             grid,
             pairs: Vec::new(),
             moved: vec![true; n],
@@ -270,8 +273,9 @@ impl<'a> Scene<'a> {
     fn set_position(&mut self, i: usize, p: [f64; 2]) {
         let d = self.data;
         self.fps[i] = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
+        self.boxes[i] = self.fps[i].aabb();
         if let Some(g) = &mut self.grid {
-            g.update(i, &self.fps[i].aabb());
+            g.update(i, &self.boxes[i]);
         }
         if !self.moved[i] {
             self.moved[i] = true;
@@ -289,28 +293,24 @@ impl<'a> Scene<'a> {
             self.moved.iter_mut().for_each(|m| *m = false);
             return;
         };
-        let (fps, moved) = (&self.fps, &self.moved);
-        self.pairs.retain(|&(i, j)| !moved[i] && !moved[j]);
-        let mut near = Vec::new();
+        let (fps, boxes, moved, pairs) = (&self.fps, &self.boxes, &self.moved, &mut self.pairs);
+        pairs.retain(|&(i, j)| !moved[i] && !moved[j]);
         for &i in &self.moved_list {
-            near.clear();
-            grid.near(&fps[i].aabb(), &mut near);
-            for &j in &near {
-                let j = j as usize;
+            grid.for_each_near(&boxes[i], |j| {
                 // A pair of two moved objects is tested once, from its smaller index.
                 if j == i || (moved[j] && j < i) {
-                    continue;
+                    return;
                 }
                 let (a, b) = (i.min(j), i.max(j));
-                let (ba, bb) = (fps[a].aabb(), fps[b].aabb());
-                if !boxes_overlap(&ba, &bb) {
-                    continue;
+                let (ba, bb) = (&boxes[a], &boxes[b]);
+                if !boxes_overlap(ba, bb) {
+                    return;
                 }
                 let (p, q) = if ba.min[0] <= bb.min[0] { (a, b) } else { (b, a) };
                 if overlaps(&fps[p], &fps[q], 0.0) {
-                    self.pairs.push((a, b));
+                    pairs.push((a, b));
                 }
-            }
+            });
         }
         self.pairs.sort_unstable();
         for &i in &self.moved_list {
