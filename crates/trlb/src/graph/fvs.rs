@@ -101,9 +101,11 @@ pub fn action_lower_bound(g: &Digraph, budget: &Budget) -> LowerBound {
 fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64) -> FeedbackVertexSet {
     if local.len() > DENSE_LIMIT {
         let vertices = sparse_greedy(local);
+        // A strongly connected graph of two or more vertices has a cycle: at least 1.
+        let lower = sparse_cycle_packing(local, budget).len().max(1);
         return FeedbackVertexSet {
-            exact: false,
-            lower_bound: 1,
+            exact: lower >= vertices.len(),
+            lower_bound: lower,
             vertices,
         };
     }
@@ -183,6 +185,97 @@ pub(crate) fn acyclic_without(g: &Digraph, removed: &[bool]) -> bool {
         }
     }
     seen == removed.iter().filter(|&&r| !r).count()
+}
+
+/// Longest cycle [`sparse_cycle_packing`] looks for.
+const PACKED_CYCLE_MAX: usize = 24;
+/// Vertices one search for a cycle through a vertex may visit.
+const PACKED_CYCLE_VISITS: usize = 4096;
+
+/// Vertex-disjoint cycles of `g`, found greedily shortest first (2-cycles, then 3-cycles, ...
+/// up to [`PACKED_CYCLE_MAX`] edges), each vertex tried in order of out-degree. Every feedback
+/// vertex set holds a vertex of each, so their number is a lower bound on the minimum;
+/// near-linear on the bounded-degree graphs of tables: a search visits at most
+/// [`PACKED_CYCLE_VISITS`] vertices. When `budget` expires the cycles so far are returned.
+pub(crate) fn sparse_cycle_packing(g: &Digraph, budget: &Budget) -> Vec<Vec<usize>> {
+    let n = g.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&v| (g.successors(v).len(), v));
+    let mut alive = vec![true; n];
+    let mut search = CycleSearch {
+        parent: vec![usize::MAX; n],
+        stamp: vec![0; n],
+        epoch: 0,
+    };
+    let mut cycles = Vec::new();
+    for len in 2..=PACKED_CYCLE_MAX {
+        for &v in &order {
+            if !alive[v] {
+                continue;
+            }
+            if budget.expired_precise() {
+                return cycles;
+            }
+            if let Some(c) = search.through(g, v, len, &alive) {
+                for &u in &c {
+                    alive[u] = false;
+                }
+                cycles.push(c);
+            }
+        }
+    }
+    cycles
+}
+
+/// Breadth-first search state of [`sparse_cycle_packing`], reused between searches.
+struct CycleSearch {
+    parent: Vec<usize>,
+    /// `stamp[u] == epoch`: `u` was reached by the current search.
+    stamp: Vec<u32>,
+    epoch: u32,
+}
+
+impl CycleSearch {
+    /// A cycle through `v` of at most `len` edges over `alive` vertices (a shortest one among
+    /// those the bounded search reaches), as its vertices.
+    fn through(&mut self, g: &Digraph, v: usize, len: usize, alive: &[bool]) -> Option<Vec<usize>> {
+        self.epoch += 1;
+        self.stamp[v] = self.epoch;
+        let mut layer = vec![v];
+        let mut visits = 1;
+        for _ in 1..len {
+            let mut next = Vec::new();
+            for &u in &layer {
+                for &x in g.successors(u) {
+                    if !alive[x] || self.stamp[x] == self.epoch {
+                        continue;
+                    }
+                    self.stamp[x] = self.epoch;
+                    self.parent[x] = u;
+                    if g.successors(x).binary_search(&v).is_ok() {
+                        return Some(self.path_to(v, x));
+                    }
+                    next.push(x);
+                    visits += 1;
+                    if visits >= PACKED_CYCLE_VISITS {
+                        return None;
+                    }
+                }
+            }
+            layer = next;
+        }
+        None
+    }
+
+    /// The vertices from `v` to `x` along the search's parents (`x` has an edge back to `v`).
+    fn path_to(&self, v: usize, mut x: usize) -> Vec<usize> {
+        let mut c = vec![x];
+        while x != v {
+            x = self.parent[x];
+            c.push(x);
+        }
+        c
+    }
 }
 
 /// Greedy FVS for graphs of any size: repeatedly peel vertices of in- or out-degree 0 and delete

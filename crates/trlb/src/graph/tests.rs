@@ -162,3 +162,34 @@ proptest! {
         prop_assert_eq!(all.edge_count(), distinct.len());
     }
 }
+
+proptest! {
+    #[test]
+    fn sparse_cycle_packing_is_disjoint_cycles_and_a_valid_bound(g in graph_strategy(11)) {
+        let cycles = fvs::sparse_cycle_packing(&g, &Budget::unlimited());
+        let mut used = vec![false; g.len()];
+        for c in &cycles {
+            prop_assert!(c.len() >= 2);
+            for (k, &u) in c.iter().enumerate() {
+                prop_assert!(!used[u], "cycles share vertex {}", u);
+                used[u] = true;
+                // c lists the cycle backwards: c[k + 1] -> c[k].
+                let w = c[(k + 1) % c.len()];
+                prop_assert!(g.successors(w).contains(&u), "{} -> {} is no edge", w, u);
+            }
+        }
+        prop_assert!(cycles.len() <= brute_min_fvs(&g));
+    }
+}
+
+#[test]
+fn sparse_cycle_packing_finds_every_two_cycle_of_a_ladder() {
+    // 500 disjoint 2-cycles chained by one-way edges into one strongly connected graph.
+    let k = 500;
+    let mut edges = Vec::new();
+    for i in 0..k {
+        edges.extend([(2 * i, 2 * i + 1), (2 * i + 1, 2 * i), (2 * i + 1, (2 * i + 2) % (2 * k))]);
+    }
+    let g = Digraph::from_edges(2 * k, &edges);
+    assert_eq!(fvs::sparse_cycle_packing(&g, &Budget::unlimited()).len(), k);
+}
