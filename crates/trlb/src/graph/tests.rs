@@ -188,7 +188,11 @@ fn sparse_cycle_packing_finds_every_two_cycle_of_a_ladder() {
     let k = 500;
     let mut edges = Vec::new();
     for i in 0..k {
-        edges.extend([(2 * i, 2 * i + 1), (2 * i + 1, 2 * i), (2 * i + 1, (2 * i + 2) % (2 * k))]);
+        edges.extend([
+            (2 * i, 2 * i + 1),
+            (2 * i + 1, 2 * i),
+            (2 * i + 1, (2 * i + 2) % (2 * k)),
+        ]);
     }
     let g = Digraph::from_edges(2 * k, &edges);
     assert_eq!(fvs::sparse_cycle_packing(&g, &Budget::unlimited()).len(), k);
