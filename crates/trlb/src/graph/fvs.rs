@@ -58,6 +58,20 @@ pub(crate) fn feedback_vertex_set_with_limit(
     budget: &Budget,
     node_limit: u64,
 ) -> FeedbackVertexSet {
+    per_component(g, budget, node_limit, usize::MAX)
+}
+
+/// The bound's branch and bound runs on a component only when its greedy set is at most this
+/// many vertices above the component's cycle packing. Measured on every component of the
+/// shared pairs at density 0.4 and 0.5 (n = 60..100) and generated discs at density 0.5
+/// (n = 150..500): all with a difference of 5 or less were solved within 800 nodes, none of 7
+/// or more within the bound's share of a 10 s limit. An aborted search leaves the bound at the
+/// packing, so that share was spent for nothing; the plan's search starts sooner instead.
+const LOWER_BOUND_MAX_GAP: usize = 6;
+
+/// Solves `g` component by component; branch and bound only where the greedy set exceeds the
+/// cycle packing by at most `max_gap` (else the packing is the component's bound).
+fn per_component(g: &Digraph, budget: &Budget, node_limit: u64, max_gap: usize) -> FeedbackVertexSet {
     let mut out = FeedbackVertexSet {
         vertices: Vec::new(),
         exact: true,
@@ -68,7 +82,7 @@ pub(crate) fn feedback_vertex_set_with_limit(
             continue;
         }
         let local = g.induced(&comp);
-        let r = scc_fvs(&local, budget, node_limit);
+        let r = scc_fvs(&local, budget, node_limit, max_gap);
         out.exact &= r.exact;
         out.lower_bound += r.lower_bound;
         out.vertices.extend(r.vertices.iter().map(|&v| comp[v]));
@@ -81,7 +95,9 @@ pub(crate) fn feedback_vertex_set_with_limit(
 }
 
 /// Lower bound on the number of actions: every vertex (object off its target) needs one action
-/// and every vertex of a minimum feedback vertex set a second one (through a buffer).
+/// and every vertex of a minimum feedback vertex set a second one (through a buffer). A
+/// component whose greedy set exceeds its packing of disjoint cycles by more than
+/// `LOWER_BOUND_MAX_GAP` (6) vertices contributes the packing, without branch and bound.
 ///
 /// ```
 /// use trlb::{Budget, graph::{Digraph, action_lower_bound}};
@@ -90,7 +106,7 @@ pub(crate) fn feedback_vertex_set_with_limit(
 /// assert_eq!((lb.value, lb.exact), (3, true));
 /// ```
 pub fn action_lower_bound(g: &Digraph, budget: &Budget) -> LowerBound {
-    let f = minimum_feedback_vertex_set(g, budget);
+    let f = per_component(g, budget, DEFAULT_FVS_NODES, LOWER_BOUND_MAX_GAP);
     LowerBound {
         value: g.len() + if f.exact { f.vertices.len() } else { f.lower_bound },
         exact: f.exact,
@@ -98,7 +114,7 @@ pub fn action_lower_bound(g: &Digraph, budget: &Budget) -> LowerBound {
 }
 
 /// FVS of one strongly connected graph (local labels).
-fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64) -> FeedbackVertexSet {
+fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64, max_gap: usize) -> FeedbackVertexSet {
     if local.len() > DENSE_LIMIT {
         let vertices = sparse_greedy(local);
         // A strongly connected graph of two or more vertices has a cycle: at least 1.
@@ -118,6 +134,14 @@ fn scc_fvs(local: &Digraph, budget: &Budget, node_limit: u64) -> FeedbackVertexS
             lower_bound: best.len(),
             vertices: best,
             exact: true,
+        };
+    }
+    if best.len() - lower > max_gap {
+        best.sort_unstable();
+        return FeedbackVertexSet {
+            lower_bound: lower,
+            vertices: best,
+            exact: false,
         };
     }
     let mut bnb = BranchAndBound {

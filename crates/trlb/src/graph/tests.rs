@@ -197,3 +197,18 @@ fn sparse_cycle_packing_finds_every_two_cycle_of_a_ladder() {
     let g = Digraph::from_edges(2 * k, &edges);
     assert_eq!(fvs::sparse_cycle_packing(&g, &Budget::unlimited()).len(), k);
 }
+
+#[test]
+fn lower_bound_skips_branch_and_bound_on_a_wide_gap() {
+    // The complete digraph on 16 vertices: its minimum feedback vertex set has 15 vertices,
+    // a packing of disjoint cycles 8 (2-cycles), so the greedy set is 7 above the packing.
+    let k = 16;
+    let edges: Vec<(usize, usize)> = (0..k)
+        .flat_map(|i| (0..k).filter(move |&j| j != i).map(move |j| (i, j)))
+        .collect();
+    let g = Digraph::from_edges(k, &edges);
+    let lb = action_lower_bound(&g, &Budget::unlimited());
+    assert_eq!((lb.value, lb.exact), (k + 8, false));
+    let f = minimum_feedback_vertex_set(&g, &Budget::unlimited());
+    assert_eq!((f.vertices.len(), f.exact), (k - 1, true));
+}
