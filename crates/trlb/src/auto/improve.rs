@@ -18,6 +18,8 @@ use super::{Auto, Best, Effort, Member};
 use crate::buffers::Move;
 use crate::execution::{Objective, weighted_actions};
 use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
+use crate::geometry::Aabb;
+use crate::geometry::grid::CentreGrid;
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::{Action, ActionKind, Improvement};
 
@@ -163,54 +165,106 @@ fn cleaned(instance: &Instance, actions: &[Action]) -> Vec<Action> {
 }
 
 /// Removes buffer visits where the actions around them allow; `None` when none can go.
+///
+/// One walk over the plan: at a buffer action of `o` whose next action puts it at `q`, `o`
+/// goes straight to `q` when `q` is free now and no other object is placed over it before
+/// that next action (which then goes), or else stays where it is when no placement before
+/// that action covers its current pose (the buffer action goes). Grids of the current poses
+/// and of the plan's placements answer both questions from the footprints nearby, so a walk
+/// costs about linear time in the plan's length, not the product of visits and objects.
 pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Vec<Action>> {
     let instance = auto.run.scene.instance;
     let scene = &auto.run.scene;
+    let m = actions.len();
     let mut acts = actions.to_vec();
+    let mut live = vec![true; m];
+    // next[t]: the position of the next action of acts[t]'s object (m: none).
+    let mut next = vec![m; m];
+    let mut later = vec![m; instance.len()];
+    for t in (0..m).rev() {
+        next[t] = later[acts[t].object];
+        later[acts[t].object] = t;
+    }
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
-    // `o` at `pose` is clear of every action placed in acts[from..to].
-    let clear_of_placements = |acts: &[Action], o: usize, pose: Pose, from: usize, to: usize| {
+    let ws = instance.workspace();
+    let (lo, hi) = ([0.0, 0.0], [ws.width, ws.height]);
+    let size = crate::buffers::cell_size(scene);
+    let boxes: Vec<Aabb> = poses
+        .iter()
+        .enumerate()
+        .map(|(o, &p)| scene.footprint(o, p).aabb())
+        .collect();
+    let mut here = CentreGrid::new(&boxes, lo, hi, size);
+    let boxes: Vec<Aabb> = acts
+        .iter()
+        .map(|a| scene.footprint(a.object, a.to).aabb())
+        .collect();
+    let mut placed = CentreGrid::new(&boxes, lo, hi, size);
+    // `o` at `pose` is clear of every live placement of another object strictly between
+    // positions `from` and `to`.
+    let clear_of_placements = |placed: &CentreGrid,
+                               acts: &[Action],
+                               live: &[bool],
+                               o: usize,
+                               pose: Pose,
+                               from: usize,
+                               to: usize| {
         let f = scene.footprint(o, pose);
-        acts[from..to]
-            .iter()
-            .all(|a| a.object == o || !scene.overlap(&f, &scene.footprint(a.object, a.to)))
+        let mut clear = true;
+        placed.for_each_near(&f.aabb(), |t| {
+            if clear && live[t] && from < t && t < to && acts[t].object != o {
+                clear = !scene.overlap(&f, &scene.footprint(acts[t].object, acts[t].to));
+            }
+        });
+        clear
+    };
+    let live_from = |live: &[bool], mut t: usize| {
+        while t < m && !live[t] {
+            t += 1;
+        }
+        t
     };
     let mut removed = false;
-    let mut k = 0;
-    while k < acts.len() {
+    let mut k = live_from(&live, 0);
+    while k < m {
         if auto.limit().is_some() {
             break;
         }
         let a = acts[k];
-        let next = (a.kind == ActionKind::Buffer)
-            .then(|| (k + 1..acts.len()).find(|&t| acts[t].object == a.object))
-            .flatten();
-        if let Some(l) = next {
-            let o = a.object;
+        let o = a.object;
+        let l = next[k];
+        if a.kind == ActionKind::Buffer && l < m {
             let q = acts[l].to;
             let fq = scene.footprint(o, q);
-            let q_free_now = poses
-                .iter()
-                .enumerate()
-                .all(|(u, &p)| u == o || !scene.overlap(&fq, &scene.footprint(u, p)));
-            if q_free_now && clear_of_placements(&acts, o, q, k + 1, l) {
+            let mut q_free_now = true;
+            here.for_each_near(&fq.aabb(), |u| {
+                if q_free_now && u != o {
+                    q_free_now = !scene.overlap(&fq, &scene.footprint(u, poses[u]));
+                }
+            });
+            if q_free_now && clear_of_placements(&placed, &acts, &live, o, q, k, l) {
                 // Straight to the next pose now; the later move goes.
                 acts[k] = acts[l];
-                acts.remove(l);
+                live[l] = false;
+                next[k] = next[l];
+                placed.update(k, &fq.aabb());
                 removed = true;
                 continue;
             }
-            if clear_of_placements(&acts, o, poses[o], k + 1, l) {
+            if clear_of_placements(&placed, &acts, &live, o, poses[o], k, l) {
                 // Stay put until the later move.
-                acts.remove(k);
+                live[k] = false;
                 removed = true;
+                k = live_from(&live, k + 1);
                 continue;
             }
         }
-        poses[a.object] = a.to;
-        k += 1;
+        poses[o] = a.to;
+        here.update(o, &scene.footprint(o, a.to).aabb());
+        k = live_from(&live, k + 1);
     }
-    removed.then(|| cleaned(instance, &acts))
+    let kept: Vec<Action> = (0..m).filter(|&t| live[t]).map(|t| acts[t]).collect();
+    removed.then(|| cleaned(instance, &kept))
 }
 
 /// The arrangement after the first `steps` actions.

@@ -346,3 +346,71 @@ mod weighted {
         }
     }
 }
+
+/// Buffer-visit removal as first written: a scan of every object and of the whole lifetime
+/// per visit. The grids of [`remove_buffer_visits`] must give exactly its plans.
+fn remove_buffer_visits_plain(auto: &Auto, actions: &[Action]) -> Option<Vec<Action>> {
+    let scene = &auto.run.scene;
+    let inst = scene.instance;
+    let mut acts = actions.to_vec();
+    let mut poses: Vec<Pose> = inst.objects().iter().map(|o| o.start).collect();
+    let clear = |acts: &[Action], o: usize, pose: Pose, from: usize, to: usize| {
+        let f = scene.footprint(o, pose);
+        acts[from..to]
+            .iter()
+            .all(|a| a.object == o || !scene.overlap(&f, &scene.footprint(a.object, a.to)))
+    };
+    let mut removed = false;
+    let mut k = 0;
+    while k < acts.len() {
+        let a = acts[k];
+        let next = (a.kind == ActionKind::Buffer)
+            .then(|| (k + 1..acts.len()).find(|&t| acts[t].object == a.object))
+            .flatten();
+        if let Some(l) = next {
+            let (o, q) = (a.object, acts[l].to);
+            let fq = scene.footprint(o, q);
+            let free = (0..inst.len()).all(|u| u == o || !scene.overlap(&fq, &scene.footprint(u, poses[u])));
+            if free && clear(&acts, o, q, k + 1, l) {
+                acts[k] = acts[l];
+                acts.remove(l);
+                removed = true;
+                continue;
+            }
+            if clear(&acts, o, poses[o], k + 1, l) {
+                acts.remove(k);
+                removed = true;
+                continue;
+            }
+        }
+        poses[a.object] = a.to;
+        k += 1;
+    }
+    removed.then(|| crate::finish::cleaned_actions(inst, crate::finish::to_moves(inst, &acts)))
+}
+
+#[test]
+fn buffer_visit_removal_over_grids_equals_the_plain_scan() {
+    let mut compared = 0;
+    for (spec, planner) in [
+        ("discs:n=150:density=0.5", "RBM-SP-BST-PP+near+repair"),
+        ("mixed:n=60:density=0.4", "RBM-SP-BST-PP+near+repair"),
+        ("rectangles:n=80:density=0.45", "RO-SP-BST+near+repair"),
+    ] {
+        for seed in 0..3 {
+            let spec = format!("{spec}:seed={seed}");
+            let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+            let Some(plan) =
+                solve_with(&inst, planner, seed, &Budget::unlimited().with_max_expansions(50)).plan
+            else {
+                continue;
+            };
+            let fast = with_auto(&inst, |a| remove_buffer_visits(a, &plan.actions));
+            let plain = with_auto(&inst, |a| remove_buffer_visits_plain(a, &plan.actions));
+            assert_eq!(fast, plain, "{spec} with {planner}");
+            compared += usize::from(fast.is_some());
+        }
+    }
+    // The comparison is not vacuous: most of these plans have visits to remove.
+    assert!(compared >= 5, "only {compared} plans had visits removed");
+}

@@ -17,6 +17,7 @@ mod sampling;
 mod tests;
 
 pub(crate) use allocation::{Allocation, Move, Step, allocate};
+pub(crate) use index::cell_size;
 
 use crate::budget::Budget;
 use crate::config::BufferMethod;

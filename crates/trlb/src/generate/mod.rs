@@ -27,7 +27,6 @@
 //! [`library_names`]), `gap=G` (lattice gap in radii, default 0.01), `width=W`, `height=H`
 //! (workspace, default 1000 x 1000).
 
-mod grid;
 mod packing;
 mod shapes;
 

@@ -17,7 +17,7 @@
 
 use rand::RngExt;
 
-use super::grid::{CentreGrid, boxes_overlap};
+use crate::geometry::grid::{CentreGrid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
 use crate::rng::Rng;

@@ -35,6 +35,7 @@ use std::sync::Arc;
 
 use crate::types::{Pose, Shape, Workspace, display_number};
 
+pub(crate) mod grid;
 mod kernels;
 mod shape;
 #[cfg(test)]

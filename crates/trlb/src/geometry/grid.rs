@@ -1,5 +1,6 @@
-//! A uniform grid of bounding-box centres for objects that move one at a time: the packing's
-//! broad phase, updated in O(1) per moved object instead of rebuilt for every sweep.
+//! A uniform grid of bounding-box centres for objects that move one at a time, updated in
+//! O(1) per move instead of rebuilt: the broad phase of the generator's packing sweeps and of
+//! buffer-visit removal (`auto`).
 //!
 //! Cells are at least as large as the largest box, so two boxes that overlap have centres in
 //! the same or neighbouring cells (their centres are less than one box size apart along each
