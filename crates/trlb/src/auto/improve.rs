@@ -26,14 +26,25 @@ use crate::plan::{Action, ActionKind, Improvement};
 /// Expansion cap of one window re-plan (its check cap: what the first plan used).
 const WINDOW_EXPANSIONS: u64 = 24;
 /// A member's first whole re-plan may use this many times the effort the first plan needed
-/// (at least [`MIN_REPLAN`]); each re-plan of it that finds nothing shorter doubles its
+/// (at least [`min_replan`]); each re-plan of it that finds nothing shorter doubles its
 /// cap, so a member that needs long gets it in time, and a futile one costs a bounded share.
 const REPLAN_FACTOR: u64 = 4;
-/// Smallest caps of a whole re-plan.
-const MIN_REPLAN: Effort = Effort {
-    expansions: 8,
-    checks: 20_000,
-};
+/// Smallest collision-test cap of a whole re-plan, plus [`MIN_REPLAN_CHECKS_PER_OBJECT`] an
+/// object.
+const MIN_REPLAN_CHECKS: u64 = 20_000;
+/// A whole RBM plan at density 0.5 takes about 110 (n = 1000) to 290 (n = 10,000) tests an
+/// object: with this many its first re-plan rarely needs a doubling. A fixed cap made large
+/// tables wait through a dozen futile rounds (windows between them) before the first re-plan
+/// of the size of the table could succeed.
+const MIN_REPLAN_CHECKS_PER_OBJECT: u64 = 256;
+
+/// Smallest caps of a whole re-plan of `objects` objects.
+fn min_replan(objects: usize) -> Effort {
+    Effort {
+        expansions: 8,
+        checks: MIN_REPLAN_CHECKS + MIN_REPLAN_CHECKS_PER_OBJECT * objects as u64,
+    }
+}
 
 /// Improves `best` (found with `first_cost` of effort) as far as the budget and the
 /// patience allow, until it meets `bound`; never returns a worse plan than `best` (more
@@ -47,10 +58,11 @@ pub(super) fn improve(
     goal: &Arrangement,
     bound: &Bound,
 ) -> Best {
-    let mut replan_caps = vec![first_cost.times(REPLAN_FACTOR).max(MIN_REPLAN); portfolio.len()];
+    let floor = min_replan(auto.run.scene.instance.len());
+    let mut replan_caps = vec![first_cost.times(REPLAN_FACTOR).max(floor); portfolio.len()];
     let window_cap = Effort {
         expansions: WINDOW_EXPANSIONS,
-        checks: first_cost.checks.max(MIN_REPLAN.checks / 4),
+        checks: first_cost.checks.max(MIN_REPLAN_CHECKS / 4),
     };
     let trlb: Vec<&Member> = portfolio
         .iter()
