@@ -68,12 +68,14 @@ run() {
     anytime-1s) INSTANCES=10 anytime anytime-1s 1 $(cells disks 0.5 60) $(cells disks 0.3 100) "discs:n=1000:density=0.3" ;;
     anytime-10s) anytime anytime-10s 10 "discs:n=20,40,60,100:density=0.6" "dense-small:n=5,6,7,8:density=0.6" ;;
     scaling) # Issue 18: the default planner from 100 to 10,000 generated discs (instance seeds
-      # 0..4, planner seed 0, one job so times do not compete), fitted exponents printed.
+      # 0..4, planner seed 0, one job so times do not compete), rectangles and mixed shapes at
+      # 1000; fitted exponents (median and first plan) printed.
       echo "== scaling"
       "$trlb" bench "discs:n=100,300,1000,3000,10000:density=0.3" \
         "discs:n=100,300,1000,3000,10000:density=0.5" \
         "rectangles:n=1000:density=0.3" "rectangles:n=1000:density=0.5" \
-        --instances 5 --seeds 0 --time-limit "$limit" --jobs 1 --resume -q \
+        "mixed:n=1000:density=0.3" "mixed:n=1000:density=0.5" \
+        --planners auto --instances 5 --seeds 0 --time-limit "$limit" --jobs 1 --resume -q \
         -o "$out/scaling.jsonl" --plot "$out/scaling.svg" > "$out/scaling.md"
       cat "$out/scaling.md" ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;

@@ -178,9 +178,24 @@ pub fn fmt_time(t: f64) -> String {
 /// runs at three or more counts, the least-squares slope of log(median time) on log(n), with
 /// the count range. A slope near 1 is linear scaling.
 pub fn exponents(cells: &BTreeMap<CellKey, Cell>) -> Vec<(String, u32, String, f64, usize, usize)> {
+    exponents_of(cells, |c| c.median_time)
+}
+
+/// [`exponents`] of the median time of the first plan (an anytime planner's first answer).
+pub fn first_plan_exponents(
+    cells: &BTreeMap<CellKey, Cell>,
+) -> Vec<(String, u32, String, f64, usize, usize)> {
+    exponents_of(cells, |c| c.median_first_time)
+}
+
+/// [`exponents`] of the time `time` picks from each cell.
+fn exponents_of(
+    cells: &BTreeMap<CellKey, Cell>,
+    time: impl Fn(&Cell) -> Option<f64>,
+) -> Vec<(String, u32, String, f64, usize, usize)> {
     let mut series: BTreeMap<(String, u32, String), Vec<(f64, f64)>> = BTreeMap::new();
     for (k, c) in cells {
-        if let Some(t) = c.median_time.filter(|&t| t > 0.0 && c.solved == c.runs) {
+        if let Some(t) = time(c).filter(|&t| t > 0.0 && c.solved == c.runs) {
             series
                 .entry((k.class.clone(), k.density_pct, k.planner.clone()))
                 .or_default()
@@ -219,9 +234,16 @@ pub fn exponents(cells: &BTreeMap<CellKey, Cell>) -> Vec<(String, u32, String, f
 /// The fitted exponents as lines after the table (empty without any series of 3 counts).
 pub fn exponent_lines(cells: &BTreeMap<CellKey, Cell>) -> String {
     let mut s = String::new();
+    let first: BTreeMap<_, _> = first_plan_exponents(cells)
+        .into_iter()
+        .map(|(class, d, planner, e, _, _)| ((class, d, planner), e))
+        .collect();
     for (class, d, planner, e, lo, hi) in exponents(cells) {
+        let first = first
+            .get(&(class.clone(), d, planner.clone()))
+            .map_or(String::new(), |f| format!(", first plan ~ n^{f:.2}"));
         s.push_str(&format!(
-            "scaling: {class} D={:.2} {planner}: median time ~ n^{e:.2} (n = {lo}..{hi}, all runs solved)\n",
+            "scaling: {class} D={:.2} {planner}: median time ~ n^{e:.2}{first} (n = {lo}..{hi}, all runs solved)\n",
             f64::from(d) / 100.0
         ));
     }
@@ -315,6 +337,11 @@ mod tests {
             ("discs", 30, "A", 100, 10000)
         );
         assert!((e - 1.5).abs() < 1e-9, "{e}");
-        assert!(exponent_lines(&cells).contains("median time ~ n^1.50 (n = 100..10000"));
+        assert!(exponent_lines(&cells).contains("median time ~ n^1.50, first plan ~ n^1.50 (n = 100..10000"));
+        // The first plan's own exponent: a first plan at a constant 1 ms.
+        for n in [100, 1000, 10000] {
+            cells.get_mut(&key(n, "A")).unwrap().median_first_time = Some(1e-3);
+        }
+        assert!(exponent_lines(&cells).contains("median time ~ n^1.50, first plan ~ n^0.00"));
     }
 }
