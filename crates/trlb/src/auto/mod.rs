@@ -55,6 +55,17 @@ const SPARSE: f64 = 0.4;
 /// On denser tables, a dependency component at least this large gets a TBM member too
 /// (minimum total buffers).
 const LARGE_COMPONENT: usize = 24;
+/// Dense tables with a large component of at most this many objects: TBM leads with one
+/// attempt of its own ([`lead`]).
+const LEAD_MAX_OBJECTS: usize = 3000;
+/// Collision-test cap of the lead attempt: [`FIRST_CHECKS`] plus this many an object (TBM's
+/// first plans on discs at density 0.5 take 140 to 330 an object).
+const LEAD_CHECKS_PER_OBJECT: u64 = 2048;
+/// Expansion cap of the lead attempt.
+const LEAD_EXPANSIONS: u64 = 32;
+/// Share of the time left that the lead attempt may take, so that a short limit still leaves
+/// the rounds time for a first plan.
+const LEAD_TIME_SHARE: f64 = 0.5;
 
 /// Cheap facts of an instance that order the portfolio.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -155,7 +166,10 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
     if facts.objects <= search::FALLBACK_MAX_OBJECTS {
         out.push(Member::Fallback);
     }
-    if facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT {
+    if lead(facts).is_some() {
+        // TBM leads (its own attempt first, see `lead`), the rounds follow as below.
+        out.insert(0, tbm);
+    } else if facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT {
         out.push(tbm);
     }
     if base.objective == Objective::Weighted {
@@ -164,6 +178,21 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
         out.insert(0, weighted_tbm(base));
     }
     out
+}
+
+/// The cap of a lead attempt by the portfolio's first member before the rounds, on tables
+/// where that member is TBM: density 0.4 or more, a component of [`LARGE_COMPONENT`] or more
+/// objects and at most [`LEAD_MAX_OBJECTS`] objects. Measured on discs at density 0.5 (n =
+/// 100..3000): TBM's first plans are 6-13 % above the lower bound in 10 ms (n = 100) to 0.75 s
+/// (n = 3000); the rounds' first plans, PP's, 65-77 % above it in 0.7-30 ms, and the
+/// improvement phase takes 0.2-3 s to bring them under 15 %. Beyond 3000 objects TBM's
+/// attempt takes seconds (7 s at 10,000): there PP's fast plan comes first.
+pub(crate) fn lead(facts: &Facts) -> Option<Effort> {
+    let dense = facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT;
+    (dense && facts.objects <= LEAD_MAX_OBJECTS).then(|| Effort {
+        expansions: LEAD_EXPANSIONS,
+        checks: FIRST_CHECKS + LEAD_CHECKS_PER_OBJECT * facts.objects as u64,
+    })
 }
 
 /// The TBM member of the `weighted` objective: its primitive plans buffer a feedback vertex
@@ -241,6 +270,8 @@ pub(crate) struct Auto<'r, 'a> {
     pub config: &'r PlannerConfig,
     /// Work summed over all attempts (nodes: the most any attempt held).
     total: Work,
+    /// The share of the time left the next attempts may take (the lead attempt); `None`: all.
+    time_share: Option<f64>,
 }
 
 /// Plans with `auto`: a first plan, then improvement (unless the budget asks for the first
@@ -260,10 +291,11 @@ pub(crate) fn plan(
         base,
         config,
         total: Work::default(),
+        time_share: None,
     };
     let portfolio = members(facts, config);
     let result = auto
-        .first_plan(&portfolio, start, goal)
+        .first_plan(&portfolio, lead(facts), start, goal)
         .and_then(|(best, spent)| {
             // The first plan gets the travel pass at once: a plan optimised for the objective
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
@@ -376,14 +408,25 @@ impl Auto<'_, '_> {
             .map(Status::from)
     }
 
-    /// Rounds of doubling caps over `portfolio` until a member finds a plan: the plan and the
-    /// effort its attempt used.
+    /// With a `lead` cap, one attempt of the first member within it (and a share of the time
+    /// left); then, or without one, rounds of doubling caps over `portfolio` until a member
+    /// finds a plan: the plan and the effort its attempt used.
     fn first_plan(
         &mut self,
         portfolio: &[Member],
+        lead: Option<Effort>,
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<(Best, Effort), Stop> {
+        if let (Some(cap), Some(member)) = (lead, portfolio.first()) {
+            let before = (self.total.expansions, self.run.scene.collision_checks());
+            self.time_share = Some(LEAD_TIME_SHARE);
+            let attempt = self.attempt(member, start, goal, cap);
+            self.time_share = None;
+            if let Attempt::Plan(actions, summary) = attempt? {
+                return Ok(self.found(member, actions, summary, before));
+            }
+        }
         let mut alive = vec![true; portfolio.len()];
         let mut ended = Status::AttemptsExhausted;
         let mut cap = Effort::first(self.run.scene.instance.len());
@@ -395,21 +438,7 @@ impl Auto<'_, '_> {
                 let before = (self.total.expansions, self.run.scene.collision_checks());
                 match self.attempt(member, start, goal, cap)? {
                     Attempt::Plan(actions, summary) => {
-                        let trace = vec![Improvement {
-                            time_s: self.elapsed_s(),
-                            actions: summary.actions,
-                            by: member.label(),
-                        }];
-                        let best = Best {
-                            actions,
-                            summary,
-                            trace,
-                        };
-                        let spent = Effort {
-                            expansions: self.total.expansions - before.0,
-                            checks: self.run.scene.collision_checks() - before.1,
-                        };
-                        return Ok((best, spent));
+                        return Ok(self.found(member, actions, summary, before));
                     }
                     Attempt::Capped => {}
                     Attempt::Done(status) => {
@@ -421,6 +450,33 @@ impl Auto<'_, '_> {
             cap = cap.times(2);
         }
         Err(Stop::NoPlan(ended))
+    }
+
+    /// The first plan, by `member`, and the effort spent since `before` (expansions, checks).
+    fn found(
+        &self,
+        member: &Member,
+        actions: Vec<Action>,
+        summary: Summary,
+        before: (u64, u64),
+    ) -> (Best, Effort) {
+        let trace = vec![Improvement {
+            time_s: self.elapsed_s(),
+            actions: summary.actions,
+            by: member.label(),
+        }];
+        let spent = Effort {
+            expansions: self.total.expansions - before.0,
+            checks: self.run.scene.collision_checks() - before.1,
+        };
+        (
+            Best {
+                actions,
+                summary,
+                trace,
+            },
+            spent,
+        )
     }
 
     /// One fresh attempt of `member` from `from` to `to` within `cap` (the fallback: its
@@ -466,7 +522,11 @@ impl Auto<'_, '_> {
             .base
             .max_expansions
             .map_or(u64::MAX, |m| m - self.total.expansions.min(m));
-        self.run.budget = self.base.clone().with_max_expansions(expansions.min(left));
+        let within = match self.time_share {
+            Some(f) => self.base.share(f),
+            None => self.base.clone(),
+        };
+        self.run.budget = within.with_max_expansions(expansions.min(left));
         self.run.check_cap = Some(self.run.scene.collision_checks().saturating_add(cap.checks));
         self.run.work = Work::default();
         self.run.rng = rng_from_seed(self.run.rng.random());

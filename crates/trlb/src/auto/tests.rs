@@ -15,6 +15,7 @@ fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
         base: Budget::unlimited(),
         config: &config,
         total: Work::default(),
+        time_share: None,
     };
     f(&mut auto)
 }
@@ -193,9 +194,25 @@ fn the_portfolio_follows_the_facts() {
         largest_component: 50,
         ..dense
     };
-    assert_eq!(names(big_component).last().unwrap(), "TBM-SP-BST+near+repair");
+    // A large component on a dense table: TBM leads, with an attempt of its own.
+    assert_eq!(
+        names(big_component),
+        [
+            "TBM-SP-BST+near+repair",
+            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST+near+repair"
+        ]
+    );
+    assert!(lead(&big_component).is_some() && lead(&dense).is_none() && lead(&sparse).is_none());
+    // Beyond LEAD_MAX_OBJECTS, TBM comes last and there is no lead attempt.
+    let big_table = Facts {
+        objects: 10_000,
+        ..big_component
+    };
+    assert_eq!(names(big_table).last().unwrap(), "TBM-SP-BST+near+repair");
+    assert!(lead(&big_table).is_none());
     // The improvers always include TBM, once.
-    for f in [sparse, dense, dense_small, big_component] {
+    for f in [sparse, dense, dense_small, big_component, big_table] {
         let m = improvers(&members(&f, &base), &base);
         let tbm = m.iter().filter(|m| m.label().starts_with("TBM")).count();
         assert_eq!(tbm, 1);

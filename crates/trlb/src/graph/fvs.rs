@@ -61,13 +61,24 @@ pub(crate) fn feedback_vertex_set_with_limit(
     per_component(g, budget, node_limit, usize::MAX)
 }
 
-/// The bound's branch and bound runs on a component only when its greedy set is at most this
-/// many vertices above the component's cycle packing. Measured on every component of the
+/// The lower bound's and TBM's branch and bound on large components run only when the greedy
+/// set is at most this many vertices above the component's cycle packing. Measured on every component of the
 /// shared pairs at density 0.4 and 0.5 (n = 60..100) and generated discs at density 0.5
 /// (n = 150..500): all with a difference of 5 or less were solved within 800 nodes, none of 7
 /// or more within the bound's share of a 10 s limit. An aborted search leaves the bound at the
 /// packing, so that share was spent for nothing; the plan's search starts sooner instead.
-const LOWER_BOUND_MAX_GAP: usize = 6;
+const BRANCH_MAX_GAP: usize = 6;
+
+/// [`feedback_vertex_set_with_limit`], but a component whose greedy set is more than
+/// [`BRANCH_MAX_GAP`] above its cycle packing keeps the greedy set (not exact), without
+/// branch and bound: TBM's sets on large components.
+pub(crate) fn feedback_vertex_set_near_greedy(
+    g: &Digraph,
+    budget: &Budget,
+    node_limit: u64,
+) -> FeedbackVertexSet {
+    per_component(g, budget, node_limit, BRANCH_MAX_GAP)
+}
 
 /// Solves `g` component by component; branch and bound only where the greedy set exceeds the
 /// cycle packing by at most `max_gap` (else the packing is the component's bound).
@@ -97,7 +108,7 @@ fn per_component(g: &Digraph, budget: &Budget, node_limit: u64, max_gap: usize) 
 /// Lower bound on the number of actions: every vertex (object off its target) needs one action
 /// and every vertex of a minimum feedback vertex set a second one (through a buffer). A
 /// component whose greedy set exceeds its packing of disjoint cycles by more than
-/// `LOWER_BOUND_MAX_GAP` (6) vertices contributes the packing, without branch and bound.
+/// `BRANCH_MAX_GAP` (6) vertices contributes the packing, without branch and bound.
 ///
 /// ```
 /// use trlb::{Budget, graph::{Digraph, action_lower_bound}};
@@ -106,7 +117,7 @@ fn per_component(g: &Digraph, budget: &Budget, node_limit: u64, max_gap: usize) 
 /// assert_eq!((lb.value, lb.exact), (3, true));
 /// ```
 pub fn action_lower_bound(g: &Digraph, budget: &Budget) -> LowerBound {
-    let f = per_component(g, budget, DEFAULT_FVS_NODES, LOWER_BOUND_MAX_GAP);
+    let f = per_component(g, budget, DEFAULT_FVS_NODES, BRANCH_MAX_GAP);
     LowerBound {
         value: g.len() + if f.exact { f.vertices.len() } else { f.lower_bound },
         exact: f.exact,

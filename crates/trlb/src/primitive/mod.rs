@@ -26,8 +26,8 @@ mod tests;
 
 use crate::budget::Budget;
 use crate::graph::{
-    Digraph, WeightsError, feedback_vertex_set_with_limit, strongly_connected_components,
-    weighted_fvs_with_limit,
+    Digraph, WeightsError, feedback_vertex_set_near_greedy, feedback_vertex_set_with_limit,
+    strongly_connected_components, weighted_fvs_with_limit,
 };
 use crate::rng::Rng;
 use rand::RngExt;
@@ -272,7 +272,18 @@ impl PrimitivePlanner {
                         continue;
                     }
                     let local = g.induced(&comp);
-                    let (fvs, exact) = tbm_set(&local, &comp, weights.as_deref(), budget, states_left as u64);
+                    // Like RBM: the whole cap on small components; on large ones the branch
+                    // and bound gets a bounded amount of work, and none when the greedy set is
+                    // far above the cycle packing (a node costs about quadratic time in the
+                    // component's size: 1,000,000 nodes over a component of 1800 made 10,000
+                    // discs at density 0.3 wait seconds for their first plan).
+                    let large = comp.len() > EXACT_MAX_VERTICES;
+                    let nodes = if large {
+                        large_fvs_nodes(comp.len()).min(states_left as u64)
+                    } else {
+                        states_left as u64
+                    };
+                    let (fvs, exact) = tbm_set(&local, &comp, weights.as_deref(), budget, nodes, large);
                     self.components += 1;
                     self.components_exact += usize::from(exact);
                     optimal &= exact;
@@ -307,8 +318,7 @@ impl PrimitivePlanner {
         if r.optimal {
             return (r.order, r.value, true);
         }
-        let nodes = (LARGE_FVS_WORK / local.len() as u64).clamp(16, 2_000);
-        let f = feedback_vertex_set_with_limit(local, budget, nodes);
+        let f = feedback_vertex_set_with_limit(local, budget, large_fvs_nodes(local.len()));
         let around = order_around_fvs(local, &f.vertices, rng);
         let p = plan_from_order(local, &around);
         let greedy_total = plan_from_order(local, &r.order).total_buffers;
@@ -333,8 +343,14 @@ pub const EXACT_MAX_VERTICES: usize = 64;
 /// State cap of the exact RBM search on a larger component.
 pub const LARGE_EXACT_STATES: usize = 5_000;
 /// Branch-and-bound work (nodes x vertices; at least 16, at most 2,000 nodes) of the feedback
-/// vertex set behind the order tried on a large component whose exact search ran out.
+/// vertex set of a component of more than [`EXACT_MAX_VERTICES`] vertices: TBM's set, and the
+/// one behind the order RBM tries when its exact search ran out.
 pub const LARGE_FVS_WORK: u64 = 200_000;
+
+/// Branch-and-bound nodes of a large component's feedback vertex set (see [`LARGE_FVS_WORK`]).
+fn large_fvs_nodes(vertices: usize) -> u64 {
+    (LARGE_FVS_WORK / vertices.max(1) as u64).clamp(16, 2_000)
+}
 
 /// Branch-and-bound nodes of a weighted TBM component at most (each node's cycle-packing
 /// bound costs up to cubic time in the component's size, far more than an unweighted node).
@@ -342,13 +358,15 @@ pub const WEIGHTED_TBM_NODES: u64 = 5_000;
 
 /// The set TBM buffers in the component `comp` of a graph (`local`: its induced graph): a
 /// minimum feedback vertex set, or with `weights` (by vertex of the whole graph) one of least
-/// weight; with whether it is proven.
+/// weight; with whether it is proven. A `large` component's unweighted set is the greedy one
+/// where that is far above the cycle packing ([`feedback_vertex_set_near_greedy`]).
 fn tbm_set(
     local: &Digraph,
     comp: &[usize],
     weights: Option<&[f64]>,
     budget: &Budget,
     nodes: u64,
+    large: bool,
 ) -> (Vec<usize>, bool) {
     match weights {
         Some(w) => {
@@ -357,7 +375,11 @@ fn tbm_set(
             (f.vertices, f.exact)
         }
         None => {
-            let f = feedback_vertex_set_with_limit(local, budget, nodes);
+            let f = if large {
+                feedback_vertex_set_near_greedy(local, budget, nodes)
+            } else {
+                feedback_vertex_set_with_limit(local, budget, nodes)
+            };
             (f.vertices, f.exact)
         }
     }
