@@ -8,6 +8,9 @@
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
+//! On dense tables with a large dependency component (up to [`LEAD_MAX_OBJECTS`] objects)
+//! TBM first gets one attempt of its own with larger caps ([`lead`]): its plans there are
+//! far shorter than the rounds' first ones.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
 //! ([`for_objective`]), so the trace holds an optimised plan early.
 //!
