@@ -49,7 +49,8 @@ pub(crate) fn brute_min_fvs(g: &Digraph) -> usize {
         .unwrap() as usize
 }
 
-fn is_fvs(g: &Digraph, set: &[usize]) -> bool {
+/// True when `set` is a feedback vertex set of `g` (shared with the weighted tests).
+pub(crate) fn is_fvs(g: &Digraph, set: &[usize]) -> bool {
     let mut removed = vec![false; g.len()];
     for &v in set {
         removed[v] = true;

@@ -433,6 +433,7 @@ impl Search<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::graph::tests::is_fvs;
     use proptest::prelude::*;
 
     /// Least weight of a feedback vertex set by trying every subset (oracle, n <= ~10).
@@ -459,14 +460,6 @@ mod tests {
                     )
                 })
         })
-    }
-
-    fn is_fvs(g: &Digraph, set: &[usize]) -> bool {
-        let mut removed = vec![false; g.len()];
-        for &v in set {
-            removed[v] = true;
-        }
-        acyclic_without(g, &removed)
     }
 
     proptest! {
