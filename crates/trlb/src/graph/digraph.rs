@@ -76,6 +76,15 @@ impl Digraph {
             .flat_map(|(i, s)| s.iter().map(move |&j| (i, j)))
     }
 
+    /// In-neighbours of every vertex, each list sorted.
+    pub(crate) fn predecessors(&self) -> Vec<Vec<usize>> {
+        let mut pred = vec![Vec::new(); self.len()];
+        for (i, j) in self.edges() {
+            pred[j].push(i);
+        }
+        pred
+    }
+
     /// The subgraph induced by `vertices`, relabelled `0..vertices.len()` in the given order.
     pub fn induced(&self, vertices: &[usize]) -> Digraph {
         let mut pos = vec![usize::MAX; self.len()];

@@ -317,10 +317,7 @@ impl CycleSearch {
 /// a vertex of maximum `in * out` degree. `O((V + E) log V)`.
 fn sparse_greedy(g: &Digraph) -> Vec<usize> {
     let n = g.len();
-    let mut pred = vec![Vec::new(); n];
-    for (i, j) in g.edges() {
-        pred[j].push(i);
-    }
+    let pred = g.predecessors();
     let mut outd: Vec<usize> = (0..n).map(|v| g.successors(v).len()).collect();
     let mut ind: Vec<usize> = pred.iter().map(Vec::len).collect();
     let mut alive = vec![true; n];

@@ -157,10 +157,7 @@ fn component(g: &Digraph, w: &[f64], budget: &Budget, node_limit: u64) -> (Vec<u
 /// `in * out / weight`, until nothing is left. `O(V^2 + E)`.
 fn greedy(g: &Digraph, w: &[f64]) -> Vec<usize> {
     let n = g.len();
-    let mut pred = vec![Vec::new(); n];
-    for (i, j) in g.edges() {
-        pred[j].push(i);
-    }
+    let pred = g.predecessors();
     let mut outd: Vec<usize> = (0..n).map(|v| g.successors(v).len()).collect();
     let mut ind: Vec<usize> = pred.iter().map(Vec::len).collect();
     let mut alive = vec![true; n];

@@ -394,10 +394,7 @@ fn order_around_fvs(g: &Digraph, fvs: &[usize], rng: &mut Rng) -> Vec<usize> {
     for &v in fvs {
         in_f[v] = true;
     }
-    let mut pred = vec![Vec::new(); n];
-    for (i, j) in g.edges() {
-        pred[j].push(i);
-    }
+    let pred = g.predecessors();
     // Successors still at their start, and (outside the FVS) successors outside it not placed.
     let mut at_start_succ: Vec<usize> = (0..n).map(|v| g.successors(v).len()).collect();
     let mut unplaced_succ: Vec<usize> = (0..n)

@@ -132,10 +132,7 @@ pub(crate) fn greedy(g: &Digraph, rng: &mut Rng) -> (Vec<usize>, usize) {
     const BUFFER: u8 = 1;
     const GOAL: u8 = 2;
     let n = g.len();
-    let mut pred = vec![Vec::new(); n];
-    for (i, j) in g.edges() {
-        pred[j].push(i);
-    }
+    let pred = g.predecessors();
     let prio: Vec<u32> = (0..n).map(|_| rng.random()).collect();
     let mut fresh: Vec<usize> = (0..n).map(|v| g.successors(v).len()).collect();
     let mut state = vec![START; n];
