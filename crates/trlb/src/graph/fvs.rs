@@ -232,84 +232,161 @@ const PACKED_CYCLE_VISITS: usize = 4096;
 /// vertex set holds a vertex of each, so their number is a lower bound on the minimum;
 /// near-linear on the bounded-degree graphs of tables: a search visits at most
 /// [`PACKED_CYCLE_VISITS`] vertices. When `budget` expires the cycles so far are returned.
+///
+/// A vertex is not searched once per length: one search finds the length of its shortest
+/// cycle, and since vertices only leave, no shorter one can appear later; it is searched
+/// again when the lengths reach that one (its cycle may have lost a vertex meanwhile). A
+/// search that reaches its visit cap first is not repeated (at 10,000 discs at density 0.5
+/// most are, from length 5 on: repeating them cost 23 capped searches a vertex).
 pub(crate) fn sparse_cycle_packing(g: &Digraph, budget: &Budget) -> Vec<Vec<usize>> {
     let n = g.len();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by_key(|&v| (g.successors(v).len(), v));
     let mut alive = vec![true; n];
-    let mut search = CycleSearch {
-        parent: vec![usize::MAX; n],
-        stamp: vec![0; n],
-        epoch: 0,
-    };
+    // No cycle through v is shorter than shortest[v] edges; beyond the maximum: none to seek.
+    let mut shortest = vec![2usize; n];
+    let pred = g.predecessors();
+    let mut search = CycleSearch::new(n);
     let mut cycles = Vec::new();
     for len in 2..=PACKED_CYCLE_MAX {
         for &v in &order {
-            if !alive[v] {
+            if !alive[v] || shortest[v] > len {
                 continue;
             }
             if budget.expired_precise() {
                 return cycles;
             }
-            if let Some(c) = search.through(g, v, len, &alive) {
-                for &u in &c {
-                    alive[u] = false;
+            match search.through(g, &pred, v, PACKED_CYCLE_MAX, &alive) {
+                Some(c) if c.len() <= len => {
+                    for &u in &c {
+                        alive[u] = false;
+                    }
+                    cycles.push(c);
                 }
-                cycles.push(c);
+                Some(c) => shortest[v] = c.len(),
+                None => shortest[v] = usize::MAX,
             }
         }
     }
     cycles
 }
 
-/// Breadth-first search state of [`sparse_cycle_packing`], reused between searches.
-struct CycleSearch {
-    parent: Vec<usize>,
-    /// `stamp[u] == epoch`: `u` was reached by the current search.
-    stamp: Vec<u32>,
+/// Bidirectional breadth-first search state of [`sparse_cycle_packing`], reused between
+/// searches: forward from the start over successors, backward over predecessors, a layer of
+/// the smaller side at a time, until the two meet. A cycle of `L` edges costs two searches of
+/// depth `L / 2` (cycles on dense tables run to 10-20 edges: one-sided, most searches hit the
+/// visit cap first).
+pub(super) struct CycleSearch {
+    /// Per side (0 forward, 1 backward): the vertex a reached vertex was reached from.
+    parent: [Vec<usize>; 2],
+    /// Per side: `stamp[u] == epoch` when the current search reached `u` on that side.
+    stamp: [Vec<u32>; 2],
     epoch: u32,
+    /// Per side: the current and next layers (kept to reuse their allocations).
+    layer: [Vec<usize>; 2],
+    next: Vec<usize>,
 }
 
 impl CycleSearch {
-    /// A cycle through `v` of at most `len` edges over `alive` vertices (a shortest one among
-    /// those the bounded search reaches), as its vertices.
-    fn through(&mut self, g: &Digraph, v: usize, len: usize, alive: &[bool]) -> Option<Vec<usize>> {
+    /// Search state for graphs of `n` vertices.
+    pub(super) fn new(n: usize) -> Self {
+        CycleSearch {
+            parent: [vec![usize::MAX; n], vec![usize::MAX; n]],
+            stamp: [vec![0; n], vec![0; n]],
+            epoch: 0,
+            layer: [Vec::new(), Vec::new()],
+            next: Vec::new(),
+        }
+    }
+
+    /// A shortest cycle through `v` over `alive` vertices, of at most `len` edges, unless the
+    /// search reaches [`PACKED_CYCLE_VISITS`] vertices first; listed backwards (each vertex's
+    /// successor on the cycle is the one before it). `pred`: `g`'s in-neighbours.
+    ///
+    /// Shortest: no meeting before a layer means every closed walk through `v` is longer than
+    /// the two depths, so the first meeting closes a shortest walk, and a shortest closed walk
+    /// through `v` repeats no vertex.
+    pub(super) fn through(
+        &mut self,
+        g: &Digraph,
+        pred: &[Vec<usize>],
+        v: usize,
+        len: usize,
+        alive: &[bool],
+    ) -> Option<Vec<usize>> {
         self.epoch += 1;
-        self.stamp[v] = self.epoch;
-        let mut layer = vec![v];
+        let epoch = self.epoch;
+        let mut depth = [0usize; 2];
+        for side in 0..2 {
+            self.stamp[side][v] = epoch;
+            self.layer[side].clear();
+            self.layer[side].push(v);
+        }
         let mut visits = 1;
-        for _ in 1..len {
-            let mut next = Vec::new();
-            for &u in &layer {
-                for &x in g.successors(u) {
-                    if !alive[x] || self.stamp[x] == self.epoch {
+        while depth[0] + depth[1] < len {
+            let side = usize::from(self.layer[1].len() < self.layer[0].len());
+            let other = 1 - side;
+            let mut next = std::mem::take(&mut self.next);
+            next.clear();
+            let mut meet = None;
+            'layer: for &u in &self.layer[side] {
+                let out = if side == 0 { g.successors(u) } else { &pred[u][..] };
+                for &x in out {
+                    if x == v {
+                        // An edge straight back to the start: `u` meets its depth-0 side.
+                        self.parent[other][u] = v;
+                        meet = Some(u);
+                        break 'layer;
+                    }
+                    if !alive[x] || self.stamp[side][x] == epoch {
                         continue;
                     }
-                    self.stamp[x] = self.epoch;
-                    self.parent[x] = u;
-                    if g.successors(x).binary_search(&v).is_ok() {
-                        return Some(self.path_to(v, x));
+                    self.stamp[side][x] = epoch;
+                    self.parent[side][x] = u;
+                    if self.stamp[other][x] == epoch {
+                        meet = Some(x);
+                        break 'layer;
                     }
                     next.push(x);
                     visits += 1;
                     if visits >= PACKED_CYCLE_VISITS {
-                        return None;
+                        break 'layer;
                     }
                 }
             }
-            layer = next;
+            depth[side] += 1;
+            std::mem::swap(&mut self.layer[side], &mut next);
+            self.next = next;
+            if let Some(m) = meet {
+                return Some(self.cycle(v, m));
+            }
+            if visits >= PACKED_CYCLE_VISITS || self.layer[side].is_empty() {
+                return None;
+            }
         }
         None
     }
 
-    /// The vertices from `v` to `x` along the search's parents (`x` has an edge back to `v`).
-    fn path_to(&self, v: usize, mut x: usize) -> Vec<usize> {
-        let mut c = vec![x];
+    /// The cycle through `v` and the meeting vertex `m`, listed backwards.
+    fn cycle(&self, v: usize, m: usize) -> Vec<usize> {
+        // Forward order: v .. m along the forward parents, then m .. v along the backward ones.
+        let mut fwd = vec![m];
+        let mut x = m;
         while x != v {
-            x = self.parent[x];
-            c.push(x);
+            x = self.parent[0][x];
+            fwd.push(x);
         }
-        c
+        fwd.reverse();
+        let mut x = m;
+        loop {
+            x = self.parent[1][x];
+            if x == v {
+                break;
+            }
+            fwd.push(x);
+        }
+        fwd.reverse();
+        fwd
     }
 }
 

@@ -183,6 +183,48 @@ proptest! {
     }
 }
 
+proptest! {
+    #[test]
+    fn bidirectional_cycle_search_finds_a_shortest_cycle(g in graph_strategy(11), dead in 0u32..2048) {
+        // Some vertices dead (not in the graph for the search), as during a packing.
+        let alive: Vec<bool> = (0..g.len()).map(|v| dead >> v & 1 == 0).collect();
+        let pred = g.predecessors();
+        let mut search = fvs::CycleSearch::new(g.len());
+        for v in (0..g.len()).filter(|&v| alive[v]) {
+            // Plain one-sided BFS: the shortest cycle through v has dist(v, u) + 1 edges for
+            // the nearest u with an edge to v.
+            let mut dist = vec![usize::MAX; g.len()];
+            dist[v] = 0;
+            let mut queue = std::collections::VecDeque::from([v]);
+            let mut shortest = None;
+            while let Some(u) = queue.pop_front() {
+                if g.successors(u).contains(&v) {
+                    shortest = Some(dist[u] + 1);
+                    break;
+                }
+                for &x in g.successors(u) {
+                    if alive[x] && dist[x] == usize::MAX {
+                        dist[x] = dist[u] + 1;
+                        queue.push_back(x);
+                    }
+                }
+            }
+            let found = search.through(&g, &pred, v, g.len(), &alive);
+            prop_assert_eq!(found.as_ref().map(Vec::len), shortest, "through {}", v);
+            if let Some(c) = found {
+                prop_assert!(c.contains(&v));
+                let distinct: std::collections::BTreeSet<_> = c.iter().collect();
+                prop_assert_eq!(distinct.len(), c.len(), "repeats a vertex");
+                for (k, &u) in c.iter().enumerate() {
+                    prop_assert!(alive[u]);
+                    let w = c[(k + 1) % c.len()];
+                    prop_assert!(g.successors(w).contains(&u), "{} -> {} is no edge", w, u);
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn sparse_cycle_packing_finds_every_two_cycle_of_a_ladder() {
     // 500 disjoint 2-cycles chained by one-way edges into one strongly connected graph.
