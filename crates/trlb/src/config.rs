@@ -19,17 +19,9 @@
 use std::fmt;
 use std::str::FromStr;
 
+pub use crate::buffers::BufferMethod;
 use crate::execution::Objective;
 use crate::primitive::PrimitiveKind;
-
-/// How buffer poses are generated inside lazy buffer allocation (paper §IV-A.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum BufferMethod {
-    /// `SP`: sampling free poses.
-    Sampling,
-    /// `OPT`: optimisation, relaxing all live buffers out of overlap at once.
-    Optimization,
-}
 
 /// The high-level planner of TRLB (paper §IV-B).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

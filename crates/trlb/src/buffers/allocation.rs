@@ -4,13 +4,17 @@
 
 use std::collections::BTreeMap;
 
-use super::index::{self, Obstacles, Targets, Tick};
-use super::{Constraints, GenerationOptions, LiveBuffer, generate};
+use super::index::{self, LiveIndex, Obstacles, Targets, Tick};
+use super::{BufferMethod, Constraints, GenerationOptions, LiveBuffer, generate, sampling};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
 use crate::rng::Rng;
 use crate::scene::Scene;
+
+/// Buffer placements the full attempts of one repair may cost (each candidate's attempt
+/// places every live buffer): with few live buffers every candidate gets one.
+const REPAIR_FULL_WORK: usize = 4096;
 
 /// One step of a primitive plan, in object indices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,8 +58,9 @@ pub(crate) fn allocate(
 ) -> Allocation {
     let mut state = current.clone();
     let mut moves = Vec::with_capacity(steps.len() + 8);
-    // Built at the first subproblem (a monotone plan never needs it); step t is tick t + 1.
-    let mut cons: Option<Constraints> = None;
+    // Built at the first subproblem (a monotone plan never needs them); step t is tick t + 1.
+    // The live index is empty between subproblems (every buffer has retired).
+    let mut cons: Option<(Constraints, LiveIndex)> = None;
     let mut t = 0;
     while t < steps.len() {
         // A step can cost many collision tests: read the clock at every one.
@@ -75,7 +80,7 @@ pub(crate) fn allocate(
                     to: target.pose(o),
                 });
                 state.set(o, target.pose(o));
-                if let Some(c) = cons.as_mut() {
+                if let Some((c, _)) = cons.as_mut() {
                     c.obstacles.leave(o, t + 1);
                     c.obstacles.fill(o, scene.footprint(o, target.pose(o)), t + 1);
                     c.targets.fill(o, t + 1);
@@ -84,17 +89,22 @@ pub(crate) fn allocate(
             }
             Step::ToBuffer(_) => {
                 let end = subproblem_end(steps, t);
-                let c = cons.get_or_insert_with(|| Constraints {
-                    obstacles: Obstacles::new(scene, &state),
-                    targets: Targets::new(scene, &state, target),
-                    since: 0,
-                    cell: index::cell_size(scene),
+                let (c, live_index) = cons.get_or_insert_with(|| {
+                    let cell = index::cell_size(scene);
+                    let c = Constraints {
+                        obstacles: Obstacles::new(scene, &state),
+                        targets: Targets::new(scene, &state, target),
+                        since: 0,
+                        cell,
+                    };
+                    (c, LiveIndex::new(scene, cell))
                 });
                 c.since = t + 1;
                 let mut walk = Walk {
                     scene,
                     target,
                     cons: c,
+                    index: live_index,
                     live: Vec::new(),
                     frozen: BTreeMap::new(),
                     events: Vec::with_capacity(end - t),
@@ -150,6 +160,8 @@ struct Walk<'w, 's> {
     scene: &'w Scene<'s>,
     target: &'w Arrangement,
     cons: &'w mut Constraints,
+    /// The poses of `live`, behind a grid (kept in step with `live`).
+    index: &'w mut LiveIndex,
     live: Vec<LiveBuffer>,
     /// Buffer poses each object has left for good, in order.
     frozen: BTreeMap<usize, Vec<Pose>>,
@@ -186,9 +198,7 @@ impl Walk<'_, '_> {
                 }
                 Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(self.goal_filled(o, tick)),
             };
-            if !self.still_valid(goal.as_ref())
-                && !generate(self.scene, self.cons, &mut self.live, opts, rng, budget)
-            {
+            if !self.buffers_for_step(goal.as_ref(), opts, rng, budget) {
                 let goal_of_step = goal.map(|(o, _)| o);
                 match opts.repair {
                     true => match self.repair(goal_of_step, tick, opts, rng, budget) {
@@ -198,6 +208,10 @@ impl Walk<'_, '_> {
                     false => return (k, false),
                 }
             }
+            debug_assert!(
+                self.live.len() > 64 || self.live.iter().all(|b| self.index.pose(b.object) == b.pose),
+                "the live index is out of step"
+            );
             self.events.push(Event::Step(step));
             self.advance(step, tick);
         }
@@ -212,20 +226,61 @@ impl Walk<'_, '_> {
         (o, f)
     }
 
-    /// Every live buffer has a pose, and the goal just filled (if any) misses the others: only
-    /// a new constraint can invalidate a pose.
-    fn still_valid(&self, goal: Option<&(usize, Footprint)>) -> bool {
-        self.live.iter().all(|b| match (b.pose, goal) {
-            (None, _) => false,
-            (Some(_), None) => true,
-            (Some(p), Some((o, g))) => {
-                b.object == *o
-                    || match b.cached_footprint() {
-                        Some(f) => !self.scene.overlap(g, f),
-                        None => !self.scene.overlap(g, &self.scene.footprint(b.object, p)),
+    /// Buffers for the walk after the goal just filled (if any) and the buffer just created:
+    /// the old poses are adopted where they stay valid (only a new constraint can invalidate
+    /// one); with sampling the invalid ones are re-sampled first ([`sampling::sample_needy`]),
+    /// then, failing that, every buffer goes through [`generate`]. False when no buffers were
+    /// found (`live` unchanged).
+    fn buffers_for_step(
+        &mut self,
+        goal: Option<&(usize, Footprint)>,
+        opts: &GenerationOptions,
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> bool {
+        let mut hit = Vec::new();
+        if let Some((o, g)) = goal {
+            self.index.overlapping(self.scene, g, *o, |b| hit.push(b));
+        }
+        let mut needy: Vec<usize> = (0..self.live.len())
+            .filter(|&k| self.live[k].pose.is_none() || hit.contains(&self.live[k].object))
+            .collect();
+        if needy.is_empty() {
+            return true;
+        }
+        if opts.method == BufferMethod::Sampling
+            && sampling::sample_needy(
+                self.scene,
+                self.cons,
+                &mut self.live,
+                &mut needy,
+                self.index,
+                opts,
+                rng,
+                budget,
+            )
+        {
+            return true;
+        }
+        let ok = generate(self.scene, self.cons, &mut self.live, opts, rng, budget);
+        self.sync_index();
+        ok
+    }
+
+    /// Brings `index` in step with the poses of `live` (after a generation that may have
+    /// moved any buffer).
+    fn sync_index(&mut self) {
+        for b in &self.live {
+            if b.pose != self.index.pose(b.object) {
+                match (b.pose, b.cached_footprint()) {
+                    (Some(p), Some(f)) => self.index.put(b.object, p, f.clone()),
+                    (Some(p), None) => self.index.put(b.object, p, self.scene.footprint(b.object, p)),
+                    (None, _) => {
+                        self.index.take(b.object);
                     }
+                }
             }
-        })
+        }
     }
 
     /// The walk's state after `step`: which buffers are live, which are retired (the buffer an
@@ -239,7 +294,8 @@ impl Walk<'_, '_> {
                     .iter()
                     .position(|b| b.object == o)
                     .expect("buffered object is live");
-                let b = self.live.remove(k);
+                let b = self.live.swap_remove(k);
+                self.index.take(o);
                 let p = b.pose.expect("live buffers have poses after generation");
                 self.cons.obstacles.freeze(o, self.scene.footprint(o, p), tick);
                 self.frozen.entry(o).or_default().push(p);
@@ -292,6 +348,11 @@ impl Walk<'_, '_> {
     /// Tries relocating one live buffer (the ones overlapping the goal being filled first) so
     /// that generation succeeds; on success returns the relocated object, with `live` and
     /// `frozen` updated; on failure leaves them unchanged.
+    ///
+    /// Each candidate is first tried in place with only the buffers that need a pose
+    /// re-sampled ([`sampling::sample_needy`]); then, for as many candidates as
+    /// [`REPAIR_FULL_WORK`] allows, with every buffer through [`generate`] (at 1,600 live
+    /// buffers the full attempts for every candidate cost seconds a step).
     fn repair(
         &mut self,
         goal_of_step: Option<usize>,
@@ -300,17 +361,30 @@ impl Walk<'_, '_> {
         rng: &mut Rng,
         budget: &Budget,
     ) -> Option<usize> {
-        let (scene, live) = (self.scene, &self.live);
+        let scene = self.scene;
         let goal_fp = goal_of_step.map(|o| scene.footprint(o, self.target.pose(o)));
+        let mut hit = Vec::new();
+        if let (Some(o), Some(g)) = (goal_of_step, goal_fp.as_ref()) {
+            self.index.overlapping(scene, g, o, |b| hit.push(b));
+        }
+        let live = &self.live;
         let mut order: Vec<usize> = (0..live.len())
             .filter(|&k| live[k].pose.is_some() && Some(live[k].object) != goal_of_step)
             .collect();
         // Buffers in the way of the goal being filled are the likely culprits.
-        order.sort_by_key(|&k| {
-            let f = scene.footprint(live[k].object, live[k].pose.expect("filtered"));
-            !goal_fp.as_ref().is_some_and(|g| scene.overlap(g, &f))
-        });
-        for k in order {
+        order.sort_by_key(|&k| !hit.contains(&live[k].object));
+        if opts.method == BufferMethod::Sampling {
+            for &k in &order {
+                if budget.expired_precise() {
+                    return None;
+                }
+                if let Some(o) = self.relocate_needy(k, &hit, tick, opts, rng, budget) {
+                    return Some(o);
+                }
+            }
+        }
+        let full = (REPAIR_FULL_WORK / self.live.len().max(1)).max(1);
+        for &k in order.iter().take(full) {
             if budget.expired_precise() {
                 return None;
             }
@@ -325,10 +399,50 @@ impl Walk<'_, '_> {
             if generate(scene, self.cons, &mut trial, opts, rng, budget) {
                 self.frozen.entry(o).or_default().push(old);
                 self.live = trial;
+                self.sync_index();
                 return Some(o);
             }
             self.cons.obstacles.pop(id);
         }
+        None
+    }
+
+    /// Relocation of live buffer `k` in place: it is born now, and it, the buffers without a
+    /// pose and those in `hit` are re-sampled against the others. On failure everything is as
+    /// it was.
+    fn relocate_needy(
+        &mut self,
+        k: usize,
+        hit: &[usize],
+        tick: Tick,
+        opts: &GenerationOptions,
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> Option<usize> {
+        let b = &self.live[k];
+        let (o, old, born, clear) = (b.object, b.pose.expect("filtered"), b.born, b.clear.clone());
+        let id = self.cons.obstacles.freeze(o, self.scene.footprint(o, old), tick);
+        self.live[k].born = tick;
+        self.live[k].pose = None;
+        let mut needy: Vec<usize> = (0..self.live.len())
+            .filter(|&j| self.live[j].pose.is_none() || hit.contains(&self.live[j].object))
+            .collect();
+        if sampling::sample_needy(
+            self.scene,
+            self.cons,
+            &mut self.live,
+            &mut needy,
+            self.index,
+            opts,
+            rng,
+            budget,
+        ) {
+            self.frozen.entry(o).or_default().push(old);
+            return Some(o);
+        }
+        self.cons.obstacles.pop(id);
+        let b = &mut self.live[k];
+        (b.born, b.pose, b.clear) = (born, Some(old), clear);
         None
     }
 }

@@ -12,7 +12,7 @@
 use std::cell::RefCell;
 
 use crate::geometry::{Aabb, Footprint};
-use crate::model::{Arrangement, Workspace};
+use crate::model::{Arrangement, Pose, Workspace};
 use crate::scene::Scene;
 
 /// Ticks of the walk: step `t` of the primitive plan happens at tick `t + 1`; tick 0 is the
@@ -90,6 +90,16 @@ impl Grid {
         let s = self.slot(b);
         let popped = self.cells[s].pop();
         debug_assert_eq!(popped, Some(id));
+    }
+
+    /// Removes `id`, inserted with box `b` (kept order of the rest of its cell).
+    pub(crate) fn remove(&mut self, id: u32, b: &Aabb) {
+        let s = self.slot(b);
+        let cell = &mut self.cells[s];
+        if let Some(k) = cell.iter().position(|&x| x == id) {
+            cell.remove(k);
+        }
+        debug_assert!(!cell.contains(&id));
     }
 
     /// Calls `f` with every id whose box may come within `margin` of `b` (a superset).
@@ -292,6 +302,109 @@ impl Placed {
         });
         found.sort_unstable();
         found.iter().any(|&id| scene.overlap(&fps[id as usize], f))
+    }
+}
+
+/// What a candidate buffer pose must also avoid besides its constraints: other buffers.
+pub(crate) trait Occupied {
+    /// True when `f` overlaps one of the footprints held ([`Scene::overlap`]).
+    fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool;
+}
+
+impl Occupied for Placed {
+    fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
+        Placed::any_overlap(self, scene, f)
+    }
+}
+
+/// The poses of the live buffers of one allocation walk, by object, behind a grid: kept
+/// current across steps, so that a step tests what it adds (a goal filled, a new buffer)
+/// against the buffers near it instead of rebuilding a structure of all of them.
+#[derive(Debug)]
+pub(crate) struct LiveIndex {
+    grid: Grid,
+    /// Per object: its buffer's pose and footprint while it is in the index.
+    entries: Vec<Option<(Pose, Footprint)>>,
+    scratch: Vec<u32>,
+}
+
+impl LiveIndex {
+    /// Empty, for the objects of `scene` (grid cells of `cell`).
+    pub(crate) fn new(scene: &Scene, cell: f64) -> Self {
+        let n = scene.instance.len();
+        LiveIndex {
+            grid: Grid::new(&scene.instance.workspace(), cell, n),
+            entries: vec![None; n],
+            scratch: Vec::new(),
+        }
+    }
+
+    /// The pose `object`'s buffer has in the index.
+    pub(crate) fn pose(&self, object: usize) -> Option<Pose> {
+        self.entries[object].as_ref().map(|(p, _)| *p)
+    }
+
+    /// Takes `object`'s buffer out, returning what it held.
+    pub(crate) fn take(&mut self, object: usize) -> Option<(Pose, Footprint)> {
+        let e = self.entries[object].take();
+        if let Some((_, f)) = &e {
+            self.grid.remove(object as u32, &f.aabb());
+        }
+        e
+    }
+
+    /// Puts `object`'s buffer at `pose` (footprint `f`), replacing what it held.
+    pub(crate) fn put(&mut self, object: usize, pose: Pose, f: Footprint) {
+        self.take(object);
+        self.grid.insert(object as u32, &f.aabb());
+        self.entries[object] = Some((pose, f));
+    }
+
+    /// Calls `hit` with every object (other than `except`) whose buffer overlaps `f`, in
+    /// object order.
+    pub(crate) fn overlapping(
+        &mut self,
+        scene: &Scene,
+        f: &Footprint,
+        except: usize,
+        mut hit: impl FnMut(usize),
+    ) {
+        let found = self.near(scene, f);
+        for &id in found.iter() {
+            let (_, g) = self.entries[id as usize].as_ref().expect("indexed");
+            if id as usize != except && scene.overlap(g, f) {
+                hit(id as usize);
+            }
+        }
+        self.scratch = found;
+    }
+
+    /// The objects whose boxes pass [`Scene::boxes_near`] with `f`, sorted (the scratch
+    /// vector, to be given back).
+    fn near(&mut self, scene: &Scene, f: &Footprint) -> Vec<u32> {
+        let mut found = std::mem::take(&mut self.scratch);
+        found.clear();
+        let entries = &self.entries;
+        self.grid.near(&f.aabb(), scene.tol, |id| {
+            let (_, g) = entries[id as usize].as_ref().expect("indexed");
+            if scene.boxes_near(g, f) {
+                found.push(id);
+            }
+        });
+        found.sort_unstable();
+        found
+    }
+}
+
+impl Occupied for LiveIndex {
+    fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
+        let found = self.near(scene, f);
+        let hit = found.iter().any(|&id| {
+            let (_, g) = self.entries[id as usize].as_ref().expect("indexed");
+            scene.overlap(g, f)
+        });
+        self.scratch = found;
+        hit
     }
 }
 

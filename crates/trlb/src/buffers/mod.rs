@@ -20,7 +20,6 @@ pub(crate) use allocation::{Allocation, Move, Step, allocate};
 pub(crate) use index::cell_size;
 
 use crate::budget::Budget;
-use crate::config::BufferMethod;
 use crate::geometry::Footprint;
 use crate::model::Pose;
 use crate::rng::Rng;
@@ -142,6 +141,15 @@ impl Constraints {
     }
 }
 
+/// How buffer poses are generated inside lazy buffer allocation (paper §IV-A.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BufferMethod {
+    /// `SP`: sampling free poses.
+    Sampling,
+    /// `OPT`: optimisation, relaxing all live buffers out of overlap at once.
+    Optimization,
+}
+
 /// Effort settings of buffer generation.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct GenerationOptions {
@@ -172,8 +180,8 @@ pub(crate) fn generate(
         return true;
     }
     match opts.method {
-        crate::config::BufferMethod::Sampling => sampling::generate(scene, cons, live, opts, rng, budget),
-        crate::config::BufferMethod::Optimization => {
+        BufferMethod::Sampling => sampling::generate(scene, cons, live, opts, rng, budget),
+        BufferMethod::Optimization => {
             (opts.presample
                 && sampling::generate(
                     scene,
@@ -236,6 +244,12 @@ fn all_valid(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], budget: &Bu
 }
 
 /// Inside the workspace, free of what `b` must avoid and of `placed`.
-fn is_free(scene: &Scene, cons: &Constraints, b: &LiveBuffer, f: &Footprint, placed: &mut Placed) -> bool {
+fn is_free(
+    scene: &Scene,
+    cons: &Constraints,
+    b: &LiveBuffer,
+    f: &Footprint,
+    placed: &mut impl index::Occupied,
+) -> bool {
     scene.inside(f) && !cons.blocked(scene, b, f) && !placed.any_overlap(scene, f)
 }

@@ -16,7 +16,7 @@ use std::f64::consts::TAU;
 use rand::RngExt;
 use rand::seq::SliceRandom;
 
-use super::index::Placed;
+use super::index::{LiveIndex, Occupied, Placed};
 use super::{Constraints, GenerationOptions, LiveBuffer, is_free};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
@@ -75,6 +75,51 @@ pub(super) fn generate(
     false
 }
 
+/// Old buffers satisfying the new constraints are adopted (paper §IV-A.2): only the buffers in
+/// `needy` (new ones, and those a goal just filled overlaps) are sampled, in a shuffled order,
+/// each against its constraints, the adopted buffers and the ones sampled before it. This is
+/// the placement round whose order puts the adopted buffers first; it costs the needy buffers'
+/// samples, not a pass over every live buffer. On success the needy buffers have their new
+/// poses, in `live` and in `index`; on failure both are as they were (the caller then runs
+/// the shuffled rounds of [`generate`]). `index` holds every live buffer's pose.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sample_needy(
+    scene: &Scene,
+    cons: &Constraints,
+    live: &mut [LiveBuffer],
+    needy: &mut [usize],
+    index: &mut LiveIndex,
+    opts: &GenerationOptions,
+    rng: &mut Rng,
+    budget: &Budget,
+) -> bool {
+    needy.shuffle(rng);
+    let old: Vec<_> = needy.iter().map(|&k| index.take(live[k].object)).collect();
+    let mut chosen: Vec<(usize, Pose, Footprint)> = Vec::with_capacity(needy.len());
+    for &k in needy.iter() {
+        match sample_free(scene, cons, &live[k], opts, rng, budget, index) {
+            Some((p, f)) => {
+                index.put(live[k].object, p, f.clone());
+                chosen.push((k, p, f));
+            }
+            None => {
+                for (&k, e) in needy.iter().zip(old) {
+                    index.take(live[k].object);
+                    if let Some((p, f)) = e {
+                        index.put(live[k].object, p, f);
+                    }
+                }
+                return false;
+            }
+        }
+    }
+    for (k, p, f) in chosen {
+        live[k].pose = Some(p);
+        cons.record(&mut live[k], f);
+    }
+    true
+}
+
 /// Up to `samples_per_buffer` candidates for `b`: the first free one, or with `+near` the free
 /// one obstructing the fewest upcoming placements (one obstructing none at once).
 fn sample_free(
@@ -84,12 +129,13 @@ fn sample_free(
     opts: &GenerationOptions,
     rng: &mut Rng,
     budget: &Budget,
-    placed: &mut Placed,
+    placed: &mut impl Occupied,
 ) -> Option<(Pose, Footprint)> {
     let mut best: Option<(usize, Pose, Footprint)> = None;
     for _ in 0..opts.samples_per_buffer {
-        // A sample costs the footprints and goals near it: read the clock each time.
-        if budget.expired_precise() {
+        // A sample costs the footprints and goals near it (about a microsecond): the
+        // clock every 64 of them.
+        if budget.expired() {
             break;
         }
         let p = sample_pose(scene, b, opts.near, rng);

@@ -553,6 +553,53 @@ fn obstacle_index_matches_brute_force_lists() {
     }
 }
 
+/// The live buffers' index answers what a scan of every held footprint answers, through
+/// random puts, moves and takes of buffers on generated mixed-shape tables.
+#[test]
+fn live_index_matches_a_scan_of_the_live_buffers() {
+    use super::index::{LiveIndex, Occupied};
+    use rand::RngExt;
+    for seed in 0..8u64 {
+        let spec = format!("mixed:n={}:density=0.4:seed={seed}", 20 + 10 * seed);
+        let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+        let scene = Scene::new(&inst);
+        let (n, ws) = (inst.len(), inst.workspace());
+        let mut rng = rng_from_seed(seed);
+        let mut pose = |rng: &mut crate::rng::Rng| {
+            Pose::new(
+                rng.random_range(0.0..ws.width),
+                rng.random_range(0.0..ws.height),
+                rng.random_range(0.0..6.0),
+            )
+        };
+        let mut index = LiveIndex::new(&scene, index::cell_size(&scene));
+        let mut held: Vec<Option<Pose>> = vec![None; n];
+        for step in 0..400 {
+            let o = rng.random_range(0..n);
+            if rng.random_bool(0.3) {
+                index.take(o);
+                held[o] = None;
+            } else {
+                let p = pose(&mut rng);
+                index.put(o, p, scene.footprint(o, p));
+                held[o] = Some(p);
+            }
+            let q = rng.random_range(0..n);
+            let f = scene.footprint(q, pose(&mut rng));
+            let expected: Vec<usize> = (0..n)
+                .filter(|&k| k != q)
+                .filter(|&k| held[k].is_some_and(|p| scene.overlap(&scene.footprint(k, p), &f)))
+                .collect();
+            let mut got = Vec::new();
+            index.overlapping(&scene, &f, q, |k| got.push(k));
+            assert_eq!(got, expected, "{spec}, step {step}");
+            let any = (0..n).any(|k| held[k].is_some_and(|p| scene.overlap(&scene.footprint(k, p), &f)));
+            assert_eq!(index.any_overlap(&scene, &f), any, "{spec}, step {step}");
+            assert!((0..n).all(|k| index.pose(k) == held[k]));
+        }
+    }
+}
+
 type Aabbish = [u64; 4];
 
 /// A footprint's identity for the comparison: the bits of its bounding box.
