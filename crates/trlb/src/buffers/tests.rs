@@ -565,7 +565,7 @@ fn live_index_matches_a_scan_of_the_live_buffers() {
         let scene = Scene::new(&inst);
         let (n, ws) = (inst.len(), inst.workspace());
         let mut rng = rng_from_seed(seed);
-        let mut pose = |rng: &mut crate::rng::Rng| {
+        let pose = |rng: &mut crate::rng::Rng| {
             Pose::new(
                 rng.random_range(0.0..ws.width),
                 rng.random_range(0.0..ws.height),
