@@ -15,6 +15,8 @@ pub(crate) struct Scene<'a> {
     /// Geometric tolerance (see [`crate::Instance::tolerance`]).
     pub(crate) tol: f64,
     checks: Cell<u64>,
+    /// The counter value at which a phase's effort cap is reached (`u64::MAX`: none).
+    check_cap: Cell<u64>,
 }
 
 impl<'a> Scene<'a> {
@@ -24,12 +26,25 @@ impl<'a> Scene<'a> {
             instance,
             tol: instance.tolerance(),
             checks: Cell::new(0),
+            check_cap: Cell::new(u64::MAX),
         }
     }
 
     /// Number of narrow-phase tests made so far.
     pub(crate) fn collision_checks(&self) -> u64 {
         self.checks.get()
+    }
+
+    /// Sets (or with `None` lifts) a cap on the counter: a deterministic measure of effort
+    /// that `auto` gives each attempt beside its expansions, polled by the searches and by
+    /// buffer allocation at every step ([`Scene::over_check_cap`]).
+    pub(crate) fn set_check_cap(&self, cap: Option<u64>) {
+        self.check_cap.set(cap.unwrap_or(u64::MAX));
+    }
+
+    /// True once the counter has reached the cap set by [`Scene::set_check_cap`].
+    pub(crate) fn over_check_cap(&self) -> bool {
+        self.checks.get() >= self.check_cap.get()
     }
 
     /// Adds `k` narrow-phase tests to the counter.

@@ -8,9 +8,8 @@
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
-//! On dense tables with a large dependency component (up to [`LEAD_MAX_OBJECTS`] objects)
-//! TBM first gets one attempt of its own with larger caps ([`lead`]): its plans there are
-//! far shorter than the rounds' first ones.
+//! On dense tables with a large dependency component TBM first gets one attempt of its own
+//! with larger caps ([`lead`]): its plans there are far shorter than the rounds' first ones.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
 //! ([`for_objective`]), so the trace holds an optimised plan early.
 //!
@@ -58,12 +57,9 @@ const SPARSE: f64 = 0.4;
 /// On denser tables, a dependency component at least this large gets a TBM member too
 /// (minimum total buffers).
 const LARGE_COMPONENT: usize = 24;
-/// Dense tables with a large component of at most this many objects: TBM leads with one
-/// attempt of its own ([`lead`]).
-const LEAD_MAX_OBJECTS: usize = 3000;
 /// Collision-test cap of the lead attempt: [`FIRST_CHECKS`] plus this many an object (TBM's
 /// first plans on discs at density 0.5 take 140 to 330 an object).
-const LEAD_CHECKS_PER_OBJECT: u64 = 2048;
+const LEAD_CHECKS_PER_OBJECT: u64 = 8192;
 /// Expansion cap of the lead attempt.
 const LEAD_EXPANSIONS: u64 = 32;
 /// Share of the time left that the lead attempt may take, so that a short limit still leaves
@@ -192,7 +188,7 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
 /// attempt takes seconds (7 s at 10,000): there PP's fast plan comes first.
 pub(crate) fn lead(facts: &Facts) -> Option<Effort> {
     let dense = facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT;
-    (dense && facts.objects <= LEAD_MAX_OBJECTS).then(|| Effort {
+    dense.then(|| Effort {
         expansions: LEAD_EXPANSIONS,
         checks: FIRST_CHECKS + LEAD_CHECKS_PER_OBJECT * facts.objects as u64,
     })
@@ -421,6 +417,7 @@ impl Auto<'_, '_> {
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<(Best, Effort), Stop> {
+        let mut order: Vec<&Member> = portfolio.iter().collect();
         if let (Some(cap), Some(member)) = (lead, portfolio.first()) {
             let before = (self.total.expansions, self.run.scene.collision_checks());
             self.time_share = Some(LEAD_TIME_SHARE);
@@ -429,7 +426,11 @@ impl Auto<'_, '_> {
             if let Attempt::Plan(actions, summary) = attempt? {
                 return Ok(self.found(member, actions, summary, before));
             }
+            // It had its large attempt: in the rounds it comes last (at 10,000 objects even
+            // its first-round attempt takes most of a second).
+            order.rotate_left(1);
         }
+        let portfolio = order;
         let mut alive = vec![true; portfolio.len()];
         let mut ended = Status::AttemptsExhausted;
         let mut cap = Effort::first(self.run.scene.instance.len());
@@ -530,14 +531,15 @@ impl Auto<'_, '_> {
             None => self.base.clone(),
         };
         self.run.budget = within.with_max_expansions(expansions.min(left));
-        self.run.check_cap = Some(self.run.scene.collision_checks().saturating_add(cap.checks));
+        let scene = &self.run.scene;
+        scene.set_check_cap(Some(scene.collision_checks().saturating_add(cap.checks)));
         self.run.work = Work::default();
         self.run.rng = rng_from_seed(self.run.rng.random());
         let result = match member {
             Member::Trlb(c) => search::plan(self.run, c, from, to),
             Member::Fallback => search::fallback(self.run, from, to),
         };
-        self.run.check_cap = None;
+        self.run.scene.set_check_cap(None);
         self.total.expansions += self.run.work.expansions;
         self.total.iterations += self.run.work.iterations;
         self.total.nodes = self.total.nodes.max(self.run.work.nodes);

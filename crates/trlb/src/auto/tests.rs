@@ -204,13 +204,13 @@ fn the_portfolio_follows_the_facts() {
         ]
     );
     assert!(lead(&big_component).is_some() && lead(&dense).is_none() && lead(&sparse).is_none());
-    // Beyond LEAD_MAX_OBJECTS, TBM comes last and there is no lead attempt.
+    // At any size: 10,000 objects too (no fallback member there).
     let big_table = Facts {
         objects: 10_000,
         ..big_component
     };
-    assert_eq!(names(big_table).last().unwrap(), "TBM-SP-BST+near+repair");
-    assert!(lead(&big_table).is_none());
+    assert_eq!(names(big_table)[0], "TBM-SP-BST+near+repair");
+    assert!(lead(&big_table).is_some_and(|cap| cap.checks > lead(&big_component).unwrap().checks));
     // The improvers always include TBM, once.
     for f in [sparse, dense, dense_small, big_component, big_table] {
         let m = improvers(&members(&f, &base), &base);

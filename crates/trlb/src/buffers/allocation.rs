@@ -63,8 +63,8 @@ pub(crate) fn allocate(
     let mut cons: Option<(Constraints, LiveIndex)> = None;
     let mut t = 0;
     while t < steps.len() {
-        // A step can cost many collision tests: read the clock at every one.
-        if budget.expired_precise() {
+        // A step can cost many collision tests: read the clock and the cap at every one.
+        if stop(scene, budget) {
             return Allocation {
                 moves,
                 reached: state,
@@ -131,6 +131,12 @@ pub(crate) fn allocate(
     }
 }
 
+/// The walk ends where it is: the time is up or the phase's collision-test cap is reached
+/// (a cap `auto` gives an attempt; one allocation of 10,000 objects can cost seconds).
+fn stop(scene: &Scene, budget: &Budget) -> bool {
+    budget.expired_precise() || scene.over_check_cap()
+}
+
 /// Index one past the step after which no buffer is live again.
 fn subproblem_end(steps: &[Step], start: usize) -> usize {
     let mut live = 0usize;
@@ -186,7 +192,7 @@ impl Walk<'_, '_> {
         budget: &Budget,
     ) -> (usize, bool) {
         for (k, &step) in sub.iter().enumerate() {
-            if budget.expired_precise() {
+            if stop(self.scene, budget) {
                 return (k, false);
             }
             let tick = first + k;
@@ -375,7 +381,7 @@ impl Walk<'_, '_> {
         order.sort_by_key(|&k| !hit.contains(&live[k].object));
         if opts.method == BufferMethod::Sampling {
             for &k in &order {
-                if budget.expired_precise() {
+                if stop(scene, budget) {
                     return None;
                 }
                 if let Some(o) = self.relocate_needy(k, &hit, tick, opts, rng, budget) {
@@ -385,7 +391,7 @@ impl Walk<'_, '_> {
         }
         let full = (REPAIR_FULL_WORK / self.live.len().max(1)).max(1);
         for &k in order.iter().take(full) {
-            if budget.expired_precise() {
+            if stop(scene, budget) {
                 return None;
             }
             let mut trial = self.live.clone();

@@ -96,10 +96,6 @@ pub(crate) struct Run<'a> {
     /// Strongly connected components of two or more objects the primitive planner solved,
     /// over all its calls, and how many of them exactly (see `Stats::components`).
     pub components: (usize, usize),
-    /// A phase's cap on the scene's collision-check counter (absolute), `None` for none: a
-    /// deterministic measure of effort that `auto` gives each attempt beside its expansions.
-    /// Reaching it reads as [`Status::ExpansionLimit`] (a work cap of the phase).
-    pub check_cap: Option<u64>,
 }
 
 impl<'a> Run<'a> {
@@ -110,13 +106,14 @@ impl<'a> Run<'a> {
             rng,
             work: Work::default(),
             components: (0, 0),
-            check_cap: None,
         }
     }
 
-    /// The one limit check of every search: `Some(status)` when the run must stop now.
+    /// The one limit check of every search: `Some(status)` when the run must stop now. The
+    /// scene's collision-check cap ([`Scene::set_check_cap`]) reads as
+    /// [`Status::ExpansionLimit`] (a work cap of the phase).
     pub(crate) fn limit(&self) -> Option<Status> {
-        let over_checks = self.check_cap.is_some_and(|c| self.scene.collision_checks() >= c);
+        let over_checks = self.scene.over_check_cap();
         self.budget
             .check(&self.work, self.scene.instance.len())
             .map(Status::from)
