@@ -468,6 +468,9 @@ struct BitGraph {
     out: Vec<u64>,
     inn: Vec<u64>,
     alive: Vec<u64>,
+    /// Each vertex's label in the graph the search started from (increasing): every vertex
+    /// set a `BitGraph` returns is in those labels, so subgraphs can be compact.
+    label: Vec<usize>,
 }
 
 fn ones(row: &[u64]) -> impl Iterator<Item = usize> + '_ {
@@ -503,6 +506,7 @@ impl BitGraph {
             out: vec![0; n * w],
             inn: vec![0; n * w],
             alive: vec![0; w],
+            label: (0..n).collect(),
         };
         for v in 0..n {
             bg.alive[v / 64] |= 1 << (v % 64);
@@ -574,7 +578,7 @@ impl BitGraph {
                     continue;
                 }
                 if has(self.out_row(v), v) {
-                    forced.push(v);
+                    forced.push(self.label[v]);
                     self.remove(v);
                     changed = true;
                     continue;
@@ -633,24 +637,33 @@ impl BitGraph {
         comps
     }
 
-    /// The subgraph induced by `mask` (same labels).
+    /// The subgraph induced by `mask`, relabelled compactly (in increasing order, so that
+    /// ties break as they would in `self`): a component of a large graph costs its own size
+    /// (whole-size copies made the nodes of a search on 2,000 vertices cost megabytes each).
     fn restrict(&self, mask: &[u64]) -> BitGraph {
-        let mut g = self.clone();
-        for v in 0..self.n {
-            let rows = v * self.w..(v + 1) * self.w;
-            if has(mask, v) {
-                for (k, x) in g.out[rows.clone()].iter_mut().enumerate() {
-                    *x &= mask[k];
-                }
-                for (k, x) in g.inn[rows].iter_mut().enumerate() {
-                    *x &= mask[k];
-                }
-            } else {
-                g.out[rows.clone()].fill(0);
-                g.inn[rows].fill(0);
+        let keep: Vec<usize> = ones(mask).filter(|&v| has(&self.alive, v)).collect();
+        let n = keep.len();
+        let w = n.div_ceil(64).max(1);
+        let mut local = vec![usize::MAX; self.n];
+        for (k, &v) in keep.iter().enumerate() {
+            local[v] = k;
+        }
+        let mut g = BitGraph {
+            n,
+            w,
+            out: vec![0; n * w],
+            inn: vec![0; n * w],
+            alive: vec![0; w],
+            label: keep.iter().map(|&v| self.label[v]).collect(),
+        };
+        for (k, &v) in keep.iter().enumerate() {
+            g.alive[k / 64] |= 1 << (k % 64);
+            for x in ones(self.out_row(v)).filter(|&x| has(mask, x)) {
+                let j = local[x];
+                g.out[k * w + j / 64] |= 1 << (j % 64);
+                g.inn[j * w + k / 64] |= 1 << (k % 64);
             }
         }
-        g.alive = mask.to_vec();
         g
     }
 
@@ -744,11 +757,11 @@ impl BitGraph {
                 return sol;
             }
             if budget.expired_precise() {
-                sol.extend(g.alive_list());
+                sol.extend(g.alive_list().into_iter().map(|v| g.label[v]));
                 return sol;
             }
             let v = g.max_degree_vertex();
-            sol.push(v);
+            sol.push(g.label[v]);
             g.remove(v);
         }
     }
@@ -819,7 +832,7 @@ impl BranchAndBound<'_> {
         let mut deleted = g.clone();
         deleted.remove(v);
         if let Some(mut s) = self.solve(deleted, ub - 1) {
-            s.push(v);
+            s.push(g.label[v]);
             ub = s.len();
             best = Some(s);
         }
