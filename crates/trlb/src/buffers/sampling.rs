@@ -4,7 +4,9 @@
 //! footprint inside the workspace (any orientation) and the first free one is taken. Buffers
 //! are placed one by one in a shuffled order, earlier ones being obstacles for later ones; a
 //! still-valid earlier choice is kept. Effort: `rounds` shuffled rounds x `samples_per_buffer`
-//! fresh samples per buffer.
+//! fresh samples per buffer. Before those rounds, a step first tries [`sample_needy`]: the
+//! still-valid buffers adopted as they are, only the others sampled (the round whose order
+//! puts the adopted ones first).
 //!
 //! With `+near` (ours; uniform samples collapse in dense scenes): half of the candidates are
 //! drawn near the object's current pose and its target (where vacated space tends to be),
