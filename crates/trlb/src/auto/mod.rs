@@ -58,7 +58,8 @@ const SPARSE: f64 = 0.4;
 /// (minimum total buffers).
 const LARGE_COMPONENT: usize = 24;
 /// Collision-test cap of the lead attempt: [`FIRST_CHECKS`] plus this many an object (TBM's
-/// first plans on discs at density 0.5 take 140 to 330 an object).
+/// first plans on discs at density 0.5 take 140 to 330 an object, on rectangles 1,100 to
+/// 3,000).
 const LEAD_CHECKS_PER_OBJECT: u64 = 8192;
 /// Expansion cap of the lead attempt.
 const LEAD_EXPANSIONS: u64 = 32;
@@ -180,12 +181,11 @@ pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
 }
 
 /// The cap of a lead attempt by the portfolio's first member before the rounds, on tables
-/// where that member is TBM: density 0.4 or more, a component of [`LARGE_COMPONENT`] or more
-/// objects and at most [`LEAD_MAX_OBJECTS`] objects. Measured on discs at density 0.5 (n =
-/// 100..3000): TBM's first plans are 6-13 % above the lower bound in 10 ms (n = 100) to 0.75 s
-/// (n = 3000); the rounds' first plans, PP's, 65-77 % above it in 0.7-30 ms, and the
-/// improvement phase takes 0.2-3 s to bring them under 15 %. Beyond 3000 objects TBM's
-/// attempt takes seconds (7 s at 10,000): there PP's fast plan comes first.
+/// where that member is TBM: density 0.4 or more and a component of [`LARGE_COMPONENT`] or
+/// more objects. Measured on discs at density 0.5 (n = 100..10,000, docs/RESULTS.md): TBM's
+/// first plans are 5-12 % above the lower bound in 4 ms (n = 100) to 1.1 s (n = 10,000); the
+/// rounds' first plans, PP's, 65-78 % above it, and the improvement phase takes seconds to
+/// bring them under 15 % (at 10,000 it does not within 10 s).
 pub(crate) fn lead(facts: &Facts) -> Option<Effort> {
     let dense = facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT;
     dense.then(|| Effort {
