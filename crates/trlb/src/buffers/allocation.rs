@@ -248,29 +248,43 @@ impl Walk<'_, '_> {
         if let Some((o, g)) = goal {
             self.index.overlapping(self.scene, g, *o, |b| hit.push(b));
         }
-        let mut needy: Vec<usize> = (0..self.live.len())
-            .filter(|&k| self.live[k].pose.is_none() || hit.contains(&self.live[k].object))
-            .collect();
-        if needy.is_empty() {
+        if self
+            .live
+            .iter()
+            .all(|b| b.pose.is_some() && !hit.contains(&b.object))
+        {
             return true;
         }
-        if opts.method == BufferMethod::Sampling
-            && sampling::sample_needy(
-                self.scene,
-                self.cons,
-                &mut self.live,
-                &mut needy,
-                self.index,
-                opts,
-                rng,
-                budget,
-            )
-        {
+        if opts.method == BufferMethod::Sampling && self.sample_needy(&hit, opts, rng, budget) {
             return true;
         }
         let ok = generate(self.scene, self.cons, &mut self.live, opts, rng, budget);
         self.sync_index();
         ok
+    }
+
+    /// [`sampling::sample_needy`] on the buffers without a pose and those of the objects in
+    /// `hit` (whose poses a goal just filled overlaps).
+    fn sample_needy(
+        &mut self,
+        hit: &[usize],
+        opts: &GenerationOptions,
+        rng: &mut Rng,
+        budget: &Budget,
+    ) -> bool {
+        let mut needy: Vec<usize> = (0..self.live.len())
+            .filter(|&k| self.live[k].pose.is_none() || hit.contains(&self.live[k].object))
+            .collect();
+        sampling::sample_needy(
+            self.scene,
+            self.cons,
+            &mut self.live,
+            &mut needy,
+            self.index,
+            opts,
+            rng,
+            budget,
+        )
     }
 
     /// Brings `index` in step with the poses of `live` (after a generation that may have
@@ -430,19 +444,7 @@ impl Walk<'_, '_> {
         let id = self.cons.obstacles.freeze(o, self.scene.footprint(o, old), tick);
         self.live[k].born = tick;
         self.live[k].pose = None;
-        let mut needy: Vec<usize> = (0..self.live.len())
-            .filter(|&j| self.live[j].pose.is_none() || hit.contains(&self.live[j].object))
-            .collect();
-        if sampling::sample_needy(
-            self.scene,
-            self.cons,
-            &mut self.live,
-            &mut needy,
-            self.index,
-            opts,
-            rng,
-            budget,
-        ) {
+        if self.sample_needy(hit, opts, rng, budget) {
             self.frozen.entry(o).or_default().push(old);
             return Some(o);
         }
