@@ -465,6 +465,50 @@ fn an_expired_budget_executes_nothing() {
     assert_eq!(a.reached, start);
 }
 
+/// The scene's collision-test cap stops the walk at the step where it is reached, as the
+/// deadline does: the same plan uncapped, a shorter prefix under a cap below its tests.
+#[test]
+fn the_check_cap_stops_allocation_at_a_step() {
+    let inst = needs_relocation();
+    let steps = [ToBuffer(0), StartToGoal(2), StartToGoal(1), BufferToGoal(0)];
+    let o = opts(BufferMethod::Sampling, false, true);
+    let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let scene = Scene::new(&inst);
+    let full = allocate(
+        &scene,
+        &start,
+        &goal,
+        &steps,
+        &o,
+        &mut rng_from_seed(4),
+        &Budget::unlimited(),
+    );
+    assert!(full.complete);
+    let used = scene.collision_checks();
+    assert!(used > 1, "the plan needs collision tests");
+    for cap in [0, used / 2] {
+        let scene = Scene::new(&inst);
+        scene.set_check_cap(Some(cap));
+        let a = allocate(
+            &scene,
+            &start,
+            &goal,
+            &steps,
+            &o,
+            &mut rng_from_seed(4),
+            &Budget::unlimited(),
+        );
+        assert!(!a.complete, "cap {cap} of {used}");
+        assert!(a.moves.len() < full.moves.len());
+        assert_eq!(
+            a.moves[..],
+            full.moves[..a.moves.len()],
+            "a prefix of the same plan"
+        );
+        assert_eq!(replay(&scene, &start, &a.moves), a.reached);
+    }
+}
+
 /// The spatial index visits, for any buffer and candidate, exactly the footprints (in the same
 /// order) that the per-buffer lists of a brute-force walk hold and that pass the box test:
 /// random walks of leaves, goal fills and retired buffers over generated mixed-shape tables.
