@@ -248,14 +248,11 @@ impl Walk<'_, '_> {
         if let Some((o, g)) = goal {
             self.index.overlapping(self.scene, g, *o, |b| hit.push(b));
         }
-        if self
-            .live
-            .iter()
-            .all(|b| b.pose.is_some() && !hit.contains(&b.object))
-        {
+        let mut needy = self.needy(&hit);
+        if needy.is_empty() {
             return true;
         }
-        if opts.method == BufferMethod::Sampling && self.sample_needy(&hit, opts, rng, budget) {
+        if opts.method == BufferMethod::Sampling && self.sample_needy(&mut needy, opts, rng, budget) {
             return true;
         }
         let ok = generate(self.scene, self.cons, &mut self.live, opts, rng, budget);
@@ -263,23 +260,27 @@ impl Walk<'_, '_> {
         ok
     }
 
-    /// [`sampling::sample_needy`] on the buffers without a pose and those of the objects in
-    /// `hit` (whose poses a goal just filled overlaps).
+    /// The live buffers (indices into `live`) that need a pose: those without one and those of
+    /// the objects in `hit` (whose poses a goal just filled overlaps).
+    fn needy(&self, hit: &[usize]) -> Vec<usize> {
+        (0..self.live.len())
+            .filter(|&k| self.live[k].pose.is_none() || hit.contains(&self.live[k].object))
+            .collect()
+    }
+
+    /// [`sampling::sample_needy`] on the live buffers `needy`.
     fn sample_needy(
         &mut self,
-        hit: &[usize],
+        needy: &mut [usize],
         opts: &GenerationOptions,
         rng: &mut Rng,
         budget: &Budget,
     ) -> bool {
-        let mut needy: Vec<usize> = (0..self.live.len())
-            .filter(|&k| self.live[k].pose.is_none() || hit.contains(&self.live[k].object))
-            .collect();
         sampling::sample_needy(
             self.scene,
             self.cons,
             &mut self.live,
-            &mut needy,
+            needy,
             self.index,
             opts,
             rng,
@@ -444,7 +445,8 @@ impl Walk<'_, '_> {
         let id = self.cons.obstacles.freeze(o, self.scene.footprint(o, old), tick);
         self.live[k].born = tick;
         self.live[k].pose = None;
-        if self.sample_needy(hit, opts, rng, budget) {
+        let mut needy = self.needy(hit);
+        if self.sample_needy(&mut needy, opts, rng, budget) {
             self.frozen.entry(o).or_default().push(old);
             return Some(o);
         }

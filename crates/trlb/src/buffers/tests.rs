@@ -516,8 +516,7 @@ fn the_check_cap_stops_allocation_at_a_step() {
 fn obstacle_index_matches_brute_force_lists() {
     use rand::RngExt;
     for seed in 0..12u64 {
-        let spec = format!("mixed:n={}:density=0.4:seed={seed}", 8 + 3 * seed);
-        let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+        let (spec, inst) = mixed_table(8 + 3 * seed, seed);
         let scene = Scene::new(&inst);
         let n = inst.len();
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
@@ -604,8 +603,7 @@ fn live_index_matches_a_scan_of_the_live_buffers() {
     use super::index::{LiveIndex, Occupied};
     use rand::RngExt;
     for seed in 0..8u64 {
-        let spec = format!("mixed:n={}:density=0.4:seed={seed}", 20 + 10 * seed);
-        let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+        let (spec, inst) = mixed_table(20 + 10 * seed, seed);
         let scene = Scene::new(&inst);
         let (n, ws) = (inst.len(), inst.workspace());
         let mut rng = rng_from_seed(seed);
@@ -642,6 +640,13 @@ fn live_index_matches_a_scan_of_the_live_buffers() {
             assert!((0..n).all(|k| index.pose(k) == held[k]));
         }
     }
+}
+
+/// A generated mixed-shape table of `n` objects at density 0.4, with its spec.
+fn mixed_table(n: u64, seed: u64) -> (String, Instance) {
+    let spec = format!("mixed:n={n}:density=0.4:seed={seed}");
+    let inst = crate::generate::generate(&spec.parse().unwrap()).unwrap();
+    (spec, inst)
 }
 
 type Aabbish = [u64; 4];
