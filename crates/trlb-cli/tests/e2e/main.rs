@@ -19,4 +19,5 @@ mod planners;
 mod render;
 mod robust_cli;
 mod scale;
+mod snapshots;
 mod units;
