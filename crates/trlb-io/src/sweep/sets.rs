@@ -59,10 +59,11 @@ pub fn load_sets(sets: &[String], limit: Option<usize>, shapes: Option<&Path>) -
         instances: Vec::new(),
         skipped: Vec::new(),
     };
+    let mut walked = Walked::default();
     for set in sets {
         let path = Path::new(set);
         if path.is_dir() {
-            load_folder(set, path, limit, shapes, &mut out)?;
+            load_folder(set, path, limit, shapes, &mut walked, &mut out)?;
         } else if path.is_file() || (set.contains('+') && set.to_ascii_lowercase().contains(".json")) {
             let inst = crate::load_instance(set, shapes)?;
             out.instances.push(entry(set, set, inst, None));
@@ -201,16 +202,52 @@ fn file_kind(path: &Path) -> FileKind {
     }
 }
 
+/// The folders walked so far, by identity (device and inode on Unix, the canonical path
+/// elsewhere) with the path they were first walked by: symbolic links may lead back to a
+/// folder (a loop) or twice to one folder, and each folder is walked once.
+#[derive(Default)]
+struct Walked(std::collections::HashMap<FolderId, PathBuf>);
+
+#[cfg(unix)]
+type FolderId = (u64, u64);
+#[cfg(not(unix))]
+type FolderId = PathBuf;
+
+fn folder_id(dir: &Path) -> std::io::Result<FolderId> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let m = std::fs::metadata(dir)?;
+        Ok((m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        std::fs::canonicalize(dir)
+    }
+}
+
 /// Walks `dir` (recursively, sorted): in every folder the TRLB arrangement files make pairs
 /// (0,1), (2,3), ... in the order of their numeric id prefix; every other `.json` file is one
-/// instance. Unloadable files are skipped and reported.
+/// instance. Unloadable files are skipped and reported, and so is a folder already walked
+/// (reached again through a symbolic link).
 fn load_folder(
     set: &str,
     dir: &Path,
     limit: Option<usize>,
     shapes: Option<&Path>,
+    walked: &mut Walked,
     out: &mut Loaded,
 ) -> Result<(), SweepError> {
+    let id = folder_id(dir).map_err(|e| bad_input(format!("{}: cannot read folder: {e}", dir.display())))?;
+    if let Some(first) = walked.0.get(&id) {
+        let reason = format!(
+            "the folder {} again (through a symbolic link): walked once",
+            first.display()
+        );
+        out.skipped.push((dir.display().to_string(), reason));
+        return Ok(());
+    }
+    walked.0.insert(id, dir.to_path_buf());
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| bad_input(format!("{}: cannot read folder: {e}", dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -256,7 +293,7 @@ fn load_folder(
         }
     }
     for d in dirs {
-        load_folder(set, &d, limit, shapes, out)?;
+        load_folder(set, &d, limit, shapes, walked, out)?;
     }
     Ok(())
 }

@@ -170,3 +170,40 @@ fn unrecognised_files_are_explained() {
     assert!(e.contains("is a directory"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[cfg(unix)]
+#[test]
+fn a_sweep_folder_with_symbolic_link_loops_is_walked_once_and_says_what_it_skipped() {
+    use std::os::unix::fs::symlink;
+    // root/set/{one.json, self -> ., up -> .., up2 -> ..}: before, `self` alone made ~40
+    // copies of every file and the two links to the parent an exponential walk.
+    let root = scratch("sweep-loops");
+    let set = root.join("set");
+    std::fs::create_dir_all(&set).unwrap();
+    std::fs::write(set.join("one.json"), ALL_KINDS).unwrap();
+    symlink(".", set.join("self")).unwrap();
+    symlink("..", set.join("up")).unwrap();
+    symlink("..", set.join("up2")).unwrap();
+    let arg = set.display().to_string();
+    let loaded = trlb_io::sweep::load_sets(&[arg.clone()], None, None).unwrap();
+    assert_eq!(loaded.instances.len(), 1, "one file, walked once");
+    let mut skipped: Vec<(&str, &str)> = loaded
+        .skipped
+        .iter()
+        .map(|(f, r)| (f.as_str(), r.as_str()))
+        .collect();
+    skipped.sort();
+    // Walked in id order (`up2` first): it walks root, whose `set` is seen before; `self` is
+    // `set` again and `up` is root again.
+    let at = |f: &str| format!("{arg}/{f}");
+    let again = |f: &str| format!("the folder {f} again (through a symbolic link): walked once");
+    assert_eq!(
+        skipped,
+        [
+            (at("self").as_str(), again(&arg).as_str()),
+            (at("up").as_str(), again(&at("up2")).as_str()),
+            (at("up2/set").as_str(), again(&arg).as_str()),
+        ],
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
