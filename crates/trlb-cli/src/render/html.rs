@@ -76,17 +76,58 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
     })
 }
 
+/// JSON text that is safe inside a `<script>` element: `<`, `>` and `&` (which could end the
+/// element, open a comment or a `<script>` of their own in the HTML tokenizer) are written as
+/// `\u003c`, `\u003e`, `\u0026`. They can occur only inside JSON strings, where the escape is
+/// the same string, so `JSON.parse` reads back exactly the data.
+fn script_safe_json(data: &Value) -> String {
+    let text = serde_json::to_string(data).expect("JSON values serialise");
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '<' => out.push_str("\\u003c"),
+            '>' => out.push_str("\\u003e"),
+            '&' => out.push_str("\\u0026"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `template` with each `{{KEY}}` replaced by its value, in one pass: text put in (a title
+/// or data holding `{{SCRIPT}}`) is never read as a placeholder.
+fn fill(template: &str, values: &[(&str, &str)]) -> String {
+    let mut out = String::with_capacity(template.len() + values.iter().map(|(_, v)| v.len()).sum::<usize>());
+    let mut rest = template;
+    while let Some(at) = rest.find("{{") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + 2..];
+        let end = after.find("}}").expect("the template's placeholders are closed");
+        let key = &after[..end];
+        let (_, value) = values
+            .iter()
+            .find(|(k, _)| *k == key)
+            .unwrap_or_else(|| panic!("no value for the template's {{{{{key}}}}}"));
+        out.push_str(value);
+        rest = &after[end + 2..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The player page for `actions` on `inst` (no actions: the instance alone), with the
 /// plan's `stats` shown in a table.
 pub fn player_html(inst: &Instance, actions: &[Action], stats: Option<&Value>, title: &str) -> String {
-    let data = serde_json::to_string(&player_data(inst, actions, stats)).expect("JSON values serialise");
-    // Inside <script>, only "</" can end the element early; "<\/" is the same JSON string.
-    let data = data.replace("</", "<\\/");
-    TEMPLATE
-        .replace("{{TITLE}}", &html_escape(title))
-        .replace("{{STYLE}}", STYLE)
-        .replace("{{SCRIPT}}", SCRIPT)
-        .replace("{{DATA}}", &data)
+    let data = script_safe_json(&player_data(inst, actions, stats));
+    fill(
+        TEMPLATE,
+        &[
+            ("TITLE", &html_escape(title)),
+            ("STYLE", STYLE),
+            ("SCRIPT", SCRIPT),
+            ("DATA", &data),
+        ],
+    )
 }
 
 #[cfg(test)]
@@ -113,5 +154,45 @@ mod tests {
             assert!(!page.contains(external), "{external}");
         }
         assert!(page.contains("Action 1/1: object 3 to goal at (7, 3, 0)"));
+    }
+
+    /// Names and free-form plan statistics that would break a page escaped only for `</`: an
+    /// HTML comment opener with a script tag (the data script swallowed the player), a closing
+    /// tag, an ampersand entity, and a template placeholder.
+    const HOSTILE: [&str; 4] = [
+        "<!--<script>",
+        "</script><script>alert(1)</script>",
+        "&lt; &amp; ]]> <![CDATA[",
+        "{{SCRIPT}} {{DATA}}",
+    ];
+
+    #[test]
+    fn hostile_names_and_stats_reach_the_player_as_exactly_the_json_and_leave_its_script_intact() {
+        use scraper::{Html, Selector};
+        for hostile in HOSTILE {
+            let text = INSTANCE.replace(r#""a </script> b""#, &serde_json::to_string(hostile).unwrap());
+            let inst = trlb_io::instance_from_json(&text).unwrap();
+            let stats = json!({ "planner": hostile, hostile: [hostile] });
+            let page = player_html(&inst, &[], Some(&stats), hostile);
+            // An HTML5 parser (as a browser) finds the three scripts, the data whole.
+            let doc = Html::parse_document(&page);
+            let scripts: Vec<_> = doc.select(&Selector::parse("script").unwrap()).collect();
+            assert_eq!(scripts.len(), 3, "{hostile}: {page}");
+            let data = doc
+                .select(&Selector::parse("script#trlb-data").unwrap())
+                .next()
+                .unwrap();
+            let parsed: Value = serde_json::from_str(&data.text().collect::<String>()).unwrap();
+            assert_eq!(parsed, player_data(&inst, &[], Some(&stats)), "{hostile}");
+            assert_eq!(
+                scripts[2].text().collect::<String>(),
+                format!("\n{SCRIPT}\n"),
+                "{hostile}"
+            );
+            let title = doc.select(&Selector::parse("title").unwrap()).next().unwrap();
+            assert_eq!(title.text().collect::<String>(), hostile);
+            let h1 = doc.select(&Selector::parse("h1").unwrap()).next().unwrap();
+            assert_eq!(h1.text().collect::<String>(), hostile);
+        }
     }
 }

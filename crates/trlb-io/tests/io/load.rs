@@ -185,7 +185,7 @@ fn a_sweep_folder_with_symbolic_link_loops_is_walked_once_and_says_what_it_skipp
     symlink("..", set.join("up")).unwrap();
     symlink("..", set.join("up2")).unwrap();
     let arg = set.display().to_string();
-    let loaded = trlb_io::sweep::load_sets(&[arg.clone()], None, None).unwrap();
+    let loaded = trlb_io::sweep::load_sets(std::slice::from_ref(&arg), None, None).unwrap();
     assert_eq!(loaded.instances.len(), 1, "one file, walked once");
     let mut skipped: Vec<(&str, &str)> = loaded
         .skipped
