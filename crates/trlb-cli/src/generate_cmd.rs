@@ -94,6 +94,15 @@ pub fn run(args: GenerateArgs) -> Result<(), Failure> {
             args.count
         )));
     }
+    // Seeds SEED..SEED+K-1 must all be seeds: refused rather than wrapped to 0.
+    if spec.seed.checked_add(args.count - 1).is_none() {
+        return Err(bad_input(format!(
+            "--count {} from seed {} needs seeds beyond the largest, {}: give a smaller seed or count",
+            args.count,
+            spec.seed,
+            u64::MAX
+        )));
+    }
     std::fs::create_dir_all(&dir)
         .map_err(|e| bad_input(format!("{}: cannot create the folder: {e}", dir.display())))?;
     for k in 0..args.count {

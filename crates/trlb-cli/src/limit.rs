@@ -15,9 +15,8 @@ use trlb::{Budget, Instance};
 
 use crate::Failure;
 
-/// Largest accepted `--time-limit`, in seconds (about 31.7 years): beyond it the deadline is
-/// no longer representable on every platform's clock, and nobody waits that long.
-pub(crate) const MAX_TIME_LIMIT_S: f64 = 1e9;
+/// Largest accepted `--time-limit`, in seconds (the rule of [`trlb_io::limit`]).
+pub(crate) const MAX_TIME_LIMIT_S: f64 = trlb_io::limit::MAX_TIME_LIMIT_S;
 
 static START: OnceLock<Instant> = OnceLock::new();
 
@@ -30,19 +29,10 @@ fn started() -> Instant {
     *START.get_or_init(Instant::now)
 }
 
-/// Checks a `--time-limit` value: a positive number of seconds, at most [`MAX_TIME_LIMIT_S`].
+/// Checks a `--time-limit` value: a positive number of seconds, from one nanosecond to
+/// [`MAX_TIME_LIMIT_S`] ([`trlb_io::limit::check_time_limit`], the rule Python shares).
 pub(crate) fn check_secs(secs: f64) -> Result<Duration, Failure> {
-    if !(secs.is_finite() && secs > 0.0) {
-        return Err(crate::bad_input(format!(
-            "--time-limit must be a positive number of seconds, got {secs}"
-        )));
-    }
-    if secs > MAX_TIME_LIMIT_S {
-        return Err(crate::bad_input(format!(
-            "--time-limit must be at most {MAX_TIME_LIMIT_S:e} seconds (about 31 years), got {secs:e}"
-        )));
-    }
-    Ok(Duration::from_secs_f64(secs))
+    trlb_io::limit::check_time_limit("--time-limit", secs).map_err(crate::bad_input)
 }
 
 /// The duration of a `--time-limit` already accepted by [`check_secs`] (saturating, so that

@@ -270,6 +270,8 @@ fn demo(output: &Path, html: Option<PathBuf>) -> Result<(), Failure> {
         code: 3,
         message: e.to_string(),
     })?;
+    let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
+    out::refuse_same_outputs(&[("-o", output), ("--html", &html)])?;
     out::stdout(inspect_report(&inst, false))?;
     let config = PlannerConfig::default();
     let text = solve(
@@ -291,7 +293,6 @@ fn demo(output: &Path, html: Option<PathBuf>) -> Result<(), Failure> {
         s.buffers,
         output.display()
     ))?;
-    let html = html.unwrap_or_else(|| output.with_file_name("demo.html"));
     let stats = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
         .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take));

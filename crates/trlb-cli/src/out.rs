@@ -99,6 +99,45 @@ pub fn refuse_inputs(output: &Path, inputs: &[PathBuf]) -> Result<(), Failure> {
     }
 }
 
+/// Where a write through `path` lands, as one comparable path: links followed (a dangling
+/// last link too), the folder canonicalised. `None` when the folder does not exist (the
+/// write fails on its own with a clearer message).
+fn landing(path: &Path) -> Option<PathBuf> {
+    let target = resolve_links(path).ok()?;
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(std::fs::canonicalize(dir).ok()?.join(target.file_name()?))
+}
+
+/// Refuses (exit 2) two outputs of one command that are the same file (`trlb demo -o p.json
+/// --html p.json`, or through a symbolic link or a hard link): the second write would replace
+/// the first. `outputs` are `(flag, path)`. Devices and FIFOs (`/dev/null` twice) are allowed:
+/// nothing is replaced there.
+pub fn refuse_same_outputs(outputs: &[(&str, &Path)]) -> Result<(), Failure> {
+    let regular = |p: &Path| std::fs::metadata(p).map_or(true, |m| m.is_file());
+    for (k, (second_flag, second)) in outputs.iter().enumerate() {
+        for (first_flag, first) in &outputs[..k] {
+            let same = match (identity(first), identity(second)) {
+                (Some(a), Some(b)) => a == b,
+                _ => landing(first).is_some_and(|a| landing(second) == Some(a)),
+            };
+            if same && regular(first) {
+                return Err(Failure {
+                    code: 2,
+                    message: format!(
+                        "{}: the {second_flag} output is the same file as the {first_flag} output {}: one would overwrite the other; give two different files",
+                        second.display(),
+                        first.display()
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Follows symbolic links from `path` (a dangling last link included) to the path that is
 /// not a link: the file a write through `path` must replace.
 fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
@@ -254,6 +293,38 @@ mod tests {
         }
         assert!(refuse_inputs(&d.join("other.json"), &inputs).is_ok());
         assert!(refuse_inputs(&d.join("new.json"), &inputs).is_ok());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn two_outputs_that_are_one_file_are_refused() {
+        let d = scratch("outputs");
+        std::os::unix::fs::symlink("p.json", d.join("soft.json")).unwrap();
+        std::fs::write(d.join("old.json"), "{}").unwrap();
+        std::fs::hard_link(d.join("old.json"), d.join("hard.json")).unwrap();
+        let p = d.join("p.json");
+        let cases = [
+            (p.clone(), p.clone()),
+            (p.clone(), d.join("soft.json")),
+            (p.clone(), d.join("sub/../p.json")),
+            (d.join("old.json"), d.join("hard.json")),
+        ];
+        std::fs::create_dir(d.join("sub")).unwrap();
+        for (a, b) in &cases {
+            let e = refuse_same_outputs(&[("-o", a), ("--html", b)]).unwrap_err();
+            assert_eq!(e.code, 2);
+            assert_eq!(
+                e.message,
+                format!(
+                    "{}: the --html output is the same file as the -o output {}: one would overwrite the other; give two different files",
+                    b.display(),
+                    a.display()
+                )
+            );
+        }
+        assert!(refuse_same_outputs(&[("-o", &p), ("--html", &d.join("p.html"))]).is_ok());
+        let null = Path::new("/dev/null");
+        assert!(refuse_same_outputs(&[("-o", null), ("--html", null)]).is_ok());
         let _ = std::fs::remove_dir_all(&d);
     }
 

@@ -145,8 +145,12 @@ impl Record {
 pub struct Contents {
     /// The complete records, in file order, each key once (the first line of a key wins).
     pub records: Vec<Record>,
-    /// The file ends without a newline: the line being written when the sweep was killed.
+    /// The file ends without a newline in a line that is not a whole record: the line being
+    /// written when the sweep was killed (dropped).
     pub torn_tail: bool,
+    /// The file ends with a whole record but no newline (kept; the file is rewritten with
+    /// the newline before anything is appended).
+    pub unterminated_tail: bool,
     /// 1-based numbers of complete lines that are not records (a foreign or damaged file).
     pub bad_lines: Vec<usize>,
     /// Lines dropped because their key was already recorded above them.
@@ -156,7 +160,7 @@ pub struct Contents {
 impl Contents {
     /// True when rewriting the file with `records` would change it.
     pub fn needs_cleaning(&self) -> bool {
-        self.torn_tail || !self.bad_lines.is_empty() || self.duplicates > 0
+        self.torn_tail || self.unterminated_tail || !self.bad_lines.is_empty() || self.duplicates > 0
     }
 
     /// Why a sweep may not append to the file `file` holding these contents, if it may not:
@@ -185,23 +189,25 @@ impl Contents {
 /// multi-byte character (or any non-UTF-8 line) is dropped, never an error for the whole file.
 pub fn parse_records(bytes: &[u8]) -> Contents {
     let mut c = Contents::default();
-    let complete = match bytes.iter().rposition(|&b| b == b'\n') {
-        Some(i) => &bytes[..=i],
-        None => &[][..],
-    };
-    c.torn_tail = complete.len() < bytes.len();
+    let lines: Vec<&[u8]> = bytes.split(|&b| b == b'\n').collect();
+    // The piece after the last newline (empty when the file ends with one).
+    let open = lines.len() - 1;
     let mut keys = std::collections::HashSet::new();
-    for (k, line) in complete.split(|&b| b == b'\n').enumerate() {
-        let Ok(line) = std::str::from_utf8(line) else {
-            c.bad_lines.push(k + 1);
-            continue;
-        };
-        if line.trim().is_empty() {
-            continue;
-        }
-        match Record::from_line(line) {
-            Some(r) if keys.insert(r.key()) => c.records.push(r),
-            Some(_) => c.duplicates += 1,
+    for (k, line) in lines.into_iter().enumerate() {
+        let record = std::str::from_utf8(line).ok().and_then(Record::from_line);
+        match record {
+            // A last line without its newline is kept when it is a whole record: a record is
+            // one JSON object, and no proper prefix of one parses.
+            Some(r) => {
+                c.unterminated_tail |= k == open;
+                if keys.insert(r.key()) {
+                    c.records.push(r);
+                } else {
+                    c.duplicates += 1;
+                }
+            }
+            None if k == open => c.torn_tail = !line.is_empty(),
+            None if line.trim_ascii().is_empty() => {}
             None => c.bad_lines.push(k + 1),
         }
     }
@@ -338,5 +344,26 @@ mod tests {
             ("caf\u{e9}".to_string(), r.stats.plan.planner.clone(), 1)
         );
         assert_ne!(old.key(), r.key(), "new lines are keyed by the hash");
+    }
+
+    #[test]
+    fn a_whole_last_record_without_its_newline_is_kept_and_a_torn_one_dropped() {
+        let (a, b) = (record("a", 0).to_line(), record("b", 1).to_line());
+        // Before, `b` was dropped as incomplete although it is a whole record.
+        let c = parse_records(format!("{a}\n{b}").as_bytes());
+        assert_eq!(c.records.len(), 2);
+        assert!(c.unterminated_tail && !c.torn_tail && c.needs_cleaning());
+        assert!(c.bad_lines.is_empty());
+        // Every proper prefix of `b` is torn (dropped), never a record or a bad line.
+        for cut in 1..b.len() {
+            let c = parse_records(format!("{a}\n{}", &b[..cut]).as_bytes());
+            assert_eq!(c.records.len(), 1, "cut at {cut}");
+            assert!(
+                c.torn_tail && !c.unterminated_tail && c.bad_lines.is_empty(),
+                "cut at {cut}"
+            );
+        }
+        let c = parse_records(format!("{a}\n{b}\n").as_bytes());
+        assert!(c.records.len() == 2 && !c.needs_cleaning());
     }
 }

@@ -8,7 +8,7 @@
 //! - the statistics of a run in file form (plan files, bench records, the Python dict):
 //!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`]; what a sweep
 //!   consists of (sets, seeds, runs, shards, the record of a run): [`sweep`]; its summary
-//!   table: [`summary`].
+//!   table: [`summary`]; the rule for a time limit in seconds: [`limit`].
 //!
 //! Every error is an [`IoError`] whose message names the file (when known), the object(s) and
 //! the reason. Every instance returned has been validated by [`trlb::Instance::new`].
@@ -19,6 +19,7 @@ mod error;
 mod hetetoro;
 mod instance;
 mod json;
+pub mod limit;
 mod load;
 mod plan;
 pub mod shape;

@@ -33,6 +33,10 @@ def cases():
             continue
         head, expected = line.split(" | ", 1)
         command, exit_code, *files = head.split()
+        # Cases of other commands or with flags (two outputs, --seed, --time-limit) are the
+        # CLI's own; their Python counterparts are tested in test_trlb.py.
+        if command not in ("inspect", "solve", "check") or any(f.startswith("-") for f in files):
+            continue
         out.append(Case(i, command, int(exit_code), files, expected))
     return out
 

@@ -19,6 +19,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
             "--merge needs the files to merge: trlb bench --merge OUT PART...",
         ));
     }
+    args.refuse_same_outputs()?;
     let parts: Vec<PathBuf> = args.sets.iter().map(PathBuf::from).collect();
     crate::out::refuse_inputs(out, &parts)?;
     for plot in args.plot.iter().chain(&args.anytime_plot) {
@@ -27,8 +28,20 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     // Read every part before OUT is touched: a foreign part leaves OUT as it was.
     let mut read = Vec::with_capacity(parts.len());
     for part in &parts {
-        if !part.is_file() {
-            return Err(bad_input(format!("{}: no such file to merge", part.display())));
+        match std::fs::metadata(part) {
+            Ok(m) if m.is_file() => {}
+            Ok(_) => {
+                return Err(bad_input(format!(
+                    "{}: not a regular file: --merge reads the JSON-lines files of sweeps",
+                    part.display()
+                )));
+            }
+            Err(e) => {
+                return Err(bad_input(format!(
+                    "{}: cannot read the file to merge: {e}",
+                    part.display()
+                )));
+            }
         }
         let c = read_records(part)?;
         if let Some(&line) = c.bad_lines.first() {

@@ -136,6 +136,15 @@ impl BenchArgs {
             .or(self.merge.as_deref())
             .expect("clap requires -o or --merge")
     }
+
+    /// Refuses two output files that are one (`-o runs.jsonl --plot runs.jsonl`).
+    fn refuse_same_outputs(&self) -> Result<(), Failure> {
+        let out_flag = if self.output.is_some() { "-o" } else { "--merge" };
+        let mut outputs = vec![(out_flag, self.out())];
+        outputs.extend(self.plot.as_deref().map(|p| ("--plot", p)));
+        outputs.extend(self.anytime_plot.as_deref().map(|p| ("--anytime-plot", p)));
+        crate::out::refuse_same_outputs(&outputs)
+    }
 }
 
 /// Runs `trlb bench`.
@@ -226,6 +235,7 @@ fn summarise_only(args: &BenchArgs) -> Result<(), Failure> {
 /// Loads the sets and refuses outputs that are also inputs: everything that can be refused
 /// is checked before OUTPUT is touched.
 fn load_checked(args: &BenchArgs) -> Result<sets::Loaded, Failure> {
+    args.refuse_same_outputs()?;
     let loaded =
         sets::load_sets(&args.sets, args.instances, args.shapes.as_deref()).map_err(sweep_failure)?;
     for (file, reason) in &loaded.skipped {

@@ -108,7 +108,7 @@ fn every_corpus_case_gives_its_exit_code_and_message() {
         }
         let mut args: Vec<&str> = vec![&c.command];
         args.extend(c.files.iter().map(String::as_str));
-        if c.command == "solve" {
+        if c.command == "solve" && !c.files.iter().any(|f| f == "--time-limit") {
             args.extend(["--time-limit", "2"]);
         }
         let (out, took) = run(&dir, &args);
