@@ -155,6 +155,19 @@ impl From<&Stats> for RunStats {
     }
 }
 
+impl From<&trlb::Outcome> for RunStats {
+    /// The statistics of a run's outcome: without a plan, [`PlanStats::without_plan`] (no
+    /// actions, gap or execution figures: `null`, not zeros). The one mapping for bench
+    /// records and the Python stats dict.
+    fn from(out: &trlb::Outcome) -> RunStats {
+        let mut stats = RunStats::from(&out.stats);
+        if out.plan.is_none() {
+            stats.plan = stats.plan.without_plan();
+        }
+        stats
+    }
+}
+
 impl RunStats {
     /// The JSON object text, keys in field order (one line).
     pub fn to_json(&self) -> String {

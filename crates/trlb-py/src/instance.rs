@@ -114,6 +114,21 @@ pub fn type_name(v: &Bound<'_, PyAny>) -> String {
         .unwrap_or_else(|_| "an object".to_string())
 }
 
+/// Object ids from a sequence or 1-d array of non-negative integers; a bad one is a
+/// ValueError naming the object as the files' message does (`object 1: "id" must be ...`).
+fn parse_ids(v: &Bound<'_, PyAny>) -> PyResult<Vec<u64>> {
+    let items = v.try_iter().map_err(|_| {
+        PyValueError::new_err(format!(
+            "ids must be a sequence of integers, got {}",
+            type_name(v)
+        ))
+    })?;
+    items
+        .enumerate()
+        .map(|(k, id)| crate::non_negative(&id?, &format!("object {k}: \"id\"")))
+        .collect()
+}
+
 /// Poses from an array-like of shape `(n, 3)`; `what` names the argument in errors.
 fn parse_poses(v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Pose>> {
     let arr: PyArrayLikeDyn<'_, f64, AllowTypeChange> = v.extract().map_err(|_| {
@@ -285,7 +300,7 @@ impl PyInstance {
         shapes: &Bound<'_, PyAny>,
         start: &Bound<'_, PyAny>,
         goal: &Bound<'_, PyAny>,
-        ids: Option<Vec<u64>>,
+        ids: Option<&Bound<'_, PyAny>>,
         name: Option<String>,
         weights: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyDict>>,
@@ -300,7 +315,10 @@ impl PyInstance {
                 goal.len()
             )));
         }
-        let ids = ids.unwrap_or_else(|| (0..n as u64).collect());
+        let ids = match ids.filter(|v| !v.is_none()) {
+            Some(v) => parse_ids(v)?,
+            None => (0..n as u64).collect(),
+        };
         if ids.len() != n {
             return Err(PyValueError::new_err(format!(
                 "ids has {} entries for {n} objects",

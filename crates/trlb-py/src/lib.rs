@@ -42,6 +42,55 @@ pub(crate) fn bad_input(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// A non-negative integer below 2^64 from Python (an id, a seed, a step): anything else,
+/// a negative or too large int included, is a ValueError `{what} must be a non-negative
+/// integer, got the number -1` (the files' message) or `{what} must be at most ...`, never
+/// PyO3's OverflowError.
+pub(crate) fn non_negative(v: &Bound<'_, PyAny>, what: &str) -> PyResult<u64> {
+    if let Ok(x) = v.extract::<u64>() {
+        return Ok(x);
+    }
+    let number = v.is_instance_of::<pyo3::types::PyInt>() || v.is_instance_of::<pyo3::types::PyFloat>();
+    if !number {
+        let got = instance::type_name(v);
+        return Err(PyValueError::new_err(format!(
+            "{what} must be a non-negative integer, got {got}"
+        )));
+    }
+    let text = v.str()?.to_string();
+    let message = if v.is_instance_of::<pyo3::types::PyInt>() && !text.starts_with('-') {
+        format!("{what} must be at most {}, got the number {text}", u64::MAX)
+    } else {
+        format!("{what} must be a non-negative integer, got the number {text}")
+    };
+    Err(PyValueError::new_err(message))
+}
+
+/// The `seed=` argument of `solve`: a non-negative integer below 2^64 ([`non_negative`]).
+struct Seed(u64);
+
+impl<'py> FromPyObject<'_, 'py> for Seed {
+    type Error = PyErr;
+
+    fn extract(obj: pyo3::Borrowed<'_, 'py, PyAny>) -> PyResult<Self> {
+        non_negative(&obj, "seed").map(Seed)
+    }
+}
+
+/// A `time_limit=` argument by the rule of the CLI's `--time-limit`
+/// ([`trlb_io::limit::check_time_limit`]): from 1e-9 to 1e9 seconds.
+fn time_limit_arg(secs: f64) -> PyResult<Duration> {
+    trlb_io::limit::check_time_limit("time_limit", secs).map_err(bad_input)
+}
+
+/// The rule of a time limit for the pure-Python sweep runner: the seconds back, or
+/// ValueError naming `name` (`trlb_io::limit::check_time_limit`).
+#[pyfunction]
+fn _check_time_limit(name: &str, secs: f64) -> PyResult<f64> {
+    trlb_io::limit::check_time_limit(name, secs).map_err(bad_input)?;
+    Ok(secs)
+}
+
 /// The default picture: the instance alone, or a grid of the plan's steps (as `trlb render`).
 pub(crate) fn render_default(inst: &Instance, actions: Option<&[Action]>) -> String {
     match actions {
@@ -67,27 +116,24 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 /// The GIL is released while planning, so other Python threads
 /// run meanwhile. A limit reached is a status of the result, not an exception.
 #[pyfunction]
-#[pyo3(signature = (instance, planner = trlb::DEFAULT_PLANNER, seed = 0, time_limit = 10.0, first_plan = false))]
+#[pyo3(signature = (instance, planner = trlb::DEFAULT_PLANNER, seed = Seed(0), time_limit = 10.0, first_plan = false))]
+#[pyo3(text_signature = "(instance, planner='auto', seed=0, time_limit=10.0, first_plan=False)")]
 fn solve(
     py: Python<'_>,
     instance: &PyInstance,
     planner: &str,
-    seed: u64,
+    seed: Seed,
     time_limit: f64,
     first_plan: bool,
 ) -> PyResult<PySolveResult> {
     let config: PlannerConfig = planner.parse().map_err(bad_input)?;
-    if !(time_limit.is_finite() && time_limit > 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "time_limit must be a positive number of seconds, got {time_limit}"
-        )));
-    }
+    let Seed(seed) = seed;
+    let limit = time_limit_arg(time_limit)?;
     let inst = std::sync::Arc::clone(&instance.inner);
-    // The budget (not Sync) is made on the planning side; its clock starts there. A limit too
-    // large for the clock (1e300) means no deadline, never a panic.
+    // The budget (not Sync) is made on the planning side; its clock starts there.
     let outcome = py
         .detach(|| {
-            let mut budget = Budget::with_time_limit_secs(time_limit);
+            let mut budget = Budget::with_time_limit(limit);
             if first_plan {
                 budget = budget.with_first_plan_only();
             }
@@ -132,13 +178,9 @@ fn check<'py>(
 #[pyfunction]
 #[pyo3(signature = (instance, time_limit = 2.0))]
 fn inspect<'py>(py: Python<'py>, instance: &PyInstance, time_limit: f64) -> PyResult<Bound<'py, PyDict>> {
-    if !(time_limit.is_finite() && time_limit > 0.0) {
-        return Err(PyValueError::new_err(format!(
-            "time_limit must be a positive number of seconds, got {time_limit}"
-        )));
-    }
+    let limit = time_limit_arg(time_limit)?;
     let inst = std::sync::Arc::clone(&instance.inner);
-    let r = py.detach(|| trlb::inspect(&inst, &Budget::with_time_limit_secs(time_limit)));
+    let r = py.detach(|| trlb::inspect(&inst, &Budget::with_time_limit(limit)));
     let d = PyDict::new(py);
     d.set_item("objects", r.objects)?;
     d.set_item("moving", r.moving)?;
@@ -235,11 +277,12 @@ fn generate(spec: Option<&str>, keywords: Option<&Bound<'_, PyDict>>) -> PyResul
 fn render_svg(
     instance: &PyInstance,
     plan: Option<&Bound<'_, PyAny>>,
-    step: Option<usize>,
+    step: Option<&Bound<'_, PyAny>>,
     width: Option<u32>,
     arrows: bool,
 ) -> PyResult<String> {
     let inst = &instance.inner;
+    let step = step.filter(|s| !s.is_none());
     if let Some(w) = width
         && !(64..=8192).contains(&w)
     {
@@ -268,10 +311,21 @@ fn render_svg(
     }
     let actions = actions::actions_from(inst, plan)?;
     let n = actions.len();
-    match step {
-        Some(k) if k > n => Err(PyValueError::new_err(format!(
+    let out_of_range = |k: &dyn std::fmt::Display| {
+        PyValueError::new_err(format!(
             "step {k} is out of range: the plan has {n} actions, so step is 0..={n}"
-        ))),
+        ))
+    };
+    let step = match step {
+        // A negative or huge int is out of range like any step beyond the plan.
+        Some(k) if k.is_instance_of::<pyo3::types::PyInt>() && k.extract::<usize>().is_err() => {
+            return Err(out_of_range(&k.str()?));
+        }
+        Some(k) => Some(non_negative(k, "step")? as usize),
+        None => None,
+    };
+    match step {
+        Some(k) if k > n => Err(out_of_range(&k)),
         Some(k) => Ok(trlb_render::snapshot_svg(
             inst,
             &actions,
@@ -296,6 +350,7 @@ fn _trlb(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inspect, m)?)?;
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(render_svg, m)?)?;
+    m.add_function(wrap_pyfunction!(_check_time_limit, m)?)?;
     sweep::register(m)?;
     Ok(())
 }

@@ -6,7 +6,7 @@ use numpy::{PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trlb::{ActionKind, Outcome, Stats};
+use trlb::{ActionKind, Outcome};
 use trlb_io::RunStats;
 
 use crate::instance::PyInstance;
@@ -22,12 +22,13 @@ pub struct PySolveResult {
     pub outcome: Outcome,
 }
 
-/// The statistics as a dict: [`trlb_io::RunStats`], the keys of plan files' `stats` plus
-/// `peak_rss_bytes` (the process's peak resident set size when the run ended, or `None`; not
-/// in plan files), in that order. Made by Python's `json.loads` of the serde text, so the
-/// keys and values are those of the files, mapped once.
-pub fn stats_dict<'py>(py: Python<'py>, s: &Stats) -> PyResult<Bound<'py, PyDict>> {
-    let text = RunStats::from(s).to_json();
+/// The statistics as a dict: [`trlb_io::RunStats`] of the outcome (without a plan, the
+/// plan's figures are `None`), the keys of plan files' `stats` plus `peak_rss_bytes` (the
+/// process's peak resident set size when the run ended, or `None`; not in plan files), in
+/// that order. Made by Python's `json.loads` of the serde text, so the keys and values are
+/// those of the files and bench records, mapped once.
+pub fn stats_dict<'py>(py: Python<'py>, outcome: &Outcome) -> PyResult<Bound<'py, PyDict>> {
+    let text = RunStats::from(outcome).to_json();
     let value = py.import("json")?.call_method1("loads", (text,))?;
     Ok(value.cast_into::<PyDict>()?)
 }
@@ -104,7 +105,7 @@ impl PySolveResult {
     /// ended (an upper bound for the run; None where the platform does not report it).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        stats_dict(py, &self.outcome.stats)
+        stats_dict(py, &self.outcome)
     }
 
     /// The instance planned for.

@@ -125,6 +125,18 @@ def test_without_ray_asking_for_the_runner_says_how_to_get_it(tmp_path, monkeypa
     p = subprocess.run([sys.executable, "-c", code, "discs:n=5", "-o", str(tmp_path / "c.jsonl")], capture_output=True, text=True)
     assert p.returncode == 3
     assert "needs Ray" in p.stderr and "pip install 'trlb[ray]'" in p.stderr
+    # Bad arguments are exit 2 for themselves, checked before Ray is needed (before, exit 3
+    # "needs Ray" hid them).
+    for bad, message in [
+        (["discs:n=5:colour=red"], "unknown key"),
+        (["discs:n=5", "--time-limit", "1e300"], "--time-limit must be at most 1e9 seconds"),
+        (["discs:n=5", "--planners", "XYZ"], "XYZ"),
+        (["discs:n=5", "--shard", "4/3"], "--shard"),
+    ]:
+        p = subprocess.run([sys.executable, "-c", code, *bad, "-o", str(tmp_path / "b.jsonl")], capture_output=True, text=True)
+        assert p.returncode == 2, (bad, p.stderr)
+        assert message in p.stderr and "needs Ray" not in p.stderr, (bad, p.stderr)
+    assert not (tmp_path / "b.jsonl").exists()
 
 
 def test_runs_and_shards_come_from_the_extension_as_trlb_bench_plans_them():

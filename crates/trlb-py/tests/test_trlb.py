@@ -259,9 +259,13 @@ def test_bad_solve_and_generate_arguments():
         trlb.solve(inst, planner="XYZ")
     with pytest.raises(ValueError, match=r"time_limit must be a positive number of seconds"):
         trlb.solve(inst, time_limit=0.0)
-    # A limit too large for the clock is no limit, never a panic.
-    assert trlb.solve(inst, time_limit=1e300).solved
-    assert trlb.inspect(inst, time_limit=1e300)["lower_bound"] == 2
+    # The CLI's rule (trlb_io::limit): from one nanosecond to 1e9 s, never a panic.
+    for f in (trlb.solve, trlb.inspect):
+        with pytest.raises(ValueError, match=r"^time_limit must be at most 1e9 seconds \(about 31 years\), got 1e300$"):
+            f(inst, time_limit=1e300)
+        with pytest.raises(ValueError, match=r"^time_limit must be at least 1e-9 seconds .*, got 1e-300$"):
+            f(inst, time_limit=1e-300)
+    assert trlb.solve(inst, time_limit=1e9).solved
     # Paper names carry no extension; ours are named.
     assert trlb.solve(inst, planner="RBM-SP-BST").stats["planner"] == "RBM-SP-BST"
     assert trlb.DEFAULT_PLANNER == "auto"
@@ -275,6 +279,27 @@ def test_bad_solve_and_generate_arguments():
         trlb.generate("discs:n=5", n=5)
 
 
+def test_negative_and_huge_integers_are_value_errors_with_the_cli_message():
+    # Before, PyO3 raised OverflowError for a negative int where an unsigned one is taken.
+    inst = disc_pair()
+    plan = trlb.solve(inst)
+    n = len(plan)
+    for bad, message in [
+        (lambda: trlb.solve(inst, seed=-1), "seed must be a non-negative integer, got the number -1"),
+        (lambda: trlb.solve(inst, seed=2**64), f"seed must be at most {2**64 - 1}, got the number {2**64}"),
+        (lambda: trlb.solve(inst, seed=1.5), "seed must be a non-negative integer, got the number 1.5"),
+        (lambda: trlb.render_svg(inst, plan, step=-1), f"step -1 is out of range: the plan has {n} actions, so step is 0..={n}"),
+        (lambda: trlb.render_svg(inst, plan, step=2**70), f"step {2**70} is out of range: the plan has {n} actions, so step is 0..={n}"),
+        # The file reader's message for the same id (docs/formats.md), with the object.
+        (lambda: swap(ids=[0, -1]), 'object 1: "id" must be a non-negative integer, got the number -1'),
+    ]:
+        with pytest.raises(ValueError) as err:
+            bad()
+        assert str(err.value) == message
+    assert trlb.solve(inst, seed=2**64 - 1).solved
+    assert swap(ids=[7, 2**64 - 1]).ids == [7, 2**64 - 1]
+
+
 def test_no_plan_is_a_status_not_an_exception():
     # Two discs that must swap in a corridor just wide enough for one: no plan exists.
     inst = trlb.Instance.from_arrays((4.0, 2.0), 0.999, [[1, 1, 0], [3, 1, 0]], [[3, 1, 0], [1, 1, 0]])
@@ -285,6 +310,10 @@ def test_no_plan_is_a_status_not_an_exception():
         r.to_json()
     with pytest.raises(ValueError, match=r"holds no plan"):
         trlb.check(inst, r)
+    # Without a plan the plan's figures are None (as in bench records), not -1.0 or zeros.
+    for k in ("actions", "buffers", "running_buffer", "gap", "travel", "execution_time_s", "weighted_actions"):
+        assert r.stats[k] is None, (k, r.stats[k])
+    assert r.stats["proven_optimal"] is False and r.stats["improvements"] == []
 
 
 # ---- the GIL ----

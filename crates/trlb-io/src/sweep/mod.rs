@@ -201,13 +201,7 @@ pub fn record(
     use crate::RunStats;
     use crate::bench::RunStatus;
     let (status, stats, error) = match result {
-        RunResult::Planned(out) => {
-            let mut stats = RunStats::from(&out.stats);
-            if out.plan.is_none() {
-                stats.plan = stats.plan.without_plan();
-            }
-            (RunStatus::Planned(out.status), stats, None)
-        }
+        RunResult::Planned(out) => (RunStatus::Planned(out.status), RunStats::from(out), None),
         RunResult::Failed { error, time_s } => {
             let failed = trlb::Stats {
                 planner: planner.to_string(),

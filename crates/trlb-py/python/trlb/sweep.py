@@ -163,11 +163,8 @@ def _check_time_limit(t: float) -> float:
         t = float(t)
     except (TypeError, ValueError):
         raise ValueError(f"--time-limit must be a positive number of seconds, got {t!r}") from None
-    if not (t > 0.0 and t < float("inf")):
-        raise ValueError(f"--time-limit must be a positive number of seconds, got {t}")
-    if t > MAX_TIME_LIMIT_S:
-        raise ValueError(f"--time-limit must be at most {MAX_TIME_LIMIT_S:e} seconds (about 31 years), got {t:e}")
-    return t
+    # The rule of `trlb bench --time-limit` (trlb_io::limit), from the extension.
+    return _trlb._check_time_limit("--time-limit", t)
 
 
 def _refuse_inputs(output: str, instances) -> None:
@@ -206,7 +203,7 @@ def run(
     bench`` refuses (exit 2), RayMissingError without Ray. ``quiet=False`` draws a progress
     bar on a terminal.
     """
-    ray = _import_ray()
+    # Every argument is checked before Ray is needed: a bad spec is exit 2 with or without it.
     if resume and overwrite:
         raise ValueError("--resume and --overwrite exclude each other")
     if address is not None and num_cpus is not None:
@@ -227,13 +224,14 @@ def run(
 
     contents = _trlb.read_bench_output(output, resume, overwrite)
     lines: List[str] = list(contents["lines"])
+    plan = sweep.runs(shard, lines)  # the lines are those the file is cleaned to
+    ray = _import_ray()
     if contents["needs_cleaning"]:
         if contents["torn_tail"] and not overwrite:
             _note(f"{output}: dropping an incomplete last line")
         if contents["duplicates"] and not overwrite:
             _note(f"{output}: dropping {contents['duplicates']} repeated run(s) (the first line of each is kept)")
         _rewrite(output, lines)
-    plan = sweep.runs(shard, lines)
     if shard is not None:
         i, n = shard.split("/")
         _note(f"shard {i.strip()}/{n.strip()}: {plan['total'] - plan['elsewhere']} of {plan['total']} runs (the others belong to other shards)")
