@@ -35,3 +35,9 @@ pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
 pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
 pub use stats::{ImprovementStat, PlanStats, RunStats};
 pub use trlb_pairs::trlb_pair_from_json;
+
+/// The README's Rust example, run as a doctest of this crate (it uses `trlb` and `trlb_io`);
+/// the other examples of the docs run in `crates/trlb-cli/tests/e2e/docs.rs`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeExamples;

@@ -9,6 +9,7 @@ mod bench;
 mod cli;
 mod common;
 mod corpus;
+mod docs;
 mod generate;
 mod graphs;
 mod large_limits;
