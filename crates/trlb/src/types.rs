@@ -99,6 +99,16 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The radius of a round shape (a disc, or an ellipse with equal axes), `None` for any
+    /// other: the shapes whose footprint does not depend on the orientation.
+    pub fn disc_radius(&self) -> Option<f64> {
+        match *self {
+            Shape::Disc { radius } => Some(radius),
+            Shape::Ellipse { length, width } if length == width => Some(0.5 * length),
+            _ => None,
+        }
+    }
+
     /// The kind's name as written in files (`disc`, `rectangle`, `ellipse`, `polygon`).
     pub fn kind(&self) -> &'static str {
         match self {

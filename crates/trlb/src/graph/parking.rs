@@ -25,7 +25,7 @@
 //! pose where there is none, never miss one: see [`may_park`].
 
 use super::{Digraph, LowerBound, acyclic_without};
-use crate::model::{Arrangement, Instance, Shape};
+use crate::model::{Arrangement, Instance};
 
 /// Largest instance tested (O(n^3) per candidate object, a few ms at this size).
 const MAX_OBJECTS: usize = 32;
@@ -57,7 +57,7 @@ pub(crate) fn no_parking_bonus(
     g: &Digraph,
 ) -> usize {
     let n = instance.len();
-    if n > MAX_OBJECTS || g.len() < 2 || (0..n).any(|i| disc_radius(instance, i).is_none()) {
+    if n > MAX_OBJECTS || g.len() < 2 || (0..n).any(|i| instance.objects()[i].shape.disc_radius().is_none()) {
         return 0;
     }
     let mut indeg = vec![0usize; g.len()];
@@ -79,27 +79,17 @@ pub(crate) fn no_parking_bonus(
         let others: Vec<([f64; 2], f64)> = (0..n)
             .filter(|&j| j != o)
             .flat_map(|j| {
-                let r = disc_radius(instance, j).expect("discs only");
+                let r = instance.objects()[j].shape.disc_radius().expect("discs only");
                 let (s, t) = (start.pose(j), goal.pose(j));
                 [([s.x, s.y], r), ([t.x, t.y], r)]
             })
             .collect();
-        let r = disc_radius(instance, o).expect("discs only");
+        let r = instance.objects()[o].shape.disc_radius().expect("discs only");
         if may_park(instance, r, &others) {
             return 0;
         }
     }
     1
-}
-
-/// The radius of object `i` when it is a disc (an ellipse with equal axes included: its
-/// footprint is a disc).
-fn disc_radius(inst: &Instance, i: usize) -> Option<f64> {
-    match inst.objects()[i].shape {
-        Shape::Disc { radius } => Some(radius),
-        Shape::Ellipse { length, width } if length == width => Some(0.5 * length),
-        _ => None,
-    }
 }
 
 /// False only when no pose of a disc of radius `r` lies in the workspace clear of every disc
@@ -187,6 +177,7 @@ mod tests {
     use crate::budget::Budget;
     use crate::fixtures::disc;
     use crate::graph::action_lower_bound;
+    use crate::model::Shape;
     use crate::model::{ObjectSpec, Pose, Side, Workspace};
     use crate::plan::{Action, ActionKind};
     use crate::scene::Scene;

@@ -34,7 +34,7 @@ use rand::RngExt;
 
 use crate::buffers::Move;
 use crate::geometry;
-use crate::model::{Arrangement, Instance, Pose, Shape};
+use crate::model::{Arrangement, Instance, Pose};
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
@@ -177,15 +177,6 @@ fn search_levels(
     Err(last)
 }
 
-/// The radius of object `i` when it is a disc (an ellipse with equal axes included).
-fn disc_radius(inst: &Instance, i: usize) -> Option<f64> {
-    match inst.objects()[i].shape {
-        Shape::Disc { radius } => Some(radius),
-        Shape::Ellipse { length, width } if length == width => Some(0.5 * length),
-        _ => None,
-    }
-}
-
 /// The box of reference points at which object `i` turned by `theta` lies in the workspace:
 /// `[lx, hx, ly, hy]`, `None` when it fits nowhere.
 fn pose_box(inst: &Instance, i: usize, theta: f64) -> Option<[f64; 4]> {
@@ -236,14 +227,14 @@ fn candidate_poses(
         for &th in thetas.iter().filter(|_| level.contacts) {
             let Some(b) = pose_box(inst, i, th) else { continue };
             let rays = (RAYS_PER_SAMPLE * level.samples).max(16);
-            match disc_radius(inst, i) {
+            match inst.objects()[i].shape.disc_radius() {
                 Some(r) => {
                     disc_contacts(inst, r, b, &anchors, th, &mut c);
                     // Anchors of other shapes: slid contacts.
                     let others: Vec<(usize, Pose)> = anchors
                         .iter()
                         .copied()
-                        .filter(|&(j, _)| disc_radius(inst, j).is_none())
+                        .filter(|&(j, _)| inst.objects()[j].shape.disc_radius().is_none())
                         .collect();
                     slid_contacts(run, i, b, &others, th, rays, &mut c);
                 }
@@ -295,7 +286,12 @@ fn disc_contacts(
 ) {
     let circles: Vec<([f64; 2], f64)> = anchors
         .iter()
-        .filter_map(|&(j, q)| disc_radius(inst, j).map(|rj| ([q.x, q.y], r + rj)))
+        .filter_map(|&(j, q)| {
+            inst.objects()[j]
+                .shape
+                .disc_radius()
+                .map(|rj| ([q.x, q.y], r + rj))
+        })
         .collect();
     let slack = 1e-9 * (b[1] - b[0] + b[3] - b[2] + r);
     let mut push = |x: f64, y: f64| {
@@ -478,7 +474,10 @@ impl Candidates {
                         conflict[a * words + b / 64] |= 1 << (b % 64);
                         conflict[b * words + a / 64] |= 1 << (a % 64);
                     };
-                    if let (Some(ri), Some(rj)) = (disc_radius(inst, i), disc_radius(inst, j)) {
+                    if let (Some(ri), Some(rj)) = (
+                        inst.objects()[i].shape.disc_radius(),
+                        inst.objects()[j].shape.disc_radius(),
+                    ) {
                         // Discs: the test of `geometry::overlaps` (penetration above the
                         // tolerance), without its dispatch: fine levels test ~10^8 pairs.
                         let reach = ri + rj - scene.tol;
@@ -648,6 +647,7 @@ mod tests {
     use super::*;
     use crate::budget::Budget;
     use crate::fixtures::{cycle3, disc, packed};
+    use crate::model::Shape;
     use crate::model::{ObjectSpec, Side, Workspace};
     use crate::rng::rng_from_seed;
     use crate::scene::Scene;
