@@ -88,8 +88,11 @@ fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
     travel / robot.speed + actions as f64 * (robot.pick_s + robot.place_s)
 }
 
+/// Euclidean distance between two points of the workspace, for travel and the tour alike (a
+/// plain square root: `hypot`'s care for overflow buys nothing at workspace scales, costs
+/// several times more, and the tour computes millions of these).
 pub(crate) fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
-    (a.0 - b.0).hypot(a.1 - b.1)
+    ((a.0 - b.0) * (a.0 - b.0) + (a.1 - b.1) * (a.1 - b.1)).sqrt()
 }
 
 /// What a planner optimises; the action count breaks ties of the others.

@@ -3,7 +3,9 @@
 //!
 //! It keeps its own bookkeeping and its own broad phase (a uniform grid of bounding boxes,
 //! nothing like the planners' sort-and-sweep), so that a bug in the planners' broad phase or
-//! bookkeeping cannot hide here. Every pair whose boxes share a grid cell gets the exact
+//! bookkeeping cannot hide here. The grid below stays apart from the planners' shared index
+//! (`geometry::grid::Grid`) on purpose: one bug in a shared grid would otherwise make the
+//! planners and their checker miss the same overlap. Every pair whose boxes share a grid cell gets the exact
 //! test, and two footprints that overlap always share a cell, so the grid only saves time.
 
 use crate::budget::Budget;

@@ -19,7 +19,7 @@ use crate::buffers::Move;
 use crate::execution::{Objective, weighted_actions};
 use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
 use crate::geometry::Aabb;
-use crate::geometry::grid::CentreGrid;
+use crate::geometry::grid::Grid;
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::{Action, ActionKind, Improvement};
 
@@ -206,30 +206,26 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
         .enumerate()
         .map(|(o, &p)| scene.footprint(o, p).aabb())
         .collect();
-    let mut here = CentreGrid::new(&boxes, lo, hi, size);
+    let mut here = Grid::of_boxes(&boxes, lo, hi, size);
     let boxes: Vec<Aabb> = acts
         .iter()
         .map(|a| scene.footprint(a.object, a.to).aabb())
         .collect();
-    let mut placed = CentreGrid::new(&boxes, lo, hi, size);
+    let mut placed = Grid::of_boxes(&boxes, lo, hi, size);
     // `o` at `pose` is clear of every live placement of another object strictly between
     // positions `from` and `to`.
-    let clear_of_placements = |placed: &CentreGrid,
-                               acts: &[Action],
-                               live: &[bool],
-                               o: usize,
-                               pose: Pose,
-                               from: usize,
-                               to: usize| {
-        let f = scene.footprint(o, pose);
-        let mut clear = true;
-        placed.for_each_near(&f.aabb(), |t| {
-            if clear && live[t] && from < t && t < to && acts[t].object != o {
-                clear = !scene.overlap(&f, &scene.footprint(acts[t].object, acts[t].to));
-            }
-        });
-        clear
-    };
+    let clear_of_placements =
+        |placed: &Grid, acts: &[Action], live: &[bool], o: usize, pose: Pose, from: usize, to: usize| {
+            let f = scene.footprint(o, pose);
+            let mut clear = true;
+            placed.around(&f.aabb(), |t| {
+                let t = t as usize;
+                if clear && live[t] && from < t && t < to && acts[t].object != o {
+                    clear = !scene.overlap(&f, &scene.footprint(acts[t].object, acts[t].to));
+                }
+            });
+            clear
+        };
     let live_from = |live: &[bool], mut t: usize| {
         while t < m && !live[t] {
             t += 1;
@@ -249,7 +245,8 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
             let q = acts[l].to;
             let fq = scene.footprint(o, q);
             let mut q_free_now = true;
-            here.for_each_near(&fq.aabb(), |u| {
+            here.around(&fq.aabb(), |u| {
+                let u = u as usize;
                 if q_free_now && u != o {
                     q_free_now = !scene.overlap(&fq, &scene.footprint(u, poses[u]));
                 }
@@ -259,7 +256,7 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
                 acts[k] = acts[l];
                 live[l] = false;
                 next[k] = next[l];
-                placed.update(k, &fq.aabb());
+                placed.update(k as u32, &fq.aabb());
                 removed = true;
                 continue;
             }
@@ -272,7 +269,7 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
             }
         }
         poses[o] = a.to;
-        here.update(o, &scene.footprint(o, a.to).aabb());
+        here.update(o as u32, &scene.footprint(o, a.to).aabb());
         k = live_from(&live, k + 1);
     }
     let kept: Vec<Action> = (0..m).filter(|&t| live[t]).map(|t| acts[t]).collect();

@@ -38,18 +38,14 @@
 
 use std::cell::Cell;
 
-use crate::geometry::{Footprint, all_pairs, cross_pairs};
+use crate::execution::dist;
+use crate::geometry::grid::Grid;
+use crate::geometry::{Aabb, Footprint, all_pairs, cross_pairs};
 use crate::model::Pose;
 use crate::plan::Action;
 use crate::scene::Scene;
 
 type Point = (f64, f64);
-
-/// Euclidean distance (a plain square root: `hypot`'s overflow care costs several times more
-/// and the search computes millions of these).
-fn dist(a: Point, b: Point) -> f64 {
-    ((a.0 - b.0) * (a.0 - b.0) + (a.1 - b.1) * (a.1 - b.1)).sqrt()
-}
 
 /// Longest block of consecutive actions an Or-opt move takes.
 const MAX_BLOCK: usize = 3;
@@ -316,122 +312,45 @@ pub(super) struct Near {
 
 impl Near {
     fn of(order: &Order, scan: usize) -> Near {
-        let places = Grid::new(&order.place);
-        let picks = Grid::new(&order.pick);
+        let (places, picks) = (points_grid(&order.place), points_grid(&order.pick));
+        let nearest = |grid: &Grid, points: &[Point], q: Point, k: usize| -> Vec<usize> {
+            let near = grid.nearest([q.0, q.1], NEAR, k as u32, |i| dist(q, points[i as usize]));
+            near.into_iter().map(|i| i as usize).collect()
+        };
         let m = order.len();
         Near {
             scan,
-            places_by_pick: (0..m).map(|k| places.nearest(order.pick[k], NEAR, k)).collect(),
-            picks_by_place: (0..m).map(|k| picks.nearest(order.place[k], NEAR, k)).collect(),
+            places_by_pick: (0..m)
+                .map(|k| nearest(&places, &order.place, order.pick[k], k))
+                .collect(),
+            picks_by_place: (0..m)
+                .map(|k| nearest(&picks, &order.pick, order.place[k], k))
+                .collect(),
         }
     }
 }
 
-/// A uniform grid of points (about one a cell) for nearest-point queries.
-struct Grid<'p> {
-    points: &'p [Point],
-    min: Point,
-    cell: f64,
-    cols: usize,
-    rows: usize,
-    /// Points of cell `c`: `items[start[c]..start[c + 1]]`.
-    start: Vec<usize>,
-    items: Vec<usize>,
-}
-
-impl<'p> Grid<'p> {
-    fn new(points: &'p [Point]) -> Grid<'p> {
-        let fold = |f: fn(f64, f64) -> f64, init: f64, axis: fn(&Point) -> f64| {
-            points.iter().map(axis).fold(init, f)
-        };
-        let min = (
-            fold(f64::min, f64::INFINITY, |p| p.0),
-            fold(f64::min, f64::INFINITY, |p| p.1),
-        );
-        let max = (
-            fold(f64::max, f64::NEG_INFINITY, |p| p.0),
-            fold(f64::max, f64::NEG_INFINITY, |p| p.1),
-        );
-        let (w, h) = ((max.0 - min.0).max(1e-12), (max.1 - min.1).max(1e-12));
-        let cell = (w * h / points.len().max(1) as f64).sqrt().max(w.max(h) / 1024.0);
-        let cols = ((w / cell) as usize + 1).min(1024);
-        let rows = ((h / cell) as usize + 1).min(1024);
-        let mut grid = Grid {
-            points,
-            min,
-            cell,
-            cols,
-            rows,
-            start: vec![0; cols * rows + 1],
-            items: vec![0; points.len()],
-        };
-        let cells: Vec<usize> = points.iter().map(|&p| grid.cell_of(p)).collect();
-        for &c in &cells {
-            grid.start[c + 1] += 1;
-        }
-        for c in 0..cols * rows {
-            grid.start[c + 1] += grid.start[c];
-        }
-        let mut fill = grid.start.clone();
-        for (k, &c) in cells.iter().enumerate() {
-            grid.items[fill[c]] = k;
-            fill[c] += 1;
-        }
-        grid
+/// The points in a grid over their bounding box with about one point a cell (point `k` is
+/// id `k`), for nearest-point queries.
+fn points_grid(points: &[Point]) -> Grid {
+    let fold =
+        |f: fn(f64, f64) -> f64, init: f64, axis: fn(&Point) -> f64| points.iter().map(axis).fold(init, f);
+    let lo = [
+        fold(f64::min, f64::INFINITY, |p| p.0),
+        fold(f64::min, f64::INFINITY, |p| p.1),
+    ];
+    let hi = [
+        fold(f64::max, f64::NEG_INFINITY, |p| p.0),
+        fold(f64::max, f64::NEG_INFINITY, |p| p.1),
+    ];
+    // Cells no finer than 1/1024 of the longer side: a bounded grid for points on a line.
+    let cell = (hi[0] - lo[0]).max(hi[1] - lo[1]) / 1024.0;
+    let mut grid = Grid::new(lo, hi, cell, points.len());
+    for (k, p) in points.iter().enumerate() {
+        let at = [p.0, p.1];
+        grid.insert(k as u32, &Aabb { min: at, max: at });
     }
-
-    fn coords(&self, p: Point) -> (usize, usize) {
-        let x = ((p.0 - self.min.0) / self.cell).max(0.0) as usize;
-        let y = ((p.1 - self.min.1) / self.cell).max(0.0) as usize;
-        (x.min(self.cols - 1), y.min(self.rows - 1))
-    }
-
-    fn cell_of(&self, p: Point) -> usize {
-        let (x, y) = self.coords(p);
-        y * self.cols + x
-    }
-
-    /// The `k` points nearest `q` other than `skip`, nearest first (lower index on ties):
-    /// rings of cells outward until the next ring cannot hold a nearer point.
-    fn nearest(&self, q: Point, k: usize, skip: usize) -> Vec<usize> {
-        let (cx, cy) = self.coords(q);
-        let mut found: Vec<(f64, usize)> = Vec::with_capacity(4 * k);
-        for r in 0..self.cols.max(self.rows) {
-            // A point r rings out is at least (r - 1) cells away (q may lie outside the grid
-            // only by its clamping, which moves it nearer, so the bound holds).
-            let bound = (r as f64 - 1.0) * self.cell;
-            if found.len() >= k && found[k - 1].0 <= bound {
-                break;
-            }
-            self.ring(cx, cy, r, &mut |c| {
-                for &i in &self.items[self.start[c]..self.start[c + 1]] {
-                    if i != skip {
-                        found.push((dist(q, self.points[i]), i));
-                    }
-                }
-            });
-            found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            found.truncate(k);
-        }
-        found.into_iter().map(|(_, i)| i).collect()
-    }
-
-    /// Calls `visit` on each cell at Chebyshev distance `r` from `(cx, cy)`.
-    fn ring(&self, cx: usize, cy: usize, r: usize, visit: &mut dyn FnMut(usize)) {
-        let (cx, cy, r) = (cx as isize, cy as isize, r as isize);
-        let (cols, rows) = (self.cols as isize, self.rows as isize);
-        for y in (cy - r).max(0)..=(cy + r).min(rows - 1) {
-            let edge = y == cy - r || y == cy + r;
-            let step = if edge || r == 0 { 1 } else { 2 * r };
-            let mut x = cx - r;
-            while x <= cx + r {
-                if x >= 0 && x < cols {
-                    visit((y * cols + x) as usize);
-                }
-                x += step;
-            }
-        }
-    }
+    grid
 }
 
 /// A tour being improved: the actions' order and each action's position in it.
@@ -952,23 +871,5 @@ mod tests {
         assert!(travel(&inst, &out, robot) < travel(&inst, &plan, robot));
         assert!(valid(&inst, out.clone()));
         assert_eq!(reorder(&scene, &plan, true, 1e-9, &poll), out);
-    }
-
-    #[test]
-    fn the_grid_finds_the_nearest_points() {
-        let mut rng = rng_from_seed(7);
-        let points: Vec<Point> = (0..300)
-            .map(|_| (rng.random_range(0.0..50.0), rng.random_range(0.0..20.0)))
-            .collect();
-        let grid = Grid::new(&points);
-        for q in 0..points.len() {
-            let mut all: Vec<(f64, usize)> = (0..points.len())
-                .filter(|&i| i != q)
-                .map(|i| (dist(points[q], points[i]), i))
-                .collect();
-            all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            let want: Vec<usize> = all.iter().take(NEAR).map(|p| p.1).collect();
-            assert_eq!(grid.nearest(points[q], NEAR, q), want);
-        }
     }
 }

@@ -11,7 +11,8 @@
 
 use std::cell::RefCell;
 
-use crate::geometry::{Aabb, Footprint};
+use crate::geometry::Footprint;
+use crate::geometry::grid::Grid;
 use crate::model::{Arrangement, Pose, Workspace};
 use crate::scene::Scene;
 
@@ -26,97 +27,10 @@ const NEVER: Tick = Tick::MAX;
 /// rather than querying the grid.
 const SHORT_SUFFIX: usize = 32;
 
-/// Ids of boxes bucketed by the cell of their centre; a query visits the cells within the
-/// largest inserted half-extent of its box, so each id is seen at most once.
-#[derive(Debug, Clone)]
-pub(crate) struct Grid {
-    cell: f64,
-    cols: usize,
-    rows: usize,
-    cells: Vec<Vec<u32>>,
-    /// Largest half-extent of any box inserted so far.
-    reach: f64,
-}
-
-impl Grid {
-    /// A grid over the workspace with cells of about `cell`, coarser when that would make
-    /// more than about `4 * expected` cells.
-    pub(crate) fn new(ws: &Workspace, cell: f64, expected: usize) -> Self {
-        let limit = (4 * expected).max(64) as f64;
-        let mut cell = if cell.is_finite() && cell > 0.0 {
-            cell
-        } else {
-            ws.width.max(ws.height)
-        };
-        // Too many cells for the objects (tiny objects on a huge table): coarser cells.
-        if (ws.width / cell).ceil() * (ws.height / cell).ceil() > limit {
-            cell = (ws.width * ws.height / limit).sqrt();
-        }
-        let cols = ((ws.width / cell).ceil() as usize).clamp(1, 1 << 16);
-        let rows = ((ws.height / cell).ceil() as usize).clamp(1, 1 << 16);
-        Grid {
-            cell,
-            cols,
-            rows,
-            cells: vec![Vec::new(); cols * rows],
-            reach: 0.0,
-        }
-    }
-
-    fn col(&self, x: f64) -> usize {
-        // `as` saturates: negative and NaN go to 0, huge values to the last column.
-        ((x / self.cell) as usize).min(self.cols - 1)
-    }
-
-    fn row(&self, y: f64) -> usize {
-        ((y / self.cell) as usize).min(self.rows - 1)
-    }
-
-    fn slot(&self, b: &Aabb) -> usize {
-        let c = [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])];
-        self.row(c[1]) * self.cols + self.col(c[0])
-    }
-
-    /// Adds `id` with box `b`.
-    pub(crate) fn insert(&mut self, id: u32, b: &Aabb) {
-        let h = 0.5 * (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]);
-        self.reach = self.reach.max(h);
-        let s = self.slot(b);
-        self.cells[s].push(id);
-    }
-
-    /// Removes `id`, which must be the last id inserted into its cell.
-    pub(crate) fn remove_last(&mut self, id: u32, b: &Aabb) {
-        let s = self.slot(b);
-        let popped = self.cells[s].pop();
-        debug_assert_eq!(popped, Some(id));
-    }
-
-    /// Removes `id`, inserted with box `b` (kept order of the rest of its cell).
-    pub(crate) fn remove(&mut self, id: u32, b: &Aabb) {
-        let s = self.slot(b);
-        let cell = &mut self.cells[s];
-        if let Some(k) = cell.iter().position(|&x| x == id) {
-            cell.remove(k);
-        }
-        debug_assert!(!cell.contains(&id));
-    }
-
-    /// Calls `f` with every id whose box may come within `margin` of `b` (a superset).
-    pub(crate) fn near(&self, b: &Aabb, margin: f64, mut f: impl FnMut(u32)) {
-        // Doubled margin: cell arithmetic must never drop a box at the edge of the range.
-        let r = self.reach + 2.0 * margin;
-        let (c0, c1) = (self.col(b.min[0] - r), self.col(b.max[0] + r));
-        let (r0, r1) = (self.row(b.min[1] - r), self.row(b.max[1] + r));
-        for row in r0..=r1 {
-            for &id in self.cells[row * self.cols + c0..=row * self.cols + c1]
-                .iter()
-                .flatten()
-            {
-                f(id);
-            }
-        }
-    }
+/// A grid over the workspace for about `expected` footprints of objects at most `cell` across
+/// (coarser cells when that would make more than about `4 * expected`, at least 64).
+fn workspace_grid(ws: &Workspace, cell: f64, expected: usize) -> Grid {
+    Grid::new([0.0, 0.0], [ws.width, ws.height], cell, (4 * expected).max(64))
 }
 
 /// Cell size for an instance's objects: the largest bounding diameter.
@@ -152,7 +66,7 @@ impl Obstacles {
     pub(crate) fn new(scene: &Scene, current: &Arrangement) -> Self {
         let n = current.len();
         let mut o = Obstacles {
-            grid: Grid::new(&scene.instance.workspace(), cell_size(scene), n),
+            grid: workspace_grid(&scene.instance.workspace(), cell_size(scene), n),
             fps: Vec::with_capacity(n + 16),
             object: Vec::with_capacity(n + 16),
             standing_since: Vec::with_capacity(n + 16),
@@ -203,8 +117,8 @@ impl Obstacles {
     /// Undoes the last [`Obstacles::freeze`] (`id` is what it returned).
     pub(crate) fn pop(&mut self, id: u32) {
         debug_assert_eq!(id as usize + 1, self.fps.len());
-        let f = self.fps.pop().expect("placement to pop");
-        self.grid.remove_last(id, &f.aabb());
+        self.fps.pop().expect("placement to pop");
+        self.grid.remove(id);
         self.object.pop();
         self.standing_since.pop();
         self.death.pop();
@@ -279,7 +193,7 @@ impl Placed {
     /// Room for about `expected` footprints of objects at most `cell` across.
     pub(crate) fn new(scene: &Scene, cell: f64, expected: usize) -> Self {
         Placed {
-            grid: Grid::new(&scene.instance.workspace(), cell, expected),
+            grid: workspace_grid(&scene.instance.workspace(), cell, expected),
             fps: Vec::with_capacity(expected),
             scratch: Vec::new(),
         }
@@ -333,7 +247,7 @@ impl LiveIndex {
     pub(crate) fn new(scene: &Scene, cell: f64) -> Self {
         let n = scene.instance.len();
         LiveIndex {
-            grid: Grid::new(&scene.instance.workspace(), cell, n),
+            grid: workspace_grid(&scene.instance.workspace(), cell, n),
             entries: vec![None; n],
             scratch: Vec::new(),
         }
@@ -346,11 +260,8 @@ impl LiveIndex {
 
     /// Takes `object`'s buffer out, returning what it held.
     pub(crate) fn take(&mut self, object: usize) -> Option<(Pose, Footprint)> {
-        let e = self.entries[object].take();
-        if let Some((_, f)) = &e {
-            self.grid.remove(object as u32, &f.aabb());
-        }
-        e
+        self.grid.remove(object as u32);
+        self.entries[object].take()
     }
 
     /// Puts `object`'s buffer at `pose` (footprint `f`), replacing what it held.
@@ -424,7 +335,7 @@ impl Targets {
     pub(crate) fn new(scene: &Scene, current: &Arrangement, target: &Arrangement) -> Self {
         let n = current.len();
         let mut t = Targets {
-            grid: Grid::new(&scene.instance.workspace(), cell_size(scene), n),
+            grid: workspace_grid(&scene.instance.workspace(), cell_size(scene), n),
             fps: Vec::new(),
             object: Vec::new(),
             filled: Vec::new(),

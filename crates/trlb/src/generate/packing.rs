@@ -10,14 +10,14 @@
 //! 0.6 as long as a packing exists with some slack.
 //!
 //! A sweep finds the overlapping pairs again only around the objects that moved (a grid of
-//! box centres, [`CentreGrid`]): late sweeps move few objects, so they cost little even for
+//! box centres, [`Grid`]): late sweeps move few objects, so they cost little even for
 //! 100,000 of them. Overlaps the sweeps cannot undo (an object caught in a concave polygon's
 //! notch is pushed into one arm, then back into the other) are repaired by moving one object
 //! of each such pair to a free spot, a few rounds at most.
 
 use rand::RngExt;
 
-use crate::geometry::grid::{CentreGrid, boxes_overlap};
+use crate::geometry::grid::{Grid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
 use crate::rng::Rng;
@@ -221,7 +221,7 @@ struct Scene<'a> {
     /// The footprints' boxes, compact for the broad phase.
     boxes: Vec<Aabb>,
     /// `None` below [`GRID_MIN_OBJECTS`]: then every sweep runs [`all_pairs`].
-    grid: Option<CentreGrid>,
+    grid: Option<Grid>,
     /// Overlapping pairs `(i, j)`, `i < j`, sorted, as of the last [`Scene::find_pairs`].
     pairs: Vec<(usize, usize)>,
     /// Objects moved since the last [`Scene::find_pairs`] (flags and list).
@@ -246,7 +246,7 @@ impl<'a> Scene<'a> {
                 .iter()
                 .map(|b| (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]))
                 .fold(0.0, f64::max);
-            CentreGrid::new(&boxes, [0.0, 0.0], [ws.width, ws.height], size)
+            Grid::of_boxes(&boxes, [0.0, 0.0], [ws.width, ws.height], size)
         });
         Scene {
             data,
@@ -275,7 +275,7 @@ impl<'a> Scene<'a> {
         self.fps[i] = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
         self.boxes[i] = self.fps[i].aabb();
         if let Some(g) = &mut self.grid {
-            g.update(i, &self.boxes[i]);
+            g.update(i as u32, &self.boxes[i]);
         }
         if !self.moved[i] {
             self.moved[i] = true;
@@ -296,7 +296,8 @@ impl<'a> Scene<'a> {
         let (fps, boxes, moved, pairs) = (&self.fps, &self.boxes, &self.moved, &mut self.pairs);
         pairs.retain(|&(i, j)| !moved[i] && !moved[j]);
         for &i in &self.moved_list {
-            grid.for_each_near(&boxes[i], |j| {
+            grid.around(&boxes[i], |j| {
+                let j = j as usize;
                 // A pair of two moved objects is tested once, from its smaller index.
                 if j == i || (moved[j] && j < i) {
                     return;
@@ -447,7 +448,7 @@ impl<'a> Scene<'a> {
             let fp = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
             near.clear();
             match &self.grid {
-                Some(grid) => grid.near(&fp.aabb(), &mut near),
+                Some(grid) => grid.around(&fp.aabb(), |j| near.push(j)),
                 None => near.extend(0..self.fps.len() as u32),
             }
             let hits = near
