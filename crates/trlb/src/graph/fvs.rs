@@ -473,19 +473,23 @@ struct BitGraph {
     label: Vec<usize>,
 }
 
-fn ones(row: &[u64]) -> impl Iterator<Item = usize> + '_ {
-    row.iter().enumerate().flat_map(|(k, &word)| {
-        let mut word = word;
-        std::iter::from_fn(move || {
-            if word == 0 {
-                None
-            } else {
-                let b = word.trailing_zeros() as usize;
-                word &= word - 1;
-                Some(k * 64 + b)
-            }
+/// The set bits of `word`, lowest first, each plus `base`: the one bit iterator of the bit
+/// graphs (rows of words here, single-word masks in `weighted`).
+pub(super) fn word_ones(mut word: u64, base: usize) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (word != 0).then(|| {
+            let b = word.trailing_zeros() as usize;
+            word &= word - 1;
+            base + b
         })
     })
+}
+
+/// The set bits of a row of words, lowest first.
+fn ones(row: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    row.iter()
+        .enumerate()
+        .flat_map(|(k, &word)| word_ones(word, k * 64))
 }
 
 fn has(row: &[u64], v: usize) -> bool {

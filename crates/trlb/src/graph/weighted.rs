@@ -221,14 +221,8 @@ fn prune_heaviest_first(g: &Digraph, w: &[f64], mut set: Vec<usize>) -> Vec<usiz
 }
 
 /// The vertices of a mask.
-fn ones(mut m: u64) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (m != 0).then(|| {
-            let v = m.trailing_zeros() as usize;
-            m &= m - 1;
-            v
-        })
-    })
+fn ones(m: u64) -> impl Iterator<Item = usize> {
+    super::fvs::word_ones(m, 0)
 }
 
 /// A graph of at most 64 vertices as bit masks (alive vertices, out- and in-neighbours).
