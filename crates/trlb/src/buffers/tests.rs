@@ -228,22 +228,11 @@ fn allocation_table() {
             let a = run(c.inst, c.steps, opts(c.method, false, c.repair), seed);
             assert_eq!(a.complete, c.complete, "{} (seed {seed}): {:?}", c.name, a.moves);
             assert_eq!(a.moves.len(), c.moves, "{} (seed {seed}): {:?}", c.name, a.moves);
-            if c.complete {
-                let at_goal = c.inst.arrangement(Side::Goal);
-                assert!(
-                    Scene::new(c.inst).moving(&a.reached, &at_goal).is_empty(),
-                    "{}",
-                    c.name
-                );
-            }
-            if c.complete {
-                let at_goal = c.inst.arrangement(Side::Goal);
-                assert!(
-                    Scene::new(c.inst).moving(&a.reached, &at_goal).is_empty(),
-                    "{}",
-                    c.name
-                );
-            }
+            // `complete` tells the truth both ways: the walk reached the goal exactly when it
+            // says so (a stopped walk leaves an object off its goal).
+            let at_goal = c.inst.arrangement(Side::Goal);
+            let reached_goal = Scene::new(c.inst).moving(&a.reached, &at_goal).is_empty();
+            assert_eq!(reached_goal, c.complete, "{} (seed {seed})", c.name);
             for &o in c.untouched {
                 assert!(a.moves.iter().all(|m| m.object != o), "{}: {o} moved", c.name);
             }
