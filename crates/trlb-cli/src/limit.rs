@@ -15,9 +15,9 @@ use trlb::{Budget, Instance};
 
 use crate::Failure;
 
-/// Largest accepted `--time-limit`, in seconds (about 31.7 years): beyond it the deadline is
-/// no longer representable on every platform's clock, and nobody waits that long.
-pub(crate) const MAX_TIME_LIMIT_S: f64 = 1e9;
+/// Largest accepted `--time-limit`, in seconds: the library's policy
+/// ([`trlb_io::sweep::MAX_TIME_LIMIT_S`]), shared with the Python runner.
+pub(crate) const MAX_TIME_LIMIT_S: f64 = trlb_io::sweep::MAX_TIME_LIMIT_S;
 
 static START: OnceLock<Instant> = OnceLock::new();
 
@@ -32,17 +32,7 @@ fn started() -> Instant {
 
 /// Checks a `--time-limit` value: a positive number of seconds, at most [`MAX_TIME_LIMIT_S`].
 pub(crate) fn check_secs(secs: f64) -> Result<Duration, Failure> {
-    if !(secs.is_finite() && secs > 0.0) {
-        return Err(crate::bad_input(format!(
-            "--time-limit must be a positive number of seconds, got {secs}"
-        )));
-    }
-    if secs > MAX_TIME_LIMIT_S {
-        return Err(crate::bad_input(format!(
-            "--time-limit must be at most {MAX_TIME_LIMIT_S:e} seconds (about 31 years), got {secs:e}"
-        )));
-    }
-    Ok(Duration::from_secs_f64(secs))
+    trlb_io::sweep::check_time_limit(secs).map_err(|e| crate::bad_input(format!("--time-limit {e}")))
 }
 
 /// The duration of a `--time-limit` already accepted by [`check_secs`] (saturating, so that

@@ -103,7 +103,9 @@ impl PyBenchInstance {
             }
         };
         let host = sweep::host_name();
-        Ok(sweep::record(&self.inner, planner, seed, limit, run, host).to_line())
+        Ok(sweep::record(&self.inner, planner, seed, limit, run, host)
+            .map_err(sweep_error)?
+            .to_line())
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PickledBenchInstance)> {
@@ -181,7 +183,7 @@ impl PySweep {
             .iter()
             .map(|p| p.parse::<PlannerConfig>().map(|c| c.name()).map_err(bad_input))
             .collect::<PyResult<Vec<String>>>()?;
-        let seeds = sweep::parse_seeds(seeds).map_err(PyValueError::new_err)?;
+        let seeds = sweep::parse_seeds(seeds).map_err(|e| PyValueError::new_err(format!("seeds: {e}")))?;
         let loaded = py
             .detach(|| sweep::load_sets(&sets, instances, shapes.as_deref()))
             .map_err(sweep_error)?;
@@ -228,7 +230,10 @@ impl PySweep {
         shard: Option<&str>,
         existing: Vec<String>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let shard: Option<Shard> = shard.map(str::parse).transpose().map_err(PyValueError::new_err)?;
+        let shard: Option<Shard> = shard
+            .map(str::parse)
+            .transpose()
+            .map_err(|e| PyValueError::new_err(format!("shard: {e}")))?;
         let records: Vec<Record> = existing.iter().filter_map(|l| Record::from_line(l)).collect();
         let instances = self.instances.iter().map(|i| &**i);
         let runs = sweep::runs(instances, &self.planners, &self.seeds, shard, &records);
@@ -286,6 +291,15 @@ fn bench_summary(lines: Vec<String>) -> String {
     trlb_io::summary::table(&trlb_io::summary::summarise(&records))
 }
 
+/// The time limit of a sweep's runs in seconds, checked as `trlb bench --time-limit` checks
+/// it (ValueError naming `--time-limit` otherwise).
+#[pyfunction]
+fn check_time_limit(time_limit: f64) -> PyResult<f64> {
+    sweep::check_time_limit(time_limit)
+        .map(|_| time_limit)
+        .map_err(|e| PyValueError::new_err(format!("--time-limit {e}")))
+}
+
 /// This machine's name as records give it (`host`), or None.
 #[pyfunction]
 fn host_name() -> Option<String> {
@@ -300,5 +314,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_bench_output, m)?)?;
     m.add_function(wrap_pyfunction!(bench_summary, m)?)?;
     m.add_function(wrap_pyfunction!(host_name, m)?)?;
+    m.add_function(wrap_pyfunction!(check_time_limit, m)?)?;
+    m.add("MAX_TIME_LIMIT_S", sweep::MAX_TIME_LIMIT_S)?;
     Ok(())
 }

@@ -137,11 +137,11 @@ def test_runs_and_shards_come_from_the_extension_as_trlb_bench_plans_them():
     assert sorted(r for s in shares for r in s) == sorted(everything["todo"])
     assert all(sw.runs(f"{i}/3")["elsewhere"] == 16 - len(shares[i - 1]) for i in (1, 2, 3))
     for bad in ["0/3", "4/3", "x"]:
-        with pytest.raises(ValueError, match="--shard: expected I/N"):
+        with pytest.raises(ValueError, match="^shard: expected I/N"):
             sw.runs(bad)
     with pytest.raises(ValueError, match="XYZ"):
         _trlb.Sweep(SETS, ["XYZ"])
-    with pytest.raises(ValueError, match="--seeds: seed 1 is given twice"):
+    with pytest.raises(ValueError, match="^seeds: seed 1 is given twice"):
         _trlb.Sweep(SETS, None, "1,1")
     # A BenchInstance pickles as its text and keeps its key.
     import pickle

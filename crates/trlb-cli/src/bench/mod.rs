@@ -148,7 +148,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         .as_deref()
         .map(str::parse)
         .transpose()
-        .map_err(bad_input)?;
+        .map_err(|e| bad_input(format!("--shard: {e}")))?;
     let configs: Vec<PlannerConfig> = args
         .planners
         .iter()
@@ -158,7 +158,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
                 .and_then(|c| crate::robot::with_objective(c, args.objective.as_deref()))
         })
         .collect::<Result<_, _>>()?;
-    let seeds = parse_seeds(&args.seeds).map_err(bad_input)?;
+    let seeds = parse_seeds(&args.seeds).map_err(|e| bad_input(format!("--seeds: {e}")))?;
     crate::limit::check_secs(args.time_limit)?;
     let jobs = args
         .jobs
@@ -477,14 +477,18 @@ fn run_one(
     let budget = Budget::with_time_limit(limit);
     let name = config.name();
     let host = host.clone();
-    match trlb::solve(&inst.instance, config, seed, &budget) {
-        Ok(out) => sets::record(inst, &name, seed, limit, RunResult::Planned(&out), host),
-        Err(e) => {
-            let failed = RunResult::Failed {
-                error: e.to_string(),
-                time_s: budget.elapsed().as_secs_f64(),
-            };
-            sets::record(inst, &name, seed, limit, failed, host)
-        }
-    }
+    // A planner error, or (a bug) an outcome of another run: recorded as an internal error.
+    let planned = trlb::solve(&inst.instance, config, seed, &budget)
+        .map_err(|e| e.to_string())
+        .and_then(|out| {
+            let run = RunResult::Planned(&out);
+            sets::record(inst, &name, seed, limit, run, host.clone()).map_err(|e| e.to_string())
+        });
+    planned.unwrap_or_else(|error| {
+        let failed = RunResult::Failed {
+            error,
+            time_s: budget.elapsed().as_secs_f64(),
+        };
+        sets::record(inst, &name, seed, limit, failed, host).expect("a failed run is never of another run")
+    })
 }

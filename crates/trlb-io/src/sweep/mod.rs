@@ -11,31 +11,47 @@ pub use sets::{
     parse_counts,
 };
 
+/// Largest accepted per-run time limit, in seconds (about 31.7 years): beyond it the deadline
+/// is no longer representable on every platform's clock, and nobody waits that long.
+pub const MAX_TIME_LIMIT_S: f64 = 1e9;
+
+/// Checks a per-run time limit, for `trlb bench`, `trlb solve` and the Python runner alike: a
+/// positive number of seconds, at most [`MAX_TIME_LIMIT_S`]. The message continues the
+/// caller's name of the argument (`--time-limit must be ...`).
+pub fn check_time_limit(secs: f64) -> Result<std::time::Duration, String> {
+    if !(secs.is_finite() && secs > 0.0) {
+        return Err(format!("must be a positive number of seconds, got {secs}"));
+    }
+    if secs > MAX_TIME_LIMIT_S {
+        return Err(format!(
+            "must be at most {MAX_TIME_LIMIT_S:e} seconds (about 31 years), got {secs:e}"
+        ));
+    }
+    Ok(std::time::Duration::from_secs_f64(secs))
+}
+
 /// Parses `0,1,2` or `A..B` (B excluded) or `A..=B`; a seed listed twice is refused (it
-/// would be one run, not two).
+/// would be one run, not two). The messages speak of the list; callers name their argument
+/// (`--seeds` on the command line).
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
     let seeds = parse_seed_list(s)?;
     let mut seen = std::collections::HashSet::new();
     if let Some(d) = seeds.iter().find(|&&x| !seen.insert(x)) {
-        return Err(format!("--seeds: seed {d} is given twice in {s:?}"));
+        return Err(format!("seed {d} is given twice in {s:?}"));
     }
     Ok(seeds)
 }
 
 fn parse_seed_list(s: &str) -> Result<Vec<u64>, String> {
-    let num = |x: &str| {
-        x.trim()
-            .parse::<u64>()
-            .map_err(|_| format!("--seeds: bad seed {x:?}"))
-    };
+    let num = |x: &str| x.trim().parse::<u64>().map_err(|_| format!("bad seed {x:?}"));
     if let Some((a, b)) = s.split_once("..") {
         let a = num(a)?;
         let b = match b.strip_prefix('=') {
-            Some(b) => num(b)?.checked_add(1).ok_or("--seeds: range too large")?,
+            Some(b) => num(b)?.checked_add(1).ok_or("seed range too large")?,
             None => num(b)?,
         };
         if b <= a {
-            return Err(format!("--seeds: empty range {s:?}"));
+            return Err(format!("empty seed range {s:?}"));
         }
         Ok((a..b).collect())
     } else {
@@ -52,11 +68,12 @@ pub struct Shard {
     pub count: u64,
 }
 
+/// Parses `I/N`; the message speaks of the text, callers name their argument (`--shard`).
 impl std::str::FromStr for Shard {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard: expected I/N with 1 <= I <= N (e.g. 2/8), got {s:?}");
+        let bad = || format!("expected I/N with 1 <= I <= N (e.g. 2/8), got {s:?}");
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
         let (index, count) = match (i.trim().parse::<u64>(), n.trim().parse::<u64>()) {
             (Ok(i), Ok(n)) => (i, n),
@@ -190,6 +207,8 @@ pub enum RunResult<'a> {
 
 /// The record of one run of `inst` by `planner` with `seed` under a time limit of `limit`:
 /// the one place where a run becomes a line, for `trlb bench` and the Python runner.
+/// [`SweepError::NotThisRun`] when a planned `result` is of another planner or seed than
+/// named (a record of one run under the key of another would be skipped on resume).
 pub fn record(
     inst: &BenchInstance,
     planner: &str,
@@ -197,11 +216,19 @@ pub fn record(
     limit: std::time::Duration,
     result: RunResult<'_>,
     host: Option<String>,
-) -> crate::bench::Record {
+) -> Result<crate::bench::Record, SweepError> {
     use crate::RunStats;
     use crate::bench::RunStatus;
     let (status, stats, error) = match result {
         RunResult::Planned(out) => {
+            if out.stats.planner != planner || out.stats.seed != seed {
+                return Err(SweepError::NotThisRun {
+                    planner: planner.to_string(),
+                    seed,
+                    ran_planner: out.stats.planner.clone(),
+                    ran_seed: out.stats.seed,
+                });
+            }
             let mut stats = RunStats::from(&out.stats);
             if out.plan.is_none() {
                 stats.plan = stats.plan.without_plan();
@@ -222,7 +249,7 @@ pub fn record(
         }
     };
     let i = &inst.instance;
-    crate::bench::Record {
+    Ok(crate::bench::Record {
         instance: inst.label.clone(),
         instance_hash: Some(inst.hash.clone()),
         set: inst.set.clone(),
@@ -234,7 +261,7 @@ pub fn record(
         stats,
         error,
         host,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -285,30 +312,31 @@ mod tests {
         );
 
         // A recorded run (and an old line keyed by label) is not done again.
-        let out = trlb::solve(
-            &loaded.instances[0].instance,
-            &planners[0].parse().unwrap(),
-            1,
-            &trlb::Budget::with_time_limit_secs(5.0),
-        )
-        .unwrap();
         let limit = std::time::Duration::from_secs(5);
-        let done = record(
-            &loaded.instances[0],
-            &planners[0],
-            1,
-            limit,
-            RunResult::Planned(&out),
-            None,
-        );
+        let recorded = |i: usize, p: usize, seed: u64| {
+            let out = trlb::solve(
+                &loaded.instances[i].instance,
+                &planners[p].parse().unwrap(),
+                seed,
+                &trlb::Budget::with_time_limit_secs(5.0),
+            )
+            .unwrap();
+            record(
+                &loaded.instances[i],
+                &planners[p],
+                seed,
+                limit,
+                RunResult::Planned(&out),
+                None,
+            )
+            .unwrap()
+        };
+        let done = recorded(0, 0, 1);
         assert_eq!(done.time_limit_s, 5.0);
-        let mut old = record(
-            &loaded.instances[1],
-            &planners[1],
-            0,
-            limit,
-            RunResult::Planned(&out),
-            None,
+        let mut old = recorded(1, 1, 0);
+        assert_eq!(
+            (old.stats.plan.planner.as_str(), old.stats.plan.seed),
+            (planners[1].as_str(), 0)
         );
         old.instance_hash = None;
         let rest = runs(&loaded.instances, &planners, &[0, 1], None, &[done, old]);
@@ -327,6 +355,52 @@ mod tests {
             .collect();
         assert_eq!(shares.iter().map(|s| s.todo.len()).sum::<usize>(), 8);
         assert!(shares.iter().all(|s| s.todo.len() + s.elsewhere == 8));
+    }
+
+    #[test]
+    fn a_record_refuses_the_outcome_of_another_run() {
+        let loaded = load_sets(&["discs:n=4:density=0.3".to_string()], Some(1), None).unwrap();
+        let inst = &loaded.instances[0];
+        let out = trlb::solve(
+            &inst.instance,
+            &"RBM-SP-BST".parse().unwrap(),
+            1,
+            &trlb::Budget::unlimited(),
+        )
+        .unwrap();
+        let limit = std::time::Duration::from_secs(5);
+        let rec = |planner: &str, seed| record(inst, planner, seed, limit, RunResult::Planned(&out), None);
+        let r = rec("RBM-SP-BST", 1).unwrap();
+        assert_eq!(
+            (r.stats.plan.planner.as_str(), r.stats.plan.seed),
+            ("RBM-SP-BST", 1)
+        );
+        for (planner, seed) in [("RO-SP-OS", 1), ("RBM-SP-BST", 0)] {
+            let e = rec(planner, seed).unwrap_err().to_string();
+            assert!(
+                e.contains("is of planner RBM-SP-BST with seed 1")
+                    && e.contains(&format!("(planner {planner}, seed {seed})")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn time_limits_are_checked() {
+        assert_eq!(check_time_limit(2.5), Ok(std::time::Duration::from_millis(2500)));
+        assert!(check_time_limit(MAX_TIME_LIMIT_S).is_ok());
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(
+                check_time_limit(bad)
+                    .unwrap_err()
+                    .starts_with("must be a positive number")
+            );
+        }
+        assert!(
+            check_time_limit(2e9)
+                .unwrap_err()
+                .starts_with("must be at most 1e9 seconds")
+        );
     }
 
     #[test]

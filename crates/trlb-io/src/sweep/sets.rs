@@ -19,6 +19,21 @@ pub enum SweepError {
     /// A set argument or flag value that is not understood.
     #[error("{0}")]
     Bad(String),
+    /// [`super::record`] was given the outcome of another run than the one it names.
+    #[error(
+        "the outcome to record is of planner {ran_planner} with seed {ran_seed}, not of the run \
+         named (planner {planner}, seed {seed})"
+    )]
+    NotThisRun {
+        /// The planner named.
+        planner: String,
+        /// The seed named.
+        seed: u64,
+        /// The planner the outcome's statistics name.
+        ran_planner: String,
+        /// The seed the outcome's statistics name.
+        ran_seed: u64,
+    },
 }
 
 fn bad_input(m: impl Into<String>) -> SweepError {

@@ -30,8 +30,9 @@ from . import _trlb
 
 __all__ = ["RayMissingError", "SweepResult", "run", "main"]
 
-#: Largest accepted time limit, seconds (as ``trlb bench --time-limit``).
-MAX_TIME_LIMIT_S = 1e9
+#: Largest accepted time limit, seconds (the policy of ``trlb bench --time-limit``, from the
+#: extension).
+MAX_TIME_LIMIT_S = _trlb.MAX_TIME_LIMIT_S
 
 #: Instances a worker keeps parsed between tasks (each is fetched from the object store once).
 _CACHE_SIZE = 256
@@ -159,15 +160,12 @@ def _list(x: Union[str, Iterable[Any], None], what: str) -> Optional[List[str]]:
 
 
 def _check_time_limit(t: float) -> float:
+    """The limit as ``trlb bench --time-limit`` accepts it (the check is the extension's)."""
     try:
         t = float(t)
     except (TypeError, ValueError):
         raise ValueError(f"--time-limit must be a positive number of seconds, got {t!r}") from None
-    if not (t > 0.0 and t < float("inf")):
-        raise ValueError(f"--time-limit must be a positive number of seconds, got {t}")
-    if t > MAX_TIME_LIMIT_S:
-        raise ValueError(f"--time-limit must be at most {MAX_TIME_LIMIT_S:e} seconds (about 31 years), got {t:e}")
-    return t
+    return _trlb.check_time_limit(t)
 
 
 def _refuse_inputs(output: str, instances) -> None:
