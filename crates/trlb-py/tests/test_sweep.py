@@ -150,3 +150,20 @@ def test_runs_and_shards_come_from_the_extension_as_trlb_bench_plans_them():
     c = pickle.loads(pickle.dumps(b))
     assert (c.hash, c.label, c.set, c.class_name) == (b.hash, b.label, b.set, b.class_name)
     assert c.instance.to_json() == b.instance.to_json()
+
+
+def test_the_time_limit_policy_and_the_record_come_from_the_extension():
+    # The rule of `trlb bench --time-limit`, not a Python copy of it.
+    assert trlb_sweep.MAX_TIME_LIMIT_S == _trlb.MAX_TIME_LIMIT_S == 1e9
+    assert _trlb.check_time_limit(2.5) == 2.5
+    for bad in [0.0, -1.0, float("nan"), float("inf")]:
+        with pytest.raises(ValueError, match="^--time-limit must be a positive number of seconds"):
+            _trlb.check_time_limit(bad)
+    with pytest.raises(ValueError, match=r"^--time-limit must be at most 1e9 seconds"):
+        trlb_sweep._check_time_limit(2e9)
+    # A record names the run its result is of; a result of another run is refused.
+    b = _trlb.Sweep(SETS, None, "0", 1).instances[0]
+    res = trlb.solve(b.instance, "RBM-SP-BST", 3, 5.0)
+    assert json.loads(b.record("RBM-SP-BST", 3, 5.0, res))["seed"] == 3
+    with pytest.raises(ValueError, match=r"is of planner RBM-SP-BST with seed 3, not of the run named \(planner RBM-SP-BST, seed 4\)"):
+        b.record("RBM-SP-BST", 4, 5.0, res)
