@@ -30,8 +30,9 @@ from . import _trlb
 
 __all__ = ["RayMissingError", "SweepResult", "run", "main"]
 
-#: Largest accepted time limit, seconds (as ``trlb bench --time-limit``).
-MAX_TIME_LIMIT_S = 1e9
+#: Largest accepted time limit, seconds (the policy of ``trlb bench --time-limit``, from the
+#: extension).
+MAX_TIME_LIMIT_S = _trlb.MAX_TIME_LIMIT_S
 
 #: Instances a worker keeps parsed between tasks (each is fetched from the object store once).
 _CACHE_SIZE = 256
@@ -159,6 +160,7 @@ def _list(x: Union[str, Iterable[Any], None], what: str) -> Optional[List[str]]:
 
 
 def _check_time_limit(t: float) -> float:
+    """The limit as ``trlb bench --time-limit`` accepts it (the check is the extension's)."""
     try:
         t = float(t)
     except (TypeError, ValueError):
