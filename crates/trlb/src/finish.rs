@@ -29,7 +29,7 @@ pub(crate) fn check_moves(instance: &Instance, moves: Vec<Move>, budget: &Budget
 pub(crate) fn cleaned_actions(instance: &Instance, moves: Vec<Move>) -> Vec<Action> {
     to_actions(
         instance,
-        search::cleanup::clean_up(moves, |o, a, b| instance.same_pose(o, a, b)),
+        search::cleanup::clean_up(moves, |o, a, b| instance.at_target(o, a, b)),
     )
 }
 

@@ -82,10 +82,10 @@ impl<'a> Scene<'a> {
         geometry::outside_by(f, &self.instance.workspace()) <= self.tol
     }
 
-    /// Objects whose pose in `current` differs from `target`.
+    /// Objects not at their pose of `target` in `current` ([`Instance::at_target`]).
     pub(crate) fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
         (0..current.len())
-            .filter(|&i| !self.instance.same_pose(i, &current.pose(i), &target.pose(i)))
+            .filter(|&i| !self.instance.at_target(i, &current.pose(i), &target.pose(i)))
             .collect()
     }
 

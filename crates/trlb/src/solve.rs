@@ -225,3 +225,6 @@ fn plan(
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -311,7 +311,7 @@ fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> 
         arrangement_after(instance, actions, j),
     );
     let differ = (0..instance.len())
-        .filter(|&o| !instance.same_pose(o, &from.pose(o), &to.pose(o)))
+        .filter(|&o| !instance.at_target(o, &from.pose(o), &to.pose(o)))
         .count();
     // A stretch that moves every object it touches once cannot get shorter.
     if j - i <= differ {

@@ -101,7 +101,7 @@ impl Search<'_> {
     /// Objects of `state` off their goal.
     fn off_goal(&self, cx: &Run, state: &Arrangement) -> Vec<usize> {
         (0..state.len())
-            .filter(|&i| !cx.scene.instance.same_pose(i, &state.pose(i), &self.goal.pose(i)))
+            .filter(|&i| !cx.scene.instance.at_target(i, &state.pose(i), &self.goal.pose(i)))
             .collect()
     }
 

@@ -431,7 +431,7 @@ impl Targets {
             slot: vec![u32::MAX; n],
         };
         for k in 0..n {
-            if !scene.instance.same_pose(k, &current.pose(k), &target.pose(k)) {
+            if !scene.instance.at_target(k, &current.pose(k), &target.pose(k)) {
                 let f = scene.footprint(k, target.pose(k));
                 let id = t.fps.len() as u32;
                 t.grid.insert(id, &f.aabb());

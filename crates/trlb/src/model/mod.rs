@@ -177,6 +177,8 @@ pub struct Instance {
     index: HashMap<u64, usize>,
     /// The robot that executes plans (travel and execution-time figures, objectives).
     robot: RobotModel,
+    /// Per object: its start may stand for its goal (see [`Instance::at_target`]).
+    start_is_goal: Vec<bool>,
 }
 
 /// `min(workspace part, object part)`, see [`Instance::tolerance`].
@@ -223,9 +225,61 @@ impl Instance {
             tol,
             index,
             robot: RobotModel::default_for(&workspace),
+            start_is_goal: Vec::new(),
         };
         inst.check_placements()?;
-        Ok(inst)
+        let start_is_goal = inst.starts_that_are_goals();
+        Ok(Instance {
+            start_is_goal,
+            ..inst
+        })
+    }
+
+    /// Per object, whether its start may stand for its goal: the two are the same pose
+    /// ([`Instance::same_pose`]) and, with every such object left at its start (or at its
+    /// goal) and every other object at its goal (or start), no two footprints overlap. An
+    /// object within the tolerance of its goal whose start still overlaps another object's goal
+    /// must move ("at its goal" and "overlaps" are one notion). Objects whose start is their
+    /// goal bit for bit never overlap; the others are dropped until the mixed arrangements are
+    /// free (two broad-phase sweeps a round, only when such objects exist).
+    fn starts_that_are_goals(&self) -> Vec<bool> {
+        let mut keep: Vec<bool> = (0..self.len())
+            .map(|i| self.same_pose(i, &self.objects[i].start, &self.objects[i].goal))
+            .collect();
+        let inexact = |i: usize| !self.exact_pose(i, &self.objects[i].start, &self.objects[i].goal);
+        if !(0..self.len()).any(|i| keep[i] && inexact(i)) {
+            return keep;
+        }
+        let pose = |i: usize, side: Side| match side {
+            Side::Start => self.objects[i].start,
+            Side::Goal => self.objects[i].goal,
+        };
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for (stay, rest) in [(Side::Start, Side::Goal), (Side::Goal, Side::Start)] {
+                let fps: Vec<Footprint> = (0..self.len())
+                    .map(|i| self.footprint(i, pose(i, if keep[i] { stay } else { rest })))
+                    .collect();
+                // Only pairs of a kept and a moving object can overlap (the others are pairs
+                // of one given arrangement).
+                for (a, b) in geometry::all_pairs(&fps, self.tol).0 {
+                    for k in [a, b] {
+                        if keep[k] && keep[a] != keep[b] {
+                            keep[k] = false;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+        }
+        keep
+    }
+
+    /// Object `index` at `a` and at `b` is the same placement bit for bit (a disc's angle
+    /// ignored).
+    fn exact_pose(&self, index: usize, a: &Pose, b: &Pose) -> bool {
+        a.x == b.x && a.y == b.y && (a.theta == b.theta || self.objects[index].shape.is_rotation_symmetric())
     }
 
     /// Every object inside the workspace and no two overlapping, in the start and in the goal.
@@ -295,6 +349,38 @@ impl Instance {
         } else {
             a.approx_eq(b, self.tol)
         }
+    }
+
+    /// True when object `index` at `pose` needs no action to be at `target`: the planners'
+    /// notion of "at its target" (objects for which it holds are not vertices of the
+    /// dependency graph, and a move between two such poses is a no-op the clean-up drops).
+    /// It holds for the same pose bit for bit (a disc's angle ignored) and between the
+    /// object's start and goal when they are the same pose within the tolerance *and* the start
+    /// overlaps no footprint the others take at their goals (and the goal none of their
+    /// starts). Then it implies [`Instance::same_pose`], so a plan never leaves an object where
+    /// the validator would find it in the way.
+    ///
+    /// ```
+    /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+    /// let disc = |id, s: (f64, f64), g: (f64, f64)| ObjectSpec { id,
+    ///     shape: Shape::Disc { radius: 10.0 }, start: Pose::new(s.0, s.1, 0.0),
+    ///     goal: Pose::new(g.0, g.1, 0.0), weight: 1.0 };
+    /// let ws = Workspace { width: 100.0, height: 100.0 };
+    /// // Object 1's start is its goal within the tolerance 1e-5, but it overlaps object 0's
+    /// // goal by 1.5e-5: it must move.
+    /// let inst = Instance::new(None, ws, vec![disc(0, (20.0, 20.0), (69.999985, 50.0)),
+    ///     disc(1, (50.0, 50.0), (49.999991, 50.0))]).unwrap();
+    /// let o = &inst.objects()[1];
+    /// assert!(inst.same_pose(1, &o.start, &o.goal));
+    /// assert!(!inst.at_target(1, &o.start, &o.goal));
+    /// ```
+    pub fn at_target(&self, index: usize, pose: &Pose, target: &Pose) -> bool {
+        if self.exact_pose(index, pose, target) {
+            return true;
+        }
+        let o = &self.objects[index];
+        self.start_is_goal[index]
+            && ((*pose == o.start && *target == o.goal) || (*pose == o.goal && *target == o.start))
     }
 
     /// Optional free-text name.

@@ -527,7 +527,7 @@ fn root_and_target(
     let mut target: State = [0; FALLBACK_MAX_OBJECTS];
     for i in 0..start.len() {
         root[i] = offset[i] as u16;
-        let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));
+        let at_goal = inst.at_target(i, &start.pose(i), &goal.pose(i));
         target[i] = (offset[i] + usize::from(!at_goal)) as u16;
     }
     (root, target)

@@ -71,7 +71,7 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
                 !cx.run
                     .scene
                     .instance
-                    .same_pose(o, &done.reached.pose(o), &target.pose(o))
+                    .at_target(o, &done.reached.pose(o), &target.pose(o))
             });
             sub = cx.run.scene.dependency_graph(&done.reached, target, &objects);
         }

@@ -108,7 +108,7 @@ fn the_fallback_search_finds_the_optimum_of_small_instances() {
         let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
         let moves = fallback(&mut run, &start, &goal).expect("solvable");
-        let moves = cleanup::clean_up(moves, |o, a, b| inst.same_pose(o, a, b));
+        let moves = cleanup::clean_up(moves, |o, a, b| inst.at_target(o, a, b));
         assert_eq!(moves.len(), opt, "{moves:?}");
         assert!(run.work.expansions > 0 && run.work.nodes > 1);
     }
@@ -295,7 +295,7 @@ fn cleanup_drops_a_disc_turned_in_place_but_keeps_a_rectangle_turned() {
         m(0, turned, Pose::new(3.0, 2.0, 0.0)),
         m(0, Pose::new(3.0, 2.0, 0.0), Pose::new(6.0, 2.0, 0.0)),
     ];
-    let out = cleanup::clean_up(moves, |o, a, b| inst.same_pose(o, a, b));
+    let out = cleanup::clean_up(moves, |o, a, b| inst.at_target(o, a, b));
     assert_eq!(out.len(), 2, "{out:?}");
     assert_eq!(out[0].object, 1);
     assert_eq!((out[1].object, out[1].to), (0, Pose::new(6.0, 2.0, 0.0)));
