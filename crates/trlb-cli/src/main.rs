@@ -383,9 +383,9 @@ fn execution_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
         return String::new();
     }
     format!(
-        ", travel {:.1}, execution time {:.1} s, weighted actions {}",
-        st.travel,
-        st.execution_time_s,
+        ", travel {}, execution time {} s, weighted actions {}",
+        robot::figure(st.travel),
+        robot::figure(st.execution_time_s),
         trlb::display_number(st.weighted_actions)
     )
 }

@@ -50,6 +50,16 @@ impl RobotArgs {
     }
 }
 
+/// An execution figure for a summary line: one decimal, or scientific notation beyond 1e9
+/// (a home far away must not print a 50-digit travel).
+pub fn figure(x: f64) -> String {
+    if x.abs() < 1e9 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 fn parse_home(s: &str) -> Result<(f64, f64), String> {
     let bad = || format!("--home {s:?}: expected X,Y (two numbers, e.g. 0.5,0)");
     let (x, y) = s.split_once(',').ok_or_else(bad)?;

@@ -70,7 +70,10 @@ pub fn execution_time(instance: &Instance, actions: &[Action], robot: &RobotMode
 
 /// The sum of the moved objects' weights over `actions`.
 pub fn weighted_actions(instance: &Instance, actions: &[Action]) -> f64 {
-    actions.iter().map(|a| instance.objects()[a.object].weight).sum()
+    // A fold from +0: `sum` of no floats is -0, which files would write as `-0.0`.
+    actions
+        .iter()
+        .fold(0.0, |w, a| w + instance.objects()[a.object].weight)
 }
 
 /// All three figures of `actions` with the instance's own robot model.
@@ -264,6 +267,37 @@ mod tests {
             let e = inst.clone().with_robot(bad).unwrap_err().to_string();
             assert!(e.starts_with(says), "{e}");
         }
+        // Issue 31: values whose figures overflow are refused by field.
+        for (bad, says) in [
+            (
+                RobotModel {
+                    home: (1e308, 1e308),
+                    ..base
+                },
+                "robot: home (1e308, 1e308) is too far: coordinates must be at most 1e50",
+            ),
+            (
+                RobotModel {
+                    speed: 1e-300,
+                    ..base
+                },
+                "robot: speed 1e-300 is too small: it must be at least 1e-50",
+            ),
+            (
+                RobotModel {
+                    pick_s: 1e308,
+                    ..base
+                },
+                "robot: pick time 1e308 is too large: it must be at most 1e50 s",
+            ),
+        ] {
+            let e = inst.clone().with_robot(bad).unwrap_err().to_string();
+            assert!(e.starts_with(says), "{e}");
+        }
+        let e = Instance::new(None, ws, vec![disc(9, (1.0, 3.0), (7.0, 3.0), 1.5e308)])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("object 9: weight 1.5e308 is too large"), "{e}");
         for w in [0.0, -2.0, f64::NAN, f64::INFINITY] {
             let e = Instance::new(None, ws, vec![disc(9, (1.0, 3.0), (7.0, 3.0), w)])
                 .unwrap_err()
@@ -273,6 +307,42 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    #[test]
+    fn the_largest_accepted_values_give_finite_figures_and_no_plan_gives_plus_zero() {
+        let ws = Workspace {
+            width: 8.0,
+            height: 6.0,
+        };
+        let heavy = |id, s, g| disc(id, s, g, 1e50);
+        let inst = Instance::new(
+            None,
+            ws,
+            vec![heavy(1, (1.0, 3.0), (7.0, 3.0)), heavy(2, (4.0, 1.0), (4.0, 5.0))],
+        )
+        .unwrap();
+        let extreme = RobotModel {
+            home: (1e50, -1e50),
+            speed: 1e-50,
+            pick_s: 1e50,
+            place_s: 1e50,
+        };
+        let inst = inst.with_robot(extreme).unwrap();
+        let goal = |object: usize| Action {
+            object,
+            to: inst.objects()[object].goal,
+            kind: ActionKind::Goal,
+        };
+        let plan: Vec<Action> = (0..1000).map(|k| goal(k % 2)).collect();
+        let m = measure(&inst, &plan);
+        assert!(
+            m.travel.is_finite() && m.time_s.is_finite() && m.weighted_actions.is_finite(),
+            "{m:?}"
+        );
+        let none = measure(&inst, &[]);
+        assert!(none.weighted_actions.is_sign_positive() && none.weighted_actions == 0.0);
+        assert!(none.travel.is_sign_positive() && none.time_s.is_sign_positive());
     }
 
     #[test]

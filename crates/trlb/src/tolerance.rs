@@ -11,9 +11,10 @@
 //!
 //! | what | value | relative to | used by |
 //! |---|---|---|---|
-//! | overlap, excursion and "same position" tolerance `tol` (`Instance::tolerance`) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension (`Shape::min_size`) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" |
+//! | overlap, excursion and "same position" tolerance `tol` (`Instance::tolerance`) | the smaller of [`RELATIVE_TOLERANCE`] = 1e-7 and [`OBJECT_RELATIVE_TOLERANCE`] = 1e-5 | `max(width, height)`, resp. the smallest object's smallest dimension (`Shape::min_size`) | instance validation, every collision test of the planners, buffer allocation, the validator, "is the object at its goal" (the validator's `Instance::same_pose`; the planners' `Instance::at_target` takes a start within `tol` of the goal only when it is clear of the other goals) |
 //! | "same orientation" | [`ANGLE_TOLERANCE`] = 1e-9 rad | (angle, modulo 2 pi) | `Instance::same_pose`: goals reached, no-op moves dropped; not for discs, whose angle is irrelevant |
 //! | largest workspace side, largest polygon vertex coordinate | [`MAX_COORDINATE`] = 1e50 | absolute | instance validation ("coordinates too large to compute with") |
+//! | largest robot home coordinate, pick or place time, object weight; smallest speed | [`MAX_COORDINATE`]; [`MIN_SPEED`] = 1e-50 | absolute | robot and weight validation: travel, execution time and weighted actions stay finite |
 //! | smallest object relative to the workspace | [`MIN_RELATIVE_SIZE`] = 1e-8 | `max(width, height)` | instance validation (same message): keeps `tol` far above coordinate rounding |
 //! | smallest accepted size (radius, side, axis, polygon extent) | [`MIN_SIZE`] = 1e-9 | absolute | shape validation (`ShapeGeometry::new`) |
 //! | polygon vertex "collinear" (dropped) or edges "parallel" | `|sin angle| <=` [`COLLINEAR_SINE`] = 1e-12 | the two edges' lengths | polygon validation |
@@ -52,6 +53,10 @@ pub(crate) const OBJECT_RELATIVE_TOLERANCE: f64 = 1e-5;
 /// valid instance then has coordinates of at most this magnitude, so squared distances and the
 /// kernels' products (up to fourth powers of lengths) neither overflow nor lose their meaning.
 pub(crate) const MAX_COORDINATE: f64 = 1e50;
+
+/// Smallest accepted robot speed (length units per second): with [`MAX_COORDINATE`] as the
+/// largest home coordinate, duration and weight, execution figures stay finite.
+pub(crate) const MIN_SPEED: f64 = 1e-50;
 
 /// Smallest accepted ratio of an object's smallest dimension to the workspace's longer side:
 /// below it the tolerance would drown in the rounding of the coordinates (about 2e-16 of

@@ -5,7 +5,7 @@
 
 use std::f64::consts::PI;
 
-use crate::tolerance::ANGLE_TOLERANCE;
+use crate::tolerance::{ANGLE_TOLERANCE, MAX_COORDINATE, MIN_SPEED};
 
 /// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -199,12 +199,22 @@ impl RobotModel {
     }
 
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
-    /// and finite, or a duration that is negative or not finite.
+    /// and finite, or a duration that is negative or not finite; or values whose figures
+    /// could overflow: a home coordinate or a duration beyond [`MAX_COORDINATE`] (1e50), a
+    /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
+    /// for any plan of fewer than 1e200 actions.
     pub fn check(&self) -> Result<(), String> {
         let (x, y) = self.home;
         if !(x.is_finite() && y.is_finite()) {
             return Err(format!(
                 "home ({}, {}) must be finite",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        if x.abs().max(y.abs()) > MAX_COORDINATE {
+            return Err(format!(
+                "home ({}, {}) is too far: coordinates must be at most {MAX_COORDINATE:e} in magnitude (travel must stay finite)",
                 display_number(x),
                 display_number(y)
             ));
@@ -215,10 +225,22 @@ impl RobotModel {
                 display_number(self.speed)
             ));
         }
+        if self.speed < MIN_SPEED {
+            return Err(format!(
+                "speed {} is too small: it must be at least {MIN_SPEED:e} (execution time must stay finite)",
+                display_number(self.speed),
+            ));
+        }
         for (name, v) in [("pick time", self.pick_s), ("place time", self.place_s)] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!(
                     "{name} {} must be finite and at least 0",
+                    display_number(v)
+                ));
+            }
+            if v > MAX_COORDINATE {
+                return Err(format!(
+                    "{name} {} is too large: it must be at most {MAX_COORDINATE:e} s (execution time must stay finite)",
                     display_number(v)
                 ));
             }

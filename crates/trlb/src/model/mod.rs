@@ -121,6 +121,17 @@ pub enum InstanceError {
         /// Given weight.
         weight: f64,
     },
+    /// A weight so large that weighted action counts could overflow.
+    #[error(
+        "object {id}: weight {} is too large: weights must be at most {:e} (weighted action counts must stay finite)",
+        display_number(*.weight), crate::tolerance::MAX_COORDINATE
+    )]
+    WeightTooLarge {
+        /// Object id.
+        id: u64,
+        /// Given weight.
+        weight: f64,
+    },
     /// The robot model is unusable (see [`RobotModel::check`]).
     #[error("robot: {reason}")]
     BadRobot {
@@ -498,6 +509,12 @@ fn shape_geometries(
         }
         if !(o.weight.is_finite() && o.weight > 0.0) {
             return Err(InstanceError::BadWeight {
+                id: o.id,
+                weight: o.weight,
+            });
+        }
+        if o.weight > crate::tolerance::MAX_COORDINATE {
+            return Err(InstanceError::WeightTooLarge {
                 id: o.id,
                 weight: o.weight,
             });
