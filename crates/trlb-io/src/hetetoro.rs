@@ -67,6 +67,7 @@ pub(crate) fn hetetoro_from_value(
             "disc" if length == width => Shape::Disc { radius: length / 2.0 },
             "disc" => Shape::Ellipse { length, width },
             named => {
+                named_scale_check(k, named, length, width)?;
                 if !library.contains_key(named) {
                     let outline = load_outline(named, shapes).map_err(|msg| IoError::Shapes {
                         file: None,
@@ -105,6 +106,23 @@ pub(crate) fn hetetoro_from_value(
         objects,
     }
     .build()
+}
+
+/// A named outline is scaled by `max(Object_Length, Object_Width)`: both must be positive and
+/// finite, as for cuboids and discs (a negative scale would point-reflect the outline, a zero
+/// one collapse it to equal vertices). Checked before the outline is looked up.
+fn named_scale_check(k: usize, named: &str, length: f64, width: f64) -> Result<(), IoError> {
+    for (field, value) in [("Object_Length", length), ("Object_Width", width)] {
+        if !(value.is_finite() && value > 0.0) {
+            let reason = trlb::geometry::ShapeError::NotPositive { field, value };
+            return Err(IoError::instance(trlb::InstanceError::BadShape {
+                id: k as u64,
+                kind: "polygon",
+                reason: format!("{reason} (the named shape \"{named}\" is scaled by it)"),
+            }));
+        }
+    }
+    Ok(())
 }
 
 /// Whether a shape name can safely be used as a file name inside the shape folder.
@@ -195,5 +213,34 @@ mod tests {
             e.contains("object 0: \"Object_Width\" must be a number, got the string \"5\""),
             "{e}"
         );
+    }
+
+    #[test]
+    fn named_shapes_with_sizes_that_are_not_positive_are_refused_like_cuboids() {
+        let square =
+            |_: &str| Ok(r#"{"points": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]}"#.to_string());
+        let file = |length: &str, width: &str| {
+            format!(
+                r#"{{"Workspace_Width": 100, "Workspace_Height": 100, "object_list": [
+                {{"Object_Shape": "Box", "Object_Length": {length}, "Object_Width": {width}, "initial_pose": [30, 30, 0], "goal_pose": [70, 70, 0]}}]}}"#
+            )
+        };
+        assert!(hetetoro_from_json(&file("10", "10"), &square, None).is_ok());
+        for (length, width, field, value) in [
+            ("-50", "-50", "Object_Length", "-50"),
+            ("-50", "30", "Object_Length", "-50"),
+            ("30", "-5", "Object_Width", "-5"),
+            ("0", "0", "Object_Length", "0"),
+        ] {
+            let e = hetetoro_from_json(&file(length, width), &square, None)
+                .unwrap_err()
+                .to_string();
+            assert_eq!(
+                e,
+                format!(
+                    "invalid instance: object 0: invalid polygon: {field} must be positive and finite, got {value} (the named shape \"Box\" is scaled by it)"
+                ),
+            );
+        }
     }
 }
