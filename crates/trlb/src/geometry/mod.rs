@@ -38,6 +38,7 @@ use crate::types::{Pose, Shape, Workspace, display_number};
 pub(crate) mod grid;
 mod kernels;
 mod shape;
+mod sweep;
 #[cfg(test)]
 mod tests;
 mod vec;

@@ -80,7 +80,7 @@ fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
 }
 
 /// `Some("cross")` / `Some("touch")` when the closed segments `ab` and `cd` share a point.
-fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Option<&'static str> {
+pub(super) fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Option<&'static str> {
     let o1 = orient(a, b, c);
     let o2 = orient(a, b, d);
     let o3 = orient(c, d, a);
@@ -100,105 +100,6 @@ fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Option<&
     None
 }
 
-/// A uniform grid over a polygon's edges (edge `i` runs from `v[i]` to `v[i + 1]`): each cell
-/// lists the edges whose bounding box touches it. Cells start at about two per edge and are
-/// coarsened until the edges' boxes cover at most 16 cells per edge in total.
-struct EdgeGrid {
-    lo: [f64; 2],
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    cells: Vec<Vec<usize>>,
-}
-
-impl EdgeGrid {
-    fn new(v: &[[f64; 2]]) -> EdgeGrid {
-        let k = v.len();
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for p in v {
-            for a in 0..2 {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
-        let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
-        let mut cell = (w * h / (2.0 * k as f64)).sqrt().max(w.max(h) / (2.0 * k as f64));
-        let covered = |cell: f64| -> f64 {
-            (0..k)
-                .map(|i| {
-                    let (a, b) = (v[i], v[(i + 1) % k]);
-                    ((a[0] - b[0]).abs() / cell + 2.0) * ((a[1] - b[1]).abs() / cell + 2.0)
-                })
-                .sum()
-        };
-        while cell.is_finite() && cell > 0.0 && covered(cell) > 16.0 * k as f64 {
-            cell *= 2.0;
-        }
-        let count = |len: f64| {
-            if cell.is_finite() && cell > 0.0 {
-                ((len / cell).floor() as usize + 1).min(4 * k)
-            } else {
-                1
-            }
-        };
-        let (nx, ny) = (count(w), count(h));
-        let (nx, ny) = if nx.saturating_mul(ny) > 4 * k {
-            (nx.min(2 * k), 1)
-        } else {
-            (nx, ny)
-        };
-        let mut g = EdgeGrid {
-            lo,
-            cell,
-            nx,
-            ny,
-            cells: vec![Vec::new(); nx * ny],
-        };
-        for i in 0..k {
-            let (x0, x1, y0, y1) = g.range(v[i], v[(i + 1) % k]);
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    g.cells[y * g.nx + x].push(i);
-                }
-            }
-        }
-        g
-    }
-
-    /// Cells covered by the bounding box of segment `a`-`b` (clamped to the grid).
-    fn range(&self, a: [f64; 2], b: [f64; 2]) -> (usize, usize, usize, usize) {
-        let at = |x: f64, axis: usize, len: usize| {
-            let c = ((x - self.lo[axis]) / self.cell).floor();
-            if c.is_nan() || c < 0.0 || len == 1 {
-                0
-            } else {
-                (c as usize).min(len - 1)
-            }
-        };
-        (
-            at(a[0].min(b[0]), 0, self.nx),
-            at(a[0].max(b[0]), 0, self.nx),
-            at(a[1].min(b[1]), 1, self.ny),
-            at(a[1].max(b[1]), 1, self.ny),
-        )
-    }
-
-    /// Appends to `out`, once each, the edges sharing a cell with edge `i`.
-    fn near(&self, v: &[[f64; 2]], i: usize, stamp: &mut [usize], out: &mut Vec<usize>) {
-        let (x0, x1, y0, y1) = self.range(v[i], v[(i + 1) % v.len()]);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                for &j in &self.cells[y * self.nx + x] {
-                    if stamp[j] != i {
-                        stamp[j] = i;
-                        out.push(j);
-                    }
-                }
-            }
-        }
-    }
-}
-
 /// Result of polygon validation: CCW cleaned outline and its precomputed parts.
 pub(crate) struct PolygonGeometry {
     pub outline: Vec<[f64; 2]>,
@@ -213,9 +114,7 @@ pub(crate) struct PolygonGeometry {
 /// same direction are removed (they do not change the region); an edge folding straight back
 /// onto the previous one is rejected.
 pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError> {
-    let extent = check_vertices(points)?;
-    reject_all_collinear(points)?;
-    let idx = drop_collinear_vertices(points)?;
+    let (extent, idx) = cleaned(points)?;
     let mut v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
     check_simple(&v, &idx)?;
     let mut a2 = signed_area2(&v);
@@ -233,6 +132,15 @@ pub(crate) fn polygon(points: &[[f64; 2]]) -> Result<PolygonGeometry, ShapeError
         local,
         area,
     })
+}
+
+/// The checks before simplicity: the extent and the indices of the vertices kept. What they
+/// pass has no equal consecutive vertices and no two adjacent edges on one line, the
+/// sweep's precondition.
+pub(super) fn cleaned(points: &[[f64; 2]]) -> Result<(f64, Vec<usize>), ShapeError> {
+    let extent = check_vertices(points)?;
+    reject_all_collinear(points)?;
+    Ok((extent, drop_collinear_vertices(points)?))
 }
 
 /// At least three finite vertices, none too large, no two consecutive ones equal, an extent
@@ -340,32 +248,23 @@ fn drop_collinear_vertices(points: &[[f64; 2]]) -> Result<Vec<usize>, ShapeError
     Ok(idx)
 }
 
-/// Simplicity: no two non-adjacent edges of `v` may share a point. Edges that meet have
-/// intersecting bounding boxes, so only pairs sharing a grid cell are tested; the first
-/// pair (i, j) in lexicographic order is reported, as a test of all pairs would. `idx` maps
-/// `v`'s vertices to the user's indices.
+/// Simplicity: no two non-adjacent edges of `v` may share a point, found by the sweep of
+/// `geometry/sweep.rs` in O(k log k) (the same decisions as a test of all pairs, which
+/// `geometry/tests.rs` keeps as the oracle). `idx` maps `v`'s vertices to the user's indices.
 fn check_simple(v: &[[f64; 2]], idx: &[usize]) -> Result<(), ShapeError> {
     let k = v.len();
-    let grid = EdgeGrid::new(v);
-    let mut stamp = vec![usize::MAX; k];
-    let mut near = Vec::new();
-    for i in 0..k {
-        near.clear();
-        grid.near(v, i, &mut stamp, &mut near);
-        near.retain(|&j| j >= i + 2 && !(i == 0 && j == k - 1));
-        near.sort_unstable();
-        for &j in &near {
-            let (a, b) = (v[i], v[(i + 1) % k]);
-            let (c, d) = (v[j], v[(j + 1) % k]);
-            if let Some(how) = segments_meet(a, b, c, d) {
-                return Err(ShapeError::EdgesMeet {
-                    edges: [[idx[i], idx[(i + 1) % k]], [idx[j], idx[(j + 1) % k]]],
-                    how,
-                });
-            }
-        }
+    let edge = |i: usize| (v[i], v[(i + 1) % k]);
+    let meet = |i: usize, j: usize| {
+        let ((a, b), (c, d)) = (edge(i), edge(j));
+        segments_meet(a, b, c, d)
+    };
+    match super::sweep::meeting_pair(v, meet) {
+        None => Ok(()),
+        Some((i, j, how)) => Err(ShapeError::EdgesMeet {
+            edges: [[idx[i], idx[(i + 1) % k]], [idx[j], idx[(j + 1) % k]]],
+            how,
+        }),
     }
-    Ok(())
 }
 
 /// The convex parts of the simple CCW polygon `v`: itself when convex, else its exact

@@ -840,19 +840,57 @@ fn a_polygon_of_30000_vertices_is_validated_quickly_and_a_crossing_is_still_foun
     let e = ShapeGeometry::new(&Shape::Polygon { points: bad })
         .unwrap_err()
         .to_string();
-    assert!(e.contains("polygon edges 0-1 and 19999-20000 cross"), "{e}");
+    assert!(e.contains("polygon edges ") && e.ends_with(" cross"), "{e}");
+}
+
+/// The old simplicity test, kept as the oracle of the sweep: every pair of non-adjacent
+/// edges with the same predicate, the first meeting pair in lexicographic order.
+fn all_pairs_meeting(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let m = v.len();
+    (0..m)
+        .flat_map(|i| (i + 2..m).map(move |j| (i, j)))
+        .filter(|&(i, j)| !(i == 0 && j == m - 1))
+        .find(|&(i, j)| shape::segments_meet(v[i], v[(i + 1) % m], v[j], v[(j + 1) % m]).is_some())
+}
+
+/// The sweep's answer on `v`, checked against the oracle: the same decision, and a pair that
+/// really meets.
+fn assert_sweep_agrees(v: &[[f64; 2]]) {
+    let m = v.len();
+    let meet = |i: usize, j: usize| shape::segments_meet(v[i], v[(i + 1) % m], v[j], v[(j + 1) % m]);
+    let got = sweep::meeting_pair(v, meet);
+    let want = all_pairs_meeting(v);
+    assert_eq!(
+        got.is_some(),
+        want.is_some(),
+        "{v:?}: sweep {got:?}, all pairs {want:?}"
+    );
+    if let Some((i, j, _)) = got {
+        assert!(i + 2 <= j && !(i == 0 && j == m - 1), "{v:?}: adjacent {i} {j}");
+        assert!(meet(i, j).is_some(), "{v:?}: {i} {j} do not meet");
+    }
+}
+
+/// [`assert_sweep_agrees`] on what polygon validation passes to the simplicity test (equal
+/// consecutive vertices refused, collinear ones dropped).
+fn assert_sweep_agrees_after_cleaning(points: &[[f64; 2]]) {
+    if let Ok((_, idx)) = shape::cleaned(points) {
+        let v: Vec<[f64; 2]> = idx.iter().map(|&i| points[i]).collect();
+        assert_sweep_agrees(&v);
+    }
 }
 
 #[test]
-fn the_simplicity_grid_reports_the_pair_a_test_of_all_pairs_would() {
-    let orient =
-        |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-    let cross = |a, b, c, d| {
-        let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
-        o1 * o2 < 0.0 && o3 * o4 < 0.0
-    };
+fn the_sweep_decides_like_a_test_of_all_pairs_on_stars_with_swaps() {
     let m = 400;
-    for (x, y) in [(3, 200), (50, 51 + 150), (7, 390), (120, 121 + 2)] {
+    for (x, y) in [
+        (3, 200),
+        (50, 51 + 150),
+        (7, 390),
+        (120, 121 + 2),
+        (5, 6),
+        (0, 399),
+    ] {
         let mut p: Vec<[f64; 2]> = (0..m)
             .map(|k| {
                 let a = TAU * k as f64 / m as f64;
@@ -861,18 +899,41 @@ fn the_simplicity_grid_reports_the_pair_a_test_of_all_pairs_would() {
             })
             .collect();
         p.swap(x, y);
-        let first = (0..m)
-            .flat_map(|i| (i + 2..m).map(move |j| (i, j)))
-            .filter(|&(i, j)| !(i == 0 && j == m - 1))
-            .find(|&(i, j)| cross(p[i], p[(i + 1) % m], p[j], p[(j + 1) % m]));
-        let got = ShapeGeometry::new(&Shape::Polygon { points: p.clone() });
-        match first {
-            Some((i, j)) => {
-                let e = got.unwrap_err().to_string();
-                let want = format!("polygon edges {i}-{} and {j}-{} cross", (i + 1) % m, (j + 1) % m);
-                assert!(e.contains(&want), "swap {x} {y}: {e}, want {want}");
-            }
-            None => assert!(got.is_ok(), "swap {x} {y}"),
-        }
+        assert_sweep_agrees_after_cleaning(&p);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Random closed polylines on a small integer grid: many collinear overlaps, vertices on
+    /// edges, repeated points and vertical edges, all computed exactly.
+    #[test]
+    fn the_sweep_decides_like_a_test_of_all_pairs_on_grid_polygons(
+        pts in proptest::collection::vec((0i32..6, 0i32..6), 3..12),
+    ) {
+        let v: Vec<[f64; 2]> = pts.iter().map(|&(x, y)| [x as f64, y as f64]).collect();
+        assert_sweep_agrees_after_cleaning(&v);
+    }
+
+    /// Random float polylines and random star polygons (mostly simple), and every polygon
+    /// validation's verdict on them matches the oracle's.
+    #[test]
+    fn the_sweep_decides_like_a_test_of_all_pairs_on_random_polygons(
+        pts in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 3..16),
+        radii in proptest::collection::vec(0.2f64..1.0, 3..40),
+    ) {
+        let v: Vec<[f64; 2]> = pts.iter().map(|&(x, y)| [x, y]).collect();
+        assert_sweep_agrees_after_cleaning(&v);
+        let k = radii.len();
+        let star: Vec<[f64; 2]> = radii
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let a = TAU * i as f64 / k as f64;
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        assert_sweep_agrees_after_cleaning(&star);
     }
 }
