@@ -61,6 +61,8 @@ pub(crate) fn write_reserve(objects: usize) -> Duration {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Deadline {
     limit: Duration,
+    /// What a hit ends: "no plan" for `solve`, "stopped" for the other commands.
+    ends: &'static str,
     max_expansions: Option<u64>,
     max_nodes: Option<usize>,
     first_plan: bool,
@@ -71,6 +73,7 @@ impl Deadline {
     pub(crate) fn new(secs: f64) -> Result<Self, Failure> {
         Ok(Deadline {
             limit: check_secs(secs)?,
+            ends: "no plan",
             max_expansions: None,
             max_nodes: None,
             first_plan: false,
@@ -98,7 +101,8 @@ impl Deadline {
         Failure {
             code: 1,
             message: format!(
-                "no plan: time limit hit while {what} ({} s limit, {:.3} s since start)",
+                "{}: time limit hit while {what} ({} s limit, {:.3} s since start)",
+                self.ends,
                 self.limit.as_secs_f64(),
                 started().elapsed().as_secs_f64()
             ),
@@ -136,6 +140,12 @@ impl Deadline {
         }
     }
 
+    /// The budget of a command's work after reading (`inspect`'s lower bound): until the
+    /// deadline, and at most `cap`.
+    pub(crate) fn budget_capped(&self, cap: Duration) -> Budget {
+        Budget::with_time_limit_from(started(), self.limit.min(started().elapsed() + cap))
+    }
+
     /// The planner's budget: the time left until the deadline, minus the writing reserve,
     /// and the work caps.
     pub(crate) fn budget(&self, inst: &Instance) -> Budget {
@@ -150,6 +160,27 @@ impl Deadline {
             b = b.with_first_plan_only();
         }
         b
+    }
+}
+
+/// The `--time-limit` of `convert`, `inspect` and `check`: when given, the instance is read
+/// and validated within it (else "stopped: time limit hit while reading and validating the
+/// instance", exit 1); without it, reading is bounded by the file size limit and near-linear
+/// validation (docs/cli.md).
+pub(crate) fn command_deadline(secs: Option<f64>) -> Result<Option<Deadline>, Failure> {
+    secs.map(|s| Deadline::new(s).map(|d| Deadline { ends: "stopped", ..d }))
+        .transpose()
+}
+
+/// Loads the instance within `deadline` when there is one.
+pub(crate) fn load_within(
+    deadline: Option<&Deadline>,
+    instance: &str,
+    shapes: Option<PathBuf>,
+) -> Result<Instance, Failure> {
+    match deadline {
+        Some(d) => d.load(instance, shapes),
+        None => crate::load(instance, shapes.as_deref()),
     }
 }
 

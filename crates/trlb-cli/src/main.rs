@@ -47,6 +47,10 @@ enum Command {
         /// Folder of heteTORO named shapes (default: <root>/shapes beside instances/).
         #[arg(long)]
         shapes: Option<PathBuf>,
+        /// Wall-clock limit in seconds for reading and validating the instance (default: none;
+        /// exit 1 when hit).
+        #[arg(long)]
+        time_limit: Option<f64>,
     },
     /// Objects, dependency graph, components, monotonicity and lower bound.
     Inspect {
@@ -58,6 +62,10 @@ enum Command {
         /// Folder of heteTORO named shapes.
         #[arg(long)]
         shapes: Option<PathBuf>,
+        /// Wall-clock limit in seconds for reading and validating the instance and for the
+        /// lower bound (default: none, the lower bound gets at most 2 s; exit 1 when hit).
+        #[arg(long)]
+        time_limit: Option<f64>,
     },
     /// Plan, validate and write trlb-plan/1 (standard output without -o).
     Solve {
@@ -103,6 +111,10 @@ enum Command {
         /// Folder of heteTORO named shapes.
         #[arg(long)]
         shapes: Option<PathBuf>,
+        /// Wall-clock limit in seconds for reading and validating the instance (default: none;
+        /// exit 1 when hit).
+        #[arg(long)]
+        time_limit: Option<f64>,
         #[command(flatten)]
         robot: robot::RobotArgs,
     },
@@ -174,18 +186,27 @@ fn run(command: Command) -> Result<(), Failure> {
             instance,
             output,
             shapes,
+            time_limit,
         } => {
+            let deadline = limit::command_deadline(time_limit)?;
             out::refuse_inputs(&output, &out::instance_files(&instance))?;
-            let inst = load(&instance, shapes.as_deref())?;
+            let inst = limit::load_within(deadline.as_ref(), &instance, shapes)?;
             write(&output, &trlb_io::instance_to_json(&inst))
         }
         Command::Inspect {
             instance,
             json,
             shapes,
+            time_limit,
         } => {
-            let inst = load(&instance, shapes.as_deref())?;
-            out::stdout(inspect_report(&inst, json))
+            let deadline = limit::command_deadline(time_limit)?;
+            let inst = limit::load_within(deadline.as_ref(), &instance, shapes)?;
+            let cap = Duration::from_secs(2);
+            let budget = match &deadline {
+                Some(d) => d.budget_capped(cap),
+                None => Budget::with_time_limit(cap),
+            };
+            out::stdout(inspect_report(&inst, json, &budget))
         }
         Command::Solve {
             instance,
@@ -223,8 +244,13 @@ fn run(command: Command) -> Result<(), Failure> {
             instance,
             plan,
             shapes,
+            time_limit,
             robot,
-        } => check(&instance, &plan, shapes.as_deref(), robot),
+        } => {
+            let deadline = limit::command_deadline(time_limit)?;
+            let inst = limit::load_within(deadline.as_ref(), &instance, shapes)?;
+            check(inst, &plan, robot)
+        }
         Command::Generate(args) => generate_cmd::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Render(args) => {
@@ -239,8 +265,8 @@ fn run(command: Command) -> Result<(), Failure> {
 }
 
 /// `trlb check`: replays the plan file with the independent checker.
-fn check(instance: &str, plan: &Path, shapes: Option<&Path>, robot: robot::RobotArgs) -> Result<(), Failure> {
-    let inst = robot.apply(load(instance, shapes)?)?;
+fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Failure> {
+    let inst = robot.apply(inst)?;
     let actions = trlb_io::read_plan_file(&inst, plan).map_err(bad_input)?;
     match trlb::validate(&inst, &actions) {
         Ok(s) => {
@@ -270,7 +296,11 @@ fn demo(output: &Path, html: Option<PathBuf>) -> Result<(), Failure> {
         code: 3,
         message: e.to_string(),
     })?;
-    out::stdout(inspect_report(&inst, false))?;
+    out::stdout(inspect_report(
+        &inst,
+        false,
+        &Budget::with_time_limit(Duration::from_secs(2)),
+    ))?;
     let config = PlannerConfig::default();
     let text = solve(
         &inst,
@@ -414,9 +444,8 @@ fn peak_memory(st: &trlb::Stats) -> String {
 /// Bytes in a mebibyte.
 const MIB: f64 = (1u64 << 20) as f64;
 
-fn inspect_report(inst: &Instance, json: bool) -> String {
-    let budget = Budget::with_time_limit(Duration::from_secs(2));
-    let r = trlb::inspect(inst, &budget);
+fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
+    let r = trlb::inspect(inst, budget);
     if json {
         let v = serde_json::json!({
             "objects": r.objects,

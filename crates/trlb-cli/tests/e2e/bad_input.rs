@@ -226,3 +226,53 @@ fn an_enormous_file_is_refused_before_reading() {
     assert_refused(&out, took, 2, &expected, "check with an enormous plan");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_comb_polygon_converts_quickly_and_every_reading_command_keeps_its_time_limit() {
+    // Issue 31: a comb (a base edge, then teeth alternating high and low, every edge's box
+    // spanning the height) made the grid-based simplicity test quadratic (100,000 vertices:
+    // 14.9 s); 30,000 keep this test short in debug builds.
+    let dir = scratch("comb");
+    let k = 30_000 - 2;
+    let mut pts = vec![[0.0, 0.0], [1.0, 0.0]];
+    pts.extend(
+        (0..k)
+            .rev()
+            .map(|i| [i as f64 / k as f64, if i % 2 == 1 { 1.0 } else { 0.01 }]),
+    );
+    let points: Vec<String> = pts.iter().map(|p| format!("[{}, {}]", p[0], p[1])).collect();
+    std::fs::write(
+        dir.join("comb.json"),
+        format!(
+            r#"{{"format": "trlb-instance/1", "workspace": {{"width": 10, "height": 10}}, "objects": [{{"id": 0, "shape": {{"kind": "polygon", "points": [{}]}}, "start": [3, 3, 0], "goal": [7, 7, 0]}}]}}"#,
+            points.join(", ")
+        ),
+    )
+    .unwrap();
+    let (out, took) = run(&dir, &["convert", "comb.json", "-o", "out.json"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(took < DEADLINE, "{took:?}");
+    for cmd in [
+        vec!["convert", "comb.json", "-o", "late.json"],
+        vec!["inspect", "comb.json"],
+        vec!["check", "comb.json", "missing-plan.json"],
+    ] {
+        let mut args = cmd.clone();
+        args.extend(["--time-limit", "0.001"]);
+        let (out, took) = run(&dir, &args);
+        assert_refused(
+            &out,
+            took,
+            1,
+            "trlb: stopped: time limit hit while reading and validating the instance (0.001 s limit",
+            &format!("trlb {}", args.join(" ")),
+        );
+    }
+    assert!(!dir.join("late.json").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
