@@ -311,6 +311,8 @@ mod tests {
             "time_limit",
             "expansion_limit",
             "node_limit",
+            "check_limit",
+            "cancelled",
             "attempts_exhausted",
             "no_plan_at_resolution",
         ];

@@ -1,14 +1,24 @@
-//! The one place that owns every limit of a planning run: wall-clock time, local-planner
-//! calls (expansions), nodes kept by a search (memory) and MCTS iterations.
+//! The one place that owns every limit of a planning run and the counters behind them:
+//! wall-clock time, cancellation, local-planner calls (expansions), nodes kept by a search
+//! (memory), narrow-phase collision tests and MCTS iterations.
 //!
 //! The library reads the clock only through a [`Budget`], so a caller (or a test) decides what
-//! time means; a budget without a deadline never expires on time. Every search asks
-//! [`Budget::check`] with the [`Work`] done so far, one call, and stops on the [`Limit`] it
-//! names. Phases of a run (the lower bound's share, the tree phase before the `+fallback`
-//! search) are budgets derived from the run's one ([`Budget::share`],
-//! [`Budget::with_max_expansions`]): the same deadline, never a fixed slice of wall time.
+//! time means; a budget without a deadline never expires on time. A [`CancelToken`] given
+//! with [`Budget::with_cancel`] stops a run from another thread (a signal handler, a
+//! binding polling for Ctrl-C): it is checked wherever the time is.
+//!
+//! The work done is counted on a meter that every budget derived from the run's shares
+//! (searches count expansions, nodes and iterations on it, the run's scene its collision
+//! tests), so the run's totals are the sum of its parts by construction. Every search asks
+//! [`Budget::check`], one call, and stops on the [`Limit`] it names. Phases and attempts of a
+//! run are derived budgets: [`Budget::share`] (the lower bound's share of the time),
+//! [`Budget::child`] (caps counted from now, never beyond the parent's: `auto`'s attempts,
+//! `budget.child().with_max_checks(n)`), [`Budget::with_max_expansions`] (the tree phase
+//! before the `+fallback` search): the same deadline, never a fixed slice of wall time.
 
 use std::cell::Cell;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// Nodes a search may hold in all, counted in poses (a pose is 24 bytes: about 480 MB),
@@ -18,15 +28,18 @@ pub(crate) const TREE_POSE_BUDGET: usize = 20_000_000;
 /// The node cap when none is given.
 pub(crate) const DEFAULT_MAX_NODES: usize = 2_000_000;
 
-/// Time and work limits of one planning call.
+/// Time and work limits of one planning call, and the meter they are counted on.
 ///
 /// ```
 /// use std::time::Duration;
-/// use trlb::{Limit, Work};
-/// let b = trlb::Budget::with_time_limit(Duration::from_secs(60)).with_max_expansions(3);
+/// use trlb::{Budget, CancelToken, Limit};
+/// let b = Budget::with_time_limit(Duration::from_secs(60)).with_max_expansions(3);
 /// assert!(!b.expired());
-/// assert_eq!(b.check(&Work { expansions: 2, ..Work::default() }, 10), None);
-/// assert_eq!(b.check(&Work { expansions: 3, ..Work::default() }, 10), Some(Limit::Expansions));
+/// assert_eq!(b.check(10), None);
+/// let cancel = CancelToken::new();
+/// let b = b.with_cancel(cancel.clone());
+/// cancel.cancel();
+/// assert_eq!(b.check(10), Some(Limit::Cancelled));
 /// ```
 #[derive(Debug, Clone)]
 pub struct Budget {
@@ -41,14 +54,110 @@ pub struct Budget {
     pub max_nodes: Option<usize>,
     /// Maximum number of MCTS iterations; `None` for no cap.
     pub max_iterations: Option<u64>,
+    /// Maximum number of narrow-phase collision tests (a deterministic measure of effort:
+    /// `auto` gives each attempt one, beside its expansions); `None` for no cap.
+    pub max_checks: Option<u64>,
     /// Stop at the first plan: the anytime planner (`auto`) skips its improvement phase.
     pub first_plan: bool,
+    cancel: Option<CancelToken>,
+    meter: Meter,
+    /// The meter's reading when this budget was made: its caps count from there.
+    origin: Work,
     /// Polled `expired()` calls; the clock is read only every [`Budget::POLL`] calls.
     polls: Cell<u32>,
     hit: Cell<bool>,
 }
 
-/// The work a search has done so far, as [`Budget::check`] counts it.
+/// A flag that stops every run whose budget carries it ([`Budget::with_cancel`]), set from
+/// any thread (or a signal handler: [`CancelToken::flag`] is the bare flag).
+///
+/// A cancelled run ends with [`Limit::Cancelled`] (status `cancelled`) within one poll of
+/// the clock; the flag stays set.
+#[derive(Debug, Clone, Default)]
+pub struct CancelToken(Arc<AtomicBool>);
+
+impl CancelToken {
+    /// A token not yet cancelled.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Cancels every run that carries this token.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// True once [`CancelToken::cancel`] was called (or the flag set).
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// The flag itself, for code that sets an `AtomicBool` (a signal handler).
+    pub fn flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.0)
+    }
+}
+
+impl From<Arc<AtomicBool>> for CancelToken {
+    fn from(flag: Arc<AtomicBool>) -> Self {
+        CancelToken(flag)
+    }
+}
+
+/// The counters of one run, shared by every budget derived from the run's and by its scene.
+/// Atomic only so that a [`Budget`] can be sent to another thread; one thread counts.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Meter(Arc<Counters>);
+
+#[derive(Debug, Default)]
+struct Counters {
+    expansions: AtomicU64,
+    iterations: AtomicU64,
+    checks: AtomicU64,
+    nodes: AtomicUsize,
+    peak_nodes: AtomicUsize,
+}
+
+impl Meter {
+    /// One local-planner call.
+    pub(crate) fn expansion(&self) {
+        self.0.expansions.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// One MCTS iteration.
+    pub(crate) fn iteration(&self) {
+        self.0.iterations.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// `k` narrow-phase collision tests.
+    pub(crate) fn checks(&self, k: u64) {
+        self.0.checks.fetch_add(k, Ordering::Relaxed);
+    }
+
+    /// The nodes a search holds now (0 once its trees are gone).
+    pub(crate) fn set_nodes(&self, n: usize) {
+        self.0.nodes.store(n, Ordering::Relaxed);
+        self.0.peak_nodes.fetch_max(n, Ordering::Relaxed);
+    }
+
+    /// The most nodes held at once so far (`Stats::tree_nodes`).
+    pub(crate) fn peak_nodes(&self) -> usize {
+        self.0.peak_nodes.load(Ordering::Relaxed)
+    }
+
+    /// Everything counted so far (nodes: held now).
+    pub(crate) fn read(&self) -> Work {
+        let c = &self.0;
+        Work {
+            expansions: c.expansions.load(Ordering::Relaxed),
+            nodes: c.nodes.load(Ordering::Relaxed),
+            iterations: c.iterations.load(Ordering::Relaxed),
+            checks: c.checks.load(Ordering::Relaxed),
+        }
+    }
+}
+
+/// Work done, as a [`Budget`] counts it ([`Budget::spent`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Work {
     /// Local-planner calls (see [`Budget::max_expansions`]).
@@ -57,11 +166,27 @@ pub struct Work {
     pub nodes: usize,
     /// MCTS iterations.
     pub iterations: u64,
+    /// Narrow-phase collision tests.
+    pub checks: u64,
+}
+
+impl Work {
+    /// The work done since `earlier` (nodes: those held now).
+    pub fn since(&self, earlier: &Work) -> Work {
+        Work {
+            expansions: self.expansions - earlier.expansions.min(self.expansions),
+            nodes: self.nodes,
+            iterations: self.iterations - earlier.iterations.min(self.iterations),
+            checks: self.checks - earlier.checks.min(self.checks),
+        }
+    }
 }
 
 /// Which limit a search reached.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Limit {
+    /// The budget's [`CancelToken`] was cancelled.
+    Cancelled,
     /// The deadline passed.
     Time,
     /// [`Budget::max_expansions`] was reached.
@@ -70,6 +195,18 @@ pub enum Limit {
     Nodes,
     /// [`Budget::max_iterations`] was reached.
     Iterations,
+    /// [`Budget::max_checks`] was reached.
+    Checks,
+}
+
+/// The cap `cap` less what was already `spent` of it.
+fn left(cap: Option<u64>, spent: u64) -> Option<u64> {
+    cap.map(|c| c - spent.min(c))
+}
+
+/// `cap` lowered to `to` (a derived budget never gets more than its parent).
+fn lower(cap: Option<u64>, to: u64) -> Option<u64> {
+    Some(cap.map_or(to, |c| c.min(to)))
 }
 
 impl Budget {
@@ -84,7 +221,11 @@ impl Budget {
             max_expansions: None,
             max_nodes: None,
             max_iterations: None,
+            max_checks: None,
             first_plan: false,
+            cancel: None,
+            meter: Meter::default(),
+            origin: Work::default(),
             polls: Cell::new(0),
             hit: Cell::new(false),
         }
@@ -130,19 +271,14 @@ impl Budget {
         Budget {
             started,
             deadline: started.checked_add(limit),
-            max_expansions: None,
-            max_nodes: None,
-            max_iterations: None,
-            first_plan: false,
-            polls: Cell::new(0),
-            hit: Cell::new(false),
+            ..Self::unlimited()
         }
     }
 
     /// Sets the expansion cap; a cap already set stays when it is lower (a phase of a run
     /// never gets more than the run).
     pub fn with_max_expansions(mut self, cap: u64) -> Self {
-        self.max_expansions = Some(self.max_expansions.map_or(cap, |c| c.min(cap)));
+        self.max_expansions = lower(self.max_expansions, cap);
         self
     }
 
@@ -155,7 +291,13 @@ impl Budget {
 
     /// Sets the MCTS iteration cap; a lower cap already set stays.
     pub fn with_max_iterations(mut self, cap: u64) -> Self {
-        self.max_iterations = Some(self.max_iterations.map_or(cap, |c| c.min(cap)));
+        self.max_iterations = lower(self.max_iterations, cap);
+        self
+    }
+
+    /// Sets the collision-test cap; a lower cap already set stays.
+    pub fn with_max_checks(mut self, cap: u64) -> Self {
+        self.max_checks = lower(self.max_checks, cap);
         self
     }
 
@@ -163,6 +305,61 @@ impl Budget {
     pub fn with_first_plan_only(mut self) -> Self {
         self.first_plan = true;
         self
+    }
+
+    /// Stops the run once `token` is cancelled ([`Limit::Cancelled`]), checked wherever the
+    /// time is (every [`Budget::POLL`] cheap polls at most).
+    pub fn with_cancel(mut self, token: CancelToken) -> Self {
+        self.cancel = Some(token);
+        self
+    }
+
+    /// True once the budget's [`CancelToken`] was cancelled.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.as_ref().is_some_and(CancelToken::is_cancelled)
+    }
+
+    /// A budget for a part of the run (an attempt, a phase): the same deadline, cancel token
+    /// and meter, its caps counted from now and at most what is left of this budget's, so
+    /// that the work of every part adds up on the one meter and no part outspends the whole.
+    ///
+    /// ```
+    /// let run = trlb::Budget::unlimited().with_max_expansions(10);
+    /// let attempt = run.child().with_max_expansions(50).with_max_checks(4096);
+    /// assert_eq!((attempt.max_expansions, attempt.max_checks), (Some(10), Some(4096)));
+    /// ```
+    pub fn child(&self) -> Budget {
+        let spent = self.spent();
+        Budget {
+            max_expansions: left(self.max_expansions, spent.expansions),
+            max_iterations: left(self.max_iterations, spent.iterations),
+            max_checks: left(self.max_checks, spent.checks),
+            origin: self.meter.read(),
+            polls: Cell::new(0),
+            ..self.clone()
+        }
+    }
+
+    /// The same limits counted on `meter` from its present reading: the budget of a run
+    /// whose scene counts on `meter` (a fresh one per run, so a caller's budget may serve
+    /// several runs, each with its caps in full).
+    pub(crate) fn metered(&self, meter: &Meter) -> Budget {
+        Budget {
+            meter: meter.clone(),
+            origin: meter.read(),
+            polls: Cell::new(0),
+            ..self.clone()
+        }
+    }
+
+    /// The meter this budget counts on.
+    pub(crate) fn meter(&self) -> &Meter {
+        &self.meter
+    }
+
+    /// The work counted since this budget was made (nodes: those held now).
+    pub fn spent(&self) -> Work {
+        self.meter.read().since(&self.origin)
     }
 
     /// The node cap in force for an instance of `objects` objects:
@@ -182,19 +379,48 @@ impl Budget {
             .max(1)
     }
 
-    /// The one check every search makes between steps: the first limit reached by `work` on an
-    /// instance of `objects` objects (time first; the clock is read), or `None`.
-    pub fn check(&self, work: &Work, objects: usize) -> Option<Limit> {
+    /// The one check every search makes between steps: the first limit the work counted so
+    /// far reaches on an instance of `objects` objects (cancellation and time first; the
+    /// clock is read), or `None`.
+    pub fn check(&self, objects: usize) -> Option<Limit> {
+        self.check_work(&self.spent(), objects)
+    }
+
+    /// [`Budget::check`] of a given amount of `work`.
+    pub(crate) fn check_work(&self, work: &Work, objects: usize) -> Option<Limit> {
+        let reached = |cap: Option<u64>, n: u64| cap.is_some_and(|cap| n >= cap);
         if self.expired_precise() {
-            Some(Limit::Time)
-        } else if self.max_expansions.is_some_and(|cap| work.expansions >= cap) {
+            Some(self.expiry())
+        } else if reached(self.max_expansions, work.expansions) {
             Some(Limit::Expansions)
         } else if work.nodes >= self.node_cap(objects) {
             Some(Limit::Nodes)
-        } else if self.max_iterations.is_some_and(|cap| work.iterations >= cap) {
+        } else if reached(self.max_iterations, work.iterations) {
             Some(Limit::Iterations)
+        } else if reached(self.max_checks, work.checks) {
+            Some(Limit::Checks)
         } else {
             None
+        }
+    }
+
+    /// The limits a step may reach midway (cancellation, time, collision tests), for loops
+    /// inside one local-planner call such as buffer allocation.
+    pub(crate) fn midway(&self) -> Option<Limit> {
+        if self.expired_precise() {
+            return Some(self.expiry());
+        }
+        let checks = self.max_checks?;
+        (self.spent().checks >= checks).then_some(Limit::Checks)
+    }
+
+    /// Why an expired budget expired: [`Limit::Cancelled`] when its token was cancelled,
+    /// [`Limit::Time`] otherwise.
+    pub fn expiry(&self) -> Limit {
+        if self.cancelled() {
+            Limit::Cancelled
+        } else {
+            Limit::Time
         }
     }
 
@@ -238,16 +464,11 @@ impl Budget {
     /// ```
     pub fn reserving(&self, reserve: Duration) -> Budget {
         Budget {
-            started: self.started,
             deadline: self
                 .deadline
                 .map(|d| d.checked_sub(reserve).unwrap_or(self.started).max(self.started)),
-            max_expansions: self.max_expansions,
-            max_nodes: self.max_nodes,
-            max_iterations: self.max_iterations,
-            first_plan: self.first_plan,
             polls: Cell::new(0),
-            hit: Cell::new(self.hit.get()),
+            ..self.clone()
         }
     }
 
@@ -261,41 +482,35 @@ impl Budget {
         self.started.elapsed()
     }
 
-    /// True once the deadline has passed; cheap enough for inner loops (reads the clock every
-    /// 64 calls) and sticky once true.
+    /// True once the deadline has passed or the run was cancelled ([`Budget::expiry`] says
+    /// which); cheap enough for inner loops (reads the clock and the cancel flag every 64
+    /// calls) and sticky once true.
     pub fn expired(&self) -> bool {
         if self.hit.get() {
             return true;
         }
-        let Some(deadline) = self.deadline else {
+        if self.deadline.is_none() && self.cancel.is_none() {
             return false;
-        };
+        }
         let p = self.polls.get().wrapping_add(1);
         self.polls.set(p);
         if !p.is_multiple_of(Self::POLL) {
             return false;
         }
-        self.expired_now(deadline)
+        self.expired_now()
     }
 
-    /// Like [`Budget::expired`] but always reads the clock (for outer loops).
+    /// Like [`Budget::expired`] but always reads the clock and the flag (for outer loops).
     pub fn expired_precise(&self) -> bool {
-        if self.hit.get() {
-            return true;
-        }
-        match self.deadline {
-            Some(d) => self.expired_now(d),
-            None => false,
-        }
+        self.hit.get() || self.expired_now()
     }
 
-    fn expired_now(&self, deadline: Instant) -> bool {
-        if Instant::now() >= deadline {
+    fn expired_now(&self) -> bool {
+        let over = self.cancelled() || self.deadline.is_some_and(|d| Instant::now() >= d);
+        if over {
             self.hit.set(true);
-            true
-        } else {
-            false
         }
+        over
     }
 }
 
@@ -308,6 +523,7 @@ mod tests {
             expansions,
             nodes,
             iterations,
+            checks: 0,
         }
     }
 
@@ -317,30 +533,36 @@ mod tests {
         let all = work(5, 7, 3);
         // Every limit reached at once: the order decides.
         let expired = caps(Budget::with_time_limit(Duration::ZERO));
-        assert_eq!(expired.check(&all, 1), Some(Limit::Time));
+        assert_eq!(expired.check_work(&all, 1), Some(Limit::Time));
         // Time beats everything even with no work done.
-        assert_eq!(expired.check(&Work::default(), 1), Some(Limit::Time));
+        assert_eq!(expired.check_work(&Work::default(), 1), Some(Limit::Time));
         let b = caps(Budget::unlimited());
-        assert_eq!(b.check(&all, 1), Some(Limit::Expansions));
-        assert_eq!(b.check(&work(4, 7, 3), 1), Some(Limit::Nodes));
-        assert_eq!(b.check(&work(4, 6, 3), 1), Some(Limit::Iterations));
-        assert_eq!(b.check(&work(4, 6, 2), 1), None);
+        assert_eq!(b.check_work(&all, 1), Some(Limit::Expansions));
+        assert_eq!(b.check_work(&work(4, 7, 3), 1), Some(Limit::Nodes));
+        assert_eq!(b.check_work(&work(4, 6, 3), 1), Some(Limit::Iterations));
+        assert_eq!(b.check_work(&work(4, 6, 2), 1), None);
         // Caps are reached at equality, not one past it.
-        assert_eq!(b.check(&work(5, 0, 0), 1), Some(Limit::Expansions));
-        assert_eq!(b.check(&work(0, 7, 0), 1), Some(Limit::Nodes));
-        assert_eq!(b.check(&work(0, 0, 3), 1), Some(Limit::Iterations));
+        assert_eq!(b.check_work(&work(5, 0, 0), 1), Some(Limit::Expansions));
+        assert_eq!(b.check_work(&work(0, 7, 0), 1), Some(Limit::Nodes));
+        assert_eq!(b.check_work(&work(0, 0, 3), 1), Some(Limit::Iterations));
     }
 
     #[test]
     fn unlimited_budget_stops_only_on_the_memory_caps() {
         let b = Budget::unlimited();
-        assert_eq!(b.check(&work(u64::MAX, 0, u64::MAX), 10), None);
-        assert_eq!(b.check(&work(0, DEFAULT_MAX_NODES - 1, 0), 10), None);
-        assert_eq!(b.check(&work(0, DEFAULT_MAX_NODES, 0), 10), Some(Limit::Nodes));
+        assert_eq!(b.check_work(&work(u64::MAX, 0, u64::MAX), 10), None);
+        assert_eq!(b.check_work(&work(0, DEFAULT_MAX_NODES - 1, 0), 10), None);
+        assert_eq!(
+            b.check_work(&work(0, DEFAULT_MAX_NODES, 0), 10),
+            Some(Limit::Nodes)
+        );
         // The pose budget caps large instances below the default node cap.
         let n = 1000;
-        assert_eq!(b.check(&work(0, TREE_POSE_BUDGET / n, 0), n), Some(Limit::Nodes));
-        assert_eq!(b.check(&work(0, TREE_POSE_BUDGET / n - 1, 0), n), None);
+        assert_eq!(
+            b.check_work(&work(0, TREE_POSE_BUDGET / n, 0), n),
+            Some(Limit::Nodes)
+        );
+        assert_eq!(b.check_work(&work(0, TREE_POSE_BUDGET / n - 1, 0), n), None);
         // Even an explicit larger node cap does not lift the pose budget.
         let big = Budget::unlimited().with_max_nodes(usize::MAX);
         assert_eq!(big.node_cap(n), TREE_POSE_BUDGET / n);
@@ -397,5 +619,66 @@ mod tests {
         assert!(b.expired());
         assert!(b.reserving(Duration::ZERO).expired());
         assert!(!Budget::unlimited().expired() && !Budget::unlimited().expired_precise());
+    }
+
+    #[test]
+    fn a_child_counts_from_now_on_the_shared_meter_within_the_parent() {
+        let run = Budget::unlimited().with_max_expansions(5).with_max_checks(100);
+        run.meter().expansion();
+        run.meter().expansion();
+        run.meter().checks(30);
+        let attempt = run.child().with_max_checks(50);
+        // What is left of the run's caps, lowered by the attempt's own.
+        assert_eq!((attempt.max_expansions, attempt.max_checks), (Some(3), Some(50)));
+        assert_eq!(attempt.spent(), Work::default());
+        attempt.meter().checks(50);
+        assert_eq!(attempt.check(1), Some(Limit::Checks));
+        // The attempt's work is the run's: it adds up by construction.
+        assert_eq!(run.spent().checks, 80);
+        assert_eq!(run.check(1), None);
+        attempt.meter().checks(20);
+        assert_eq!(run.check(1), Some(Limit::Checks));
+        // A collision-test cap hit is its own limit, after the others.
+        assert_eq!(run.check_work(&work(5, 0, 0), 1), Some(Limit::Expansions));
+    }
+
+    #[test]
+    fn a_cancelled_token_stops_every_budget_that_carries_it() {
+        let token = CancelToken::new();
+        let b = Budget::unlimited().with_cancel(token.clone());
+        let derived = [b.child(), b.share(0.5), b.reserving(Duration::from_secs(1))];
+        assert_eq!(b.check(1), None);
+        assert!(!b.expired());
+        token.cancel();
+        assert_eq!(b.check(1), Some(Limit::Cancelled));
+        for d in &derived {
+            assert_eq!(d.check(1), Some(Limit::Cancelled));
+            // The cheap poll sees it within one round of polls, without a deadline.
+            assert!((0..Budget::POLL).any(|_| d.expired()));
+            assert_eq!(d.expiry(), Limit::Cancelled);
+        }
+        // A deadline passing without a cancellation reads as time.
+        let gone = Budget::with_time_limit(Duration::ZERO).with_cancel(CancelToken::new());
+        assert_eq!(gone.check(1), Some(Limit::Time));
+        // The bare flag (for signal handlers) is the token's.
+        let flag = Arc::new(AtomicBool::new(false));
+        let b = Budget::unlimited().with_cancel(CancelToken::from(Arc::clone(&flag)));
+        flag.store(true, Ordering::Relaxed);
+        assert!(b.expired_precise());
+    }
+
+    #[test]
+    fn metered_budgets_count_from_the_meters_reading_and_keep_the_peak_of_nodes() {
+        let meter = Meter::default();
+        meter.checks(7);
+        meter.set_nodes(9);
+        meter.set_nodes(0);
+        let b = Budget::unlimited().with_max_checks(3).metered(&meter);
+        assert_eq!(b.spent().checks, 0);
+        assert_eq!(b.check(1), None);
+        meter.checks(3);
+        assert_eq!(b.midway(), Some(Limit::Checks));
+        assert_eq!(meter.peak_nodes(), 9);
+        assert_eq!(meter.read().nodes, 0);
     }
 }

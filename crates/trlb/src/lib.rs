@@ -11,7 +11,8 @@
 //!   as `+name` suffixes (`"RBM-SP-BST+near+repair+fallback"`, the default), with its knobs.
 //! - [`solve`] returns an [`Outcome`]: a [`Status`] and, when solved, a [`Plan`] of
 //!   [`Action`]s with [`Stats`]; every plan has passed [`validate`].
-//! - [`Budget`]: every limit of a run (time, expansions, nodes, iterations), checked by every
+//! - [`Budget`]: every limit of a run (time, cancellation by a [`CancelToken`], expansions,
+//!   nodes, collision tests, iterations) and the meter they are counted on, checked by every
 //!   search through one call.
 //!
 //! ```
@@ -66,7 +67,7 @@ mod tolerance;
 mod types;
 mod validate;
 
-pub use budget::{Budget, Limit, Work};
+pub use budget::{Budget, CancelToken, Limit, Work};
 pub use config::{
     Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER,
     HighLevel, PLANNER_FAMILIES, PlannerConfig,

@@ -1,55 +1,45 @@
 //! The planners' view of an instance: footprints at any pose, counted collision tests and the
 //! dependency graph between a current and a target arrangement.
 
-use std::cell::Cell;
-
+use crate::budget::Meter;
 use crate::geometry::{self, Footprint};
 use crate::graph::Digraph;
 use crate::model::{Arrangement, Instance, Pose};
 
-/// An instance plus the collision-test counter of one planning run.
+/// An instance plus the meter of one planning run, on which it counts its collision tests
+/// (the run's budgets read their collision-test caps from it: `Budget::max_checks`).
 #[derive(Debug)]
 pub(crate) struct Scene<'a> {
     /// The instance planned on.
     pub(crate) instance: &'a Instance,
     /// Geometric tolerance (see [`crate::Instance::tolerance`]).
     pub(crate) tol: f64,
-    checks: Cell<u64>,
-    /// The counter value at which a phase's effort cap is reached (`u64::MAX`: none).
-    check_cap: Cell<u64>,
+    meter: Meter,
 }
 
 impl<'a> Scene<'a> {
-    /// A scene with a zeroed counter.
+    /// A scene with a fresh meter.
     pub(crate) fn new(instance: &'a Instance) -> Self {
         Scene {
             instance,
             tol: instance.tolerance(),
-            checks: Cell::new(0),
-            check_cap: Cell::new(u64::MAX),
+            meter: Meter::default(),
         }
     }
 
     /// Number of narrow-phase tests made so far.
     pub(crate) fn collision_checks(&self) -> u64 {
-        self.checks.get()
+        self.meter.read().checks
     }
 
-    /// Sets (or with `None` lifts) a cap on the counter: a deterministic measure of effort
-    /// that `auto` gives each attempt beside its expansions, polled by the searches and by
-    /// buffer allocation at every step ([`Scene::over_check_cap`]).
-    pub(crate) fn set_check_cap(&self, cap: Option<u64>) {
-        self.check_cap.set(cap.unwrap_or(u64::MAX));
-    }
-
-    /// True once the counter has reached the cap set by [`Scene::set_check_cap`].
-    pub(crate) fn over_check_cap(&self) -> bool {
-        self.checks.get() >= self.check_cap.get()
+    /// The meter the scene counts on (a run's budget counts on it too: `Run::new`).
+    pub(crate) fn meter(&self) -> &Meter {
+        &self.meter
     }
 
     /// Adds `k` narrow-phase tests to the counter.
     pub(crate) fn count(&self, k: u64) {
-        self.checks.set(self.checks.get() + k);
+        self.meter.checks(k);
     }
 
     /// Footprint of object `i` at `pose`.

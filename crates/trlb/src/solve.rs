@@ -85,7 +85,7 @@ pub fn solve(
     };
     // The set-up below costs O(n log n) on large instances: not begun once time is up.
     if budget.expired_precise() {
-        return ended(stats, Status::TimeLimit);
+        return ended(stats, budget.expiry().into());
     }
     let scene = Scene::new(instance);
     let start = instance.arrangement(Side::Start);
@@ -95,7 +95,7 @@ pub fn solve(
     let g = scene.dependency_graph(&start, &goal, &moving);
     if budget.expired_precise() {
         stats.collision_checks = scene.collision_checks();
-        return ended(stats, Status::TimeLimit);
+        return ended(stats, budget.expiry().into());
     }
     let bound = || {
         let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
@@ -105,7 +105,7 @@ pub fn solve(
     let result = if config.auto {
         // `auto` needs the bound only once it has a plan to stop improving: its first plan
         // does not wait for the bound's share of the time.
-        run = Run::new(scene, budget.clone(), rng_from_seed(seed));
+        run = Run::new(&scene, budget, rng_from_seed(seed));
         let facts = auto::Facts::of(&run, &g);
         let mut lower = None;
         let result = auto::plan(&mut run, config, &start, &goal, &facts, &mut || {
@@ -118,13 +118,13 @@ pub fn solve(
     } else {
         let lower = bound();
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
-        run = Run::new(scene, budget.clone(), rng_from_seed(seed));
+        run = Run::new(&scene, budget, rng_from_seed(seed));
         one_plan(&mut run, config, budget, &start, &goal)
             .and_then(|best| auto::for_objective(&run, config, best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
-    stats.tree_nodes = run.work.nodes;
-    stats.expansions = run.work.expansions;
+    stats.tree_nodes = run.budget.meter().peak_nodes();
+    stats.expansions = run.budget.spent().expansions;
     (stats.components, stats.components_exact) = run.components;
     let best = match result {
         Ok(best) => best,
@@ -175,7 +175,7 @@ fn one_plan(
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Best, Stop> {
-    let moves = plan(run, config, budget, start, goal).map_err(Stop::NoPlan)?;
+    let moves = plan(run, config, start, goal).map_err(Stop::NoPlan)?;
     // The check is part of the run: a plan it cannot finish checking in time is not returned.
     match check_moves(run.scene.instance, moves, budget) {
         Checked::Valid(actions, summary) => Ok(Best {
@@ -188,7 +188,7 @@ fn one_plan(
             summary,
         }),
         Checked::Invalid(v) => Err(Stop::Invalid(v, config.name())),
-        Checked::TimedOut => Err(Stop::NoPlan(Status::TimeLimit)),
+        Checked::TimedOut => Err(Stop::NoPlan(budget.expiry().into())),
     }
 }
 
@@ -197,13 +197,13 @@ fn one_plan(
 fn plan(
     run: &mut Run,
     config: &PlannerConfig,
-    budget: &Budget,
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
     let fallback = config.fallback && start.len() <= search::FALLBACK_MAX_OBJECTS;
+    let whole = run.budget.clone();
     if fallback {
-        run.budget = budget.clone().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
+        run.budget = whole.child().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
     }
     let first = match config.baseline {
         Some(Baseline::FmrsBirrt) => baselines::fmrs_birrt(run, start, goal),
@@ -214,14 +214,11 @@ fn plan(
         return first;
     }
     // The phase ended on its own cap (or gave up), not the run's: the fallback goes on with
-    // the run's budget, counting on from the phase's expansions; the trees are gone.
-    run.budget = budget.clone();
-    let nodes = std::mem::take(&mut run.work.nodes);
+    // the run's budget, whose meter counts on from the phase's expansions; the trees are gone.
+    run.budget = whole;
+    run.set_nodes(0);
     match first {
         Err(s) if s != Status::TimeLimit && run.limit().is_none() => search::fallback(run, start, goal),
-        other => {
-            run.work.nodes = nodes;
-            other
-        }
+        other => other,
     }
 }

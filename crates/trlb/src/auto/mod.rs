@@ -25,8 +25,6 @@ mod tests;
 mod tour;
 mod travel;
 
-use rand::RngExt;
-
 use crate::budget::{Budget, Work};
 use crate::buffers::Move;
 use crate::config::PlannerConfig;
@@ -36,7 +34,6 @@ use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
 use crate::plan::{Action, Improvement};
 use crate::primitive::PrimitiveKind;
-use crate::rng::rng_from_seed;
 use crate::run::{Run, Status};
 use crate::search;
 use crate::validate::{Summary, Violation};
@@ -261,14 +258,13 @@ enum Attempt {
     Done(Status),
 }
 
-/// The portfolio's state over one run: the run's own budget, the work of every attempt.
+/// The portfolio's state over one run: the run, whose budget's meter counts the work of
+/// every attempt.
 pub(crate) struct Auto<'r, 'a> {
     pub run: &'r mut Run<'a>,
-    /// The run's budget; each attempt narrows a copy of it.
+    /// The run's budget; each attempt runs within a child of it.
     base: Budget,
     pub config: &'r PlannerConfig,
-    /// Work summed over all attempts (nodes: the most any attempt held).
-    total: Work,
     /// The share of the time left the next attempts may take (the lead attempt); `None`: all.
     time_share: Option<f64>,
 }
@@ -289,12 +285,10 @@ pub(crate) fn plan(
         run,
         base,
         config,
-        total: Work::default(),
         time_share: None,
     };
     let portfolio = members(facts, config);
-    let result = auto
-        .first_plan(&portfolio, lead(facts), start, goal)
+    auto.first_plan(&portfolio, lead(facts), start, goal)
         .and_then(|(best, spent)| {
             // The first plan gets the travel pass at once: a plan optimised for the objective
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
@@ -318,10 +312,7 @@ pub(crate) fn plan(
                 return Ok(best);
             }
             for_objective(auto.run, config, best, &auto.base)
-        });
-    auto.run.budget = auto.base.clone();
-    auto.run.work = auto.total;
-    result
+        })
 }
 
 /// Branch-and-bound nodes of the weighted lower bound's feedback vertex set.
@@ -373,7 +364,7 @@ pub(crate) fn for_objective(
     mut best: Best,
     budget: &Budget,
 ) -> Result<Best, Stop> {
-    match travel::improve_for(&run.scene, config.objective, &best.actions, budget) {
+    match travel::improve_for(run.scene, config.objective, &best.actions, budget) {
         Ok(Some((actions, summary))) => {
             best.trace.push(Improvement {
                 time_s: budget.elapsed().as_secs_f64(),
@@ -396,15 +387,9 @@ impl Auto<'_, '_> {
     }
 
     /// The run's own limit over the work of all attempts so far (the nodes of finished
-    /// attempts are freed: only a live search's nodes count against the node cap).
+    /// attempts are freed: [`Auto::search`] sets the count of nodes held back to 0).
     pub(crate) fn limit(&self) -> Option<Status> {
-        let done = Work {
-            nodes: 0,
-            ..self.total
-        };
-        self.base
-            .check(&done, self.run.scene.instance.len())
-            .map(Status::from)
+        self.base.check(self.run.scene.instance.len()).map(Status::from)
     }
 
     /// With a `lead` cap, one attempt of the first member within it (and a share of the time
@@ -419,7 +404,7 @@ impl Auto<'_, '_> {
     ) -> Result<(Best, Effort), Stop> {
         let mut order: Vec<&Member> = portfolio.iter().collect();
         if let (Some(cap), Some(member)) = (lead, portfolio.first()) {
-            let before = (self.total.expansions, self.run.scene.collision_checks());
+            let before = self.base.spent();
             self.time_share = Some(LEAD_TIME_SHARE);
             let attempt = self.attempt(member, start, goal, cap);
             self.time_share = None;
@@ -439,7 +424,7 @@ impl Auto<'_, '_> {
                 if !alive[k] {
                     continue;
                 }
-                let before = (self.total.expansions, self.run.scene.collision_checks());
+                let before = self.base.spent();
                 match self.attempt(member, start, goal, cap)? {
                     Attempt::Plan(actions, summary) => {
                         return Ok(self.found(member, actions, summary, before));
@@ -457,21 +442,16 @@ impl Auto<'_, '_> {
     }
 
     /// The first plan, by `member`, and the effort spent since `before` (expansions, checks).
-    fn found(
-        &self,
-        member: &Member,
-        actions: Vec<Action>,
-        summary: Summary,
-        before: (u64, u64),
-    ) -> (Best, Effort) {
+    fn found(&self, member: &Member, actions: Vec<Action>, summary: Summary, before: Work) -> (Best, Effort) {
         let trace = vec![Improvement {
             time_s: self.elapsed_s(),
             actions: summary.actions,
             by: member.label(),
         }];
+        let since = self.base.spent().since(&before);
         let spent = Effort {
-            expansions: self.total.expansions - before.0,
-            checks: self.run.scene.collision_checks() - before.1,
+            expansions: since.expansions,
+            checks: since.checks,
         };
         (
             Best {
@@ -496,13 +476,13 @@ impl Auto<'_, '_> {
         let moves = self.search(member, from, to, cap)?;
         let moves = match moves {
             Ok(m) => m,
-            Err(Status::ExpansionLimit) => return Ok(Attempt::Capped),
+            Err(Status::ExpansionLimit | Status::CheckLimit) => return Ok(Attempt::Capped),
             Err(s) => return Ok(Attempt::Done(s)),
         };
         match check_moves(self.run.scene.instance, moves, &self.base) {
             Checked::Valid(actions, summary) => Ok(Attempt::Plan(actions, summary)),
             Checked::Invalid(v) => Err(Stop::Invalid(v, member.label())),
-            Checked::TimedOut => Err(Stop::NoPlan(Status::TimeLimit)),
+            Checked::TimedOut => Err(Stop::NoPlan(self.base.expiry().into())),
         }
     }
 
@@ -522,27 +502,24 @@ impl Auto<'_, '_> {
             Member::Trlb(_) => cap.expansions,
             Member::Fallback => cap.expansions.saturating_mul(FALLBACK_STATES_PER_EXPANSION),
         };
-        let left = self
-            .base
-            .max_expansions
-            .map_or(u64::MAX, |m| m - self.total.expansions.min(m));
         let within = match self.time_share {
             Some(f) => self.base.share(f),
             None => self.base.clone(),
         };
-        self.run.budget = within.with_max_expansions(expansions.min(left));
-        let scene = &self.run.scene;
-        scene.set_check_cap(Some(scene.collision_checks().saturating_add(cap.checks)));
-        self.run.work = Work::default();
-        self.run.rng = rng_from_seed(self.run.rng.random());
+        // A fresh run for the attempt: a child budget (its caps counted from now, within
+        // what is left of the run's) on the same meter, a seed drawn from the run.
+        let budget = within
+            .child()
+            .with_max_expansions(expansions)
+            .with_max_checks(cap.checks);
+        let mut attempt = self.run.attempt(budget);
         let result = match member {
-            Member::Trlb(c) => search::plan(self.run, c, from, to),
-            Member::Fallback => search::fallback(self.run, from, to),
+            Member::Trlb(c) => search::plan(&mut attempt, c, from, to),
+            Member::Fallback => search::fallback(&mut attempt, from, to),
         };
-        self.run.scene.set_check_cap(None);
-        self.total.expansions += self.run.work.expansions;
-        self.total.iterations += self.run.work.iterations;
-        self.total.nodes = self.total.nodes.max(self.run.work.nodes);
+        // The attempt's trees are gone.
+        attempt.set_nodes(0);
+        self.run.absorb(attempt);
         if let Some(s) = self.limit() {
             return Err(Stop::NoPlan(s));
         }

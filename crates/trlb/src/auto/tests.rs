@@ -1,20 +1,21 @@
 use super::improve::{polished, remove_buffer_visits};
 use super::*;
 use crate::fixtures::{cycle3, disc, on_slots, packed, slots, solve_with};
-use crate::model::{Instance, Workspace};
+use crate::model::{Instance, Side, Workspace};
 use crate::plan::ActionKind;
+use crate::rng::rng_from_seed;
 use crate::scene::Scene;
 use crate::{Pose, validate};
 
 /// Runs `f` with an `Auto` over `inst` and an unlimited budget.
 fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
-    let mut run = Run::new(Scene::new(inst), Budget::unlimited(), rng_from_seed(0));
+    let scene = Scene::new(inst);
+    let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(0));
     let config = PlannerConfig::auto();
     let mut auto = Auto {
         run: &mut run,
         base: Budget::unlimited(),
         config: &config,
-        total: Work::default(),
         time_share: None,
     };
     f(&mut auto)
@@ -430,4 +431,60 @@ fn buffer_visit_removal_over_grids_equals_the_plain_scan() {
     }
     // The comparison is not vacuous: most of these plans have visits to remove.
     assert!(compared >= 5, "only {compared} plans had visits removed");
+}
+
+/// Every attempt's components are the run's (`Stats::components` is "summed over its calls"):
+/// two attempts count twice what one does. Before the meter, the second overwrote the first.
+#[test]
+fn components_add_up_over_attempts() {
+    let inst = cycle3();
+    let (start, end) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let member = trlb_member(&PlannerConfig::auto(), PrimitiveKind::Rbm, false);
+    let cap = Effort {
+        expansions: 1,
+        checks: u64::MAX,
+    };
+    with_auto(&inst, |auto| {
+        let run_budget = auto.run.budget.clone();
+        assert!(
+            auto.search(&member, &start, &end, cap).is_ok(),
+            "within the run's budget"
+        );
+        let one = auto.run.components;
+        let work = run_budget.spent();
+        assert!(one.0 >= 1, "the 3-cycle is a component: {one:?}");
+        assert!(
+            auto.search(&member, &start, &end, cap).is_ok(),
+            "within the run's budget"
+        );
+        assert_eq!(auto.run.components, (2 * one.0, 2 * one.1));
+        // The expansions and collision tests of both attempts are the run's too.
+        let both = run_budget.spent();
+        assert_eq!(both.expansions, 2 * work.expansions);
+        assert!(both.checks > work.checks && work.checks > 0, "{work:?} {both:?}");
+    });
+}
+
+/// A collision-test cap hit is its own status, and an attempt stopped by it may go on with a
+/// larger cap (`Capped`), as one stopped by its expansion cap.
+#[test]
+fn an_attempt_on_its_check_cap_ends_with_check_limit() {
+    let inst = cycle3();
+    let (start, end) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let member = trlb_member(&PlannerConfig::auto(), PrimitiveKind::Rbm, false);
+    let cap = Effort {
+        expansions: 100,
+        checks: 0,
+    };
+    with_auto(&inst, |auto| {
+        let r = auto
+            .search(&member, &start, &end, cap)
+            .ok()
+            .expect("within the run's budget");
+        assert_eq!(r.err(), Some(Status::CheckLimit));
+        assert!(matches!(
+            auto.attempt(&member, &start, &end, cap),
+            Ok(Attempt::Capped)
+        ));
+    });
 }

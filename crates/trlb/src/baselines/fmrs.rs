@@ -88,7 +88,7 @@ fn random_arrangement(cx: &mut Run, goal: &Arrangement) -> Option<Arrangement> {
                 if cx.budget.expired() {
                     return None;
                 }
-                let p = sample_inside(&cx.scene, &mut cx.rng, i, goal.pose(i).theta);
+                let p = sample_inside(cx.scene, &mut cx.rng, i, goal.pose(i).theta);
                 let f = cx.scene.footprint(i, p);
                 if cx.scene.inside(&f) && !placed.iter().any(|q| cx.scene.overlap(q, &f)) {
                     found = Some((p, f));
@@ -131,7 +131,7 @@ fn nearest(cx: &Run, tree: &Tree, arr: &Arrangement) -> usize {
 /// Records the trees' size in `cx` and says why the search must stop now, if it must (same
 /// limits and order as ST/BST).
 fn limit(cx: &mut Run, trees: &[Tree; 2]) -> Option<Status> {
-    cx.work.nodes = trees[0].nodes.len() + trees[1].nodes.len();
+    cx.set_nodes(trees[0].nodes.len() + trees[1].nodes.len());
     cx.limit()
 }
 
@@ -139,7 +139,7 @@ fn limit(cx: &mut Run, trees: &[Tree; 2]) -> Option<Status> {
 /// Returns the node reached, `None` when the extension was frozen (nothing moved: no node).
 /// A complete extension's node holds `target` itself.
 fn extend(cx: &mut Run, tree: &mut Tree, from: usize, target: &Arrangement) -> Option<usize> {
-    cx.work.expansions += 1;
+    cx.expansion();
     let e = fmrs(cx, &tree.nodes[from], target);
     if e.moves.is_empty() && !e.complete {
         return None;
@@ -151,7 +151,7 @@ fn extend(cx: &mut Run, tree: &mut Tree, from: usize, target: &Arrangement) -> O
 /// same arrangement: the start tree's path forward, then the goal tree's path backwards.
 /// Records the trees' final size in `cx`.
 fn stitch(cx: &mut Run, trees: &[Tree; 2], ta: usize, a: usize, b: usize) -> Vec<Move> {
-    cx.work.nodes = trees[0].nodes.len() + trees[1].nodes.len();
+    cx.set_nodes(trees[0].nodes.len() + trees[1].nodes.len());
     let (left, right) = if ta == 0 { (a, b) } else { (b, a) };
     let mut moves = trees[0].path_from_root(left);
     moves.extend(trees[1].path_to_root(right));

@@ -163,7 +163,7 @@ impl Search<'_> {
             }
             let k = untried.swap_remove(cx.rng.random_range(0..untried.len()));
             self.nodes[node].tried.push(k);
-            cx.work.expansions += 1;
+            cx.expansion();
             if let Some(step) = action(cx, state, &fps, self.goal, k)? {
                 return Ok(Some(step));
             }
@@ -228,7 +228,7 @@ fn action(
         if cx.budget.expired() {
             return Err(Status::TimeLimit);
         }
-        let p = sample_inside(&cx.scene, &mut cx.rng, j, state.pose(j).theta);
+        let p = sample_inside(cx.scene, &mut cx.rng, j, state.pose(j).theta);
         let f = cx.scene.footprint(j, p);
         if !cx.scene.inside(&f) || cx.scene.overlap(&gk, &f) {
             continue;
@@ -248,15 +248,17 @@ fn action(
 /// Inside an iteration (`between_iterations` false) the iteration cap does not apply: it is
 /// checked before each iteration starts.
 fn limit(cx: &mut Run, nodes: usize, between_iterations: bool) -> Option<Status> {
-    cx.work.nodes = nodes;
+    cx.set_nodes(nodes);
     if between_iterations {
         return cx.limit();
     }
     let work = crate::budget::Work {
         iterations: 0,
-        ..cx.work
+        ..cx.budget.spent()
     };
-    cx.budget.check(&work, cx.scene.instance.len()).map(Status::from)
+    cx.budget
+        .check_work(&work, cx.scene.instance.len())
+        .map(Status::from)
 }
 
 /// MCTS from `start` to `goal` (see the module docs). Each iteration selects down the fully
@@ -279,7 +281,7 @@ pub(crate) fn mcts(
     let n = start.len();
     let off = s.off_goal(cx, start).len();
     s.nodes.push(Node::new(0, (0, Pose::new(0.0, 0.0, 0.0)), off));
-    cx.work.nodes = 1;
+    cx.set_nodes(1);
     if off == 0 {
         return Ok(Vec::new());
     }
@@ -290,7 +292,7 @@ pub(crate) fn mcts(
         if s.nodes[0].dead {
             return Err(Status::AttemptsExhausted);
         }
-        cx.work.iterations += 1;
+        cx.budget.meter().iteration();
         let Some((node, mut state)) = s.descend() else {
             continue;
         };
@@ -305,7 +307,7 @@ pub(crate) fn mcts(
         let id = s.nodes.len();
         s.nodes.push(Node::new(node, (o, p), off));
         s.nodes[node].children.push(id);
-        cx.work.nodes = s.nodes.len();
+        cx.set_nodes(s.nodes.len());
         if off == 0 {
             return Ok(s.path(id));
         }

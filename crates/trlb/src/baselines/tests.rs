@@ -22,10 +22,11 @@ fn direct(
     budget: Budget,
     go: impl FnOnce(&mut Run, &Arrangement, &Arrangement) -> Result<Vec<crate::buffers::Move>, Status>,
 ) -> (Result<usize, Status>, crate::budget::Work) {
-    let mut run = Run::new(Scene::new(inst), budget, rng_from_seed(3));
+    let scene = Scene::new(inst);
+    let mut run = Run::new(&scene, &budget, rng_from_seed(3));
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
     let r = go(&mut run, &start, &goal).map(|m| m.len());
-    (r, run.work)
+    (r, run.budget.spent())
 }
 
 const BASELINES: [&str; 2] = ["fmRS-BiRRT", "MCTS"];

@@ -64,7 +64,7 @@ pub(crate) fn allocate(
     let mut t = 0;
     while t < steps.len() {
         // A step can cost many collision tests: read the clock and the cap at every one.
-        if stop(scene, budget) {
+        if stop(budget) {
             return Allocation {
                 moves,
                 reached: state,
@@ -131,10 +131,11 @@ pub(crate) fn allocate(
     }
 }
 
-/// The walk ends where it is: the time is up or the phase's collision-test cap is reached
-/// (a cap `auto` gives an attempt; one allocation of 10,000 objects can cost seconds).
-fn stop(scene: &Scene, budget: &Budget) -> bool {
-    budget.expired_precise() || scene.over_check_cap()
+/// The walk ends where it is: the time is up, the run is cancelled or the budget's
+/// collision-test cap is reached (a cap `auto` gives an attempt; one allocation of 10,000
+/// objects can cost seconds).
+fn stop(budget: &Budget) -> bool {
+    budget.midway().is_some()
 }
 
 /// Index one past the step after which no buffer is live again.
@@ -192,7 +193,7 @@ impl Walk<'_, '_> {
         budget: &Budget,
     ) -> (usize, bool) {
         for (k, &step) in sub.iter().enumerate() {
-            if stop(self.scene, budget) {
+            if stop(budget) {
                 return (k, false);
             }
             let tick = first + k;
@@ -396,7 +397,7 @@ impl Walk<'_, '_> {
         order.sort_by_key(|&k| !hit.contains(&live[k].object));
         if opts.method == BufferMethod::Sampling {
             for &k in &order {
-                if stop(scene, budget) {
+                if stop(budget) {
                     return None;
                 }
                 if let Some(o) = self.relocate_needy(k, &hit, tick, opts, rng, budget) {
@@ -406,7 +407,7 @@ impl Walk<'_, '_> {
         }
         let full = (REPAIR_FULL_WORK / self.live.len().max(1)).max(1);
         for &k in order.iter().take(full) {
-            if stop(scene, budget) {
+            if stop(budget) {
                 return None;
             }
             let mut trial = self.live.clone();

@@ -465,7 +465,7 @@ fn an_expired_budget_executes_nothing() {
     assert_eq!(a.reached, start);
 }
 
-/// The scene's collision-test cap stops the walk at the step where it is reached, as the
+/// The budget's collision-test cap stops the walk at the step where it is reached, as the
 /// deadline does: the same plan uncapped, a shorter prefix under a cap below its tests.
 #[test]
 fn the_check_cap_stops_allocation_at_a_step() {
@@ -488,16 +488,8 @@ fn the_check_cap_stops_allocation_at_a_step() {
     assert!(used > 1, "the plan needs collision tests");
     for cap in [0, used / 2] {
         let scene = Scene::new(&inst);
-        scene.set_check_cap(Some(cap));
-        let a = allocate(
-            &scene,
-            &start,
-            &goal,
-            &steps,
-            &o,
-            &mut rng_from_seed(4),
-            &Budget::unlimited(),
-        );
+        let capped = Budget::unlimited().metered(scene.meter()).with_max_checks(cap);
+        let a = allocate(&scene, &start, &goal, &steps, &o, &mut rng_from_seed(4), &capped);
         assert!(!a.complete, "cap {cap} of {used}");
         assert!(a.moves.len() < full.moves.len());
         assert_eq!(

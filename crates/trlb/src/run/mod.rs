@@ -13,8 +13,8 @@ pub(crate) use tree::Tree;
 
 use rand::RngExt;
 
-use crate::budget::{Budget, Limit, Work};
-use crate::rng::Rng;
+use crate::budget::{Budget, Limit};
+use crate::rng::{Rng, rng_from_seed};
 use crate::scene::Scene;
 
 /// Why a planning run ended without a plan.
@@ -28,6 +28,11 @@ pub enum Status {
     ExpansionLimit,
     /// The search reached its node cap (memory bound).
     NodeLimit,
+    /// The collision-test cap (`Budget::max_checks`) was reached.
+    CheckLimit,
+    /// The run was cancelled (`Budget::with_cancel`: Ctrl-C in Python, SIGINT or SIGTERM in
+    /// the CLI).
+    Cancelled,
     /// The one-shot planner used all its attempts, MCTS its iterations, or MCTS found every
     /// action impossible.
     AttemptsExhausted,
@@ -38,11 +43,13 @@ pub enum Status {
 
 impl Status {
     /// Every status, in documentation order.
-    pub const ALL: [Status; 6] = [
+    pub const ALL: [Status; 8] = [
         Status::Solved,
         Status::TimeLimit,
         Status::ExpansionLimit,
         Status::NodeLimit,
+        Status::CheckLimit,
+        Status::Cancelled,
         Status::AttemptsExhausted,
         Status::NoPlanAtResolution,
     ];
@@ -54,6 +61,8 @@ impl Status {
             Status::TimeLimit => "time_limit",
             Status::ExpansionLimit => "expansion_limit",
             Status::NodeLimit => "node_limit",
+            Status::CheckLimit => "check_limit",
+            Status::Cancelled => "cancelled",
             Status::AttemptsExhausted => "attempts_exhausted",
             Status::NoPlanAtResolution => "no_plan_at_resolution",
         }
@@ -66,6 +75,8 @@ impl Status {
             Status::TimeLimit => "no plan found within the time limit",
             Status::ExpansionLimit => "no plan found within the expansion limit",
             Status::NodeLimit => "no plan found before the search trees reached their node limit",
+            Status::CheckLimit => "no plan found within the collision-test limit",
+            Status::Cancelled => "cancelled before a plan was found",
             Status::AttemptsExhausted => "no plan found in the allowed attempts (one-shot, MCTS iterations)",
             Status::NoPlanAtResolution => {
                 "no plan exists among the candidate poses tried (finest resolution)"
@@ -77,47 +88,72 @@ impl Status {
 impl From<Limit> for Status {
     fn from(l: Limit) -> Status {
         match l {
+            Limit::Cancelled => Status::Cancelled,
             Limit::Time => Status::TimeLimit,
             Limit::Expansions => Status::ExpansionLimit,
             Limit::Nodes => Status::NodeLimit,
             Limit::Iterations => Status::AttemptsExhausted,
+            Limit::Checks => Status::CheckLimit,
         }
     }
 }
 
-/// The state of one planning run that every search shares.
+/// The state of one planning run (or of one attempt within it) that every search shares.
 pub(crate) struct Run<'a> {
-    pub scene: Scene<'a>,
-    /// The limits in force (a phase of the run may narrow them).
+    pub scene: &'a Scene<'a>,
+    /// The limits in force, counted on the scene's meter (the work done: `budget.spent()`).
     pub budget: Budget,
     pub rng: Rng,
-    /// Work done so far, as the budget counts it.
-    pub work: Work,
     /// Strongly connected components of two or more objects the primitive planner solved,
     /// over all its calls, and how many of them exactly (see `Stats::components`).
     pub components: (usize, usize),
 }
 
 impl<'a> Run<'a> {
-    pub(crate) fn new(scene: Scene<'a>, budget: Budget, rng: Rng) -> Self {
+    /// A run on `scene` within `budget`'s limits, counted on the scene's meter from now.
+    pub(crate) fn new(scene: &'a Scene<'a>, budget: &Budget, rng: Rng) -> Self {
         Run {
             scene,
-            budget,
+            budget: budget.metered(scene.meter()),
             rng,
-            work: Work::default(),
             components: (0, 0),
         }
     }
 
-    /// The one limit check of every search: `Some(status)` when the run must stop now. The
-    /// scene's collision-check cap ([`Scene::set_check_cap`]) reads as
-    /// [`Status::ExpansionLimit`] (a work cap of the phase).
+    /// A run for one attempt within this one: the same scene, `budget` (a child of this
+    /// run's), a generator seeded from this run's. Its work is counted on the same meter.
+    pub(crate) fn attempt(&mut self, budget: Budget) -> Run<'a> {
+        let rng = rng_from_seed(self.rng.random());
+        Run {
+            scene: self.scene,
+            budget,
+            rng,
+            components: (0, 0),
+        }
+    }
+
+    /// Takes back an `attempt` made by [`Run::attempt`] once it ended: its components are
+    /// added to this run's, and this run's generator goes on from the attempt's (so the next
+    /// attempt's seed depends on this one's draws, as it always did: same seed, same plans).
+    pub(crate) fn absorb(&mut self, attempt: Run<'a>) {
+        self.rng = attempt.rng;
+        self.components.0 += attempt.components.0;
+        self.components.1 += attempt.components.1;
+    }
+
+    /// The one limit check of every search: `Some(status)` when the run must stop now.
     pub(crate) fn limit(&self) -> Option<Status> {
-        let over_checks = self.scene.over_check_cap();
-        self.budget
-            .check(&self.work, self.scene.instance.len())
-            .map(Status::from)
-            .or(over_checks.then_some(Status::ExpansionLimit))
+        self.budget.check(self.scene.instance.len()).map(Status::from)
+    }
+
+    /// The nodes the search holds now.
+    pub(crate) fn set_nodes(&self, n: usize) {
+        self.budget.meter().set_nodes(n);
+    }
+
+    /// One local-planner call (or a state expanded, a baseline's expansion).
+    pub(crate) fn expansion(&self) {
+        self.budget.meter().expansion();
     }
 
     /// For a bidirectional search, before it makes its two roots: `NodeLimit` when the node

@@ -36,29 +36,34 @@ fn each_limit_maps_to_its_status_and_names_are_distinct() {
     assert_eq!(Status::from(Limit::Iterations), Status::AttemptsExhausted);
     let names: HashSet<&str> = Status::ALL.iter().map(Status::as_str).collect();
     let sentences: HashSet<&str> = Status::ALL.iter().map(Status::describe).collect();
-    assert_eq!((names.len(), sentences.len()), (6, 6));
+    assert_eq!((names.len(), sentences.len()), (8, 8));
+    assert_eq!(Status::from(Limit::Checks), Status::CheckLimit);
+    assert_eq!(Status::from(Limit::Cancelled), Status::Cancelled);
 }
 
 #[test]
 fn run_limit_checks_the_work_done_against_the_instance_size() {
     let inst = instance(4);
     let budget = Budget::unlimited().with_max_expansions(10).with_max_iterations(2);
-    let mut run = Run::new(Scene::new(&inst), budget, rng_from_seed(0));
+    let scene = Scene::new(&inst);
+    let mut run = Run::new(&scene, &budget, rng_from_seed(0));
     assert_eq!(run.limit(), None);
-    run.work.iterations = 2;
+    let meter = run.budget.meter().clone();
+    meter.iteration();
+    meter.iteration();
     assert_eq!(run.limit(), Some(Status::AttemptsExhausted));
-    run.work.nodes = TREE_POSE_BUDGET / 4;
+    run.set_nodes(TREE_POSE_BUDGET / 4);
     assert_eq!(
         run.limit(),
         Some(Status::NodeLimit),
         "the pose budget of 4 objects"
     );
-    run.work.expansions = 10;
+    (0..10).for_each(|_| run.expansion());
     assert_eq!(run.limit(), Some(Status::ExpansionLimit));
     run.budget = Budget::with_time_limit(Duration::ZERO);
     assert_eq!(run.limit(), Some(Status::TimeLimit));
     // Picks stay in range and follow the seed.
-    let mut other = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+    let mut other = Run::new(&scene, &Budget::unlimited(), rng_from_seed(0));
     let a: Vec<usize> = (0..20).map(|_| run.pick(3)).collect();
     let b: Vec<usize> = (0..20).map(|_| other.pick(3)).collect();
     assert_eq!(a, b);

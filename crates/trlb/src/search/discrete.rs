@@ -161,7 +161,7 @@ fn search_levels(
     let mut last = Status::NoPlanAtResolution;
     for (k, level) in levels.iter().enumerate() {
         // The previous level's states are gone.
-        run.work.nodes = 0;
+        run.set_nodes(0);
         if let Some(s) = run.limit() {
             return Err(s);
         }
@@ -558,7 +558,7 @@ fn search_level(
     // Candidates blocked by the current state (any object's candidate conflicting with it).
     let mut occupied = vec![0u64; cands.words];
     while let Some(Reverse((_, g, id))) = open.pop() {
-        run.work.nodes = states.len();
+        run.set_nodes(states.len());
         if let Some(s) = run.limit() {
             return Err(LevelEnd::Limit(s));
         }
@@ -566,7 +566,7 @@ fn search_level(
             continue;
         }
         closed[id] = true;
-        run.work.expansions += 1;
+        run.expansion();
         if states[id] == target {
             return Ok(path(&states, &parent, id, poses, offset));
         }
@@ -646,7 +646,7 @@ fn path(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::budget::Budget;
+    use crate::budget::{Budget, Work};
     use crate::fixtures::{cycle3, disc, packed};
     use crate::model::{ObjectSpec, Side, Workspace};
     use crate::rng::rng_from_seed;
@@ -667,14 +667,16 @@ mod tests {
         .unwrap()
     }
 
-    fn run_levels<'a>(
-        inst: &'a Instance,
+    /// The levels' search on a fresh run: its result and the work it counted.
+    fn run_levels(
+        inst: &Instance,
         levels: &[Level],
         budget: Budget,
-    ) -> (Result<(Vec<Move>, usize), Status>, Run<'a>) {
-        let mut run = Run::new(Scene::new(inst), budget, rng_from_seed(0));
+    ) -> (Result<(Vec<Move>, usize), Status>, Work) {
+        let scene = Scene::new(inst);
+        let mut run = Run::new(&scene, &budget, rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-        (search_levels(&mut run, &start, &goal, levels), run)
+        (search_levels(&mut run, &start, &goal, levels), run.budget.spent())
     }
 
     /// Replays `moves` from the start: every move from the object's current pose to a pose
@@ -726,12 +728,12 @@ mod tests {
         let (r, _) = run_levels(&inst, &[COARSE], Budget::unlimited());
         assert_eq!(r.map(|(m, _)| m), Err(Status::NoPlanAtResolution));
         // Refined, the contact poses hold the far end of the corridor.
-        let (r, run) = run_levels(&inst, &[COARSE, CONTACTS], Budget::unlimited());
+        let (r, work) = run_levels(&inst, &[COARSE, CONTACTS], Budget::unlimited());
         let (moves, level) = r.expect("solved after refinement");
         assert_eq!(level, 1);
         assert_eq!(moves.len(), 3, "{moves:?}");
         assert_valid(&inst, &moves);
-        assert!(run.work.expansions > 1);
+        assert!(work.expansions > 1);
     }
 
     #[test]
@@ -772,14 +774,14 @@ mod tests {
         // The packed swap has no plan at all: each level is searched out (the discs can only
         // shift within their slack), then the finest one names the resolution.
         let inst = packed();
-        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited());
+        let (r, work) = run_levels(&inst, &LEVELS, Budget::unlimited());
         assert_eq!(r.map(|(m, _)| m), Err(Status::NoPlanAtResolution));
-        let full = run.work.expansions;
+        let full = work.expansions;
         assert!(full >= LEVELS.len() as u64 && full < 100_000, "{full} expansions");
         // A cap below that work ends the search on the cap, not on the resolution.
-        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_expansions(full - 1));
+        let (r, work) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_expansions(full - 1));
         assert_eq!(r.map(|(m, _)| m), Err(Status::ExpansionLimit));
-        assert_eq!(run.work.expansions, full - 1);
+        assert_eq!(work.expansions, full - 1);
         let (r, _) = run_levels(&inst, &LEVELS, Budget::with_time_limit(std::time::Duration::ZERO));
         assert_eq!(r.map(|(m, _)| m), Err(Status::TimeLimit));
     }
@@ -789,12 +791,12 @@ mod tests {
         // 50 nodes cannot hold the cycle's search at any level: every level fills up, the
         // last one reports the cap; the run's node count never passes it.
         let inst = cycle3();
-        let (r, run) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_nodes(50));
+        let (r, work) = run_levels(&inst, &LEVELS, Budget::unlimited().with_max_nodes(50));
         assert_eq!(r.map(|(m, _)| m), Err(Status::NodeLimit));
         assert!(
-            run.work.nodes < 50 && run.work.expansions >= LEVELS.len() as u64,
+            work.nodes < 50 && work.expansions >= LEVELS.len() as u64,
             "{:?}",
-            run.work
+            work
         );
     }
 
@@ -805,7 +807,8 @@ mod tests {
         let inst = cycle3();
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
         let poses = |seed: u64, level: &Level| {
-            let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(seed));
+            let scene = Scene::new(&inst);
+            let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(seed));
             candidate_poses(&mut run, &start, &goal, level).unwrap()
         };
         for level in &LEVELS {

@@ -12,7 +12,7 @@ use crate::primitive::{PrimitiveMove, PrimitivePlan};
 impl Context<'_, '_> {
     /// One local-planner call; with PP the complex components are first reduced.
     pub(crate) fn local_plan(&mut self, current: &Arrangement, target: &Arrangement) -> Allocation {
-        self.run.work.expansions += 1;
+        self.run.expansion();
         if self.config.preprocess {
             return preprocess::local_plan_pp(self, current, target);
         }
@@ -20,7 +20,7 @@ impl Context<'_, '_> {
         let g = self.run.scene.dependency_graph(current, target, &moving);
         let steps = self.primitive_steps(&g, &moving);
         allocate(
-            &self.run.scene,
+            self.run.scene,
             current,
             target,
             &steps,
@@ -32,10 +32,15 @@ impl Context<'_, '_> {
 
     /// A primitive plan of `g` (vertex k = object `objects[k]`) as steps on objects.
     pub(crate) fn primitive_steps(&mut self, g: &Digraph, objects: &[usize]) -> Vec<Step> {
+        let before = self.primitive.components();
         let plan: PrimitivePlan = self
             .primitive
             .plan_for(g, objects, &mut self.run.rng, &self.run.budget);
-        self.run.components = self.primitive.components();
+        // The planner counts over its own life; the run sums over all its planners (`auto`
+        // makes one per attempt).
+        let after = self.primitive.components();
+        self.run.components.0 += after.0 - before.0;
+        self.run.components.1 += after.1 - before.1;
         plan.actions
             .iter()
             .map(|a| {

@@ -75,7 +75,7 @@ pub(crate) struct Context<'a, 'r> {
 impl Context<'_, '_> {
     /// OS: whole attempts from the start until one completes; partial progress is discarded.
     fn one_shot(&mut self, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
-        self.run.work.nodes = 1;
+        self.run.set_nodes(1);
         let attempts = self.config.one_shot_attempts_per_object.max(1) as u64 * start.len() as u64;
         for _ in 0..attempts {
             if let Some(s) = self.run.limit() {

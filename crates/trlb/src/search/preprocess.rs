@@ -32,7 +32,7 @@ pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Ar
     // Allocates and executes `steps` toward `goal`, appending to `done`; false on failure.
     let run = |cx: &mut Context, done: &mut Allocation, goal: &Arrangement, steps: &[Step]| {
         let a = allocate(
-            &cx.run.scene,
+            cx.run.scene,
             &done.reached,
             goal,
             steps,

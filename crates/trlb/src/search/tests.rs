@@ -105,16 +105,18 @@ fn every_trlb_planner_solves_what_brute_force_solves_and_never_beats_it() {
 #[test]
 fn the_fallback_search_finds_the_optimum_of_small_instances() {
     for (inst, opt) in [(cycle3(), 4), (two_swaps(), 6)] {
-        let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+        let scene = Scene::new(&inst);
+        let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
         let moves = fallback(&mut run, &start, &goal).expect("solvable");
         let moves = cleanup::clean_up(moves, |o, a, b| inst.same_pose(o, a, b));
         assert_eq!(moves.len(), opt, "{moves:?}");
-        assert!(run.work.expansions > 0 && run.work.nodes > 1);
+        assert!(run.budget.spent().expansions > 0 && run.budget.spent().nodes > 1);
     }
     // Infeasible: the whole discrete space of every level is searched and found wanting.
     let inst = packed();
-    let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+    let scene = Scene::new(&inst);
+    let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(0));
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
     assert_eq!(fallback(&mut run, &start, &goal), Err(Status::NoPlanAtResolution));
 }
@@ -124,9 +126,10 @@ fn the_fallback_search_stops_on_each_limit() {
     let inst = cycle3();
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
     let go = |budget: Budget| {
-        let mut run = Run::new(Scene::new(&inst), budget, rng_from_seed(0));
+        let scene = Scene::new(&inst);
+        let mut run = Run::new(&scene, &budget, rng_from_seed(0));
         let r = fallback(&mut run, &start, &goal).map(|_| ());
-        (r, run.work)
+        (r, run.budget.spent())
     };
     let (r, work) = go(Budget::unlimited().with_max_expansions(3));
     assert_eq!(r, Err(Status::ExpansionLimit));
@@ -243,13 +246,14 @@ fn every_search_stops_at_once_on_an_expired_time_budget() {
     for planner in TRLB {
         let config: PlannerConfig = planner.parse().unwrap();
         let gone = Budget::with_time_limit(Duration::ZERO);
-        let mut run = Run::new(Scene::new(&inst), gone, rng_from_seed(0));
+        let scene = Scene::new(&inst);
+        let mut run = Run::new(&scene, &gone, rng_from_seed(0));
         assert_eq!(
             plan(&mut run, &config, &start, &goal),
             Err(Status::TimeLimit),
             "{planner}"
         );
-        assert_eq!(run.work.expansions, 0, "{planner}");
+        assert_eq!(run.budget.spent().expansions, 0, "{planner}");
         // Through `solve` too.
         let out = solve_with(&inst, planner, 0, &Budget::with_time_limit(Duration::ZERO));
         assert_eq!(out.status, Status::TimeLimit, "{planner}");

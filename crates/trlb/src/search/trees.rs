@@ -9,7 +9,7 @@ use crate::run::{Status, Tree};
 
 /// Why a tree search holding `nodes` nodes must stop now, if it must.
 fn limit(cx: &mut Context, nodes: usize) -> Option<Status> {
-    cx.run.work.nodes = nodes;
+    cx.run.set_nodes(nodes);
     cx.run.limit()
 }
 
@@ -29,7 +29,7 @@ pub(super) fn forward(
         let a = cx.local_plan(&from, goal);
         let (node, _) = tree.add(a.reached, x, a.moves);
         if a.complete {
-            cx.run.work.nodes = tree.nodes.len();
+            cx.run.set_nodes(tree.nodes.len());
             return Ok(tree.path_from_root(node));
         }
     }
