@@ -139,7 +139,9 @@ impl Deadline {
     /// The planner's budget: the time left until the deadline, minus the writing reserve,
     /// and the work caps.
     pub(crate) fn budget(&self, inst: &Instance) -> Budget {
-        let mut b = Budget::with_time_limit_from(started(), self.limit).reserving(write_reserve(inst.len()));
+        let mut b = Budget::with_time_limit_from(started(), self.limit)
+            .reserving(write_reserve(inst.len()))
+            .with_cancel(crate::interrupt::token().clone());
         if let Some(cap) = self.max_expansions {
             b = b.with_max_expansions(cap);
         }

@@ -14,6 +14,7 @@ use trlb::{Budget, Instance, PlannerConfig};
 
 mod bench;
 mod generate_cmd;
+mod interrupt;
 mod limit;
 mod out;
 mod render;
@@ -218,6 +219,7 @@ fn run(command: Command) -> Result<(), Failure> {
                 (Err(f), Some(path)) => Err(kept_old_output(f, &path)),
                 (Err(f), None) => Err(f),
             }
+            .and_then(|()| interrupted("wrote the best plan found before it"))
         }
         Command::Check {
             instance,
@@ -352,7 +354,11 @@ fn solve(
             Ok(trlb_io::plan_to_json(inst, plan, Some(label)))
         }
         None => Err(Failure {
-            code: 1,
+            code: if out.status == trlb::Status::Cancelled {
+                interrupt::INTERRUPTED_EXIT
+            } else {
+                1
+            },
             message: format!(
                 "no plan: {} ({} with seed {}, {:.3} s, {} expansions, {} tree nodes{})",
                 out.status.describe(),
@@ -365,6 +371,17 @@ fn solve(
             ),
         }),
     }
+}
+
+/// Exit 130 (with `what` was done) when SIGINT or SIGTERM stopped the command's planning.
+fn interrupted(what: &str) -> Result<(), Failure> {
+    if interrupt::requested() {
+        return Err(Failure {
+            code: interrupt::INTERRUPTED_EXIT,
+            message: format!("interrupted (SIGINT or SIGTERM): {what}"),
+        });
+    }
+    Ok(())
 }
 
 /// `lower bound 72, gap 4.2 %` or `lower bound 72, proven optimal`.

@@ -340,22 +340,29 @@ impl Sweep<'_> {
         let (tx, rx) = mpsc::channel::<Record>();
         let mut internal_errors = 0usize;
         let mut io_error = None;
+        let cancel = crate::interrupt::token();
+        let recorded_before = all.len();
         std::thread::scope(|scope| {
             for _ in 0..self.jobs.min(self.queue.len()) {
                 let tx = tx.clone();
                 let next = &next;
                 scope.spawn(move || {
-                    loop {
+                    // After SIGINT/SIGTERM no run starts, and a run it stopped is not recorded
+                    // (its figures are cut short): a resume does it again.
+                    while !cancel.is_cancelled() {
                         let k = next.fetch_add(1, Ordering::Relaxed);
                         let Some(job) = self.queue.get(k) else { break };
                         let config = &self.configs[job.planner];
-                        let r = run_one(
+                        let Some(r) = run_one(
                             &self.instances[job.instance],
                             config,
                             job.seed,
                             self.limit,
                             &self.host,
-                        );
+                            cancel,
+                        ) else {
+                            break;
+                        };
                         if tx.send(r).is_err() {
                             break;
                         }
@@ -394,6 +401,17 @@ impl Sweep<'_> {
         bar.finish_and_clear();
         if let Some(e) = io_error.or_else(|| output.sync().err()) {
             return Err(bad_input(format!("{}: cannot write: {e}", args.out().display())));
+        }
+        if cancel.is_cancelled() {
+            return Err(Failure {
+                code: crate::interrupt::INTERRUPTED_EXIT,
+                message: format!(
+                    "interrupted (SIGINT or SIGTERM): {} of {} runs recorded in {}; the same command resumes",
+                    all.len() - recorded_before,
+                    self.queue.len(),
+                    args.out().display()
+                ),
+            });
         }
         Ok(internal_errors)
     }
@@ -473,11 +491,16 @@ fn run_one(
     seed: u64,
     limit: Duration,
     host: &Option<String>,
-) -> Record {
-    let budget = Budget::with_time_limit(limit);
+    cancel: &trlb::CancelToken,
+) -> Option<Record> {
+    let budget = Budget::with_time_limit(limit).with_cancel(cancel.clone());
     let name = config.name();
     let host = host.clone();
-    match trlb::solve(&inst.instance, config, seed, &budget) {
+    let solved = trlb::solve(&inst.instance, config, seed, &budget);
+    if cancel.is_cancelled() {
+        return None;
+    }
+    Some(match solved {
         Ok(out) => sets::record(inst, &name, seed, limit, RunResult::Planned(&out), host),
         Err(e) => {
             let failed = RunResult::Failed {
@@ -486,5 +509,5 @@ fn run_one(
             };
             sets::record(inst, &name, seed, limit, failed, host)
         }
-    }
+    })
 }

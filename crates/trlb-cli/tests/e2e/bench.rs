@@ -735,3 +735,44 @@ fn merge_drops_a_torn_line_and_a_repeated_key_and_refuses_a_foreign_file() {
     let o = trlb(&["bench", "--merge", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Sends `signal` (`INT`, `TERM`) to `child` with kill(1).
+fn signal(child: &std::process::Child, signal: &str) {
+    let sent = std::process::Command::new("kill")
+        .args(["-s", signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success(), "kill -s {signal}");
+}
+
+#[test]
+fn sigint_or_sigterm_during_a_sweep_exits_130_with_whole_records_and_a_resume_completes_it() {
+    use std::process::{Command, Stdio};
+    for sig in ["INT", "TERM"] {
+        let out = scratch(&format!("signalled-{sig}.jsonl"));
+        let args = kill_sweep_args(&out);
+        let child = Command::new(env!("CARGO_BIN_EXE_trlb"))
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The sweep takes about a second on 2 jobs: a third of it is done.
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        signal(&child, sig);
+        let o = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(130), "SIG{sig}: {stderr}");
+        assert!(stderr.contains("interrupted (SIGINT or SIGTERM)"), "{stderr}");
+        // Nothing torn: every line a whole record, none twice; some runs were left to do.
+        let (done, _) = keys_once(&out, false);
+        assert!(done.len() < 9 * 3 * 6, "SIG{sig} came after the sweep's end");
+        // The resume does the rest, each run once.
+        let o = trlb(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (keys, _) = keys_once(&out, false);
+        assert!(done.is_subset(&keys));
+        assert_eq!(keys.len(), 9 * 3 * 6);
+        assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), keys.len());
+    }
+}

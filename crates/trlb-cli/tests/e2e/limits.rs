@@ -134,3 +134,39 @@ fn the_lower_bound_of_an_unlimited_run_does_not_depend_on_the_clock() {
         assert_eq!(a.stats.lower_bound, facts.lower_bound.value, "{what}");
     }
 }
+
+/// SIGINT stops `trlb solve` long before its time limit: exit 130, saying so (`auto` on a
+/// dense 60-disc table improves for its whole limit otherwise).
+#[test]
+fn sigint_stops_a_solve_with_exit_130() {
+    use std::process::{Command, Stdio};
+    let dir = std::env::temp_dir().join(format!("trlb-sigint-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (inst, plan) = (dir.join("dense.json"), dir.join("plan.json"));
+    let made = trlb(&["generate", "discs:n=60:density=0.6", "-o", inst.to_str().unwrap()]);
+    assert!(made.status.success(), "{}", stderr(&made));
+    let child = Command::new(env!("CARGO_BIN_EXE_trlb"))
+        .args(["solve", inst.to_str().unwrap(), "--time-limit", "60", "-o"])
+        .arg(&plan)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    let t0 = Instant::now();
+    let sent = Command::new("kill")
+        .args(["-s", "INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    // Far below the 60 s limit (a generous bound: the stop itself takes milliseconds).
+    assert!(t0.elapsed() < Duration::from_secs(10), "{:?}", t0.elapsed());
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted (SIGINT or SIGTERM)") || err.contains("cancelled"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
