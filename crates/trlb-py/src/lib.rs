@@ -16,14 +16,16 @@
 
 use std::time::Duration;
 
+use interrupt::interruptible;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use trlb::{Action, Budget, Instance, PlannerConfig};
+use trlb::{Action, Budget, CancelToken, Instance, PlannerConfig};
 
 mod actions;
 mod instance;
+mod interrupt;
 mod result;
 mod sweep;
 
@@ -65,7 +67,8 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 /// reproducible (same instance, planner and seed: same plan, unless the time limit cuts the
 /// search); `time_limit` is in seconds; `first_plan=True` stops `auto` at its first plan.
 /// The GIL is released while planning, so other Python threads
-/// run meanwhile. A limit reached is a status of the result, not an exception.
+/// run meanwhile. A limit reached is a status of the result, not an exception; Ctrl-C
+/// raises `KeyboardInterrupt` within 100 ms (the run is cancelled).
 #[pyfunction]
 #[pyo3(signature = (instance, planner = trlb::DEFAULT_PLANNER, seed = 0, time_limit = 10.0, first_plan = false))]
 fn solve(
@@ -85,15 +88,16 @@ fn solve(
     let inst = std::sync::Arc::clone(&instance.inner);
     // The budget (not Sync) is made on the planning side; its clock starts there. A limit too
     // large for the clock (1e300) means no deadline, never a panic.
-    let outcome = py
-        .detach(|| {
-            let mut budget = Budget::with_time_limit_secs(time_limit);
-            if first_plan {
-                budget = budget.with_first_plan_only();
-            }
-            trlb::solve(&inst, &config, seed, &budget)
-        })
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let cancel = CancelToken::new();
+    let (planned, token) = (std::sync::Arc::clone(&inst), cancel.clone());
+    let outcome = interruptible(py, &cancel, move || {
+        let mut budget = Budget::with_time_limit_secs(time_limit).with_cancel(token);
+        if first_plan {
+            budget = budget.with_first_plan_only();
+        }
+        trlb::solve(&planned, &config, seed, &budget)
+    })?
+    .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(PySolveResult {
         instance: inst,
         outcome,
@@ -138,7 +142,14 @@ fn inspect<'py>(py: Python<'py>, instance: &PyInstance, time_limit: f64) -> PyRe
         )));
     }
     let inst = std::sync::Arc::clone(&instance.inner);
-    let r = py.detach(|| trlb::inspect(&inst, &Budget::with_time_limit_secs(time_limit)));
+    let (cancel, inspected) = (CancelToken::new(), std::sync::Arc::clone(&inst));
+    let token = cancel.clone();
+    let r = interruptible(py, &cancel, move || {
+        trlb::inspect(
+            &inspected,
+            &Budget::with_time_limit_secs(time_limit).with_cancel(token),
+        )
+    })?;
     let d = PyDict::new(py);
     d.set_item("objects", r.objects)?;
     d.set_item("moving", r.moving)?;
@@ -187,7 +198,11 @@ fn spec_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
 /// bad spec or one that cannot be packed.
 #[pyfunction]
 #[pyo3(signature = (spec = None, **keywords))]
-fn generate(spec: Option<&str>, keywords: Option<&Bound<'_, PyDict>>) -> PyResult<PyInstance> {
+fn generate(
+    py: Python<'_>,
+    spec: Option<&str>,
+    keywords: Option<&Bound<'_, PyDict>>,
+) -> PyResult<PyInstance> {
     let text = match (spec, keywords.filter(|k| !k.is_empty())) {
         (Some(_), Some(_)) => {
             return Err(PyValueError::new_err(
@@ -218,7 +233,7 @@ fn generate(spec: Option<&str>, keywords: Option<&Bound<'_, PyDict>>) -> PyResul
         }
     };
     let spec: trlb::generate::GeneratorSpec = text.parse().map_err(bad_input)?;
-    match trlb::generate::generate(&spec) {
+    match interruptible(py, &CancelToken::new(), move || trlb::generate::generate(&spec))? {
         Ok(inst) => Ok(PyInstance::new(inst)),
         Err(e @ trlb::generate::GenerateError::Invalid { .. }) => Err(PyRuntimeError::new_err(e.to_string())),
         Err(e) => Err(bad_input(e)),

@@ -480,3 +480,27 @@ def test_bad_weights_and_robots_are_value_errors(kw, says):
     with pytest.raises(ValueError) as e:
         swap(**kw)
     assert says in str(e.value), str(e.value)
+
+
+def test_ctrl_c_interrupts_a_long_solve_within_half_a_second():
+    # `auto` on a dense 60-disc table improves for its whole 10 s limit unless interrupted.
+    import os
+    import signal
+
+    inst = trlb.generate("discs:n=60:density=0.6")
+    sent = []
+
+    def interrupt():
+        time.sleep(0.3)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    t = threading.Thread(target=interrupt)
+    t.start()
+    with pytest.raises(KeyboardInterrupt):
+        trlb.solve(inst, time_limit=10.0)
+    raised = time.monotonic()
+    t.join()
+    assert sent and raised - sent[0] < 0.5, f"KeyboardInterrupt {raised - sent[0]:.3f} s after SIGINT"
+    # The binding is usable afterwards: the next solve runs normally.
+    assert trlb.solve(inst, time_limit=0.5, first_plan=True).status in ("solved", "time_limit")
