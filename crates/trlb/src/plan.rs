@@ -47,7 +47,8 @@ pub struct Stats {
     pub actions: usize,
     /// Number of actions of kind buffer.
     pub buffers: usize,
-    /// Number of narrow-phase pairwise collision tests made while planning.
+    /// Number of narrow-phase pairwise collision tests made while planning (for `auto`,
+    /// summed over its attempts).
     pub collision_checks: u64,
     /// Lower bound on the number of actions of any plan.
     pub lower_bound: usize,
@@ -56,12 +57,15 @@ pub struct Stats {
     pub lower_bound_exact: bool,
     /// Largest number of objects in buffers at once in the plan.
     pub running_buffer: usize,
-    /// Nodes in the search tree(s) (1 for one-shot planners).
+    /// The most nodes a search held at once (1 for one-shot planners; for `auto`, the most of
+    /// any attempt).
     pub tree_nodes: usize,
-    /// Local-planner calls (tree expansions or one-shot attempts).
+    /// Local-planner calls (tree expansions or one-shot attempts; for `auto`, summed over its
+    /// attempts).
     pub expansions: u64,
     /// Strongly connected components (of two or more objects) of the dependency graphs the
-    /// primitive planner solved, summed over its calls (0 for the baselines).
+    /// primitive planner solved, summed over its calls (for `auto`, over all its attempts; 0
+    /// for the baselines).
     pub components: usize,
     /// Of `components`, those solved exactly (proven minimum running buffer for RBM, minimum
     /// feedback vertex set for TBM); large components get a heuristic order instead.

@@ -47,8 +47,9 @@ pub struct SolveError {
 const LOWER_BOUND_SHARE: f64 = 0.125;
 
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
-/// `budget` (every limit of the run: time, expansions, nodes, iterations). Every returned
-/// plan has passed [`crate::validate`].
+/// `budget` (every limit of the run: time, cancellation, expansions, nodes, collision tests,
+/// iterations; each run counts its work on a fresh meter, so one budget may serve several
+/// runs with its caps in full). Every returned plan has passed [`crate::validate`].
 ///
 /// ```
 /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace, Budget, PlannerConfig, solve};

@@ -488,3 +488,19 @@ fn an_attempt_on_its_check_cap_ends_with_check_limit() {
         ));
     });
 }
+
+/// One budget serves several runs, each with its caps in full (every run counts on a meter
+/// of its own): the second run of the same seed and caps is the first one again.
+#[test]
+fn a_budget_reused_gives_each_run_its_caps_in_full() {
+    let inst = on_slots(&[(0, 1), (1, 2), (2, 0), (3, 4), (4, 3)]);
+    let budget = Budget::unlimited()
+        .with_max_expansions(64)
+        .with_max_checks(1 << 20);
+    let first = solve_with(&inst, "auto", 3, &budget);
+    let again = solve_with(&inst, "auto", 3, &budget);
+    assert_eq!(first.status, again.status);
+    assert_eq!(first.stats.expansions, again.stats.expansions);
+    assert_eq!(first.stats.collision_checks, again.stats.collision_checks);
+    assert_eq!(first.plan.map(|p| p.actions), again.plan.map(|p| p.actions));
+}
