@@ -331,7 +331,12 @@ fn solve(
 ) -> Result<String, Failure> {
     let budget = deadline.budget(inst);
     let out = trlb::solve(inst, config, seed, &budget).map_err(|e| Failure {
-        code: 3,
+        // An instance too large for the planner is bad input; an invalid plan is our bug.
+        code: if matches!(e, trlb::SolveError::TooLarge { .. }) {
+            2
+        } else {
+            3
+        },
         message: e.to_string(),
     })?;
     let st = &out.stats;

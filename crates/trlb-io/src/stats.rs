@@ -52,6 +52,16 @@ pub struct PlanStats {
     /// Whether the plan has as many actions as the lower bound (no plan has fewer).
     #[serde(default)]
     pub proven_optimal: bool,
+    /// `optimal` only (absent otherwise): no plan over the candidate poses of
+    /// `candidate_level` has fewer actions ([`trlb::Stats::optimal_among_candidates`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub optimal_among_candidates: bool,
+    /// `optimal` only: the refinement level the candidate claims are about.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub candidate_level: Option<usize>,
+    /// `optimal` only: no plan over that level's candidate poses has fewer actions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub candidate_lower_bound: Option<usize>,
     /// End-effector travel of the plan (length units, docs/formats.md "Execution figures");
     /// `null` without a plan or in files written before it was recorded.
     #[serde(default)]
@@ -111,6 +121,9 @@ impl From<&Stats> for PlanStats {
             components_exact: s.components_exact,
             gap: Some(s.gap()).filter(|g| g.is_finite()),
             proven_optimal: s.proven_optimal,
+            optimal_among_candidates: s.optimal_among_candidates,
+            candidate_level: s.candidate_level,
+            candidate_lower_bound: s.candidate_lower_bound,
             travel: Some(s.travel),
             execution_time_s: Some(s.execution_time_s),
             weighted_actions: Some(s.weighted_actions),
@@ -137,6 +150,9 @@ impl PlanStats {
             running_buffer: None,
             gap: None,
             proven_optimal: false,
+            optimal_among_candidates: false,
+            candidate_level: None,
+            candidate_lower_bound: None,
             travel: None,
             execution_time_s: None,
             weighted_actions: None,
@@ -189,6 +205,9 @@ mod tests {
             components_exact: 2,
             peak_rss_bytes: Some(1 << 20),
             proven_optimal: false,
+            optimal_among_candidates: false,
+            candidate_level: None,
+            candidate_lower_bound: None,
             travel: 12.5,
             execution_time_s: 39.0,
             weighted_actions: 7.0,

@@ -14,7 +14,8 @@
 //! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
 //! `auto` (the default, [`DEFAULT_PLANNER`]) is ours too: an anytime portfolio over TRLB
 //! configurations with extensions, which names the member behind every plan it keeps in the
-//! statistics' improvement trace.
+//! statistics' improvement trace. So is `optimal` ([`OPTIMAL_PLANNER`]): weighted A* down to
+//! weight 1 over candidate poses, the `+fallback` search run to optimality.
 
 use std::fmt;
 use std::str::FromStr;
@@ -96,6 +97,10 @@ pub struct PlannerConfig {
     /// chosen from the instance, then plan improvement (docs/planners.md). The fields above
     /// are then unused; the effort settings below are its members'.
     pub auto: bool,
+    /// `optimal` (ours): weighted A* with weights decreasing to 1 over candidate poses, refined
+    /// level by level, for tables of at most 16 objects (docs/planners.md, "optimal"). The
+    /// fields above are then unused.
+    pub optimal: bool,
     /// What the plan is optimised for (`@name` in the planner's name unless `actions`): `auto`
     /// compares candidate plans by it and runs the travel pass; the other planners' plan gets
     /// the travel pass. With `weighted`, TBM buffers a minimum-weight feedback vertex set and
@@ -121,6 +126,10 @@ pub struct PlannerConfig {
 /// plan from a portfolio chosen from the instance, then shorter plans until the lower bound,
 /// the limit or its patience ends); docs/planners.md says what it runs.
 pub const DEFAULT_PLANNER: &str = "auto";
+
+/// Our A* planner over candidate poses for tables of at most 16 objects: the shortest plan
+/// among its candidates when it finishes, with what it proved in the statistics.
+pub const OPTIMAL_PLANNER: &str = "optimal";
 
 /// The default before `auto`: RBM-SP-BST (the paper's recommendation) with our extensions.
 pub const FIXED_PIPELINE_PLANNER: &str = "RBM-SP-BST+near+repair+fallback";
@@ -162,6 +171,7 @@ impl PlannerConfig {
             buffer_repair: false,
             fallback: false,
             auto: false,
+            optimal: false,
             objective: Objective::Actions,
             improvement_patience: 32,
             one_shot_attempts_per_object: 30,
@@ -177,6 +187,19 @@ impl PlannerConfig {
     pub fn auto() -> Self {
         PlannerConfig {
             auto: true,
+            ..PlannerConfig::new(
+                PrimitiveKind::Rbm,
+                BufferMethod::Sampling,
+                HighLevel::BidirectionalTree,
+                false,
+            )
+        }
+    }
+
+    /// `optimal`, the A* planner over candidate poses.
+    pub fn optimal() -> Self {
+        PlannerConfig {
+            optimal: true,
             ..PlannerConfig::new(
                 PrimitiveKind::Rbm,
                 BufferMethod::Sampling,
@@ -236,6 +259,8 @@ impl fmt::Display for PlannerConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.auto {
             f.write_str("auto")?;
+        } else if self.optimal {
+            f.write_str(OPTIMAL_PLANNER)?;
         } else {
             self.write_planner(f)?;
         }
@@ -274,7 +299,7 @@ impl PlannerConfig {
 /// A planner name that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -302,6 +327,9 @@ impl FromStr for PlannerConfig {
 fn parse_planner(name: &str) -> Option<PlannerConfig> {
     if name.trim().eq_ignore_ascii_case("auto") {
         return Some(PlannerConfig::auto());
+    }
+    if name.trim().eq_ignore_ascii_case(OPTIMAL_PLANNER) {
+        return Some(PlannerConfig::optimal());
     }
     let mut pieces = name.trim().split('+');
     let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
@@ -394,6 +422,13 @@ mod tests {
         assert!(a.auto && a == PlannerConfig::default());
         assert_eq!(a.to_string(), DEFAULT_PLANNER);
         assert!("auto+repair".parse::<PlannerConfig>().is_err());
+        let o: PlannerConfig = "Optimal".parse().unwrap();
+        assert!(o.optimal && !o.auto && o.to_string() == OPTIMAL_PLANNER);
+        assert_eq!(
+            "optimal@travel".parse::<PlannerConfig>().unwrap().to_string(),
+            "optimal@travel"
+        );
+        assert!("optimal+fallback".parse::<PlannerConfig>().is_err());
     }
 
     #[test]

@@ -69,7 +69,7 @@ mod validate;
 pub use budget::{Budget, Limit, Work};
 pub use config::{
     Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER,
-    HighLevel, PLANNER_FAMILIES, PlannerConfig,
+    HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES, PlannerConfig,
 };
 pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};

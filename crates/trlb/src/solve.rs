@@ -29,17 +29,31 @@ pub struct Outcome {
     pub stats: Stats,
 }
 
-/// A failure that is a bug in trlb, never a property of the input: the planner produced a
-/// plan that the independent validator rejects. It is reported, never returned as a plan.
+/// Why `solve` returned no outcome.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("internal error: planner {planner} produced an invalid plan (seed {seed}): {violation}")]
-pub struct SolveError {
-    /// Planner name.
-    pub planner: String,
-    /// Seed.
-    pub seed: u64,
-    /// What the validator found.
-    pub violation: Violation,
+pub enum SolveError {
+    /// A bug in trlb, never a property of the input: the planner produced a plan that the
+    /// independent validator rejects. It is reported, never returned as a plan.
+    #[error("internal error: planner {planner} produced an invalid plan (seed {seed}): {violation}")]
+    InvalidPlan {
+        /// Planner name.
+        planner: String,
+        /// Seed.
+        seed: u64,
+        /// What the validator found.
+        violation: Violation,
+    },
+    /// Bad input for this planner: the instance has more objects than it takes (`optimal`:
+    /// [`crate::search`]'s state of one candidate index per object, at most 16).
+    #[error("planner {planner} takes tables of at most {max} objects; the instance has {objects}")]
+    TooLarge {
+        /// Planner name.
+        planner: String,
+        /// Objects of the instance.
+        objects: usize,
+        /// The planner's largest table.
+        max: usize,
+    },
 }
 
 /// The share of the time left that the exact lower bound may take; without a deadline it is
@@ -74,6 +88,13 @@ pub fn solve(
         seed,
         ..Stats::default()
     };
+    if config.optimal && instance.len() > search::OPTIMAL_MAX_OBJECTS {
+        return Err(SolveError::TooLarge {
+            planner: stats.planner,
+            objects: instance.len(),
+            max: search::OPTIMAL_MAX_OBJECTS,
+        });
+    }
     let ended = |mut stats: Stats, status| {
         stats.time_s = budget.elapsed().as_secs_f64();
         stats.peak_rss_bytes = crate::plan::peak_rss_bytes();
@@ -102,6 +123,7 @@ pub fn solve(
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
     let mut run;
+    let mut claim: Option<search::Claim> = None;
     let result = if config.auto {
         // `auto` needs the bound only once it has a plan to stop improving: its first plan
         // does not wait for the bound's share of the time.
@@ -119,7 +141,15 @@ pub fn solve(
         let lower = bound();
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(scene, budget.clone(), rng_from_seed(seed));
-        one_plan(&mut run, config, budget, &start, &goal)
+        let moves = if config.optimal {
+            search::optimal(&mut run, &start, &goal).map(|found| {
+                claim = Some(found.claim);
+                found.moves
+            })
+        } else {
+            plan(&mut run, config, budget, &start, &goal)
+        };
+        checked(&run, config, budget, moves.map_err(Stop::NoPlan))
             .and_then(|best| auto::for_objective(&run, config, best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
@@ -130,7 +160,7 @@ pub fn solve(
         Ok(best) => best,
         Err(Stop::NoPlan(status)) => return ended(stats, status),
         Err(Stop::Invalid(violation, by)) => {
-            return Err(SolveError {
+            return Err(SolveError::InvalidPlan {
                 planner: if by == stats.planner {
                     by
                 } else {
@@ -141,6 +171,13 @@ pub fn solve(
             });
         }
     };
+    if let Some(c) = claim {
+        // Clean-up may only shorten a plan; the claims are about the plan returned.
+        let bound = c.lower_bound.min(best.summary.actions);
+        stats.candidate_level = Some(c.level);
+        stats.candidate_lower_bound = Some(bound);
+        stats.optimal_among_candidates = c.optimal && bound == best.summary.actions;
+    }
     Ok(solved(instance, stats, best, budget))
 }
 
@@ -168,14 +205,13 @@ fn solved(instance: &Instance, mut stats: Stats, best: Best, budget: &Budget) ->
 }
 
 /// A configuration other than `auto`: its one plan, cleaned up and checked.
-fn one_plan(
-    run: &mut Run,
+fn checked(
+    run: &Run,
     config: &PlannerConfig,
     budget: &Budget,
-    start: &Arrangement,
-    goal: &Arrangement,
+    moves: Result<Vec<Move>, Stop>,
 ) -> Result<Best, Stop> {
-    let moves = plan(run, config, budget, start, goal).map_err(Stop::NoPlan)?;
+    let moves = moves?;
     // The check is part of the run: a plan it cannot finish checking in time is not returned.
     match check_moves(run.scene.instance, moves, budget) {
         Checked::Valid(actions, summary) => Ok(Best {

@@ -1,12 +1,14 @@
 //! Dependency graphs: who blocks whom between a current and a target arrangement, its strongly
 //! connected components, minimum feedback vertex sets and the lower bound on actions (with
 //! its one proven tightening in `parking`); minimum-weight feedback vertex sets for the
-//! `weighted` objective (`weighted`).
+//! `weighted` objective (`weighted`); exact ones of graphs of at most 16 vertices as bit masks
+//! for the discrete search's heuristic (`small`).
 
 mod digraph;
 mod fvs;
 mod parking;
 mod scc;
+mod small;
 #[cfg(test)]
 pub(crate) mod tests;
 mod weighted;
@@ -17,6 +19,7 @@ pub use fvs::{FeedbackVertexSet, LowerBound, action_lower_bound, minimum_feedbac
 pub(crate) use fvs::{feedback_vertex_set_near_greedy, feedback_vertex_set_with_limit};
 pub(crate) use parking::tightened;
 pub use scc::{is_monotone, strongly_connected_components};
+pub(crate) use small::small_mfvs_size;
 pub(crate) use weighted::weighted_fvs_with_limit;
 pub use weighted::{
     WEIGHTED_EXACT_MAX_VERTICES, WeightedFeedbackVertexSet, WeightsError, minimum_weight_feedback_vertex_set,

@@ -34,11 +34,14 @@ use rand::RngExt;
 
 use crate::buffers::Move;
 use crate::geometry;
+use crate::graph;
 use crate::model::{Arrangement, Instance, Pose, Shape};
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
 pub(crate) const FALLBACK_MAX_OBJECTS: usize = 12;
+/// Largest instance the `optimal` planner takes (states hold one `u16` per object).
+pub(crate) const OPTIMAL_MAX_OBJECTS: usize = 16;
 /// What one refinement level puts in the candidate sets.
 struct Level {
     /// Upper bound on candidate poses over all objects (bit matrix of `cap^2` bits).
@@ -89,8 +92,6 @@ const LEVELS: [Level; 4] = [
 ];
 /// The largest cap of [`LEVELS`] (indices fit a `u16`).
 const MAX_CANDIDATES: usize = 12288;
-/// Weight of the heuristic (objects off goal): > 1 trades optimality for speed.
-const WEIGHT: u32 = 3;
 /// States kept by one level before it gives up (memory bound), whatever the node cap says;
 /// the solved shared dense-small pairs need up to ~240,000.
 const FALLBACK_MAX_STATES: usize = 1_000_000;
@@ -103,7 +104,7 @@ const CHUNK: usize = 64;
 
 /// A state: the global candidate index of every object (entries past `n` are 0). Fixed size,
 /// so states live inline in the arena and the index (no allocation per state).
-type State = [u16; FALLBACK_MAX_OBJECTS];
+type State = [u16; OPTIMAL_MAX_OBJECTS];
 
 /// A multiply-rotate hash for states (a few u16 words): several times faster than the
 /// default SipHash on the search's hot path; states are not adversarial input.
@@ -124,9 +125,31 @@ impl Hasher for StateHasher {
     }
 }
 
-/// How one level of the search ended without a plan.
+/// What the search proved about the plan it returns, over the candidates of one level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Claim {
+    /// The refinement level (index into the levels) the claim is about.
+    pub level: usize,
+    /// No plan over that level's candidates has fewer actions than the plan.
+    pub optimal: bool,
+    /// No plan over that level's candidates has fewer actions than this (the plan's length
+    /// when `optimal`; otherwise the least `g + h` of the A* frontier when the search ended).
+    pub lower_bound: usize,
+}
+
+/// A plan of the discrete search and what it proved.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Found {
+    pub moves: Vec<Move>,
+    pub claim: Claim,
+}
+
+/// How one weighted pass over a level ended.
 enum LevelEnd {
-    /// The open list emptied: no plan among this level's candidates.
+    /// A plan (shorter than the incumbent, when there is one).
+    Found(Vec<Move>),
+    /// The open list emptied: no plan (shorter than the incumbent) among this level's
+    /// candidates.
     Exhausted,
     /// The level's state cap was reached.
     Capped,
@@ -134,24 +157,49 @@ enum LevelEnd {
     Limit(Status),
 }
 
-/// Runs the search within the run's budget (its expansions count as the run's): level after
-/// level of [`LEVELS`] until a plan is found, a limit of the budget is reached, or the finest
-/// level ends. Returns as soon as `run.limit()` names a limit, with that limit's status.
+/// Heuristic weights in halves (6 is weight 3): `+fallback` stops at the first plan of
+/// weight 3, its weight before it became this search; `optimal` goes on with 2, 1.5 and 1,
+/// each pass only looking for plans shorter than the last (restarting weighted A*, the
+/// anytime scheme of ARA* without its reuse of the previous pass's states).
+const FALLBACK_WEIGHTS: [u32; 1] = [6];
+const OPTIMAL_WEIGHTS: [u32; 4] = [6, 4, 3, 2];
+
+/// `+fallback`: runs the search within the run's budget (its expansions count as the run's):
+/// level after level of [`LEVELS`] until a plan is found, a limit of the budget is reached,
+/// or the finest level ends. Returns as soon as `run.limit()` names a limit, with that
+/// limit's status.
 pub(crate) fn search(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
-    search_levels(run, start, goal, &LEVELS).map(|(moves, _)| moves)
+    if start.len() > FALLBACK_MAX_OBJECTS {
+        return Err(Status::AttemptsExhausted);
+    }
+    search_levels(run, start, goal, &LEVELS, &FALLBACK_WEIGHTS).map(|f| f.moves)
 }
 
-/// [`search`] over the given levels; a plan comes with the index of the level that found it.
+/// `optimal` (ours): weighted A* with weights decreasing to 1 at every level of [`LEVELS`],
+/// each level's passes pruned by the best plan so far, until the plan meets the lower bound
+/// of the start, the finest level is done or a limit of the budget is reached (then the best
+/// plan so far, or that limit's status without one). [`Status::NoPlanAtResolution`] when
+/// the finest level was searched out without a plan, [`Status::NodeLimit`] when it filled
+/// up. Instances of at most [`OPTIMAL_MAX_OBJECTS`] objects (else `AttemptsExhausted`; `solve`
+/// refuses them first with a typed error).
+pub(crate) fn optimal(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Found, Status> {
+    if start.len() > OPTIMAL_MAX_OBJECTS {
+        return Err(Status::AttemptsExhausted);
+    }
+    search_levels(run, start, goal, &LEVELS, &OPTIMAL_WEIGHTS)
+}
+
+/// The search over the given levels with the given weight schedule (one weight: the first
+/// plan is returned; several: each pass prunes by the best plan of the ones before).
 fn search_levels(
     run: &mut Run,
     start: &Arrangement,
     goal: &Arrangement,
     levels: &[Level],
-) -> Result<(Vec<Move>, usize), Status> {
+    weights: &[u32],
+) -> Result<Found, Status> {
     let n = start.len();
-    if n > FALLBACK_MAX_OBJECTS {
-        return Err(Status::AttemptsExhausted);
-    }
+    let anytime = weights.len() > 1;
     // One state below the cap, so that the run's own node check never fires on a level that
     // is only full: a full level refines, the run's limits end the search.
     let max_states = FALLBACK_MAX_STATES
@@ -159,22 +207,76 @@ fn search_levels(
         .saturating_sub(1)
         .max(1);
     let mut last = Status::NoPlanAtResolution;
+    let mut best: Option<Found> = None;
+    let mut heuristic = Heuristic::default();
+    let stop = |best: Option<Found>, s: Status| best.ok_or(s);
     for (k, level) in levels.iter().enumerate() {
         // The previous level's states are gone.
         run.work.nodes = 0;
         if let Some(s) = run.limit() {
-            return Err(s);
+            return stop(best, s);
         }
-        let poses = candidate_poses(run, start, goal, level)?;
-        let cands = Candidates::new(run, poses)?;
-        match search_level(run, &cands, start, goal, max_states) {
-            Ok(moves) => return Ok((moves, k)),
-            Err(LevelEnd::Limit(s)) => return Err(s),
-            Err(LevelEnd::Exhausted) => last = Status::NoPlanAtResolution,
-            Err(LevelEnd::Capped) => last = Status::NodeLimit,
+        let cands = match candidate_poses(run, start, goal, level).and_then(|p| Candidates::new(run, p)) {
+            Ok(c) => c,
+            Err(s) => return stop(best, s),
+        };
+        for &w in weights {
+            let incumbent = best.as_ref().map(|f| f.moves.len() as u32);
+            let pass = search_level(run, &cands, start, goal, w, incumbent, max_states, &mut heuristic);
+            let claim = |optimal: bool, bound: u32| Claim {
+                level: k,
+                optimal,
+                lower_bound: bound as usize,
+            };
+            let keep_proof = best.as_ref().is_some_and(|f| f.claim.optimal);
+            match pass.end {
+                LevelEnd::Found(moves) => {
+                    // At weight 1 the first plan popped is a shortest one.
+                    let closed = w == 2;
+                    let len = moves.len() as u32;
+                    best = Some(Found {
+                        moves,
+                        claim: claim(closed, if closed { len } else { pass.bound.min(len) }),
+                    });
+                    if !anytime {
+                        return Ok(best.expect("just set"));
+                    }
+                    if closed {
+                        break;
+                    }
+                }
+                LevelEnd::Exhausted => {
+                    // Searched out with reopening: complete whatever the weight.
+                    match &mut best {
+                        Some(f) => f.claim = claim(true, f.moves.len() as u32),
+                        None => last = Status::NoPlanAtResolution,
+                    }
+                    break;
+                }
+                LevelEnd::Capped => {
+                    match &mut best {
+                        Some(f) if !keep_proof => f.claim = claim(false, pass.bound),
+                        Some(_) => {}
+                        None => last = Status::NodeLimit,
+                    }
+                    break;
+                }
+                LevelEnd::Limit(s) => {
+                    if let Some(f) = best.as_mut().filter(|_| !keep_proof) {
+                        f.claim = claim(false, pass.bound);
+                    }
+                    return stop(best, s);
+                }
+            }
+        }
+        if let Some(f) = &best {
+            // A plan meeting the lower bound of the start is shortest among all plans.
+            if f.moves.len() as u32 <= heuristic.of_start(run, &cands, start, goal) {
+                return Ok(best.expect("checked"));
+            }
         }
     }
-    Err(last)
+    best.ok_or(last)
 }
 
 /// The radius of object `i` when it is a disc (an ellipse with equal axes included).
@@ -510,6 +612,11 @@ impl Candidates {
         })
     }
 
+    /// The pose of object `i`'s candidate of global index `c`.
+    fn pose(&self, i: usize, c: u16) -> Pose {
+        self.poses[i][c as usize - self.offset[i]]
+    }
+
     fn row(&self, a: usize) -> &[u64] {
         &self.conflict[a * self.words..(a + 1) * self.words]
     }
@@ -523,8 +630,8 @@ fn root_and_target(
     start: &Arrangement,
     goal: &Arrangement,
 ) -> (State, State) {
-    let mut root: State = [0; FALLBACK_MAX_OBJECTS];
-    let mut target: State = [0; FALLBACK_MAX_OBJECTS];
+    let mut root: State = [0; OPTIMAL_MAX_OBJECTS];
+    let mut target: State = [0; OPTIMAL_MAX_OBJECTS];
     for i in 0..start.len() {
         root[i] = offset[i] as u16;
         let at_goal = inst.same_pose(i, &start.pose(i), &goal.pose(i));
@@ -533,34 +640,129 @@ fn root_and_target(
     (root, target)
 }
 
-/// Weighted best-first search over this level's candidates.
+/// The heuristic of the search: the lower bound on actions of an arrangement (objects off
+/// their goal + a minimum feedback vertex set of its dependency graph toward the goal, + 1
+/// where `graph::tightened`'s parking claim applies). It is a lower bound on the actions
+/// left from any arrangement, so admissible; minimum feedback vertex sets are remembered by
+/// graph (many arrangements share one).
+#[derive(Default)]
+struct Heuristic {
+    fvs: HashMap<State, u8, BuildHasherDefault<StateHasher>>,
+}
+
+/// Entries of the heuristic's memory before it is cleared (bounds its memory to ~40 MiB).
+const HEURISTIC_MEMORY: usize = 1 << 20;
+
+impl Heuristic {
+    /// The bound of arrangement `s` (candidate indices) toward `target` (`goal`'s indices).
+    fn toward(
+        &mut self,
+        run: &Run,
+        cands: &Candidates,
+        s: &State,
+        target: &State,
+        goal: &Arrangement,
+    ) -> u32 {
+        let n = cands.poses.len();
+        let off: Vec<usize> = (0..n).filter(|&i| s[i] != target[i]).collect();
+        // Successor masks over the objects off goal: i -> j when i's goal overlaps j's pose.
+        let mut adj: State = [0; OPTIMAL_MAX_OBJECTS];
+        for &i in &off {
+            let row = cands.row(target[i] as usize);
+            for &j in &off {
+                let c = s[j] as usize;
+                if row[c / 64] >> (c % 64) & 1 == 1 {
+                    adj[i] |= 1 << j;
+                }
+            }
+        }
+        if self.fvs.len() >= HEURISTIC_MEMORY {
+            self.fvs.clear();
+        }
+        let fvs = *self
+            .fvs
+            .entry(adj)
+            .or_insert_with(|| graph::small_mfvs_size(&adj[..n]) as u8) as usize;
+        let mut value = off.len() + fvs;
+        if fvs == 1 {
+            let local: Vec<(usize, usize)> = (0..off.len())
+                .flat_map(|a| (0..off.len()).map(move |b| (a, b)))
+                .filter(|&(a, b)| adj[off[a]] >> off[b] & 1 == 1)
+                .collect();
+            let g = graph::Digraph::from_edges(off.len(), &local);
+            let here = Arrangement::new((0..n).map(|i| cands.pose(i, s[i])).collect());
+            let lower = graph::LowerBound { value, exact: true };
+            value = graph::tightened(lower, run.scene.instance, &here, goal, &off, &g).value;
+        }
+        value as u32
+    }
+
+    /// The bound of the start arrangement of `cands` toward `goal`.
+    fn of_start(&mut self, run: &Run, cands: &Candidates, start: &Arrangement, goal: &Arrangement) -> u32 {
+        let (root, target) = root_and_target(run.scene.instance, &cands.offset, start, goal);
+        self.toward(run, cands, &root, &target, goal)
+    }
+}
+
+/// How a pass ended, and the least `g + h` over its frontier then (with the incumbent's
+/// length and the plan found): no plan over the level's candidates is shorter.
+struct Pass {
+    end: LevelEnd,
+    bound: u32,
+}
+
+/// Weighted A* over this level's candidates: states ordered by `2g + w x h` (`w` in halves),
+/// states reopened when reached by a shorter path (the heuristic need not be consistent),
+/// states with `g + h >= incumbent` pruned.
+#[allow(clippy::too_many_arguments)]
 fn search_level(
     run: &mut Run,
     cands: &Candidates,
     start: &Arrangement,
     goal: &Arrangement,
+    w: u32,
+    incumbent: Option<u32>,
     max_states: usize,
-) -> Result<Vec<Move>, LevelEnd> {
+    heuristic: &mut Heuristic,
+) -> Pass {
     let n = start.len();
     let (poses, offset) = (&cands.poses, &cands.offset);
     let (root, target) = root_and_target(run.scene.instance, offset, start, goal);
-    let off_goal = |s: &State| s.iter().zip(&target).filter(|(a, b)| a != b).count() as u32;
+    let prune = incumbent.unwrap_or(u32::MAX);
+    let h0 = heuristic.toward(run, cands, &root, &target, goal);
     let mut states: Vec<State> = vec![root];
     let mut parent: Vec<usize> = vec![usize::MAX];
     let mut cost: Vec<u32> = vec![0];
+    let mut h: Vec<u8> = vec![h0 as u8];
     // Sized once for the cap: growing a table of a million keys would stall for a rehash.
     let mut index: HashMap<State, usize, BuildHasherDefault<StateHasher>> =
         HashMap::with_capacity_and_hasher(max_states.min(1 << 20), Default::default());
     index.insert(root, 0);
     let mut open = BinaryHeap::new();
-    open.push(Reverse((WEIGHT * off_goal(&root), 0u32, 0usize)));
+    if h0 < prune {
+        open.push(Reverse((w * h0, 0u32, 0usize)));
+    }
     let mut closed = vec![false];
     // Candidates blocked by the current state (any object's candidate conflicting with it).
     let mut occupied = vec![0u64; cands.words];
+    let frontier =
+        |open: &BinaryHeap<Reverse<(u32, u32, usize)>>, cost: &[u32], h: &[u8], closed: &[bool]| {
+            open.iter()
+                .filter(|Reverse((_, g, id))| !closed[*id] && *g == cost[*id])
+                .map(|Reverse((_, g, id))| g + u32::from(h[*id]))
+                .min()
+                .unwrap_or(u32::MAX)
+        };
     while let Some(Reverse((_, g, id))) = open.pop() {
         run.work.nodes = states.len();
         if let Some(s) = run.limit() {
-            return Err(LevelEnd::Limit(s));
+            let bound = frontier(&open, &cost, &h, &closed)
+                .min(g + u32::from(h[id]))
+                .min(prune);
+            return Pass {
+                end: LevelEnd::Limit(s),
+                bound,
+            };
         }
         if closed[id] || g > cost[id] {
             continue;
@@ -568,7 +770,11 @@ fn search_level(
         closed[id] = true;
         run.work.expansions += 1;
         if states[id] == target {
-            return Ok(path(&states, &parent, id, poses, offset));
+            let bound = frontier(&open, &cost, &h, &closed).min(g);
+            return Pass {
+                end: LevelEnd::Found(path(&states, &parent, id, poses, offset)),
+                bound,
+            };
         }
         let s = states[id];
         occupied.fill(0);
@@ -597,23 +803,40 @@ fn search_level(
                         k
                     }
                     None => {
+                        let ht = heuristic.toward(run, cands, &t, &target, goal);
+                        if ng + ht >= prune {
+                            continue;
+                        }
                         if states.len() >= max_states {
-                            return Err(LevelEnd::Capped);
+                            // The state being expanded stays on the frontier: its successors
+                            // are not all in the open list.
+                            let dropped = (ng + ht).min(g + u32::from(h[id]));
+                            let bound = frontier(&open, &cost, &h, &closed).min(dropped).min(prune);
+                            return Pass {
+                                end: LevelEnd::Capped,
+                                bound,
+                            };
                         }
                         let k = states.len();
                         index.insert(t, k);
                         states.push(t);
                         parent.push(id);
                         cost.push(ng);
+                        h.push(ht as u8);
                         closed.push(false);
                         k
                     }
                 };
-                open.push(Reverse((ng + WEIGHT * off_goal(&t), ng, k)));
+                if ng + u32::from(h[k]) < prune {
+                    open.push(Reverse((2 * ng + w * u32::from(h[k]), ng, k)));
+                }
             }
         }
     }
-    Err(LevelEnd::Exhausted)
+    Pass {
+        end: LevelEnd::Exhausted,
+        bound: prune,
+    }
 }
 
 /// Moves along the parent chain from the root to `id`.
@@ -674,7 +897,8 @@ mod tests {
     ) -> (Result<(Vec<Move>, usize), Status>, Run<'a>) {
         let mut run = Run::new(Scene::new(inst), budget, rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-        (search_levels(&mut run, &start, &goal, levels), run)
+        let r = search_levels(&mut run, &start, &goal, levels, &FALLBACK_WEIGHTS);
+        (r.map(|f| (f.moves, f.claim.level)), run)
     }
 
     /// Replays `moves` from the start: every move from the object's current pose to a pose
@@ -819,6 +1043,174 @@ mod tests {
             assert_eq!(c, poses(0, level), "same seed, same candidates");
             if level.samples > 0 {
                 assert_ne!(c, poses(1, level), "the random poses follow the seed");
+            }
+        }
+    }
+
+    /// Shortest plan lengths to the goal state of `cands` from every state that reaches it,
+    /// by breadth-first search over all single moves onto free candidates (moves are
+    /// reversible, so a search from the goal gives the distances to it).
+    fn brute_force(inst: &Instance, cands: &Candidates) -> HashMap<State, u32> {
+        let n = cands.poses.len();
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        let (_, target) = root_and_target(inst, &cands.offset, &start, &goal);
+        let hit = |a: usize, b: usize| cands.row(a)[b / 64] >> (b % 64) & 1 == 1;
+        let mut dist = HashMap::from([(target, 0u32)]);
+        let mut queue = std::collections::VecDeque::from([target]);
+        while let Some(s) = queue.pop_front() {
+            let d = dist[&s];
+            for i in 0..n {
+                for c in cands.offset[i]..cands.offset[i] + cands.poses[i].len() {
+                    if c != s[i] as usize && (0..n).all(|j| j == i || !hit(c, s[j] as usize)) {
+                        let mut t = s;
+                        t[i] = c as u16;
+                        dist.entry(t).or_insert_with(|| {
+                            queue.push_back(t);
+                            d + 1
+                        });
+                    }
+                }
+            }
+        }
+        dist
+    }
+
+    /// A handful of candidates per object: start, goal and contact poses, 6 per object.
+    fn handful(n: usize) -> Level {
+        Level {
+            cap: 6 * n,
+            ..CONTACTS
+        }
+    }
+
+    fn tiny(seed: u64, n: usize, density: f64) -> Instance {
+        let spec: crate::generate::GeneratorSpec = format!("discs:n={n}:density={density}").parse().unwrap();
+        crate::generate::generate(&spec.with_seed(seed)).unwrap()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+        /// `optimal` at weight 1 finds the brute-force optimum (or proves there is none), and
+        /// its heuristic is never above the true distance of any state that reaches the goal.
+        #[test]
+        fn optimal_matches_brute_force_and_the_heuristic_is_admissible(
+            seed in 0u64..1000, n in 3usize..=5, dense in proptest::bool::ANY,
+        ) {
+            let inst = tiny(seed, n, if dense { 0.5 } else { 0.3 });
+            let level = handful(n);
+            let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(seed));
+            let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+            let poses = candidate_poses(&mut run, &start, &goal, &level).unwrap();
+            let cands = Candidates::new(&run, poses).unwrap();
+            let dist = brute_force(&inst, &cands);
+            let (root, target) = root_and_target(&inst, &cands.offset, &start, &goal);
+            let mut heuristic = Heuristic::default();
+            for (s, &d) in &dist {
+                let h = heuristic.toward(&run, &cands, s, &target, &goal);
+                proptest::prop_assert!(h <= d, "h {} above the distance {} of {:?}", h, d, s);
+            }
+            let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(seed));
+            let found = search_levels(&mut run, &start, &goal, std::slice::from_ref(&level), &OPTIMAL_WEIGHTS);
+            match dist.get(&root) {
+                Some(&d) => {
+                    let f = found.expect("a plan exists among the candidates");
+                    assert_valid(&inst, &f.moves);
+                    proptest::prop_assert_eq!(f.moves.len() as u32, d);
+                    proptest::prop_assert!(f.claim.optimal && f.claim.lower_bound == d as usize);
+                }
+                None => proptest::prop_assert_eq!(found.map(|f| f.moves.len()), Err(Status::NoPlanAtResolution)),
+            }
+        }
+    }
+
+    /// Three unit discs in an 8 x 2 corridor (only contact poses matter there): every
+    /// shortest plan among the contact poses moves one disc to two different buffers
+    /// (found by an exhaustive search over all shortest plans; 7 actions against a lower
+    /// bound of 4).
+    fn twice_buffered() -> Instance {
+        let ws = Workspace {
+            width: 8.0,
+            height: 2.0,
+        };
+        let objs = [(7.0, 4.0), (4.0, 1.5), (1.0, 6.0)]
+            .iter()
+            .enumerate()
+            .map(|(i, &(s, g))| disc(i as u64, (s, 1.0), (g, 1.0)))
+            .collect();
+        Instance::new(None, ws, objs).unwrap()
+    }
+
+    #[test]
+    fn an_object_buffered_twice_in_two_places_is_solved_optimally() {
+        let inst = twice_buffered();
+        let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        let f = search_levels(&mut run, &start, &goal, &[CONTACTS], &OPTIMAL_WEIGHTS).unwrap();
+        assert_valid(&inst, &f.moves);
+        assert_eq!(
+            (f.moves.len(), f.claim),
+            (
+                7,
+                Claim {
+                    level: 0,
+                    optimal: true,
+                    lower_bound: 7
+                }
+            )
+        );
+        let twice = (0..3).any(|i| {
+            let mut buffers: Vec<Pose> = f.moves.iter().filter(|m| m.object == i).map(|m| m.to).collect();
+            buffers.retain(|p| *p != goal.pose(i));
+            buffers.len() >= 2 && buffers.windows(2).any(|w| w[0] != w[1])
+        });
+        assert!(twice, "{:?}", f.moves);
+        // `+fallback`'s weight 3 alone stops at its first plan, longer here or not.
+        let mut run = Run::new(Scene::new(&inst), Budget::unlimited(), rng_from_seed(0));
+        let first = search_levels(&mut run, &start, &goal, &[CONTACTS], &FALLBACK_WEIGHTS).unwrap();
+        assert!(first.moves.len() >= 7);
+    }
+
+    #[test]
+    fn optimal_is_reproducible_and_holds_every_limit_at_every_level() {
+        let inst = tiny(3, 10, 0.5);
+        let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+        let go = |budget: Budget| {
+            let mut run = Run::new(Scene::new(&inst), budget, rng_from_seed(5));
+            let r = optimal(&mut run, &start, &goal);
+            (r, run.work.expansions, run.work.nodes)
+        };
+        let cap = 20_000;
+        let (a, ea, _) = go(Budget::unlimited().with_max_expansions(cap));
+        let (b, eb, _) = go(Budget::unlimited().with_max_expansions(cap));
+        assert_eq!((&a, ea), (&b, eb), "same seed and caps, same result");
+        // Expansion caps that end the search in different levels and passes: never passed.
+        for cap in [1, 10, 100, 1_000, 5_000, 20_000] {
+            let (r, e, _) = go(Budget::unlimited().with_max_expansions(cap));
+            assert!(e <= cap, "{e} expansions over a cap of {cap}");
+            if let Ok(f) = &r {
+                assert_valid(&inst, &f.moves);
+                assert!(f.claim.lower_bound <= f.moves.len());
+            }
+        }
+        for cap in [10, 1_000, 100_000] {
+            let (_, _, nodes) = go(Budget::unlimited()
+                .with_max_nodes(cap)
+                .with_max_expansions(50_000));
+            assert!(nodes < cap, "{nodes} states at a cap of {cap}");
+        }
+        // The deadline: the clock is read before every level, inside candidate generation,
+        // the conflict tests and every expansion (a generous margin for a loaded machine).
+        for ms in [0u64, 30, 300] {
+            let limit = std::time::Duration::from_millis(ms);
+            let t = std::time::Instant::now();
+            let (r, _, _) = go(Budget::with_time_limit(limit));
+            let over = t.elapsed().saturating_sub(limit);
+            assert!(
+                over < std::time::Duration::from_millis(500),
+                "{over:?} over {limit:?}"
+            );
+            if ms == 0 {
+                assert_eq!(r.map(|f| f.moves.len()), Err(Status::TimeLimit));
             }
         }
     }

@@ -12,7 +12,7 @@ mod tests;
 mod trees;
 mod unlabeled;
 
-pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
+pub(crate) use discrete::{Claim, FALLBACK_MAX_OBJECTS, OPTIMAL_MAX_OBJECTS, optimal, search as fallback};
 
 use crate::buffers::{GenerationOptions, Move};
 use crate::config::{HighLevel, PlannerConfig};
