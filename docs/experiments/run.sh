@@ -3,7 +3,7 @@
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
-#                                            anytime-1s anytime-10s scaling (default: all)
+#                                            anytime-1s anytime-10s scaling optimal (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -78,12 +78,20 @@ run() {
         --planners auto --instances 5 --seeds 0 --time-limit "$limit" --jobs 1 --resume -q \
         -o "$out/scaling.jsonl" --plot "$out/scaling.svg" > "$out/scaling.md"
       cat "$out/scaling.md" ;;
+    optimal) # Issue 28: auto against the optimum among candidates (planner `optimal`) on small
+      # generated discs, instance seeds 0..INSTANCES-1, planner seed 0; gap.py makes the table
+      # (auto's 1 s figures are read from the 10 s run's improvement trace).
+      echo "== optimal"
+      "$trlb" bench "discs:n=5,6,8,10,12:density=0.3" "discs:n=5,6,8,10,12:density=0.5" \
+        "discs:n=5,6,8,10,12:density=0.6" --planners auto,optimal --instances "${INSTANCES:-10}" \
+        --seeds 0 --time-limit "$limit" --jobs "$jobs" --resume -q -o "$out/optimal.jsonl" > "$out/optimal.md"
+      python3 "$here/gap.py" "$out/optimal.jsonl" | tee "$out/optimal-gap.md" ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

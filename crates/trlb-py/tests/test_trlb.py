@@ -480,3 +480,14 @@ def test_bad_weights_and_robots_are_value_errors(kw, says):
     with pytest.raises(ValueError) as e:
         swap(**kw)
     assert says in str(e.value), str(e.value)
+
+
+def test_optimal_planner_reports_its_claims():
+    inst = trlb.generate("discs:n=6:density=0.3:seed=2")
+    r = solved_and_checked(inst, planner="optimal", seed=0, time_limit=60.0)
+    assert r.stats["planner"] == "optimal"
+    assert r.stats["optimal_among_candidates"] is True
+    assert r.stats["candidate_lower_bound"] == r.stats["actions"] == len(r.actions)
+    assert isinstance(r.stats["candidate_level"], int)
+    with pytest.raises(ValueError, match="at most 16 objects; the instance has 17"):
+        trlb.solve(trlb.generate("discs:n=17:density=0.3:seed=0"), planner="optimal")

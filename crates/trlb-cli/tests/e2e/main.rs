@@ -15,6 +15,7 @@ mod large_limits;
 mod limits;
 mod memory;
 mod objectives;
+mod optimal;
 mod planners;
 mod render;
 mod robust_cli;
