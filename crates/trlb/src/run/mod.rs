@@ -31,8 +31,8 @@ pub enum Status {
     /// The one-shot planner used all its attempts, MCTS its iterations, or MCTS found every
     /// action impossible.
     AttemptsExhausted,
-    /// The `+fallback` search proved that no plan exists among the candidate poses of its
-    /// finest resolution (not a proof that the instance has no plan).
+    /// The discrete search (`+fallback`, `optimal`) proved that no plan exists among the
+    /// candidate poses of its finest resolution (not a proof that the instance has no plan).
     NoPlanAtResolution,
 }
 

@@ -1,13 +1,17 @@
-//! A complete-in-the-limit fallback for small, very dense instances: weighted best-first
-//! search over arrangements whose poses are drawn from a candidate set per object, refined
-//! level by level until a plan is found or the budget is spent.
+//! The discrete search over candidate poses, for small instances: weighted A* over
+//! arrangements whose poses are drawn from a candidate set per object, refined level by level.
+//! `+fallback` ([`search`]) stops at its first plan of weight 3; `optimal` ([`optimal`]) runs
+//! weights 3, 2, 1.5 and 1 at each level, each pass pruned by the best plan so far, and says
+//! what it proved ([`Claim`]).
 //!
 //! The TRLB trees only move objects along primitive plans, whose buffers must stay valid for
 //! their whole lifetime; in tiny dense workspaces ("dense-small": 5 discs at density 0.6) a
 //! plan often has to shuffle several objects aside first, which the trees find only by luck.
-//! Here every single pick-n-place to a free candidate is an edge, and states are ordered by
-//! `actions so far + W x objects off their goal`. Collision tests between candidates are done
-//! once per level, up front, into a bit matrix.
+//! Here every single pick-n-place to a free candidate is an edge of cost 1, and states are
+//! ordered by `g + w x h`, `h` the lower bound of the state's arrangement ([`Heuristic`]:
+//! admissible from any arrangement; the search reopens states reached by shorter paths, so
+//! weight 1 gives a shortest plan among the candidates). Collision tests between candidates
+//! are done once per level, up front, into a bit matrix.
 //!
 //! Candidates of an object at every level: its start and goal; *contact poses* against the
 //! other objects' start and goal footprints and the walls (for a disc, every pose touching
@@ -21,10 +25,11 @@
 //! status says which: [`Status::NoPlanAtResolution`] or [`Status::NodeLimit`]. Any limit of
 //! the run's budget ends the search at once with that limit's status.
 //!
-//! Memory: at most [`FALLBACK_MAX_STATES`] states of about 100 bytes (their fixed-size key
-//! twice, parent, cost, open-list entries) plus the conflict matrix of
-//! `MAX_CANDIDATES^2` bits (18 MiB) at the finest level: about 130 MiB at most, one level at
-//! a time.
+//! Memory: at most [`FALLBACK_MAX_STATES`] states of about 130 bytes (their fixed-size key of
+//! 16 indices twice, parent, cost, heuristic, open-list entries) plus the conflict matrix of
+//! `MAX_CANDIDATES^2` bits (18 MiB) at the finest level, one level (and pass) at a time, and
+//! the heuristic's memory (at most [`HEURISTIC_MEMORY`] graphs of 33 bytes): about 190 MiB at
+//! most.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
