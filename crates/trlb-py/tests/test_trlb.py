@@ -533,3 +533,14 @@ def test_ctrl_c_interrupts_a_long_solve_within_half_a_second():
     assert sent and raised - sent[0] < 0.5, f"KeyboardInterrupt {raised - sent[0]:.3f} s after SIGINT"
     # The binding is usable afterwards: the next solve runs normally.
     assert trlb.solve(inst, time_limit=0.5, first_plan=True).status in ("solved", "time_limit")
+
+
+def test_optimal_planner_reports_its_claims():
+    inst = trlb.generate("discs:n=6:density=0.3:seed=2")
+    r = solved_and_checked(inst, planner="optimal", seed=0, time_limit=60.0)
+    assert r.stats["planner"] == "optimal"
+    assert r.stats["optimal_among_candidates"] is True
+    assert r.stats["candidate_lower_bound"] == r.stats["actions"] == len(r.actions)
+    assert isinstance(r.stats["candidate_level"], int)
+    with pytest.raises(ValueError, match="at most 16 objects; the instance has 17"):
+        trlb.solve(trlb.generate("discs:n=17:density=0.3:seed=0"), planner="optimal")
