@@ -63,6 +63,7 @@ mod scene;
 mod search;
 mod solve;
 mod tolerance;
+mod travel;
 mod types;
 mod validate;
 

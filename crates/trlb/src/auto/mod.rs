@@ -22,8 +22,6 @@
 mod improve;
 #[cfg(test)]
 mod tests;
-mod tour;
-mod travel;
 
 use rand::RngExt;
 
