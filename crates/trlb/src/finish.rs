@@ -3,8 +3,8 @@
 //! plan, before it may replace the incumbent).
 
 use crate::budget::Budget;
-use crate::buffers::Move;
 use crate::model::Instance;
+use crate::plan::Move;
 use crate::plan::{Action, ActionKind};
 use crate::search;
 use crate::validate::{Summary, Violation, validate_within};

@@ -75,9 +75,9 @@ pub use config::{
 pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
-pub use plan::{Action, ActionKind, Improvement, Plan, Stats, UnknownStatus, peak_rss_bytes};
+pub use plan::{Action, ActionKind, Improvement, Plan, Stats, peak_rss_bytes};
 pub use rng::{Rng, rng_from_seed};
-pub use run::Status;
+pub use run::{Status, UnknownStatus};
 pub use scene::dependency_graph;
 pub use solve::{Outcome, SolveError, solve};
 pub use types::{Pose, Shape, Workspace, angle_distance, display_number};

@@ -1,6 +1,5 @@
 //! The result of planning: pick-n-place actions, statistics and a status.
 
-use crate::Status;
 use crate::model::Pose;
 
 /// Whether an action places an object at its goal or somewhere temporary.
@@ -32,6 +31,15 @@ pub struct Action {
     pub to: Pose,
     /// `Goal` exactly when `to` is the object's goal pose.
     pub kind: ActionKind,
+}
+
+/// A pick-n-place with its origin, the form the searches produce and the clean-up works on
+/// (so that a path can be replayed backwards); `finish` turns moves into [`Action`]s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Move {
+    pub object: usize,
+    pub from: Pose,
+    pub to: Pose,
 }
 
 /// What planning measured.
@@ -158,36 +166,9 @@ fn parse_vm_hwm(status: &str) -> Option<u64> {
     value.checked_mul(1024)
 }
 
-/// A name that is not the [`Status::as_str`] of any status.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit, attempts_exhausted or no_plan_at_resolution)"
-)]
-pub struct UnknownStatus(pub String);
-
-/// Parses the names written by [`Status::as_str`] (files hold statuses by these names).
-impl std::str::FromStr for Status {
-    type Err = UnknownStatus;
-
-    fn from_str(s: &str) -> Result<Status, UnknownStatus> {
-        Status::ALL
-            .into_iter()
-            .find(|x| x.as_str() == s)
-            .ok_or_else(|| UnknownStatus(s.to_string()))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn statuses_parse_back_from_their_names() {
-        for st in Status::ALL {
-            assert_eq!(st.as_str().parse::<Status>(), Ok(st));
-        }
-        assert_eq!("Solved".parse::<Status>(), Err(UnknownStatus("Solved".into())));
-    }
 
     #[test]
     fn vm_hwm_is_parsed_in_bytes() {

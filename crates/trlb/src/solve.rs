@@ -3,19 +3,20 @@
 //! the `+fallback` phase when asked, cleans the plan up and has the independent validator
 //! check it.
 
-use crate::auto::{self, Best, Stop};
+use crate::auto;
 use crate::baselines;
 use crate::budget::Budget;
-use crate::buffers::Move;
 use crate::config::{Baseline, FALLBACK_AFTER_EXPANSIONS, PlannerConfig};
 use crate::finish::{Checked, check_moves};
 use crate::graph;
 use crate::model::{Arrangement, Instance, Side};
+use crate::plan::Move;
 use crate::plan::{Improvement, Plan, Stats};
 use crate::rng::rng_from_seed;
-use crate::run::{Run, Status};
+use crate::run::{Best, Run, Status, Stop};
 use crate::scene::Scene;
 use crate::search;
+use crate::travel;
 use crate::validate::Violation;
 
 /// What a planning run produced: a validated plan, or a status saying why there is none.
@@ -120,7 +121,7 @@ pub fn solve(
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(scene, budget.clone(), rng_from_seed(seed));
         one_plan(&mut run, config, budget, &start, &goal)
-            .and_then(|best| auto::for_objective(&run, config, best, budget))
+            .and_then(|best| travel::for_objective(&run.scene, config.objective, best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;

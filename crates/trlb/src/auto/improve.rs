@@ -15,13 +15,14 @@
 use rand::RngExt;
 
 use super::{Auto, Best, Effort, Member};
-use crate::buffers::Move;
 use crate::execution::{Objective, weighted_actions};
 use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
 use crate::geometry::Aabb;
 use crate::geometry::grid::CentreGrid;
 use crate::model::{Arrangement, Instance, Pose};
+use crate::plan::Move;
 use crate::plan::{Action, ActionKind, Improvement};
+use crate::travel::shorten_tour;
 
 /// Expansion cap of one window re-plan (its check cap: what the first plan used).
 const WINDOW_EXPANSIONS: u64 = 24;
@@ -158,7 +159,7 @@ fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Act
     // change a weighted count.
     let actions = match auto.config.objective {
         Objective::Weighted => actions,
-        _ => super::travel::for_objective(auto, actions, best)?,
+        _ => for_objective(auto, actions, best)?,
     };
     match check_actions(auto.run.scene.instance, actions, &auto.base) {
         Checked::Valid(a, s) if better(auto, &a, best) => Some((a, s)),
@@ -169,6 +170,24 @@ fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Act
         }
         _ => None,
     }
+}
+
+/// `candidate` as `auto`'s improvement phase compares it under the run's objective: itself
+/// for `actions`; otherwise after the travel pass, and `None` unless better than `best` for
+/// the objective (the validator checks it afterwards like every candidate).
+fn for_objective(auto: &Auto, candidate: Vec<Action>, best: &[Action]) -> Option<Vec<Action>> {
+    let objective = auto.config.objective;
+    if objective == Objective::Actions {
+        return Some(candidate);
+    }
+    let scene = &auto.run.scene;
+    let shorter = match objective {
+        Objective::Travel | Objective::Time => shorten_tour(scene, &candidate, &|| auto.limit().is_some()),
+        _ => None,
+    };
+    let candidate = shorter.unwrap_or(candidate);
+    let instance = scene.instance;
+    (objective.cost(instance, &candidate) < objective.cost(instance, best)).then_some(candidate)
 }
 
 /// Clean-up (drop no-op moves, merge consecutive moves of one object) on actions.

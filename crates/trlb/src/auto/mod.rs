@@ -11,7 +11,7 @@
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
 //! with larger caps ([`lead`]): its plans there are far shorter than the rounds' first ones.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
-//! ([`for_objective`]), so the trace holds an optimised plan early.
+//! ([`travel::for_objective`]), so the trace holds an optimised plan early.
 //!
 //! **Improvement** ([`improve`]). Until the plan meets the lower bound (then it is proven
 //! optimal), the budget ends, or [`PlannerConfig::improvement_patience`] rounds in a row find
@@ -26,18 +26,19 @@ mod tests;
 use rand::RngExt;
 
 use crate::budget::{Budget, Work};
-use crate::buffers::Move;
 use crate::config::PlannerConfig;
 use crate::execution::Objective;
 use crate::finish::{Checked, check_actions, check_moves};
 use crate::graph::{Digraph, strongly_connected_components};
 use crate::model::Arrangement;
+use crate::plan::Move;
 use crate::plan::{Action, Improvement};
 use crate::primitive::PrimitiveKind;
 use crate::rng::rng_from_seed;
-use crate::run::{Run, Status};
+use crate::run::{Best, Run, Status, Stop};
 use crate::search;
-use crate::validate::{Summary, Violation};
+use crate::travel;
+use crate::validate::Summary;
 
 /// Expansion cap of every member in the first round.
 const FIRST_EXPANSIONS: u64 = 4;
@@ -232,23 +233,6 @@ fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool)
     Member::Trlb(c)
 }
 
-/// The best plan of a run and how it was found.
-pub(crate) struct Best {
-    pub actions: Vec<Action>,
-    pub summary: Summary,
-    /// Every plan that became the incumbent, first to last (strictly fewer actions each,
-    /// but for `travel pass` entries: the same actions, a shorter tour).
-    pub trace: Vec<Improvement>,
-}
-
-/// Why `auto` ends without a plan.
-pub(crate) enum Stop {
-    /// No plan within the budget, or none exists for any member.
-    NoPlan(Status),
-    /// A member produced a plan the validator rejects: a bug, reported, never returned.
-    Invalid(Violation, String),
-}
-
 /// How one attempt of a member ended.
 enum Attempt {
     /// A valid plan.
@@ -298,7 +282,7 @@ pub(crate) fn plan(
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
             // visits go first: reordering stretches their lifetimes, leaving fewer to remove.
             let best = removed_visits_first(&auto, config, best);
-            let best = for_objective(auto.run, config, best, &auto.base)?;
+            let best = travel::for_objective(&auto.run.scene, config.objective, best, &auto.base)?;
             let bound = improve::Bound {
                 actions: lower_bound().value,
                 weighted: (config.objective == Objective::Weighted)
@@ -315,7 +299,7 @@ pub(crate) fn plan(
             if best.trace.len() == found {
                 return Ok(best);
             }
-            for_objective(auto.run, config, best, &auto.base)
+            travel::for_objective(&auto.run.scene, config.objective, best, &auto.base)
         });
     auto.run.budget = auto.base.clone();
     auto.run.work = auto.total;
@@ -361,30 +345,6 @@ fn removed_visits_first(auto: &Auto, config: &PlannerConfig, mut best: Best) -> 
         best.summary = summary;
     }
     best
-}
-
-/// `best` after the travel pass when `config`'s objective gains by it (see [`travel`]), the
-/// pass recorded in the trace; shared by `auto` and the paper's planners.
-pub(crate) fn for_objective(
-    run: &Run,
-    config: &PlannerConfig,
-    mut best: Best,
-    budget: &Budget,
-) -> Result<Best, Stop> {
-    match travel::improve_for(&run.scene, config.objective, &best.actions, budget) {
-        Ok(Some((actions, summary))) => {
-            best.trace.push(Improvement {
-                time_s: budget.elapsed().as_secs_f64(),
-                actions: summary.actions,
-                by: "travel pass".to_string(),
-            });
-            best.actions = actions;
-            best.summary = summary;
-            Ok(best)
-        }
-        Ok(None) => Ok(best),
-        Err(v) => Err(Stop::Invalid(v, "travel pass".to_string())),
-    }
 }
 
 impl Auto<'_, '_> {

@@ -11,9 +11,9 @@
 //! expansion cap and the node cap instead of looping forever.
 
 use super::sample_inside;
-use crate::buffers::Move;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, angle_distance};
+use crate::plan::Move;
 use crate::run::{Run, Status, Tree};
 
 /// Tries per object when building a random arrangement before starting it over (the

@@ -25,9 +25,9 @@
 use rand::RngExt;
 
 use super::sample_inside;
-use crate::buffers::Move;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
+use crate::plan::Move;
 use crate::run::{Run, Status};
 
 /// Free-pose samples per blocker move (the authors' Python MCTS uses 100).

@@ -20,7 +20,7 @@ fn chain() -> Instance {
 fn direct(
     inst: &Instance,
     budget: Budget,
-    go: impl FnOnce(&mut Run, &Arrangement, &Arrangement) -> Result<Vec<crate::buffers::Move>, Status>,
+    go: impl FnOnce(&mut Run, &Arrangement, &Arrangement) -> Result<Vec<crate::plan::Move>, Status>,
 ) -> (Result<usize, Status>, crate::budget::Work) {
     let mut run = Run::new(Scene::new(inst), budget, rng_from_seed(3));
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));

@@ -9,6 +9,7 @@ use super::{BufferMethod, Constraints, GenerationOptions, LiveBuffer, generate, 
 use crate::budget::Budget;
 use crate::geometry::Footprint;
 use crate::model::{Arrangement, Pose};
+use crate::plan::Move;
 use crate::rng::Rng;
 use crate::scene::Scene;
 
@@ -25,14 +26,6 @@ pub(crate) enum Step {
     BufferToGoal(usize),
     /// Move from the current pose straight to the target.
     StartToGoal(usize),
-}
-
-/// A pick-n-place with its origin, so that a path can be replayed backwards.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Move {
-    pub object: usize,
-    pub from: Pose,
-    pub to: Pose,
 }
 
 /// Result of allocating and executing (a prefix of) a primitive plan.

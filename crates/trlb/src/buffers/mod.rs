@@ -16,7 +16,7 @@ mod sampling;
 #[cfg(test)]
 mod tests;
 
-pub(crate) use allocation::{Allocation, Move, Step, allocate};
+pub(crate) use allocation::{Allocation, Step, allocate};
 pub(crate) use index::cell_size;
 
 use crate::budget::Budget;

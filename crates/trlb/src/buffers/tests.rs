@@ -5,6 +5,7 @@ use super::index::{Obstacles, Targets};
 use super::*;
 use crate::fixtures::disc;
 use crate::model::{Arrangement, Instance, ObjectSpec, Pose, Shape, Side, Workspace};
+use crate::plan::Move;
 use crate::rng::rng_from_seed;
 
 /// Unit discs on one row of a workspace two high: each object has one admissible `y`.

@@ -1,6 +1,7 @@
 //! What every planning run shares, TRLB's searches and the baselines alike: the run's
 //! [`Run`] state (scene, budget, random numbers, work done), the [`Status`] it ends with, and
-//! search trees of arrangements ([`Tree`]).
+//! search trees of arrangements ([`Tree`]), and what a planner ends with: the best plan and
+//! its trace ([`Best`]) or why there is none ([`Stop`]).
 //!
 //! `search` (the paper's planners) and `baselines` sit side by side over this module; `solve`
 //! sits over all three.
@@ -14,8 +15,28 @@ pub(crate) use tree::Tree;
 use rand::RngExt;
 
 use crate::budget::{Budget, Limit, Work};
+use crate::plan::{Action, Improvement};
 use crate::rng::Rng;
 use crate::scene::Scene;
+use crate::validate::{Summary, Violation};
+
+/// The best plan of a run and how it was found.
+pub(crate) struct Best {
+    pub actions: Vec<Action>,
+    pub summary: Summary,
+    /// Every plan that became the incumbent, first to last (each better for the run's
+    /// objective than the one before).
+    pub trace: Vec<Improvement>,
+}
+
+/// Why a planner (a search, a baseline, `auto`) ends without a plan.
+pub(crate) enum Stop {
+    /// No plan within the budget, or none exists for any member.
+    NoPlan(Status),
+    /// A planner (named: a member, an operator, a pass) produced a plan the validator
+    /// rejects: a bug, reported as a `SolveError`, never returned.
+    Invalid(Violation, String),
+}
 
 /// Why a planning run ended without a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -82,6 +103,25 @@ impl From<Limit> for Status {
             Limit::Nodes => Status::NodeLimit,
             Limit::Iterations => Status::AttemptsExhausted,
         }
+    }
+}
+
+/// A name that is not the [`Status::as_str`] of any status.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit, attempts_exhausted or no_plan_at_resolution)"
+)]
+pub struct UnknownStatus(pub String);
+
+/// Parses the names written by [`Status::as_str`] (files hold statuses by these names).
+impl std::str::FromStr for Status {
+    type Err = UnknownStatus;
+
+    fn from_str(s: &str) -> Result<Status, UnknownStatus> {
+        Status::ALL
+            .into_iter()
+            .find(|x| x.as_str() == s)
+            .ok_or_else(|| UnknownStatus(s.to_string()))
     }
 }
 

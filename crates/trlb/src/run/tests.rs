@@ -8,6 +8,14 @@ use crate::budget::TREE_POSE_BUDGET;
 use crate::model::{Instance, ObjectSpec, Pose, Shape, Workspace};
 use crate::rng::rng_from_seed;
 
+#[test]
+fn statuses_parse_back_from_their_names() {
+    for st in Status::ALL {
+        assert_eq!(st.as_str().parse::<Status>(), Ok(st));
+    }
+    assert_eq!("Solved".parse::<Status>(), Err(UnknownStatus("Solved".into())));
+}
+
 fn instance(n: usize) -> Instance {
     let objs = (0..n)
         .map(|i| {

@@ -5,8 +5,8 @@
 use std::collections::HashMap;
 use std::hash::{BuildHasher, Hasher, RandomState};
 
-use crate::buffers::Move;
 use crate::model::{Arrangement, Pose};
+use crate::plan::Move;
 
 pub(crate) struct Tree {
     pub nodes: Vec<Arrangement>,

@@ -2,8 +2,8 @@
 //! so that action counts are honest. Both rewrites keep every intermediate arrangement one
 //! the plan already passed through, so a valid plan stays valid.
 
-use crate::buffers::Move;
 use crate::model::Pose;
+use crate::plan::Move;
 
 /// Repeats both rewrites until neither applies (runs of three moves of one object merge too;
 /// the last move is examined like any other; rotation counts as a change).

@@ -32,9 +32,9 @@ use std::hash::{BuildHasherDefault, Hasher};
 
 use rand::RngExt;
 
-use crate::buffers::Move;
 use crate::geometry;
 use crate::model::{Arrangement, Instance, Pose, Shape};
+use crate::plan::Move;
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.

@@ -14,10 +14,11 @@ mod unlabeled;
 
 pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
 
-use crate::buffers::{GenerationOptions, Move};
+use crate::buffers::GenerationOptions;
 use crate::config::{HighLevel, PlannerConfig};
 use crate::execution::Objective;
 use crate::model::Arrangement;
+use crate::plan::Move;
 use crate::primitive::{PrimitiveOptions, PrimitivePlanner};
 use crate::run::{Run, Status};
 

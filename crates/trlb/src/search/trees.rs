@@ -3,8 +3,8 @@
 //! arrangement it reached becomes a node to resume from.
 
 use super::Context;
-use crate::buffers::Move;
 use crate::model::Arrangement;
+use crate::plan::Move;
 use crate::run::{Status, Tree};
 
 /// Why a tree search holding `nodes` nodes must stop now, if it must.

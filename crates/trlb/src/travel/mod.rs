@@ -3,7 +3,7 @@
 //!
 //! Each action is a stop of a tour with an entry (the pick, where its object stands) and an
 //! exit (the place); the tour starts and ends at the robot's home. Reordering is a
-//! dependency-respecting TSP over the plan's partial order ([`super::tour`]: precedences
+//! dependency-respecting TSP over the plan's partial order ([`tour`]: precedences
 //! from the commute condition, nearest-neighbour starts over the ready set and by component,
 //! Or-opt, 2-opt and component moves). Then buffer placements move toward their
 //! neighbouring stops on the tour when the new pose is inside the workspace, clear of every
@@ -11,15 +11,18 @@
 //! buffer's lifetime (so it is free throughout); reordering and buffer moves alternate until
 //! neither gains. The result is replayed by the validator before it is used.
 
-use super::tour::{Poll, reorder};
+mod tour;
+
 use crate::budget::Budget;
 use crate::execution::{Objective, dist};
 use crate::finish::{Checked, check_actions};
 use crate::geometry::Footprint;
 use crate::model::Pose;
-use crate::plan::{Action, ActionKind};
+use crate::plan::{Action, ActionKind, Improvement};
+use crate::run::{Best, Stop};
 use crate::scene::Scene;
 use crate::validate::{Summary, Violation};
+use tour::{Poll, reorder};
 
 /// For an objective other than `actions`: the plan after the travel pass when the validator
 /// accepts it and it is better for `objective` (actions break ties); `Ok(None)` when the pass
@@ -49,31 +52,33 @@ pub(crate) fn improve_for(
     }
 }
 
+/// `best` after the travel pass when `objective` gains by it (see [`improve_for`]), the pass
+/// recorded in the trace: the last step of every planner's run under `@travel` or `@time`.
+pub(crate) fn for_objective(
+    scene: &Scene,
+    objective: Objective,
+    mut best: Best,
+    budget: &Budget,
+) -> Result<Best, Stop> {
+    match improve_for(scene, objective, &best.actions, budget) {
+        Ok(Some((actions, summary))) => {
+            best.trace.push(Improvement {
+                time_s: budget.elapsed().as_secs_f64(),
+                actions: summary.actions,
+                by: "travel pass".to_string(),
+            });
+            best.actions = actions;
+            best.summary = summary;
+            Ok(best)
+        }
+        Ok(None) => Ok(best),
+        Err(v) => Err(Stop::Invalid(v, "travel pass".to_string())),
+    }
+}
+
 /// A move must shorten the tour by more than this fraction of the workspace's longer side:
 /// rounding never makes the pass cycle.
 const MIN_GAIN: f64 = 1e-9;
-
-/// `candidate` as `auto`'s improvement phase compares it under the run's objective: itself
-/// for `actions`; otherwise after the travel pass, and `None` unless better than `best` for
-/// the objective (the validator checks it afterwards like every candidate).
-pub(super) fn for_objective(
-    auto: &super::Auto,
-    candidate: Vec<Action>,
-    best: &[Action],
-) -> Option<Vec<Action>> {
-    let objective = auto.config.objective;
-    if objective == Objective::Actions {
-        return Some(candidate);
-    }
-    let scene = &auto.run.scene;
-    let shorter = match objective {
-        Objective::Travel | Objective::Time => shorten_tour(scene, &candidate, &|| auto.limit().is_some()),
-        _ => None,
-    };
-    let candidate = shorter.unwrap_or(candidate);
-    let instance = scene.instance;
-    (objective.cost(instance, &candidate) < objective.cost(instance, best)).then_some(candidate)
-}
 
 /// Rounds of (reorder, move buffers) at most.
 const MAX_ROUNDS: usize = 8;

@@ -869,7 +869,7 @@ mod tests {
         // Only the two cluster-after-cluster orders reach it.
         assert_eq!(interleavings.iter().filter(|&&t| t < 240.0 + 1e-9).count(), 2);
         let scene = Scene::new(&inst);
-        let best = crate::auto::travel::shorten_tour(&scene, &plan, &|| false).unwrap();
+        let best = crate::travel::shorten_tour(&scene, &plan, &|| false).unwrap();
         assert!((travel(&inst, &best, &robot) - 240.0).abs() < 1e-9);
         let objects: Vec<usize> = best.iter().map(|a| a.object).collect();
         assert!(
