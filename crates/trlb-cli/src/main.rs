@@ -379,7 +379,7 @@ fn certificate(st: &trlb::Stats) -> String {
 /// `, travel 1234.5, execution time 98.7 s` when the planner optimises an objective other
 /// than the action count (`@travel`, `@time`, `@weighted`).
 fn execution_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
-    if config.objective == trlb::Objective::Actions {
+    if config.objective() == trlb::Objective::Actions {
         return String::new();
     }
     format!(

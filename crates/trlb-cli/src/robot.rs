@@ -60,16 +60,15 @@ fn parse_home(s: &str) -> Result<(f64, f64), String> {
 
 /// `config` with `--objective` applied: it must not contradict an `@objective` in the
 /// planner's name.
-pub fn with_objective(mut config: PlannerConfig, objective: Option<&str>) -> Result<PlannerConfig, Failure> {
+pub fn with_objective(config: PlannerConfig, objective: Option<&str>) -> Result<PlannerConfig, Failure> {
     let Some(name) = objective else {
         return Ok(config);
     };
     let o: Objective = name.parse().map_err(bad_input)?;
-    if config.objective != Objective::Actions && config.objective != o {
+    if config.objective() != Objective::Actions && config.objective() != o {
         return Err(bad_input(format!(
             "--objective {o} contradicts the planner name {config}"
         )));
     }
-    config.objective = o;
-    Ok(config)
+    Ok(config.with_objective(o))
 }

@@ -34,24 +34,29 @@ pub enum HighLevel {
     BidirectionalTree,
 }
 
-/// The planners the paper compares TRLB with (§V-B). Primitive, buffer and PP parts of a
-/// configuration are unused by them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// The planners the paper compares TRLB with (§V-B), with their own settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Baseline {
     /// `fmRS-BiRRT` (Krontiris and Bekris 2016): bidirectional RRT over arrangements with the
     /// fmRS monotone local planner.
     FmrsBirrt,
     /// `MCTS` (Labbé et al. 2020): UCT over "bring an object to its goal or move its nearest
     /// blocker aside" actions.
-    Mcts,
+    Mcts {
+        /// The UCT exploration constant (default 1.0, the value of Labbé et al.).
+        exploration: f64,
+    },
 }
 
 impl Baseline {
+    /// `MCTS` with its default exploration constant.
+    pub const MCTS: Baseline = Baseline::Mcts { exploration: 1.0 };
+
     /// The baseline's name.
     pub fn as_str(&self) -> &'static str {
         match self {
             Baseline::FmrsBirrt => "fmRS-BiRRT",
-            Baseline::Mcts => "MCTS",
+            Baseline::Mcts { .. } => "MCTS",
         }
     }
 }
@@ -60,49 +65,66 @@ impl Baseline {
 /// many local-planner calls without a plan.
 pub const FALLBACK_AFTER_EXPANSIONS: u64 = 2000;
 
-/// A complete planner configuration: the algorithm and its effort settings. Limits (time,
-/// expansions, nodes, iterations) are not here: they are the [`crate::Budget`]'s.
+/// A complete planner configuration: which planner, what it optimises and its effort
+/// settings. One variant per kind of planner, so a setting exists only where it is used.
+/// Limits (time, expansions, nodes, iterations) are not here: they are the
+/// [`crate::Budget`]'s.
+///
+/// Names parse in two steps, like a command line: the text into its parts ([`FromStr`]: base
+/// name, extensions, objective), then the parts into a configuration that exists only when
+/// they make sense together (`+presample` only with OPT, `+near` and `+repair` only with
+/// TRLB buffer allocation, nothing after `auto`); [`fmt::Display`] writes the canonical name
+/// back.
 ///
 /// ```
-/// let c: trlb::PlannerConfig = "RBM-SP-BST-PP".parse().unwrap();
-/// assert!(c.preprocess && !c.buffer_repair && !c.near_sampling);
+/// use trlb::{PlannerConfig, TrlbConfig};
+/// let c: PlannerConfig = "RBM-SP-BST-PP".parse().unwrap();
+/// let PlannerConfig::Trlb(t) = &c else { panic!() };
+/// assert!(t.preprocess && !t.buffer_repair && !t.near_sampling);
 /// assert_eq!(c.to_string(), "RBM-SP-BST-PP");
-/// let ours: trlb::PlannerConfig = "RBM-SP-BST-FB".parse().unwrap();
+/// let ours: PlannerConfig = "RBM-SP-BST-FB".parse().unwrap();
 /// assert_eq!(ours.to_string(), "RBM-SP-BST+fallback");
-/// assert!("RBM-XX-BST".parse::<trlb::PlannerConfig>().is_err());
+/// assert!("RBM-XX-BST".parse::<PlannerConfig>().is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct PlannerConfig {
+pub enum PlannerConfig {
+    /// A TRLB planner: a paper name, with or without our extensions.
+    Trlb(TrlbConfig),
+    /// A baseline of the paper's comparison.
+    Baseline(BaselineConfig),
+    /// `auto` (ours, the default): the anytime portfolio (docs/planners.md).
+    Auto(AutoConfig),
+}
+
+/// A TRLB planner (paper §IV): primitive plan, buffer generation, high-level planner and PP,
+/// our extensions (each off under a paper name) and the effort settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrlbConfig {
     /// Primitive plan: RBM, TBM or RO.
     pub primitive: PrimitiveKind,
-    /// Buffer generation: SP or OPT.
+    /// Buffer generation: SP or OPT (with or without `+presample`).
     pub buffers: BufferMethod,
     /// High-level planner: OS, ST or BST.
     pub search: HighLevel,
     /// `PP`: unlabeled running-buffer preprocessing of complex components.
     pub preprocess: bool,
-    /// A baseline instead of TRLB: then `primitive`, `buffers`, `search`, `preprocess` and
-    /// the buffer extensions are unused.
-    pub baseline: Option<Baseline>,
     /// `+near` (ours): biased sampling with soft constraints (see the module's table).
     pub near_sampling: bool,
-    /// `+presample` (ours): OPT tries one sampling round before optimising.
-    pub presample: bool,
     /// `+repair` (ours): buffer -> buffer relocations when a step has no feasible buffers.
     pub buffer_repair: bool,
     /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
-    /// `auto` (ours, the default): the anytime planner, a portfolio of TRLB configurations
-    /// chosen from the instance, then plan improvement (docs/planners.md). The fields above
-    /// are then unused; the effort settings below are its members'.
-    pub auto: bool,
-    /// What the plan is optimised for (`@name` in the planner's name unless `actions`): `auto`
-    /// compares candidate plans by it and runs the travel pass; the other planners' plan gets
-    /// the travel pass. With `weighted`, TBM buffers a minimum-weight feedback vertex set and
-    /// `auto` leads with such a TBM member (docs/planners.md, "The weighted objective").
+    /// What the plan is optimised for (`@name` in the name unless `actions`): with `travel`
+    /// or `time` the plan gets the travel pass; with `weighted`, TBM buffers a minimum-weight
+    /// feedback vertex set (docs/planners.md, "Objectives").
     pub objective: Objective,
-    /// `auto`: improvement rounds in a row without a shorter plan before it stops early.
-    pub improvement_patience: usize,
+    /// Effort settings.
+    pub effort: SearchEffort,
+}
+
+/// The effort settings of a TRLB search (the paper's where it gives them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SearchEffort {
     /// One-shot attempts per object (the paper: 30).
     pub one_shot_attempts_per_object: usize,
     /// Per-call effort cap of the exact primitive-plan search (states).
@@ -113,8 +135,120 @@ pub struct PlannerConfig {
     pub sampling_rounds: usize,
     /// OPT: relaxation starts per buffer-generation call.
     pub optimization_starts: usize,
-    /// MCTS baseline: UCT exploration constant.
-    pub mcts_exploration: f64,
+}
+
+impl Default for SearchEffort {
+    fn default() -> Self {
+        SearchEffort {
+            one_shot_attempts_per_object: 30,
+            primitive_max_states: 200_000,
+            samples_per_buffer: 64,
+            sampling_rounds: 8,
+            optimization_starts: 24,
+        }
+    }
+}
+
+/// A baseline run: the baseline, our `+fallback` and the objective.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineConfig {
+    /// Which baseline, with its settings.
+    pub baseline: Baseline,
+    /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
+    pub fallback: bool,
+    /// What the plan is optimised for: with `travel` or `time` the plan gets the travel pass.
+    pub objective: Objective,
+}
+
+/// `auto`, our anytime planner: its objective, its members' effort settings and every tuning
+/// constant of its portfolio and improvement phase, each with the measurement that chose it.
+/// Work caps are counts (local-planner calls, collision tests, states), never time, so the
+/// same seed and caps give the same plan. `n` below is the number of objects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutoConfig {
+    /// What candidate plans are compared by (see [`TrlbConfig::objective`]); under `weighted`
+    /// a weighted TBM member leads the portfolio.
+    pub objective: Objective,
+    /// Improvement rounds in a row without a better plan before it stops early (32: chosen
+    /// with the phase itself, not tuned by a measurement of its own).
+    pub improvement_patience: usize,
+    /// The effort settings of every TRLB member.
+    pub members: SearchEffort,
+    /// Local-planner calls of every member in the first round (4; not measured on its own:
+    /// the rounds double it, so it only sets where the doubling starts).
+    pub first_expansions: u64,
+    /// Collision tests of every member in the first round: this plus
+    /// [`first_checks_per_object`](Self::first_checks_per_object) x n (4096 + 64 n; not
+    /// measured on their own, doubled per round like the expansions). Checks are the
+    /// deterministic measure of effort bounding an attempt whose few expansions are each slow.
+    pub first_checks: u64,
+    /// See [`first_checks`](Self::first_checks).
+    pub first_checks_per_object: u64,
+    /// The `+fallback` member counts expanded states, far cheaper than a local-planner call:
+    /// its cap in a round is this many times the round's expansions (256; not measured).
+    pub fallback_states_per_expansion: u64,
+    /// Below this density TBM leads the portfolio (0.4: TBM's first plans are the fastest
+    /// there, 0.16 ms at 100 discs and 2.5 ms at 1000, density 0.3, docs/RESULTS.md); at or
+    /// above it PP goes first (first plans 15x faster than BST's at density 0.5).
+    pub sparse_density: f64,
+    /// On tables at least [`sparse_density`](Self::sparse_density) dense, a dependency
+    /// component of at least this many objects gives TBM one lead attempt of its own (24:
+    /// discs at density 0.5, n = 100..10,000, where TBM's first plans are 5-12 % above the
+    /// lower bound and the rounds' 65-78 %, docs/RESULTS.md).
+    pub large_component: usize,
+    /// Local-planner calls of the lead attempt (32; with the checks below, it rarely binds).
+    pub lead_expansions: u64,
+    /// Collision tests of the lead attempt: [`first_checks`](Self::first_checks) plus this
+    /// many x n (8192: TBM's first plans take 140-330 an object on discs at density 0.5,
+    /// 1,100-3,000 on rectangles, commit "TBM leads ... at any size").
+    pub lead_checks_per_object: u64,
+    /// Share of the time left the lead attempt may take, so a short limit still leaves the
+    /// rounds time for a first plan (0.5; not measured).
+    pub lead_time_share: f64,
+    /// Branch-and-bound nodes of the weighted lower bound's feedback vertex set under
+    /// `weighted` (20,000; not measured on its own, within the bound's time share).
+    pub weighted_bound_nodes: u64,
+    /// Local-planner calls of a window re-plan (24; not measured on its own); its check cap
+    /// is what the first plan used, at least a quarter of
+    /// [`min_replan_checks`](Self::min_replan_checks).
+    pub window_expansions: u64,
+    /// A member's first whole re-plan may use this many times the first plan's effort (4;
+    /// not measured on its own); each futile re-plan doubles its cap.
+    pub replan_factor: u64,
+    /// Smallest expansion cap of a whole re-plan (8; not measured).
+    pub min_replan_expansions: u64,
+    /// Smallest collision-test cap of a whole re-plan: this plus
+    /// [`min_replan_checks_per_object`](Self::min_replan_checks_per_object) x n.
+    pub min_replan_checks: u64,
+    /// 256: a whole RBM plan at density 0.5 takes 110 (n = 1000) to 290 (n = 10,000) tests an
+    /// object, so a first re-plan rarely needs a doubling (final gap in 10 s at density 0.5:
+    /// 10.2 % -> 6.0 % at 1000 discs, 22.6 % -> 9.2 % at 3000, against a fixed 20,000).
+    pub min_replan_checks_per_object: u64,
+}
+
+impl Default for AutoConfig {
+    fn default() -> Self {
+        AutoConfig {
+            objective: Objective::Actions,
+            improvement_patience: 32,
+            members: SearchEffort::default(),
+            first_expansions: 4,
+            first_checks: 4096,
+            first_checks_per_object: 64,
+            fallback_states_per_expansion: 256,
+            sparse_density: 0.4,
+            large_component: 24,
+            lead_expansions: 32,
+            lead_checks_per_object: 8192,
+            lead_time_share: 0.5,
+            weighted_bound_nodes: 20_000,
+            window_expansions: 24,
+            replan_factor: 4,
+            min_replan_expansions: 8,
+            min_replan_checks: 20_000,
+            min_replan_checks_per_object: 256,
+        }
+    }
 }
 
 /// The default planner: `auto`, our anytime planner over the paper's components (a first
@@ -139,201 +273,262 @@ pub const PLANNER_FAMILIES: [&str; 9] = [
     "MCTS",
 ];
 
-/// The extension suffixes, in the order names print them.
-const EXTENSIONS: [&str; 4] = ["near", "presample", "repair", "fallback"];
-
 impl Default for PlannerConfig {
     fn default() -> Self {
-        DEFAULT_PLANNER.parse().expect("default planner name parses")
+        PlannerConfig::Auto(AutoConfig::default())
     }
 }
 
-impl PlannerConfig {
+impl TrlbConfig {
     /// The paper's algorithm from its parts, no extension, default effort settings.
     pub fn new(primitive: PrimitiveKind, buffers: BufferMethod, search: HighLevel, preprocess: bool) -> Self {
-        PlannerConfig {
+        TrlbConfig {
             primitive,
             buffers,
             search,
             preprocess,
-            baseline: None,
             near_sampling: false,
-            presample: false,
             buffer_repair: false,
             fallback: false,
-            auto: false,
             objective: Objective::Actions,
-            improvement_patience: 32,
-            one_shot_attempts_per_object: 30,
-            primitive_max_states: 200_000,
-            samples_per_buffer: 64,
-            sampling_rounds: 8,
-            optimization_starts: 24,
-            mcts_exploration: 1.0,
+            effort: SearchEffort::default(),
         }
     }
+}
 
-    /// `auto`, the anytime planner, with default settings.
-    pub fn auto() -> Self {
-        PlannerConfig {
-            auto: true,
-            ..PlannerConfig::new(
-                PrimitiveKind::Rbm,
-                BufferMethod::Sampling,
-                HighLevel::BidirectionalTree,
-                false,
-            )
-        }
-    }
-
-    /// A baseline with default settings.
-    pub fn baseline(b: Baseline) -> Self {
-        PlannerConfig {
-            baseline: Some(b),
-            ..PlannerConfig::new(
-                PrimitiveKind::Rbm,
-                BufferMethod::Sampling,
-                HighLevel::BidirectionalTree,
-                false,
-            )
-        }
-    }
-
-    /// The name: the paper's notation, then the extensions in use.
+impl PlannerConfig {
+    /// The name: the paper's notation, then the extensions in use, then `@objective`.
     pub fn name(&self) -> String {
         self.to_string()
     }
 
-    fn extension(&mut self, name: &str) -> Option<&mut bool> {
-        match name {
-            "near" => Some(&mut self.near_sampling),
-            "presample" => Some(&mut self.presample),
-            "repair" => Some(&mut self.buffer_repair),
-            "fallback" => Some(&mut self.fallback),
-            _ => None,
+    /// What the plan is optimised for.
+    pub fn objective(&self) -> Objective {
+        match self {
+            PlannerConfig::Trlb(c) => c.objective,
+            PlannerConfig::Baseline(c) => c.objective,
+            PlannerConfig::Auto(c) => c.objective,
         }
     }
 
-    /// The extensions that change what runs: `+near` and `+repair` only with TRLB buffer
-    /// allocation, `+presample` only with OPT.
-    fn extensions_in_use(&self) -> impl Iterator<Item = &'static str> + '_ {
-        let trlb = self.baseline.is_none();
-        let on = [
-            trlb && self.near_sampling,
-            trlb && self.presample && self.buffers == BufferMethod::Optimization,
-            trlb && self.buffer_repair,
-            self.fallback,
-        ];
-        EXTENSIONS
-            .into_iter()
-            .zip(on)
-            .filter(|(_, on)| *on)
-            .map(|(e, _)| e)
+    /// The same planner optimising `objective`.
+    pub fn with_objective(mut self, objective: Objective) -> Self {
+        match &mut self {
+            PlannerConfig::Trlb(c) => c.objective = objective,
+            PlannerConfig::Baseline(c) => c.objective = objective,
+            PlannerConfig::Auto(c) => c.objective = objective,
+        }
+        self
     }
 }
 
 impl fmt::Display for PlannerConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.auto {
-            f.write_str("auto")?;
-        } else {
-            self.write_planner(f)?;
-        }
-        if self.objective != Objective::Actions {
-            write!(f, "@{}", self.objective)?;
-        }
-        Ok(())
-    }
-}
-
-impl PlannerConfig {
-    fn write_planner(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.baseline {
-            Some(b) => f.write_str(b.as_str())?,
-            None => {
-                let b = match self.buffers {
+        match self {
+            PlannerConfig::Auto(_) => f.write_str("auto")?,
+            PlannerConfig::Baseline(c) => {
+                f.write_str(c.baseline.as_str())?;
+                if c.fallback {
+                    f.write_str("+fallback")?;
+                }
+            }
+            PlannerConfig::Trlb(c) => {
+                let b = match c.buffers {
                     BufferMethod::Sampling => "SP",
-                    BufferMethod::Optimization => "OPT",
+                    BufferMethod::Optimization { .. } => "OPT",
                 };
-                let s = match self.search {
+                let s = match c.search {
                     HighLevel::OneShot => "OS",
                     HighLevel::ForwardTree => "ST",
                     HighLevel::BidirectionalTree => "BST",
                 };
-                let pp = if self.preprocess { "-PP" } else { "" };
-                write!(f, "{}-{b}-{s}{pp}", self.primitive)?;
+                let pp = if c.preprocess { "-PP" } else { "" };
+                write!(f, "{}-{b}-{s}{pp}", c.primitive)?;
+                let presample = c.buffers == BufferMethod::Optimization { presample: true };
+                let on = [c.near_sampling, presample, c.buffer_repair, c.fallback];
+                for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
+                    write!(f, "+{}", e.as_str())?;
+                }
             }
         }
-        for e in self.extensions_in_use() {
-            write!(f, "+{e}")?;
+        let objective = self.objective();
+        if objective != Objective::Actions {
+            write!(f, "@{objective}")?;
         }
         Ok(())
     }
 }
 
-/// A planner name that does not parse.
+/// One of our extensions, a `+name` suffix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Extension {
+    Near,
+    Presample,
+    Repair,
+    Fallback,
+}
+
+impl Extension {
+    /// Every extension, in the order names print them.
+    const ALL: [Extension; 4] = [
+        Extension::Near,
+        Extension::Presample,
+        Extension::Repair,
+        Extension::Fallback,
+    ];
+
+    fn as_str(self) -> &'static str {
+        match self {
+            Extension::Near => "near",
+            Extension::Presample => "presample",
+            Extension::Repair => "repair",
+            Extension::Fallback => "fallback",
+        }
+    }
+}
+
+/// What is wrong with a planner name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum ConfigProblem {
+    /// The part before the extensions is no planner.
+    #[error("no planner by that name")]
+    UnknownBase,
+    /// A `+name` that is not an extension.
+    #[error("no such extension")]
+    UnknownExtension,
+    /// An extension given twice (`-FB` counts as `+fallback`).
+    #[error("an extension given twice")]
+    RepeatedExtension,
+    /// An extension that cannot apply to the planner (`+presample` without OPT, `+near` or
+    /// `+repair` on a baseline, anything on `auto`).
+    #[error("an extension that does not apply to this planner")]
+    InapplicableExtension,
+    /// The part after `@` is no objective.
+    #[error("no such objective")]
+    UnknownObjective,
+}
+
+/// A planner name that does not parse, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?}: expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default); then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
     pub name: String,
+    /// What is wrong with it.
+    pub problem: ConfigProblem,
+}
+
+/// A planner name split into its parts, nothing checked yet beyond their syntax.
+struct RawName<'a> {
+    /// The planner without extensions, upper case, the legacy `-FB` removed.
+    base: String,
+    /// `-FB` was given.
+    fb: bool,
+    /// The `+name` suffixes, lower case.
+    extensions: Vec<String>,
+    /// The text after `@`, if any.
+    objective: Option<&'a str>,
+}
+
+impl<'a> RawName<'a> {
+    fn split(name: &'a str) -> RawName<'a> {
+        let (planner, objective) = match name.trim().split_once('@') {
+            Some((p, o)) => (p, Some(o)),
+            None => (name.trim(), None),
+        };
+        let mut pieces = planner.trim().split('+');
+        let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
+        let (base, fb) = match base.strip_suffix("-FB") {
+            Some(b) => (b.to_string(), true),
+            None => (base, false),
+        };
+        RawName {
+            base,
+            fb,
+            extensions: pieces.map(str::to_ascii_lowercase).collect(),
+            objective,
+        }
+    }
+
+    /// The configuration the parts name, checked for sense.
+    fn validate(self) -> Result<PlannerConfig, ConfigProblem> {
+        let objective = match self.objective {
+            Some(o) => o
+                .parse::<Objective>()
+                .map_err(|_| ConfigProblem::UnknownObjective)?,
+            None => Objective::Actions,
+        };
+        let mut given = Vec::new();
+        if self.fb {
+            given.push(Extension::Fallback);
+        }
+        for e in &self.extensions {
+            let e = Extension::ALL
+                .into_iter()
+                .find(|x| x.as_str() == e)
+                .ok_or(ConfigProblem::UnknownExtension)?;
+            if given.contains(&e) {
+                return Err(ConfigProblem::RepeatedExtension);
+            }
+            given.push(e);
+        }
+        let has = |e| given.contains(&e);
+        let config = match base_planner(&self.base).ok_or(ConfigProblem::UnknownBase)? {
+            Base::Auto if !given.is_empty() => return Err(ConfigProblem::InapplicableExtension),
+            Base::Auto => PlannerConfig::Auto(AutoConfig::default()),
+            Base::Baseline(_)
+                if has(Extension::Near) || has(Extension::Repair) || has(Extension::Presample) =>
+            {
+                return Err(ConfigProblem::InapplicableExtension);
+            }
+            Base::Baseline(baseline) => PlannerConfig::Baseline(BaselineConfig {
+                baseline,
+                fallback: has(Extension::Fallback),
+                objective,
+            }),
+            Base::Trlb(mut c) => {
+                if has(Extension::Presample) {
+                    let BufferMethod::Optimization { presample } = &mut c.buffers else {
+                        return Err(ConfigProblem::InapplicableExtension);
+                    };
+                    *presample = true;
+                }
+                c.near_sampling = has(Extension::Near);
+                c.buffer_repair = has(Extension::Repair);
+                c.fallback = has(Extension::Fallback);
+                PlannerConfig::Trlb(c)
+            }
+        };
+        Ok(config.with_objective(objective))
+    }
 }
 
 impl FromStr for PlannerConfig {
     type Err = ConfigError;
 
     fn from_str(name: &str) -> Result<Self, Self::Err> {
-        let err = || ConfigError {
+        RawName::split(name).validate().map_err(|problem| ConfigError {
             name: name.to_string(),
-        };
-        let (planner, objective) = match name.trim().split_once('@') {
-            Some((p, o)) => (p, o.parse::<Objective>().map_err(|_| err())?),
-            None => (name.trim(), Objective::Actions),
-        };
-        let mut c = parse_planner(planner).ok_or_else(err)?;
-        c.objective = objective;
-        Ok(c)
+            problem,
+        })
     }
 }
 
-/// A planner name without its `@objective`.
-fn parse_planner(name: &str) -> Option<PlannerConfig> {
-    if name.trim().eq_ignore_ascii_case("auto") {
-        return Some(PlannerConfig::auto());
-    }
-    let mut pieces = name.trim().split('+');
-    let base = pieces.next().unwrap_or_default().to_ascii_uppercase();
-    let (mut c, fb) = parse_base(&base)?;
-    c.fallback = fb;
-    for ext in pieces {
-        let ext = ext.to_ascii_lowercase();
-        let meaningful = match ext.as_str() {
-            "presample" => c.baseline.is_none() && c.buffers == BufferMethod::Optimization,
-            "near" | "repair" => c.baseline.is_none(),
-            _ => true,
-        };
-        match c.extension(&ext) {
-            Some(flag) if !*flag && meaningful => *flag = true,
-            _ => return None,
-        }
-    }
-    Some(c)
+/// What a base name (no extensions, upper case) names.
+enum Base {
+    Auto,
+    Baseline(Baseline),
+    Trlb(TrlbConfig),
 }
 
-/// `RBM-SP-BST[-PP][-FB]` or a baseline name, upper case: the configuration and whether the
-/// legacy `-FB` suffix was given.
-fn parse_base(base: &str) -> Option<(PlannerConfig, bool)> {
-    let (base, fb) = match base.strip_suffix("-FB") {
-        Some(b) => (b, true),
-        None => (base, false),
-    };
+/// `auto`, a baseline name or `RBM-SP-BST[-PP]`.
+fn base_planner(base: &str) -> Option<Base> {
     match base {
-        "FMRS-BIRRT" | "BIRRT(FMRS)" | "FMRS" => {
-            return Some((PlannerConfig::baseline(Baseline::FmrsBirrt), fb));
-        }
-        "MCTS" => return Some((PlannerConfig::baseline(Baseline::Mcts), fb)),
+        "AUTO" => return Some(Base::Auto),
+        "FMRS-BIRRT" | "BIRRT(FMRS)" | "FMRS" => return Some(Base::Baseline(Baseline::FmrsBirrt)),
+        "MCTS" => return Some(Base::Baseline(Baseline::MCTS)),
         _ => {}
     }
     let parts: Vec<&str> = base.split('-').collect();
@@ -343,7 +538,7 @@ fn parse_base(base: &str) -> Option<(PlannerConfig, bool)> {
     let primitive: PrimitiveKind = parts[0].parse().ok()?;
     let buffers = match parts[1] {
         "SP" => BufferMethod::Sampling,
-        "OPT" => BufferMethod::Optimization,
+        "OPT" => BufferMethod::Optimization { presample: false },
         _ => return None,
     };
     let search = match parts[2] {
@@ -357,53 +552,78 @@ fn parse_base(base: &str) -> Option<(PlannerConfig, bool)> {
         Some(&"PP") => true,
         Some(_) => return None,
     };
-    Some((PlannerConfig::new(primitive, buffers, search, preprocess), fb))
+    Some(Base::Trlb(TrlbConfig::new(
+        primitive, buffers, search, preprocess,
+    )))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn every_name_round_trips() {
-        let mut names = vec![
-            "fmRS-BiRRT".to_string(),
-            "MCTS".to_string(),
-            "MCTS+fallback".to_string(),
-        ];
+    /// Every name the grammar accepts, in canonical form.
+    fn every_name() -> Vec<String> {
+        let mut names = vec!["auto".to_string()];
+        for b in ["fmRS-BiRRT", "MCTS"] {
+            names.push(b.to_string());
+            names.push(format!("{b}+fallback"));
+        }
         for p in ["RBM", "TBM", "RO"] {
             for b in ["SP", "OPT"] {
                 for s in ["OS", "ST", "BST"] {
                     for x in ["", "-PP"] {
-                        for e in ["", "+near", "+repair+fallback", "+near+repair+fallback"] {
-                            names.push(format!("{p}-{b}-{s}{x}{e}"));
+                        for n in ["", "+near"] {
+                            for pr in ["", "+presample"] {
+                                if b == "SP" && !pr.is_empty() {
+                                    continue;
+                                }
+                                for r in ["", "+repair"] {
+                                    for fb in ["", "+fallback"] {
+                                        names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{fb}"));
+                                    }
+                                }
+                            }
                         }
                     }
-                    names.push(format!("{p}-OPT-{s}+presample"));
                 }
             }
         }
+        let with_objectives: Vec<String> = names
+            .iter()
+            .flat_map(|n| {
+                Objective::ALL.into_iter().map(move |o| match o {
+                    Objective::Actions => n.clone(),
+                    o => format!("{n}@{o}"),
+                })
+            })
+            .collect();
+        with_objectives
+    }
+
+    #[test]
+    fn every_name_round_trips() {
+        let names = every_name();
+        assert_eq!(names.len(), (1 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
             assert_eq!(c.name().to_lowercase().parse::<PlannerConfig>().unwrap(), c);
         }
-        let d: PlannerConfig = FIXED_PIPELINE_PLANNER.parse().unwrap();
+        let PlannerConfig::Trlb(d) = FIXED_PIPELINE_PLANNER.parse().unwrap() else {
+            panic!("the fixed pipeline is a TRLB planner")
+        };
         assert!(d.fallback && d.buffer_repair && d.near_sampling);
         let a: PlannerConfig = "Auto".parse().unwrap();
-        assert!(a.auto && a == PlannerConfig::default());
+        assert!(matches!(a, PlannerConfig::Auto(_)) && a == PlannerConfig::default());
         assert_eq!(a.to_string(), DEFAULT_PLANNER);
-        assert!("auto+repair".parse::<PlannerConfig>().is_err());
+        let e = "auto+repair".parse::<PlannerConfig>().unwrap_err();
+        assert_eq!(e.problem, ConfigProblem::InapplicableExtension);
     }
 
     #[test]
     fn objectives_are_part_of_the_name() {
-        for name in ["auto@travel", "RBM-SP-BST-PP+near@time", "MCTS@weighted", "auto"] {
-            let c: PlannerConfig = name.parse().unwrap();
-            assert_eq!(c.to_string(), name);
-        }
         let c: PlannerConfig = "auto@TRAVEL".parse().unwrap();
-        assert!(c.auto && c.objective == Objective::Travel);
+        assert!(matches!(&c, PlannerConfig::Auto(a) if a.objective == Objective::Travel));
         // The default objective is not printed.
         assert_eq!(
             "RBM-SP-BST@actions".parse::<PlannerConfig>().unwrap().to_string(),
@@ -412,44 +632,57 @@ mod tests {
         for bad in ["auto@", "auto@speed", "@travel", "auto@travel@time"] {
             assert!(bad.parse::<PlannerConfig>().is_err(), "{bad}");
         }
+        let c = PlannerConfig::default().with_objective(Objective::Time);
+        assert_eq!(
+            (c.objective(), c.to_string().as_str()),
+            (Objective::Time, "auto@time")
+        );
     }
 
     #[test]
     fn paper_names_carry_no_extension_and_fb_is_fallback() {
-        let c: PlannerConfig = "RBM-SP-BST".parse().unwrap();
-        assert!(!(c.near_sampling || c.presample || c.buffer_repair || c.fallback));
-        let fb: PlannerConfig = "RBM-SP-BST-PP-FB".parse().unwrap();
+        let PlannerConfig::Trlb(c) = "RBM-SP-BST".parse().unwrap() else {
+            panic!()
+        };
+        assert!(!(c.near_sampling || c.buffer_repair || c.fallback));
+        let PlannerConfig::Trlb(fb) = "RBM-SP-BST-PP-FB".parse().unwrap() else {
+            panic!()
+        };
         assert!(fb.fallback && fb.preprocess);
-        assert_eq!(fb.to_string(), "RBM-SP-BST-PP+fallback");
+        assert_eq!(PlannerConfig::Trlb(fb).to_string(), "RBM-SP-BST-PP+fallback");
         // Extensions in any order print in one order.
         let c: PlannerConfig = "RBM-OPT-ST+repair+presample+near".parse().unwrap();
         assert_eq!(c.to_string(), "RBM-OPT-ST+near+presample+repair");
-        // A library user's flag that cannot matter is not printed.
-        let mut mcts = PlannerConfig::baseline(Baseline::Mcts);
-        mcts.buffer_repair = true;
-        assert_eq!(mcts.to_string(), "MCTS");
+        let PlannerConfig::Baseline(m) = "mcts".parse().unwrap() else {
+            panic!()
+        };
+        assert_eq!(m.baseline, Baseline::Mcts { exploration: 1.0 });
     }
 
     #[test]
-    fn bad_names_are_refused_with_the_grammar() {
-        for bad in [
-            "",
-            "RBM",
-            "RBM-SP",
-            "RBM-SP-XX",
-            "XBM-SP-BST",
-            "RBM-SP-BST-PP-PP",
-            "RBM-SP-BST-FB-PP",
-            "RBM-SP-BST-QQ",
-            "RBM-SP-BST+near+near",
-            "RBM-SP-BST+fast",
-            "RBM-SP-BST+presample",
-            "RBM-SP-BST-FB+fallback",
-            "MCTS+repair",
-            "RBM-SP-BST+",
+    fn bad_names_are_refused_with_the_grammar_and_the_problem() {
+        use ConfigProblem::*;
+        for (bad, problem) in [
+            ("", UnknownBase),
+            ("RBM", UnknownBase),
+            ("RBM-SP", UnknownBase),
+            ("RBM-SP-XX", UnknownBase),
+            ("XBM-SP-BST", UnknownBase),
+            ("RBM-SP-BST-PP-PP", UnknownBase),
+            ("RBM-SP-BST-FB-PP", UnknownBase),
+            ("RBM-SP-BST-QQ", UnknownBase),
+            ("RBM-SP-BST+near+near", RepeatedExtension),
+            ("RBM-SP-BST+fast", UnknownExtension),
+            ("RBM-SP-BST+presample", InapplicableExtension),
+            ("RBM-SP-BST-FB+fallback", RepeatedExtension),
+            ("MCTS+repair", InapplicableExtension),
+            ("RBM-SP-BST+", UnknownExtension),
+            ("auto-FB", InapplicableExtension),
+            ("auto@speed", UnknownObjective),
         ] {
             let e = bad.parse::<PlannerConfig>().unwrap_err();
             assert!(e.to_string().contains("PRIMITIVE-BUFFERS-SEARCH"), "{bad}: {e}");
+            assert_eq!(e.problem, problem, "{bad}");
         }
     }
 }

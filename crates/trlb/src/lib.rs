@@ -69,8 +69,9 @@ mod validate;
 
 pub use budget::{Budget, Limit, Work};
 pub use config::{
-    Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER,
-    HighLevel, PLANNER_FAMILIES, PlannerConfig,
+    AutoConfig, Baseline, BaselineConfig, BufferMethod, ConfigError, ConfigProblem, DEFAULT_PLANNER,
+    FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, PLANNER_FAMILIES, PlannerConfig,
+    SearchEffort, TrlbConfig,
 };
 pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};

@@ -43,10 +43,6 @@ pub struct SolveError {
     pub violation: Violation,
 }
 
-/// The share of the time left that the exact lower bound may take; without a deadline it is
-/// bounded by its own effort cap only, so it does not depend on the machine's speed.
-const LOWER_BOUND_SHARE: f64 = 0.125;
-
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
 /// `budget` (every limit of the run: time, expansions, nodes, iterations). Every returned
 /// plan has passed [`crate::validate`].
@@ -99,11 +95,11 @@ pub fn solve(
         return ended(stats, Status::TimeLimit);
     }
     let bound = || {
-        let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
+        let lower = graph::action_lower_bound(&g, &budget.share(graph::BOUND_TIME_SHARE));
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
     let mut run;
-    let result = if config.auto {
+    let result = if let PlannerConfig::Auto(config) = config {
         // `auto` needs the bound only once it has a plan to stop improving: its first plan
         // does not wait for the bound's share of the time.
         run = Run::new(scene, budget.clone(), rng_from_seed(seed));
@@ -121,7 +117,7 @@ pub fn solve(
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(scene, budget.clone(), rng_from_seed(seed));
         one_plan(&mut run, config, budget, &start, &goal)
-            .and_then(|best| travel::for_objective(&run.scene, config.objective, best, budget))
+            .and_then(|best| travel::for_objective(&run.scene, config.objective(), best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.work.nodes;
@@ -202,14 +198,22 @@ fn plan(
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
-    let fallback = config.fallback && start.len() <= search::FALLBACK_MAX_OBJECTS;
+    let asked = match config {
+        PlannerConfig::Trlb(c) => c.fallback,
+        PlannerConfig::Baseline(c) => c.fallback,
+        PlannerConfig::Auto(_) => false,
+    };
+    let fallback = asked && start.len() <= search::FALLBACK_MAX_OBJECTS;
     if fallback {
         run.budget = budget.clone().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
     }
-    let first = match config.baseline {
-        Some(Baseline::FmrsBirrt) => baselines::fmrs_birrt(run, start, goal),
-        Some(Baseline::Mcts) => baselines::mcts(run, config.mcts_exploration, start, goal),
-        None => search::plan(run, config, start, goal),
+    let first = match config {
+        PlannerConfig::Baseline(c) => match c.baseline {
+            Baseline::FmrsBirrt => baselines::fmrs_birrt(run, start, goal),
+            Baseline::Mcts { exploration } => baselines::mcts(run, exploration, start, goal),
+        },
+        PlannerConfig::Trlb(c) => search::plan(run, c, start, goal),
+        PlannerConfig::Auto(_) => unreachable!("solve runs auto through auto::plan"),
     };
     if !fallback {
         return first;

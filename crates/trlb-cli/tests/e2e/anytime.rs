@@ -108,3 +108,36 @@ fn a_dense_table_gets_a_plan_that_auto_then_shortens() {
     assert!(st.actions < st.improvements[0].actions);
     assert!(trlb::validate(&inst, &out.plan.unwrap().actions).is_ok());
 }
+
+/// Issue 31 item 9: under `@travel` meeting the action bound does not end the improvement
+/// phase (it used to stop at the first 6-action plan, travel 49.2, on the demo where MCTS@travel
+/// finds 47.7 with as many actions); it goes on to the limit or its patience. Count caps
+/// only, so the figures do not depend on the machine.
+#[test]
+fn auto_at_travel_improves_past_the_action_bound() {
+    let inst = trlb_io::load_instance(crate::common::demo_path().to_str().unwrap(), None).unwrap();
+    let budget = Budget::unlimited()
+        .with_max_expansions(60)
+        .with_max_iterations(4000);
+    let run = |name: &str| {
+        let out = solve(&inst, &name.parse().unwrap(), 0, &budget).unwrap();
+        assert_eq!(out.status, Status::Solved, "{name}");
+        out.stats
+    };
+    let (auto, mcts) = (run("auto@travel"), run("MCTS@travel"));
+    assert_eq!(auto.actions, auto.lower_bound, "the action bound is met");
+    assert!(
+        auto.travel < mcts.travel - 0.5,
+        "auto {} vs MCTS {}",
+        auto.travel,
+        mcts.travel
+    );
+    // Improvements after the first plan and its travel pass: the bound did not stop it.
+    assert!(
+        auto.improvements
+            .iter()
+            .any(|i| i.by.starts_with("re-plan") || i.by.starts_with("window")),
+        "{:?}",
+        auto.improvements
+    );
+}

@@ -1,7 +1,9 @@
-//! The improvement phase of `auto`: shorter valid plans from the incumbent until it meets the
-//! lower bound, the budget ends or `improvement_patience` rounds in a row find nothing. Under
-//! `weighted`, "shorter" is a smaller weighted action count (fewer actions breaking ties)
-//! and the bound is the weighted one.
+//! The improvement phase of `auto`: better valid plans from the incumbent until it meets the
+//! objective's lower bound, the budget ends or `improvement_patience` steps in a row find
+//! nothing ([`Schedule`] orders the steps). Under `weighted`, "better" is a smaller weighted
+//! action count (fewer actions breaking ties) and the bound is the weighted one; under
+//! `travel` and `time`, a shorter tour or execution time with no more actions, and no bound
+//! stops the phase (the action bound says nothing about the tour).
 //!
 //! Three operators, each producing a candidate that the validator replays before it may
 //! replace the incumbent:
@@ -14,7 +16,8 @@
 
 use rand::RngExt;
 
-use super::{Auto, Best, Effort, Member};
+use super::{Auto, Effort, Member};
+use crate::config::AutoConfig;
 use crate::execution::{Objective, weighted_actions};
 use crate::finish::{Checked, check_actions, cleaned_actions, to_moves};
 use crate::geometry::Aabb;
@@ -22,34 +25,73 @@ use crate::geometry::grid::CentreGrid;
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::Move;
 use crate::plan::{Action, ActionKind, Improvement};
+use crate::run::{Best, Stop};
 use crate::travel::shorten_tour;
-
-/// Expansion cap of one window re-plan (its check cap: what the first plan used).
-const WINDOW_EXPANSIONS: u64 = 24;
-/// A member's first whole re-plan may use this many times the effort the first plan needed
-/// (at least [`min_replan`]); each re-plan of it that finds nothing shorter doubles its
-/// cap, so a member that needs long gets it in time, and a futile one costs a bounded share.
-const REPLAN_FACTOR: u64 = 4;
-/// Smallest collision-test cap of a whole re-plan, plus [`MIN_REPLAN_CHECKS_PER_OBJECT`] an
-/// object.
-const MIN_REPLAN_CHECKS: u64 = 20_000;
-/// A whole RBM plan at density 0.5 takes about 110 (n = 1000) to 290 (n = 10,000) tests an
-/// object: with this many its first re-plan rarely needs a doubling. A fixed cap made large
-/// tables wait through a dozen futile rounds (windows between them) before the first re-plan
-/// of the size of the table could succeed.
-const MIN_REPLAN_CHECKS_PER_OBJECT: u64 = 256;
+use crate::validate::Summary;
 
 /// Smallest caps of a whole re-plan of `objects` objects.
-fn min_replan(objects: usize) -> Effort {
+fn min_replan(config: &AutoConfig, objects: usize) -> Effort {
     Effort {
-        expansions: 8,
-        checks: MIN_REPLAN_CHECKS + MIN_REPLAN_CHECKS_PER_OBJECT * objects as u64,
+        expansions: config.min_replan_expansions,
+        checks: config.min_replan_checks + config.min_replan_checks_per_object * objects as u64,
+    }
+}
+
+/// One step of the improvement phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Step {
+    /// Buffer-visit removal on the incumbent.
+    RemoveVisits,
+    /// A window re-plan by the `k`-th TRLB member.
+    Window(usize),
+    /// A whole re-plan by the `k`-th member.
+    Replan(usize),
+}
+
+/// The schedule of steps: window re-plan `k` and whole re-plan `k` for k = 1, 2, ... (members
+/// taken in turn), where a due buffer-visit removal (at the start and after every
+/// improvement) takes the place of the next step.
+pub(super) struct Schedule {
+    rotation: Box<dyn Iterator<Item = Step>>,
+    removal_due: bool,
+}
+
+impl Schedule {
+    /// The schedule over `windows` TRLB members and `replans` members (at least one).
+    pub(super) fn new(windows: usize, replans: usize) -> Schedule {
+        let replan = move |k: usize| Step::Replan(k % replans);
+        let window = move |k: usize| match windows {
+            0 => replan(k),
+            w => Step::Window(k % w),
+        };
+        let rotation = std::iter::once(replan(0)).chain((1..).flat_map(move |k| [window(k), replan(k)]));
+        Schedule {
+            rotation: Box::new(rotation),
+            removal_due: true,
+        }
+    }
+
+    /// An improvement was accepted: buffer-visit removal is due again.
+    pub(super) fn improved(&mut self) {
+        self.removal_due = true;
+    }
+}
+
+impl Iterator for Schedule {
+    type Item = Step;
+
+    fn next(&mut self) -> Option<Step> {
+        let step = self.rotation.next()?;
+        Some(match std::mem::take(&mut self.removal_due) {
+            true => Step::RemoveVisits,
+            false => step,
+        })
     }
 }
 
 /// Improves `best` (found with `first_cost` of effort) as far as the budget and the
-/// patience allow, until it meets `bound`; never returns a worse plan than `best` (more
-/// actions; under `weighted`, a larger weighted action count, actions breaking ties).
+/// patience allow, until it meets `bound`; never returns a worse plan than `best` for the
+/// objective. `Err` when the validator rejects a candidate (a bug, reported).
 pub(super) fn improve(
     auto: &mut Auto,
     portfolio: &[Member],
@@ -58,42 +100,45 @@ pub(super) fn improve(
     start: &Arrangement,
     goal: &Arrangement,
     bound: &Bound,
-) -> Best {
-    let floor = min_replan(auto.run.scene.instance.len());
-    let mut replan_caps = vec![first_cost.times(REPLAN_FACTOR).max(floor); portfolio.len()];
+) -> Result<Best, Stop> {
+    let config = auto.config;
+    let floor = min_replan(config, auto.run.scene.instance.len());
+    let mut replan_caps = vec![first_cost.times(config.replan_factor).max(floor); portfolio.len()];
     let window_cap = Effort {
-        expansions: WINDOW_EXPANSIONS,
-        checks: first_cost.checks.max(MIN_REPLAN_CHECKS / 4),
+        expansions: config.window_expansions,
+        checks: first_cost.checks.max(config.min_replan_checks / 4),
     };
     let trlb: Vec<&Member> = portfolio
         .iter()
         .filter(|m| matches!(m, Member::Trlb(_)))
         .collect();
     let mut stale = 0usize;
-    let mut round = 0usize;
-    let mut removal_tried = false;
-    while stale < auto.config.improvement_patience
+    let mut schedule = Schedule::new(trlb.len(), portfolio.len());
+    while stale < config.improvement_patience
         && !bound.met(auto.run.scene.instance, &best.actions)
         && auto.limit().is_none()
     {
-        round += 1;
-        let candidate = if !removal_tried {
-            removal_tried = true;
-            let a = polished(auto, best.actions.clone());
-            (a.len() < best.actions.len()).then(|| (a, "buffer-visit removal".to_string()))
-        } else if round.is_multiple_of(2) && !trlb.is_empty() {
-            let member = trlb[(round / 2) % trlb.len()];
-            window(auto, member, &best.actions, window_cap)
-                .map(|a| (a, format!("window re-plan ({})", member.label())))
-        } else {
-            let k = (round / 2) % portfolio.len();
-            let found = replan(auto, &portfolio[k], start, goal, replan_caps[k], &best.actions);
-            if found.is_none() {
-                replan_caps[k] = replan_caps[k].times(2);
+        let Some(step) = schedule.next() else { break };
+        let candidate = match step {
+            Step::RemoveVisits => {
+                let a = polished(auto, best.actions.clone());
+                (a.len() < best.actions.len()).then(|| (a, "buffer-visit removal".to_string()))
             }
-            found.map(|a| (a, format!("re-plan ({})", portfolio[k].label())))
+            Step::Window(k) => window(auto, trlb[k], &best.actions, window_cap)
+                .map(|a| (a, format!("window re-plan ({})", trlb[k].label()))),
+            Step::Replan(k) => {
+                let found = replan(auto, &portfolio[k], start, goal, replan_caps[k], &best.actions);
+                if found.is_none() {
+                    replan_caps[k] = replan_caps[k].times(2);
+                }
+                found.map(|a| (a, format!("re-plan ({})", portfolio[k].label())))
+            }
         };
-        match candidate.and_then(|(a, by)| accept(auto, a, &best.actions).map(|c| (c, by))) {
+        let accepted = match candidate {
+            Some((a, by)) => accept(auto, a, &best.actions, &by)?.map(|c| (c, by)),
+            None => None,
+        };
+        match accepted {
             Some(((actions, summary), by)) => {
                 best.trace.push(Improvement {
                     time_s: auto.elapsed_s(),
@@ -103,29 +148,33 @@ pub(super) fn improve(
                 best.actions = actions;
                 best.summary = summary;
                 stale = 0;
-                removal_tried = false;
+                schedule.improved();
             }
             None => stale += 1,
         }
     }
-    best
+    Ok(best)
 }
 
-/// What the improvement phase stops at: the action lower bound, and under `weighted` the
-/// weighted one (objects off target plus a minimum-weight feedback vertex set's bound).
-pub(super) struct Bound {
-    /// A lower bound on any plan's actions.
-    pub actions: usize,
-    /// A lower bound on any plan's weighted action count (`weighted` only).
-    pub weighted: Option<f64>,
+/// What the improvement phase stops at: the run's objective's lower bound.
+pub(super) enum Bound {
+    /// `actions`: a lower bound on any plan's actions.
+    Actions(usize),
+    /// `weighted`: a lower bound on any plan's weighted action count (objects off target
+    /// plus a minimum-weight feedback vertex set's bound).
+    Weighted(f64),
+    /// `travel`, `time`: no bound is computed (meeting the action bound proves nothing about
+    /// the tour), so the phase ends on the limit or the patience.
+    Unknown,
 }
 
 impl Bound {
     /// True when `actions` is proven optimal for the run's objective by the bound.
     pub(super) fn met(&self, instance: &Instance, actions: &[Action]) -> bool {
-        match self.weighted {
-            Some(w) => weighted_actions(instance, actions) <= w + margin(w),
-            None => actions.len() <= self.actions,
+        match *self {
+            Bound::Weighted(w) => weighted_actions(instance, actions) <= w + margin(w),
+            Bound::Actions(a) => actions.len() <= a,
+            Bound::Unknown => false,
         }
     }
 }
@@ -135,40 +184,61 @@ fn margin(w: f64) -> f64 {
     1e-9 * w.abs().max(1.0)
 }
 
-/// True when `candidate` is better than `incumbent`: fewer actions; under `weighted`, a
-/// smaller weighted action count, fewer actions breaking ties.
-fn better(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
-    if auto.config.objective != Objective::Weighted {
-        return candidate.len() < incumbent.len();
+/// True when `candidate` is worth comparing with `incumbent` for the objective: fewer
+/// actions; under `weighted`, a smaller weighted action count, fewer actions breaking ties;
+/// under `travel` and `time`, no more actions (its tour is compared after its travel pass).
+fn promising(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
+    match auto.config.objective {
+        Objective::Actions => candidate.len() < incumbent.len(),
+        Objective::Travel | Objective::Time => candidate.len() <= incumbent.len(),
+        Objective::Weighted => {
+            let instance = auto.run.scene.instance;
+            let (c, i) = (
+                weighted_actions(instance, candidate),
+                weighted_actions(instance, incumbent),
+            );
+            c < i - margin(i) || (c <= i + margin(i) && candidate.len() < incumbent.len())
+        }
     }
-    let instance = auto.run.scene.instance;
-    let (c, i) = (
-        weighted_actions(instance, candidate),
-        weighted_actions(instance, incumbent),
-    );
-    c < i - margin(i) || (c <= i + margin(i) && candidate.len() < incumbent.len())
 }
 
-/// The validator's verdict on a candidate better than `best` (see [`better`]): its actions
-/// and summary when valid and still better.
-fn accept(auto: &Auto, actions: Vec<Action>, best: &[Action]) -> Option<(Vec<Action>, crate::Summary)> {
-    if !better(auto, &actions, best) {
-        return None;
+/// True when `candidate` is better than `incumbent` for the objective (see [`promising`];
+/// under `travel` and `time`: a smaller cost, actions breaking ties).
+fn better(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
+    match auto.config.objective {
+        o @ (Objective::Travel | Objective::Time) => {
+            let instance = auto.run.scene.instance;
+            promising(auto, candidate, incumbent) && o.cost(instance, candidate) < o.cost(instance, incumbent)
+        }
+        _ => promising(auto, candidate, incumbent),
+    }
+}
+
+/// The validator's verdict on a candidate (made `by` an operator) better than `best`: its
+/// actions and summary when valid and still better; `Err` when the validator rejects it.
+pub(super) fn accept(
+    auto: &Auto,
+    actions: Vec<Action>,
+    best: &[Action],
+    by: &str,
+) -> Result<Option<(Vec<Action>, Summary)>, Stop> {
+    if !promising(auto, &actions, best) {
+        return Ok(None);
     }
     // With travel or time, also better for it (after its travel pass); reordering cannot
     // change a weighted count.
     let actions = match auto.config.objective {
         Objective::Weighted => actions,
-        _ => for_objective(auto, actions, best)?,
+        _ => match for_objective(auto, actions, best) {
+            Some(a) => a,
+            None => return Ok(None),
+        },
     };
     match check_actions(auto.run.scene.instance, actions, &auto.base) {
-        Checked::Valid(a, s) if better(auto, &a, best) => Some((a, s)),
-        Checked::Invalid(v) => {
-            // A bug of an operator; the incumbent stays (tests run with debug assertions).
-            debug_assert!(false, "auto produced an invalid candidate: {v}");
-            None
-        }
-        _ => None,
+        Checked::Valid(a, s) if better(auto, &a, best) => Ok(Some((a, s))),
+        // A bug of an operator: reported, never dropped.
+        Checked::Invalid(v) => Err(Stop::Invalid(v, by.to_string())),
+        _ => Ok(None),
     }
 }
 
@@ -338,7 +408,7 @@ fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> 
     }
     let moves: Vec<Move> = auto.search(member, &from, &to, cap).ok()?.ok()?;
     let stretch = cleaned_actions(instance, moves);
-    if !better(auto, &stretch, &actions[i..j]) {
+    if !promising(auto, &stretch, &actions[i..j]) {
         return None;
     }
     let mut out = actions[..i].to_vec();
@@ -371,5 +441,5 @@ fn replan(
     let instance = auto.run.scene.instance;
     let moves = auto.search(member, start, goal, cap).ok()?.ok()?;
     let actions = polished(auto, cleaned_actions(instance, moves));
-    better(auto, &actions, incumbent).then_some(actions)
+    promising(auto, &actions, incumbent).then_some(actions)
 }

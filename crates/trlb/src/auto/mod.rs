@@ -3,18 +3,18 @@
 //! **First plan.** A portfolio of TRLB configurations (and the `+fallback` search on small
 //! instances), chosen from cheap facts of the instance ([`Facts`]: its size, density and
 //! largest dependency component), runs in rounds of doubling work caps: round `r` gives every member
-//! `FIRST_EXPANSIONS x 2^r` local-planner calls and `(FIRST_CHECKS + FIRST_CHECKS_PER_OBJECT
-//! x n) x 2^r` narrow-phase collision tests, so a member that would search for long
+//! `first_expansions x 2^r` local-planner calls and `(first_checks + first_checks_per_object
+//! x n) x 2^r` (every tuning constant is a documented field of [`AutoConfig`]) narrow-phase collision tests, so a member that would search for long
 //! cannot starve one that finds a plan at once, and the total effort is at most a small
 //! multiple of the fastest member's. Every attempt starts afresh with a seed drawn from the
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
-//! with larger caps ([`lead`]): its plans there are far shorter than the rounds' first ones.
+//! with larger caps ([`Portfolio::lead`], [`lead_cap`]): its plans there are far shorter than the rounds' first ones.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
 //! ([`travel::for_objective`]), so the trace holds an optimised plan early.
 //!
 //! **Improvement** ([`improve`]). Until the plan meets the lower bound (then it is proven
-//! optimal), the budget ends, or [`PlannerConfig::improvement_patience`] rounds in a row find
+//! optimal), the budget ends, or [`AutoConfig::improvement_patience`] rounds in a row find
 //! nothing shorter: buffer-visit removal, re-planning a window of the plan between two of its
 //! own arrangements, and whole re-plans by the members with fresh seeds. Every candidate is
 //! validated before it replaces the incumbent; the statistics keep the trace of improvements.
@@ -26,7 +26,7 @@ mod tests;
 use rand::RngExt;
 
 use crate::budget::{Budget, Work};
-use crate::config::PlannerConfig;
+use crate::config::{AutoConfig, BufferMethod, HighLevel, PlannerConfig, TrlbConfig};
 use crate::execution::Objective;
 use crate::finish::{Checked, check_actions, check_moves};
 use crate::graph::{Digraph, strongly_connected_components};
@@ -39,32 +39,6 @@ use crate::run::{Best, Run, Status, Stop};
 use crate::search;
 use crate::travel;
 use crate::validate::Summary;
-
-/// Expansion cap of every member in the first round.
-const FIRST_EXPANSIONS: u64 = 4;
-/// Collision-check cap of every member in the first round: this plus
-/// [`FIRST_CHECKS_PER_OBJECT`] per object. Checks are the deterministic measure of effort
-/// that bounds an attempt whose few expansions are each slow (dense tables).
-const FIRST_CHECKS: u64 = 4096;
-/// See [`FIRST_CHECKS`].
-const FIRST_CHECKS_PER_OBJECT: u64 = 64;
-/// The `+fallback` search counts expanded states, far cheaper than a local-planner call:
-/// its cap in a round is this many times the round's cap.
-const FALLBACK_STATES_PER_EXPANSION: u64 = 256;
-/// Below this density TBM leads the portfolio.
-const SPARSE: f64 = 0.4;
-/// On denser tables, a dependency component at least this large gets a TBM member too
-/// (minimum total buffers).
-const LARGE_COMPONENT: usize = 24;
-/// Collision-test cap of the lead attempt: [`FIRST_CHECKS`] plus this many an object (TBM's
-/// first plans on discs at density 0.5 take 140 to 330 an object, on rectangles 1,100 to
-/// 3,000).
-const LEAD_CHECKS_PER_OBJECT: u64 = 8192;
-/// Expansion cap of the lead attempt.
-const LEAD_EXPANSIONS: u64 = 32;
-/// Share of the time left that the lead attempt may take, so that a short limit still leaves
-/// the rounds time for a first plan.
-const LEAD_TIME_SHARE: f64 = 0.5;
 
 /// Cheap facts of an instance that order the portfolio.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,7 +70,7 @@ impl Facts {
 #[derive(Debug, Clone)]
 pub(crate) enum Member {
     /// A TRLB configuration (BST, PP, TBM, ...).
-    Trlb(PlannerConfig),
+    Trlb(TrlbConfig),
     /// The `+fallback` discrete search (instances of at most `FALLBACK_MAX_OBJECTS` objects).
     Fallback,
 }
@@ -105,7 +79,7 @@ impl Member {
     /// The name the improvement trace gives it.
     pub(crate) fn label(&self) -> String {
         match self {
-            Member::Trlb(c) => c.name(),
+            Member::Trlb(c) => PlannerConfig::Trlb(c.clone()).name(),
             Member::Fallback => "fallback".to_string(),
         }
     }
@@ -120,10 +94,10 @@ pub(crate) struct Effort {
 
 impl Effort {
     /// The first round's caps for an instance of `objects` objects.
-    fn first(objects: usize) -> Effort {
+    fn first(config: &AutoConfig, objects: usize) -> Effort {
         Effort {
-            expansions: FIRST_EXPANSIONS,
-            checks: FIRST_CHECKS + FIRST_CHECKS_PER_OBJECT * objects as u64,
+            expansions: config.first_expansions,
+            checks: config.first_checks + config.first_checks_per_object * objects as u64,
         }
     }
 
@@ -144,93 +118,103 @@ impl Effort {
     }
 }
 
-/// The members for `facts`, in the order they are tried in each round; `base` carries the
-/// effort settings (samples, attempts, state caps) every TRLB member uses, and its objective
-/// (`weighted` puts a weighted TBM first). The improvement phase uses them all, and TBM
-/// (minimum total buffers) besides when it is not among them.
-pub(crate) fn members(facts: &Facts, base: &PlannerConfig) -> Vec<Member> {
-    let trlb = |primitive, preprocess| trlb_member(base, primitive, preprocess);
-    let bst = trlb(PrimitiveKind::Rbm, false);
-    let pp = trlb(PrimitiveKind::Rbm, true);
-    let tbm = trlb(PrimitiveKind::Tbm, false);
-    // Sparse tables: TBM first, the fastest first plan and the fewest buffers measured there
-    // (0.16 ms at 100 discs, 2.5 ms at 1000, density 0.3; docs/RESULTS.md). Denser ones: PP
-    // first, its first plans come in a fraction of BST's time (15x at density 0.5, seconds ->
-    // milliseconds at 0.6), and the improvement phase recovers its longer plans at once.
-    let mut out = if facts.density < SPARSE {
-        vec![tbm.clone(), pp, bst]
-    } else {
-        vec![pp, bst]
-    };
-    if facts.objects <= search::FALLBACK_MAX_OBJECTS {
-        out.push(Member::Fallback);
-    }
-    if lead(facts).is_some() {
-        // TBM leads (its own attempt first, see `lead`), the rounds follow as below.
-        out.insert(0, tbm);
-    } else if facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT {
-        out.push(tbm);
-    }
-    if base.objective == Objective::Weighted {
-        // `auto@weighted`: the TBM that buffers a minimum-weight feedback vertex set leads,
-        // so the first plan already sends light objects to buffers.
-        out.insert(0, weighted_tbm(base));
-    }
-    out
+/// The portfolio's members by role.
+#[derive(Debug, Clone)]
+pub(crate) struct Portfolio {
+    /// The member tried first: TBM on sparse tables and on dense ones with a large component,
+    /// the weighted TBM under `weighted`; `None` when PP goes first.
+    pub lead: Option<Member>,
+    /// The lead's own attempt before the rounds ([`lead_cap`]); then it comes last in the
+    /// rounds, else first.
+    pub lead_cap: Option<Effort>,
+    /// The members of the rounds after (or before) the lead, in order.
+    pub others: Vec<Member>,
+    /// The members of the improvement phase: the lead, the others, and the unweighted TBM
+    /// (minimum total buffers) when not among them.
+    pub improvers: Vec<Member>,
 }
 
-/// The cap of a lead attempt by the portfolio's first member before the rounds, on tables
-/// where that member is TBM: density 0.4 or more and a component of [`LARGE_COMPONENT`] or
-/// more objects. Measured on discs at density 0.5 (n = 100..10,000, docs/RESULTS.md): TBM's
-/// first plans are 5-12 % above the lower bound in 4 ms (n = 100) to 1.1 s (n = 10,000); the
-/// rounds' first plans, PP's, 65-78 % above it, and the improvement phase takes seconds to
-/// bring them under 15 % (at 10,000 it does not within 10 s).
-pub(crate) fn lead(facts: &Facts) -> Option<Effort> {
-    let dense = facts.density >= SPARSE && facts.largest_component >= LARGE_COMPONENT;
+impl Portfolio {
+    /// The portfolio for `facts` under `config` (its objective and its members' effort).
+    pub(crate) fn new(facts: &Facts, config: &AutoConfig) -> Portfolio {
+        let trlb = |primitive, preprocess| Member::Trlb(trlb_member(config, primitive, preprocess));
+        let tbm = trlb(PrimitiveKind::Tbm, false);
+        let sparse = facts.density < config.sparse_density;
+        let lead_cap = lead_cap(facts, config);
+        // Sparse tables: TBM first, the fastest first plan and the fewest buffers measured
+        // there; denser ones: PP first, its first plans come in a fraction of BST's time, and
+        // the improvement phase recovers its longer plans at once (see `AutoConfig`).
+        let mut others = vec![trlb(PrimitiveKind::Rbm, true), trlb(PrimitiveKind::Rbm, false)];
+        if facts.objects <= search::FALLBACK_MAX_OBJECTS {
+            others.push(Member::Fallback);
+        }
+        let lead = if config.objective == Objective::Weighted {
+            // The TBM that buffers a minimum-weight feedback vertex set leads, so the first
+            // plan already sends light objects to buffers; the unweighted TBM follows it
+            // (sparse) or comes last (dense), never before it.
+            if sparse {
+                others.insert(0, tbm.clone());
+            } else if lead_cap.is_some() {
+                others.push(tbm.clone());
+            }
+            let Member::Trlb(mut w) = tbm.clone() else {
+                unreachable!("TBM is a TRLB member")
+            };
+            w.objective = Objective::Weighted;
+            Some(Member::Trlb(w))
+        } else {
+            (sparse || lead_cap.is_some()).then(|| tbm.clone())
+        };
+        let mut improvers: Vec<Member> = lead.iter().chain(&others).cloned().collect();
+        let has_tbm = improvers
+            .iter()
+            .any(|m| matches!(m, Member::Trlb(c) if c.primitive == PrimitiveKind::Tbm && c.objective == Objective::Actions));
+        if !has_tbm {
+            improvers.push(tbm);
+        }
+        Portfolio {
+            lead,
+            lead_cap,
+            others,
+            improvers,
+        }
+    }
+
+    /// The members of the rounds, in order: after a lead attempt of its own the lead comes
+    /// last (at 10,000 objects even its first-round attempt takes most of a second).
+    pub(crate) fn rounds(&self) -> Vec<&Member> {
+        let lead = self.lead.iter();
+        match self.lead_cap {
+            Some(_) => self.others.iter().chain(lead).collect(),
+            None => lead.chain(&self.others).collect(),
+        }
+    }
+}
+
+/// The cap of the lead's own attempt before the rounds, on tables at least
+/// `sparse_density` dense with a dependency component of `large_component` or more objects
+/// (see [`AutoConfig::large_component`] for the measurement).
+pub(crate) fn lead_cap(facts: &Facts, config: &AutoConfig) -> Option<Effort> {
+    let dense = facts.density >= config.sparse_density && facts.largest_component >= config.large_component;
     dense.then(|| Effort {
-        expansions: LEAD_EXPANSIONS,
-        checks: FIRST_CHECKS + LEAD_CHECKS_PER_OBJECT * facts.objects as u64,
+        expansions: config.lead_expansions,
+        checks: config.first_checks + config.lead_checks_per_object * facts.objects as u64,
     })
 }
 
-/// The TBM member of the `weighted` objective: its primitive plans buffer a feedback vertex
-/// set of least weight (`search::plan` gives the planner the weights under `@weighted`).
-fn weighted_tbm(base: &PlannerConfig) -> Member {
-    match trlb_member(base, PrimitiveKind::Tbm, false) {
-        Member::Trlb(mut c) => {
-            c.objective = Objective::Weighted;
-            Member::Trlb(c)
-        }
-        m => m,
+/// A BST member with `+near+repair` and `config`'s member effort settings.
+fn trlb_member(config: &AutoConfig, primitive: PrimitiveKind, preprocess: bool) -> TrlbConfig {
+    TrlbConfig {
+        near_sampling: true,
+        buffer_repair: true,
+        effort: config.members,
+        ..TrlbConfig::new(
+            primitive,
+            BufferMethod::Sampling,
+            HighLevel::BidirectionalTree,
+            preprocess,
+        )
     }
-}
-
-/// The members the improvement phase re-plans with: the portfolio, TBM (minimum total
-/// buffers, unweighted) added.
-pub(crate) fn improvers(portfolio: &[Member], base: &PlannerConfig) -> Vec<Member> {
-    let mut out = portfolio.to_vec();
-    let has_tbm = out
-        .iter()
-        .any(|m| matches!(m, Member::Trlb(c) if c.primitive == PrimitiveKind::Tbm && c.objective == Objective::Actions));
-    if !has_tbm {
-        out.push(trlb_member(base, PrimitiveKind::Tbm, false));
-    }
-    out
-}
-
-/// A BST member with `+near+repair` and `base`'s effort settings.
-fn trlb_member(base: &PlannerConfig, primitive: PrimitiveKind, preprocess: bool) -> Member {
-    let mut c = base.clone();
-    c.auto = false;
-    c.objective = Objective::Actions;
-    c.baseline = None;
-    c.primitive = primitive;
-    c.search = crate::config::HighLevel::BidirectionalTree;
-    c.preprocess = preprocess;
-    c.near_sampling = true;
-    c.buffer_repair = true;
-    c.fallback = false;
-    Member::Trlb(c)
 }
 
 /// How one attempt of a member ended.
@@ -248,7 +232,7 @@ pub(crate) struct Auto<'r, 'a> {
     pub run: &'r mut Run<'a>,
     /// The run's budget; each attempt narrows a copy of it.
     base: Budget,
-    pub config: &'r PlannerConfig,
+    pub config: &'r AutoConfig,
     /// Work summed over all attempts (nodes: the most any attempt held).
     total: Work,
     /// The share of the time left the next attempts may take (the lead attempt); `None`: all.
@@ -260,7 +244,7 @@ pub(crate) struct Auto<'r, 'a> {
 /// asked once there is a plan (it takes its share of the time then, not before the first).
 pub(crate) fn plan(
     run: &mut Run,
-    config: &PlannerConfig,
+    config: &AutoConfig,
     start: &Arrangement,
     goal: &Arrangement,
     facts: &Facts,
@@ -274,26 +258,29 @@ pub(crate) fn plan(
         total: Work::default(),
         time_share: None,
     };
-    let portfolio = members(facts, config);
+    let portfolio = Portfolio::new(facts, config);
     let result = auto
-        .first_plan(&portfolio, lead(facts), start, goal)
+        .first_plan(&portfolio, start, goal)
         .and_then(|(best, spent)| {
             // The first plan gets the travel pass at once: a plan optimised for the objective
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
             // visits go first: reordering stretches their lifetimes, leaving fewer to remove.
             let best = removed_visits_first(&auto, config, best);
             let best = travel::for_objective(&auto.run.scene, config.objective, best, &auto.base)?;
-            let bound = improve::Bound {
-                actions: lower_bound().value,
-                weighted: (config.objective == Objective::Weighted)
-                    .then(|| weighted_bound(auto.run, &auto.base, start, goal)),
+            // The action bound is asked under every objective: it is the run's certificate.
+            let actions = lower_bound().value;
+            let bound = match config.objective {
+                Objective::Actions => improve::Bound::Actions(actions),
+                Objective::Weighted => {
+                    improve::Bound::Weighted(weighted_bound(auto.run, &auto.base, config, start, goal))
+                }
+                Objective::Travel | Objective::Time => improve::Bound::Unknown,
             };
             if auto.base.first_plan || bound.met(auto.run.scene.instance, &best.actions) {
                 return Ok(best);
             }
-            let improvers = improvers(&portfolio, config);
             let found = best.trace.len();
-            let best = improve::improve(&mut auto, &improvers, best, spent, start, goal, &bound);
+            let best = improve::improve(&mut auto, &portfolio.improvers, best, spent, start, goal, &bound)?;
             // Candidates had the pass before they were accepted; once more on the final plan
             // (a pass cut short by the budget may have more to gain).
             if best.trace.len() == found {
@@ -306,28 +293,28 @@ pub(crate) fn plan(
     result
 }
 
-/// Branch-and-bound nodes of the weighted lower bound's feedback vertex set.
-const WEIGHTED_BOUND_NODES: u64 = 20_000;
-
 /// A lower bound on the weighted action count of any plan from `start` to `goal`: the weight
 /// of the objects off target plus a bound on a minimum-weight feedback vertex set (computed
 /// within a share of the run's time, like the action bound).
-fn weighted_bound(run: &Run, base: &Budget, start: &Arrangement, goal: &Arrangement) -> f64 {
+fn weighted_bound(
+    run: &Run,
+    base: &Budget,
+    config: &AutoConfig,
+    start: &Arrangement,
+    goal: &Arrangement,
+) -> f64 {
     let moving = run.scene.moving(start, goal);
     let g = run.scene.dependency_graph(start, goal, &moving);
     let objects = run.scene.instance.objects();
     let weights: Vec<f64> = moving.iter().map(|&o| objects[o].weight).collect();
-    let budget = base.share(WEIGHTED_BOUND_SHARE);
-    let set = crate::graph::weighted_fvs_with_limit(&g, &weights, &budget, WEIGHTED_BOUND_NODES);
+    let budget = base.share(crate::graph::BOUND_TIME_SHARE);
+    let set = crate::graph::weighted_fvs_with_limit(&g, &weights, &budget, config.weighted_bound_nodes);
     weights.iter().sum::<f64>() + set.lower_bound
 }
 
-/// Share of the remaining time the weighted bound may take.
-const WEIGHTED_BOUND_SHARE: f64 = 0.125;
-
 /// For an objective with a travel pass, `best` after buffer-visit removal when that is
 /// valid and shorter (recorded in the trace); `best` itself otherwise.
-fn removed_visits_first(auto: &Auto, config: &PlannerConfig, mut best: Best) -> Best {
+fn removed_visits_first(auto: &Auto, config: &AutoConfig, mut best: Best) -> Best {
     if !matches!(config.objective, Objective::Travel | Objective::Time) {
         return best;
     }
@@ -365,35 +352,30 @@ impl Auto<'_, '_> {
             .map(Status::from)
     }
 
-    /// With a `lead` cap, one attempt of the first member within it (and a share of the time
-    /// left); then, or without one, rounds of doubling caps over `portfolio` until a member
-    /// finds a plan: the plan and the effort its attempt used.
+    /// With a lead cap, one attempt of the lead within it (and a share of the time left);
+    /// then, or without one, rounds of doubling caps over the portfolio's rounds until a
+    /// member finds a plan: the plan and the effort its attempt used.
     fn first_plan(
         &mut self,
-        portfolio: &[Member],
-        lead: Option<Effort>,
+        portfolio: &Portfolio,
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<(Best, Effort), Stop> {
-        let mut order: Vec<&Member> = portfolio.iter().collect();
-        if let (Some(cap), Some(member)) = (lead, portfolio.first()) {
+        if let (Some(cap), Some(member)) = (portfolio.lead_cap, &portfolio.lead) {
             let before = (self.total.expansions, self.run.scene.collision_checks());
-            self.time_share = Some(LEAD_TIME_SHARE);
+            self.time_share = Some(self.config.lead_time_share);
             let attempt = self.attempt(member, start, goal, cap);
             self.time_share = None;
             if let Attempt::Plan(actions, summary) = attempt? {
                 return Ok(self.found(member, actions, summary, before));
             }
-            // It had its large attempt: in the rounds it comes last (at 10,000 objects even
-            // its first-round attempt takes most of a second).
-            order.rotate_left(1);
         }
-        let portfolio = order;
-        let mut alive = vec![true; portfolio.len()];
+        let rounds = portfolio.rounds();
+        let mut alive = vec![true; rounds.len()];
         let mut ended = Status::AttemptsExhausted;
-        let mut cap = Effort::first(self.run.scene.instance.len());
+        let mut cap = Effort::first(self.config, self.run.scene.instance.len());
         while alive.iter().any(|&a| a) {
-            for (k, member) in portfolio.iter().enumerate() {
+            for (k, member) in rounds.iter().enumerate() {
                 if !alive[k] {
                     continue;
                 }
@@ -442,7 +424,7 @@ impl Auto<'_, '_> {
     }
 
     /// One fresh attempt of `member` from `from` to `to` within `cap` (the fallback: its
-    /// expansions times `FALLBACK_STATES_PER_EXPANSION` states) and a seed drawn from the
+    /// expansions times `fallback_states_per_expansion` states) and a seed drawn from the
     /// run. Stops the whole run (`Err`) when the run's own budget is spent.
     fn attempt(
         &mut self,
@@ -478,7 +460,9 @@ impl Auto<'_, '_> {
         }
         let expansions = match member {
             Member::Trlb(_) => cap.expansions,
-            Member::Fallback => cap.expansions.saturating_mul(FALLBACK_STATES_PER_EXPANSION),
+            Member::Fallback => cap
+                .expansions
+                .saturating_mul(self.config.fallback_states_per_expansion),
         };
         let left = self
             .base

@@ -1,4 +1,4 @@
-use super::improve::{polished, remove_buffer_visits};
+use super::improve::{accept, polished, remove_buffer_visits};
 use super::*;
 use crate::fixtures::{cycle3, disc, on_slots, packed, slots, solve_with};
 use crate::model::{Instance, Workspace};
@@ -9,7 +9,7 @@ use crate::{Pose, validate};
 /// Runs `f` with an `Auto` over `inst` and an unlimited budget.
 fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
     let mut run = Run::new(Scene::new(inst), Budget::unlimited(), rng_from_seed(0));
-    let config = PlannerConfig::auto();
+    let config = AutoConfig::default();
     let mut auto = Auto {
         run: &mut run,
         base: Budget::unlimited(),
@@ -158,8 +158,16 @@ fn an_infeasible_instance_ends_without_a_plan() {
 
 #[test]
 fn the_portfolio_follows_the_facts() {
-    let base = PlannerConfig::auto();
-    let names = |f: Facts| members(&f, &base).iter().map(Member::label).collect::<Vec<_>>();
+    let base = AutoConfig::default();
+    let names = |f: Facts| {
+        let p = Portfolio::new(&f, &base);
+        p.lead
+            .iter()
+            .chain(&p.others)
+            .map(Member::label)
+            .collect::<Vec<_>>()
+    };
+    let lead = |f: &Facts| lead_cap(f, &base);
     let sparse = Facts {
         objects: 100,
         density: 0.3,
@@ -213,10 +221,68 @@ fn the_portfolio_follows_the_facts() {
     assert!(lead(&big_table).is_some_and(|cap| cap.checks > lead(&big_component).unwrap().checks));
     // The improvers always include TBM, once.
     for f in [sparse, dense, dense_small, big_component, big_table] {
-        let m = improvers(&members(&f, &base), &base);
+        let m = Portfolio::new(&f, &base).improvers;
         let tbm = m.iter().filter(|m| m.label().starts_with("TBM")).count();
         assert_eq!(tbm, 1);
     }
+    // After its own attempt the lead comes last in the rounds.
+    let p = Portfolio::new(&big_component, &base);
+    let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+    assert_eq!(rounds.last().unwrap(), "TBM-SP-BST+near+repair");
+}
+
+#[test]
+fn under_weighted_the_weighted_tbm_leads_and_the_unweighted_one_never_runs_first() {
+    let base = AutoConfig {
+        objective: Objective::Weighted,
+        ..AutoConfig::default()
+    };
+    let weighted = "TBM-SP-BST+near+repair@weighted";
+    for (density, largest_component) in [(0.3, 3), (0.5, 3), (0.5, 50)] {
+        let f = Facts {
+            objects: 100,
+            density,
+            largest_component,
+        };
+        let p = Portfolio::new(&f, &base);
+        assert_eq!(p.lead.as_ref().map(Member::label).as_deref(), Some(weighted));
+        let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+        assert_ne!(rounds[0], "TBM-SP-BST+near+repair", "{rounds:?}");
+        if p.lead_cap.is_none() {
+            assert_eq!(rounds[0], weighted);
+        }
+        assert_eq!(
+            p.improvers
+                .iter()
+                .filter(|m| m.label() == "TBM-SP-BST+near+repair")
+                .count(),
+            1
+        );
+    }
+    // The dense table with a large component is the one the list positions got wrong.
+    let f = Facts {
+        objects: 100,
+        density: 0.5,
+        largest_component: 50,
+    };
+    let p = Portfolio::new(&f, &base);
+    let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+    assert_eq!(rounds[0], "RBM-SP-BST-PP+near+repair");
+    assert_eq!(rounds.last().unwrap(), weighted);
+}
+
+#[test]
+fn the_schedule_alternates_windows_and_replans_and_removal_takes_the_next_place() {
+    use super::improve::{Schedule, Step::*};
+    let mut s = Schedule::new(2, 3);
+    let first: Vec<_> = s.by_ref().take(5).collect();
+    assert_eq!(first, [RemoveVisits, Window(1), Replan(1), Window(0), Replan(2)]);
+    s.improved();
+    let next: Vec<_> = s.by_ref().take(3).collect();
+    assert_eq!(next, [RemoveVisits, Replan(0), Window(0)]);
+    // Without TRLB members every step is a whole re-plan.
+    let only: Vec<_> = Schedule::new(0, 2).take(4).collect();
+    assert_eq!(only, [RemoveVisits, Replan(1), Replan(1), Replan(0)]);
 }
 
 /// Two 3-cycles side by side in a roomy workspace: optimum 8 actions (two buffers).
@@ -430,4 +496,26 @@ fn buffer_visit_removal_over_grids_equals_the_plain_scan() {
     }
     // The comparison is not vacuous: most of these plans have visits to remove.
     assert!(compared >= 5, "only {compared} plans had visits removed");
+}
+
+#[test]
+fn a_candidate_the_validator_rejects_is_an_error_not_dropped() {
+    let (s, c) = (slots(), cycle3());
+    let valid = vec![
+        buffer(0, s[4]),
+        buffer(1, s[5]),
+        goal(2, &c),
+        goal(1, &c),
+        goal(0, &c),
+    ];
+    // Shorter, so worth checking, but every goal is still occupied: invalid.
+    let invalid = vec![goal(2, &c), goal(1, &c), goal(0, &c)];
+    assert!(validate(&c, &invalid).is_err());
+    let verdict = with_auto(&c, |a| accept(a, invalid, &valid, "an operator"));
+    assert!(matches!(verdict, Err(Stop::Invalid(_, by)) if by == "an operator"));
+    // Through `solve` the rejection is a `SolveError` naming the planner and the operator
+    // (solve.rs maps `Stop::Invalid`); a valid shorter candidate is accepted.
+    let shorter = vec![buffer(0, s[4]), goal(2, &c), goal(1, &c), goal(0, &c)];
+    let ok = with_auto(&c, |a| accept(a, shorter, &valid, "an operator"));
+    assert!(matches!(ok, Ok(Some((a, _))) if a.len() == 4));
 }

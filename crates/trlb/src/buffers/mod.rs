@@ -147,7 +147,10 @@ pub enum BufferMethod {
     /// `SP`: sampling free poses.
     Sampling,
     /// `OPT`: optimisation, relaxing all live buffers out of overlap at once.
-    Optimization,
+    Optimization {
+        /// `+presample` (ours): one round of sampling first, optimising only when it fails.
+        presample: bool,
+    },
 }
 
 /// Effort settings of buffer generation.
@@ -159,8 +162,6 @@ pub(crate) struct GenerationOptions {
     pub optimization_starts: usize,
     /// `+near`: samples near the hints, scored by the upcoming placements they obstruct.
     pub near: bool,
-    /// `+presample`: OPT first tries one round of sampling.
-    pub presample: bool,
     /// `+repair`: buffer -> buffer relocations when no buffers exist for a step.
     pub repair: bool,
 }
@@ -181,8 +182,8 @@ pub(crate) fn generate(
     }
     match opts.method {
         BufferMethod::Sampling => sampling::generate(scene, cons, live, opts, rng, budget),
-        BufferMethod::Optimization => {
-            (opts.presample
+        BufferMethod::Optimization { presample } => {
+            (presample
                 && sampling::generate(
                     scene,
                     cons,

@@ -25,7 +25,6 @@ fn opts(method: BufferMethod, near: bool, repair: bool) -> GenerationOptions {
         rounds: 8,
         optimization_starts: 24,
         near,
-        presample: false,
         repair,
     }
 }
@@ -82,7 +81,8 @@ const SWAP: [Step; 3] = [ToBuffer(0), StartToGoal(1), BufferToGoal(0)];
 
 #[test]
 fn allocation_table() {
-    use BufferMethod::{Optimization as Opt, Sampling as Sp};
+    use BufferMethod::Sampling as Sp;
+    const OPT: BufferMethod = BufferMethod::Optimization { presample: false };
     let roomy = Instance::new(
         None,
         Workspace {
@@ -127,7 +127,7 @@ fn allocation_table() {
             name: "roomy swap OPT",
             inst: &roomy,
             steps: &SWAP,
-            method: Opt,
+            method: OPT,
             repair: false,
             complete: true,
             moves: 3,
@@ -147,7 +147,7 @@ fn allocation_table() {
             name: "packed OPT",
             inst: &packed,
             steps: &SWAP,
-            method: Opt,
+            method: OPT,
             repair: false,
             complete: false,
             moves: 1,
@@ -177,7 +177,7 @@ fn allocation_table() {
             name: "shift then packed OPT+repair",
             inst: &packed_after_shift,
             steps: &shift_then_swap,
-            method: Opt,
+            method: OPT,
             repair: true,
             complete: false,
             moves: 2,
@@ -197,7 +197,7 @@ fn allocation_table() {
             name: "relocation needed OPT",
             inst: &needs_relocation(),
             steps: &relocation,
-            method: Opt,
+            method: OPT,
             repair: false,
             complete: false,
             moves: 2,
@@ -217,7 +217,7 @@ fn allocation_table() {
             name: "relocation OPT+repair",
             inst: &needs_relocation(),
             steps: &relocation,
-            method: Opt,
+            method: OPT,
             repair: true,
             complete: true,
             moves: 5,
@@ -273,7 +273,12 @@ fn optimisation_finds_a_tight_gap_that_uniform_sampling_misses() {
     for seed in 0..seeds {
         let a = run(&inst, &SWAP, opts(BufferMethod::Sampling, false, false), seed);
         sp += usize::from(a.complete);
-        let b = run(&inst, &SWAP, opts(BufferMethod::Optimization, false, false), seed);
+        let b = run(
+            &inst,
+            &SWAP,
+            opts(BufferMethod::Optimization { presample: false }, false, false),
+            seed,
+        );
         if b.complete {
             opt += 1;
             let x = b.moves[0].to.x;
@@ -307,7 +312,10 @@ fn a_buffer_still_valid_is_kept_when_a_later_step_does_not_touch_it() {
         ],
     )
     .unwrap();
-    for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
+    for method in [
+        BufferMethod::Sampling,
+        BufferMethod::Optimization { presample: false },
+    ] {
         for seed in 0..4 {
             let o = opts(method, false, false);
             let alone = run(&inst, &[ToBuffer(0)], o, seed);
@@ -358,7 +366,10 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
             [inst.objects()[object].start, inst.objects()[object].goal],
         )
     };
-    for method in [BufferMethod::Sampling, BufferMethod::Optimization] {
+    for method in [
+        BufferMethod::Sampling,
+        BufferMethod::Optimization { presample: false },
+    ] {
         let mut live = vec![buffer(0, Some(kept)), buffer(1, None)];
         let mut rng = rng_from_seed(1);
         assert!(generate(

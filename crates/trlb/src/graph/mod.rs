@@ -18,6 +18,11 @@ pub(crate) use fvs::{feedback_vertex_set_near_greedy, feedback_vertex_set_with_l
 pub(crate) use parking::tightened;
 pub use scc::{is_monotone, strongly_connected_components};
 pub(crate) use weighted::weighted_fvs_with_limit;
+
+/// The share of the time left that a lower bound (the action bound of `solve`, the weighted
+/// one of `auto@weighted`) may take; without a deadline it is bounded by its own effort cap
+/// only, so it does not depend on the machine's speed.
+pub(crate) const BOUND_TIME_SHARE: f64 = 0.125;
 pub use weighted::{
     WEIGHTED_EXACT_MAX_VERTICES, WeightedFeedbackVertexSet, WeightsError, minimum_weight_feedback_vertex_set,
 };

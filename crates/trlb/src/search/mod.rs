@@ -15,7 +15,7 @@ mod unlabeled;
 pub(crate) use discrete::{FALLBACK_MAX_OBJECTS, search as fallback};
 
 use crate::buffers::GenerationOptions;
-use crate::config::{HighLevel, PlannerConfig};
+use crate::config::{HighLevel, TrlbConfig};
 use crate::execution::Objective;
 use crate::model::Arrangement;
 use crate::plan::Move;
@@ -26,14 +26,14 @@ use crate::run::{Run, Status};
 /// budget: the moves, or why there are none.
 pub(crate) fn plan(
     run: &mut Run,
-    config: &PlannerConfig,
+    config: &TrlbConfig,
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
     let mut primitive = PrimitivePlanner::new(
         config.primitive,
         PrimitiveOptions {
-            max_states: config.primitive_max_states,
+            max_states: config.effort.primitive_max_states,
         },
     );
     if config.objective == Objective::Weighted {
@@ -49,11 +49,10 @@ pub(crate) fn plan(
         primitive,
         generation: GenerationOptions {
             method: config.buffers,
-            samples_per_buffer: config.samples_per_buffer,
-            rounds: config.sampling_rounds,
-            optimization_starts: config.optimization_starts,
+            samples_per_buffer: config.effort.samples_per_buffer,
+            rounds: config.effort.sampling_rounds,
+            optimization_starts: config.effort.optimization_starts,
             near: config.near_sampling,
-            presample: config.presample,
             repair: config.buffer_repair,
         },
     };
@@ -68,7 +67,7 @@ pub(crate) fn plan(
 /// planner (with its memory across calls) and the buffer-generation settings.
 pub(crate) struct Context<'a, 'r> {
     pub run: &'r mut Run<'a>,
-    pub config: &'r PlannerConfig,
+    pub config: &'r TrlbConfig,
     pub primitive: PrimitivePlanner,
     pub generation: GenerationOptions,
 }
@@ -77,7 +76,7 @@ impl Context<'_, '_> {
     /// OS: whole attempts from the start until one completes; partial progress is discarded.
     fn one_shot(&mut self, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
         self.run.work.nodes = 1;
-        let attempts = self.config.one_shot_attempts_per_object.max(1) as u64 * start.len() as u64;
+        let attempts = self.config.effort.one_shot_attempts_per_object.max(1) as u64 * start.len() as u64;
         for _ in 0..attempts {
             if let Some(s) = self.run.limit() {
                 return Err(s);

@@ -142,11 +142,13 @@ fn the_fallback_search_stops_on_each_limit() {
 #[test]
 fn one_shot_makes_its_attempts_then_gives_up() {
     let inst = packed();
-    let mut config: PlannerConfig = "RBM-SP-OS".parse().unwrap();
+    let mut config: crate::PlannerConfig = "RBM-SP-OS".parse().unwrap();
     let out = solve(&inst, &config, 0, &Budget::unlimited()).unwrap();
     assert_eq!(out.status, Status::AttemptsExhausted);
     assert_eq!(out.stats.expansions, 30 * 2);
-    config.one_shot_attempts_per_object = 4;
+    if let crate::PlannerConfig::Trlb(c) = &mut config {
+        c.effort.one_shot_attempts_per_object = 4;
+    }
     let out = solve(&inst, &config, 0, &Budget::unlimited()).unwrap();
     assert_eq!((out.status, out.stats.expansions), (Status::AttemptsExhausted, 8));
     // A cap below the attempts wins, and is named.
@@ -241,7 +243,9 @@ fn every_search_stops_at_once_on_an_expired_time_budget() {
     let inst = cycle3();
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
     for planner in TRLB {
-        let config: PlannerConfig = planner.parse().unwrap();
+        let Ok(crate::PlannerConfig::Trlb(config)) = planner.parse() else {
+            panic!("{planner} is a TRLB planner")
+        };
         let gone = Budget::with_time_limit(Duration::ZERO);
         let mut run = Run::new(Scene::new(&inst), gone, rng_from_seed(0));
         assert_eq!(
