@@ -243,8 +243,9 @@ fn every_search_stops_at_once_on_an_expired_time_budget() {
     let inst = cycle3();
     let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
     for planner in TRLB {
+        // `auto` is not a search of this module (its own test covers the expired budget).
         let Ok(crate::PlannerConfig::Trlb(config)) = planner.parse() else {
-            panic!("{planner} is a TRLB planner")
+            continue;
         };
         let gone = Budget::with_time_limit(Duration::ZERO);
         let mut run = Run::new(Scene::new(&inst), gone, rng_from_seed(0));
