@@ -64,20 +64,22 @@ mod scene;
 mod search;
 mod solve;
 mod tolerance;
+mod travel;
 mod types;
 mod validate;
 
 pub use budget::{Budget, CancelToken, Limit, Work};
 pub use config::{
-    Baseline, BufferMethod, ConfigError, DEFAULT_PLANNER, FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER,
-    HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES, PlannerConfig,
+    AutoConfig, Baseline, BaselineConfig, BufferMethod, ConfigError, ConfigProblem, DEFAULT_PLANNER,
+    FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES, PlannerConfig,
+    SearchEffort, TrlbConfig,
 };
 pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
-pub use plan::{Action, ActionKind, Improvement, Plan, Stats, UnknownStatus, peak_rss_bytes};
+pub use plan::{Action, ActionKind, Improvement, Plan, Stats, peak_rss_bytes};
 pub use rng::{Rng, rng_from_seed};
-pub use run::Status;
+pub use run::{Status, UnknownStatus};
 pub use scene::dependency_graph;
 pub use solve::{Outcome, SolveError, solve};
 pub use types::{Pose, Shape, Workspace, angle_distance, display_number};

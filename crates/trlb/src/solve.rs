@@ -3,19 +3,19 @@
 //! the `+fallback` phase when asked, cleans the plan up and has the independent validator
 //! check it.
 
-use crate::auto::{self, Best, Stop};
+use crate::auto;
 use crate::baselines;
 use crate::budget::Budget;
-use crate::buffers::Move;
 use crate::config::{Baseline, FALLBACK_AFTER_EXPANSIONS, PlannerConfig};
 use crate::finish::{Checked, check_moves};
 use crate::graph;
 use crate::model::{Arrangement, Instance, Side};
-use crate::plan::{Improvement, Plan, Stats};
+use crate::plan::{Improvement, Move, Plan, Stats};
 use crate::rng::rng_from_seed;
-use crate::run::{Run, Status};
+use crate::run::{Best, Run, Status, Stop};
 use crate::scene::Scene;
 use crate::search;
+use crate::travel;
 use crate::validate::Violation;
 
 /// What a planning run produced: a validated plan, or a status saying why there is none.
@@ -56,10 +56,6 @@ pub enum SolveError {
     },
 }
 
-/// The share of the time left that the exact lower bound may take; without a deadline it is
-/// bounded by its own effort cap only, so it does not depend on the machine's speed.
-const LOWER_BOUND_SHARE: f64 = 0.125;
-
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
 /// `budget` (every limit of the run: time, cancellation, expansions, nodes, collision tests,
 /// iterations; each run counts its work on a fresh meter, so one budget may serve several
@@ -89,7 +85,7 @@ pub fn solve(
         seed,
         ..Stats::default()
     };
-    if config.optimal && instance.len() > search::OPTIMAL_MAX_OBJECTS {
+    if matches!(config, PlannerConfig::Optimal(_)) && instance.len() > search::OPTIMAL_MAX_OBJECTS {
         return Err(SolveError::TooLarge {
             planner: stats.planner,
             objects: instance.len(),
@@ -120,12 +116,12 @@ pub fn solve(
         return ended(stats, budget.expiry().into());
     }
     let bound = || {
-        let lower = graph::action_lower_bound(&g, &budget.share(LOWER_BOUND_SHARE));
+        let lower = graph::action_lower_bound(&g, &budget.share(graph::BOUND_TIME_SHARE));
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
     let mut run;
     let mut claim: Option<search::Claim> = None;
-    let result = if config.auto {
+    let result = if let PlannerConfig::Auto(config) = config {
         // `auto` needs the bound only once it has a plan to stop improving: its first plan
         // does not wait for the bound's share of the time.
         run = Run::new(&scene, budget, rng_from_seed(seed));
@@ -142,7 +138,7 @@ pub fn solve(
         let lower = bound();
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(&scene, budget, rng_from_seed(seed));
-        let moves = if config.optimal {
+        let moves = if let PlannerConfig::Optimal(_) = config {
             search::optimal(&mut run, &start, &goal).map(|found| {
                 claim = Some(found.claim);
                 found.moves
@@ -151,7 +147,7 @@ pub fn solve(
             plan(&mut run, config, &start, &goal)
         };
         checked(&run, config, budget, moves.map_err(Stop::NoPlan))
-            .and_then(|best| auto::for_objective(&run, config, best, budget))
+            .and_then(|best| travel::for_objective(&run.scene, config.objective(), best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.budget.meter().peak_nodes();
@@ -237,15 +233,25 @@ fn plan(
     start: &Arrangement,
     goal: &Arrangement,
 ) -> Result<Vec<Move>, Status> {
-    let fallback = config.fallback && start.len() <= search::FALLBACK_MAX_OBJECTS;
+    let asked = match config {
+        PlannerConfig::Trlb(c) => c.fallback,
+        PlannerConfig::Baseline(c) => c.fallback,
+        PlannerConfig::Auto(_) | PlannerConfig::Optimal(_) => false,
+    };
+    let fallback = asked && start.len() <= search::FALLBACK_MAX_OBJECTS;
     let whole = run.budget.clone();
     if fallback {
         run.budget = whole.child().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
     }
-    let first = match config.baseline {
-        Some(Baseline::FmrsBirrt) => baselines::fmrs_birrt(run, start, goal),
-        Some(Baseline::Mcts) => baselines::mcts(run, config.mcts_exploration, start, goal),
-        None => search::plan(run, config, start, goal),
+    let first = match config {
+        PlannerConfig::Baseline(c) => match c.baseline {
+            Baseline::FmrsBirrt => baselines::fmrs_birrt(run, start, goal),
+            Baseline::Mcts { exploration } => baselines::mcts(run, exploration, start, goal),
+        },
+        PlannerConfig::Trlb(c) => search::plan(run, c, start, goal),
+        PlannerConfig::Auto(_) | PlannerConfig::Optimal(_) => {
+            unreachable!("solve runs auto and optimal on paths of their own")
+        }
     };
     if !fallback {
         return first;

@@ -1,4 +1,4 @@
-use super::improve::{polished, remove_buffer_visits};
+use super::improve::{accept, polished, remove_buffer_visits};
 use super::*;
 use crate::fixtures::{cycle3, disc, on_slots, packed, slots, solve_with};
 use crate::model::{Instance, Side, Workspace};
@@ -11,7 +11,7 @@ use crate::{Pose, validate};
 fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
     let scene = Scene::new(inst);
     let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(0));
-    let config = PlannerConfig::auto();
+    let config = AutoConfig::default();
     let mut auto = Auto {
         run: &mut run,
         base: Budget::unlimited(),
@@ -159,8 +159,16 @@ fn an_infeasible_instance_ends_without_a_plan() {
 
 #[test]
 fn the_portfolio_follows_the_facts() {
-    let base = PlannerConfig::auto();
-    let names = |f: Facts| members(&f, &base).iter().map(Member::label).collect::<Vec<_>>();
+    let base = AutoConfig::default();
+    let names = |f: Facts| {
+        let p = Portfolio::new(&f, &base);
+        p.lead
+            .iter()
+            .chain(&p.others)
+            .map(Member::label)
+            .collect::<Vec<_>>()
+    };
+    let lead = |f: &Facts| lead_cap(f, &base);
     let sparse = Facts {
         objects: 100,
         density: 0.3,
@@ -214,10 +222,68 @@ fn the_portfolio_follows_the_facts() {
     assert!(lead(&big_table).is_some_and(|cap| cap.checks > lead(&big_component).unwrap().checks));
     // The improvers always include TBM, once.
     for f in [sparse, dense, dense_small, big_component, big_table] {
-        let m = improvers(&members(&f, &base), &base);
+        let m = Portfolio::new(&f, &base).improvers;
         let tbm = m.iter().filter(|m| m.label().starts_with("TBM")).count();
         assert_eq!(tbm, 1);
     }
+    // After its own attempt the lead comes last in the rounds.
+    let p = Portfolio::new(&big_component, &base);
+    let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+    assert_eq!(rounds.last().unwrap(), "TBM-SP-BST+near+repair");
+}
+
+#[test]
+fn under_weighted_the_weighted_tbm_leads_and_the_unweighted_one_never_runs_first() {
+    let base = AutoConfig {
+        objective: Objective::Weighted,
+        ..AutoConfig::default()
+    };
+    let weighted = "TBM-SP-BST+near+repair@weighted";
+    for (density, largest_component) in [(0.3, 3), (0.5, 3), (0.5, 50)] {
+        let f = Facts {
+            objects: 100,
+            density,
+            largest_component,
+        };
+        let p = Portfolio::new(&f, &base);
+        assert_eq!(p.lead.as_ref().map(Member::label).as_deref(), Some(weighted));
+        let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+        assert_ne!(rounds[0], "TBM-SP-BST+near+repair", "{rounds:?}");
+        if p.lead_cap.is_none() {
+            assert_eq!(rounds[0], weighted);
+        }
+        assert_eq!(
+            p.improvers
+                .iter()
+                .filter(|m| m.label() == "TBM-SP-BST+near+repair")
+                .count(),
+            1
+        );
+    }
+    // The dense table with a large component is the one the list positions got wrong.
+    let f = Facts {
+        objects: 100,
+        density: 0.5,
+        largest_component: 50,
+    };
+    let p = Portfolio::new(&f, &base);
+    let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+    assert_eq!(rounds[0], "RBM-SP-BST-PP+near+repair");
+    assert_eq!(rounds.last().unwrap(), weighted);
+}
+
+#[test]
+fn the_schedule_alternates_windows_and_replans_and_removal_takes_the_next_place() {
+    use super::improve::{Schedule, Step::*};
+    let mut s = Schedule::new(2, 3);
+    let first: Vec<_> = s.by_ref().take(5).collect();
+    assert_eq!(first, [RemoveVisits, Window(1), Replan(1), Window(0), Replan(2)]);
+    s.improved();
+    let next: Vec<_> = s.by_ref().take(3).collect();
+    assert_eq!(next, [RemoveVisits, Replan(0), Window(0)]);
+    // Without TRLB members every step is a whole re-plan.
+    let only: Vec<_> = Schedule::new(0, 2).take(4).collect();
+    assert_eq!(only, [RemoveVisits, Replan(1), Replan(1), Replan(0)]);
 }
 
 /// Two 3-cycles side by side in a roomy workspace: optimum 8 actions (two buffers).
@@ -439,7 +505,7 @@ fn buffer_visit_removal_over_grids_equals_the_plain_scan() {
 fn components_add_up_over_attempts() {
     let inst = cycle3();
     let (start, end) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-    let member = trlb_member(&PlannerConfig::auto(), PrimitiveKind::Rbm, false);
+    let member = Member::Trlb(trlb_member(&AutoConfig::default(), PrimitiveKind::Rbm, false));
     let cap = Effort {
         expansions: 1,
         checks: u64::MAX,
@@ -471,7 +537,7 @@ fn components_add_up_over_attempts() {
 fn an_attempt_on_its_check_cap_ends_with_check_limit() {
     let inst = cycle3();
     let (start, end) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-    let member = trlb_member(&PlannerConfig::auto(), PrimitiveKind::Rbm, false);
+    let member = Member::Trlb(trlb_member(&AutoConfig::default(), PrimitiveKind::Rbm, false));
     let cap = Effort {
         expansions: 100,
         checks: 0,
@@ -503,4 +569,26 @@ fn a_budget_reused_gives_each_run_its_caps_in_full() {
     assert_eq!(first.stats.expansions, again.stats.expansions);
     assert_eq!(first.stats.collision_checks, again.stats.collision_checks);
     assert_eq!(first.plan.map(|p| p.actions), again.plan.map(|p| p.actions));
+}
+
+#[test]
+fn a_candidate_the_validator_rejects_is_an_error_not_dropped() {
+    let (s, c) = (slots(), cycle3());
+    let valid = vec![
+        buffer(0, s[4]),
+        buffer(1, s[5]),
+        goal(2, &c),
+        goal(1, &c),
+        goal(0, &c),
+    ];
+    // Shorter, so worth checking, but every goal is still occupied: invalid.
+    let invalid = vec![goal(2, &c), goal(1, &c), goal(0, &c)];
+    assert!(validate(&c, &invalid).is_err());
+    let verdict = with_auto(&c, |a| accept(a, invalid, &valid, "an operator"));
+    assert!(matches!(verdict, Err(Stop::Invalid(_, by)) if by == "an operator"));
+    // Through `solve` the rejection is a `SolveError` naming the planner and the operator
+    // (solve.rs maps `Stop::Invalid`); a valid shorter candidate is accepted.
+    let shorter = vec![buffer(0, s[4]), goal(2, &c), goal(1, &c), goal(0, &c)];
+    let ok = with_auto(&c, |a| accept(a, shorter, &valid, "an operator"));
+    assert!(matches!(ok, Ok(Some((a, _))) if a.len() == 4));
 }

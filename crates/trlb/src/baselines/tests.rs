@@ -20,7 +20,7 @@ fn chain() -> Instance {
 fn direct(
     inst: &Instance,
     budget: Budget,
-    go: impl FnOnce(&mut Run, &Arrangement, &Arrangement) -> Result<Vec<crate::buffers::Move>, Status>,
+    go: impl FnOnce(&mut Run, &Arrangement, &Arrangement) -> Result<Vec<crate::plan::Move>, Status>,
 ) -> (Result<usize, Status>, crate::budget::Work) {
     let scene = Scene::new(inst);
     let mut run = Run::new(&scene, &budget, rng_from_seed(3));

@@ -37,10 +37,10 @@ use std::hash::{BuildHasherDefault, Hasher};
 
 use rand::RngExt;
 
-use crate::buffers::Move;
 use crate::geometry;
 use crate::graph;
 use crate::model::{Arrangement, Instance, Pose};
+use crate::plan::Move;
 use crate::run::{Run, Status};
 
 /// Largest instance the fallback is used for.
