@@ -71,8 +71,8 @@ mod validate;
 pub use budget::{Budget, CancelToken, Limit, Work};
 pub use config::{
     AutoConfig, Baseline, BaselineConfig, BufferMethod, ConfigError, ConfigProblem, DEFAULT_PLANNER,
-    FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES, PlannerConfig,
-    SearchEffort, TrlbConfig,
+    FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES,
+    PlannerConfig, SearchEffort, TrlbConfig,
 };
 pub use execution::{Objective, RobotModel};
 pub use inspect::{Inspection, inspect};

@@ -147,7 +147,7 @@ pub fn solve(
             plan(&mut run, config, &start, &goal)
         };
         checked(&run, config, budget, moves.map_err(Stop::NoPlan))
-            .and_then(|best| travel::for_objective(&run.scene, config.objective(), best, budget))
+            .and_then(|best| travel::for_objective(run.scene, config.objective(), best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.budget.meter().peak_nodes();

@@ -260,7 +260,7 @@ pub(crate) fn plan(
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
             // visits go first: reordering stretches their lifetimes, leaving fewer to remove.
             let best = removed_visits_first(&auto, config, best);
-            let best = travel::for_objective(&auto.run.scene, config.objective, best, &auto.base)?;
+            let best = travel::for_objective(auto.run.scene, config.objective, best, &auto.base)?;
             // The action bound is asked under every objective: it is the run's certificate.
             let actions = lower_bound().value;
             let bound = match config.objective {
@@ -280,7 +280,7 @@ pub(crate) fn plan(
             if best.trace.len() == found {
                 return Ok(best);
             }
-            travel::for_objective(&auto.run.scene, config.objective, best, &auto.base)
+            travel::for_objective(auto.run.scene, config.objective, best, &auto.base)
         })
 }
 
