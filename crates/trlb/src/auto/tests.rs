@@ -91,10 +91,10 @@ fn the_trace_decreases_ends_at_the_plan_and_starts_at_the_first_plan() {
                 .all(|w| w[1].actions < w[0].actions && w[1].time_s >= w[0].time_s)
         );
         assert_eq!(trace.last().unwrap().actions, plan.actions.len());
-        assert_eq!(
-            plan.stats.proven_optimal,
-            plan.stats.actions == plan.stats.lower_bound
-        );
+        // Hand-computed: six discs off goal and one buffer per 3-cycle, 8 actions, which a
+        // plan in this roomy workspace reaches; the certificate says so exactly then.
+        assert_eq!(plan.stats.lower_bound, 8);
+        assert_eq!(plan.stats.proven_optimal, plan.actions.len() == 8, "seed {seed}");
         let first = solve_with(&inst, "auto", seed, &Budget::unlimited().with_first_plan_only());
         let first = first.plan.expect("solved");
         assert_eq!(first.stats.improvements.len(), 1);

@@ -62,9 +62,10 @@ struct Level {
 }
 
 /// The refinement levels, in order; the last one is the finest resolution the search tries.
-/// Level 0 is the cheapest set that covers the workspace (a grid only); level 1 only the
-/// contact poses (few candidates, so its state space is searched out fast); then contacts,
-/// random poses and grids twice as fine at each level.
+/// Level 0 is the contact poses alone (few candidates, so its state space is searched out
+/// fast); every later level keeps the contacts and adds random poses around the anchors and a
+/// grid, the samples doubling and the grid twice as fine from one level to the next (level 2's
+/// grid shifted by half a step, so it holds poses level 1's missed).
 const LEVELS: [Level; 4] = [
     Level {
         cap: 4096,
