@@ -31,7 +31,8 @@ fn assert_solved(inst: &Instance, out: &trlb::Outcome, what: &str) {
     );
 }
 
-fn all_names() -> Vec<String> {
+/// Every paper name: `{RBM,TBM,RO}-{SP,OPT}-{OS,ST,BST}[-PP]`.
+pub fn all_names() -> Vec<String> {
     let mut v = Vec::new();
     for p in ["RBM", "TBM", "RO"] {
         for b in ["SP", "OPT"] {

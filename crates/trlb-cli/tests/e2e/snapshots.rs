@@ -41,16 +41,7 @@ fn instances() -> Vec<(String, Instance)> {
 }
 
 fn planners() -> Vec<String> {
-    let mut v = Vec::new();
-    for p in ["RBM", "TBM", "RO"] {
-        for b in ["SP", "OPT"] {
-            for s in ["OS", "ST", "BST"] {
-                for pp in ["", "-PP"] {
-                    v.push(format!("{p}-{b}-{s}{pp}"));
-                }
-            }
-        }
-    }
+    let mut v = crate::planners::all_names();
     for extra in [
         "RBM-SP-BST+near+repair+fallback",
         "RBM-OPT-BST+presample",
