@@ -55,6 +55,7 @@ pub(crate) struct Deadline {
     ends: &'static str,
     max_expansions: Option<u64>,
     max_nodes: Option<usize>,
+    max_checks: Option<u64>,
     first_plan: bool,
 }
 
@@ -66,6 +67,7 @@ impl Deadline {
             ends: "no plan",
             max_expansions: None,
             max_nodes: None,
+            max_checks: None,
             first_plan: false,
         })
     }
@@ -74,6 +76,12 @@ impl Deadline {
     pub(crate) fn with_caps(mut self, max_expansions: Option<u64>, max_nodes: Option<usize>) -> Self {
         self.max_expansions = max_expansions;
         self.max_nodes = max_nodes;
+        self
+    }
+
+    /// With the `--max-checks` cap (narrow-phase collision tests of the whole run).
+    pub(crate) fn with_max_checks(mut self, max_checks: Option<u64>) -> Self {
+        self.max_checks = max_checks;
         self
     }
 
@@ -147,6 +155,9 @@ impl Deadline {
         }
         if let Some(cap) = self.max_nodes {
             b = b.with_max_nodes(cap);
+        }
+        if let Some(cap) = self.max_checks {
+            b = b.with_max_checks(cap);
         }
         if self.first_plan {
             b = b.with_first_plan_only();

@@ -87,6 +87,9 @@ enum Command {
         /// Cap on search-tree nodes (memory bound).
         #[arg(long)]
         max_tree_nodes: Option<usize>,
+        /// Cap on narrow-phase collision tests of the whole run (status check_limit).
+        #[arg(long)]
+        max_checks: Option<u64>,
         /// Stop at the first plan (the anytime planner `auto` skips its improvement phase).
         #[arg(long)]
         first_plan: bool,
@@ -216,6 +219,7 @@ fn run(command: Command) -> Result<(), Failure> {
             time_limit,
             max_expansions,
             max_tree_nodes,
+            max_checks,
             first_plan,
             objective,
             robot,
@@ -226,6 +230,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let config = robot::with_objective(config, objective.as_deref())?;
             let deadline = limit::Deadline::new(time_limit)?
                 .with_caps(max_expansions, max_tree_nodes)
+                .with_max_checks(max_checks)
                 .with_first_plan(first_plan);
             if let Some(path) = &output {
                 out::refuse_inputs(path, &out::instance_files(&instance))?;

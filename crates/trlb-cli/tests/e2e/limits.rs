@@ -170,3 +170,27 @@ fn sigint_stops_a_solve_with_exit_130() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--max-checks` caps the run's collision tests: below what a plan needs it is the status
+/// `check_limit` (exit 1, said so), above it the same plan as without the cap.
+#[test]
+fn the_collision_test_cap_of_the_cli_is_its_own_limit() {
+    let demo = crate::common::demo_path();
+    let demo = demo.to_str().unwrap();
+    let capped = trlb(&["solve", demo, "--planner", "RBM-SP-BST", "--max-checks", "5"]);
+    assert_eq!(capped.status.code(), Some(1), "{}", stderr(&capped));
+    assert!(
+        stderr(&capped).starts_with("trlb: no plan: no plan found within the collision-test limit"),
+        "{}",
+        stderr(&capped)
+    );
+    let plan = |extra: &[&str]| {
+        let mut args = vec!["solve", demo, "--planner", "RBM-SP-BST"];
+        args.extend_from_slice(extra);
+        let out = trlb(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["actions"].clone()
+    };
+    assert_eq!(plan(&["--max-checks", "1000000"]), plan(&[]));
+}
