@@ -41,11 +41,22 @@ def cases():
     return out
 
 
-CASES = cases()
+# Exit 0: a valid table a planner once failed on (tolerance seams): solved, not refused.
+CASES = [c for c in cases() if c.exit != 0]
+VALID = [c for c in cases() if c.exit == 0]
 
 
 def test_the_corpus_is_there_and_big_enough():
     assert len(CASES) >= 40, f"only {len(CASES)} cases in {CORPUS / 'cases.txt'}"
+
+
+@pytest.mark.parametrize("case", VALID, ids=str)
+def test_every_valid_table_of_the_corpus_is_solved_and_checks(case, monkeypatch):
+    monkeypatch.chdir(CORPUS)
+    inst = trlb.Instance.from_file(case.files[0])
+    r = trlb.solve(inst, time_limit=5.0)
+    assert r.solved, case
+    assert trlb.check(inst, r.to_json())["actions"] == len(r.actions)
 
 
 def without_file_prefix(expected: str, name: str) -> str:

@@ -131,7 +131,7 @@ def test_without_ray_asking_for_the_runner_says_how_to_get_it(tmp_path, monkeypa
         (["discs:n=5:colour=red"], "unknown key"),
         (["discs:n=5", "--time-limit", "1e300"], "--time-limit must be at most 1e9 seconds"),
         (["discs:n=5", "--planners", "XYZ"], "XYZ"),
-        (["discs:n=5", "--shard", "4/3"], "--shard"),
+        (["discs:n=5", "--shard", "4/3"], "shard: expected I/N"),
     ]:
         p = subprocess.run([sys.executable, "-c", code, *bad, "-o", str(tmp_path / "b.jsonl")], capture_output=True, text=True)
         assert p.returncode == 2, (bad, p.stderr)
