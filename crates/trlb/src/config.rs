@@ -236,6 +236,11 @@ pub struct AutoConfig {
     /// object, so a first re-plan rarely needs a doubling (final gap in 10 s at density 0.5:
     /// 10.2 % -> 6.0 % at 1000 discs, 22.6 % -> 9.2 % at 3000, against a fixed 20,000).
     pub min_replan_checks_per_object: u64,
+    /// Tables of at most this many objects give the improvement phase's time left, once its
+    /// steps stop paying (patience), to the `optimal` search (issue 28): 12, where that
+    /// search closed 50/50 tables at density 0.3 within 0.2 s and 44/50 at 0.5 within 10 s
+    /// (docs/RESULTS.md, "The optimality gap of `auto` on small tables"); 0 turns it off.
+    pub optimal_max_objects: usize,
 }
 
 impl Default for AutoConfig {
@@ -259,6 +264,7 @@ impl Default for AutoConfig {
             min_replan_expansions: 8,
             min_replan_checks: 20_000,
             min_replan_checks_per_object: 256,
+            optimal_max_objects: 12,
         }
     }
 }

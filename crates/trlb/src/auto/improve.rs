@@ -153,7 +153,48 @@ pub(super) fn improve(
             None => stale += 1,
         }
     }
+    // On small tables the time left goes to the optimal search once the steps stop paying:
+    // the shortest plan among its candidate poses when it closes in time. Actions only: the
+    // search minimises actions, not tours or weights.
+    let small = auto.run.scene.instance.len() <= config.optimal_max_objects;
+    if small
+        && config.objective == Objective::Actions
+        && !bound.met(auto.run.scene.instance, &best.actions)
+        && auto.limit().is_none()
+    {
+        let by = "optimal search";
+        let accepted = match optimal_plan(auto, start, goal, &best.actions) {
+            Some(a) => accept(auto, a, &best.actions, by)?,
+            None => None,
+        };
+        if let Some((actions, summary)) = accepted {
+            best.trace.push(Improvement {
+                time_s: auto.elapsed_s(),
+                actions: summary.actions,
+                by: by.to_string(),
+            });
+            best.actions = actions;
+            best.summary = summary;
+        }
+    }
     Ok(best)
+}
+
+/// The `optimal` search from `start` to `goal` within what is left of the run's budget, its
+/// plan cleaned and polished when it is shorter than `incumbent`.
+fn optimal_plan(
+    auto: &mut Auto,
+    start: &Arrangement,
+    goal: &Arrangement,
+    incumbent: &[Action],
+) -> Option<Vec<Action>> {
+    let instance = auto.run.scene.instance;
+    let mut attempt = auto.run.attempt(auto.base.child());
+    let found = crate::search::optimal(&mut attempt, start, goal);
+    attempt.set_nodes(0);
+    auto.run.absorb(attempt);
+    let actions = polished(auto, cleaned_actions(instance, found.ok()?.moves));
+    promising(auto, &actions, incumbent).then_some(actions)
 }
 
 /// What the improvement phase stops at: the run's objective's lower bound.
