@@ -6,14 +6,34 @@ use crate::model::{Instance, ObjectSpec, Pose, Shape, Workspace};
 use crate::{Outcome, PlannerConfig, solve};
 
 /// A unit disc from `start` to `goal` (angle 0).
-pub(crate) fn disc(id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
+pub(crate) fn disc(id: u64, start: (f64, f64), goal: (f64, f64)) -> ObjectSpec {
+    disc_of(1.0, id, start, goal)
+}
+
+/// A disc of `radius` from `start` to `goal` (angle 0).
+pub(crate) fn disc_of(radius: f64, id: u64, (sx, sy): (f64, f64), (gx, gy): (f64, f64)) -> ObjectSpec {
     ObjectSpec {
         id,
-        shape: Shape::Disc { radius: 1.0 },
+        shape: Shape::Disc { radius },
         start: Pose::new(sx, sy, 0.0),
         goal: Pose::new(gx, gy, 0.0),
         weight: 1.0,
     }
+}
+
+/// Every paper name: `{RBM,TBM,RO}-{SP,OPT}-{OS,ST,BST}[-PP]`.
+pub(crate) fn paper_names() -> Vec<String> {
+    let mut names = Vec::new();
+    for p in ["RBM", "TBM", "RO"] {
+        for b in ["SP", "OPT"] {
+            for s in ["OS", "ST", "BST"] {
+                for pp in ["", "-PP"] {
+                    names.push(format!("{p}-{b}-{s}{pp}"));
+                }
+            }
+        }
+    }
+    names
 }
 
 /// Slot centres of a 3 x 2 grid of unit discs, 2.5 apart, in a 7.5 x 5 workspace (bottom row

@@ -6,31 +6,18 @@ use proptest::prelude::*;
 
 use crate::budget::Budget;
 use crate::config::{PLANNER_FAMILIES, PlannerConfig};
-use crate::model::{Instance, ObjectSpec, Pose, Shape, Workspace};
+use crate::model::{Instance, ObjectSpec, Workspace};
 use crate::run::Status;
 
+/// A disc of radius 10 (the reproduction).
 fn disc(id: u64, start: (f64, f64), goal: (f64, f64)) -> ObjectSpec {
-    ObjectSpec {
-        id,
-        shape: Shape::Disc { radius: 10.0 },
-        start: Pose::new(start.0, start.1, 0.0),
-        goal: Pose::new(goal.0, goal.1, 0.0),
-        weight: 1.0,
-    }
+    crate::fixtures::disc_of(10.0, id, start, goal)
 }
 
 /// Every paper name, the families (our suffixes, `auto`) and the baselines.
 fn every_planner() -> Vec<String> {
     let mut names: Vec<String> = PLANNER_FAMILIES.iter().map(|s| s.to_string()).collect();
-    for p in ["RBM", "TBM", "RO"] {
-        for b in ["SP", "OPT"] {
-            for s in ["OS", "ST", "BST"] {
-                for pp in ["", "-PP"] {
-                    names.push(format!("{p}-{b}-{s}{pp}"));
-                }
-            }
-        }
-    }
+    names.extend(crate::fixtures::paper_names());
     names
 }
 
