@@ -1,11 +1,13 @@
 //! Dependency graphs: who blocks whom between a current and a target arrangement, its strongly
 //! connected components, minimum feedback vertex sets and the lower bound on actions (with
 //! its one proven tightening in `parking`); minimum-weight feedback vertex sets for the
-//! `weighted` objective (`weighted`); exact ones of graphs of at most 16 vertices as bit masks
-//! for the discrete search's heuristic (`small`).
+//! `weighted` objective (`weighted`), both by the one kernel generic over weights (`kernel`);
+//! exact ones of graphs of at most 16 vertices as bit masks for the discrete search's
+//! heuristic (`small`).
 
 mod digraph;
 mod fvs;
+mod kernel;
 mod parking;
 mod scc;
 mod small;
@@ -14,7 +16,7 @@ pub(crate) mod tests;
 mod weighted;
 
 pub use digraph::Digraph;
-pub(crate) use fvs::acyclic_without;
+pub(crate) use kernel::acyclic_without;
 pub use fvs::{FeedbackVertexSet, LowerBound, action_lower_bound, minimum_feedback_vertex_set};
 pub(crate) use fvs::{feedback_vertex_set_near_greedy, feedback_vertex_set_with_limit};
 pub(crate) use parking::tightened;

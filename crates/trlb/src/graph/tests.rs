@@ -49,6 +49,15 @@ pub(crate) fn brute_min_fvs(g: &Digraph) -> usize {
         .unwrap() as usize
 }
 
+/// Least weight of a feedback vertex set by trying every subset (test oracle, n <= ~10).
+pub(crate) fn brute_min_weight(g: &Digraph, w: &[f64]) -> f64 {
+    let n = g.len();
+    (0u32..1 << n)
+        .filter(|s| acyclic_without(g, &(0..n).map(|v| s >> v & 1 == 1).collect::<Vec<_>>()))
+        .map(|s| (0..n).filter(|v| s >> v & 1 == 1).map(|v| w[v]).sum::<f64>())
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// True when `set` is a feedback vertex set of `g` (shared with the weighted tests).
 pub(crate) fn is_fvs(g: &Digraph, set: &[usize]) -> bool {
     let mut removed = vec![false; g.len()];
@@ -167,7 +176,7 @@ proptest! {
 proptest! {
     #[test]
     fn sparse_cycle_packing_is_disjoint_cycles_and_a_valid_bound(g in graph_strategy(11)) {
-        let cycles = fvs::sparse_cycle_packing(&g, &Budget::unlimited());
+        let cycles = kernel::sparse_cycle_packing(&g, &Budget::unlimited());
         let mut used = vec![false; g.len()];
         for c in &cycles {
             prop_assert!(c.len() >= 2);
@@ -189,7 +198,7 @@ proptest! {
         // Some vertices dead (not in the graph for the search), as during a packing.
         let alive: Vec<bool> = (0..g.len()).map(|v| dead >> v & 1 == 0).collect();
         let pred = g.predecessors();
-        let mut search = fvs::CycleSearch::new(g.len());
+        let mut search = kernel::CycleSearch::new(g.len());
         for v in (0..g.len()).filter(|&v| alive[v]) {
             // Plain one-sided BFS: the shortest cycle through v has dist(v, u) + 1 edges for
             // the nearest u with an edge to v.
@@ -238,7 +247,7 @@ fn sparse_cycle_packing_finds_every_two_cycle_of_a_ladder() {
         ]);
     }
     let g = Digraph::from_edges(2 * k, &edges);
-    assert_eq!(fvs::sparse_cycle_packing(&g, &Budget::unlimited()).len(), k);
+    assert_eq!(kernel::sparse_cycle_packing(&g, &Budget::unlimited()).len(), k);
 }
 
 #[test]
@@ -254,4 +263,32 @@ fn lower_bound_skips_branch_and_bound_on_a_wide_gap() {
     assert_eq!((lb.value, lb.exact), (k + 8, false));
     let f = minimum_feedback_vertex_set(&g, &Budget::unlimited());
     assert_eq!((f.vertices.len(), f.exact), (k - 1, true));
+}
+
+proptest! {
+    /// The one kernel against the oracles on random digraphs: with unit weights it gives the
+    /// size of a minimum feedback vertex set (brute force, and `small`'s exact search), with
+    /// weights all one the same, and with weights the least weight (brute force); cut off
+    /// after one node, its sets and bounds still bracket the optimum.
+    #[test]
+    fn the_kernel_agrees_with_the_oracles((g, w) in super::weighted::tests::graph_and_weights(10)) {
+        let b = Budget::unlimited();
+        let size = brute_min_fvs(&g);
+        let mut adj = vec![0u16; g.len()];
+        for (i, j) in g.edges() {
+            adj[i] |= 1 << j;
+        }
+        prop_assert_eq!(small_mfvs_size(&adj), size);
+        let f = minimum_feedback_vertex_set(&g, &b);
+        prop_assert_eq!((f.vertices.len(), f.exact), (size, true));
+        let ones = minimum_weight_feedback_vertex_set(&g, &vec![1.0; g.len()], &b).unwrap();
+        prop_assert_eq!((ones.vertices.len(), ones.exact, ones.weight), (size, true, size as f64));
+        let best = brute_min_weight(&g, &w);
+        let weighted = minimum_weight_feedback_vertex_set(&g, &w, &b).unwrap();
+        prop_assert!(is_fvs(&g, &weighted.vertices) && weighted.exact);
+        prop_assert!((weighted.weight - best).abs() < 1e-9, "{} vs {}", weighted.weight, best);
+        let cut = weighted_fvs_with_limit(&g, &w, &b, 1);
+        prop_assert!(is_fvs(&g, &cut.vertices));
+        prop_assert!(cut.lower_bound <= best + 1e-9 && best <= cut.weight + 1e-9);
+    }
 }
