@@ -6,7 +6,7 @@
 use crate::auto;
 use crate::baselines;
 use crate::budget::Budget;
-use crate::config::{Baseline, FALLBACK_AFTER_EXPANSIONS, PlannerConfig};
+use crate::config::{Baseline, BaselineConfig, FALLBACK_AFTER_EXPANSIONS, PlannerConfig, TrlbConfig};
 use crate::finish::{Checked, check_moves};
 use crate::graph;
 use crate::model::{Arrangement, Instance, Side};
@@ -119,35 +119,51 @@ pub fn solve(
         let lower = graph::action_lower_bound(&g, &budget.share(graph::BOUND_TIME_SHARE));
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
-    let mut run;
     let mut claim: Option<search::Claim> = None;
-    let result = if let PlannerConfig::Auto(config) = config {
-        // `auto` needs the bound only once it has a plan to stop improving: its first plan
-        // does not wait for the bound's share of the time.
-        run = Run::new(&scene, budget, rng_from_seed(seed));
-        let facts = auto::Facts::of(&run, &g);
-        let mut lower = None;
-        let result = auto::plan(&mut run, config, &start, &goal, &facts, &mut || {
-            *lower.get_or_insert_with(bound)
-        });
-        if let Some(l) = lower {
-            (stats.lower_bound, stats.lower_bound_exact) = (l.value, l.exact);
-        }
-        result
-    } else {
+    // Every planner but `auto` waits for the bound, then makes one plan that is cleaned up,
+    // checked and given the objective's travel pass.
+    let one_plan_run = |stats: &mut Stats| {
         let lower = bound();
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
-        run = Run::new(&scene, budget, rng_from_seed(seed));
-        let moves = if let PlannerConfig::Optimal(_) = config {
-            search::optimal(&mut run, &start, &goal).map(|found| {
+        Run::new(&scene, budget, rng_from_seed(seed))
+    };
+    let one_plan = |run: &Run, moves: Result<Vec<Move>, Status>| {
+        checked(run, config, budget, moves.map_err(Stop::NoPlan))
+            .and_then(|best| travel::for_objective(run.scene, config.objective(), best, budget))
+    };
+    let (result, run) = match config {
+        PlannerConfig::Auto(config) => {
+            // `auto` needs the bound only once it has a plan to stop improving: its first
+            // plan does not wait for the bound's share of the time.
+            let mut run = Run::new(&scene, budget, rng_from_seed(seed));
+            let facts = auto::Facts::of(&run, &g);
+            let mut lower = None;
+            let result = auto::plan(&mut run, config, &start, &goal, &facts, &mut || {
+                *lower.get_or_insert_with(bound)
+            });
+            if let Some(l) = lower {
+                (stats.lower_bound, stats.lower_bound_exact) = (l.value, l.exact);
+            }
+            (result, run)
+        }
+        PlannerConfig::Optimal(_) => {
+            let mut run = one_plan_run(&mut stats);
+            let moves = search::optimal(&mut run, &start, &goal).map(|found| {
                 claim = Some(found.claim);
                 found.moves
-            })
-        } else {
-            plan(&mut run, config, &start, &goal)
-        };
-        checked(&run, config, budget, moves.map_err(Stop::NoPlan))
-            .and_then(|best| travel::for_objective(run.scene, config.objective(), best, budget))
+            });
+            (one_plan(&run, moves), run)
+        }
+        PlannerConfig::Trlb(c) => {
+            let mut run = one_plan_run(&mut stats);
+            let moves = plan(&mut run, First::Trlb(c), &start, &goal);
+            (one_plan(&run, moves), run)
+        }
+        PlannerConfig::Baseline(c) => {
+            let mut run = one_plan_run(&mut stats);
+            let moves = plan(&mut run, First::Baseline(c), &start, &goal);
+            (one_plan(&run, moves), run)
+        }
     };
     stats.collision_checks = run.scene.collision_checks();
     stats.tree_nodes = run.budget.meter().peak_nodes();
@@ -225,42 +241,52 @@ fn checked(
     }
 }
 
-/// The planner proper; with `+fallback` on a small instance, its first phase gets
-/// [`FALLBACK_AFTER_EXPANSIONS`] expansions of the run's, and the fallback search the rest.
-fn plan(
-    run: &mut Run,
-    config: &PlannerConfig,
-    start: &Arrangement,
-    goal: &Arrangement,
-) -> Result<Vec<Move>, Status> {
-    let asked = match config {
-        PlannerConfig::Trlb(c) => c.fallback,
-        PlannerConfig::Baseline(c) => c.fallback,
-        PlannerConfig::Auto(_) | PlannerConfig::Optimal(_) => false,
-    };
-    let fallback = asked && start.len() <= search::FALLBACK_MAX_OBJECTS;
-    let whole = run.budget.clone();
-    if fallback {
-        run.budget = whole.child().with_max_expansions(FALLBACK_AFTER_EXPANSIONS);
-    }
-    let first = match config {
-        PlannerConfig::Baseline(c) => match c.baseline {
-            Baseline::FmrsBirrt => baselines::fmrs_birrt(run, start, goal),
-            Baseline::Mcts { exploration } => baselines::mcts(run, exploration, start, goal),
-        },
-        PlannerConfig::Trlb(c) => search::plan(run, c, start, goal),
-        PlannerConfig::Auto(_) | PlannerConfig::Optimal(_) => {
-            unreachable!("solve runs auto and optimal on paths of their own")
+/// The planners with one plan of their own and an optional `+fallback` phase after it:
+/// `auto` and `optimal` have paths of their own in [`solve`], so [`plan`] cannot be asked
+/// to run them.
+#[derive(Clone, Copy)]
+enum First<'c> {
+    /// A TRLB search (a paper name, with or without our extensions).
+    Trlb(&'c TrlbConfig),
+    /// A baseline of the paper's comparison.
+    Baseline(&'c BaselineConfig),
+}
+
+impl First<'_> {
+    /// Whether `+fallback` was asked for.
+    fn fallback(self) -> bool {
+        match self {
+            First::Trlb(c) => c.fallback,
+            First::Baseline(c) => c.fallback,
         }
-    };
-    if !fallback {
-        return first;
     }
+
+    /// The planner's own search on `run`.
+    fn search(self, run: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+        match self {
+            First::Baseline(c) => match c.baseline {
+                Baseline::FmrsBirrt => baselines::fmrs_birrt(run, start, goal),
+                Baseline::Mcts { exploration } => baselines::mcts(run, exploration, start, goal),
+            },
+            First::Trlb(c) => search::plan(run, c, start, goal),
+        }
+    }
+}
+
+/// The planner proper; with `+fallback` on a small instance, its first phase is a
+/// [`Run::phase`] on a child budget of [`FALLBACK_AFTER_EXPANSIONS`] expansions of the
+/// run's, and the fallback search goes on in `run` itself with the rest.
+fn plan(run: &mut Run, first: First, start: &Arrangement, goal: &Arrangement) -> Result<Vec<Move>, Status> {
+    if !(first.fallback() && start.len() <= search::FALLBACK_MAX_OBJECTS) {
+        return first.search(run, start, goal);
+    }
+    let mut phase = run.phase(run.budget.child().with_max_expansions(FALLBACK_AFTER_EXPANSIONS));
+    let result = first.search(&mut phase, start, goal);
+    run.absorb(phase);
     // The phase ended on its own cap (or gave up), not the run's: the fallback goes on with
     // the run's budget, whose meter counts on from the phase's expansions; the trees are gone.
-    run.budget = whole;
     run.set_nodes(0);
-    match first {
+    match result {
         Err(s) if s != Status::TimeLimit && run.limit().is_none() => search::fallback(run, start, goal),
         other => other,
     }

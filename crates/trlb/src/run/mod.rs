@@ -172,7 +172,20 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Takes back an `attempt` made by [`Run::attempt`] once it ended: its components are
+    /// A run for one phase of this one: the same scene, `budget` (a child of this run's),
+    /// and this run's generator going on where it is (unlike [`Run::attempt`], no fresh
+    /// seed: the draws are those the phase would make in this run). [`Run::absorb`] takes it
+    /// back, generator included.
+    pub(crate) fn phase(&self, budget: Budget) -> Run<'a> {
+        Run {
+            scene: self.scene,
+            budget,
+            rng: self.rng.clone(),
+            components: (0, 0),
+        }
+    }
+
+    /// Takes back an `attempt` made by [`Run::attempt`] (or a [`Run::phase`]) once it ended: its components are
     /// added to this run's, and this run's generator goes on from the attempt's (so the next
     /// attempt's seed depends on this one's draws, as it always did: same seed, same plans).
     pub(crate) fn absorb(&mut self, attempt: Run<'a>) {
