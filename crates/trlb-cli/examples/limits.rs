@@ -122,38 +122,5 @@ fn shared_instances() {
         "worst overrun (elapsed - T) in ms over {} instances, per limit T and overall",
         instances.len()
     );
-    print!("{:<15} {:>5} {:>7}", "planner", "runs", "solved");
-    for t in limits {
-        print!(" {:>9}", format!("T={t}"));
-    }
-    println!(" {:>9}", "all");
-    let mut worst_all = f64::NEG_INFINITY;
-    for name in PLANNER_FAMILIES {
-        let config: PlannerConfig = name.parse().unwrap();
-        let mut worst = vec![f64::NEG_INFINITY; limits.len()];
-        let (mut runs, mut solved) = (0, 0);
-        for inst in &instances {
-            for (k, &t) in limits.iter().enumerate() {
-                let t0 = Instant::now();
-                let out = solve(
-                    inst,
-                    &config,
-                    0,
-                    &Budget::with_time_limit(Duration::from_secs_f64(t)),
-                )
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
-                worst[k] = worst[k].max(t0.elapsed().as_secs_f64() - t);
-                runs += 1;
-                solved += usize::from(out.status == Status::Solved);
-            }
-        }
-        let overall = worst.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        worst_all = worst_all.max(overall);
-        print!("{name:<15} {runs:>5} {solved:>7}");
-        for w in &worst {
-            print!(" {:>9.1}", w * 1e3);
-        }
-        println!(" {:>9.1}", overall * 1e3);
-    }
-    println!("worst overrun of all: {:.1} ms", worst_all * 1e3);
+    table(&instances, &PLANNER_FAMILIES, &limits);
 }

@@ -114,4 +114,3 @@ pub fn action_lower_bound(g: &Digraph, budget: &Budget) -> LowerBound {
         exact: f.exact,
     }
 }
-

@@ -30,7 +30,9 @@ pub(super) const DENSE_LIMIT: usize = 2048;
 const EPS: f64 = 1e-9;
 
 /// The weight of a set: a count (`usize`, exact) or a sum of positive floats (`f64`).
-pub(super) trait Weight: Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + std::fmt::Debug {
+pub(super) trait Weight:
+    Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + std::fmt::Debug
+{
     /// The weight of the empty set.
     const ZERO: Self;
 
@@ -189,7 +191,12 @@ pub(super) struct Found<W> {
 }
 
 /// A feedback vertex set of `g` solved component by component (see the module's comment).
-pub(super) fn per_component<W: Weights>(g: &Digraph, w: &W, budget: &Budget, effort: Effort<W::W>) -> Found<W::W> {
+pub(super) fn per_component<W: Weights>(
+    g: &Digraph,
+    w: &W,
+    budget: &Budget,
+    effort: Effort<W::W>,
+) -> Found<W::W> {
     let mut out = Found {
         vertices: Vec::new(),
         lower: W::W::ZERO,
@@ -219,11 +226,19 @@ fn component<W: Weights>(local: &Digraph, w: &W, budget: &Budget, effort: Effort
         let vertices = sparse_greedy(local, w);
         let packed = sparse_cycle_packing(local, budget)
             .iter()
-            .map(|c| c.iter().map(|&v| w.of(v)).reduce(|a, b| if Weight::below(b, a) { b } else { a }))
+            .map(|c| {
+                c.iter()
+                    .map(|&v| w.of(v))
+                    .reduce(|a, b| if Weight::below(b, a) { b } else { a })
+            })
             .fold(W::W::ZERO, |s, m| s + m.unwrap_or(W::W::ZERO));
         // A strongly connected graph of two or more vertices has a cycle.
         let lightest = w.lightest(local.len());
-        let lower = if Weight::below(packed, lightest) { lightest } else { packed };
+        let lower = if Weight::below(packed, lightest) {
+            lightest
+        } else {
+            packed
+        };
         let mut vertices = vertices;
         vertices.sort_unstable();
         return Found {
@@ -244,7 +259,9 @@ fn component<W: Weights>(local: &Digraph, w: &W, budget: &Budget, effort: Effort
             exact: true,
         };
     }
-    let gap_too_large = effort.max_gap.is_some_and(|gap| Weight::below(lower + gap, weight));
+    let gap_too_large = effort
+        .max_gap
+        .is_some_and(|gap| Weight::below(lower + gap, weight));
     if gap_too_large || local.len() > effort.branch_max_vertices {
         return Found {
             lower,
@@ -300,7 +317,10 @@ fn prune_redundant<W: Weights>(g: &Digraph, set: Vec<usize>, w: &W, budget: &Bud
             inset[set[i]] = true;
         }
     }
-    set.into_iter().zip(keep).filter_map(|(v, k)| k.then_some(v)).collect()
+    set.into_iter()
+        .zip(keep)
+        .filter_map(|(v, k)| k.then_some(v))
+        .collect()
 }
 
 /// True when `g` minus the vertices flagged in `removed` is acyclic.
@@ -508,7 +528,9 @@ fn sparse_greedy<W: Weights>(g: &Digraph, w: &W) -> Vec<usize> {
         peel: Vec::new(),
         heap: BinaryHeap::new(),
     };
-    deg.heap = (0..n).map(|v| (w.score(v, deg.ind[v] * deg.outd[v]), v)).collect();
+    deg.heap = (0..n)
+        .map(|v| (w.score(v, deg.ind[v] * deg.outd[v]), v))
+        .collect();
     deg.peel = (0..n).filter(|&v| deg.ind[v] == 0 || deg.outd[v] == 0).collect();
     let mut alive = vec![true; n];
     let mut chosen = Vec::new();
@@ -548,7 +570,14 @@ struct Degrees<S> {
 
 impl<S: Ord + Copy> Degrees<S> {
     /// Updates the neighbours of `v`, just removed.
-    fn remove<W: Weights<Score = S>>(&mut self, g: &Digraph, pred: &[Vec<usize>], v: usize, alive: &[bool], w: &W) {
+    fn remove<W: Weights<Score = S>>(
+        &mut self,
+        g: &Digraph,
+        pred: &[Vec<usize>],
+        v: usize,
+        alive: &[bool],
+        w: &W,
+    ) {
         for &x in g.successors(v) {
             if alive[x] {
                 self.ind[x] -= 1;
@@ -945,7 +974,10 @@ impl<W: Weights> BranchAndBound<'_, W> {
         }
         let rem = ub - cost;
         let subs: Vec<BitGraph> = g.cyclic_components().iter().map(|m| g.restrict(m)).collect();
-        let lbs: Vec<W::W> = subs.iter().map(|s| s.packing_lower_bound(self.w, self.budget)).collect();
+        let lbs: Vec<W::W> = subs
+            .iter()
+            .map(|s| s.packing_lower_bound(self.w, self.budget))
+            .collect();
         let mut lb_rest = lbs.iter().fold(W::W::ZERO, |s, &l| s + l);
         if !Weight::below(lb_rest, rem) {
             return None;

@@ -16,9 +16,9 @@ pub(crate) mod tests;
 mod weighted;
 
 pub use digraph::Digraph;
-pub(crate) use kernel::acyclic_without;
 pub use fvs::{FeedbackVertexSet, LowerBound, action_lower_bound, minimum_feedback_vertex_set};
 pub(crate) use fvs::{feedback_vertex_set_near_greedy, feedback_vertex_set_with_limit};
+pub(crate) use kernel::acyclic_without;
 pub(crate) use parking::tightened;
 pub use scc::{is_monotone, strongly_connected_components};
 pub(crate) use small::small_mfvs_size;
