@@ -31,24 +31,27 @@ pub fn strongly_connected_components(g: &Digraph) -> Vec<Vec<usize>> {
         if index[root] != UNSEEN {
             continue;
         }
-        index[root] = next_index;
-        low[root] = next_index;
-        next_index += 1;
-        stack.push(root);
-        on_stack[root] = true;
-        calls.push((root, 0));
-        while let Some(&mut (v, ref mut pos)) = calls.last_mut() {
+        // The vertex to visit next (the root, then each unseen successor), numbered and
+        // pushed in one place.
+        let mut descend = Some(root);
+        loop {
+            if let Some(w) = descend.take() {
+                index[w] = next_index;
+                low[w] = next_index;
+                next_index += 1;
+                stack.push(w);
+                on_stack[w] = true;
+                calls.push((w, 0));
+            }
+            let Some(&mut (v, ref mut pos)) = calls.last_mut() else {
+                break;
+            };
             let succ = g.successors(v);
             if *pos < succ.len() {
                 let w = succ[*pos];
                 *pos += 1;
                 if index[w] == UNSEEN {
-                    index[w] = next_index;
-                    low[w] = next_index;
-                    next_index += 1;
-                    stack.push(w);
-                    on_stack[w] = true;
-                    calls.push((w, 0));
+                    descend = Some(w);
                 } else if on_stack[w] {
                     low[v] = low[v].min(index[w]);
                 }

@@ -3,14 +3,8 @@
 //! it must cost microseconds, not the general solver's set-up.
 
 /// Vertices of a mask, lowest first.
-fn bits(mut m: u16) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (m != 0).then(|| {
-            let v = m.trailing_zeros() as usize;
-            m &= m - 1;
-            v
-        })
-    })
+fn bits(m: u16) -> impl Iterator<Item = usize> {
+    super::kernel::word_ones(u64::from(m), 0)
 }
 
 /// The size of a minimum feedback vertex set of the graph with successors `adj[v]` (bit `w`

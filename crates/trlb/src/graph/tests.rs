@@ -2,7 +2,8 @@ use super::*;
 use crate::budget::Budget;
 use proptest::prelude::*;
 
-fn graph_strategy(max_n: usize) -> impl Strategy<Value = Digraph> {
+/// Random digraphs of 1 to `max_n` vertices and random density (shared with `primitive`).
+pub(crate) fn graph_strategy(max_n: usize) -> impl Strategy<Value = Digraph> {
     (1..=max_n, 0.05f64..0.6).prop_flat_map(|(n, p)| {
         proptest::collection::vec(proptest::bool::weighted(p), n * n).prop_map(move |bits| {
             let mut g = Digraph::new(n);

@@ -1,24 +1,8 @@
 use super::*;
 use crate::graph::is_monotone;
-use crate::graph::tests::brute_min_fvs;
+use crate::graph::tests::{brute_min_fvs, graph_strategy};
 use crate::rng::rng_from_seed;
 use proptest::prelude::*;
-
-fn graph_strategy(max_n: usize) -> impl Strategy<Value = Digraph> {
-    (1..=max_n, 0.05f64..0.6).prop_flat_map(|(n, p)| {
-        proptest::collection::vec(proptest::bool::weighted(p), n * n).prop_map(move |bits| {
-            let mut g = Digraph::new(n);
-            for i in 0..n {
-                for j in 0..n {
-                    if bits[i * n + j] {
-                        g.add_edge(i, j);
-                    }
-                }
-            }
-            g
-        })
-    })
-}
 
 fn nbr(g: &Digraph, v: usize) -> u32 {
     g.successors(v).iter().map(|&w| 1u32 << w).sum()
