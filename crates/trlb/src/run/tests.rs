@@ -77,3 +77,26 @@ fn run_limit_checks_the_work_done_against_the_instance_size() {
     assert_eq!(a, b);
     assert!(a.iter().all(|&k| k < 3));
 }
+
+#[test]
+fn a_phase_draws_on_as_the_run_would_and_counts_on_its_meter() {
+    let inst = instance(4);
+    let scene = Scene::new(&inst);
+    let budget = Budget::unlimited().with_max_expansions(10);
+    let mut run = Run::new(&scene, &budget, rng_from_seed(3));
+    let mut alone = Run::new(&scene, &budget, rng_from_seed(3));
+    let mut phase = run.phase(run.budget.child().with_max_expansions(2));
+    phase.components = (2, 1);
+    let drawn: Vec<usize> = (0..10).map(|_| phase.pick(1000)).collect();
+    phase.expansion();
+    phase.expansion();
+    assert_eq!(phase.limit(), Some(Status::ExpansionLimit), "the phase's own cap");
+    assert_eq!(run.limit(), None, "the run's cap is not reached");
+    run.absorb(phase);
+    // The run goes on from the phase's draws: the stream of a run without a phase.
+    let after: Vec<usize> = (0..10).map(|_| run.pick(1000)).collect();
+    let whole: Vec<usize> = (0..20).map(|_| alone.pick(1000)).collect();
+    assert_eq!([drawn, after].concat(), whole);
+    assert_eq!(run.components, (2, 1));
+    assert_eq!(run.budget.spent().expansions, 2, "one meter");
+}
