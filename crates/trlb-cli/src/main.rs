@@ -52,6 +52,8 @@ enum Command {
         /// exit 1 when hit).
         #[arg(long)]
         time_limit: Option<f64>,
+        #[command(flatten)]
+        unit: robot::UnitArg,
     },
     /// Objects, dependency graph, components, monotonicity and lower bound.
     Inspect {
@@ -67,6 +69,8 @@ enum Command {
         /// lower bound (default: none, the lower bound gets at most 2 s; exit 1 when hit).
         #[arg(long)]
         time_limit: Option<f64>,
+        #[command(flatten)]
+        unit: robot::UnitArg,
     },
     /// Plan, validate and write trlb-plan/1 (standard output without -o).
     Solve {
@@ -191,10 +195,11 @@ fn run(command: Command) -> Result<(), Failure> {
             output,
             shapes,
             time_limit,
+            unit,
         } => {
             let deadline = limit::command_deadline(time_limit)?;
             out::refuse_inputs(&output, &out::instance_files(&instance))?;
-            let inst = limit::load_within(deadline.as_ref(), &instance, shapes)?;
+            let inst = unit.apply(limit::load_within(deadline.as_ref(), &instance, shapes)?)?;
             write(&output, &trlb_io::instance_to_json(&inst))
         }
         Command::Inspect {
@@ -202,9 +207,10 @@ fn run(command: Command) -> Result<(), Failure> {
             json,
             shapes,
             time_limit,
+            unit,
         } => {
             let deadline = limit::command_deadline(time_limit)?;
-            let inst = limit::load_within(deadline.as_ref(), &instance, shapes)?;
+            let inst = unit.apply(limit::load_within(deadline.as_ref(), &instance, shapes)?)?;
             let cap = Duration::from_secs(2);
             let budget = match &deadline {
                 Some(d) => d.budget_capped(cap),
@@ -278,16 +284,23 @@ fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Fai
     match trlb::validate(&inst, &actions) {
         Ok(s) => {
             let e = trlb::execution::measure(&inst, &actions);
+            // Exact figures (a checker's output is for recomputing), with the rounded
+            // headline's reading of them after.
+            let headline = trlb_io::figures::Headline::of(&inst, &actions, None);
+            let time = match e.time_s {
+                Some(t) => format!("execution time {} s", trlb::display_number(t)),
+                None => trlb_io::figures::UNKNOWN_TIME.replace("robot time", "execution time"),
+            };
             out::stdout_line(format_args!(
                 "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}\n\
-                 travel {}, execution time {} s, weighted actions {}",
+                 travel {}, {time}, weighted actions {}\n{}",
                 s.actions,
                 s.buffers,
                 s.running_buffer,
                 s.moved_more_than_once,
                 trlb::display_number(e.travel),
-                trlb::display_number(e.time_s),
-                trlb::display_number(e.weighted_actions)
+                trlb::display_number(e.weighted_actions),
+                headline.line()
             ))
         }
         Err(v) => Err(Failure {
@@ -370,22 +383,16 @@ fn solve(
     let budget = deadline.budget(inst);
     let out = trlb::solve(inst, config, seed, &budget).map_err(|e| Failure {
         // An instance too large for the planner is bad input; an invalid plan is our bug.
-        code: if matches!(e, trlb::SolveError::TooLarge { .. }) {
-            2
-        } else {
-            3
-        },
+        code: if e.is_bad_input() { 2 } else { 3 },
         message: e.to_string(),
     })?;
     let st = &out.stats;
     match &out.plan {
         Some(plan) => {
             note!(
-                "trlb: {} actions ({} to buffers), {}{} with {config} seed {seed}: {:.3} s{}, {} expansions, {} tree nodes{}",
-                st.actions,
-                st.buffers,
-                certificate(st),
-                execution_note(config, st),
+                "trlb: {}{} with {config} seed {seed}: {:.3} s{}, {} expansions, {} tree nodes{}",
+                report_figures(inst, st),
+                weighted_note(config, st),
                 st.time_s,
                 first_plan_note(st),
                 st.expansions,
@@ -425,25 +432,30 @@ fn interrupted(what: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `lower bound 72, gap 4.2 %` or `lower bound 72, proven optimal`.
-fn certificate(st: &trlb::Stats) -> String {
-    if st.proven_optimal {
-        format!("lower bound {}, proven optimal", st.lower_bound)
-    } else {
-        format!("lower bound {}, gap {:.1} %", st.lower_bound, 100.0 * st.gap())
-    }
+/// The plan's headline as the player writes it, with the lower bound before the
+/// certificate: `72 actions (9 to buffers), lower bound 70, gap 2.9 %, robot ≈ 2 min 31 s,
+/// travel 51.5 m` (trlb_io::figures rounds every number).
+fn report_figures(inst: &Instance, st: &trlb::Stats) -> String {
+    let h = trlb_io::figures::Headline {
+        actions: st.actions,
+        buffers: st.buffers,
+        lower_bound: Some(st.lower_bound),
+        time_s: st.execution_time_s,
+        travel: st.travel,
+        unit: inst.unit(),
+    };
+    let mut parts = h.parts();
+    parts.insert(1, format!("lower bound {}", st.lower_bound));
+    parts.join(", ")
 }
 
-/// `, travel 1234.5, execution time 98.7 s` when the planner optimises an objective other
-/// than the action count (`@travel`, `@time`, `@weighted`).
-fn execution_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
-    if config.objective() == trlb::Objective::Actions {
+/// `, weighted actions 14` when the planner optimises the weighted action count.
+fn weighted_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
+    if config.objective() != trlb::Objective::Weighted {
         return String::new();
     }
     format!(
-        ", travel {}, execution time {} s, weighted actions {}",
-        robot::figure(st.travel),
-        robot::figure(st.execution_time_s),
+        ", weighted actions {}",
         trlb::display_number(st.weighted_actions)
     )
 }
@@ -472,6 +484,30 @@ fn peak_memory(st: &trlb::Stats) -> String {
 /// Bytes in a mebibyte.
 const MIB: f64 = (1u64 << 20) as f64;
 
+/// `workspace: 1 m x 1 m (unit mm), robot speed 0.5 m/s`, or without a unit the plain
+/// numbers and how to give one.
+fn units_line(inst: &Instance) -> String {
+    let ws = inst.workspace();
+    let unit = inst.unit();
+    let side = |x: f64| match unit {
+        Some(u) => trlb_io::figures::length(x, Some(u)),
+        None => trlb_io::figures::significant(x, 4),
+    };
+    let sides = format!("workspace: {} x {}", side(ws.width), side(ws.height));
+    let speed = inst.robot().speed;
+    match unit {
+        Some(u) => format!(
+            "{sides} (unit {u}), robot speed {} m/s",
+            trlb_io::figures::significant(speed * u.metres(), 3)
+        ),
+        None if inst.robot().speed_given => format!(
+            "{sides} (no unit), robot speed {} units/s",
+            trlb_io::figures::significant(speed, 3)
+        ),
+        None => format!("{sides} (no unit: --unit m, cm, mm or in gives robot times and lengths)"),
+    }
+}
+
 fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
     let r = trlb::inspect(inst, budget);
     if json {
@@ -485,6 +521,8 @@ fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
             "lower_bound": r.lower_bound.value,
             "lower_bound_exact": r.lower_bound.exact,
             "density": inst.density(),
+            "unit": inst.unit().map(|u| u.to_string()),
+            "metres_per_unit": inst.unit().map(|u| u.metres()),
         });
         format!(
             "{}\n",
@@ -494,10 +532,11 @@ fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
         let mut sizes = r.scc_sizes();
         sizes.sort_unstable_by(|a, b| b.cmp(a));
         format!(
-            "objects: {} ({} not at goal), density {:.3}\ndependency graph: {} edges; {} strongly connected components, largest {:?}\nmonotone: {}\nlower bound on actions: {}{}\n",
+            "objects: {} ({} not at goal), density {:.3}\n{}\ndependency graph: {} edges; {} strongly connected components, largest {:?}\nmonotone: {}\nlower bound on actions: {}{}\n",
             r.objects,
             r.moving,
             inst.density(),
+            units_line(inst),
             r.edges.len(),
             sizes.len(),
             &sizes[..sizes.len().min(5)],

@@ -1,19 +1,45 @@
-//! The robot-model and objective flags of `solve`, `check` and `bench`: the command line
-//! over the instance file's `robot` object over the default (docs/cli.md).
+//! The robot-model, unit and objective flags of `solve`, `check`, `bench` and `render`
+//! (`--unit` also of `convert` and `inspect`): the command line over the instance file's
+//! `robot` object and `unit` over the default (docs/cli.md).
 
-use trlb::{Instance, Objective, PlannerConfig, RobotModel};
+use trlb::{Instance, Objective, PlannerConfig, RobotModel, Unit};
 
 use crate::{Failure, bad_input};
 
-/// `--home X,Y --speed V --pick-time S --place-time S`: each replaces one field of the
-/// instance's robot model.
+/// `--unit U`: the length unit of the instance's coordinates, over the file's `unit`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct UnitArg {
+    /// Length unit of the instance's numbers: m, cm, mm, in, or metres per unit (over the
+    /// file's "unit"; default: none, so no robot time from the default speed is reported).
+    #[arg(long, value_name = "U")]
+    pub unit: Option<String>,
+}
+
+impl UnitArg {
+    /// `inst` in the unit given, if one is; an unknown unit is bad input.
+    pub fn apply(&self, inst: Instance) -> Result<Instance, Failure> {
+        match &self.unit {
+            None => Ok(inst),
+            Some(u) => {
+                let unit: Unit = u.parse().map_err(|m| bad_input(format!("--unit: {m}")))?;
+                Ok(inst.with_unit(Some(unit)))
+            }
+        }
+    }
+}
+
+/// `--unit U --home X,Y --speed V --pick-time S --place-time S`: the unit, then each robot
+/// flag replaces one field of the instance's robot model.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RobotArgs {
+    #[command(flatten)]
+    pub unit: UnitArg,
     /// The end effector's home position X,Y (default: the middle of the workspace's lower
     /// edge, or the instance file's robot.home).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub home: Option<String>,
-    /// End-effector speed, length units per second (default 0.5).
+    /// End-effector speed, the instance's length unit per second (default 0.5 m/s in its
+    /// unit; without a unit, no execution time is reported).
     #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub speed: Option<f64>,
     /// Seconds per pick (default 1).
@@ -27,11 +53,17 @@ pub struct RobotArgs {
 impl RobotArgs {
     /// True when no flag is given.
     pub fn is_empty(&self) -> bool {
-        self.home.is_none() && self.speed.is_none() && self.pick_time.is_none() && self.place_time.is_none()
+        self.unit.unit.is_none()
+            && self.home.is_none()
+            && self.speed.is_none()
+            && self.pick_time.is_none()
+            && self.place_time.is_none()
     }
 
-    /// `inst` with the flags given applied to its robot model; a bad value is bad input.
+    /// `inst` in the unit given, with the flags given applied to its robot model; a bad
+    /// value is bad input.
     pub fn apply(&self, inst: Instance) -> Result<Instance, Failure> {
+        let inst = self.unit.apply(inst)?;
         if self.home.is_none()
             && self.speed.is_none()
             && self.pick_time.is_none()
@@ -43,20 +75,13 @@ impl RobotArgs {
         if let Some(h) = &self.home {
             r.home = parse_home(h).map_err(bad_input)?;
         }
-        r.speed = self.speed.unwrap_or(r.speed);
+        if let Some(v) = self.speed {
+            r.speed = v;
+            r.speed_given = true;
+        }
         r.pick_s = self.pick_time.unwrap_or(r.pick_s);
         r.place_s = self.place_time.unwrap_or(r.place_s);
         inst.with_robot(r).map_err(bad_input)
-    }
-}
-
-/// An execution figure for a summary line: one decimal, or scientific notation beyond 1e9
-/// (a home far away must not print a 50-digit travel).
-pub fn figure(x: f64) -> String {
-    if x.abs() < 1e9 {
-        format!("{x:.1}")
-    } else {
-        format!("{x:.3e}")
     }
 }
 

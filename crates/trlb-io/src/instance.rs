@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 
 use serde_json::{Map, Value};
-use trlb::{Instance, ObjectSpec, Pose, RobotModel, Shape, Workspace};
+use trlb::{Instance, ObjectSpec, Pose, RobotModel, Shape, Unit, Workspace};
 
 use crate::IoError;
 use crate::json::{self, as_object, describe, field, number_field, numbers, uint};
@@ -56,12 +56,29 @@ pub fn instance_from_json(text: &str) -> Result<Instance, IoError> {
 pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
     let inst = parse_instance_value(v)?.build()?;
     let top = as_object(v, "an instance file").map_err(IoError::format)?;
+    // The unit first: the robot's default speed is converted into it.
+    let inst = match top.get("unit") {
+        None | Some(Value::Null) => inst,
+        Some(u) => inst.with_unit(Some(parse_unit(u).map_err(IoError::format)?)),
+    };
     match top.get("robot") {
         None | Some(Value::Null) => Ok(inst),
         Some(r) => {
             let robot = parse_robot(r, *inst.robot()).map_err(|m| IoError::format(format!("robot: {m}")))?;
             inst.with_robot(robot).map_err(IoError::instance)
         }
+    }
+}
+
+/// The optional `unit`: `"m"`, `"cm"`, `"mm"`, `"in"` or a number of metres per unit.
+pub(crate) fn parse_unit(v: &Value) -> Result<Unit, String> {
+    match v {
+        Value::String(s) => s.parse::<Unit>().map_err(|m| format!("\"unit\": {m}")),
+        Value::Number(n) => Unit::from_metres(n.as_f64().unwrap_or(f64::NAN)).map_err(|m| format!("\"unit\": {m}")),
+        other => Err(format!(
+            "\"unit\" must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got {}",
+            describe(other)
+        )),
     }
 }
 
@@ -85,6 +102,8 @@ fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
         speed: opt("speed", default.speed)?,
         pick_s: opt("pick_time", default.pick_s)?,
         place_s: opt("place_time", default.place_s)?,
+        // A speed in the file is in the instance's unit per second, as given.
+        speed_given: default.speed_given || r.contains_key("speed"),
     })
 }
 
@@ -197,16 +216,35 @@ fn parse_shape(v: &Value) -> Result<Shape, String> {
 /// `instance_to_json(instance_from_json(instance_to_json(i)))` is byte-identical to
 /// `instance_to_json(i)`. Every pose is written with its theta.
 pub fn instance_to_json(inst: &Instance) -> String {
-    let text = write_instance(inst.name(), inst.workspace(), inst.objects());
+    let mut text = write_instance(inst.name(), inst.workspace(), inst.objects());
+    if let Some(unit) = inst.unit() {
+        // The unit goes before the workspace, whose numbers it qualifies.
+        let value = match unit.symbol() {
+            Some(s) => json::string(s),
+            None => json::num(unit.metres()),
+        };
+        let at = text.find("  \"workspace\"").expect("the writer writes the workspace");
+        text.insert_str(at, &format!("  \"unit\": {value},\n"));
+    }
     let robot = *inst.robot();
-    if robot == RobotModel::default_for(&inst.workspace()) {
+    let default = RobotModel::default_for(&inst.workspace());
+    let defaults_but_speed = RobotModel {
+        speed: default.speed,
+        ..robot
+    } == default;
+    if defaults_but_speed {
         return text;
     }
-    // The robot goes after the workspace: a line of its own, only when not the default.
+    // The robot goes after the workspace: a line of its own, only when not the default; its
+    // speed only when given (a default speed follows the unit).
+    let speed = if robot.speed_given {
+        format!(", \"speed\": {}", json::num(robot.speed))
+    } else {
+        String::new()
+    };
     let line = format!(
-        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {} }},\n",
+        "  \"robot\": {{ \"home\": {}{speed}, \"pick_time\": {}, \"place_time\": {} }},\n",
         json::num_array(&[robot.home.0, robot.home.1]),
-        json::num(robot.speed),
         json::num(robot.pick_s),
         json::num(robot.place_s)
     );
@@ -293,8 +331,8 @@ mod tests {
         assert_eq!(inst.objects()[1].weight, 1.0);
         let r = inst.robot();
         assert_eq!(
-            (r.home, r.speed, r.pick_s, r.place_s),
-            ((0.0, -1.0), 0.25, 1.0, 1.0)
+            (r.home, r.speed, r.pick_s, r.place_s, r.speed_given),
+            ((0.0, -1.0), 0.25, 1.0, 1.0, true)
         );
         let text = instance_to_json(&inst);
         assert!(
@@ -322,6 +360,40 @@ mod tests {
             let e = instance_from_json(&WEIGHTED.replace(bad, with))
                 .unwrap_err()
                 .to_string();
+            assert!(e.contains(says), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_unit_is_read_written_and_converts_the_default_speed_only() {
+        let plain = WEIGHTED.replace("\"robot\": {\"home\": [0, -1], \"speed\": 0.25},", "");
+        let inst = instance_from_json(&plain).unwrap();
+        assert_eq!(inst.unit(), None);
+        assert!(!inst.execution_time_known());
+        assert!(!instance_to_json(&inst).contains("unit"));
+        let mm = plain.replace("\"workspace\"", "\"unit\": \"mm\", \"workspace\"");
+        let inst = instance_from_json(&mm).unwrap();
+        assert_eq!(inst.unit(), Some(Unit::MILLIMETRE));
+        assert_eq!(inst.robot().speed, 500.0);
+        assert!(inst.execution_time_known());
+        let text = instance_to_json(&inst);
+        assert!(text.contains("  \"unit\": \"mm\",\n  \"workspace\""), "{text}");
+        assert!(!text.contains("robot"), "{text}");
+        assert_eq!(instance_to_json(&instance_from_json(&text).unwrap()), text);
+        // A speed given stays as given (mm per second); a number is metres per unit.
+        let given = WEIGHTED.replace("\"workspace\"", "\"unit\": 0.0005, \"workspace\"");
+        let inst = instance_from_json(&given).unwrap();
+        assert_eq!((inst.unit().unwrap().metres(), inst.robot().speed), (0.0005, 0.25));
+        let text = instance_to_json(&inst);
+        assert!(text.contains("\"unit\": 0.0005") && text.contains("\"speed\": 0.25"), "{text}");
+        assert_eq!(instance_to_json(&instance_from_json(&text).unwrap()), text);
+        for (unit, says) in [
+            ("\"furlong\"", "\"unit\": unknown unit \"furlong\" (expected m, cm, mm, in or a number of metres per unit)"),
+            ("-1", "\"unit\": unit -1 must be a number of metres per unit between 1e-12 and 1e12"),
+            ("true", "\"unit\" must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got the boolean true"),
+        ] {
+            let bad = plain.replace("\"workspace\"", &format!("\"unit\": {unit}, \"workspace\""));
+            let e = instance_from_json(&bad).unwrap_err().to_string();
             assert!(e.contains(says), "{e}");
         }
     }

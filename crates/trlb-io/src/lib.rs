@@ -8,7 +8,9 @@
 //! - the statistics of a run in file form (plan files, bench records, the Python dict):
 //!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`]; what a sweep
 //!   consists of (sets, seeds, runs, shards, the record of a run): [`sweep`]; its summary
-//!   table: [`summary`]; the rule for a time limit in seconds: [`limit`].
+//!   table: [`summary`]; the rule for a time limit in seconds: [`limit`];
+//! - how figures are written for people (durations, lengths with their unit, a plan's
+//!   headline): [`figures`].
 //!
 //! Every error is an [`IoError`] whose message names the file (when known), the object(s) and
 //! the reason. Every instance returned has been validated by [`trlb::Instance::new`].
@@ -16,6 +18,7 @@
 
 pub mod bench;
 mod error;
+pub mod figures;
 mod hetetoro;
 mod instance;
 mod json;

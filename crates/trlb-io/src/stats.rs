@@ -66,7 +66,9 @@ pub struct PlanStats {
     /// `null` without a plan or in files written before it was recorded.
     #[serde(default)]
     pub travel: Option<f64>,
-    /// Execution time of the plan, seconds (same definition).
+    /// Execution time of the plan, seconds (same definition); `null` when the robot's speed
+    /// is not known (an instance without a unit and without a speed given: no time is
+    /// invented), without a plan, or in files written before it was recorded.
     #[serde(default)]
     pub execution_time_s: Option<f64>,
     /// Sum of the moved objects' weights over the plan's actions.
@@ -125,7 +127,7 @@ impl From<&Stats> for PlanStats {
             candidate_level: s.candidate_level,
             candidate_lower_bound: s.candidate_lower_bound,
             travel: Some(s.travel),
-            execution_time_s: Some(s.execution_time_s),
+            execution_time_s: s.execution_time_s,
             weighted_actions: Some(s.weighted_actions),
             improvements: s
                 .improvements
@@ -222,7 +224,7 @@ mod tests {
             candidate_level: None,
             candidate_lower_bound: None,
             travel: 12.5,
-            execution_time_s: 39.0,
+            execution_time_s: Some(39.0),
             weighted_actions: 7.0,
             improvements: vec![trlb::Improvement {
                 time_s: 0.125,

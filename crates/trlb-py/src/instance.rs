@@ -209,7 +209,10 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
                     _ => return Err(bad(format!("\"home\" must be [x, y], got {}", type_name(&v)))),
                 }
             }
-            "speed" => r.speed = number()?,
+            "speed" => {
+                r.speed = number()?;
+                r.speed_given = true;
+            }
             "pick_time" => r.pick_s = number()?,
             "place_time" => r.place_s = number()?,
             _ => {
@@ -220,6 +223,25 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
         }
     }
     Ok(r)
+}
+
+/// A unit argument: None, a unit name or a number of metres per unit.
+fn parse_unit(v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<trlb::Unit>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let unit = if let Ok(s) = v.extract::<String>() {
+        s.parse::<trlb::Unit>()
+    } else if let Ok(x) = v.extract::<f64>() {
+        trlb::Unit::from_metres(x)
+    } else {
+        Err(format!(
+            "must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got {}",
+            type_name(v)
+        ))
+    };
+    unit.map(Some)
+        .map_err(|m| PyValueError::new_err(format!("unit: {m}")))
 }
 
 /// Shapes for `n` objects: one shape (a number or a dict) for all, or a sequence of `n`.
@@ -256,11 +278,12 @@ impl PyInstance {
     /// shapes from `shapes`, by default `<root>/shapes` beside `instances/`), or a TRLB pair
     /// given as `"START.json+GOAL.json"` or as `from_file(start, goal)`.
     #[staticmethod]
-    #[pyo3(signature = (path, goal = None, *, shapes = None))]
+    #[pyo3(signature = (path, goal = None, *, shapes = None, unit = None))]
     fn from_file(
         path: std::path::PathBuf,
         goal: Option<std::path::PathBuf>,
         shapes: Option<std::path::PathBuf>,
+        unit: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyInstance> {
         let utf8 = |p: &std::path::Path| {
             p.to_str()
@@ -271,9 +294,28 @@ impl PyInstance {
             Some(g) => format!("{}+{}", utf8(&path)?, utf8(&g)?),
             None => utf8(&path)?,
         };
-        trlb_io::load_instance(&arg, shapes.as_deref())
-            .map(PyInstance::new)
-            .map_err(bad_input)
+        let inst = trlb_io::load_instance(&arg, shapes.as_deref()).map_err(bad_input)?;
+        let unit = parse_unit(unit)?.or(inst.unit());
+        Ok(PyInstance::new(inst.with_unit(unit)))
+    }
+
+    /// This instance with its lengths in `unit` (`"m"`, `"cm"`, `"mm"`, `"in"`, a number of
+    /// metres per unit, or None for no known unit); the robot's default speed follows it.
+    fn with_unit(&self, unit: Option<&Bound<'_, PyAny>>) -> PyResult<PyInstance> {
+        Ok(PyInstance::new(self.inner.clone().with_unit(parse_unit(unit)?)))
+    }
+
+    /// The length unit: `"m"`, `"cm"`, `"mm"`, `"in"`, a number of metres per unit, or None
+    /// when not known (then no execution time is reported unless the robot's speed is given).
+    #[getter]
+    fn unit<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(match self.inner.unit() {
+            None => None,
+            Some(u) => Some(match u.symbol() {
+                Some(s) => s.into_pyobject(py)?.into_any(),
+                None => u.metres().into_pyobject(py)?.into_any(),
+            }),
+        })
     }
 
     /// Builds an instance from arrays.
@@ -286,14 +328,16 @@ impl PyInstance {
     /// - `ids`: object ids (default `0..n`); `name`: optional;
     /// - `weights`: n positive numbers, each object's cost per action for the `weighted`
     ///   objective (default all 1);
+    /// - `unit`: the length unit, `"m"`, `"cm"`, `"mm"`, `"in"` or a number of metres per
+    ///   unit (default None: no unit, so no execution time from the default speed);
     /// - `robot`: a dict of the file format's robot fields, each optional: `home` `(x, y)`,
-    ///   `speed`, `pick_time`, `place_time` (default: home at the middle of the lower edge,
-    ///   speed 0.5, 1 s per pick and per place).
+    ///   `speed` (in the unit per second), `pick_time`, `place_time` (default: home at the
+    ///   middle of the lower edge, 0.5 m/s in the unit, 1 s per pick and per place).
     ///
     /// Raises ValueError naming the object and reason (overlap, outside the workspace, a
     /// weight that is not positive, ...) or the robot's field.
     #[staticmethod]
-    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None))]
+    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None, unit = None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn from_arrays(
         workspace: &Bound<'_, PyAny>,
@@ -304,6 +348,7 @@ impl PyInstance {
         name: Option<String>,
         weights: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyDict>>,
+        unit: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyInstance> {
         let workspace = parse_workspace(workspace)?;
         let start = parse_poses(start, "start")?;
@@ -344,7 +389,9 @@ impl PyInstance {
             });
         }
         let invalid = |source| bad_input(trlb_io::IoError::Instance { file: None, source });
-        let mut inst = trlb::Instance::new(name, workspace, objects).map_err(invalid)?;
+        let mut inst = trlb::Instance::new(name, workspace, objects)
+            .map_err(invalid)?
+            .with_unit(parse_unit(unit)?);
         if let Some(d) = robot {
             let model = parse_robot(d, *inst.robot())?;
             inst = inst.with_robot(model).map_err(invalid)?;

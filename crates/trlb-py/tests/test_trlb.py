@@ -491,6 +491,30 @@ def test_robot_model_from_a_dict():
     assert '"robot"' in inst.to_json()
 
 
+def test_the_unit_gives_the_default_speed_and_without_it_no_time_is_invented():
+    plain = swap()
+    assert plain.unit is None
+    r = trlb.solve(plain, seed=0)
+    assert r.stats["travel"] > 0 and r.stats["execution_time_s"] is None
+    with pytest.raises(ValueError, match=r"optimises execution time, which needs the robot's speed"):
+        trlb.solve(plain, planner="auto@time")
+    cm = swap(unit="cm")
+    assert cm.unit == "cm" and cm.robot["speed"] == 50.0
+    r = trlb.solve(cm, seed=0)
+    t = r.stats["travel"]
+    assert abs(r.stats["execution_time_s"] - (t / 50 + 2 * len(r))) < 1e-9
+    assert '"unit": "cm"' in cm.to_json()
+    assert trlb.Instance.from_json(cm.to_json()).unit == "cm"
+    half_mm = plain.with_unit(0.0005)
+    assert half_mm.unit == 0.0005 and half_mm.robot["speed"] == 1000.0
+    assert half_mm.with_unit(None).unit is None
+    # A speed given is in the instance's unit per second, never converted.
+    assert swap(unit="mm", robot={"speed": 2}).robot["speed"] == 2.0
+    for bad, says in (("furlong", "unknown unit"), (-1, "between 1e-12 and 1e12"), ([1], "got list")):
+        with pytest.raises(ValueError, match=says):
+            swap(unit=bad)
+
+
 @pytest.mark.parametrize(
     "kw, says",
     [

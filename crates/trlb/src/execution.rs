@@ -10,20 +10,25 @@
 //! duration + actions x place duration. The weighted action count is the sum of the moved
 //! objects' weights over the actions (an object moved twice counts twice).
 //!
-//! Lengths are in the instance's unit and times in seconds: the default speed 0.5 is 0.5
-//! m/s when the instance is in metres; give the speed in your unit per second otherwise.
+//! Lengths are in the instance's unit and times in seconds. The default speed is 0.5 m/s
+//! converted to the instance's unit (500 mm/s in millimetres); a speed given is in the
+//! instance's unit per second. Without a unit and without a given speed the execution time
+//! is not known ([`Execution::time_s`] is `None`): the placeholder speed
+//! [`DEFAULT_SPEED`] units per second still orders plans for `@time` inside a run, which the
+//! planner refuses on such an instance.
 
 use crate::model::Instance;
 use crate::plan::Action;
-pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, RobotModel};
+pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, DEFAULT_SPEED_M_S, RobotModel};
 
 /// The execution figures of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Execution {
     /// End-effector travel, length units (see the module's definition).
     pub travel: f64,
-    /// Execution time, seconds.
-    pub time_s: f64,
+    /// Execution time, seconds; `None` when the instance's robot speed is not known
+    /// ([`Instance::execution_time_known`]).
+    pub time_s: Option<f64>,
     /// Sum of the moved objects' weights over the actions.
     pub weighted_actions: f64,
 }
@@ -38,7 +43,7 @@ pub struct Execution {
 ///     start: Pose::new(3.0, 4.0, 0.0), goal: Pose::new(7.0, 4.0, 0.0), weight: 1.0 };
 /// let inst = Instance::new(None, Workspace { width: 10.0, height: 10.0 }, vec![o]).unwrap();
 /// let plan = [Action { object: 0, to: Pose::new(7.0, 4.0, 0.0), kind: ActionKind::Goal }];
-/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0 };
+/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0, speed_given: true };
 /// // (0,0) -> (3,4): 5, -> (7,4): 4, -> (0,0): sqrt(65).
 /// assert!((travel(&inst, &plan, &robot) - (9.0 + 65f64.sqrt())).abs() < 1e-12);
 /// ```
@@ -76,13 +81,14 @@ pub fn weighted_actions(instance: &Instance, actions: &[Action]) -> f64 {
         .fold(0.0, |w, a| w + instance.objects()[a.object].weight)
 }
 
-/// All three figures of `actions` with the instance's own robot model.
+/// All three figures of `actions` with the instance's own robot model (no time when its speed
+/// is not known).
 pub fn measure(instance: &Instance, actions: &[Action]) -> Execution {
     let robot = instance.robot();
     let travel = travel(instance, actions, robot);
     Execution {
         travel,
-        time_s: time_of(travel, actions.len(), robot),
+        time_s: Some(time_of(travel, actions.len(), robot)).filter(|_| instance.execution_time_known()),
         weighted_actions: weighted_actions(instance, actions),
     }
 }
@@ -217,22 +223,36 @@ mod tests {
         let want = 3.0 + 2.0 + 6.0 + 4.0 + 5.0 + 2.0 * 13f64.sqrt();
         let m = measure(&inst, &plan);
         assert!((m.travel - want).abs() < 1e-12, "{} vs {want}", m.travel);
-        // 0.5 units/s, 1 s per pick and per place: 2 x travel + 6.
-        assert!((m.time_s - (2.0 * want + 6.0)).abs() < 1e-12);
+        // No unit, no speed given: no time is invented.
+        assert_eq!(m.time_s, None);
+        // In metres: 0.5 m/s, 1 s per pick and per place: 2 x travel + 6.
+        let metres = inst.clone().with_unit(Some(crate::Unit::METRE));
+        let t = measure(&metres, &plan).time_s.unwrap();
+        assert!((t - (2.0 * want + 6.0)).abs() < 1e-12);
+        // In millimetres the default speed is 500 mm/s: travel / 500 + 6.
+        let mm = inst.clone().with_unit(Some(crate::Unit::MILLIMETRE));
+        assert_eq!(mm.robot().speed, 500.0);
+        let t = measure(&mm, &plan).time_s.unwrap();
+        assert!((t - (want / 500.0 + 6.0)).abs() < 1e-12);
         assert_eq!(m.weighted_actions, 0.5 + 2.0 + 0.5);
         assert_eq!(measure(&inst, &[]), Execution::default());
+        assert_eq!(measure(&metres, &[]).time_s, Some(0.0));
         let fast = RobotModel {
             home: (0.0, 0.0),
             speed: 2.0,
             pick_s: 0.25,
             place_s: 0.0,
+            speed_given: true,
         };
         let inst = inst.with_robot(fast).unwrap();
         // From (0,0): 5 to (4,3) instead of 3, and back 4 from (4,5)... sqrt(41).
         let want = want - 3.0 - 5.0 + 5.0 + 41f64.sqrt();
         let m = measure(&inst, &plan);
         assert!((m.travel - want).abs() < 1e-12);
-        assert!((m.time_s - (want / 2.0 + 0.75)).abs() < 1e-12);
+        assert!((m.time_s.unwrap() - (want / 2.0 + 0.75)).abs() < 1e-12);
+        // A speed given is in the instance's unit per second: a unit does not rescale it.
+        let cm = inst.with_unit(Some("cm".parse().unwrap()));
+        assert_eq!(cm.robot().speed, 2.0);
     }
 
     #[test]
@@ -245,7 +265,7 @@ mod tests {
         let base = *inst.robot();
         for (bad, says) in [
             (
-                RobotModel { speed: 0.0, ..base },
+                RobotModel { speed: 0.0, speed_given: true, ..base },
                 "robot: speed 0 must be positive",
             ),
             (
@@ -282,6 +302,7 @@ mod tests {
             (
                 RobotModel {
                     speed: 1e-300,
+                    speed_given: true,
                     ..base
                 },
                 "robot: speed 1e-300 is too small: it must be at least 1e-50",
@@ -330,6 +351,7 @@ mod tests {
             speed: 1e-50,
             pick_s: 1e50,
             place_s: 1e50,
+            speed_given: true,
         };
         let inst = inst.with_robot(extreme).unwrap();
         let goal = |object: usize| Action {
@@ -340,12 +362,12 @@ mod tests {
         let plan: Vec<Action> = (0..1000).map(|k| goal(k % 2)).collect();
         let m = measure(&inst, &plan);
         assert!(
-            m.travel.is_finite() && m.time_s.is_finite() && m.weighted_actions.is_finite(),
+            m.travel.is_finite() && m.time_s.is_some_and(f64::is_finite) && m.weighted_actions.is_finite(),
             "{m:?}"
         );
         let none = measure(&inst, &[]);
         assert!(none.weighted_actions.is_sign_positive() && none.weighted_actions == 0.0);
-        assert!(none.travel.is_sign_positive() && none.time_s.is_sign_positive());
+        assert!(none.travel.is_sign_positive() && none.time_s.is_some_and(f64::is_sign_positive));
     }
 
     #[test]

@@ -82,5 +82,5 @@ pub use rng::{Rng, rng_from_seed};
 pub use run::{Status, UnknownStatus};
 pub use scene::dependency_graph;
 pub use solve::{Outcome, SolveError, solve};
-pub use types::{Pose, Shape, Workspace, angle_distance, display_number};
+pub use types::{Pose, Shape, UNIT_RANGE, Unit, Workspace, angle_distance, display_number};
 pub use validate::{Summary, Violation, ViolationReason, validate};

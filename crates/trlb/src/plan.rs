@@ -103,8 +103,10 @@ pub struct Stats {
     /// End-effector travel of the plan with the instance's robot model, length units
     /// (docs/formats.md, "Execution figures"; 0 without a plan).
     pub travel: f64,
-    /// Execution time of the plan with the instance's robot model, seconds.
-    pub execution_time_s: f64,
+    /// Execution time of the plan with the instance's robot model, seconds; `None` when
+    /// its speed is not known ([`crate::Instance::execution_time_known`]: no unit, no speed
+    /// given) or without a plan.
+    pub execution_time_s: Option<f64>,
     /// Sum of the moved objects' weights over the plan's actions.
     pub weighted_actions: f64,
     /// Every plan that became the best of the run, first to last, each with strictly fewer

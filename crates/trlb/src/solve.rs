@@ -54,6 +54,24 @@ pub enum SolveError {
         /// The planner's largest table.
         max: usize,
     },
+    /// Bad input for this planner: it optimises execution time (`@time`), which needs the
+    /// robot's speed, and the instance has neither a unit (to convert the default 0.5 m/s
+    /// into) nor a speed given ([`Instance::execution_time_known`]).
+    #[error(
+        "planner {planner} optimises execution time, which needs the robot's speed: the instance has no unit and no robot speed (give a unit, e.g. --unit mm, or a speed in its unit per second, e.g. --speed 500)"
+    )]
+    NeedsSpeed {
+        /// Planner name.
+        planner: String,
+    },
+}
+
+impl SolveError {
+    /// True when the input is at fault (the instance does not suit the planner), false
+    /// for trlb's own bug ([`SolveError::InvalidPlan`]).
+    pub fn is_bad_input(&self) -> bool {
+        !matches!(self, SolveError::InvalidPlan { .. })
+    }
 }
 
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
@@ -90,6 +108,11 @@ pub fn solve(
             planner: stats.planner,
             objects: instance.len(),
             max: search::OPTIMAL_MAX_OBJECTS,
+        });
+    }
+    if config.objective() == crate::Objective::Time && !instance.execution_time_known() {
+        return Err(SolveError::NeedsSpeed {
+            planner: stats.planner,
         });
     }
     let ended = |mut stats: Stats, status| {

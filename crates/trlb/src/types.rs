@@ -174,8 +174,14 @@ pub fn display_number(x: f64) -> String {
     }
 }
 
-/// Default end-effector speed: length units (metres in a metre instance) per second.
+/// Default end-effector speed of an instance without a unit, length units per second: a
+/// placeholder that plans with `@time` can be ordered by, never reported as a time (the
+/// instance's [`crate::Instance::execution_time_known`] is false). With a unit the default is
+/// [`DEFAULT_SPEED_M_S`] converted to the unit.
 pub const DEFAULT_SPEED: f64 = 0.5;
+/// Default end-effector speed in SI, metres per second (0.5 m/s = 500 mm/s in a millimetre
+/// instance).
+pub const DEFAULT_SPEED_M_S: f64 = 0.5;
 /// Default duration of one pick, seconds.
 pub const DEFAULT_PICK_S: f64 = 1.0;
 /// Default duration of one place, seconds.
@@ -194,6 +200,10 @@ pub struct RobotModel {
     pub pick_s: f64,
     /// Duration of one place, seconds (0 or more).
     pub place_s: f64,
+    /// True when `speed` was given (file, command line, caller), in the instance's unit per
+    /// second; false when it is the default, which [`crate::Instance`] derives from its unit
+    /// ([`RobotModel::default_speed`]) and re-derives when the unit changes.
+    pub speed_given: bool,
 }
 
 impl RobotModel {
@@ -205,7 +215,15 @@ impl RobotModel {
             speed: DEFAULT_SPEED,
             pick_s: DEFAULT_PICK_S,
             place_s: DEFAULT_PLACE_S,
+            speed_given: false,
         }
+    }
+
+    /// The default speed in an instance of `unit`, length units per second:
+    /// [`DEFAULT_SPEED_M_S`] converted (500 in millimetres), or the placeholder
+    /// [`DEFAULT_SPEED`] without a unit.
+    pub fn default_speed(unit: Option<Unit>) -> f64 {
+        unit.map_or(DEFAULT_SPEED, |u| DEFAULT_SPEED_M_S / u.metres())
     }
 
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
@@ -256,5 +274,90 @@ impl RobotModel {
             }
         }
         Ok(())
+    }
+}
+
+/// The length unit of an instance: how many metres one unit of its coordinates is. Without
+/// one (the published benchmark files) lengths are plain numbers and no figure that needs a
+/// unit (a robot time from the default speed, a length in metres) is reported.
+///
+/// ```
+/// use trlb::Unit;
+/// let mm: Unit = "mm".parse().unwrap();
+/// assert_eq!(mm.metres(), 0.001);
+/// assert_eq!("0.001".parse::<Unit>().unwrap().to_string(), "mm");
+/// assert_eq!("0.0005".parse::<Unit>().unwrap().to_string(), "0.0005");
+/// assert!("furlong".parse::<Unit>().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    metres: f64,
+}
+
+/// The named units, with their metres: the names a file and `--unit` accept.
+const NAMED_UNITS: [(&str, f64); 4] = [("m", 1.0), ("cm", 0.01), ("mm", 0.001), ("in", 0.0254)];
+
+/// The range of metres per unit accepted (a picometre to a billion kilometres): beyond it
+/// the figures in metres or the derived speed leave the ranges the robot model checks.
+pub const UNIT_RANGE: (f64, f64) = (1e-12, 1e12);
+
+impl Unit {
+    /// Metres.
+    pub const METRE: Unit = Unit { metres: 1.0 };
+    /// Millimetres.
+    pub const MILLIMETRE: Unit = Unit { metres: 0.001 };
+
+    /// The unit of `metres` metres; refused unless finite and within [`UNIT_RANGE`].
+    pub fn from_metres(metres: f64) -> Result<Unit, String> {
+        if !(metres.is_finite() && metres >= UNIT_RANGE.0 && metres <= UNIT_RANGE.1) {
+            return Err(format!(
+                "unit {} must be a number of metres per unit between {:e} and {:e}",
+                display_number(metres),
+                UNIT_RANGE.0,
+                UNIT_RANGE.1
+            ));
+        }
+        Ok(Unit { metres })
+    }
+
+    /// Metres per unit.
+    pub fn metres(&self) -> f64 {
+        self.metres
+    }
+
+    /// `m`, `cm`, `mm` or `in` when the unit is one of them (exactly), else `None`.
+    pub fn symbol(&self) -> Option<&'static str> {
+        NAMED_UNITS
+            .iter()
+            .find(|(_, m)| *m == self.metres)
+            .map(|(name, _)| *name)
+    }
+}
+
+impl std::fmt::Display for Unit {
+    /// The symbol, or the number of metres per unit.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.symbol() {
+            Some(s) => f.write_str(s),
+            None => f.write_str(&display_number(self.metres)),
+        }
+    }
+}
+
+impl std::str::FromStr for Unit {
+    type Err = String;
+
+    /// `m`, `cm`, `mm`, `in`, or a number of metres per unit.
+    fn from_str(s: &str) -> Result<Unit, String> {
+        let t = s.trim();
+        if let Some((_, m)) = NAMED_UNITS.iter().find(|(name, _)| *name == t) {
+            return Ok(Unit { metres: *m });
+        }
+        match t.parse::<f64>() {
+            Ok(m) => Unit::from_metres(m),
+            Err(_) => Err(format!(
+                "unknown unit {s:?} (expected m, cm, mm, in or a number of metres per unit)"
+            )),
+        }
     }
 }

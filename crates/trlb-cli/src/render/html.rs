@@ -66,6 +66,7 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
         .count();
     json!({
         "name": inst.name(),
+        "report": report(inst, actions, stats),
         "workspace": { "width": ws.width, "height": ws.height, "tolerance": inst.tolerance() },
         "labelSize": (0.75 * look.median_radius).min(0.04 * ws.width.max(ws.height)),
         "objects": objects,
@@ -73,6 +74,71 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
         "labels": labels,
         "counted": { "actions": actions.len(), "buffers": buffers },
         "stats": stats.cloned().unwrap_or(Value::Null),
+    })
+}
+
+/// The panel's report, every number already written by `trlb_io::figures` (the rounding of
+/// `trlb solve`'s report line): the headline, a line on the planning run, and the anytime
+/// chart's points (improvements: seconds, actions) with their labels and the lower bound.
+/// The figures are measured on `actions` with the instance's unit and robot model, so a
+/// plan file's old `execution_time_s` of an instance without a unit is never shown.
+fn report(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Value {
+    use trlb_io::figures::{Headline, duration};
+    let stat = |k: &str| stats.and_then(|s| s.get(k));
+    let lower_bound = stat("lower_bound").and_then(Value::as_u64).map(|b| b as usize);
+    let headline = if actions.is_empty() && stats.is_none() {
+        format!("no plan: the instance alone ({} objects)", inst.len())
+    } else {
+        Headline::of(inst, actions, lower_bound).line()
+    };
+    let run_time = stat("time_s").and_then(Value::as_f64).filter(|t| t.is_finite());
+    let mut planning = Vec::new();
+    if let Some(p) = stat("planner").and_then(Value::as_str) {
+        let seed = stat("seed").and_then(Value::as_u64).unwrap_or(0);
+        planning.push(format!("{p}, seed {seed}"));
+    }
+    if let Some(t) = run_time {
+        planning.push(format!("planned in {}", duration(t)));
+    }
+    if let Some(lb) = lower_bound {
+        planning.push(format!("lower bound {lb}"));
+    }
+    let trace: Vec<(f64, u64, String)> = stat("improvements")
+        .and_then(Value::as_array)
+        .map(|list| {
+            list.iter()
+                .filter_map(|i| {
+                    let t = i.get("time_s")?.as_f64()?;
+                    let a = i.get("actions")?.as_u64()?;
+                    let by = i.get("by").and_then(Value::as_str).unwrap_or("");
+                    Some((t, a, by.to_string()))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let chart = if trace.is_empty() {
+        Value::Null
+    } else {
+        let end = run_time
+            .unwrap_or(0.0)
+            .max(trace.iter().map(|p| p.0).fold(0.0, f64::max));
+        json!({
+            "points": trace.iter().map(|(t, a, _)| json!([t, a])).collect::<Vec<_>>(),
+            "labels": trace
+                .iter()
+                .map(|(t, a, by)| format!("{a} actions at {} by {by}", duration(*t)))
+                .collect::<Vec<_>>(),
+            "end": end,
+            "endLabel": duration(end),
+            "lowerBound": lower_bound,
+        })
+    };
+    json!({
+        "headline": headline,
+        "planning": planning.join(" · "),
+        "unit": inst.unit().map(|u| u.to_string()),
+        "timeKnown": inst.execution_time_known(),
+        "chart": chart,
     })
 }
 
@@ -154,6 +220,43 @@ mod tests {
             assert!(!page.contains(external), "{external}");
         }
         assert!(page.contains("Action 1/1: object 3 to goal at (7, 3, 0)"));
+    }
+
+    #[test]
+    fn the_report_is_measured_on_the_instance_and_its_unit() {
+        let inst = trlb_io::instance_from_json(INSTANCE).unwrap();
+        let actions = [Action {
+            object: 0,
+            to: trlb::Pose::new(7.0, 3.0, 0.0),
+            kind: trlb::ActionKind::Goal,
+        }];
+        // An old plan file's time of an instance without a unit is not taken.
+        let stats = json!({ "lower_bound": 1, "execution_time_s": 31.6, "time_s": 0.004,
+            "improvements": [{ "time_s": 0.003, "actions": 1, "by": "auto" }] });
+        let r = report(&inst, &actions, Some(&stats));
+        // Travel: home (5, 0) -> (2, 3) -> (7, 3) -> home: sqrt(18) + 5 + sqrt(13).
+        let travel = 18f64.sqrt() + 5.0 + 13f64.sqrt();
+        assert_eq!(
+            r["headline"],
+            format!(
+                "1 action (0 to buffers) · proven optimal · robot time unknown (no unit or speed) · travel {}",
+                trlb_io::figures::length(travel, None)
+            )
+        );
+        assert_eq!(r["timeKnown"], false);
+        assert_eq!(r["chart"]["labels"][0], "1 actions at 0.003 s by auto");
+        let cm = inst.with_unit(Some("cm".parse().unwrap()));
+        let r = report(&cm, &actions, Some(&stats));
+        let time = travel / 50.0 + 2.0;
+        assert_eq!(
+            r["headline"],
+            format!(
+                "1 action (0 to buffers) · proven optimal · robot ≈ {} · travel {}",
+                trlb_io::figures::duration(time),
+                trlb_io::figures::length(travel, Some("cm".parse().unwrap()))
+            )
+        );
+        assert_eq!(report(&cm, &[], None)["headline"], "no plan: the instance alone (1 objects)");
     }
 
     /// Names and free-form plan statistics that would break a page escaped only for `</`: an

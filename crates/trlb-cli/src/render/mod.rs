@@ -55,6 +55,9 @@ pub struct RenderArgs {
     /// Folder of heteTORO named shapes.
     #[arg(long)]
     pub shapes: Option<PathBuf>,
+    /// The unit and robot model the player's headline measures the plan with.
+    #[command(flatten)]
+    pub robot: crate::robot::RobotArgs,
 }
 
 /// Why rendering failed, with the process exit code (2 bad input or usage, 3 internal).
@@ -143,6 +146,7 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
     crate::out::refuse_inputs(&args.output, &inputs).map_err(RenderError::from)?;
     let inst =
         trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(RenderError::bad_input)?;
+    let inst = args.robot.apply(inst).map_err(RenderError::from)?;
     let plan = match &args.plan {
         Some(path) => Some(LoadedPlan::read(&inst, path)?),
         None => None,

@@ -218,23 +218,72 @@
     else if (ev.key === "End") goTo(n);
   });
 
-  // Side panel: statistics and the list of actions.
+  // Side panel: the report (written by trlb_io::figures in Rust: the page only places it),
+  // the anytime chart, the raw statistics behind "details", and the list of actions.
+  const R = D.report;
+  $("headline").textContent = R.headline;
+  $("planning").textContent = R.planning;
   const stats = $("stats");
   function row(k, v) {
     const tr = document.createElement("tr");
     const a = document.createElement("td"), b = document.createElement("td");
     a.textContent = k;
-    b.textContent = typeof v === "object" ? JSON.stringify(v) : String(v);
+    b.textContent = typeof v === "object" && v !== null ? JSON.stringify(v) : String(v);
     tr.append(a, b);
     stats.appendChild(tr);
   }
+  row("unit", R.unit === null ? "none given (render --unit)" : R.unit);
   if (D.stats && typeof D.stats === "object") {
-    for (const k of Object.keys(D.stats)) row(k, D.stats[k]);
+    for (const k of Object.keys(D.stats)) {
+      // A time the instance cannot give (no unit, no speed) is not shown, even when an
+      // older plan file recorded one from the placeholder speed.
+      if (k === "execution_time_s" && !R.timeKnown) row(k, "not known (no unit or speed)");
+      else row(k, D.stats[k]);
+    }
   } else {
     row("actions", D.counted.actions);
     row("buffers", D.counted.buffers);
     row("note", n ? "the plan file has no stats" : "no plan: the instance alone");
   }
+  // The anytime chart: the best plan's actions as a step line over the run, the lower bound
+  // dashed. Plot area 40..290 x 10..100 of a 300 x 130 view box.
+  function chart(c) {
+    const svg = $("anytime");
+    const x0 = 40, x1 = 290, y0 = 100, y1 = 10;
+    const pts = c.points;
+    const end = Math.max(c.end, pts[pts.length - 1][0], 1e-9);
+    let top = pts[0][1], bottom = pts[pts.length - 1][1];
+    if (c.lowerBound !== null) bottom = Math.min(bottom, c.lowerBound);
+    if (top === bottom) { top += 1; bottom = Math.max(0, bottom - 1); }
+    const X = (t) => x0 + ((x1 - x0) * t) / end;
+    const Y = (a) => y0 - ((y0 - y1) * (a - bottom)) / (top - bottom);
+    const axis = { stroke: "#888", "stroke-width": 1 };
+    el("line", Object.assign({ x1: x0, y1: y0, x2: x1, y2: y0 }, axis), svg);
+    el("line", Object.assign({ x1: x0, y1: y0, x2: x0, y2: y1 }, axis), svg);
+    if (c.lowerBound !== null) {
+      el("line", { x1: x0, y1: Y(c.lowerBound), x2: x1, y2: Y(c.lowerBound), stroke: "#2a7a2a",
+        "stroke-width": 1.2, "stroke-dasharray": "4 3", class: "lower-bound" }, svg);
+    }
+    let d = "M " + X(pts[0][0]) + " " + Y(pts[0][1]);
+    for (let k = 1; k < pts.length; k++) d += " H " + X(pts[k][0]) + " V " + Y(pts[k][1]);
+    d += " H " + X(end);
+    el("path", { d, fill: "none", stroke: "#24466f", "stroke-width": 1.8, class: "best" }, svg);
+    pts.forEach((p, k) => {
+      const dot = el("circle", { cx: X(p[0]), cy: Y(p[1]), r: 2.6, fill: "#24466f", class: "improvement" }, svg);
+      el("title", {}, dot).textContent = c.labels[k];
+    });
+    const text = (x, y, s, anchor) => {
+      const t = el("text", { x, y, "font-size": 9, fill: "#444", "text-anchor": anchor || "start",
+        "font-family": "DejaVu Sans, Arial, sans-serif" }, svg);
+      t.textContent = s;
+    };
+    text(x0 - 4, Y(top) + 3, String(top), "end");
+    text(x0 - 4, Y(bottom) + 3, String(bottom), "end");
+    text(x0, y0 + 12, "0 s", "start");
+    text(x1, y0 + 12, c.endLabel, "end");
+    $("anytime-figure").hidden = false;
+  }
+  if (R.chart) chart(R.chart);
   const list = $("actions");
   D.actions.forEach((a, j) => {
     const li = document.createElement("li");
@@ -284,6 +333,8 @@
         return g ? Number(g.getAttribute("data-id")) : null;
       });
     }
+    out.headline = $("headline").textContent;
+    out.chartPoints = $("anytime").querySelectorAll("circle.improvement").length;
     out.errors = window.trlbErrors.slice();
     $("test-log").textContent = JSON.stringify(out);
     document.body.dataset.selftest = "done";

@@ -753,3 +753,45 @@ fn html_player_draws_every_shape_kind_where_it_is_turned_to() {
             .starts_with("Start arrangement")
     );
 }
+
+/// The player's panel in a real browser: `#headline`, the anytime chart's points and the
+/// `execution_time_s` row of the details, from the page's own self-test log and DOM.
+fn player_panel(browser: &Path, dir: &Path, instance: &str, plan: &Path, name: &str) -> (Value, String) {
+    let inst = dir.join(format!("{name}.json"));
+    std::fs::write(&inst, instance).unwrap();
+    render(dir, &format!("{name}.html"), &[p(&inst), p(plan)]);
+    let url = format!("file://{}#selftest", dir.join(format!("{name}.html")).display());
+    let dom = run_chromium(browser, dir, &url, &["--virtual-time-budget=30000", "--dump-dom"]);
+    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "", "script errors");
+    let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").expect("self-test log")).unwrap();
+    let details = element_text(&dom, "table", "stats").expect("the details table");
+    (log, details)
+}
+
+#[test]
+fn html_player_headline_reads_like_a_report_in_headless_chromium() {
+    let Some(browser) = chromium("html_player_headline_reads_like_a_report_in_headless_chromium") else {
+        return;
+    };
+    let dir = scratch("browser-headline");
+    let plan = dir.join("swap-plan.json");
+    std::fs::write(&plan, crate::units::SWAP_PLAN).unwrap();
+    // In millimetres: 3077 mm at 500 mm/s + 6 s of picks and places = 12.2 s.
+    let (log, details) = player_panel(&browser, &dir, crate::units::SWAP_MM, &plan, "mm");
+    assert_eq!(
+        log["headline"],
+        "3 actions (1 to buffers) · proven optimal · robot ≈ 12 s · travel 3.08 m"
+    );
+    assert_eq!(log["chartPoints"], 2, "one point per improvement");
+    assert!(details.contains("execution_time_s"), "{details}");
+    // Without a unit: no seconds the page cannot know, not even the plan file's own figure.
+    let plain = crate::units::SWAP_MM.replace(r#""unit": "mm","#, "");
+    let (log, details) = player_panel(&browser, &dir, &plain, &plan, "none");
+    let headline = log["headline"].as_str().unwrap();
+    assert_eq!(
+        headline,
+        "3 actions (1 to buffers) · proven optimal · robot time unknown (no unit or speed) · travel 3077 units"
+    );
+    assert!(!details.contains("99999"), "an unknowable time is shown: {details}");
+    assert!(details.contains("not known (no unit or speed)"), "{details}");
+}

@@ -49,7 +49,7 @@ fn plan(inst: &Instance) -> Plan {
             candidate_level: None,
             candidate_lower_bound: None,
             travel: 0.0,
-            execution_time_s: 0.0,
+            execution_time_s: None,
             weighted_actions: 3.0,
             improvements: vec![trlb::Improvement {
                 time_s: 0.012,

@@ -35,10 +35,17 @@ class Instance:
     def from_json(text: str) -> "Instance":
         """Reads a ``trlb-instance/1`` JSON text; ValueError names the object and reason."""
     @staticmethod
-    def from_file(path: PathLike, goal: Optional[PathLike] = None, *, shapes: Optional[PathLike] = None) -> "Instance":
+    def from_file(
+        path: PathLike,
+        goal: Optional[PathLike] = None,
+        *,
+        shapes: Optional[PathLike] = None,
+        unit: Optional[Union[str, float]] = None,
+    ) -> "Instance":
         """Loads a ``trlb-instance/1`` file, a heteTORO file (named shapes from ``shapes``,
         default ``<root>/shapes``), or a TRLB pair: ``"START.json+GOAL.json"`` or
-        ``from_file(start, goal)``."""
+        ``from_file(start, goal)``; ``unit`` (``"m"``, ``"cm"``, ``"mm"``, ``"in"`` or metres
+        per unit) over the file's."""
     @staticmethod
     def from_arrays(
         workspace: Union[Tuple[float, float], Mapping[str, float]],
@@ -50,12 +57,15 @@ class Instance:
         name: Optional[str] = None,
         weights: Optional[npt.ArrayLike] = None,
         robot: Optional[Mapping[str, Any]] = None,
+        unit: Optional[Union[str, float]] = None,
     ) -> "Instance":
         """Builds an instance from ``(n, 3)`` pose arrays ``[x, y, theta]`` (radians), one
         shape for all objects or one per object, and ``(width, height)``; ``weights``: n
         positive numbers (the ``weighted`` objective's cost per action, default 1);
-        ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed``, ``pick_time``,
-        ``place_time``. Bad values raise ValueError naming the object or the field."""
+        ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed`` (unit per second),
+        ``pick_time``, ``place_time``; ``unit``: ``"m"``, ``"cm"``, ``"mm"``, ``"in"`` or
+        metres per unit (default None: no execution time from the default speed). Bad
+        values raise ValueError naming the object or the field."""
     def to_json(self) -> str:
         """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
     @property
@@ -80,6 +90,11 @@ class Instance:
     @property
     def robot(self) -> Dict[str, Any]:
         """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``."""
+    @property
+    def unit(self) -> Optional[Union[str, float]]:
+        """The length unit (``"mm"``, ..., or metres per unit), None when not known."""
+    def with_unit(self, unit: Optional[Union[str, float]]) -> "Instance":
+        """This instance in ``unit``; the robot's default speed (0.5 m/s) follows it."""
     @property
     def density(self) -> float:
         """Total footprint area over workspace area."""

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use crate::geometry::{self, Footprint, ShapeGeometry};
 pub(crate) use crate::types::{
-    Pose, RobotModel, Shape, Workspace, angle_distance, display_length, display_number,
+    Pose, RobotModel, Shape, Unit, Workspace, angle_distance, display_length, display_number,
 };
 
 /// One object of an instance, as given by the user.
@@ -188,6 +188,8 @@ pub struct Instance {
     index: HashMap<u64, usize>,
     /// The robot that executes plans (travel and execution-time figures, objectives).
     robot: RobotModel,
+    /// Metres per length unit, when known (docs/formats.md, "Units").
+    unit: Option<Unit>,
     /// Per object: its start may stand for its goal (see [`Instance::at_target`]).
     start_is_goal: Vec<bool>,
 }
@@ -236,6 +238,7 @@ impl Instance {
             tol,
             index,
             robot: RobotModel::default_for(&workspace),
+            unit: None,
             start_is_goal: Vec::new(),
         };
         inst.check_placements()?;
@@ -326,13 +329,42 @@ impl Instance {
         &self.robot
     }
 
-    /// This instance with `robot` as its robot model, checked by [`RobotModel::check`].
-    pub fn with_robot(mut self, robot: RobotModel) -> Result<Instance, InstanceError> {
+    /// This instance with `robot` as its robot model, checked by [`RobotModel::check`]. A
+    /// robot whose speed is not `speed_given` gets the default speed of the instance's unit
+    /// ([`RobotModel::default_speed`]) whatever its `speed` says.
+    pub fn with_robot(mut self, mut robot: RobotModel) -> Result<Instance, InstanceError> {
+        if !robot.speed_given {
+            robot.speed = RobotModel::default_speed(self.unit);
+        }
         robot
             .check()
             .map_err(|reason| InstanceError::BadRobot { reason })?;
         self.robot = robot;
         Ok(self)
+    }
+
+    /// The length unit of the instance's coordinates, when known.
+    pub fn unit(&self) -> Option<Unit> {
+        self.unit
+    }
+
+    /// This instance with its lengths in `unit` (or of no known unit): the robot's default
+    /// speed follows (0.5 m/s is 500 mm/s); a speed given stays the number it is, in the
+    /// instance's unit per second.
+    pub fn with_unit(mut self, unit: Option<Unit>) -> Instance {
+        self.unit = unit;
+        if !self.robot.speed_given {
+            self.robot.speed = RobotModel::default_speed(unit);
+        }
+        self
+    }
+
+    /// True when plans' execution times can be reported: the robot's speed was given, or
+    /// the instance has a unit to convert the default speed into. Without either the
+    /// placeholder speed ([`crate::execution::DEFAULT_SPEED`] units per second) orders plans
+    /// but gives no time.
+    pub fn execution_time_known(&self) -> bool {
+        self.robot.speed_given || self.unit.is_some()
     }
 
     /// The length tolerance of every test on this instance (overlap, excursion, "same

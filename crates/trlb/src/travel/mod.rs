@@ -268,6 +268,7 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            speed_given: true,
         };
         let inst = Instance::new(None, ws, objs).unwrap().with_robot(robot).unwrap();
         let scene = Scene::new(&inst);

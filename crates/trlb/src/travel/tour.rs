@@ -618,6 +618,7 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            speed_given: true,
         }
     }
 
