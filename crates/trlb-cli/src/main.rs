@@ -454,10 +454,7 @@ fn weighted_note(config: &PlannerConfig, st: &trlb::Stats) -> String {
     if config.objective() != trlb::Objective::Weighted {
         return String::new();
     }
-    format!(
-        ", weighted actions {}",
-        trlb::display_number(st.weighted_actions)
-    )
+    format!(", weighted actions {}", trlb::display_number(st.weighted_actions))
 }
 
 /// ` (first plan 0.004 s, 3 improvements)` when the run improved on its first plan.

@@ -20,7 +20,7 @@ use trlb::Unit;
 /// assert_eq!(duration(41.6), "42 s");
 /// assert_eq!(duration(151.2), "2 min 31 s");
 /// assert_eq!(duration(11_105.0), "3 h 05 min");
-/// assert_eq!(duration(103_013.7), "1 d 4 h");
+/// assert_eq!(duration(103_013.7), "1 d 5 h");
 /// ```
 pub fn duration(s: f64) -> String {
     if !(s.is_finite() && s >= 0.0) {
@@ -118,7 +118,7 @@ pub fn significant(x: f64, digits: usize) -> String {
 /// use trlb_io::figures::certificate;
 /// assert_eq!(certificate(47, 47), "proven optimal");
 /// assert_eq!(certificate(73, 70), "gap 4.3 %");
-/// assert_eq!(certificate(2001, 2000), "gap < 0.1 %");
+/// assert_eq!(certificate(20_001, 20_000), "gap < 0.1 %");
 /// ```
 pub fn certificate(actions: usize, lower_bound: usize) -> String {
     if actions <= lower_bound {

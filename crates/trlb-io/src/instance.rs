@@ -74,7 +74,9 @@ pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
 pub(crate) fn parse_unit(v: &Value) -> Result<Unit, String> {
     match v {
         Value::String(s) => s.parse::<Unit>().map_err(|m| format!("\"unit\": {m}")),
-        Value::Number(n) => Unit::from_metres(n.as_f64().unwrap_or(f64::NAN)).map_err(|m| format!("\"unit\": {m}")),
+        Value::Number(n) => {
+            Unit::from_metres(n.as_f64().unwrap_or(f64::NAN)).map_err(|m| format!("\"unit\": {m}"))
+        }
         other => Err(format!(
             "\"unit\" must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got {}",
             describe(other)
@@ -223,7 +225,9 @@ pub fn instance_to_json(inst: &Instance) -> String {
             Some(s) => json::string(s),
             None => json::num(unit.metres()),
         };
-        let at = text.find("  \"workspace\"").expect("the writer writes the workspace");
+        let at = text
+            .find("  \"workspace\"")
+            .expect("the writer writes the workspace");
         text.insert_str(at, &format!("  \"unit\": {value},\n"));
     }
     let robot = *inst.robot();
@@ -383,14 +387,29 @@ mod tests {
         // A speed given stays as given (mm per second); a number is metres per unit.
         let given = WEIGHTED.replace("\"workspace\"", "\"unit\": 0.0005, \"workspace\"");
         let inst = instance_from_json(&given).unwrap();
-        assert_eq!((inst.unit().unwrap().metres(), inst.robot().speed), (0.0005, 0.25));
+        assert_eq!(
+            (inst.unit().unwrap().metres(), inst.robot().speed),
+            (0.0005, 0.25)
+        );
         let text = instance_to_json(&inst);
-        assert!(text.contains("\"unit\": 0.0005") && text.contains("\"speed\": 0.25"), "{text}");
+        assert!(
+            text.contains("\"unit\": 0.0005") && text.contains("\"speed\": 0.25"),
+            "{text}"
+        );
         assert_eq!(instance_to_json(&instance_from_json(&text).unwrap()), text);
         for (unit, says) in [
-            ("\"furlong\"", "\"unit\": unknown unit \"furlong\" (expected m, cm, mm, in or a number of metres per unit)"),
-            ("-1", "\"unit\": unit -1 must be a number of metres per unit between 1e-12 and 1e12"),
-            ("true", "\"unit\" must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got the boolean true"),
+            (
+                "\"furlong\"",
+                "\"unit\": unknown unit \"furlong\" (expected m, cm, mm, in or a number of metres per unit)",
+            ),
+            (
+                "-1",
+                "\"unit\": unit -1 must be a number of metres per unit between 1e-12 and 1e12",
+            ),
+            (
+                "true",
+                "\"unit\" must be \"m\", \"cm\", \"mm\", \"in\" or a number of metres per unit, got the boolean true",
+            ),
         ] {
             let bad = plain.replace("\"workspace\"", &format!("\"unit\": {unit}, \"workspace\""));
             let e = instance_from_json(&bad).unwrap_err().to_string();

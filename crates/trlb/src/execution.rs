@@ -265,7 +265,11 @@ mod tests {
         let base = *inst.robot();
         for (bad, says) in [
             (
-                RobotModel { speed: 0.0, speed_given: true, ..base },
+                RobotModel {
+                    speed: 0.0,
+                    speed_given: true,
+                    ..base
+                },
                 "robot: speed 0 must be positive",
             ),
             (

@@ -256,7 +256,10 @@ mod tests {
                 trlb_io::figures::length(travel, Some("cm".parse().unwrap()))
             )
         );
-        assert_eq!(report(&cm, &[], None)["headline"], "no plan: the instance alone (1 objects)");
+        assert_eq!(
+            report(&cm, &[], None)["headline"],
+            "no plan: the instance alone (1 objects)"
+        );
     }
 
     /// Names and free-form plan statistics that would break a page escaped only for `</`: an

@@ -79,7 +79,7 @@ fn check_prints_the_travel_anyone_can_recompute() {
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         let out = String::from_utf8_lossy(&o.stdout).to_string();
         let home = if flags.is_empty() { (5.0, 0.0) } else { (-1.0, 2.0) };
-        let speed = if flags.is_empty() { 0.5 } else { 2.0 };
+        let speed = 2.0;
         let want = travel_from_files(&inst, &plan, home);
         let printed = figure(&out, "travel ");
         assert!(
@@ -89,11 +89,17 @@ fn check_prints_the_travel_anyone_can_recompute() {
         let stats = &plan["stats"];
         assert!((stats["travel"].as_f64().unwrap() - want).abs() <= 1e-9 * want);
         let actions = plan["actions"].as_array().unwrap().len() as f64;
-        let time = figure(&out, "execution time ");
-        assert!(
-            (time - (want / speed + 2.0 * actions)).abs() <= 1e-9 * time,
-            "{out}"
-        );
+        if flags.is_empty() {
+            // The demo has no unit: without a speed given no time is invented (issue 32).
+            assert!(out.contains("execution time unknown (no unit or speed)"), "{out}");
+            assert_eq!(stats["execution_time_s"], serde_json::Value::Null);
+        } else {
+            let time = figure(&out, "execution time ");
+            assert!(
+                (time - (want / speed + 2.0 * actions)).abs() <= 1e-9 * time,
+                "{out}"
+            );
+        }
         assert_eq!(figure(&out, "weighted actions "), actions);
         let name = stats["planner"].as_str().unwrap();
         assert_eq!(
@@ -127,17 +133,12 @@ fn the_travel_objective_shortens_the_tour_reproducibly() {
             ]);
             assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
             let plan = json(&path);
-            // The report line names the objective's figures, from the plan's own stats.
+            // The report line gives the plan's travel, rounded (trlb_io::figures), from
+            // the plan's own stats.
             let said = stderr(&o);
             let travel = plan["stats"]["travel"].as_f64().unwrap();
-            if *objective == "travel" {
-                assert!(
-                    (figure(&said, "travel") - travel).abs() <= 0.05 + 1e-9 * travel,
-                    "{said}"
-                );
-            } else {
-                assert!(!said.contains("travel"), "{said}");
-            }
+            let rounded = trlb_io::figures::length(travel, None);
+            assert!(said.contains(&format!(", travel {rounded} with ")), "{said}");
             plan
         })
         .collect();

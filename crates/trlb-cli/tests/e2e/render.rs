@@ -762,8 +762,13 @@ fn player_panel(browser: &Path, dir: &Path, instance: &str, plan: &Path, name: &
     render(dir, &format!("{name}.html"), &[p(&inst), p(plan)]);
     let url = format!("file://{}#selftest", dir.join(format!("{name}.html")).display());
     let dom = run_chromium(browser, dir, &url, &["--virtual-time-budget=30000", "--dump-dom"]);
-    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "", "script errors");
-    let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").expect("self-test log")).unwrap();
+    assert_eq!(
+        element_text(&dom, "pre", "errors").unwrap().trim(),
+        "",
+        "script errors"
+    );
+    let log: Value =
+        serde_json::from_str(&element_text(&dom, "pre", "test-log").expect("self-test log")).unwrap();
     let details = element_text(&dom, "table", "stats").expect("the details table");
     (log, details)
 }
@@ -792,6 +797,9 @@ fn html_player_headline_reads_like_a_report_in_headless_chromium() {
         headline,
         "3 actions (1 to buffers) · proven optimal · robot time unknown (no unit or speed) · travel 3077 units"
     );
-    assert!(!details.contains("99999"), "an unknowable time is shown: {details}");
+    assert!(
+        !details.contains("99999"),
+        "an unknowable time is shown: {details}"
+    );
     assert!(details.contains("not known (no unit or speed)"), "{details}");
 }

@@ -158,6 +158,12 @@ pub(crate) fn swap_travel_by_hand() -> f64 {
     2.0 * diagonal + 300.0 + 500.0 + 400.0 + 300.0 + 500.0
 }
 
+/// The number after `key` in `trlb check`'s output.
+fn exact_figure(out: &str, key: &str) -> f64 {
+    let at = out.find(key).unwrap_or_else(|| panic!("{key} in {out}")) + key.len();
+    out[at..].split([',', ' ']).next().unwrap().parse().unwrap()
+}
+
 /// Writes `text` into a fresh file of the system's temporary folder.
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-units-{}", std::process::id()));
@@ -179,12 +185,11 @@ fn an_instance_in_millimetres_gives_the_robot_time_of_the_hand_computation() {
     let o = trlb(&["check", i, p]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout).to_string();
-    let exact = |key: &str| -> f64 {
-        let at = out.find(key).unwrap_or_else(|| panic!("{key} in {out}")) + key.len();
-        out[at..].split([',', ' ']).next().unwrap().parse().unwrap()
-    };
-    assert!((exact("travel ") - travel).abs() < 1e-9, "{out}");
-    assert!((exact("execution time ") - time).abs() < 1e-9, "{out}");
+    assert!((exact_figure(&out, "travel ") - travel).abs() < 1e-9, "{out}");
+    assert!(
+        (exact_figure(&out, "execution time ") - time).abs() < 1e-9,
+        "{out}"
+    );
     assert!(
         out.contains("3 actions (1 to buffers) · robot ≈ 12 s · travel 3.08 m"),
         "{out}"
@@ -197,14 +202,24 @@ fn an_instance_in_millimetres_gives_the_robot_time_of_the_hand_computation() {
     let st = &v["stats"];
     let (t, a) = (st["travel"].as_f64().unwrap(), st["actions"].as_f64().unwrap());
     let want = t / 500.0 + 2.0 * a;
-    assert!((st["execution_time_s"].as_f64().unwrap() - want).abs() < 1e-9, "{st}");
+    assert!(
+        (st["execution_time_s"].as_f64().unwrap() - want).abs() < 1e-9,
+        "{st}"
+    );
     let line = stderr(&o);
     let rounded = trlb_io::figures::duration(want);
-    assert!(line.contains(&format!("robot ≈ {rounded}, travel ")) && line.contains(" m with auto"), "{line}");
+    assert!(
+        line.contains(&format!("robot ≈ {rounded}, travel ")) && line.contains(" m with auto"),
+        "{line}"
+    );
     // --unit over the file: in cm the default speed is 50 cm/s.
     let o = trlb(&["check", i, p, "--unit", "cm"]);
     let out = String::from_utf8_lossy(&o.stdout).to_string();
-    assert!(out.contains(&format!("execution time {} s", trlb::display_number(travel / 50.0 + 6.0))), "{out}");
+    assert!(
+        (exact_figure(&out, "execution time ") - (travel / 50.0 + 6.0)).abs() < 1e-9,
+        "{out}"
+    );
+    assert!(out.contains("robot ≈ 1 min 8 s · travel 30.8 m"), "{out}");
 }
 
 #[test]
@@ -223,22 +238,46 @@ fn an_instance_without_a_unit_reports_no_time_and_refuses_the_time_objective() {
     let planned = temp_file("planned-none.json", "");
     let o = trlb(&["solve", i, "-o", planned.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stderr(&o).contains("robot time unknown (no unit or speed)"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("robot time unknown (no unit or speed)"),
+        "{}",
+        stderr(&o)
+    );
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&planned).unwrap()).unwrap();
     assert_eq!(v["stats"]["execution_time_s"], serde_json::Value::Null);
     // A speed given is a time known, in the instance's unit per second.
     let o = trlb(&["check", i, p, "--speed", "250"]);
     let out = String::from_utf8_lossy(&o.stdout).to_string();
     let want = swap_travel_by_hand() / 250.0 + 6.0;
-    assert!(out.contains(&format!("execution time {} s", trlb::display_number(want))), "{out}");
+    assert!(
+        (exact_figure(&out, "execution time ") - want).abs() < 1e-9,
+        "{out}"
+    );
     let o = trlb(&["solve", i, "--planner", "auto@time"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("planner auto@time optimises execution time, which needs the robot's speed"), "{}", stderr(&o));
-    let o = trlb(&["solve", i, "--planner", "auto@time", "--unit", "mm", "--max-expansions", "50"]);
+    assert!(
+        stderr(&o).contains("planner auto@time optimises execution time, which needs the robot's speed"),
+        "{}",
+        stderr(&o)
+    );
+    let o = trlb(&[
+        "solve",
+        i,
+        "--planner",
+        "auto@time",
+        "--unit",
+        "mm",
+        "--max-expansions",
+        "50",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = trlb(&["inspect", i, "--unit", "furlong"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--unit: unknown unit \"furlong\""), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--unit: unknown unit \"furlong\""),
+        "{}",
+        stderr(&o)
+    );
     // convert keeps a unit given on the command line.
     let out = temp_file("converted.json", "");
     let o = trlb(&["convert", i, "--unit", "0.0005", "-o", out.to_str().unwrap()]);
