@@ -302,7 +302,9 @@ impl PyInstance {
     /// This instance with its lengths in `unit` (`"m"`, `"cm"`, `"mm"`, `"in"`, a number of
     /// metres per unit, or None for no known unit); the robot's default speed follows it.
     fn with_unit(&self, unit: Option<&Bound<'_, PyAny>>) -> PyResult<PyInstance> {
-        Ok(PyInstance::new(self.inner.clone().with_unit(parse_unit(unit)?)))
+        Ok(PyInstance::new(
+            (*self.inner).clone().with_unit(parse_unit(unit)?),
+        ))
     }
 
     /// The length unit: `"m"`, `"cm"`, `"mm"`, `"in"`, a number of metres per unit, or None

@@ -9,7 +9,8 @@
 //! Errors: bad input raises `ValueError` with the library's one-line message (the CLI's,
 //! without its `trlb: ` prefix), an invalid plan given to `check` raises `InvalidPlanError`
 //! (a `ValueError`), an internal error of the planner (`SolveError::InvalidPlan`) raises `RuntimeError`; an instance too
-//! large for the planner (`SolveError::TooLarge`) a `ValueError`.
+//! large for the planner (`SolveError::TooLarge`) or an `@time` planner on an instance without a unit or speed
+//! (`SolveError::NeedsSpeed`) a `ValueError`.
 //! `solve` releases the GIL while planning.
 //!
 //! NumPy: arrays come in through rust-numpy's `PyArrayLike` (any array-like, converted to
@@ -144,9 +145,12 @@ fn solve(
         }
         trlb::solve(&planned, &config, seed, &budget)
     })?
-    .map_err(|e| match e {
-        trlb::SolveError::TooLarge { .. } => PyValueError::new_err(e.to_string()),
-        trlb::SolveError::InvalidPlan { .. } => PyRuntimeError::new_err(e.to_string()),
+    .map_err(|e| {
+        if e.is_bad_input() {
+            PyValueError::new_err(e.to_string())
+        } else {
+            PyRuntimeError::new_err(e.to_string())
+        }
     })?;
     Ok(PySolveResult {
         instance: inst,
