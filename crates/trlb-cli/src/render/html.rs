@@ -204,14 +204,20 @@ mod tests {
         "workspace": {"width": 10, "height": 6},
         "objects": [{"id": 3, "shape": {"kind": "disc", "radius": 1}, "start": [2, 3, 0], "goal": [7, 3, 0]}]}"#;
 
-    #[test]
-    fn page_is_self_contained_and_data_cannot_close_the_script() {
+    /// [`INSTANCE`] and its plan: the disc to its goal.
+    fn one_disc_to_its_goal() -> (Instance, [Action; 1]) {
         let inst = trlb_io::instance_from_json(INSTANCE).unwrap();
         let actions = [Action {
             object: 0,
             to: trlb::Pose::new(7.0, 3.0, 0.0),
             kind: trlb::ActionKind::Goal,
         }];
+        (inst, actions)
+    }
+
+    #[test]
+    fn page_is_self_contained_and_data_cannot_close_the_script() {
+        let (inst, actions) = one_disc_to_its_goal();
         let page = player_html(&inst, &actions, None, "t & <x>");
         assert!(page.contains("<title>t &amp; &lt;x&gt;</title>"));
         assert_eq!(page.matches("</script>").count(), page.matches("<script").count());
@@ -224,12 +230,7 @@ mod tests {
 
     #[test]
     fn the_report_is_measured_on_the_instance_and_its_unit() {
-        let inst = trlb_io::instance_from_json(INSTANCE).unwrap();
-        let actions = [Action {
-            object: 0,
-            to: trlb::Pose::new(7.0, 3.0, 0.0),
-            kind: trlb::ActionKind::Goal,
-        }];
+        let (inst, actions) = one_disc_to_its_goal();
         // An old plan file's time of an instance without a unit is not taken.
         let stats = json!({ "lower_bound": 1, "execution_time_s": 31.6, "time_s": 0.004,
             "improvements": [{ "time_s": 0.003, "actions": 1, "by": "auto" }] });
