@@ -13,9 +13,8 @@
 //! Lengths are in the instance's unit and times in seconds. The default speed is 0.5 m/s
 //! converted to the instance's unit (500 mm/s in millimetres); a speed given is in the
 //! instance's unit per second. Without a unit and without a given speed the execution time
-//! is not known ([`Execution::time_s`] is `None`): the placeholder speed
-//! [`DEFAULT_SPEED`] units per second still orders plans for `@time` inside a run, which the
-//! planner refuses on such an instance.
+//! is not known ([`Execution::time_s`] is `None`, and `solve` refuses `@time` with
+//! `SolveError::NeedsSpeed`); the model then holds the placeholder [`DEFAULT_SPEED`].
 
 use crate::model::Instance;
 use crate::plan::Action;

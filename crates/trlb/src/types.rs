@@ -175,9 +175,9 @@ pub fn display_number(x: f64) -> String {
 }
 
 /// Default end-effector speed of an instance without a unit, length units per second: a
-/// placeholder that plans with `@time` can be ordered by, never reported as a time (the
-/// instance's [`crate::Instance::execution_time_known`] is false). With a unit the default is
-/// [`DEFAULT_SPEED_M_S`] converted to the unit.
+/// placeholder that keeps the model a plain number, never reported as a time (the
+/// instance's `Instance::execution_time_known` is false, and `@time` is refused). With a
+/// unit the default is [`DEFAULT_SPEED_M_S`] converted to the unit.
 pub const DEFAULT_SPEED: f64 = 0.5;
 /// Default end-effector speed in SI, metres per second (0.5 m/s = 500 mm/s in a millimetre
 /// instance).
@@ -201,7 +201,7 @@ pub struct RobotModel {
     /// Duration of one place, seconds (0 or more).
     pub place_s: f64,
     /// True when `speed` was given (file, command line, caller), in the instance's unit per
-    /// second; false when it is the default, which [`crate::Instance`] derives from its unit
+    /// second; false when it is the default, which the instance derives from its unit
     /// ([`RobotModel::default_speed`]) and re-derives when the unit changes.
     pub speed_given: bool,
 }

@@ -361,7 +361,7 @@ impl Instance {
 
     /// True when plans' execution times can be reported: the robot's speed was given, or
     /// the instance has a unit to convert the default speed into. Without either the
-    /// placeholder speed ([`crate::execution::DEFAULT_SPEED`] units per second) orders plans
+    /// placeholder speed ([`crate::types::DEFAULT_SPEED`] units per second) orders plans
     /// but gives no time.
     pub fn execution_time_known(&self) -> bool {
         self.robot.speed_given || self.unit.is_some()
