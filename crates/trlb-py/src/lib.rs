@@ -185,7 +185,8 @@ fn check<'py>(
 /// Facts about an instance before planning (the CLI's `inspect --json`): objects, moving
 /// (objects not at goal), edges (dependency-graph edges `(a, b)` by id: a's goal overlaps
 /// b's start), components (strongly connected, in dependency order), scc_sizes, monotone,
-/// lower_bound (on the number of actions), lower_bound_exact, density, collision_checks.
+/// lower_bound (on the number of actions), lower_bound_exact, density, unit, metres_per_unit,
+/// collision_checks.
 /// `time_limit` (seconds) bounds the exact lower bound's computation.
 #[pyfunction]
 #[pyo3(signature = (instance, time_limit = 2.0))]
@@ -207,6 +208,9 @@ fn inspect<'py>(py: Python<'py>, instance: &PyInstance, time_limit: f64) -> PyRe
     d.set_item("lower_bound", r.lower_bound.value)?;
     d.set_item("lower_bound_exact", r.lower_bound.exact)?;
     d.set_item("density", inst.density())?;
+    // As `trlb inspect --json`: the unit's name (or number) and its metres, None without one.
+    d.set_item("unit", inst.unit().map(|u| u.to_string()))?;
+    d.set_item("metres_per_unit", inst.unit().map(|u| u.metres()))?;
     d.set_item("collision_checks", r.collision_checks)?;
     Ok(d)
 }

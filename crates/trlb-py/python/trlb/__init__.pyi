@@ -146,7 +146,7 @@ def check(instance: Instance, plan: PlanLike) -> Dict[str, Any]:
 
 def inspect(instance: Instance, time_limit: float = 2.0) -> Dict[str, Any]:
     """objects, moving, edges, components, scc_sizes, monotone, lower_bound,
-    lower_bound_exact, density, collision_checks (as ``trlb inspect --json``)."""
+    lower_bound_exact, density, unit, metres_per_unit, collision_checks (as ``trlb inspect --json``)."""
 
 def generate(
     spec: Optional[str] = None,
