@@ -9,7 +9,8 @@
 //! Errors: bad input raises `ValueError` with the library's one-line message (the CLI's,
 //! without its `trlb: ` prefix), an invalid plan given to `check` raises `InvalidPlanError`
 //! (a `ValueError`), an internal error of the planner (`SolveError::InvalidPlan`) raises `RuntimeError`; an instance too
-//! large for the planner (`SolveError::TooLarge`) a `ValueError`.
+//! large for the planner (`SolveError::TooLarge`) or an `@time` planner on an instance without a unit or speed
+//! (`SolveError::NeedsSpeed`) a `ValueError`.
 //! `solve` releases the GIL while planning.
 //!
 //! NumPy: arrays come in through rust-numpy's `PyArrayLike` (any array-like, converted to
@@ -144,9 +145,12 @@ fn solve(
         }
         trlb::solve(&planned, &config, seed, &budget)
     })?
-    .map_err(|e| match e {
-        trlb::SolveError::TooLarge { .. } => PyValueError::new_err(e.to_string()),
-        trlb::SolveError::InvalidPlan { .. } => PyRuntimeError::new_err(e.to_string()),
+    .map_err(|e| {
+        if e.is_bad_input() {
+            PyValueError::new_err(e.to_string())
+        } else {
+            PyRuntimeError::new_err(e.to_string())
+        }
     })?;
     Ok(PySolveResult {
         instance: inst,
@@ -181,7 +185,8 @@ fn check<'py>(
 /// Facts about an instance before planning (the CLI's `inspect --json`): objects, moving
 /// (objects not at goal), edges (dependency-graph edges `(a, b)` by id: a's goal overlaps
 /// b's start), components (strongly connected, in dependency order), scc_sizes, monotone,
-/// lower_bound (on the number of actions), lower_bound_exact, density, collision_checks.
+/// lower_bound (on the number of actions), lower_bound_exact, density, unit, metres_per_unit,
+/// collision_checks.
 /// `time_limit` (seconds) bounds the exact lower bound's computation.
 #[pyfunction]
 #[pyo3(signature = (instance, time_limit = 2.0))]
@@ -203,6 +208,9 @@ fn inspect<'py>(py: Python<'py>, instance: &PyInstance, time_limit: f64) -> PyRe
     d.set_item("lower_bound", r.lower_bound.value)?;
     d.set_item("lower_bound_exact", r.lower_bound.exact)?;
     d.set_item("density", inst.density())?;
+    // As `trlb inspect --json`: the unit's name (or number) and its metres, None without one.
+    d.set_item("unit", inst.unit().map(|u| u.to_string()))?;
+    d.set_item("metres_per_unit", inst.unit().map(|u| u.metres()))?;
     d.set_item("collision_checks", r.collision_checks)?;
     Ok(d)
 }
