@@ -79,11 +79,13 @@ run() {
         -o "$out/scaling.jsonl" --plot "$out/scaling.svg" > "$out/scaling.md"
       cat "$out/scaling.md" ;;
     optimal) # Issue 28: auto against the optimum among candidates (planner `optimal`) on small
-      # generated discs, instance seeds 0..INSTANCES-1, planner seed 0; gap.py makes the table
-      # (auto's 1 s figures are read from the 10 s run's improvement trace).
+      # generated discs, instance seeds 0..INSTANCES-1, then the shared TRLB cells of these
+      # sizes (discs D=0.5 n=5,6,8,10,12; D=0.3 has n=10 only); planner seed 0; gap.py makes
+      # the table (auto's 1 s figures are read from the 10 s run's improvement trace).
       echo "== optimal"
       "$trlb" bench "discs:n=5,6,8,10,12:density=0.3" "discs:n=5,6,8,10,12:density=0.5" \
-        "discs:n=5,6,8,10,12:density=0.6" --planners auto,optimal --instances "${INSTANCES:-10}" \
+        "discs:n=5,6,8,10,12:density=0.6" $(cells disks 0.5 5 6 8 10 12) $(cells disks 0.3 10) \
+        --planners auto,optimal --instances "${INSTANCES:-10}" \
         --seeds 0 --time-limit "$limit" --jobs "$jobs" --resume -q -o "$out/optimal.jsonl" > "$out/optimal.md"
       python3 "$here/gap.py" "$out/optimal.jsonl" | tee "$out/optimal-gap.md" ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;

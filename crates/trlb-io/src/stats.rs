@@ -52,14 +52,17 @@ pub struct PlanStats {
     /// Whether the plan has as many actions as the lower bound (no plan has fewer).
     #[serde(default)]
     pub proven_optimal: bool,
-    /// `optimal` only (absent otherwise): no plan over the candidate poses of
-    /// `candidate_level` has fewer actions ([`trlb::Stats::optimal_among_candidates`]).
+    /// `optimal`, and `auto` when its optimal-search step proved it (absent otherwise): no
+    /// plan over the candidate poses of `candidate_level` has fewer actions
+    /// ([`trlb::Stats::optimal_among_candidates`]).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub optimal_among_candidates: bool,
-    /// `optimal` only: the refinement level the candidate claims are about.
+    /// `optimal` (and `auto` with the claim above): the refinement level the candidate
+    /// claims are about.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub candidate_level: Option<usize>,
-    /// `optimal` only: no plan over that level's candidate poses has fewer actions.
+    /// `optimal` (and `auto` with the claim above): no plan over that level's candidate
+    /// poses has fewer actions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub candidate_lower_bound: Option<usize>,
     /// End-effector travel of the plan (length units, docs/formats.md "Execution figures");

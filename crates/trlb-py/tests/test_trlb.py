@@ -544,3 +544,16 @@ def test_optimal_planner_reports_its_claims():
     assert isinstance(r.stats["candidate_level"], int)
     with pytest.raises(ValueError, match="at most 16 objects; the instance has 17"):
         trlb.solve(trlb.generate("discs:n=17:density=0.3:seed=0"), planner="optimal")
+
+
+def test_auto_carries_the_optimal_search_claim():
+    # 5 discs at density 0.5: auto's 7 actions stand against a lower bound of 6, and its
+    # optimal-search step proves no plan over its candidates shorter (issue 28).
+    inst = trlb.generate("discs:n=5:density=0.5:seed=7")
+    r = solved_and_checked(inst, planner="auto", seed=0, time_limit=60.0)
+    assert (r.stats["actions"], r.stats["lower_bound"]) == (7, 6)
+    assert r.stats["optimal_among_candidates"] is True
+    assert r.stats["candidate_lower_bound"] == r.stats["actions"]
+    assert r.stats["candidate_level"] == 3
+    with pytest.raises(ValueError, match="optimal minimises actions, not weighted actions"):
+        trlb.solve(inst, planner="optimal@weighted")

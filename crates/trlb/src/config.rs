@@ -431,6 +431,10 @@ pub enum ConfigProblem {
     /// The part after `@` is no objective.
     #[error("no such objective")]
     UnknownObjective,
+    /// An objective the planner cannot optimise: `optimal@weighted` (its search minimises
+    /// actions, not their weight; `auto@weighted` does).
+    #[error("optimal minimises actions, not weighted actions: use auto@weighted")]
+    InapplicableObjective,
 }
 
 /// A planner name that does not parse, and why.
@@ -504,6 +508,9 @@ impl<'a> RawName<'a> {
             Base::Auto if !given.is_empty() => return Err(ConfigProblem::InapplicableExtension),
             Base::Auto => PlannerConfig::Auto(AutoConfig::default()),
             Base::Optimal if !given.is_empty() => return Err(ConfigProblem::InapplicableExtension),
+            Base::Optimal if objective == Objective::Weighted => {
+                return Err(ConfigProblem::InapplicableObjective);
+            }
             Base::Optimal => PlannerConfig::Optimal(OptimalConfig::default()),
             Base::Baseline(_)
                 if has(Extension::Near) || has(Extension::Repair) || has(Extension::Presample) =>
@@ -625,6 +632,8 @@ mod tests {
                     o => format!("{n}@{o}"),
                 })
             })
+            // `optimal` counts actions, not their weight (refused, see below).
+            .filter(|n| n != &format!("{OPTIMAL_PLANNER}@weighted"))
             .collect();
         with_objectives
     }
@@ -632,7 +641,7 @@ mod tests {
     #[test]
     fn every_name_round_trips() {
         let names = every_name();
-        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4);
+        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
@@ -651,6 +660,15 @@ mod tests {
         assert!(matches!(o, PlannerConfig::Optimal(_)) && o.to_string() == OPTIMAL_PLANNER);
         let e = "optimal+fallback".parse::<PlannerConfig>().unwrap_err();
         assert_eq!(e.problem, ConfigProblem::InapplicableExtension);
+        // Its search counts actions, whatever they weigh: `@weighted` would be a false name.
+        let e = "optimal@weighted".parse::<PlannerConfig>().unwrap_err();
+        assert_eq!(e.problem, ConfigProblem::InapplicableObjective);
+        assert!(
+            e.to_string()
+                .contains("optimal minimises actions, not weighted actions"),
+            "{e}"
+        );
+        assert!("optimal@travel".parse::<PlannerConfig>().is_ok());
     }
 
     #[test]

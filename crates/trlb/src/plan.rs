@@ -89,16 +89,20 @@ pub struct Stats {
     pub peak_rss_bytes: Option<u64>,
     /// True when the plan has as many actions as `lower_bound`: no plan has fewer.
     pub proven_optimal: bool,
-    /// `optimal` only: true when its A* closed at weight 1 (or searched its level out): no
+    /// `optimal`: true when its A* closed at weight 1 (or searched its level out): no
     /// plan whose placements are all candidate poses of level `candidate_level` has fewer
-    /// actions. Not a claim about plans over other poses (`proven_optimal` is).
+    /// actions. Not a claim about plans over other poses (`proven_optimal` is). `auto`: true
+    /// when its optimal-search step (tables of at most `AutoConfig::optimal_max_objects`)
+    /// closed with this plan or searched a level out below this plan's length.
     pub optimal_among_candidates: bool,
-    /// `optimal` only: the refinement level (0 the coarsest) that `optimal_among_candidates`
-    /// and `candidate_lower_bound` are about; `None` for the other planners.
+    /// `optimal` (and `auto` when `optimal_among_candidates`): the refinement level (0 the
+    /// coarsest) that `optimal_among_candidates` and `candidate_lower_bound` are about;
+    /// `None` otherwise.
     pub candidate_level: Option<usize>,
-    /// `optimal` only: no plan over the candidate poses of `candidate_level` has fewer
-    /// actions (the plan's length when `optimal_among_candidates`; else the least `g + h`
-    /// of the A* frontier when the search ended); `None` for the other planners.
+    /// `optimal` (and `auto` when `optimal_among_candidates`): no plan over the candidate
+    /// poses of `candidate_level` has fewer actions (the plan's length when
+    /// `optimal_among_candidates`; else, `optimal` only, the least `g + h` of the A* frontier
+    /// when the search ended); `None` otherwise.
     pub candidate_lower_bound: Option<usize>,
     /// End-effector travel of the plan with the instance's robot model, length units
     /// (docs/formats.md, "Execution figures"; 0 without a plan).

@@ -120,7 +120,6 @@ pub fn solve(
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
     let mut run;
-    let mut claim: Option<search::Claim> = None;
     let result = if let PlannerConfig::Auto(config) = config {
         // `auto` needs the bound only once it has a plan to stop improving: its first plan
         // does not wait for the bound's share of the time.
@@ -138,15 +137,18 @@ pub fn solve(
         let lower = bound();
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         run = Run::new(&scene, budget, rng_from_seed(seed));
+        let mut claim = None;
         let moves = if let PlannerConfig::Optimal(_) = config {
-            search::optimal(&mut run, &start, &goal).map(|found| {
-                claim = Some(found.claim);
-                found.moves
+            search::optimal(&mut run, &start, &goal).and_then(|found| {
+                claim = found.claim;
+                // Given no plan to beat, the search returns plans of its own only.
+                found.moves.ok_or(Status::AttemptsExhausted)
             })
         } else {
             plan(&mut run, config, &start, &goal)
         };
         checked(&run, config, budget, moves.map_err(Stop::NoPlan))
+            .map(|best| Best { claim, ..best })
             .and_then(|best| travel::for_objective(run.scene, config.objective(), best, budget))
     };
     stats.collision_checks = run.scene.collision_checks();
@@ -168,8 +170,10 @@ pub fn solve(
             });
         }
     };
-    if let Some(c) = claim {
-        // Clean-up may only shorten a plan; the claims are about the plan returned.
+    if let Some(c) = best.claim {
+        // Clean-up may only shorten a plan; the claims are about the plan returned (a claim
+        // is about lengths: no plan over the level's candidates has fewer actions than its
+        // bound, so it holds for a plan reordered or shortened since).
         let bound = c.lower_bound.min(best.summary.actions);
         stats.candidate_level = Some(c.level);
         stats.candidate_lower_bound = Some(bound);
@@ -219,6 +223,7 @@ fn checked(
             }],
             actions,
             summary,
+            claim: None,
         }),
         Checked::Invalid(v) => Err(Stop::Invalid(v, config.name())),
         Checked::TimedOut => Err(Stop::NoPlan(budget.expiry().into())),

@@ -25,7 +25,7 @@ use crate::geometry::grid::Grid;
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::Move;
 use crate::plan::{Action, ActionKind, Improvement};
-use crate::run::{Best, Stop};
+use crate::run::{Best, Claim, Stop};
 use crate::travel::shorten_tour;
 use crate::validate::Summary;
 
@@ -163,38 +163,62 @@ pub(super) fn improve(
         && auto.limit().is_none()
     {
         let by = "optimal search";
-        let accepted = match optimal_plan(auto, start, goal, &best.actions) {
-            Some(a) => accept(auto, a, &best.actions, by)?,
-            None => None,
-        };
-        if let Some((actions, summary)) = accepted {
-            best.trace.push(Improvement {
-                time_s: auto.elapsed_s(),
-                actions: summary.actions,
-                by: by.to_string(),
-            });
-            best.actions = actions;
-            best.summary = summary;
+        match optimal_plan(auto, start, goal, &best.actions) {
+            Searched::Shorter(a, claim) => {
+                if let Some((actions, summary)) = accept(auto, a, &best.actions, by)? {
+                    best.trace.push(Improvement {
+                        time_s: auto.elapsed_s(),
+                        actions: summary.actions,
+                        by: by.to_string(),
+                    });
+                    best.actions = actions;
+                    best.summary = summary;
+                    best.claim = claim;
+                }
+            }
+            Searched::Proved(claim) => best.claim = Some(claim),
+            Searched::Nothing => {}
         }
     }
     Ok(best)
 }
 
-/// The `optimal` search from `start` to `goal` within what is left of the run's budget, its
-/// plan cleaned and polished when it is shorter than `incumbent`.
-fn optimal_plan(
-    auto: &mut Auto,
-    start: &Arrangement,
-    goal: &Arrangement,
-    incumbent: &[Action],
-) -> Option<Vec<Action>> {
+/// What the optimal-search step found.
+enum Searched {
+    /// A plan shorter than the incumbent (cleaned and polished), with the search's claim when
+    /// it proved that plan shortest among its candidates.
+    Shorter(Vec<Action>, Option<Claim>),
+    /// No shorter plan over some level's candidates: the incumbent is optimal among them.
+    Proved(Claim),
+    /// Neither (the budget ended first).
+    Nothing,
+}
+
+/// The `optimal` search from `start` to `goal` within what is left of the run's budget,
+/// seeded with the incumbent's length as its upper bound (it only looks for shorter plans).
+/// Only claims of optimality among candidates are kept: a cut search's frontier bound is not
+/// carried into `auto`'s statistics.
+fn optimal_plan(auto: &mut Auto, start: &Arrangement, goal: &Arrangement, incumbent: &[Action]) -> Searched {
     let instance = auto.run.scene.instance;
     let mut attempt = auto.run.attempt(auto.base.child());
-    let found = crate::search::optimal(&mut attempt, start, goal);
+    let found = crate::search::optimal_below(&mut attempt, start, goal, Some(incumbent.len()));
     attempt.set_nodes(0);
     auto.run.absorb(attempt);
-    let actions = polished(auto, cleaned_actions(instance, found.ok()?.moves));
-    promising(auto, &actions, incumbent).then_some(actions)
+    let Ok(found) = found else {
+        return Searched::Nothing;
+    };
+    let claim = found.claim.filter(|c| c.optimal);
+    match found.moves {
+        Some(moves) => {
+            let actions = polished(auto, cleaned_actions(instance, moves));
+            if promising(auto, &actions, incumbent) {
+                Searched::Shorter(actions, claim)
+            } else {
+                Searched::Nothing
+            }
+        }
+        None => claim.map_or(Searched::Nothing, Searched::Proved),
+    }
 }
 
 /// What the improvement phase stops at: the run's objective's lower bound.

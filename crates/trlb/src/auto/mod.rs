@@ -398,6 +398,7 @@ impl Auto<'_, '_> {
                 actions,
                 summary,
                 trace,
+                claim: None,
             },
             spent,
         )

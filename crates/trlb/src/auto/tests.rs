@@ -613,3 +613,24 @@ fn a_small_table_ends_with_the_optimal_search_plan() {
     let without = crate::solve(&inst, &off, 0, &Budget::unlimited()).unwrap();
     assert!(without.plan.expect("solved").stats.actions > 13);
 }
+
+/// Issue 28, items 1 and 2: the optimal-search step starts from `auto`'s plan as its upper
+/// bound. On 5 discs at density 0.5 (seed 7) `auto`'s 7 actions stand against a lower bound
+/// of 6; every level is searched out below 7 without a plan, so `auto`'s statistics carry
+/// the proof that no plan over the candidates is shorter. Cut by an expansion cap before any
+/// level is searched out, the same run carries no claim (its frontier bound is not one).
+#[test]
+fn auto_carries_the_optimal_search_claim_only_when_it_closed() {
+    let spec: crate::generate::GeneratorSpec = "discs:n=5:density=0.5:seed=7".parse().unwrap();
+    let inst = crate::generate::generate(&spec).unwrap();
+    let st = solve_with(&inst, "auto", 0, &Budget::unlimited()).stats;
+    assert_eq!((st.actions, st.lower_bound, st.proven_optimal), (7, 6, false));
+    assert!(st.optimal_among_candidates, "{st:?}");
+    assert_eq!((st.candidate_level, st.candidate_lower_bound), (Some(3), Some(7)));
+    // The plan is `auto`'s own: the search found none shorter, so the trace has no entry of it.
+    assert!(st.improvements.iter().all(|i| i.by != "optimal search"));
+    let st = solve_with(&inst, "auto", 0, &Budget::unlimited().with_max_expansions(100)).stats;
+    assert_eq!(st.actions, 7);
+    assert!(!st.optimal_among_candidates);
+    assert_eq!((st.candidate_level, st.candidate_lower_bound), (None, None));
+}

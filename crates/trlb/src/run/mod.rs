@@ -27,6 +27,22 @@ pub(crate) struct Best {
     /// Every plan that became the incumbent, first to last (each better for the run's
     /// objective than the one before).
     pub trace: Vec<Improvement>,
+    /// What the discrete search proved about a plan of this length (`optimal`, and `auto`
+    /// when its optimal-search step proved its plan shortest among candidates); `None`: nothing.
+    pub claim: Option<Claim>,
+}
+
+/// What the discrete search (`search/discrete.rs`) proved about a plan, over the candidate
+/// poses of one refinement level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Claim {
+    /// The refinement level (index into the levels) the claim is about.
+    pub level: usize,
+    /// No plan over that level's candidates has fewer actions than the plan.
+    pub optimal: bool,
+    /// No plan over that level's candidates has fewer actions than this (the plan's length
+    /// when `optimal`; otherwise the least `g + h` of the A* frontier when the search ended).
+    pub lower_bound: usize,
 }
 
 /// Why a planner (a search, a baseline, `auto`) ends without a plan.

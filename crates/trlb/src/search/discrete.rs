@@ -34,6 +34,7 @@
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
+use std::time::Duration;
 
 use rand::RngExt;
 
@@ -41,7 +42,7 @@ use crate::geometry;
 use crate::graph;
 use crate::model::{Arrangement, Instance, Pose};
 use crate::plan::Move;
-use crate::run::{Run, Status};
+use crate::run::{Claim, Run, Status};
 
 /// Largest instance the fallback is used for.
 pub(crate) const FALLBACK_MAX_OBJECTS: usize = 12;
@@ -131,23 +132,16 @@ impl Hasher for StateHasher {
     }
 }
 
-/// What the search proved about the plan it returns, over the candidates of one level.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Claim {
-    /// The refinement level (index into the levels) the claim is about.
-    pub level: usize,
-    /// No plan over that level's candidates has fewer actions than the plan.
-    pub optimal: bool,
-    /// No plan over that level's candidates has fewer actions than this (the plan's length
-    /// when `optimal`; otherwise the least `g + h` of the A* frontier when the search ended).
-    pub lower_bound: usize,
-}
-
 /// A plan of the discrete search and what it proved.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Found {
-    pub moves: Vec<Move>,
-    pub claim: Claim,
+    /// The plan; `None` when the search was given a plan's length as its bound
+    /// ([`optimal_below`]) and found no shorter one: `claim` is then about that plan.
+    pub moves: Option<Vec<Move>>,
+    /// Actions of the plan (of the given one when `moves` is `None`).
+    pub len: usize,
+    /// What the search proved about it; `None` only for a given plan it proved nothing about.
+    pub claim: Option<Claim>,
 }
 
 /// How one weighted pass over a level ended.
@@ -178,7 +172,9 @@ pub(crate) fn search(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> 
     if start.len() > FALLBACK_MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
-    search_levels(run, start, goal, &LEVELS, &FALLBACK_WEIGHTS).map(|f| f.moves)
+    let found = search_levels(run, start, goal, &LEVELS, &FALLBACK_WEIGHTS, None)?;
+    // Without a given plan every result holds a plan of its own.
+    found.moves.ok_or(Status::AttemptsExhausted)
 }
 
 /// `optimal` (ours): weighted A* with weights decreasing to 1 at every level of [`LEVELS`],
@@ -187,22 +183,53 @@ pub(crate) fn search(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> 
 /// plan so far, or that limit's status without one). [`Status::NoPlanAtResolution`] when
 /// the finest level was searched out without a plan, [`Status::NodeLimit`] when it filled
 /// up. Instances of at most [`OPTIMAL_MAX_OBJECTS`] objects (else `AttemptsExhausted`; `solve`
-/// refuses them first with a typed error).
+/// refuses them first with a typed error). The result always holds a plan and its claim.
 pub(crate) fn optimal(run: &mut Run, start: &Arrangement, goal: &Arrangement) -> Result<Found, Status> {
+    optimal_below(run, start, goal, None)
+}
+
+/// [`optimal`] seeded with the length `bound` of a plan known already (`auto`'s): every pass
+/// prunes the states whose actions so far + heuristic reach it, so the search only looks for
+/// shorter plans from its first pass on. When a level is searched out without one, the known
+/// plan is optimal among that level's candidates: `moves: None` with that claim. `Err` when
+/// it found no shorter plan and proved nothing (a limit first).
+pub(crate) fn optimal_below(
+    run: &mut Run,
+    start: &Arrangement,
+    goal: &Arrangement,
+    bound: Option<usize>,
+) -> Result<Found, Status> {
     if start.len() > OPTIMAL_MAX_OBJECTS {
         return Err(Status::AttemptsExhausted);
     }
-    search_levels(run, start, goal, &LEVELS, &OPTIMAL_WEIGHTS)
+    // The finest level usually runs to the deadline; the plan found before must still be
+    // cleaned up and validated within the limit, or the caller loses it (at 5 discs and
+    // density 0.5 that cost half of the plans at 10 s).
+    let whole = run.budget.clone();
+    let reserve = whole
+        .remaining()
+        .map_or(Duration::ZERO, |r| (r / 20).min(CHECK_RESERVE));
+    run.budget = whole.reserving(reserve);
+    let found = search_levels(run, start, goal, &LEVELS, &OPTIMAL_WEIGHTS, bound);
+    run.budget = whole;
+    found
 }
 
+/// Time `optimal` leaves its caller before the deadline (at most a twentieth of the time
+/// left) to clean up and validate its plan: microseconds for 16 objects and a hundred actions,
+/// with room for a loaded machine.
+const CHECK_RESERVE: Duration = Duration::from_millis(50);
+
 /// The search over the given levels with the given weight schedule (one weight: the first
-/// plan is returned; several: each pass prunes by the best plan of the ones before).
+/// plan is returned; several: each pass prunes by the best plan of the ones before, or by
+/// `bound`, the length of a plan known outside, until one is found).
 fn search_levels(
     run: &mut Run,
     start: &Arrangement,
     goal: &Arrangement,
     levels: &[Level],
     weights: &[u32],
+    bound: Option<usize>,
 ) -> Result<Found, Status> {
     let n = start.len();
     let anytime = weights.len() > 1;
@@ -213,9 +240,15 @@ fn search_levels(
         .saturating_sub(1)
         .max(1);
     let mut last = Status::NoPlanAtResolution;
-    let mut best: Option<Found> = None;
+    // The incumbent: the given plan (nothing proved about it yet), then the search's own.
+    let mut best: Option<Found> = bound.map(|len| Found {
+        moves: None,
+        len,
+        claim: None,
+    });
     let mut heuristic = Heuristic::default();
-    let stop = |best: Option<Found>, s: Status| best.ok_or(s);
+    // A given plan the search proved nothing about is no result.
+    let stop = |best: Option<Found>, s: Status| best.filter(|f| f.claim.is_some()).ok_or(s);
     for (k, level) in levels.iter().enumerate() {
         // The previous level's states are gone.
         run.set_nodes(0);
@@ -227,21 +260,24 @@ fn search_levels(
             Err(s) => return stop(best, s),
         };
         for &w in weights {
-            let incumbent = best.as_ref().map(|f| f.moves.len() as u32);
+            let incumbent = best.as_ref().map(|f| f.len as u32);
             let pass = search_level(run, &cands, start, goal, w, incumbent, max_states, &mut heuristic);
-            let claim = |optimal: bool, bound: u32| Claim {
-                level: k,
-                optimal,
-                lower_bound: bound as usize,
+            let claim = |optimal: bool, bound: u32| {
+                Some(Claim {
+                    level: k,
+                    optimal,
+                    lower_bound: bound as usize,
+                })
             };
-            let keep_proof = best.as_ref().is_some_and(|f| f.claim.optimal);
+            let keep_proof = best.as_ref().is_some_and(|f| f.claim.is_some_and(|c| c.optimal));
             match pass.end {
                 LevelEnd::Found(moves) => {
                     // At weight 1 the first plan popped is a shortest one.
                     let closed = w == 2;
                     let len = moves.len() as u32;
                     best = Some(Found {
-                        moves,
+                        len: moves.len(),
+                        moves: Some(moves),
                         claim: claim(closed, if closed { len } else { pass.bound.min(len) }),
                     });
                     if !anytime {
@@ -254,7 +290,7 @@ fn search_levels(
                 LevelEnd::Exhausted => {
                     // Searched out with reopening: complete whatever the weight.
                     match &mut best {
-                        Some(f) => f.claim = claim(true, f.moves.len() as u32),
+                        Some(f) => f.claim = claim(true, f.len as u32),
                         None => last = Status::NoPlanAtResolution,
                     }
                     break;
@@ -277,12 +313,17 @@ fn search_levels(
         }
         if let Some(f) = &best {
             // A plan meeting the lower bound of the start is shortest among all plans.
-            if f.moves.len() as u32 <= heuristic.of_start(run, &cands, start, goal) {
-                return Ok(best.expect("checked"));
+            if f.len as u32 <= heuristic.of_start(run, &cands, start, goal) {
+                return stop(best, last);
             }
         }
     }
-    best.ok_or(last)
+    match best {
+        Some(f) if f.claim.is_some() => Ok(f),
+        // A given plan and a finest level that filled up before proving anything about it.
+        Some(_) => Err(Status::NodeLimit),
+        None => Err(last),
+    }
 }
 
 /// The box of reference points at which object `i` turned by `theta` lies in the workspace:
@@ -905,8 +946,9 @@ mod tests {
         let scene = Scene::new(inst);
         let mut run = Run::new(&scene, &budget, rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-        let r = search_levels(&mut run, &start, &goal, levels, &FALLBACK_WEIGHTS);
-        (r.map(|f| (f.moves, f.claim.level)), run.budget.spent())
+        let r = search_levels(&mut run, &start, &goal, levels, &FALLBACK_WEIGHTS, None);
+        let r = r.map(|f| (f.moves.expect("a plan"), f.claim.expect("a claim").level));
+        (r, run.budget.spent())
     }
 
     /// Replays `moves` from the start: every move from the object's current pose to a pose
@@ -1121,15 +1163,34 @@ mod tests {
             }
             let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
             let mut run = Run::new(&scene, &budget, rng_from_seed(seed));
-            let found = search_levels(&mut run, &start, &goal, std::slice::from_ref(&level), &OPTIMAL_WEIGHTS);
+            let below = |bound: Option<usize>| {
+                let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
+                let mut run = Run::new(&scene, &budget, rng_from_seed(seed));
+                search_levels(&mut run, &start, &goal, std::slice::from_ref(&level), &OPTIMAL_WEIGHTS, bound)
+            };
+            let found = below(None);
             match dist.get(&root) {
                 Some(&d) => {
                     let f = found.expect("a plan exists among the candidates");
-                    assert_valid(&inst, &f.moves);
-                    proptest::prop_assert_eq!(f.moves.len() as u32, d);
-                    proptest::prop_assert!(f.claim.optimal && f.claim.lower_bound == d as usize);
+                    let moves = f.moves.expect("a plan of its own");
+                    assert_valid(&inst, &moves);
+                    proptest::prop_assert_eq!(moves.len() as u32, d);
+                    let optimal = Claim { level: 0, optimal: true, lower_bound: d as usize };
+                    proptest::prop_assert_eq!(f.claim, Some(optimal));
+                    // Seeded with a plan of the optimal length: none shorter, and that plan
+                    // proven optimal among the candidates.
+                    let f = below(Some(d as usize)).expect("a proof");
+                    proptest::prop_assert_eq!((f.moves, f.len, f.claim), (None, d as usize, Some(optimal)));
+                    // Seeded with a longer plan: the optimum, found under the bound.
+                    let f = below(Some(d as usize + 2)).expect("a shorter plan");
+                    proptest::prop_assert_eq!((f.moves.map(|m| m.len()), f.claim), (Some(d as usize), Some(optimal)));
                 }
-                None => proptest::prop_assert_eq!(found.map(|f| f.moves.len()), Err(Status::NoPlanAtResolution)),
+                None => {
+                    proptest::prop_assert_eq!(found.map(|f| f.len), Err(Status::NoPlanAtResolution));
+                    // A plan over other poses is not beaten by any plan over these candidates.
+                    let f = below(Some(9)).expect("a proof");
+                    proptest::prop_assert!(f.moves.is_none() && f.claim.is_some_and(|c| c.optimal));
+                }
             }
         }
     }
@@ -1157,30 +1218,31 @@ mod tests {
         let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
         let mut run = Run::new(&scene, &budget, rng_from_seed(0));
         let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
-        let f = search_levels(&mut run, &start, &goal, &[CONTACTS], &OPTIMAL_WEIGHTS).unwrap();
-        assert_valid(&inst, &f.moves);
+        let f = search_levels(&mut run, &start, &goal, &[CONTACTS], &OPTIMAL_WEIGHTS, None).unwrap();
+        let moves = f.moves.expect("a plan");
+        assert_valid(&inst, &moves);
         assert_eq!(
-            (f.moves.len(), f.claim),
+            (moves.len(), f.claim),
             (
                 7,
-                Claim {
+                Some(Claim {
                     level: 0,
                     optimal: true,
                     lower_bound: 7
-                }
+                })
             )
         );
         let twice = (0..3).any(|i| {
-            let mut buffers: Vec<Pose> = f.moves.iter().filter(|m| m.object == i).map(|m| m.to).collect();
+            let mut buffers: Vec<Pose> = moves.iter().filter(|m| m.object == i).map(|m| m.to).collect();
             buffers.retain(|p| *p != goal.pose(i));
             buffers.len() >= 2 && buffers.windows(2).any(|w| w[0] != w[1])
         });
-        assert!(twice, "{:?}", f.moves);
+        assert!(twice, "{moves:?}");
         // `+fallback`'s weight 3 alone stops at its first plan, longer here or not.
         let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
         let mut run = Run::new(&scene, &budget, rng_from_seed(0));
-        let first = search_levels(&mut run, &start, &goal, &[CONTACTS], &FALLBACK_WEIGHTS).unwrap();
-        assert!(first.moves.len() >= 7);
+        let first = search_levels(&mut run, &start, &goal, &[CONTACTS], &FALLBACK_WEIGHTS, None).unwrap();
+        assert!(first.len >= 7);
     }
 
     #[test]
@@ -1202,8 +1264,8 @@ mod tests {
             let (r, e, _) = go(Budget::unlimited().with_max_expansions(cap));
             assert!(e <= cap, "{e} expansions over a cap of {cap}");
             if let Ok(f) = &r {
-                assert_valid(&inst, &f.moves);
-                assert!(f.claim.lower_bound <= f.moves.len());
+                assert_valid(&inst, f.moves.as_ref().expect("a plan"));
+                assert!(f.claim.expect("a claim").lower_bound <= f.len);
             }
         }
         for cap in [10, 1_000, 100_000] {
@@ -1224,7 +1286,7 @@ mod tests {
                 "{over:?} over {limit:?}"
             );
             if ms == 0 {
-                assert_eq!(r.map(|f| f.moves.len()), Err(Status::TimeLimit));
+                assert_eq!(r.map(|f| f.len), Err(Status::TimeLimit));
             }
         }
     }

@@ -12,7 +12,9 @@ mod tests;
 mod trees;
 mod unlabeled;
 
-pub(crate) use discrete::{Claim, FALLBACK_MAX_OBJECTS, OPTIMAL_MAX_OBJECTS, optimal, search as fallback};
+pub(crate) use discrete::{
+    FALLBACK_MAX_OBJECTS, OPTIMAL_MAX_OBJECTS, optimal, optimal_below, search as fallback,
+};
 
 use crate::buffers::GenerationOptions;
 use crate::config::{HighLevel, TrlbConfig};
