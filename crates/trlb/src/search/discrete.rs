@@ -1161,8 +1161,6 @@ mod tests {
                 let h = heuristic.toward(&run, &cands, s, &target, &goal);
                 proptest::prop_assert!(h <= d, "h {} above the distance {} of {:?}", h, d, s);
             }
-            let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
-            let mut run = Run::new(&scene, &budget, rng_from_seed(seed));
             let below = |bound: Option<usize>| {
                 let (scene, budget) = (Scene::new(&inst), Budget::unlimited());
                 let mut run = Run::new(&scene, &budget, rng_from_seed(seed));
