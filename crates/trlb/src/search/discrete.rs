@@ -216,9 +216,10 @@ pub(crate) fn optimal_below(
 }
 
 /// Time `optimal` leaves its caller before the deadline (at most a twentieth of the time
-/// left) to clean up and validate its plan: microseconds for 16 objects and a hundred actions,
-/// with room for a loaded machine.
-const CHECK_RESERVE: Duration = Duration::from_millis(50);
+/// left) to clean up and validate its plan: microseconds of work for 16 objects and a hundred
+/// actions, but on a machine loaded 6-fold 50 ms still lost 3 of 10 plans at 5 discs and
+/// density 0.5 (the process waits for a core between the search and the check).
+const CHECK_RESERVE: Duration = Duration::from_millis(500);
 
 /// The search over the given levels with the given weight schedule (one weight: the first
 /// plan is returned; several: each pass prunes by the best plan of the ones before, or by
