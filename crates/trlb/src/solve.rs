@@ -142,7 +142,6 @@ pub fn solve(
         let lower = graph::action_lower_bound(&g, &budget.share(graph::BOUND_TIME_SHARE));
         graph::tightened(lower, instance, &start, &goal, &moving, &g)
     };
-    let mut claim: Option<search::Claim> = None;
     // Every planner but `auto` waits for the bound, then makes one plan that is cleaned up,
     // checked and given the objective's travel pass.
     let one_plan_run = |stats: &mut Stats| {
@@ -150,8 +149,9 @@ pub fn solve(
         (stats.lower_bound, stats.lower_bound_exact) = (lower.value, lower.exact);
         Run::new(&scene, budget, rng_from_seed(seed))
     };
-    let one_plan = |run: &Run, moves: Result<Vec<Move>, Status>| {
+    let one_plan = |run: &Run, moves: Result<Vec<Move>, Status>, claim| {
         checked(run, config, budget, moves.map_err(Stop::NoPlan))
+            .map(|best| Best { claim, ..best })
             .and_then(|best| travel::for_objective(run.scene, config.objective(), best, budget))
     };
     let (result, run) = match config {
@@ -171,21 +171,23 @@ pub fn solve(
         }
         PlannerConfig::Optimal(_) => {
             let mut run = one_plan_run(&mut stats);
-            let moves = search::optimal(&mut run, &start, &goal).map(|found| {
-                claim = Some(found.claim);
-                found.moves
+            let mut claim = None;
+            let moves = search::optimal(&mut run, &start, &goal).and_then(|found| {
+                claim = found.claim;
+                // Given no plan to beat, the search returns plans of its own only.
+                found.moves.ok_or(Status::AttemptsExhausted)
             });
-            (one_plan(&run, moves), run)
+            (one_plan(&run, moves, claim), run)
         }
         PlannerConfig::Trlb(c) => {
             let mut run = one_plan_run(&mut stats);
             let moves = plan(&mut run, First::Trlb(c), &start, &goal);
-            (one_plan(&run, moves), run)
+            (one_plan(&run, moves, None), run)
         }
         PlannerConfig::Baseline(c) => {
             let mut run = one_plan_run(&mut stats);
             let moves = plan(&mut run, First::Baseline(c), &start, &goal);
-            (one_plan(&run, moves), run)
+            (one_plan(&run, moves, None), run)
         }
     };
     stats.collision_checks = run.scene.collision_checks();
@@ -207,8 +209,10 @@ pub fn solve(
             });
         }
     };
-    if let Some(c) = claim {
-        // Clean-up may only shorten a plan; the claims are about the plan returned.
+    if let Some(c) = best.claim {
+        // Clean-up may only shorten a plan; the claims are about the plan returned (a claim
+        // is about lengths: no plan over the level's candidates has fewer actions than its
+        // bound, so it holds for a plan reordered or shortened since).
         let bound = c.lower_bound.min(best.summary.actions);
         stats.candidate_level = Some(c.level);
         stats.candidate_lower_bound = Some(bound);
@@ -258,6 +262,7 @@ fn checked(
             }],
             actions,
             summary,
+            claim: None,
         }),
         Checked::Invalid(v) => Err(Stop::Invalid(v, config.name())),
         Checked::TimedOut => Err(Stop::NoPlan(budget.expiry().into())),
