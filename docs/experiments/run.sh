@@ -3,7 +3,8 @@
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
-#                                            anytime-1s anytime-10s scaling optimal (default: all)
+#                                            anytime-1s anytime-10s scaling optimal dense
+#                                            (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -14,7 +15,7 @@
 # measured on, see docs/reference-figures.md), planner seeds 0 and 1: 10 runs a cell. Lattice
 # and the density-0.4 cuboids have no published files: they are generated (`trlb generate`
 # specs). Runs use JOBS worker threads (default 2) and a per-run limit of LIMIT seconds
-# (default 10; the paper used 300, the reference runs 60).
+# (default 10; the paper used 300, the reference runs 60; `dense` 2: its runs stop at the first plan).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -52,6 +53,41 @@ anytime() { # anytime NAME LIMIT SETS...: auto against the configurations it is 
   cat "$out/$name.md"
 }
 
+# `dense` (issue 27): dense tables of our generator and of uniform rejection placement, one
+# function per table; each writes results/<table>.jsonl and .md and puts the table into
+# docs/RESULTS.md between the markers `<!-- <table> begin -->` and `<!-- <table> end -->`
+# (into_results). A new table is one more function and one more line in `dense`.
+dense_sets=("discs:n=20,40,60,100:density=0.6" "discs:n=20,40,60,100:density=0.5:placement=uniform")
+dense_members=RBM-SP-BST-PP+near+repair,RBM-SP-BST+near+repair,TBM-SP-BST+near+repair
+
+into_results() { # into_results TABLE: RESULTS.md's block of TABLE becomes results/TABLE.md
+  python3 - "$root/docs/RESULTS.md" "$1" "$out/$1.md" <<'PY'
+import sys
+path, name, table = sys.argv[1:]
+text = open(path).read()
+begin, end = f"<!-- {name} begin -->", f"<!-- {name} end -->"
+if begin not in text or end not in text:
+    sys.exit(f"{path}: no {begin} ... {end} block")
+head, rest = text.split(begin, 1)
+_, tail = rest.split(end, 1)
+open(path, "w").write(head + begin + "\n" + open(table).read() + end + tail)
+PY
+}
+
+dense_first() { # first plans: auto with planner seeds 0..2, its members alone with seed 0
+  local name=dense-first
+  echo "== $name"
+  for run in "auto 0..3" "$dense_members 0"; do
+    set -- $run
+    "$trlb" bench "${dense_sets[@]}" --planners "$1" --seeds "$2" --instances "${INSTANCES:-20}" \
+      --first-plan --time-limit "${LIMIT:-2}" --jobs "$jobs" --resume -q -o "$out/$name.jsonl" > /dev/null
+  done
+  python3 "$here/first.py" "$out/$name.jsonl" | tee "$out/$name.md"
+  into_results "$name"
+}
+
+dense() { dense_first; }
+
 run() {
   case "$1" in
     primitive) bench primitive RBM-SP-BST,TBM-SP-BST,RO-SP-BST $(small) ;;
@@ -86,12 +122,13 @@ run() {
         "discs:n=5,6,8,10,12:density=0.6" --planners auto,optimal --instances "${INSTANCES:-10}" \
         --seeds 0 --time-limit "$limit" --jobs "$jobs" --resume -q -o "$out/optimal.jsonl" > "$out/optimal.md"
       python3 "$here/gap.py" "$out/optimal.jsonl" | tee "$out/optimal-gap.md" ;;
+    dense) dense ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal dense
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

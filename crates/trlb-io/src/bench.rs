@@ -90,6 +90,10 @@ pub struct Record {
     /// Absent in lines written before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub host: Option<String>,
+    /// The run stopped at its first plan (`trlb bench --first-plan`): its figures are the
+    /// first plan's. Absent (false) otherwise; a sweep refuses to mix both kinds in one file.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub first_plan: bool,
 }
 
 fn nan() -> f64 {
@@ -277,6 +281,7 @@ mod tests {
             },
             error: None,
             host: Some("lab-3".into()),
+            first_plan: false,
         }
     }
 

@@ -217,6 +217,17 @@ pub struct AutoConfig {
     /// Share of the time left the lead attempt may take, so a short limit still leaves the
     /// rounds time for a first plan (0.5; not measured).
     pub lead_time_share: f64,
+    /// At or above this density the rounds give their first member (PP) several fresh seeds
+    /// each ([`dense_seeds`](Self::dense_seeds)) and the lead's own attempt comes after the
+    /// first plan, as the improvement phase's first candidate (0.55: at density 0.6 TBM's
+    /// first plans take a median 94-383 ms and PP's 2-8 ms, n = 20..100, while at 0.5 TBM's
+    /// come within a millisecond at n = 60, docs/RESULTS.md "First plans on dense tables").
+    pub dense_density: f64,
+    /// Attempts (fresh seeds) of the rounds' first member per round on tables at least
+    /// [`dense_density`](Self::dense_density) dense (3: a dense table's PP attempt succeeds
+    /// within the first round's caps for anywhere from none to all of 20 seeds, 10 % of them
+    /// at the median of 60 discs; docs/RESULTS.md "First plans on dense tables").
+    pub dense_seeds: usize,
     /// Branch-and-bound nodes of the weighted lower bound's feedback vertex set under
     /// `weighted` (20,000; not measured on its own, within the bound's time share).
     pub weighted_bound_nodes: u64,
@@ -258,6 +269,8 @@ impl Default for AutoConfig {
             lead_expansions: 32,
             lead_checks_per_object: 8192,
             lead_time_share: 0.5,
+            dense_density: 0.55,
+            dense_seeds: 3,
             weighted_bound_nodes: 20_000,
             window_expansions: 24,
             replan_factor: 4,

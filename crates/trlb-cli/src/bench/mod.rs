@@ -79,7 +79,7 @@ pub struct BenchArgs {
     /// Merge the files given as arguments (shards, Python runner outputs) into OUT: repeated
     /// runs and torn last lines dropped, foreign files refused; prints the summary (and
     /// --plot, --ompl) of the whole.
-    #[arg(long, value_name = "OUT", conflicts_with_all = ["shard", "planners", "seeds", "instances", "time_limit", "jobs", "shapes"])]
+    #[arg(long, value_name = "OUT", conflicts_with_all = ["shard", "planners", "seeds", "instances", "time_limit", "first_plan", "jobs", "shapes"])]
     pub merge: Option<PathBuf>,
     /// Planners, comma separated, in the paper's notation.
     #[arg(long, default_value = trlb::DEFAULT_PLANNER, value_delimiter = ',')]
@@ -94,6 +94,10 @@ pub struct BenchArgs {
     /// Per-run wall-clock limit in seconds.
     #[arg(long, default_value_t = 10.0)]
     pub time_limit: f64,
+    /// Stop every run at its first plan (`auto` skips its improvement phase), as `trlb solve
+    /// --first-plan`; recorded in each line, and OUTPUT must not hold runs of the other kind.
+    #[arg(long)]
+    pub first_plan: bool,
     /// Worker threads (default: the available cores); each run is single threaded.
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -191,6 +195,17 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         }
     }
     let existing = prepare_output(&args)?;
+    if let Some(r) = existing.iter().find(|r| r.first_plan != args.first_plan) {
+        let kind = |f: bool| if f { "with --first-plan" } else { "without --first-plan" };
+        return Err(bad_input(format!(
+            "{}: holds runs made {} (e.g. {} seed {}), this sweep is {}: use another output file",
+            args.out().display(),
+            kind(r.first_plan),
+            r.instance,
+            r.stats.plan.seed,
+            kind(args.first_plan)
+        )));
+    }
     let (started, started_unix) = (Instant::now(), now_unix());
     let queue = queue_missing(&args, &loaded.instances, &configs, &seeds, shard, &existing);
     let limit = crate::limit::duration(args.time_limit);
@@ -200,6 +215,7 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
         queue: &queue,
         jobs,
         limit,
+        first_plan: args.first_plan,
         host: trlb_io::sweep::host_name(),
     };
     let mut all = existing;
@@ -336,6 +352,8 @@ struct Sweep<'a> {
     queue: &'a [RunSpec],
     jobs: usize,
     limit: Duration,
+    /// `--first-plan`: every run stops at its first plan.
+    first_plan: bool,
     /// This machine, recorded in every line.
     host: Option<String>,
 }
@@ -368,6 +386,7 @@ impl Sweep<'_> {
                             config,
                             job.seed,
                             self.limit,
+                            self.first_plan,
                             &self.host,
                             cancel,
                         ) else {
@@ -500,10 +519,14 @@ fn run_one(
     config: &PlannerConfig,
     seed: u64,
     limit: Duration,
+    first_plan: bool,
     host: &Option<String>,
     cancel: &trlb::CancelToken,
 ) -> Option<Record> {
-    let budget = Budget::with_time_limit(limit).with_cancel(cancel.clone());
+    let mut budget = Budget::with_time_limit(limit).with_cancel(cancel.clone());
+    if first_plan {
+        budget = budget.with_first_plan_only();
+    }
     let name = config.name();
     let host = host.clone();
     let solved = trlb::solve(&inst.instance, config, seed, &budget);
@@ -515,11 +538,13 @@ fn run_one(
         let run = RunResult::Planned(&out);
         sets::record(inst, &name, seed, limit, run, host.clone()).map_err(|e| e.to_string())
     });
-    Some(planned.unwrap_or_else(|error| {
+    let mut record = planned.unwrap_or_else(|error| {
         let failed = RunResult::Failed {
             error,
             time_s: budget.elapsed().as_secs_f64(),
         };
         sets::record(inst, &name, seed, limit, failed, host).expect("a failed run is never of another run")
-    }))
+    });
+    record.first_plan = first_plan;
+    Some(record)
 }

@@ -100,6 +100,7 @@ mod tests {
             },
             error: None,
             host: None,
+            first_plan: false,
         }
     }
 

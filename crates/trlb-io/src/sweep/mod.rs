@@ -240,6 +240,7 @@ pub fn record(
         stats,
         error,
         host,
+        first_plan: false,
     })
 }
 

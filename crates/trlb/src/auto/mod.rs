@@ -10,6 +10,10 @@
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
 //! with larger caps ([`Portfolio::lead`], [`lead_cap`]): its plans there are far shorter than the rounds' first ones.
+//! On the densest tables ([`AutoConfig::dense_density`]) that attempt is slow and a PP attempt
+//! succeeds or not by the luck of its seed: there the rounds give PP several fresh seeds each
+//! ([`Portfolio::first_seeds`]) and the lead's attempt comes right after the first plan, as
+//! the first candidate of the improvement phase.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
 //! ([`travel::for_objective`]), so the trace holds an optimised plan early.
 //!
@@ -129,6 +133,12 @@ pub(crate) struct Portfolio {
     /// The members of the improvement phase: the lead, the others, and the unweighted TBM
     /// (minimum total buffers) when not among them.
     pub improvers: Vec<Member>,
+    /// Attempts, each with a fresh seed, of the rounds' first member per round: 1, or
+    /// [`AutoConfig::dense_seeds`] on the densest tables.
+    pub first_seeds: usize,
+    /// The lead's own attempt comes after the first plan (the densest tables), not before
+    /// the rounds.
+    pub lead_after_first: bool,
 }
 
 impl Portfolio {
@@ -169,16 +179,21 @@ impl Portfolio {
         if !has_tbm {
             improvers.push(tbm);
         }
+        // The weighted lead keeps its place: its first plan is the one the objective wants.
+        let densest = facts.density >= config.dense_density && config.objective != Objective::Weighted;
         Portfolio {
             lead,
             lead_cap,
             others,
             improvers,
+            first_seeds: if densest { config.dense_seeds.max(1) } else { 1 },
+            lead_after_first: densest && lead_cap.is_some(),
         }
     }
 
-    /// The members of the rounds, in order: after a lead attempt of its own the lead comes
-    /// last (at 10,000 objects even its first-round attempt takes most of a second).
+    /// The members of the rounds, in order: with a lead attempt of its own (before or after
+    /// the first plan) the lead comes last (at 10,000 objects even its first-round attempt
+    /// takes most of a second).
     pub(crate) fn rounds(&self) -> Vec<&Member> {
         let lead = self.lead.iter();
         match self.lead_cap {
@@ -224,6 +239,17 @@ enum Attempt {
     Done(Status),
 }
 
+/// One attempt of the first-plan schedule, as [`Auto::tried`] records it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Tried {
+    /// The member's label.
+    pub member: String,
+    /// The attempt's caps.
+    pub cap: Effort,
+    /// Whether it found the plan.
+    pub found: bool,
+}
+
 /// The portfolio's state over one run: the run, whose budget's meter counts the work of
 /// every attempt.
 pub(crate) struct Auto<'r, 'a> {
@@ -233,6 +259,9 @@ pub(crate) struct Auto<'r, 'a> {
     pub config: &'r AutoConfig,
     /// The share of the time left the next attempts may take (the lead attempt); `None`: all.
     time_share: Option<f64>,
+    /// The first-plan schedule's attempts so far, in order (what the tests of the schedule
+    /// read: the seeds are the run's draws, so the same seed and caps give the same list).
+    pub tried: Vec<Tried>,
 }
 
 /// Plans with `auto`: a first plan, then improvement (unless the budget asks for the first
@@ -252,9 +281,14 @@ pub(crate) fn plan(
         base,
         config,
         time_share: None,
+        tried: Vec::new(),
     };
     let portfolio = Portfolio::new(facts, config);
     auto.first_plan(&portfolio, start, goal)
+        .and_then(|(best, spent)| match auto.base.first_plan {
+            true => Ok((best, spent)),
+            false => auto.lead_after_first(&portfolio, best, start, goal).map(|best| (best, spent)),
+        })
         .and_then(|(best, spent)| {
             // The first plan gets the travel pass at once: a plan optimised for the objective
             // early in the trace, and the incumbent the improvement phase has to beat. Buffer
@@ -346,12 +380,9 @@ impl Auto<'_, '_> {
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<(Best, Effort), Stop> {
-        if let (Some(cap), Some(member)) = (portfolio.lead_cap, &portfolio.lead) {
+        if let (Some(cap), Some(member), false) = (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first) {
             let before = self.base.spent();
-            self.time_share = Some(self.config.lead_time_share);
-            let attempt = self.attempt(member, start, goal, cap);
-            self.time_share = None;
-            if let Attempt::Plan(actions, summary) = attempt? {
+            if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap)? {
                 return Ok(self.found(member, actions, summary, before));
             }
         }
@@ -361,24 +392,78 @@ impl Auto<'_, '_> {
         let mut cap = Effort::first(self.config, self.run.scene.instance.len());
         while alive.iter().any(|&a| a) {
             for (k, member) in rounds.iter().enumerate() {
-                if !alive[k] {
-                    continue;
-                }
-                let before = self.base.spent();
-                match self.attempt(member, start, goal, cap)? {
-                    Attempt::Plan(actions, summary) => {
-                        return Ok(self.found(member, actions, summary, before));
+                // The first member's attempts of a round each draw a fresh seed.
+                let seeds = if k == 0 { portfolio.first_seeds } else { 1 };
+                for _ in 0..seeds {
+                    if !alive[k] {
+                        break;
                     }
-                    Attempt::Capped => {}
-                    Attempt::Done(status) => {
-                        alive[k] = false;
-                        ended = status;
+                    let before = self.base.spent();
+                    match self.attempt(member, start, goal, cap)? {
+                        Attempt::Plan(actions, summary) => {
+                            return Ok(self.found(member, actions, summary, before));
+                        }
+                        Attempt::Capped => {}
+                        Attempt::Done(status) => {
+                            alive[k] = false;
+                            ended = status;
+                        }
                     }
                 }
             }
             cap = cap.times(2);
         }
         Err(Stop::NoPlan(ended))
+    }
+
+    /// The lead's own attempt within `cap` and a share of the time left.
+    fn lead_attempt(
+        &mut self,
+        member: &Member,
+        start: &Arrangement,
+        goal: &Arrangement,
+        cap: Effort,
+    ) -> Result<Attempt, Stop> {
+        self.time_share = Some(self.config.lead_time_share);
+        let attempt = self.attempt(member, start, goal, cap);
+        self.time_share = None;
+        attempt
+    }
+
+    /// Where the lead's attempt comes after the first plan ([`Portfolio::lead_after_first`]):
+    /// `best`, or the lead's plan when the improvement phase would accept it (shorter for the
+    /// objective, validated; recorded in the trace). A time limit that ends the attempt
+    /// keeps `best`.
+    fn lead_after_first(
+        &mut self,
+        portfolio: &Portfolio,
+        best: Best,
+        start: &Arrangement,
+        goal: &Arrangement,
+    ) -> Result<Best, Stop> {
+        let (Some(cap), Some(member), true) = (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first) else {
+            return Ok(best);
+        };
+        let actions = match self.lead_attempt(member, start, goal, cap) {
+            Ok(Attempt::Plan(actions, _)) => actions,
+            // A plan the validator rejects is our bug: reported, never dropped.
+            Err(e @ Stop::Invalid(..)) => return Err(e),
+            Ok(_) | Err(Stop::NoPlan(_)) => return Ok(best),
+        };
+        let Some((actions, summary)) = improve::accept(self, actions, &best.actions, &member.label())? else {
+            return Ok(best);
+        };
+        let mut trace = best.trace;
+        trace.push(Improvement {
+            time_s: self.elapsed_s(),
+            actions: summary.actions,
+            by: member.label(),
+        });
+        Ok(Best {
+            actions,
+            summary,
+            trace,
+        })
     }
 
     /// The first plan, by `member`, and the effort spent since `before` (expansions, checks).
@@ -413,8 +498,14 @@ impl Auto<'_, '_> {
         to: &Arrangement,
         cap: Effort,
     ) -> Result<Attempt, Stop> {
-        let moves = self.search(member, from, to, cap)?;
-        let moves = match moves {
+        let moves = self.search(member, from, to, cap);
+        let found = matches!(moves, Ok(Ok(_)));
+        self.tried.push(Tried {
+            member: member.label(),
+            cap,
+            found,
+        });
+        let moves = match moves? {
             Ok(m) => m,
             Err(Status::ExpansionLimit | Status::CheckLimit) => return Ok(Attempt::Capped),
             Err(s) => return Ok(Attempt::Done(s)),

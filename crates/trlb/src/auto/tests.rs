@@ -17,6 +17,7 @@ fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
         base: Budget::unlimited(),
         config: &config,
         time_share: None,
+        tried: Vec::new(),
     };
     f(&mut auto)
 }
@@ -612,4 +613,43 @@ fn a_small_table_ends_with_the_optimal_search_plan() {
     });
     let without = crate::solve(&inst, &off, 0, &Budget::unlimited()).unwrap();
     assert!(without.plan.expect("solved").stats.actions > 13);
+}
+
+/// The first-plan schedule of `auto` (default configuration) on `inst` with `seed` and
+/// `budget`: the attempts it made, in order, and the first plan's actions.
+fn first_schedule(inst: &Instance, seed: u64, budget: &Budget) -> (Vec<Tried>, Option<Vec<Action>>) {
+    let scene = Scene::new(inst);
+    let budget = budget.clone().with_first_plan_only();
+    let mut run = Run::new(&scene, &budget, rng_from_seed(seed));
+    let start = inst.arrangement(Side::Start);
+    let goal = inst.arrangement(Side::Goal);
+    let moving = scene.moving(&start, &goal);
+    let g = scene.dependency_graph(&start, &goal, &moving);
+    let facts = Facts::of(&run, &g);
+    let config = AutoConfig::default();
+    let portfolio = Portfolio::new(&facts, &config);
+    let mut auto = Auto {
+        run: &mut run,
+        base: budget.clone(),
+        config: &config,
+        time_share: None,
+        tried: Vec::new(),
+    };
+    let plan = auto.first_plan(&portfolio, &start, &goal).ok().map(|(b, _)| b.actions);
+    (auto.tried, plan)
+}
+
+#[test]
+#[ignore = "a scan to find tables for the tests below, run by hand"]
+fn scan_dense_tables_for_a_lucky_second_seed() {
+    for n in [16, 18, 20, 24] {
+        for s in 0..40 {
+            let spec: crate::generate::GeneratorSpec = format!("discs:n={n}:density=0.6:seed={s}").parse().unwrap();
+            let inst = crate::generate::generate(&spec).unwrap();
+            let (tried, plan) = first_schedule(&inst, 0, &Budget::unlimited());
+            if tried.len() == 2 && tried[1].found {
+                println!("{spec} {:?} {}", tried, plan.map_or(0, |p| p.len()));
+            }
+        }
+    }
 }

@@ -25,10 +25,12 @@
 //! `aspect=A|mixed` (short over long side of rectangles and ellipses, in (0, 1]; default
 //! mixed, i.e. uniform in [0.25, 1]), `shapes=L+T+U` (polygon library subset; default all, see
 //! [`library_names`]), `gap=G` (lattice gap in radii, default 0.01), `width=W`, `height=H`
-//! (workspace, default 1000 x 1000).
+//! (workspace, default 1000 x 1000), `placement=packed|uniform` (how an arrangement is made,
+//! [`Placement`]; default packed).
 
 mod packing;
 mod shapes;
+mod uniform;
 
 use std::fmt;
 use std::str::FromStr;
@@ -117,6 +119,17 @@ pub enum Sizes {
     Mixed,
 }
 
+/// How the start and goal arrangements are made (every family but `lattice`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Placement {
+    /// Compression and relaxation (`packing.rs`): reaches disc densities above 0.6.
+    Packed,
+    /// Independent uniform random placement with rejection, objects one at a time, the way
+    /// other published benchmark sets are made (`uniform.rs`): jams near density 0.5 for
+    /// discs, and a density it cannot reach is refused with [`GenerateError::PackingFailed`].
+    Uniform,
+}
+
 /// A complete description of an instance to generate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneratorSpec {
@@ -139,6 +152,8 @@ pub struct GeneratorSpec {
     pub gap: f64,
     /// The workspace.
     pub workspace: Workspace,
+    /// How the arrangements are made.
+    pub placement: Placement,
 }
 
 /// Default workspace side: the TRLB benchmarks' 1000 x 1000.
@@ -164,6 +179,7 @@ impl GeneratorSpec {
                 width: DEFAULT_SIDE,
                 height: DEFAULT_SIDE,
             },
+            placement: Placement::Packed,
         }
     }
 
@@ -205,6 +221,9 @@ impl GeneratorSpec {
                 display_number(width),
                 display_number(height)
             ));
+        }
+        if self.family == Family::Lattice && self.placement == Placement::Uniform {
+            return bad("placement=uniform does not apply to lattice (its poses are grid cells)".to_string());
         }
         if let Some(s) = self.shapes.iter().find(|s| library_polygon(s).is_none()) {
             return bad(format!(
@@ -251,6 +270,9 @@ impl fmt::Display for GeneratorSpec {
                 display_number(self.workspace.width),
                 display_number(self.workspace.height)
             )?;
+        }
+        if self.placement == Placement::Uniform {
+            write!(f, ":placement=uniform")?;
         }
         write!(f, ":seed={}", self.seed)
     }
@@ -338,9 +360,16 @@ impl FromStr for GeneratorSpec {
                 "gap" => spec.gap = num(v)?,
                 "width" => spec.workspace.width = num(v)?,
                 "height" => spec.workspace.height = num(v)?,
+                "placement" => {
+                    spec.placement = match v {
+                        "packed" => Placement::Packed,
+                        "uniform" => Placement::Uniform,
+                        _ => return Err(bad(format!("{k}: expected packed or uniform, got {v:?}"))),
+                    }
+                }
                 _ => {
                     return Err(bad(format!(
-                        "unknown key {k:?} in {s:?}; keys: n, density, seed, sizes, aspect, shapes, gap, width, height"
+                        "unknown key {k:?} in {s:?}; keys: n, density, seed, sizes, aspect, shapes, gap, width, height, placement"
                     )));
                 }
             }
@@ -444,8 +473,13 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
         // concave polygons): large instances get fewer restarts, so that a density too close
         // to jamming fails within seconds with a clear error instead of running for minutes.
         opts.attempts = (MAX_PACKING_WORK / geoms.len().max(1)).clamp(1, opts.attempts);
+        let sep = crate::tolerance::PACKING_SEPARATION * ws.width.max(ws.height);
         let mut arrangement = |side: Side| {
-            pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
+            let poses = match spec.placement {
+                Placement::Packed => pack(&geoms, ws, rotate, &mut rng, opts),
+                Placement::Uniform => uniform::place(&geoms, ws, rotate, &mut rng, opts.attempts, sep),
+            };
+            poses.ok_or_else(|| GenerateError::PackingFailed {
                 spec: name.clone(),
                 side,
                 attempts: opts.attempts,
