@@ -57,7 +57,7 @@ anytime() { # anytime NAME LIMIT SETS...: auto against the configurations it is 
 # function per table; each writes results/<table>.jsonl and .md and puts the table into
 # docs/RESULTS.md between the markers `<!-- <table> begin -->` and `<!-- <table> end -->`
 # (into_results). A new table is one more function and one more line in `dense`.
-dense_sets=("discs:n=20,40,60,100:density=0.6" "discs:n=20,40,60,100:density=0.5:placement=uniform")
+dense_sets=("discs:n=20,40,60,100:density=0.6" "discs:n=20,40,60,100:density=0.48:placement=uniform")
 dense_members=RBM-SP-BST-PP+near+repair,RBM-SP-BST+near+repair,TBM-SP-BST+near+repair
 
 into_results() { # into_results TABLE: RESULTS.md's block of TABLE becomes results/TABLE.md

@@ -219,14 +219,15 @@ pub struct AutoConfig {
     pub lead_time_share: f64,
     /// At or above this density the rounds give their first member (PP) several fresh seeds
     /// each ([`dense_seeds`](Self::dense_seeds)) and the lead's own attempt comes after the
-    /// first plan, as the improvement phase's first candidate (0.55: at density 0.6 TBM's
-    /// first plans take a median 94-383 ms and PP's 2-8 ms, n = 20..100, while at 0.5 TBM's
-    /// come within a millisecond at n = 60, docs/RESULTS.md "First plans on dense tables").
+    /// first plan, as the improvement phase's first candidate (0.55, between the densities
+    /// measured: at 0.6 TBM's first plans alone take a median 94-383 ms and PP's 2-8 ms,
+    /// n = 20..100, seed 0, while at 0.5 `auto`'s TBM-led first plans come in 0.5 ms at
+    /// n = 60; docs/RESULTS.md "First plans on dense tables" and "`auto`").
     pub dense_density: f64,
     /// Attempts (fresh seeds) of the rounds' first member per round on tables at least
-    /// [`dense_density`](Self::dense_density) dense (3: a dense table's PP attempt succeeds
-    /// within the first round's caps for anywhere from none to all of 20 seeds, 10 % of them
-    /// at the median of 60 discs; docs/RESULTS.md "First plans on dense tables").
+    /// [`dense_density`](Self::dense_density) dense (3; not tuned: within the first round's
+    /// caps a PP attempt plans for a median 10 % of 20 seeds on 20-disc tables at density
+    /// 0.6 and 95-100 % at 40-100 discs, from none to all of them table by table).
     pub dense_seeds: usize,
     /// Branch-and-bound nodes of the weighted lower bound's feedback vertex set under
     /// `weighted` (20,000; not measured on its own, within the bound's time share).

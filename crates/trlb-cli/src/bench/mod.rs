@@ -196,7 +196,13 @@ pub fn run(args: BenchArgs) -> Result<(), Failure> {
     }
     let existing = prepare_output(&args)?;
     if let Some(r) = existing.iter().find(|r| r.first_plan != args.first_plan) {
-        let kind = |f: bool| if f { "with --first-plan" } else { "without --first-plan" };
+        let kind = |f: bool| {
+            if f {
+                "with --first-plan"
+            } else {
+                "without --first-plan"
+            }
+        };
         return Err(bad_input(format!(
             "{}: holds runs made {} (e.g. {} seed {}), this sweep is {}: use another output file",
             args.out().display(),

@@ -287,7 +287,9 @@ pub(crate) fn plan(
     auto.first_plan(&portfolio, start, goal)
         .and_then(|(best, spent)| match auto.base.first_plan {
             true => Ok((best, spent)),
-            false => auto.lead_after_first(&portfolio, best, start, goal).map(|best| (best, spent)),
+            false => auto
+                .lead_after_first(&portfolio, best, start, goal)
+                .map(|best| (best, spent)),
         })
         .and_then(|(best, spent)| {
             // The first plan gets the travel pass at once: a plan optimised for the objective
@@ -380,7 +382,9 @@ impl Auto<'_, '_> {
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<(Best, Effort), Stop> {
-        if let (Some(cap), Some(member), false) = (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first) {
+        if let (Some(cap), Some(member), false) =
+            (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first)
+        {
             let before = self.base.spent();
             if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap)? {
                 return Ok(self.found(member, actions, summary, before));
@@ -441,7 +445,9 @@ impl Auto<'_, '_> {
         start: &Arrangement,
         goal: &Arrangement,
     ) -> Result<Best, Stop> {
-        let (Some(cap), Some(member), true) = (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first) else {
+        let (Some(cap), Some(member), true) =
+            (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first)
+        else {
             return Ok(best);
         };
         let actions = match self.lead_attempt(member, start, goal, cap) {

@@ -231,6 +231,39 @@ fn the_portfolio_follows_the_facts() {
     let p = Portfolio::new(&big_component, &base);
     let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
     assert_eq!(rounds.last().unwrap(), "TBM-SP-BST+near+repair");
+    assert!((p.first_seeds, p.lead_after_first) == (1, false));
+    // The densest tables: PP first with several seeds a round, the lead after the first plan.
+    let densest = Facts {
+        density: 0.6,
+        ..big_component
+    };
+    let p = Portfolio::new(&densest, &base);
+    let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
+    assert_eq!(
+        rounds,
+        [
+            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST+near+repair",
+            "TBM-SP-BST+near+repair"
+        ]
+    );
+    assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, true));
+    // Without a large component there is no lead to defer, but PP still gets its seeds.
+    let p = Portfolio::new(
+        &Facts {
+            density: 0.6,
+            ..dense
+        },
+        &base,
+    );
+    assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, false));
+    // The weighted lead keeps its place.
+    let weighted = AutoConfig {
+        objective: Objective::Weighted,
+        ..AutoConfig::default()
+    };
+    let p = Portfolio::new(&densest, &weighted);
+    assert!((p.first_seeds, p.lead_after_first) == (1, false));
 }
 
 #[test]
@@ -628,28 +661,91 @@ fn first_schedule(inst: &Instance, seed: u64, budget: &Budget) -> (Vec<Tried>, O
     let facts = Facts::of(&run, &g);
     let config = AutoConfig::default();
     let portfolio = Portfolio::new(&facts, &config);
+    // The run's own budget (its fresh meter), as `solve` gives it to `auto`.
+    let base = run.budget.clone();
     let mut auto = Auto {
         run: &mut run,
-        base: budget.clone(),
+        base,
         config: &config,
         time_share: None,
         tried: Vec::new(),
     };
-    let plan = auto.first_plan(&portfolio, &start, &goal).ok().map(|(b, _)| b.actions);
+    let plan = auto
+        .first_plan(&portfolio, &start, &goal)
+        .ok()
+        .map(|(b, _)| b.actions);
     (auto.tried, plan)
 }
 
+/// A dense table: discs at density 0.6 made by `trlb generate` (the spec is the file's first
+/// line) and committed as poses, one disc a line (`start x y goal x y`), so that generator
+/// changes cannot change it.
+fn dense_table() -> Instance {
+    let text = include_str!("dense_table.txt");
+    let mut lines = text.lines();
+    let radius: f64 = lines
+        .next()
+        .and_then(|l| l.split_whitespace().last())
+        .and_then(|r| r.parse().ok())
+        .expect("the first line ends with the radius");
+    let objects = lines
+        .enumerate()
+        .map(|(i, l)| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            crate::fixtures::disc_of(radius, i as u64, (v[0], v[1]), (v[2], v[3]))
+        })
+        .collect();
+    let ws = Workspace {
+        width: 1000.0,
+        height: 1000.0,
+    };
+    Instance::new(Some("dense table".into()), ws, objects).unwrap()
+}
+
+/// The `auto` seed with which the dense table's first PP attempt is capped and the second plans.
+const LUCKY_SECOND: u64 = 0;
+
 #[test]
-#[ignore = "a scan to find tables for the tests below, run by hand"]
-fn scan_dense_tables_for_a_lucky_second_seed() {
-    for n in [16, 18, 20, 24] {
-        for s in 0..40 {
-            let spec: crate::generate::GeneratorSpec = format!("discs:n={n}:density=0.6:seed={s}").parse().unwrap();
-            let inst = crate::generate::generate(&spec).unwrap();
-            let (tried, plan) = first_schedule(&inst, 0, &Budget::unlimited());
-            if tried.len() == 2 && tried[1].found {
-                println!("{spec} {:?} {}", tried, plan.map_or(0, |p| p.len()));
-            }
+fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
+    let inst = dense_table();
+    assert!(inst.density() >= AutoConfig::default().dense_density);
+    let (tried, plan) = first_schedule(&inst, LUCKY_SECOND, &Budget::unlimited());
+    let pp = "RBM-SP-BST-PP+near+repair".to_string();
+    let first = Effort::first(&AutoConfig::default(), inst.len());
+    let attempt = |found| Tried {
+        member: pp.clone(),
+        cap: first,
+        found,
+    };
+    // Before, the second attempt of the first round was another member's.
+    assert_eq!(tried, [attempt(false), attempt(true)]);
+    assert!(validate(&inst, &plan.expect("a plan")).is_ok());
+}
+
+#[test]
+fn the_first_plan_schedule_is_deterministic_for_a_seed_and_caps() {
+    let inst = dense_table();
+    let budgets = [
+        Budget::unlimited(),
+        Budget::unlimited().with_max_expansions(6),
+        Budget::unlimited().with_max_checks(20_000),
+    ];
+    for budget in &budgets {
+        for seed in 0..4 {
+            let a = first_schedule(&inst, seed, budget);
+            assert!(!a.0.is_empty());
+            assert_eq!(a, first_schedule(&inst, seed, budget), "seed {seed}");
         }
+    }
+    // A run cap cuts the schedule short: the attempts before the one it cut are the
+    // unlimited run's (same seeds, same caps).
+    for seed in 0..4 {
+        let all = first_schedule(&inst, seed, &budgets[0]).0;
+        let capped = first_schedule(&inst, seed, &budgets[1]).0;
+        let cut = capped.len() - 1;
+        assert!(
+            capped.len() <= all.len() && capped[..cut] == all[..cut],
+            "seed {seed}"
+        );
     }
 }

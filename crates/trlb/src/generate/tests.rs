@@ -174,3 +174,35 @@ fn rectangles_and_polygons_pack_densely() {
     check_density("rectangles:n=200:density=0.5:seed=0");
     check_density("polygons:n=150:density=0.45:seed=0");
 }
+
+#[test]
+fn uniform_placement_makes_valid_reproducible_tables_and_refuses_what_it_cannot_reach() {
+    for s in [
+        "discs:n=40:density=0.45:placement=uniform:seed=1",
+        "mixed:n=30:density=0.3:placement=uniform:seed=2",
+        "rectangles:n=20:density=0.3:aspect=0.3:placement=uniform:seed=3",
+    ] {
+        check_density(s);
+        let poses = |i: &Instance| i.objects().iter().map(|o| (o.start, o.goal)).collect::<Vec<_>>();
+        assert_eq!(
+            poses(&gen_ok(s)),
+            poses(&gen_ok(s)),
+            "{s}: same spec, same instance"
+        );
+        assert_eq!(spec(s).to_string(), s, "the canonical form keeps the placement");
+        // Not the packer's arrangement: the key changes what is made.
+        let packed = s.replace(":placement=uniform", "");
+        assert_ne!(
+            gen_ok(s).objects()[0].start,
+            gen_ok(&packed).objects()[0].start,
+            "{s}"
+        );
+    }
+    // Rejection placement jams below 0.6, where the packer still succeeds.
+    let e = generate(&spec("discs:n=40:density=0.6:placement=uniform")).unwrap_err();
+    assert!(matches!(e, GenerateError::PackingFailed { .. }), "{e}");
+    gen_ok("discs:n=40:density=0.6");
+    for bad in ["lattice:n=6:placement=uniform", "discs:n=6:placement=random"] {
+        assert!(bad.parse::<GeneratorSpec>().is_err(), "{bad}");
+    }
+}
