@@ -702,14 +702,10 @@ fn dense_table() -> Instance {
     Instance::new(Some("dense table".into()), ws, objects).unwrap()
 }
 
-/// The `auto` seed with which the dense table's first PP attempt is capped and the second plans.
-const LUCKY_SECOND: u64 = 0;
-
 #[test]
 fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
     let inst = dense_table();
     assert!(inst.density() >= AutoConfig::default().dense_density);
-    let (tried, plan) = first_schedule(&inst, LUCKY_SECOND, &Budget::unlimited());
     let pp = "RBM-SP-BST-PP+near+repair".to_string();
     let first = Effort::first(&AutoConfig::default(), inst.len());
     let attempt = |found| Tried {
@@ -717,9 +713,23 @@ fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
         cap: first,
         found,
     };
-    // Before, the second attempt of the first round was another member's.
-    assert_eq!(tried, [attempt(false), attempt(true)]);
-    assert!(validate(&inst, &plan.expect("a plan")).is_ok());
+    let mut lucky = None;
+    for seed in 0..64 {
+        let (tried, plan) = first_schedule(&inst, seed, &Budget::unlimited());
+        // Before, the second attempt of the first round was another member's.
+        if tried.len() > 1 {
+            assert_eq!(tried[1].member, pp, "seed {seed}: {tried:?}");
+        }
+        if tried == [attempt(false), attempt(true)] {
+            assert!(validate(&inst, &plan.expect("a plan")).is_ok());
+            lucky.get_or_insert(seed);
+        }
+    }
+    // The table is one where the first PP seed fails and the next one plans, for some run.
+    assert!(
+        lucky.is_some(),
+        "no seed whose first PP attempt failed and second planned"
+    );
 }
 
 #[test]
