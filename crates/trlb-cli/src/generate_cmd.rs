@@ -14,7 +14,8 @@ pub struct GenerateArgs {
     /// lattice:n=15, rectangles:n=30:density=0.4:aspect=0.3, polygons:n=20:shapes=L+T+U,
     /// mixed:n=40. Families: discs, rectangles, ellipses, polygons, mixed, dense-small,
     /// lattice. Keys: n, density, seed, sizes=equal|mixed, aspect=A|mixed, shapes=A+B,
-    /// gap (lattice, in radii), width, height.
+    /// gap (lattice, in radii), width, height, placement=packed|uniform (uniform: independent
+    /// uniform random placement with rejection).
     pub spec: String,
     /// Seed (overrides the spec's seed=).
     #[arg(long)]
