@@ -241,6 +241,30 @@ pub struct AutoConfig {
     /// search closed 50/50 tables at density 0.3 within 0.2 s and 44/50 at 0.5 within 10 s
     /// (docs/RESULTS.md, "The optimality gap of `auto` on small tables"); 0 turns it off.
     pub optimal_max_objects: usize,
+    /// Destroy-and-repair windows of the improvement phase reach this many actions on each
+    /// side of their buffer visit before being closed over the buffer visits begun in them,
+    /// and count the buffer visits this close to a drawn one as its cluster (6; measured in
+    /// docs/RESULTS.md, "Dense tables: the improvement phase").
+    pub repair_span: usize,
+    /// Windows of more actions than this are not repaired (48: a sub-problem a member
+    /// plans within the window caps).
+    pub repair_max_len: usize,
+    /// Windows drawn per repair step until one whose stretch exceeds its sub-problem's
+    /// lower bound (8; not measured on its own: most draws on dense tables qualify).
+    pub repair_tries: usize,
+    /// Buffer visits drawn per window, the one with the most buffer visits within
+    /// [`repair_span`](Self::repair_span) seeding it (4).
+    pub repair_draws: usize,
+    /// Randomised greedy runs per repair window before its TRLB member (4; not measured on
+    /// its own: each run stops once it is no shorter than the stretch).
+    pub repair_greedy_restarts: usize,
+    /// Blockers the repair's greedy tries, best first, for a free buffer pose before it gives
+    /// up (8; not measured on its own).
+    pub repair_greedy_blockers: usize,
+    /// Poses tried per buffer visit when buffer poses are re-chosen to free goals filled
+    /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
+    /// hundred collision tests a visit).
+    pub rebuffer_samples: usize,
 }
 
 impl Default for AutoConfig {
@@ -265,6 +289,13 @@ impl Default for AutoConfig {
             min_replan_checks: 20_000,
             min_replan_checks_per_object: 256,
             optimal_max_objects: 12,
+            repair_span: 6,
+            repair_max_len: 48,
+            repair_tries: 8,
+            repair_draws: 4,
+            repair_greedy_restarts: 4,
+            repair_greedy_blockers: 8,
+            rebuffer_samples: 64,
         }
     }
 }

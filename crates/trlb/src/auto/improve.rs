@@ -5,17 +5,23 @@
 //! `travel` and `time`, a shorter tour or execution time with no more actions, and no bound
 //! stops the phase (the action bound says nothing about the tour).
 //!
-//! Three operators, each producing a candidate that the validator replays before it may
+//! Five operators, each producing a candidate that the validator replays before it may
 //! replace the incumbent:
 //! - **buffer-visit removal**: an object that goes to a buffer and later on moves either
 //!   straight to its next pose at once, or stays where it was until that later move, when the
 //!   actions in between allow it (checked pose against pose, then the whole plan replayed);
+//! - **buffer re-choice**: buffer poses that cover goals filled later move to poses covering
+//!   fewer, so that more buffer visits can go ([`rechoose_buffers`]);
 //! - **window re-plan**: the arrangements before and after a stretch of the plan around a
 //!   buffer visit are planned between afresh, and a shorter stretch is spliced in;
+//! - **window repair**: destroy and repair where buffer visits cluster, the window closed over
+//!   the visits begun in it and skipped when it meets its sub-problem's lower bound
+//!   ([`repair`]);
 //! - **re-plan**: a member of the portfolio plans the whole instance again with a fresh seed.
 
 use rand::RngExt;
 
+use super::repair::{rechoose_buffers, repair};
 use super::{Auto, Effort, Member};
 use crate::config::AutoConfig;
 use crate::execution::{Objective, weighted_actions};
@@ -42,38 +48,53 @@ fn min_replan(config: &AutoConfig, objects: usize) -> Effort {
 pub(super) enum Step {
     /// Buffer-visit removal on the incumbent.
     RemoveVisits,
+    /// Buffer poses re-chosen to free goals filled later, then buffer-visit removal (see
+    /// [`rechoose_buffers`]).
+    Rebuffer,
     /// A window re-plan by the `k`-th TRLB member.
     Window(usize),
+    /// A destroy-and-repair window where buffers cluster, re-planned by the `k`-th TRLB
+    /// member (see [`repair`]).
+    Repair(usize),
     /// A whole re-plan by the `k`-th member.
     Replan(usize),
 }
 
-/// The schedule of steps: window re-plan `k` and whole re-plan `k` for k = 1, 2, ... (members
-/// taken in turn), where a due buffer-visit removal (at the start and after every
-/// improvement) takes the place of the next step.
+/// The schedule of steps: repair `2k`, window re-plan `k`, repair `2k + 1` and whole re-plan
+/// `k` for k = 1, 2, ... (members taken in turn), where a due buffer-visit removal and
+/// buffer re-choice (at the start and after every improvement) take the places of the next
+/// two steps. Repairs come twice
+/// as often as the others: each costs a search on a sub-problem of a few objects.
 pub(super) struct Schedule {
     rotation: Box<dyn Iterator<Item = Step>>,
-    removal_due: bool,
+    /// The steps due before the rotation goes on, the next one last.
+    due: Vec<Step>,
 }
 
 impl Schedule {
     /// The schedule over `windows` TRLB members and `replans` members (at least one).
     pub(super) fn new(windows: usize, replans: usize) -> Schedule {
         let replan = move |k: usize| Step::Replan(k % replans);
-        let window = move |k: usize| match windows {
-            0 => replan(k),
-            w => Step::Window(k % w),
+        let rotation: Box<dyn Iterator<Item = Step>> = match windows {
+            0 => Box::new((0..).map(replan)),
+            w => Box::new(std::iter::once(replan(0)).chain((1..).flat_map(move |k| {
+                [
+                    Step::Repair(2 * k % w),
+                    Step::Window(k % w),
+                    Step::Repair((2 * k + 1) % w),
+                    replan(k),
+                ]
+            }))),
         };
-        let rotation = std::iter::once(replan(0)).chain((1..).flat_map(move |k| [window(k), replan(k)]));
         Schedule {
-            rotation: Box::new(rotation),
-            removal_due: true,
+            rotation,
+            due: vec![Step::Rebuffer, Step::RemoveVisits],
         }
     }
 
     /// An improvement was accepted: buffer-visit removal is due again.
     pub(super) fn improved(&mut self) {
-        self.removal_due = true;
+        self.due = vec![Step::Rebuffer, Step::RemoveVisits];
     }
 }
 
@@ -82,10 +103,7 @@ impl Iterator for Schedule {
 
     fn next(&mut self) -> Option<Step> {
         let step = self.rotation.next()?;
-        Some(match std::mem::take(&mut self.removal_due) {
-            true => Step::RemoveVisits,
-            false => step,
-        })
+        Some(self.due.pop().unwrap_or(step))
     }
 }
 
@@ -124,8 +142,12 @@ pub(super) fn improve(
                 let a = polished(auto, best.actions.clone());
                 (a.len() < best.actions.len()).then(|| (a, "buffer-visit removal".to_string()))
             }
+            Step::Rebuffer => {
+                rechoose_buffers(auto, &best.actions).map(|a| (a, "buffer re-choice".to_string()))
+            }
             Step::Window(k) => window(auto, trlb[k], &best.actions, window_cap)
                 .map(|a| (a, format!("window re-plan ({})", trlb[k].label()))),
+            Step::Repair(k) => repair(auto, trlb[k], &best.actions, window_cap),
             Step::Replan(k) => {
                 let found = replan(auto, &portfolio[k], start, goal, replan_caps[k], &best.actions);
                 if found.is_none() {
@@ -228,7 +250,7 @@ fn margin(w: f64) -> f64 {
 /// True when `candidate` is worth comparing with `incumbent` for the objective: fewer
 /// actions; under `weighted`, a smaller weighted action count, fewer actions breaking ties;
 /// under `travel` and `time`, no more actions (its tour is compared after its travel pass).
-fn promising(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
+pub(super) fn promising(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
     match auto.config.objective {
         Objective::Actions => candidate.len() < incumbent.len(),
         Objective::Travel | Objective::Time => candidate.len() <= incumbent.len(),
@@ -302,7 +324,7 @@ fn for_objective(auto: &Auto, candidate: Vec<Action>, best: &[Action]) -> Option
 }
 
 /// Clean-up (drop no-op moves, merge consecutive moves of one object) on actions.
-fn cleaned(instance: &Instance, actions: &[Action]) -> Vec<Action> {
+pub(super) fn cleaned(instance: &Instance, actions: &[Action]) -> Vec<Action> {
     cleaned_actions(instance, to_moves(instance, actions))
 }
 
@@ -407,7 +429,7 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
 }
 
 /// The arrangement after the first `steps` actions.
-fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> Arrangement {
+pub(super) fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> Arrangement {
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
     for a in &actions[..steps] {
         poses[a.object] = a.to;

@@ -20,6 +20,7 @@
 //! validated before it replaces the incumbent; the statistics keep the trace of improvements.
 
 mod improve;
+mod repair;
 #[cfg(test)]
 mod tests;
 

@@ -276,14 +276,17 @@ fn under_weighted_the_weighted_tbm_leads_and_the_unweighted_one_never_runs_first
 fn the_schedule_alternates_windows_and_replans_and_removal_takes_the_next_place() {
     use super::improve::{Schedule, Step::*};
     let mut s = Schedule::new(2, 3);
-    let first: Vec<_> = s.by_ref().take(5).collect();
-    assert_eq!(first, [RemoveVisits, Window(1), Replan(1), Window(0), Replan(2)]);
+    let first: Vec<_> = s.by_ref().take(6).collect();
+    assert_eq!(
+        first,
+        [RemoveVisits, Rebuffer, Window(1), Repair(1), Replan(1), Repair(0)]
+    );
     s.improved();
-    let next: Vec<_> = s.by_ref().take(3).collect();
-    assert_eq!(next, [RemoveVisits, Replan(0), Window(0)]);
+    let next: Vec<_> = s.by_ref().take(4).collect();
+    assert_eq!(next, [RemoveVisits, Rebuffer, Replan(2), Repair(0)]);
     // Without TRLB members every step is a whole re-plan.
     let only: Vec<_> = Schedule::new(0, 2).take(4).collect();
-    assert_eq!(only, [RemoveVisits, Replan(1), Replan(1), Replan(0)]);
+    assert_eq!(only, [RemoveVisits, Rebuffer, Replan(0), Replan(1)]);
 }
 
 /// Two 3-cycles side by side in a roomy workspace: optimum 8 actions (two buffers).
@@ -612,4 +615,102 @@ fn a_small_table_ends_with_the_optimal_search_plan() {
     });
     let without = crate::solve(&inst, &off, 0, &Budget::unlimited()).unwrap();
     assert!(without.plan.expect("solved").stats.actions > 13);
+}
+
+/// A dense generated table and a first plan of it by PP (long, with many buffer visits):
+/// what the improvement operators start from.
+fn dense_start(n: usize, seed: u64) -> (Instance, Vec<Action>) {
+    let spec: crate::generate::GeneratorSpec =
+        format!("discs:n={n}:density=0.6:seed={seed}").parse().unwrap();
+    let inst = crate::generate::generate(&spec).unwrap();
+    let plan = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &Budget::unlimited())
+        .plan
+        .expect("PP solves the dense table");
+    (inst, plan.actions)
+}
+
+/// Every candidate of the new operators (destroy-and-repair windows by every TRLB member of
+/// the portfolio, buffer re-choice) is a valid plan, shorter than the one it came from, on
+/// generated dense tables; each operator is applied to its own output as long as it pays.
+#[test]
+fn repair_and_buffer_rechoice_return_only_valid_shorter_plans_on_dense_tables() {
+    use super::improve::{rechoose_buffers, repair};
+    use proptest::prelude::*;
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 6,
+        ..ProptestConfig::default()
+    });
+    let (mut repaired, mut rechosen) = (0, 0);
+    runner
+        .run(&(12usize..=24, 0u64..1000), |(n, seed)| {
+            let (inst, first) = dense_start(n, seed);
+            let facts = Facts {
+                objects: n,
+                density: inst.density(),
+                largest_component: n,
+            };
+            let portfolio = Portfolio::new(&facts, &AutoConfig::default());
+            with_auto(&inst, |auto| {
+                let cap = Effort {
+                    expansions: 24,
+                    checks: 20_000,
+                };
+                let mut plan = first.clone();
+                for member in portfolio
+                    .improvers
+                    .iter()
+                    .filter(|m| matches!(m, Member::Trlb(_)))
+                {
+                    for _ in 0..4 {
+                        if let Some(shorter) = repair(auto, member, &plan, cap) {
+                            prop_assert!(validate(&inst, &shorter).is_ok(), "repair by {}", member.label());
+                            prop_assert!(shorter.len() < plan.len());
+                            plan = shorter;
+                            repaired += 1;
+                        }
+                    }
+                }
+                let mut plan = first.clone();
+                while let Some(shorter) = rechoose_buffers(auto, &plan) {
+                    prop_assert!(validate(&inst, &shorter).is_ok(), "buffer re-choice");
+                    prop_assert!(shorter.len() < plan.len());
+                    plan = shorter;
+                    rechosen += 1;
+                }
+                Ok(())
+            })
+        })
+        .unwrap();
+    // The operators do find something on these tables (else the test would prove nothing).
+    assert!(repaired > 0, "no repair paid");
+    assert!(rechosen + repaired > repaired, "no buffer re-choice paid");
+}
+
+/// `auto` on a dense table under expansion and collision-test caps (no clock) is the same
+/// plan, trace steps included, for the same seed, and the trace names the new steps.
+#[test]
+fn dense_improvement_is_deterministic_under_caps_and_names_its_steps() {
+    let spec: crate::generate::GeneratorSpec = "discs:n=30:density=0.6:seed=3".parse().unwrap();
+    let inst = crate::generate::generate(&spec).unwrap();
+    let budget = Budget::unlimited()
+        .with_max_expansions(3000)
+        .with_max_checks(30_000_000);
+    let first = solve_with(&inst, "auto", 7, &budget).plan.expect("solved");
+    let again = solve_with(&inst, "auto", 7, &budget).plan.expect("solved");
+    assert_eq!(first.actions, again.actions);
+    let steps = |p: &crate::Plan| {
+        p.stats
+            .improvements
+            .iter()
+            .map(|i| i.by.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(steps(&first), steps(&again));
+    assert!(
+        steps(&first)
+            .iter()
+            .any(|s| s.starts_with("window repair") || s == "buffer re-choice"),
+        "{:?}",
+        steps(&first)
+    );
 }
