@@ -3,7 +3,8 @@
 #
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
-#                                            anytime-1s anytime-10s scaling optimal (default: all)
+#                                            anytime-1s anytime-10s scaling optimal dense_improve
+#                                            (default: all)
 #
 # Every figure writes docs/experiments/results/<figure>.jsonl (one JSON line per run; an
 # interrupted run resumes where it stopped), <figure>.md (the summary table) and <figure>.svg
@@ -52,6 +53,20 @@ anytime() { # anytime NAME LIMIT SETS...: auto against the configurations it is 
   cat "$out/$name.md"
 }
 
+dense_improve() { # issue 27 item 2: auto's improvement phase on dense tables, one job so
+  # times do not compete: actions per object at 1 s (read from the trace) and 10 s,
+  # improvements by step, anytime curves (anytime.py); D=0.5 n=60 shared pairs at 1 s.
+  echo "== dense_improve"
+  "$trlb" bench "discs:n=60:density=0.6" --planners auto --instances "${INSTANCES:-20}" --seeds 0 \
+    --time-limit "$limit" --jobs 1 --resume -q -o "$out/dense-improve-n60.jsonl" > /dev/null
+  "$trlb" bench "discs:n=100:density=0.6" --planners auto --instances "${INSTANCES_100:-10}" --seeds 0 \
+    --time-limit "$limit" --jobs 1 --resume -q -o "$out/dense-improve-n100.jsonl" > /dev/null
+  "$trlb" bench $(cells disks 0.5 60) --planners auto --instances 10 --seeds 0 --time-limit 1 \
+    --jobs 1 --resume -q -o "$out/dense-improve-d05.jsonl" > /dev/null
+  python3 "$here/anytime.py" "$out/dense-improve-n60.jsonl" "$out/dense-improve-n100.jsonl" \
+    "$out/dense-improve-d05.jsonl" | tee "$out/dense-improve.md"
+}
+
 run() {
   case "$1" in
     primitive) bench primitive RBM-SP-BST,TBM-SP-BST,RO-SP-BST $(small) ;;
@@ -66,6 +81,7 @@ run() {
     cuboids) bench cuboids RBM-SP-BST $(cells cuboids 0.3 10 20 30) \
       "rectangles:n=10,30,50:density=0.4:aspect=0.3" ;;
     anytime-1s) INSTANCES=10 anytime anytime-1s 1 $(cells disks 0.5 60) $(cells disks 0.3 100) "discs:n=1000:density=0.3" ;;
+    dense_improve) dense_improve ;;
     anytime-10s) anytime anytime-10s 10 "discs:n=20,40,60,100:density=0.6" "dense-small:n=5,6,7,8:density=0.6" ;;
     scaling) # Issue 18: the default planner from 100 to 10,000 generated discs (instance seeds
       # 0..4, planner seed 0, one job so times do not compete), rectangles and mixed shapes at
@@ -91,7 +107,7 @@ run() {
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal dense_improve
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

@@ -127,7 +127,8 @@ pub(super) fn repair(
 /// among the poses objects have left and `rebuffer_samples` sampled ones. Every move is to a
 /// pose clear of every other object at that moment, so the plan is valid by construction.
 /// Objects at their target in `from` stay (obstacles). Costs about the moves times the
-/// objects near each pose, plus the samples of each buffer move.
+/// objects near each pose, plus the samples of each buffer move; `limit` bounds the moves
+/// (objects may be buffered again and again), so any `limit` ends.
 pub(super) fn greedy(
     auto: &mut Auto,
     from: &Arrangement,
