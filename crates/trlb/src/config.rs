@@ -243,11 +243,13 @@ pub struct AutoConfig {
     pub optimal_max_objects: usize,
     /// Destroy-and-repair windows of the improvement phase reach this many actions on each
     /// side of their buffer visit before being closed over the buffer visits begun in them,
-    /// and count the buffer visits this close to a drawn one as its cluster (6; measured in
-    /// docs/RESULTS.md, "Dense tables: the improvement phase").
+    /// and count the buffer visits this close to a drawn one as its cluster (6; not tuned:
+    /// with it the mean at density 0.6, n = 60 went from 1.658 to 1.496 actions per object
+    /// in 10 s, docs/RESULTS.md, "Dense tables: the improvement phase").
     pub repair_span: usize,
-    /// Windows of more actions than this are not repaired (48: a sub-problem a member
-    /// plans within the window caps).
+    /// A window that closing makes longer than this many actions is repaired as the whole
+    /// suffix from its start to the goal instead (48; not measured on its own: on the PP
+    /// first plans of density 0.6 most windows close beyond it).
     pub repair_max_len: usize,
     /// Windows drawn per repair step until one whose stretch exceeds its sub-problem's
     /// lower bound (8; not measured on its own: most draws on dense tables qualify).
