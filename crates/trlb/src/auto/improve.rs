@@ -342,28 +342,9 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
     let m = actions.len();
     let mut acts = actions.to_vec();
     let mut live = vec![true; m];
-    // next[t]: the position of the next action of acts[t]'s object (m: none).
-    let mut next = vec![m; m];
-    let mut later = vec![m; instance.len()];
-    for t in (0..m).rev() {
-        next[t] = later[acts[t].object];
-        later[acts[t].object] = t;
-    }
+    let mut next = next_positions(instance, &acts);
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
-    let ws = instance.workspace();
-    let (lo, hi) = ([0.0, 0.0], [ws.width, ws.height]);
-    let size = crate::buffers::cell_size(scene);
-    let boxes: Vec<Aabb> = poses
-        .iter()
-        .enumerate()
-        .map(|(o, &p)| scene.footprint(o, p).aabb())
-        .collect();
-    let mut here = Grid::of_boxes(&boxes, lo, hi, size);
-    let boxes: Vec<Aabb> = acts
-        .iter()
-        .map(|a| scene.footprint(a.object, a.to).aabb())
-        .collect();
-    let mut placed = Grid::of_boxes(&boxes, lo, hi, size);
+    let (mut here, mut placed) = walk_grids(scene, &acts);
     // `o` at `pose` is clear of every live placement of another object strictly between
     // positions `from` and `to`.
     let clear_of_placements =
@@ -428,6 +409,47 @@ pub(super) fn remove_buffer_visits(auto: &Auto, actions: &[Action]) -> Option<Ve
     removed.then(|| cleaned(instance, &kept))
 }
 
+/// The positions of `actions`' buffer actions, in order.
+pub(super) fn buffer_positions(actions: &[Action]) -> Vec<usize> {
+    (0..actions.len())
+        .filter(|&t| actions[t].kind == ActionKind::Buffer)
+        .collect()
+}
+
+/// For each action of `actions`, the position of its object's next action (`actions.len()`:
+/// none).
+pub(super) fn next_positions(instance: &Instance, actions: &[Action]) -> Vec<usize> {
+    let m = actions.len();
+    let mut next = vec![m; m];
+    let mut later = vec![m; instance.len()];
+    for t in (0..m).rev() {
+        next[t] = later[actions[t].object];
+        later[actions[t].object] = t;
+    }
+    next
+}
+
+/// The grids a walk over `actions` answers its questions from: the objects' footprints at
+/// their start (ids: objects) and every action's placement (ids: positions).
+pub(super) fn walk_grids(scene: &crate::scene::Scene, actions: &[Action]) -> (Grid, Grid) {
+    let instance = scene.instance;
+    let ws = instance.workspace();
+    let (lo, hi) = ([0.0, 0.0], [ws.width, ws.height]);
+    let size = crate::buffers::cell_size(scene);
+    let boxes: Vec<Aabb> = instance
+        .objects()
+        .iter()
+        .enumerate()
+        .map(|(o, spec)| scene.footprint(o, spec.start).aabb())
+        .collect();
+    let here = Grid::of_boxes(&boxes, lo, hi, size);
+    let boxes: Vec<Aabb> = actions
+        .iter()
+        .map(|a| scene.footprint(a.object, a.to).aabb())
+        .collect();
+    (here, Grid::of_boxes(&boxes, lo, hi, size))
+}
+
 /// The arrangement after the first `steps` actions.
 pub(super) fn arrangement_after(instance: &Instance, actions: &[Action], steps: usize) -> Arrangement {
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
@@ -442,9 +464,7 @@ pub(super) fn arrangement_after(instance: &Instance, actions: &[Action], steps: 
 fn window(auto: &mut Auto, member: &Member, actions: &[Action], cap: Effort) -> Option<Vec<Action>> {
     let instance = auto.run.scene.instance;
     let m = actions.len();
-    let buffers: Vec<usize> = (0..m)
-        .filter(|&t| actions[t].kind == ActionKind::Buffer)
-        .collect();
+    let buffers = buffer_positions(actions);
     if buffers.is_empty() {
         return None;
     }

@@ -7,7 +7,9 @@
 
 use rand::RngExt;
 
-use super::improve::{arrangement_after, cleaned, polished, promising};
+use super::improve::{
+    arrangement_after, buffer_positions, cleaned, next_positions, polished, promising, walk_grids,
+};
 use super::{Auto, Effort, Member};
 use crate::finish::cleaned_actions;
 use crate::geometry::Aabb;
@@ -35,19 +37,11 @@ pub(super) fn repair(
 ) -> Option<(Vec<Action>, String)> {
     let instance = auto.run.scene.instance;
     let m = actions.len();
-    let buffers: Vec<usize> = (0..m)
-        .filter(|&t| actions[t].kind == ActionKind::Buffer)
-        .collect();
+    let buffers = buffer_positions(actions);
     if buffers.is_empty() {
         return None;
     }
-    // next[t]: the position of the next action of actions[t]'s object (m: none).
-    let mut next = vec![m; m];
-    let mut later = vec![m; instance.len()];
-    for t in (0..m).rev() {
-        next[t] = later[actions[t].object];
-        later[actions[t].object] = t;
-    }
+    let next = next_positions(instance, actions);
     let config = auto.config;
     let span = config.repair_span.max(1);
     for _ in 0..config.repair_tries {
@@ -293,27 +287,9 @@ pub(super) fn rechoose_buffers(auto: &mut Auto, actions: &[Action]) -> Option<Ve
     let instance = scene.instance;
     let m = actions.len();
     let mut acts = actions.to_vec();
-    let mut next = vec![m; m];
-    let mut later = vec![m; instance.len()];
-    for t in (0..m).rev() {
-        next[t] = later[acts[t].object];
-        later[acts[t].object] = t;
-    }
+    let next = next_positions(instance, &acts);
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
-    let ws = instance.workspace();
-    let (lo, hi) = ([0.0, 0.0], [ws.width, ws.height]);
-    let size = crate::buffers::cell_size(scene);
-    let boxes: Vec<Aabb> = poses
-        .iter()
-        .enumerate()
-        .map(|(o, &p)| scene.footprint(o, p).aabb())
-        .collect();
-    let mut here = Grid::of_boxes(&boxes, lo, hi, size);
-    let boxes: Vec<Aabb> = acts
-        .iter()
-        .map(|a| scene.footprint(a.object, a.to).aabb())
-        .collect();
-    let mut placed = Grid::of_boxes(&boxes, lo, hi, size);
+    let (mut here, mut placed) = walk_grids(scene, &acts);
     let mut changed = false;
     for t in 0..m {
         if auto.limit().is_some() {

@@ -623,9 +623,12 @@ fn dense_start(n: usize, seed: u64) -> (Instance, Vec<Action>) {
     let spec: crate::generate::GeneratorSpec =
         format!("discs:n={n}:density=0.6:seed={seed}").parse().unwrap();
     let inst = crate::generate::generate(&spec).unwrap();
-    let plan = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &Budget::unlimited())
+    // PP within a cap (it may search long on some tables), else auto's first plan.
+    let capped = Budget::unlimited().with_max_expansions(100);
+    let plan = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &capped)
         .plan
-        .expect("PP solves the dense table");
+        .or_else(|| solve_with(&inst, "auto", seed, &Budget::unlimited().with_first_plan_only()).plan)
+        .expect("a first plan of the dense table");
     (inst, plan.actions)
 }
 
