@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use trlb::generate::{GenerateError, GeneratorSpec, generate};
+use trlb::RobotModel;
+use trlb::generate::{GenerateError, GeneratorSpec, generate_for};
 
 use crate::{Failure, bad_input, write};
 
@@ -25,6 +26,10 @@ pub struct GenerateArgs {
     /// Output file (a folder with --count > 1); standard output without it.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// The robot model written into every instance; with `--reach` every start and goal is
+    /// generated inside the reach.
+    #[command(flatten)]
+    pub robot: crate::robot::RobotArgs,
 }
 
 /// Maps a generator error to the CLI's exit codes: a spec that cannot be met is bad input (2),
@@ -67,6 +72,11 @@ pub fn run(args: GenerateArgs) -> Result<(), Failure> {
     if args.count == 0 {
         return Err(bad_input("--count must be at least 1"));
     }
+    let robot = args
+        .robot
+        .model(RobotModel::default_for(&spec.workspace))
+        .map_err(bad_input)?;
+    let generate = |s: &GeneratorSpec| generate_for(s, &robot);
     if args.count == 1 {
         let inst = generate(&spec).map_err(failure)?;
         let text = trlb_io::instance_to_json(&inst);

@@ -1,12 +1,12 @@
 //! The robot-model and objective flags of `solve`, `check` and `bench`: the command line
 //! over the instance file's `robot` object over the default (docs/cli.md).
 
-use trlb::{Instance, Objective, PlannerConfig, RobotModel};
+use trlb::{Gripper, Instance, Objective, PlannerConfig, Reach, RobotModel};
 
 use crate::{Failure, bad_input};
 
-/// `--home X,Y --speed V --pick-time S --place-time S`: each replaces one field of the
-/// instance's robot model.
+/// `--home X,Y --speed V --pick-time S --place-time S --base X,Y --reach R --gripper G`: each
+/// replaces one field of the instance's robot model.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RobotArgs {
     /// The end effector's home position X,Y (default: the middle of the workspace's lower
@@ -22,32 +22,104 @@ pub struct RobotArgs {
     /// Seconds per place (default 1).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub place_time: Option<f64>,
+    /// Where the robot stands X,Y: the centre of a radius reach (default: the instance
+    /// file's robot.base, else the middle of the workspace's lower edge).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub base: Option<String>,
+    /// The end effector's reach: `table` (everything, the default), `MAX` or `MIN,MAX`
+    /// (radii around the base), or `polygon:X,Y,X,Y,X,Y,...` (table coordinates).
+    #[arg(long, value_name = "REACH", allow_hyphen_values = true)]
+    pub reach: Option<String>,
+    /// The gripper: `suction` (picks anything, the default) or `parallel:OPENING`.
+    #[arg(long, value_name = "GRIPPER")]
+    pub gripper: Option<String>,
 }
 
 impl RobotArgs {
     /// True when no flag is given.
     pub fn is_empty(&self) -> bool {
-        self.home.is_none() && self.speed.is_none() && self.pick_time.is_none() && self.place_time.is_none()
+        self.home.is_none()
+            && self.speed.is_none()
+            && self.pick_time.is_none()
+            && self.place_time.is_none()
+            && self.base.is_none()
+            && self.reach.is_none()
+            && self.gripper.is_none()
     }
 
     /// `inst` with the flags given applied to its robot model; a bad value is bad input.
     pub fn apply(&self, inst: Instance) -> Result<Instance, Failure> {
-        if self.home.is_none()
-            && self.speed.is_none()
-            && self.pick_time.is_none()
-            && self.place_time.is_none()
-        {
+        if self.is_empty() {
             return Ok(inst);
         }
-        let mut r: RobotModel = *inst.robot();
+        let r = self.model(inst.robot().clone()).map_err(bad_input)?;
+        inst.with_robot(r).map_err(bad_input)
+    }
+
+    /// `r` with the flags given replacing its fields (not checked yet: `Instance::with_robot`
+    /// does).
+    pub fn model(&self, mut r: RobotModel) -> Result<RobotModel, String> {
         if let Some(h) = &self.home {
-            r.home = parse_home(h).map_err(bad_input)?;
+            r.home = parse_point("--home", h)?;
         }
         r.speed = self.speed.unwrap_or(r.speed);
         r.pick_s = self.pick_time.unwrap_or(r.pick_s);
         r.place_s = self.place_time.unwrap_or(r.place_s);
-        inst.with_robot(r).map_err(bad_input)
+        if let Some(b) = &self.base {
+            r.base = parse_point("--base", b)?;
+        }
+        if let Some(reach) = &self.reach {
+            r.reach = parse_reach(reach)?;
+        }
+        if let Some(g) = &self.gripper {
+            r.gripper = parse_gripper(g)?;
+        }
+        Ok(r)
     }
+}
+
+/// `--reach table | MAX | MIN,MAX | polygon:X,Y,X,Y,X,Y,...`.
+fn parse_reach(s: &str) -> Result<Reach, String> {
+    let bad = || {
+        format!(
+            "--reach {s:?}: expected table, MAX, MIN,MAX or polygon:X,Y,X,Y,X,Y,... (e.g. 700, 100,700 or polygon:0,0,600,0,600,600)"
+        )
+    };
+    if s.trim() == "table" {
+        return Ok(Reach::Table);
+    }
+    if let Some(rest) = s.trim().strip_prefix("polygon:") {
+        let xs = numbers(rest).ok_or_else(bad)?;
+        if xs.len() < 6 || xs.len() % 2 == 1 {
+            return Err(bad());
+        }
+        return Ok(Reach::Polygon {
+            points: xs.chunks(2).map(|p| [p[0], p[1]]).collect(),
+        });
+    }
+    match numbers(s).ok_or_else(bad)?[..] {
+        [max] => Ok(Reach::Radius { min: 0.0, max }),
+        [min, max] => Ok(Reach::Radius { min, max }),
+        _ => Err(bad()),
+    }
+}
+
+/// `--gripper suction | parallel:OPENING`.
+fn parse_gripper(s: &str) -> Result<Gripper, String> {
+    let bad = || format!("--gripper {s:?}: expected suction or parallel:OPENING (e.g. parallel:80)");
+    match s.trim() {
+        "suction" => Ok(Gripper::Suction),
+        g => {
+            let w = g.strip_prefix("parallel:").ok_or_else(bad)?;
+            let opening = w.trim().parse().map_err(|_| bad())?;
+            Ok(Gripper::Parallel { opening })
+        }
+    }
+}
+
+/// Comma-separated numbers, `None` when one is not a number.
+fn numbers(s: &str) -> Option<Vec<f64>> {
+    s.split(',').map(|x| x.trim().parse().ok()).collect()
 }
 
 /// An execution figure for a summary line: one decimal, or scientific notation beyond 1e9
@@ -60,8 +132,9 @@ pub fn figure(x: f64) -> String {
     }
 }
 
-fn parse_home(s: &str) -> Result<(f64, f64), String> {
-    let bad = || format!("--home {s:?}: expected X,Y (two numbers, e.g. 0.5,0)");
+/// `X,Y` of the flag `flag`.
+fn parse_point(flag: &str, s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("{flag} {s:?}: expected X,Y (two numbers, e.g. 0.5,0)");
     let (x, y) = s.split_once(',').ok_or_else(bad)?;
     let x: f64 = x.trim().parse().map_err(|_| bad())?;
     let y: f64 = y.trim().parse().map_err(|_| bad())?;

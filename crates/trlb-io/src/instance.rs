@@ -59,16 +59,24 @@ pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
     match top.get("robot") {
         None | Some(Value::Null) => Ok(inst),
         Some(r) => {
-            let robot = parse_robot(r, *inst.robot()).map_err(|m| IoError::format(format!("robot: {m}")))?;
+            let robot =
+                parse_robot(r, inst.robot().clone()).map_err(|m| IoError::format(format!("robot: {m}")))?;
             inst.with_robot(robot).map_err(IoError::instance)
         }
     }
 }
 
-/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, each
-/// optional (the default's value when missing).
+/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, and the
+/// reach fields of [`crate::robot::reach_field`], each optional (the default's value when
+/// missing).
 fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
     let r = as_object(v, "\"robot\"")?;
+    let mut reach = default.clone();
+    for key in crate::robot::REACH_FIELDS {
+        if let Some(x) = r.get(key) {
+            crate::robot::reach_field(&mut reach, key, x)?;
+        }
+    }
     let opt = |key: &str, d: f64| match r.get(key) {
         None => Ok(d),
         Some(_) => number_field(r, key),
@@ -85,6 +93,7 @@ fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
         speed: opt("speed", default.speed)?,
         pick_s: opt("pick_time", default.pick_s)?,
         place_s: opt("place_time", default.place_s)?,
+        ..reach
     })
 }
 
@@ -198,17 +207,18 @@ fn parse_shape(v: &Value) -> Result<Shape, String> {
 /// `instance_to_json(i)`. Every pose is written with its theta.
 pub fn instance_to_json(inst: &Instance) -> String {
     let text = write_instance(inst.name(), inst.workspace(), inst.objects());
-    let robot = *inst.robot();
-    if robot == RobotModel::default_for(&inst.workspace()) {
+    let robot = inst.robot();
+    if *robot == RobotModel::default_for(&inst.workspace()) {
         return text;
     }
     // The robot goes after the workspace: a line of its own, only when not the default.
     let line = format!(
-        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {} }},\n",
+        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {}{} }},\n",
         json::num_array(&[robot.home.0, robot.home.1]),
         json::num(robot.speed),
         json::num(robot.pick_s),
-        json::num(robot.place_s)
+        json::num(robot.place_s),
+        crate::robot::reach_fields_json(robot, &inst.workspace())
     );
     let at = text.find("  \"objects\"").expect("the writer writes objects");
     format!("{}{line}{}", &text[..at], &text[at..])

@@ -22,6 +22,7 @@ mod json;
 pub mod limit;
 mod load;
 mod plan;
+pub mod robot;
 pub mod shape;
 mod stats;
 pub mod summary;

@@ -190,7 +190,8 @@ fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 }
 
 /// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
-/// `place_time`, each optional: `default`'s value when missing); unknown keys are refused.
+/// `place_time`, `base`, `reach`, `gripper`, each optional: `default`'s value when missing);
+/// unknown keys are refused.
 fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
     let bad = |m: String| PyValueError::new_err(format!("robot: {m}"));
     let mut r = default;
@@ -212,9 +213,24 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             "speed" => r.speed = number()?,
             "pick_time" => r.pick_s = number()?,
             "place_time" => r.place_s = number()?,
+            k if trlb_io::robot::REACH_FIELDS.contains(&k) => {
+                // One reading of the reach fields for files and dicts: the value as JSON.
+                let text: String = v
+                    .py()
+                    .import("json")?
+                    .call_method1("dumps", (&v,))
+                    .and_then(|t| t.extract())
+                    .map_err(|_| {
+                        bad(format!(
+                            "{key:?} must be plain numbers, lists and dicts, got {}",
+                            type_name(&v)
+                        ))
+                    })?;
+                trlb_io::robot::reach_field_text(&mut r, k, &text).map_err(bad)?;
+            }
             _ => {
                 return Err(bad(format!(
-                    "unknown field {key:?} (expected home, speed, pick_time, place_time)"
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time, base, reach, gripper)"
                 )));
             }
         }
@@ -346,7 +362,7 @@ impl PyInstance {
         let invalid = |source| bad_input(trlb_io::IoError::Instance { file: None, source });
         let mut inst = trlb::Instance::new(name, workspace, objects).map_err(invalid)?;
         if let Some(d) = robot {
-            let model = parse_robot(d, *inst.robot())?;
+            let model = parse_robot(d, inst.robot().clone())?;
             inst = inst.with_robot(model).map_err(invalid)?;
         }
         Ok(PyInstance::new(inst))
@@ -406,11 +422,15 @@ impl PyInstance {
         self.inner.objects().iter().map(|o| o.weight).collect()
     }
 
-    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`.
+    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`, and
+    /// `base` `[x, y]`, `reach`, `gripper` as in the file format.
     #[getter]
     fn robot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = self.inner.robot();
-        let d = PyDict::new(py);
+        let reach = py
+            .import("json")?
+            .call_method1("loads", (trlb_io::robot::reach_json(r),))?;
+        let d = reach.cast_into::<PyDict>()?;
         d.set_item("home", r.home)?;
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;

@@ -15,7 +15,7 @@
 
 use crate::model::Instance;
 use crate::plan::Action;
-pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, RobotModel};
+pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, Gripper, Reach, RobotModel};
 
 /// The execution figures of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -38,7 +38,8 @@ pub struct Execution {
 ///     start: Pose::new(3.0, 4.0, 0.0), goal: Pose::new(7.0, 4.0, 0.0), weight: 1.0 };
 /// let inst = Instance::new(None, Workspace { width: 10.0, height: 10.0 }, vec![o]).unwrap();
 /// let plan = [Action { object: 0, to: Pose::new(7.0, 4.0, 0.0), kind: ActionKind::Goal }];
-/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0 };
+/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0,
+///     ..RobotModel::default_for(&inst.workspace()) };
 /// // (0,0) -> (3,4): 5, -> (7,4): 4, -> (0,0): sqrt(65).
 /// assert!((travel(&inst, &plan, &robot) - (9.0 + 65f64.sqrt())).abs() < 1e-12);
 /// ```
@@ -226,6 +227,7 @@ mod tests {
             speed: 2.0,
             pick_s: 0.25,
             place_s: 0.0,
+            ..inst.robot().clone()
         };
         let inst = inst.with_robot(fast).unwrap();
         // From (0,0): 5 to (4,3) instead of 3, and back 4 from (4,5)... sqrt(41).
@@ -242,27 +244,33 @@ mod tests {
             height: 6.0,
         };
         let inst = Instance::new(None, ws, vec![disc(1, (1.0, 3.0), (7.0, 3.0), 1.0)]).unwrap();
-        let base = *inst.robot();
+        let base = inst.robot().clone();
         for (bad, says) in [
             (
-                RobotModel { speed: 0.0, ..base },
+                RobotModel {
+                    speed: 0.0,
+                    ..base.clone()
+                },
                 "robot: speed 0 must be positive",
             ),
             (
-                RobotModel { pick_s: -1.0, ..base },
+                RobotModel {
+                    pick_s: -1.0,
+                    ..base.clone()
+                },
                 "robot: pick time -1 must be finite",
             ),
             (
                 RobotModel {
                     place_s: f64::NAN,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: place time NaN",
             ),
             (
                 RobotModel {
                     home: (f64::INFINITY, 0.0),
-                    ..base
+                    ..base.clone()
                 },
                 "robot: home (inf, 0) must be finite",
             ),
@@ -275,21 +283,21 @@ mod tests {
             (
                 RobotModel {
                     home: (1e308, 1e308),
-                    ..base
+                    ..base.clone()
                 },
                 "robot: home (1e308, 1e308) is too far: coordinates must be at most 1e50",
             ),
             (
                 RobotModel {
                     speed: 1e-300,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: speed 1e-300 is too small: it must be at least 1e-50",
             ),
             (
                 RobotModel {
                     pick_s: 1e308,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: pick time 1e308 is too large: it must be at most 1e50 s",
             ),
@@ -330,6 +338,7 @@ mod tests {
             speed: 1e-50,
             pick_s: 1e50,
             place_s: 1e50,
+            ..inst.robot().clone()
         };
         let inst = inst.with_robot(extreme).unwrap();
         let goal = |object: usize| Action {

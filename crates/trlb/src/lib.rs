@@ -58,6 +58,7 @@ mod inspect;
 mod model;
 mod plan;
 pub mod primitive;
+mod reach;
 mod rng;
 mod run;
 mod scene;
@@ -74,7 +75,7 @@ pub use config::{
     FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES,
     PlannerConfig, SearchEffort, TrlbConfig,
 };
-pub use execution::{Objective, RobotModel};
+pub use execution::{Gripper, Objective, Reach, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Improvement, Plan, Stats, peak_rss_bytes};

@@ -72,6 +72,12 @@ impl<'a> Scene<'a> {
         geometry::outside_by(f, &self.instance.workspace()) <= self.tol
     }
 
+    /// True when the robot reaches `pose` ([`Instance::reaches`]): every buffer and
+    /// candidate pose a planner makes is tested with it next to [`Scene::inside`].
+    pub(crate) fn reaches(&self, pose: &Pose) -> bool {
+        self.instance.reaches(pose)
+    }
+
     /// Objects not at their pose of `target` in `current` ([`Instance::at_target`]).
     pub(crate) fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
         (0..current.len())

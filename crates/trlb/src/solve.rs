@@ -267,4 +267,6 @@ fn plan(
 }
 
 #[cfg(test)]
+mod reach_tests;
+#[cfg(test)]
 mod tests;

@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+pub use crate::reach::{Gripper, Reach};
 use crate::tolerance::{ANGLE_TOLERANCE, MAX_COORDINATE, MIN_SPEED};
 
 /// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
@@ -150,6 +151,23 @@ impl Shape {
             }
         }
     }
+
+    /// The width of the shape in its narrowest direction: what parallel jaws closing on it
+    /// must span (a disc's diameter, a rectangle's or ellipse's shorter side, the narrowest
+    /// width of a polygon's convex hull: the jaws close on the hull of a concave polygon).
+    ///
+    /// ```
+    /// use trlb::Shape;
+    /// let tri = Shape::Polygon { points: vec![[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]] };
+    /// assert!((tri.narrowest_width() - 2.4).abs() < 1e-12); // the height onto the hypotenuse
+    /// assert_eq!(Shape::Ellipse { length: 4.0, width: 1.0 }.narrowest_width(), 1.0);
+    /// ```
+    pub fn narrowest_width(&self) -> f64 {
+        match self {
+            Shape::Polygon { points } => crate::reach::narrowest_width(points),
+            _ => self.min_size(),
+        }
+    }
 }
 
 /// A length for messages: six decimals, or scientific notation when huge (a footprint
@@ -182,8 +200,8 @@ pub const DEFAULT_PICK_S: f64 = 1.0;
 pub const DEFAULT_PLACE_S: f64 = 1.0;
 
 /// The robot that executes a plan: where its end effector rests, how fast it moves, how long
-/// a pick and a place take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// a pick and a place take, where it reaches and what it can grasp.
+#[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
     /// The end effector's home position `(x, y)`, where the tour starts and ends (it may be
     /// outside the workspace: a robot usually stands beside the table).
@@ -194,18 +212,35 @@ pub struct RobotModel {
     pub pick_s: f64,
     /// Duration of one place, seconds (0 or more).
     pub place_s: f64,
+    /// Where the robot stands `(x, y)`: the centre of a [`Reach::Radius`] (it may be outside
+    /// the workspace).
+    pub base: (f64, f64),
+    /// Where the end effector can grasp and release (every pose's reference point must be
+    /// in it); [`Reach::Table`], the default, reaches everything.
+    pub reach: Reach,
+    /// The top-down gripper; [`Gripper::Suction`], the default, picks any object.
+    pub gripper: Gripper,
 }
 
 impl RobotModel {
-    /// The default robot for `workspace`: home at the middle of its lower edge
-    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    /// The default robot for `workspace`: home and base at the middle of its lower edge
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`], reaching
+    /// the whole table with a suction gripper.
     pub fn default_for(workspace: &Workspace) -> RobotModel {
         RobotModel {
             home: (workspace.width / 2.0, 0.0),
             speed: DEFAULT_SPEED,
             pick_s: DEFAULT_PICK_S,
             place_s: DEFAULT_PLACE_S,
+            base: (workspace.width / 2.0, 0.0),
+            reach: Reach::Table,
+            gripper: Gripper::Suction,
         }
+    }
+
+    /// How far the point `(x, y)` lies outside the reach (0 when reachable).
+    pub fn out_of_reach_by(&self, x: f64, y: f64) -> f64 {
+        self.reach.out_by(self.base, x, y)
     }
 
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
@@ -214,6 +249,7 @@ impl RobotModel {
     /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
     /// for any plan of fewer than 1e200 actions.
     pub fn check(&self) -> Result<(), String> {
+        self.check_reach()?;
         let (x, y) = self.home;
         if !(x.is_finite() && y.is_finite()) {
             return Err(format!(
@@ -256,5 +292,20 @@ impl RobotModel {
             }
         }
         Ok(())
+    }
+
+    /// The base, reach and gripper part of [`RobotModel::check`]: a finite base within
+    /// [`MAX_COORDINATE`], [`Reach::check`], [`Gripper::check`].
+    fn check_reach(&self) -> Result<(), String> {
+        let (x, y) = self.base;
+        if !(x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= MAX_COORDINATE) {
+            return Err(format!(
+                "base ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        self.reach.check()?;
+        self.gripper.check()
     }
 }

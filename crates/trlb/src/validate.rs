@@ -28,6 +28,19 @@ pub enum ViolationReason {
         /// Excursion in length units.
         by: f64,
     },
+    /// The target pose's reference point (the grasp point) is out of the robot's reach.
+    #[error(
+        "pose ({}, {}) is out of the robot's reach by {}",
+        crate::model::display_number(*.x), crate::model::display_number(*.y), crate::model::display_length(*.by)
+    )]
+    OutOfReach {
+        /// The pose's x.
+        x: f64,
+        /// The pose's y.
+        y: f64,
+        /// Distance to the reach region in length units.
+        by: f64,
+    },
     /// The placed footprint overlaps another object.
     #[error("placed footprint overlaps object {other} by {}", crate::model::display_length(*.depth))]
     Overlap {
@@ -203,6 +216,19 @@ impl<'a> Replay<'a> {
         let by = geometry::outside_by(&f, &self.instance.workspace());
         if by > self.tol {
             return Err(fail(Some(id), ViolationReason::Outside { by }));
+        }
+        // Picks happen where an earlier action (or the start, checked with the instance) put
+        // the object: checking every place checks every grasp.
+        let by = self.instance.robot().out_of_reach_by(a.to.x, a.to.y);
+        if by > self.tol {
+            return Err(fail(
+                Some(id),
+                ViolationReason::OutOfReach {
+                    x: a.to.x,
+                    y: a.to.y,
+                    by,
+                },
+            ));
         }
         self.grid.remove(i, &self.fps[i].aabb());
         if let Some((other, depth)) = self.first_overlap(&f, k) {
@@ -407,6 +433,33 @@ mod tests {
 
     fn check(actions: &[Action]) -> Result<Summary, Violation> {
         validate(&swap(), actions)
+    }
+
+    #[test]
+    fn a_buffer_out_of_reach_is_refused_with_action_and_object() {
+        // The robot reaches x <= 6 of the 10 x 4 table: a buffer at (8, 2) is out of reach.
+        let mut robot = swap().robot().clone();
+        robot.reach = crate::types::Reach::Polygon {
+            points: vec![[0.0, 0.0], [6.0, 0.0], [6.0, 4.0], [0.0, 4.0]],
+        };
+        let inst = swap().with_robot(robot).unwrap();
+        let plan = |bx: f64, by: f64| {
+            vec![
+                act(1, bx, by, Buffer),
+                act(0, 5.0, 2.0, Goal),
+                act(1, 2.0, 2.0, Goal),
+            ]
+        };
+        let v = validate(&inst, &plan(8.0, 2.0)).unwrap_err();
+        assert_eq!(v.action, Some(0));
+        assert_eq!(v.object, Some(9));
+        assert!(matches!(v.reason, ViolationReason::OutOfReach { by, .. } if (by - 2.0).abs() < 1e-12));
+        assert_eq!(
+            v.to_string(),
+            "action 0 (object 9): pose (8, 2) is out of the robot's reach by 2.000000"
+        );
+        // The same plan is valid for the robot that reaches the table.
+        assert!(validate(&swap(), &plan(8.0, 2.0)).is_ok());
     }
 
     #[test]

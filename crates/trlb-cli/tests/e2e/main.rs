@@ -18,6 +18,7 @@ mod memory;
 mod objectives;
 mod optimal;
 mod planners;
+mod reach;
 mod render;
 mod robust_cli;
 mod scale;

@@ -55,7 +55,11 @@ class Instance:
         shape for all objects or one per object, and ``(width, height)``; ``weights``: n
         positive numbers (the ``weighted`` objective's cost per action, default 1);
         ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed``, ``pick_time``,
-        ``place_time``. Bad values raise ValueError naming the object or the field."""
+        ``place_time``, ``base`` ``[x, y]``, ``reach`` (``"table"``, ``{"min": r, "max": R}``
+        or ``{"polygon": [[x, y], ...]}``) and ``gripper`` (``{"kind": "suction"}`` or
+        ``{"kind": "parallel", "opening": w}``). Bad values raise ValueError naming the
+        object or the field; so does a start or goal out of reach, or an object too wide for
+        the gripper."""
     def to_json(self) -> str:
         """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
     @property
@@ -79,7 +83,8 @@ class Instance:
         """Per-object weights, in object order."""
     @property
     def robot(self) -> Dict[str, Any]:
-        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``."""
+        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``,
+        ``base``, ``reach`` and ``gripper`` as in the file format."""
     @property
     def density(self) -> float:
         """Total footprint area over workspace area."""

@@ -90,7 +90,10 @@ fn random_arrangement(cx: &mut Run, goal: &Arrangement) -> Option<Arrangement> {
                 }
                 let p = sample_inside(cx.scene, &mut cx.rng, i, goal.pose(i).theta);
                 let f = cx.scene.footprint(i, p);
-                if cx.scene.inside(&f) && !placed.iter().any(|q| cx.scene.overlap(q, &f)) {
+                if cx.scene.inside(&f)
+                    && cx.scene.reaches(&p)
+                    && !placed.iter().any(|q| cx.scene.overlap(q, &f))
+                {
                     found = Some((p, f));
                     break;
                 }

@@ -230,7 +230,7 @@ fn action(
         }
         let p = sample_inside(cx.scene, &mut cx.rng, j, state.pose(j).theta);
         let f = cx.scene.footprint(j, p);
-        if !cx.scene.inside(&f) || cx.scene.overlap(&gk, &f) {
+        if !cx.scene.inside(&f) || !cx.scene.reaches(&p) || cx.scene.overlap(&gk, &f) {
             continue;
         }
         if fps

@@ -7,7 +7,7 @@
 //! as for the TRLB planners. Neither uses the primitive planner, buffer allocation or PP.
 //!
 //! Invariant: every move either planner emits goes from the object's current pose to a pose
-//! that is inside the workspace and free of every other object's current footprint, so the
+//! that is inside the workspace, reachable, and free of every other object's current footprint, so the
 //! plans are valid by construction (and `solve` validates them anyway).
 
 mod fmrs;
@@ -27,11 +27,17 @@ use crate::rng::Rng;
 use crate::scene::Scene;
 
 /// A uniformly random pose of object `i` whose footprint lies inside the workspace by
-/// construction (the position is drawn from the exact range the turned shape allows). The
-/// orientation is `theta` half of the time and uniform in `[0, 2 pi)` otherwise; discs always
-/// keep `theta`, since turning a disc changes nothing but the plan's numbers. No collision
-/// test is made. O(1), O(m) for an m-gon.
+/// construction (the position is drawn from the exact range the turned shape allows,
+/// narrowed to the reach's bounding box). The orientation is `theta` half of the time and
+/// uniform in `[0, 2 pi)` otherwise; discs always keep `theta`, since turning a disc changes
+/// nothing but the plan's numbers. Reachable unless [`crate::reach::REACH_TRIES`] draws were not (callers
+/// test [`Scene::reaches`]). No collision test is made. O(1), O(m) for an m-gon.
 fn sample_inside(scene: &Scene, rng: &mut Rng, i: usize, theta: f64) -> Pose {
+    crate::buffers::reachable_draw(scene, || draw_inside(scene, rng, i, theta))
+}
+
+/// One draw of [`sample_inside`].
+fn draw_inside(scene: &Scene, rng: &mut Rng, i: usize, theta: f64) -> Pose {
     let inst = scene.instance;
     let ws = inst.workspace();
     let is_disc = matches!(inst.objects()[i].shape, Shape::Disc { .. });
@@ -49,7 +55,8 @@ fn sample_inside(scene: &Scene, rng: &mut Rng, i: usize, theta: f64) -> Pose {
             (lo + hi) / 2.0
         }
     };
-    let x = uniform(rng, -x0, ws.width - x1);
-    let y = uniform(rng, -y0, ws.height - y1);
+    let [lo_x, hi_x, lo_y, hi_y] = inst.reach_box([-x0, ws.width - x1, -y0, ws.height - y1]);
+    let x = uniform(rng, lo_x, hi_x);
+    let y = uniform(rng, lo_y, hi_y);
     Pose::new(x, y, theta)
 }

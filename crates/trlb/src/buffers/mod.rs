@@ -18,6 +18,7 @@ mod tests;
 
 pub(crate) use allocation::{Allocation, Step, allocate};
 pub(crate) use index::cell_size;
+pub(crate) use sampling::reachable_draw;
 
 use crate::budget::Budget;
 use crate::geometry::Footprint;
@@ -96,8 +97,8 @@ impl Constraints {
             .any_near(scene, b.object, b.born, f, |a| scene.overlap(a, f))
     }
 
-    /// True when `b` has a pose that is inside and avoids what `b` must avoid (not other
-    /// buffers); answered from and recorded in `b.clear`.
+    /// True when `b` has a pose that is inside, reachable and avoids what `b` must avoid (not
+    /// other buffers); answered from and recorded in `b.clear`.
     fn clear(&self, scene: &Scene, b: &mut LiveBuffer) -> bool {
         let Some(p) = b.pose else { return false };
         let now = self.obstacles.next_serial();
@@ -116,7 +117,7 @@ impl Constraints {
             return true;
         }
         let f = scene.footprint(object, p);
-        if !scene.inside(&f) || self.blocked(scene, b, &f) {
+        if !scene.inside(&f) || !scene.reaches(&p) || self.blocked(scene, b, &f) {
             return false;
         }
         self.record(b, f);
@@ -233,7 +234,7 @@ fn all_valid(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], budget: &Bu
         if budget.expired_precise() {
             return false;
         }
-        if !scene.inside(&f) || cons.blocked(scene, b, &f) {
+        if !scene.inside(&f) || !scene.reaches(&p) || cons.blocked(scene, b, &f) {
             return false;
         }
         if before.any_overlap(scene, &f) {
@@ -244,13 +245,14 @@ fn all_valid(scene: &Scene, cons: &Constraints, live: &[LiveBuffer], budget: &Bu
     true
 }
 
-/// Inside the workspace, free of what `b` must avoid and of `placed`.
+/// Inside the workspace and the reach (`f` is the footprint at `p`), free of what `b` must
+/// avoid and of `placed`.
 fn is_free(
     scene: &Scene,
     cons: &Constraints,
     b: &LiveBuffer,
-    f: &Footprint,
+    (p, f): (&Pose, &Footprint),
     placed: &mut impl index::Occupied,
 ) -> bool {
-    scene.inside(f) && !cons.blocked(scene, b, f) && !placed.any_overlap(scene, f)
+    scene.inside(f) && scene.reaches(p) && !cons.blocked(scene, b, f) && !placed.any_overlap(scene, f)
 }

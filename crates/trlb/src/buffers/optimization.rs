@@ -216,10 +216,20 @@ fn best_rotation(
     best
 }
 
-/// Moves the pose so that the footprint's extents lie inside the workspace.
+/// Moves the pose so that the footprint's extents lie inside the workspace and, when it is
+/// out of the robot's reach, its reference point onto the nearest reachable point first (the
+/// workspace clamp may move it out again where the two regions meet at an angle: the final
+/// check refuses such a result).
 fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
-    let ws = scene.instance.workspace();
-    let [x0, x1, y0, y1] = scene.instance.shape_geometry(object).extents(p.theta);
+    let inst = scene.instance;
+    let ws = inst.workspace();
+    let [x0, x1, y0, y1] = inst.shape_geometry(object).extents(p.theta);
     let c = |v: f64, lo: f64, hi: f64| if lo > hi { (lo + hi) / 2.0 } else { v.clamp(lo, hi) };
-    Pose::new(c(p.x, -x0, ws.width - x1), c(p.y, -y0, ws.height - y1), p.theta)
+    let (x, y) = if scene.reaches(&p) {
+        (p.x, p.y)
+    } else {
+        let r = inst.robot();
+        r.reach.project(r.base, p.x, p.y)
+    };
+    Pose::new(c(x, -x0, ws.width - x1), c(y, -y0, ws.height - y1), p.theta)
 }

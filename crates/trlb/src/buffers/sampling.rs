@@ -142,7 +142,7 @@ fn sample_free(
         }
         let p = sample_pose(scene, b, opts.near, rng);
         let f = scene.footprint(b.object, p);
-        if !is_free(scene, cons, b, &f, placed) {
+        if !is_free(scene, cons, b, (&p, &f), placed) {
             continue;
         }
         let score = if opts.near {
@@ -160,9 +160,33 @@ fn sample_free(
     best.map(|(_, p, f)| (p, f))
 }
 
-/// One candidate buffer pose whose footprint is inside the workspace by construction: with
-/// `near`, half of the time close to the buffer's hints, else uniform.
+/// Draws a pose reachable by the robot ([`Scene::reaches`]) among up to [`crate::reach::REACH_TRIES`]
+/// from `draw`: a robot with the default reach takes the first draw, so its plans are those
+/// of a robot without a reach; otherwise the last draw when none is reachable (the caller's
+/// test refuses it).
+pub(crate) fn reachable_draw(scene: &Scene, mut draw: impl FnMut() -> Pose) -> Pose {
+    let mut p = draw();
+    if scene.instance.robot().reach.is_table() {
+        return p;
+    }
+    for _ in 1..crate::reach::REACH_TRIES {
+        if scene.reaches(&p) {
+            break;
+        }
+        p = draw();
+    }
+    p
+}
+
+/// One candidate buffer pose whose footprint is inside the workspace by construction, and
+/// whose reference point is inside the reach's bounding box: with `near`, half of the time
+/// close to the buffer's hints, else uniform; reachable unless [`crate::reach::REACH_TRIES`] draws were not.
 pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, near: bool, rng: &mut Rng) -> Pose {
+    reachable_draw(scene, || draw_pose(scene, b, near, rng))
+}
+
+/// One draw of [`sample_pose`].
+fn draw_pose(scene: &Scene, b: &LiveBuffer, near: bool, rng: &mut Rng) -> Pose {
     let inst = scene.instance;
     let ws = inst.workspace();
     let geom = inst.shape_geometry(b.object);
@@ -179,8 +203,7 @@ pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, near: bool, rng: &mut R
         }
     };
     let [x0, x1, y0, y1] = geom.extents(theta);
-    let (lo_x, hi_x) = (-x0, ws.width - x1);
-    let (lo_y, hi_y) = (-y0, ws.height - y1);
+    let [lo_x, hi_x, lo_y, hi_y] = inst.reach_box([-x0, ws.width - x1, -y0, ws.height - y1]);
     let clamp = |v: f64, lo: f64, hi: f64| if lo > hi { (lo + hi) / 2.0 } else { v.clamp(lo, hi) };
     let (x, y) = if near && rng.random_bool(0.5) {
         let h = b.hints[rng.random_range(0..2)];

@@ -40,7 +40,9 @@ use rand::seq::SliceRandom;
 pub use shapes::{library_names, library_polygon};
 
 use crate::geometry::ShapeGeometry;
-use crate::model::{Instance, InstanceError, ObjectSpec, Pose, Shape, Side, Workspace, display_number};
+use crate::model::{
+    Instance, InstanceError, ObjectSpec, Pose, RobotModel, Shape, Side, Workspace, display_number,
+};
 use crate::rng::rng_from_seed;
 use packing::{PackOptions, pack};
 
@@ -404,7 +406,33 @@ pub(crate) const MAX_PACKING_WORK: usize = 1000;
 /// 100,000 discs in about 1.5 s at density 0.3 and 5 s at 0.5; a spec too dense to pack
 /// fails within seconds).
 pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
+    generate_for(spec, &RobotModel::default_for(&spec.workspace))
+}
+
+/// [`generate`] for `robot`: every start and goal pose's reference point (the grasp point)
+/// inside the robot's reach, and the instance carries `robot`. With the default reach it is
+/// [`generate`] (the same instances). The density is still over the whole workspace, so the
+/// reach's share of the table packs denser: a spec that packs on the table may not pack in a
+/// small reach ([`GenerateError::PackingFailed`]). An object the gripper cannot grasp is
+/// [`GenerateError::DoesNotFit`]; an unusable robot model is [`GenerateError::BadSpec`].
+///
+/// ```
+/// use trlb::generate::{GeneratorSpec, generate_for};
+/// use trlb::{Reach, RobotModel, Workspace};
+/// let spec: GeneratorSpec = "discs:n=12:density=0.3:seed=1".parse().unwrap();
+/// let mut robot = RobotModel::default_for(&spec.workspace);
+/// // Standing at a corner, reaching 0.7 of the table's diagonal.
+/// (robot.base, robot.reach) = ((0.0, 0.0), Reach::Radius { min: 0.0, max: 0.7 * 1000.0 * 2f64.sqrt() });
+/// let inst = generate_for(&spec, &robot).unwrap();
+/// assert!(inst.objects().iter().all(|o| inst.reaches(&o.start) && inst.reaches(&o.goal)));
+/// assert_eq!(inst.robot(), &robot);
+/// ```
+pub fn generate_for(spec: &GeneratorSpec, robot: &RobotModel) -> Result<Instance, GenerateError> {
     spec.check()?;
+    robot
+        .check()
+        .map_err(|m| GenerateError::BadSpec(format!("robot: {m}")))?;
+    let reach = (!robot.reach.is_table()).then_some((&robot.reach, robot.base));
     let name = spec.to_string();
     let mut rng = rng_from_seed(spec.seed);
     let ws = spec.workspace;
@@ -413,7 +441,7 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
         reason,
     };
     let (shapes, start, goal) = if spec.family == Family::Lattice {
-        lattice(spec, &mut rng).map_err(too_big)?
+        lattice(spec, reach, &mut rng).map_err(too_big)?
     } else {
         let shapes = object_shapes(spec, &mut rng);
         let geoms: Vec<ShapeGeometry> = shapes
@@ -445,7 +473,7 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
         // to jamming fails within seconds with a clear error instead of running for minutes.
         opts.attempts = (MAX_PACKING_WORK / geoms.len().max(1)).clamp(1, opts.attempts);
         let mut arrangement = |side: Side| {
-            pack(&geoms, ws, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
+            pack(&geoms, ws, reach, rotate, &mut rng, opts).ok_or_else(|| GenerateError::PackingFailed {
                 spec: name.clone(),
                 side,
                 attempts: opts.attempts,
@@ -467,9 +495,20 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
             weight: 1.0,
         })
         .collect();
-    Instance::new(Some(format!("gen:{name}")), ws, objects).map_err(|error| GenerateError::Invalid {
+    let invalid = |error| GenerateError::Invalid {
         spec: name.clone(),
         error,
+    };
+    let inst = Instance::new(Some(format!("gen:{name}")), ws, objects).map_err(invalid)?;
+    if *robot == *inst.robot() {
+        return Ok(inst);
+    }
+    inst.with_robot(robot.clone()).map_err(|error| match error {
+        InstanceError::TooWideToGrasp { .. } | InstanceError::BadRobot { .. } => GenerateError::DoesNotFit {
+            spec: name.clone(),
+            reason: error.to_string(),
+        },
+        error => invalid(error),
     })
 }
 
@@ -549,7 +588,13 @@ type Arrangements = (Vec<Shape>, Vec<Pose>, Vec<Pose>);
 /// on n cells drawn at random. At least one cell stays empty: a full grid can leave no room for
 /// any buffer at all (e.g. 9 discs on 3 x 3 at density 0.5), which makes most instances
 /// unsolvable rather than hard.
-fn lattice(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Result<Arrangements, String> {
+///
+/// With a reach only the cells whose centre it reaches are drawn (at least n + 1 of them).
+fn lattice(
+    spec: &GeneratorSpec,
+    reach: Option<(&crate::Reach, (f64, f64))>,
+    rng: &mut crate::Rng,
+) -> Result<Arrangements, String> {
     let n = spec.n;
     let ws = spec.workspace;
     let r = (spec.density * ws.area() / (n as f64 * std::f64::consts::PI)).sqrt();
@@ -575,6 +620,24 @@ fn lattice(spec: &GeneratorSpec, rng: &mut crate::Rng) -> Result<Arrangements, S
             )
         })
         .collect();
+    let cells: Vec<Pose> = match reach {
+        None => cells,
+        Some((reach, base)) => {
+            let slack = 1e-9 * ws.width.max(ws.height);
+            let within: Vec<Pose> = cells
+                .into_iter()
+                .filter(|c| reach.out_by(base, c.x, c.y) <= slack)
+                .collect();
+            if within.len() <= n {
+                return Err(format!(
+                    "the robot reaches {} cells of the {cols} x {rows} lattice; {n} objects need {}",
+                    within.len(),
+                    n + 1
+                ));
+            }
+            within
+        }
+    };
     let mut draw = || {
         let mut c = cells.clone();
         c.shuffle(rng);

@@ -20,6 +20,7 @@ use rand::RngExt;
 use crate::geometry::grid::{Grid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
+use crate::reach::Reach;
 use crate::rng::Rng;
 
 /// Effort settings of [`pack`].
@@ -77,9 +78,16 @@ const GRID_MIN_OBJECTS: usize = 64;
 /// Packs the shapes into `ws` at random: returns one pose per shape, no two footprints
 /// overlapping, all inside; `None` when `opts.attempts` restarts all failed. `rotate`: whether
 /// orientations are random (uniform in [0, 2 pi)) or 0. Deterministic in `rng`.
+///
+/// With `reach` (a region and the robot's base) every reference point also lies in the
+/// region: the scatter draws inside its bounding box, and every clamp into the workspace also
+/// moves a point out of the region onto its nearest point (the region shrinks with the
+/// compressed workspace, towards the origin as the positions do); an attempt that ends with
+/// a point out of the region fails like one that ends with an overlap.
 pub(crate) fn pack(
     geoms: &[ShapeGeometry],
     ws: Workspace,
+    reach: Option<(&Reach, (f64, f64))>,
     rotate: bool,
     rng: &mut Rng,
     opts: PackOptions,
@@ -110,8 +118,13 @@ pub(crate) fn pack(
             thetas: &thetas,
             ext: &ext,
             sep,
+            ws,
+            reach,
         };
-        if let Some(xy) = relaxed.compress(ws, density, rng, opts) {
+        if let Some(xy) = relaxed
+            .compress(ws, density, rng, opts)
+            .filter(|xy| relaxed.all_reachable(xy))
+        {
             return Some(
                 xy.iter()
                     .zip(&thetas)
@@ -129,9 +142,67 @@ struct Relaxation<'a> {
     thetas: &'a [f64],
     ext: &'a [[f64; 4]],
     sep: f64,
+    /// The true workspace (the compression's last).
+    ws: Workspace,
+    /// The region reference points must lie in, and the robot's base.
+    reach: Option<(&'a Reach, (f64, f64))>,
 }
 
 impl Relaxation<'_> {
+    /// Keeps a reference point where its footprint (extents `e`) lies inside `virt` (the
+    /// workspace scaled by `1 / scale`) and, with a reach, in the reach scaled alike.
+    fn confine(&self, p: &mut [f64; 2], e: &[f64; 4], virt: Workspace) {
+        clamp(p, e, virt);
+        if let Some((reach, base)) = self.reach {
+            let k = self.ws.width / virt.width;
+            let (x, y) = (p[0] * k, p[1] * k);
+            if reach.out_by(base, x, y) > 0.0 {
+                let (qx, qy) = reach.project(base, x, y);
+                *p = [qx / k, qy / k];
+                clamp(p, e, virt);
+            }
+        }
+    }
+
+    /// A random reference point for extents `e` in `virt`: uniform over the admissible box,
+    /// with a reach over its part in the reach's (scaled) bounding box, the first of a few
+    /// draws in the reach itself.
+    fn scatter(&self, e: &[f64; 4], virt: Workspace, rng: &mut Rng) -> [f64; 2] {
+        let mut b = [-e[0], virt.width - e[1], -e[2], virt.height - e[3]];
+        let Some((reach, base)) = self.reach else {
+            return [rng.random_range(b[0]..=b[1]), rng.random_range(b[2]..=b[3])];
+        };
+        let k = self.ws.width / virt.width;
+        if let Some(r) = reach.bounds(base) {
+            let c = [
+                b[0].max(r[0] / k),
+                b[1].min(r[1] / k),
+                b[2].max(r[2] / k),
+                b[3].min(r[3] / k),
+            ];
+            if c[0] <= c[1] && c[2] <= c[3] {
+                b = c;
+            }
+        }
+        let mut p = [0.0; 2];
+        for _ in 0..crate::reach::REACH_TRIES {
+            p = [rng.random_range(b[0]..=b[1]), rng.random_range(b[2]..=b[3])];
+            if reach.out_by(base, p[0] * k, p[1] * k) == 0.0 {
+                break;
+            }
+        }
+        p
+    }
+
+    /// Every reference point in the reach, up to rounding (1e-9 of the workspace).
+    fn all_reachable(&self, xy: &[[f64; 2]]) -> bool {
+        let Some((reach, base)) = self.reach else {
+            return true;
+        };
+        let slack = 1e-9 * self.ws.width.max(self.ws.height);
+        xy.iter().all(|p| reach.out_by(base, p[0], p[1]) <= slack)
+    }
+
     /// A random scatter in the enlarged workspace, compressed step by step to `ws` with
     /// relaxation sweeps after each step, then repairs: the reference points of a feasible
     /// arrangement, or `None`.
@@ -144,17 +215,11 @@ impl Relaxation<'_> {
     ) -> Option<Vec<[f64; 2]>> {
         // Linear scale of the enlarged workspace: its density is `density / scale^2`.
         let mut scale = (density / opts.start_density).sqrt().min(1.0);
-        let mut xy: Vec<[f64; 2]> = self
-            .ext
-            .iter()
-            .map(|e| {
-                let (w, h) = (ws.width / scale, ws.height / scale);
-                [
-                    rng.random_range(-e[0]..=(w - e[1])),
-                    rng.random_range(-e[2]..=(h - e[3])),
-                ]
-            })
-            .collect();
+        let first = Workspace {
+            width: ws.width / scale,
+            height: ws.height / scale,
+        };
+        let mut xy: Vec<[f64; 2]> = self.ext.iter().map(|e| self.scatter(e, first, rng)).collect();
         let steps = if scale < 1.0 { opts.steps } else { 0 };
         let growth = (1.0 / scale).powf(1.0 / steps.max(1) as f64);
         let mut scene: Option<Scene> = None;
@@ -177,7 +242,7 @@ impl Relaxation<'_> {
                 height: ws.height / scale,
             };
             for (p, e) in xy.iter_mut().zip(self.ext) {
-                clamp(p, e, virt);
+                self.confine(p, e, virt);
             }
             // The first workspace is the largest: the scene's grid covers every later one.
             let scene = match &mut scene {
@@ -356,7 +421,7 @@ impl<'a> Scene<'a> {
                 let p = &mut xy[i];
                 p[0] += disp[i][0];
                 p[1] += disp[i][1];
-                clamp(p, &self.data.ext[i], self.ws);
+                self.data.confine(p, &self.data.ext[i], self.ws);
                 disp[i] = [0.0; 2];
                 if p[0].to_bits() != old[0].to_bits() || p[1].to_bits() != old[1].to_bits() {
                     let p = *p;
@@ -441,10 +506,8 @@ impl<'a> Scene<'a> {
         let mut best = ([0.0; 2], usize::MAX);
         let mut near = Vec::new();
         for _ in 0..RELOCATION_TRIES {
-            let p = [
-                rng.random_range(-e[0]..=(ws.width - e[1])),
-                rng.random_range(-e[2]..=(ws.height - e[3])),
-            ];
+            let mut p = d.scatter(&e, ws, rng);
+            d.confine(&mut p, &e, ws);
             let fp = Footprint::new(&d.geoms[i], Pose::new(p[0], p[1], d.thetas[i]));
             near.clear();
             match &self.grid {
@@ -519,6 +582,8 @@ mod tests {
                 thetas: &thetas,
                 ext: &ext,
                 sep: 0.0,
+                ws,
+                reach: None,
             };
             let mut scene = Scene::new(&data, &xy, ws);
             for step in 0..4 {
@@ -565,6 +630,8 @@ mod tests {
             thetas: &thetas,
             ext: &ext,
             sep: 0.0,
+            ws,
+            reach: None,
         };
         let mut scene = Scene::new(&data, &xy, ws);
         // 450 pairs: too many for a repair (a jam). Spread all but four pairs on a grid below:

@@ -138,6 +138,39 @@ pub enum InstanceError {
         /// What is wrong.
         reason: String,
     },
+    /// A start or goal pose out of the robot's reach: its reference point (the grasp point)
+    /// is outside the reach region by more than the tolerance.
+    #[error(
+        "object {id}: {side} pose ({}, {}) is out of the robot's reach by {}",
+        display_number(*.x), display_number(*.y), display_length(*.by)
+    )]
+    OutOfReach {
+        /// Object id.
+        id: u64,
+        /// Which arrangement.
+        side: Side,
+        /// The pose's reference point.
+        x: f64,
+        /// The pose's reference point.
+        y: f64,
+        /// Distance to the reach region, in length units.
+        by: f64,
+    },
+    /// An object wider, in its narrowest direction, than the parallel gripper opens.
+    #[error(
+        "object {id}: {kind} {} wide at its narrowest is too wide for the parallel gripper's opening {}",
+        display_number(*.width), display_number(*.opening)
+    )]
+    TooWideToGrasp {
+        /// Object id.
+        id: u64,
+        /// Shape kind.
+        kind: &'static str,
+        /// The shape's narrowest width ([`Shape::narrowest_width`]).
+        width: f64,
+        /// The gripper's opening.
+        opening: f64,
+    },
     /// The shape is unusable (non-finite or non-positive size, bad polygon).
     #[error("object {id}: invalid {kind}: {reason}")]
     BadShape {
@@ -326,13 +359,82 @@ impl Instance {
         &self.robot
     }
 
-    /// This instance with `robot` as its robot model, checked by [`RobotModel::check`].
+    /// This instance with `robot` as its robot model, checked by [`RobotModel::check`] (and
+    /// a reach polygon must be simple, like a shape's); then every object must be graspable
+    /// by the gripper ([`InstanceError::TooWideToGrasp`]) and its start and goal reachable
+    /// ([`InstanceError::OutOfReach`], see [`Instance::reaches`]).
+    ///
+    /// ```
+    /// use trlb::{Instance, InstanceError, ObjectSpec, Pose, Reach, Shape, Workspace};
+    /// let o = ObjectSpec { id: 4, shape: Shape::Disc { radius: 1.0 },
+    ///     start: Pose::new(2.0, 2.0, 0.0), goal: Pose::new(8.0, 2.0, 0.0), weight: 1.0 };
+    /// let inst = Instance::new(None, Workspace { width: 10.0, height: 4.0 }, vec![o]).unwrap();
+    /// let mut robot = inst.robot().clone();
+    /// (robot.base, robot.reach) = ((0.0, 0.0), Reach::Radius { min: 0.0, max: 6.0 });
+    /// let e = inst.with_robot(robot).unwrap_err();
+    /// assert!(matches!(e, InstanceError::OutOfReach { id: 4, .. }), "{e}");
+    /// ```
     pub fn with_robot(mut self, robot: RobotModel) -> Result<Instance, InstanceError> {
         robot
             .check()
             .map_err(|reason| InstanceError::BadRobot { reason })?;
+        if let crate::types::Reach::Polygon { points } = &robot.reach {
+            ShapeGeometry::new(&Shape::Polygon {
+                points: points.clone(),
+            })
+            .map_err(|e| InstanceError::BadRobot {
+                reason: format!("invalid reach polygon: {e}"),
+            })?;
+        }
         self.robot = robot;
+        self.check_robot_fits()?;
         Ok(self)
+    }
+
+    /// Every object graspable by the gripper, every start and goal reachable.
+    fn check_robot_fits(&self) -> Result<(), InstanceError> {
+        if let crate::types::Gripper::Parallel { opening } = self.robot.gripper {
+            for o in &self.objects {
+                let width = o.shape.narrowest_width();
+                if width > opening + self.tol {
+                    return Err(InstanceError::TooWideToGrasp {
+                        id: o.id,
+                        kind: o.shape.kind(),
+                        width,
+                        opening,
+                    });
+                }
+            }
+        }
+        if self.robot.reach.is_table() {
+            return Ok(());
+        }
+        for side in [Side::Start, Side::Goal] {
+            for o in &self.objects {
+                let p = match side {
+                    Side::Start => o.start,
+                    Side::Goal => o.goal,
+                };
+                let by = self.robot.out_of_reach_by(p.x, p.y);
+                if by > self.tol {
+                    return Err(InstanceError::OutOfReach {
+                        id: o.id,
+                        side,
+                        x: p.x,
+                        y: p.y,
+                        by,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// True when the robot reaches `pose`: its reference point (the grasp point: a disc's,
+    /// rectangle's or ellipse's centre, a polygon's origin) lies in the reach region within
+    /// [`Instance::tolerance`]. Always true with the default [`crate::Reach::Table`].
+    pub fn reaches(&self, pose: &Pose) -> bool {
+        self.robot.reach.is_table() || self.robot.out_of_reach_by(pose.x, pose.y) <= self.tol
     }
 
     /// The length tolerance of every test on this instance (overlap, excursion, "same
@@ -392,6 +494,18 @@ impl Instance {
         let o = &self.objects[index];
         self.start_is_goal[index]
             && ((*pose == o.start && *target == o.goal) || (*pose == o.goal && *target == o.start))
+    }
+
+    /// The box `b` = `[x_lo, x_hi, y_lo, y_hi]` of admissible reference points narrowed to
+    /// the reach's bounding box, so that samplers draw where the robot can reach; `b` itself
+    /// with the default reach or when the two boxes are disjoint (nothing there is reachable:
+    /// the caller's reach test refuses every sample).
+    pub(crate) fn reach_box(&self, b: [f64; 4]) -> [f64; 4] {
+        let Some(r) = self.robot.reach.bounds(self.robot.base) else {
+            return b;
+        };
+        let c = [b[0].max(r[0]), b[1].min(r[1]), b[2].max(r[2]), b[3].min(r[3])];
+        if c[0] <= c[1] && c[2] <= c[3] { c } else { b }
     }
 
     /// Optional free-text name.

@@ -285,13 +285,15 @@ fn search_levels(
     best.ok_or(last)
 }
 
-/// The box of reference points at which object `i` turned by `theta` lies in the workspace:
-/// `[lx, hx, ly, hy]`, `None` when it fits nowhere.
+/// The box of reference points at which object `i` turned by `theta` lies in the workspace,
+/// narrowed to the reach's bounding box (`Instance::reach_box`): `[lx, hx, ly, hy]`, `None`
+/// when it fits nowhere. Candidates in it may still be out of reach: `candidate_poses` drops
+/// those.
 fn pose_box(inst: &Instance, i: usize, theta: f64) -> Option<[f64; 4]> {
     let ws = inst.workspace();
     let [x0, x1, y0, y1] = inst.shape_geometry(i).extents(theta);
     let b = [-x0, ws.width - x1, -y0, ws.height - y1];
-    (b[0] <= b[1] && b[2] <= b[3]).then_some(b)
+    (b[0] <= b[1] && b[2] <= b[3]).then(|| inst.reach_box(b))
 }
 
 /// `(x, y)` moved into `b` when it is outside by at most `slack` (rounding of contact
@@ -303,7 +305,7 @@ fn into_box(b: [f64; 4], x: f64, y: f64, slack: f64) -> Option<(f64, f64)> {
 
 /// Candidate poses of every object at `level`: index 0 its start, 1 its goal, then contact
 /// poses, random poses over the others' regions and a grid, at most
-/// `level.cap / n` in all (the orientations of its start and goal).
+/// `level.cap / n` in all (the orientations of its start and goal), every one reachable.
 /// Checks the run's limits before each object (slid contacts cost thousands of tests).
 fn candidate_poses(
     run: &mut Run,
@@ -361,6 +363,7 @@ fn candidate_poses(
             }
         }
         dedupe(&mut c, 1e-3 * size);
+        keep_reachable(inst, [start.pose(i), goal.pose(i)], &mut c);
         c.truncate(per_object.max(2));
         if level.spacing > 0.0 {
             let budget = per_object.saturating_sub(c.len());
@@ -374,9 +377,18 @@ fn candidate_poses(
                 &mut c,
             );
         }
+        keep_reachable(inst, [start.pose(i), goal.pose(i)], &mut c);
         all.push(c);
     }
     Ok(all)
+}
+
+/// Drops the candidates the robot does not reach, keeping the search's start and goal poses
+/// `ends` (reachable, as every pose of a plan is: the indices 0 and 1 must stay theirs).
+fn keep_reachable(inst: &Instance, ends: [Pose; 2], c: &mut Vec<Pose>) {
+    if !inst.robot().reach.is_table() {
+        c.retain(|p| ends.contains(p) || inst.reaches(p));
+    }
 }
 
 /// Poses of a disc of radius `r` touching two of: the anchors' footprints (discs only) and the

@@ -210,6 +210,7 @@ fn buffer_pose(
             }
             let f = scene.footprint(o, q);
             scene.inside(&f)
+                && scene.reaches(&q)
                 && fps
                     .iter()
                     .enumerate()
@@ -268,8 +269,12 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            ..RobotModel::default_for(&ws)
         };
-        let inst = Instance::new(None, ws, objs).unwrap().with_robot(robot).unwrap();
+        let inst = Instance::new(None, ws, objs)
+            .unwrap()
+            .with_robot(robot.clone())
+            .unwrap();
         let scene = Scene::new(&inst);
         let shuffled = goal_actions(&inst, &[3, 0, 5, 1, 4, 2]);
         let best = shorten_tour(&scene, &shuffled, &|| false).unwrap();

@@ -618,6 +618,10 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            ..RobotModel::default_for(&crate::Workspace {
+                width: 1.0,
+                height: 1.0,
+            })
         }
     }
 
@@ -765,7 +769,10 @@ mod tests {
             height: 2.0,
         };
         let robot = line_robot((20.0, 1.0));
-        let inst = Instance::new(None, ws, objs).unwrap().with_robot(robot).unwrap();
+        let inst = Instance::new(None, ws, objs)
+            .unwrap()
+            .with_robot(robot.clone())
+            .unwrap();
         // Chains in their forced order (leftmost first), interleaved A, B, A, B, ...
         let plan: Vec<Action> = [0, 4, 1, 5, 2, 6, 3, 7]
             .iter()
