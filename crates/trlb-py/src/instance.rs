@@ -431,6 +431,7 @@ impl PyInstance {
             .import("json")?
             .call_method1("loads", (trlb_io::robot::reach_json(r),))?;
         let d = reach.cast_into::<PyDict>()?;
+        d.set_item("base", r.base)?;
         d.set_item("home", r.home)?;
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;

@@ -481,10 +481,14 @@ def test_weights_choose_the_object_that_waits():
     assert swap().weights == [1.0, 1.0]
 
 
+# The reach fields of the default robot (docs/formats.md, "Reach").
+WHOLE_TABLE = {"base": (5.0, 0.0), "reach": "table", "gripper": {"kind": "suction"}}
+
+
 def test_robot_model_from_a_dict():
     inst = swap(robot={"home": (0, 0), "speed": 2, "pick_time": 0.5})
-    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0}
-    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0}
+    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0, **WHOLE_TABLE}
+    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0, **WHOLE_TABLE}
     r = trlb.solve(inst, seed=0)
     t = r.stats["travel"]
     assert abs(r.stats["execution_time_s"] - (t / 2 + 1.5 * len(r))) < 1e-9
@@ -503,12 +507,38 @@ def test_robot_model_from_a_dict():
         ({"robot": {"home": 3}}, 'robot: "home" must be [x, y]'),
         ({"robot": {"sped": 1}}, 'robot: unknown field "sped"'),
         ({"robot": {"speed": "fast"}}, 'robot: "speed" must be a number'),
+        ({"robot": {"base": [0, 0], "reach": {"max": 7}}}, "object 1: start pose (7, 3) is out of the robot's reach by 0.615773"),
+        ({"robot": {"reach": {"min": 3}}}, 'robot: "reach": missing field "max"'),
+        ({"robot": {"reach": {"polygon": [[0, 0], [1, 0]]}}}, '"points" must have at least 3 vertices, got 2'),
+        ({"robot": {"gripper": {"kind": "parallel", "opening": 1.5}}}, "object 0: disc 2 wide at its narrowest is too wide for the parallel gripper's opening 1.5"),
+        ({"robot": {"gripper": "hand"}}, 'robot: "gripper": unknown kind "hand"'),
     ],
 )
 def test_bad_weights_and_robots_are_value_errors(kw, says):
     with pytest.raises(ValueError) as e:
         swap(**kw)
     assert says in str(e.value), str(e.value)
+
+
+def test_a_reach_keeps_every_pose_reachable_and_check_refuses_one_out_of_reach():
+    # The robot at the corner (0, 0) reaches 8 around it: (7, 3) is in, the top right is not.
+    robot = {"base": [0, 0], "reach": {"max": 8}, "gripper": {"kind": "parallel", "opening": 2}}
+    inst = swap(robot=robot)
+    assert inst.robot["reach"] == {"min": 0.0, "max": 8.0}
+    assert inst.robot["gripper"] == {"kind": "parallel", "opening": 2.0}
+    again = trlb.Instance.from_json(inst.to_json())
+    assert again.robot == inst.robot
+    for planner in ("auto", "RBM-SP-BST", "fmRS-BiRRT", "MCTS"):
+        r = trlb.solve(inst, planner=planner, seed=0)
+        assert r.status == "solved", planner
+        assert all(np.hypot(a[1], a[2]) <= 8 + 1e-9 for a in r.actions), (planner, r.actions)
+        trlb.check(inst, r.actions)
+    # The plan through a buffer at (9, 5), valid on the whole table, is out of reach here.
+    plan = [(1, 9.0, 5.0, 0.0, "buffer"), (0, 7.0, 3.0, 0.0, "goal"), (1, 3.0, 3.0, 0.0, "goal")]
+    assert trlb.check(swap(), plan)["buffers"] == 1
+    with pytest.raises(trlb.InvalidPlanError) as e:
+        trlb.check(inst, plan)
+    assert "action 0 (object 1): pose (9, 5) is out of the robot's reach by 2.295630" in str(e.value)
 
 
 def test_ctrl_c_interrupts_a_long_solve_within_half_a_second():

@@ -94,9 +94,15 @@ fn an_out_of_reach_goal_is_exit_2_and_an_edited_plan_out_of_reach_is_invalid() {
         e.contains("object 8: goal pose (8, 8) is out of the robot's reach by 4.313708"),
         "{e}"
     );
-    // The flag overrides the file: with the whole table reachable the same file plans.
-    let o = trlb(&["solve", far.to_str().unwrap(), "--reach", "table"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    // The flag replaces the file's reach (a file is checked as written first): a smaller
+    // one leaves the start of 8 out.
+    let o = trlb(&["solve", inst.to_str().unwrap(), "--reach", "5"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("object 8: start pose (4, 4) is out of the robot's reach by 0.656854"),
+        "{}",
+        stderr(&o)
+    );
     // An edited plan: the first action moved to (8.5, 8.5), inside the table, out of reach.
     let mut p = json(&plan);
     p["actions"][0]["to"] = serde_json::json!([8.5, 8.5, 0.0]);
@@ -129,13 +135,16 @@ fn a_parallel_gripper_refuses_an_object_too_wide_and_bad_flags_are_exit_2() {
     std::fs::write(
         &inst,
         r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 10},
-        "robot": {"gripper": {"kind": "parallel", "opening": 1.5}},
+        "robot": {"gripper": {"kind": "parallel", "opening": 2}},
         "objects": [
           {"id": 3, "shape": {"kind": "rectangle", "length": 3, "width": 1}, "start": [2, 2, 0.3], "goal": [6, 6, 0]},
           {"id": 5, "shape": {"kind": "polygon", "points": [[0, 0], [2, 0], [2, 2], [0, 2]]}, "start": [6, 1, 0], "goal": [1, 6, 0]}]}"#,
     )
     .unwrap();
     let o = trlb(&["solve", inst.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The square of side 2 is 2 wide, the rectangle 1: jaws opening 1.5 take only the bar.
+    let o = trlb(&["solve", inst.to_str().unwrap(), "--gripper", "parallel:1.5"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
         stderr(&o).contains(
@@ -144,7 +153,7 @@ fn a_parallel_gripper_refuses_an_object_too_wide_and_bad_flags_are_exit_2() {
         "{}",
         stderr(&o)
     );
-    let o = trlb(&["solve", inst.to_str().unwrap(), "--gripper", "parallel:2"]);
+    let o = trlb(&["solve", inst.to_str().unwrap(), "--gripper", "suction"]);
     assert!(o.status.success(), "{}", stderr(&o));
     for (flag, value, says) in [
         ("--reach", "5,1", "robot: reach radii 5 to 1 are invalid"),
