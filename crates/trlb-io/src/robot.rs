@@ -150,3 +150,71 @@ fn gripper_value(gripper: &Gripper) -> String {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{instance_from_json, instance_to_json};
+
+    const CORNER: &str = r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 4},
+      "robot": {"reach": {"polygon": [[0, 0], [7, 0], [7, 4], [0, 4]]}, "gripper": {"kind": "parallel", "opening": 2}},
+      "objects": [{"id": 5, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [5, 2]}]}"#;
+
+    #[test]
+    fn reach_fields_round_trip_and_name_what_is_wrong() {
+        let inst = instance_from_json(CORNER).unwrap();
+        let text = instance_to_json(&inst);
+        assert!(
+            text.contains(r#""reach": { "polygon": [[0.0, 0.0], [7.0, 0.0], [7.0, 4.0], [0.0, 4.0]] }, "gripper": { "kind": "parallel", "opening": 2.0 }"#),
+            "{text}"
+        );
+        assert_eq!(instance_from_json(&text).unwrap().robot(), inst.robot());
+        let radius = CORNER.replace(
+            r#"{"polygon": [[0, 0], [7, 0], [7, 4], [0, 4]]}"#,
+            r#"{"min": 1, "max": 6}"#,
+        );
+        let text = instance_to_json(
+            &instance_from_json(&radius.replace("\"reach\"", "\"base\": [0, 0], \"reach\"")).unwrap(),
+        );
+        assert!(
+            text.contains(r#""base": [0.0, 0.0], "reach": { "min": 1.0, "max": 6.0 }"#),
+            "{text}"
+        );
+        for (from, to, says) in [
+            (
+                "[5, 2]",
+                "[8, 2]",
+                "object 5: goal pose (8, 2) is out of the robot's reach by 1.000000",
+            ),
+            (
+                "\"opening\": 2",
+                "\"opening\": 1",
+                "object 5: disc 2 wide at its narrowest is too wide",
+            ),
+            (
+                "\"opening\": 2",
+                "\"opening\": -1",
+                "robot: gripper opening -1 must be positive",
+            ),
+            (
+                "\"kind\": \"parallel\"",
+                "\"kind\": \"claw\"",
+                "robot: \"gripper\": unknown kind \"claw\"",
+            ),
+            (
+                "\"polygon\"",
+                "\"polygone\"",
+                "robot: \"reach\": unknown field \"polygone\"",
+            ),
+            (
+                "[7, 4], [0, 4]",
+                "[0, 4], [7, 4]",
+                "robot: invalid reach polygon: ",
+            ),
+        ] {
+            let e = instance_from_json(&CORNER.replace(from, to))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{to}: {e}");
+        }
+    }
+}

@@ -320,22 +320,29 @@ mod tests {
             assert!(ring.out_by(base, px, py) < 1e-12, "{x} {y}");
         }
         // A concave U: a point in its notch goes to the nearest arm.
-        let u = Reach::Polygon {
-            points: vec![
-                [0.0, 0.0],
-                [3.0, 0.0],
-                [3.0, 3.0],
-                [2.0, 3.0],
-                [2.0, 1.0],
-                [1.0, 1.0],
-                [1.0, 3.0],
-                [0.0, 3.0],
-            ],
-        };
+        let points = crate::generate::library_polygon("U").unwrap();
+        let b = Reach::Polygon {
+            points: points.clone(),
+        }
+        .bounds(base)
+        .unwrap();
+        // Moved so that its box starts at the origin and scaled to a 3 x 3 box.
+        let k = 3.0 / (b[1] - b[0]);
+        let points = points
+            .iter()
+            .map(|p| [k * (p[0] - b[0]), k * (p[1] - b[2])])
+            .collect();
+        let u = Reach::Polygon { points };
         assert!(u.out_by(base, 1.5, 2.0) > 0.4);
         let (px, py) = u.project(base, 1.5, 2.0);
         assert!(u.out_by(base, px, py) < 1e-12);
-        assert_eq!(u.bounds(base), Some([0.0, 3.0, 0.0, 3.0]));
+        let ub = u.bounds(base).unwrap();
+        assert!(
+            ub.iter()
+                .zip([0.0, 3.0, 0.0, 3.0])
+                .all(|(a, b)| (a - b).abs() < 1e-12),
+            "{ub:?}"
+        );
         assert!(Reach::Radius { min: 2.0, max: 1.0 }.check().is_err());
         assert!(Gripper::Parallel { opening: 0.0 }.check().is_err());
     }

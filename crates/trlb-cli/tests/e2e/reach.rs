@@ -12,6 +12,13 @@ fn scratch(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// `text` written to the scratch file `name`.
+fn file(name: &str, text: &str) -> PathBuf {
+    let path = scratch(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -68,16 +75,14 @@ fn generated_tables_get_plans_inside_the_reach_from_every_kind_of_planner() {
 
 #[test]
 fn an_out_of_reach_goal_is_exit_2_and_an_edited_plan_out_of_reach_is_invalid() {
-    let inst = scratch("two.json");
-    std::fs::write(
-        &inst,
+    let inst = file(
+        "two.json",
         r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 10},
         "robot": {"base": [0, 0], "reach": {"max": 7}},
         "objects": [
           {"id": 4, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [4, 4]},
           {"id": 8, "shape": {"kind": "disc", "radius": 1}, "start": [4, 4], "goal": [2, 2]}]}"#,
-    )
-    .unwrap();
+    );
     let plan = scratch("two-plan.json");
     let o = trlb(&["solve", inst.to_str().unwrap(), "-o", plan.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -131,16 +136,14 @@ fn an_out_of_reach_goal_is_exit_2_and_an_edited_plan_out_of_reach_is_invalid() {
 
 #[test]
 fn a_parallel_gripper_refuses_an_object_too_wide_and_bad_flags_are_exit_2() {
-    let inst = scratch("wide.json");
-    std::fs::write(
-        &inst,
+    let inst = file(
+        "wide.json",
         r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 10},
         "robot": {"gripper": {"kind": "parallel", "opening": 2}},
         "objects": [
           {"id": 3, "shape": {"kind": "rectangle", "length": 3, "width": 1}, "start": [2, 2, 0.3], "goal": [6, 6, 0]},
           {"id": 5, "shape": {"kind": "polygon", "points": [[0, 0], [2, 0], [2, 2], [0, 2]]}, "start": [6, 1, 0], "goal": [1, 6, 0]}]}"#,
-    )
-    .unwrap();
+    );
     let o = trlb(&["solve", inst.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     // The square of side 2 is 2 wide, the rectangle 1: jaws opening 1.5 take only the bar.

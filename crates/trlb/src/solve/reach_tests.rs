@@ -4,7 +4,6 @@
 use proptest::prelude::*;
 
 use crate::budget::Budget;
-use crate::config::PlannerConfig;
 use crate::generate::{GeneratorSpec, generate_for};
 use crate::model::{Instance, Workspace};
 use crate::plan::ActionKind;
@@ -29,11 +28,10 @@ const PLANNERS: [&str; 9] = [
 /// validator, which refuses a pose out of reach; the poses are tested here once more.
 /// Returns the plan's buffer actions.
 fn reachable_plan(inst: &Instance, name: &str) -> usize {
-    let config: PlannerConfig = name.parse().unwrap();
     let budget = Budget::with_time_limit_secs(30.0)
         .with_max_expansions(300)
         .with_max_iterations(3_000);
-    let out = super::solve(inst, &config, 7, &budget).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let out = crate::fixtures::solve_with(inst, name, 7, &budget);
     assert_eq!(out.status, Status::Solved, "{name}: {:?}", out.stats);
     let plan = out.plan.expect("solved");
     for (k, a) in plan.actions.iter().enumerate() {
