@@ -6,8 +6,6 @@
 //! One region per arm: a robot model with several arms (issue 30) is a list of
 //! `(base, Reach)` pairs, each tested with the same functions.
 
-use crate::tolerance::MAX_COORDINATE;
-
 /// Draws per reachable sample at most (buffer sampling, the baselines, the generator): the
 /// samplers draw inside the reach's bounding box, where a disc reach covers about 79 % of
 /// the draws and a quarter disc at a corner as many.
@@ -106,51 +104,6 @@ impl Reach {
             )),
         }
     }
-
-    /// Why the region is unusable, if it is: non-finite or negative radii, `max < min` or
-    /// `max = 0`, a polygon of fewer than 3 vertices or with a non-finite one; every number at
-    /// most [`MAX_COORDINATE`] in magnitude. (A polygon's simplicity is checked with the
-    /// instance, by the geometry.)
-    pub fn check(&self) -> Result<(), String> {
-        let n = crate::types::display_number;
-        match self {
-            Reach::Table => Ok(()),
-            Reach::Radius { min, max } => {
-                if !(min.is_finite() && max.is_finite() && *min >= 0.0 && *max > 0.0 && max >= min) {
-                    return Err(format!(
-                        "reach radii {} to {} are invalid: they must be finite, min at least 0 and max positive and at least min",
-                        n(*min),
-                        n(*max)
-                    ));
-                }
-                if *max > MAX_COORDINATE {
-                    return Err(format!(
-                        "reach radius {} is too large: it must be at most {MAX_COORDINATE:e}",
-                        n(*max)
-                    ));
-                }
-                Ok(())
-            }
-            Reach::Polygon { points } => {
-                if points.len() < 3 {
-                    return Err(format!(
-                        "reach polygon has {} vertices; it needs at least 3",
-                        points.len()
-                    ));
-                }
-                if let Some(p) = points.iter().find(|p| {
-                    !(p[0].is_finite() && p[1].is_finite() && p[0].abs().max(p[1].abs()) <= MAX_COORDINATE)
-                }) {
-                    return Err(format!(
-                        "reach polygon vertex ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
-                        n(p[0]),
-                        n(p[1])
-                    ));
-                }
-                Ok(())
-            }
-        }
-    }
 }
 
 /// Even-odd test of `(x, y)` against a simple polygon (boundary points may go either way;
@@ -196,7 +149,7 @@ pub enum Gripper {
     #[default]
     Suction,
     /// Parallel jaws opening to `opening` (length units): an object whose narrowest width
-    /// across ([`crate::Shape::narrowest_width`]) exceeds it cannot be grasped.
+    /// across (`Shape::narrowest_width`) exceeds it cannot be grasped.
     Parallel {
         /// The largest distance between the jaws.
         opening: f64,
@@ -204,24 +157,6 @@ pub enum Gripper {
 }
 
 impl Gripper {
-    /// Why the gripper is unusable, if it is: an opening that is not positive and finite, or
-    /// beyond [`MAX_COORDINATE`].
-    pub fn check(&self) -> Result<(), String> {
-        match *self {
-            Gripper::Suction => Ok(()),
-            Gripper::Parallel { opening } => {
-                if opening.is_finite() && opening > 0.0 && opening <= MAX_COORDINATE {
-                    Ok(())
-                } else {
-                    Err(format!(
-                        "gripper opening {} must be positive, finite and at most {MAX_COORDINATE:e}",
-                        crate::types::display_number(opening)
-                    ))
-                }
-            }
-        }
-    }
-
     /// The kind's name as written in files: `suction` or `parallel`.
     pub fn kind(&self) -> &'static str {
         match self {

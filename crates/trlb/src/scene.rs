@@ -78,6 +78,24 @@ impl<'a> Scene<'a> {
         self.instance.reaches(pose)
     }
 
+    /// Draws a pose the robot reaches ([`Scene::reaches`]) among up to
+    /// [`crate::reach::REACH_TRIES`] from `draw` (buffer sampling, the baselines): with the
+    /// default reach the first draw, so plans are those of a robot without a reach; otherwise
+    /// the last draw when none is reachable (the caller's test refuses it).
+    pub(crate) fn reachable_draw(&self, mut draw: impl FnMut() -> Pose) -> Pose {
+        let mut p = draw();
+        if self.instance.robot().reach.is_table() {
+            return p;
+        }
+        for _ in 1..crate::reach::REACH_TRIES {
+            if self.reaches(&p) {
+                break;
+            }
+            p = draw();
+        }
+        p
+    }
+
     /// Objects not at their pose of `target` in `current` ([`Instance::at_target`]).
     pub(crate) fn moving(&self, current: &Arrangement, target: &Arrangement) -> Vec<usize> {
         (0..current.len())

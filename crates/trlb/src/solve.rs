@@ -267,6 +267,4 @@ fn plan(
 }
 
 #[cfg(test)]
-mod reach_tests;
-#[cfg(test)]
 mod tests;

@@ -309,3 +309,72 @@ impl RobotModel {
         self.gripper.check()
     }
 }
+
+// The checks of the reach types live here, next to the robot's: they word their numbers
+// with `display_number`, and `reach` stays below `types`.
+impl Reach {
+    /// Why the region is unusable, if it is: non-finite or negative radii, `max < min` or
+    /// `max = 0`, a polygon of fewer than 3 vertices or with a non-finite one; every number at
+    /// most [`MAX_COORDINATE`] in magnitude. (A polygon's simplicity is checked with the
+    /// instance, by the geometry.)
+    pub fn check(&self) -> Result<(), String> {
+        let n = display_number;
+        match self {
+            Reach::Table => Ok(()),
+            Reach::Radius { min, max } => {
+                if !(min.is_finite() && max.is_finite() && *min >= 0.0 && *max > 0.0 && max >= min) {
+                    return Err(format!(
+                        "reach radii {} to {} are invalid: they must be finite, min at least 0 and max positive and at least min",
+                        n(*min),
+                        n(*max)
+                    ));
+                }
+                if *max > MAX_COORDINATE {
+                    return Err(format!(
+                        "reach radius {} is too large: it must be at most {MAX_COORDINATE:e}",
+                        n(*max)
+                    ));
+                }
+                Ok(())
+            }
+            Reach::Polygon { points } => {
+                if points.len() < 3 {
+                    return Err(format!(
+                        "reach polygon has {} vertices; it needs at least 3",
+                        points.len()
+                    ));
+                }
+                if let Some(p) = points.iter().find(|p| {
+                    !(p[0].is_finite() && p[1].is_finite() && p[0].abs().max(p[1].abs()) <= MAX_COORDINATE)
+                }) {
+                    return Err(format!(
+                        "reach polygon vertex ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                        n(p[0]),
+                        n(p[1])
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Gripper {
+    /// Why the gripper is unusable, if it is: an opening that is not positive and finite, or
+    /// beyond [`MAX_COORDINATE`].
+    pub fn check(&self) -> Result<(), String> {
+        match *self {
+            Gripper::Suction => Ok(()),
+            Gripper::Parallel { opening } => {
+                if opening.is_finite() && opening > 0.0 && opening <= MAX_COORDINATE {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "gripper opening {} must be positive, finite and at most {MAX_COORDINATE:e}",
+                        display_number(opening)
+                    ))
+                }
+            }
+        }
+    }
+}

@@ -30,10 +30,10 @@ use crate::scene::Scene;
 /// construction (the position is drawn from the exact range the turned shape allows,
 /// narrowed to the reach's bounding box). The orientation is `theta` half of the time and
 /// uniform in `[0, 2 pi)` otherwise; discs always keep `theta`, since turning a disc changes
-/// nothing but the plan's numbers. Reachable unless [`crate::reach::REACH_TRIES`] draws were not (callers
+/// nothing but the plan's numbers. Reachable unless [`Scene::reachable_draw`] found none (callers
 /// test [`Scene::reaches`]). No collision test is made. O(1), O(m) for an m-gon.
 fn sample_inside(scene: &Scene, rng: &mut Rng, i: usize, theta: f64) -> Pose {
-    crate::buffers::reachable_draw(scene, || draw_inside(scene, rng, i, theta))
+    scene.reachable_draw(|| draw_inside(scene, rng, i, theta))
 }
 
 /// One draw of [`sample_inside`].

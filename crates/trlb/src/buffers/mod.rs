@@ -18,7 +18,6 @@ mod tests;
 
 pub(crate) use allocation::{Allocation, Step, allocate};
 pub(crate) use index::cell_size;
-pub(crate) use sampling::reachable_draw;
 
 use crate::budget::Budget;
 use crate::geometry::Footprint;

@@ -160,29 +160,11 @@ fn sample_free(
     best.map(|(_, p, f)| (p, f))
 }
 
-/// Draws a pose reachable by the robot ([`Scene::reaches`]) among up to [`crate::reach::REACH_TRIES`]
-/// from `draw`: a robot with the default reach takes the first draw, so its plans are those
-/// of a robot without a reach; otherwise the last draw when none is reachable (the caller's
-/// test refuses it).
-pub(crate) fn reachable_draw(scene: &Scene, mut draw: impl FnMut() -> Pose) -> Pose {
-    let mut p = draw();
-    if scene.instance.robot().reach.is_table() {
-        return p;
-    }
-    for _ in 1..crate::reach::REACH_TRIES {
-        if scene.reaches(&p) {
-            break;
-        }
-        p = draw();
-    }
-    p
-}
-
 /// One candidate buffer pose whose footprint is inside the workspace by construction, and
 /// whose reference point is inside the reach's bounding box: with `near`, half of the time
-/// close to the buffer's hints, else uniform; reachable unless [`crate::reach::REACH_TRIES`] draws were not.
+/// close to the buffer's hints, else uniform; reachable unless [`Scene::reachable_draw`] found none.
 pub(super) fn sample_pose(scene: &Scene, b: &LiveBuffer, near: bool, rng: &mut Rng) -> Pose {
-    reachable_draw(scene, || draw_pose(scene, b, near, rng))
+    scene.reachable_draw(|| draw_pose(scene, b, near, rng))
 }
 
 /// One draw of [`sample_pose`].
