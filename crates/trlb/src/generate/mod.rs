@@ -592,7 +592,7 @@ type Arrangements = (Vec<Shape>, Vec<Pose>, Vec<Pose>);
 /// With a reach only the cells whose centre it reaches are drawn (at least n + 1 of them).
 fn lattice(
     spec: &GeneratorSpec,
-    reach: Option<(&crate::Reach, (f64, f64))>,
+    reach: Option<(&crate::types::Reach, (f64, f64))>,
     rng: &mut crate::Rng,
 ) -> Result<Arrangements, String> {
     let n = spec.n;

@@ -432,7 +432,7 @@ impl Instance {
 
     /// True when the robot reaches `pose`: its reference point (the grasp point: a disc's,
     /// rectangle's or ellipse's centre, a polygon's origin) lies in the reach region within
-    /// [`Instance::tolerance`]. Always true with the default [`crate::Reach::Table`].
+    /// [`Instance::tolerance`]. Always true with the default [`crate::types::Reach::Table`].
     pub fn reaches(&self, pose: &Pose) -> bool {
         self.robot.reach.is_table() || self.robot.out_of_reach_by(pose.x, pose.y) <= self.tol
     }
