@@ -64,7 +64,8 @@ pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
     match top.get("robot") {
         None | Some(Value::Null) => Ok(inst),
         Some(r) => {
-            let robot = parse_robot(r, *inst.robot()).map_err(|m| IoError::format(format!("robot: {m}")))?;
+            let robot =
+                parse_robot(r, inst.robot().clone()).map_err(|m| IoError::format(format!("robot: {m}")))?;
             inst.with_robot(robot).map_err(IoError::instance)
         }
     }
@@ -84,10 +85,17 @@ pub(crate) fn parse_unit(v: &Value) -> Result<Unit, String> {
     }
 }
 
-/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, each
-/// optional (the default's value when missing).
+/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, and the
+/// reach fields of [`crate::robot::reach_field`], each optional (the default's value when
+/// missing).
 fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
     let r = as_object(v, "\"robot\"")?;
+    let mut reach = default.clone();
+    for key in crate::robot::REACH_FIELDS {
+        if let Some(x) = r.get(key) {
+            crate::robot::reach_field(&mut reach, key, x)?;
+        }
+    }
     let opt = |key: &str, d: f64| match r.get(key) {
         None => Ok(d),
         Some(_) => number_field(r, key),
@@ -106,6 +114,7 @@ fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
         place_s: opt("place_time", default.place_s)?,
         // A speed in the file is in the instance's unit per second, as given.
         speed_given: default.speed_given || r.contains_key("speed"),
+        ..reach
     })
 }
 
@@ -230,11 +239,11 @@ pub fn instance_to_json(inst: &Instance) -> String {
             .expect("the writer writes the workspace");
         text.insert_str(at, &format!("  \"unit\": {value},\n"));
     }
-    let robot = *inst.robot();
+    let robot = inst.robot();
     let default = RobotModel::default_for(&inst.workspace());
     let defaults_but_speed = RobotModel {
         speed: default.speed,
-        ..robot
+        ..robot.clone()
     } == default;
     if defaults_but_speed {
         return text;
@@ -247,10 +256,11 @@ pub fn instance_to_json(inst: &Instance) -> String {
         String::new()
     };
     let line = format!(
-        "  \"robot\": {{ \"home\": {}{speed}, \"pick_time\": {}, \"place_time\": {} }},\n",
+        "  \"robot\": {{ \"home\": {}{speed}, \"pick_time\": {}, \"place_time\": {}{} }},\n",
         json::num_array(&[robot.home.0, robot.home.1]),
         json::num(robot.pick_s),
-        json::num(robot.place_s)
+        json::num(robot.place_s),
+        crate::robot::reach_fields_json(robot, &inst.workspace())
     );
     let at = text.find("  \"objects\"").expect("the writer writes objects");
     format!("{}{line}{}", &text[..at], &text[at..])

@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+pub use crate::reach::{Gripper, Reach};
 use crate::tolerance::{ANGLE_TOLERANCE, MAX_COORDINATE, MIN_SPEED};
 
 /// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
@@ -150,6 +151,23 @@ impl Shape {
             }
         }
     }
+
+    /// The width of the shape in its narrowest direction: what parallel jaws closing on it
+    /// must span (a disc's diameter, a rectangle's or ellipse's shorter side, the narrowest
+    /// width of a polygon's convex hull: the jaws close on the hull of a concave polygon).
+    ///
+    /// ```
+    /// use trlb::Shape;
+    /// let tri = Shape::Polygon { points: vec![[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]] };
+    /// assert!((tri.narrowest_width() - 2.4).abs() < 1e-12); // the height onto the hypotenuse
+    /// assert_eq!(Shape::Ellipse { length: 4.0, width: 1.0 }.narrowest_width(), 1.0);
+    /// ```
+    pub fn narrowest_width(&self) -> f64 {
+        match self {
+            Shape::Polygon { points } => crate::reach::narrowest_width(points),
+            _ => self.min_size(),
+        }
+    }
 }
 
 /// A length for messages: six decimals, or scientific notation when huge (a footprint
@@ -188,8 +206,8 @@ pub const DEFAULT_PICK_S: f64 = 1.0;
 pub const DEFAULT_PLACE_S: f64 = 1.0;
 
 /// The robot that executes a plan: where its end effector rests, how fast it moves, how long
-/// a pick and a place take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// a pick and a place take, where it reaches and what it can grasp.
+#[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
     /// The end effector's home position `(x, y)`, where the tour starts and ends (it may be
     /// outside the workspace: a robot usually stands beside the table).
@@ -204,11 +222,20 @@ pub struct RobotModel {
     /// second; false when it is the default, which the instance derives from its unit
     /// ([`RobotModel::default_speed`]) and re-derives when the unit changes.
     pub speed_given: bool,
+    /// Where the robot stands `(x, y)`: the centre of a [`Reach::Radius`] (it may be outside
+    /// the workspace).
+    pub base: (f64, f64),
+    /// Where the end effector can grasp and release (every pose's reference point must be
+    /// in it); [`Reach::Table`], the default, reaches everything.
+    pub reach: Reach,
+    /// The top-down gripper; [`Gripper::Suction`], the default, picks any object.
+    pub gripper: Gripper,
 }
 
 impl RobotModel {
-    /// The default robot for `workspace`: home at the middle of its lower edge
-    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    /// The default robot for `workspace`: home and base at the middle of its lower edge
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`], reaching
+    /// the whole table with a suction gripper.
     pub fn default_for(workspace: &Workspace) -> RobotModel {
         RobotModel {
             home: (workspace.width / 2.0, 0.0),
@@ -216,6 +243,9 @@ impl RobotModel {
             pick_s: DEFAULT_PICK_S,
             place_s: DEFAULT_PLACE_S,
             speed_given: false,
+            base: (workspace.width / 2.0, 0.0),
+            reach: Reach::Table,
+            gripper: Gripper::Suction,
         }
     }
 
@@ -226,12 +256,18 @@ impl RobotModel {
         unit.map_or(DEFAULT_SPEED, |u| DEFAULT_SPEED_M_S / u.metres())
     }
 
+    /// How far the point `(x, y)` lies outside the reach (0 when reachable).
+    pub fn out_of_reach_by(&self, x: f64, y: f64) -> f64 {
+        self.reach.out_by(self.base, x, y)
+    }
+
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
     /// and finite, or a duration that is negative or not finite; or values whose figures
     /// could overflow: a home coordinate or a duration beyond [`MAX_COORDINATE`] (1e50), a
     /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
     /// for any plan of fewer than 1e200 actions.
     pub fn check(&self) -> Result<(), String> {
+        self.check_reach()?;
         let (x, y) = self.home;
         if !(x.is_finite() && y.is_finite()) {
             return Err(format!(
@@ -274,6 +310,90 @@ impl RobotModel {
             }
         }
         Ok(())
+    }
+
+    /// The base, reach and gripper part of [`RobotModel::check`]: a finite base within
+    /// [`MAX_COORDINATE`], [`Reach::check`], [`Gripper::check`].
+    fn check_reach(&self) -> Result<(), String> {
+        let (x, y) = self.base;
+        if !(x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= MAX_COORDINATE) {
+            return Err(format!(
+                "base ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        self.reach.check()?;
+        self.gripper.check()
+    }
+}
+
+// The checks of the reach types live here, next to the robot's: they word their numbers
+// with `display_number`, and `reach` stays below `types`.
+impl Reach {
+    /// Why the region is unusable, if it is: non-finite or negative radii, `max < min` or
+    /// `max = 0`, a polygon of fewer than 3 vertices or with a non-finite one; every number at
+    /// most [`MAX_COORDINATE`] in magnitude. (A polygon's simplicity is checked with the
+    /// instance, by the geometry.)
+    pub fn check(&self) -> Result<(), String> {
+        let n = display_number;
+        match self {
+            Reach::Table => Ok(()),
+            Reach::Radius { min, max } => {
+                if !(min.is_finite() && max.is_finite() && *min >= 0.0 && *max > 0.0 && max >= min) {
+                    return Err(format!(
+                        "reach radii {} to {} are invalid: they must be finite, min at least 0 and max positive and at least min",
+                        n(*min),
+                        n(*max)
+                    ));
+                }
+                if *max > MAX_COORDINATE {
+                    return Err(format!(
+                        "reach radius {} is too large: it must be at most {MAX_COORDINATE:e}",
+                        n(*max)
+                    ));
+                }
+                Ok(())
+            }
+            Reach::Polygon { points } => {
+                if points.len() < 3 {
+                    return Err(format!(
+                        "reach polygon has {} vertices; it needs at least 3",
+                        points.len()
+                    ));
+                }
+                if let Some(p) = points.iter().find(|p| {
+                    !(p[0].is_finite() && p[1].is_finite() && p[0].abs().max(p[1].abs()) <= MAX_COORDINATE)
+                }) {
+                    return Err(format!(
+                        "reach polygon vertex ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                        n(p[0]),
+                        n(p[1])
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Gripper {
+    /// Why the gripper is unusable, if it is: an opening that is not positive and finite, or
+    /// beyond [`MAX_COORDINATE`].
+    pub fn check(&self) -> Result<(), String> {
+        match *self {
+            Gripper::Suction => Ok(()),
+            Gripper::Parallel { opening } => {
+                if opening.is_finite() && opening > 0.0 && opening <= MAX_COORDINATE {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "gripper opening {} must be positive, finite and at most {MAX_COORDINATE:e}",
+                        display_number(opening)
+                    ))
+                }
+            }
+        }
     }
 }
 

@@ -63,9 +63,12 @@ class Instance:
         shape for all objects or one per object, and ``(width, height)``; ``weights``: n
         positive numbers (the ``weighted`` objective's cost per action, default 1);
         ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed`` (unit per second),
-        ``pick_time``, ``place_time``; ``unit``: ``"m"``, ``"cm"``, ``"mm"``, ``"in"`` or
-        metres per unit (default None: no execution time from the default speed). Bad
-        values raise ValueError naming the object or the field."""
+        ``pick_time``, ``place_time``, ``base`` ``[x, y]``, ``reach`` (``"table"``,
+        ``{"min": r, "max": R}`` or ``{"polygon": [[x, y], ...]}``) and ``gripper``
+        (``{"kind": "suction"}`` or ``{"kind": "parallel", "opening": w}``); ``unit``: ``"m"``,
+        ``"cm"``, ``"mm"``, ``"in"`` or metres per unit (default None: no execution time from
+        the default speed). Bad values raise ValueError naming the object or the field; so
+        does a start or goal out of reach, or an object too wide for the gripper."""
     def to_json(self) -> str:
         """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
     @property
@@ -89,7 +92,8 @@ class Instance:
         """Per-object weights, in object order."""
     @property
     def robot(self) -> Dict[str, Any]:
-        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``."""
+        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``,
+        ``base``, ``reach`` and ``gripper`` as in the file format."""
     @property
     def unit(self) -> Optional[Union[str, float]]:
         """The length unit (``"mm"``, ..., or metres per unit), None when not known."""

@@ -619,6 +619,10 @@ mod tests {
             pick_s: 0.0,
             place_s: 0.0,
             speed_given: true,
+            ..RobotModel::default_for(&crate::Workspace {
+                width: 1.0,
+                height: 1.0,
+            })
         }
     }
 
@@ -766,7 +770,10 @@ mod tests {
             height: 2.0,
         };
         let robot = line_robot((20.0, 1.0));
-        let inst = Instance::new(None, ws, objs).unwrap().with_robot(robot).unwrap();
+        let inst = Instance::new(None, ws, objs)
+            .unwrap()
+            .with_robot(robot.clone())
+            .unwrap();
         // Chains in their forced order (leftmost first), interleaved A, B, A, B, ...
         let plan: Vec<Action> = [0, 4, 1, 5, 2, 6, 3, 7]
             .iter()
