@@ -56,6 +56,12 @@ pub fn instance_from_json(text: &str) -> Result<Instance, IoError> {
 pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
     let inst = parse_instance_value(v)?.build()?;
     let top = as_object(v, "an instance file").map_err(IoError::format)?;
+    let heights = parse_heights(top)?;
+    let inst = if heights.iter().any(Option::is_some) {
+        inst.with_heights(heights).map_err(IoError::instance)?
+    } else {
+        inst
+    };
     match top.get("robot") {
         None | Some(Value::Null) => Ok(inst),
         Some(r) => {
@@ -65,8 +71,27 @@ pub(crate) fn instance_from_value(v: &Value) -> Result<Instance, IoError> {
     }
 }
 
-/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`, each
-/// optional (the default's value when missing).
+/// Every object's optional `height` (a number; its range is the model's check, which names
+/// the object), in object order. Called after the objects parsed, so the list is an array of
+/// objects with ids.
+fn parse_heights(top: &Map<String, Value>) -> Result<Vec<Option<f64>>, IoError> {
+    let Some(list) = top.get("objects").and_then(Value::as_array) else {
+        return Ok(Vec::new());
+    };
+    list.iter()
+        .enumerate()
+        .map(|(k, o)| match o.as_object() {
+            Some(obj) if obj.contains_key("height") => number_field(obj, "height").map(Some).map_err(|m| {
+                let id = obj.get("id").map(|v| v.to_string()).unwrap_or_default();
+                IoError::format(format!("object {k} (id {id}): {m}"))
+            }),
+            _ => Ok(None),
+        })
+        .collect()
+}
+
+/// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`,
+/// `table_top`, `clearance`, each optional (the default's value when missing).
 fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
     let r = as_object(v, "\"robot\"")?;
     let opt = |key: &str, d: f64| match r.get(key) {
@@ -85,6 +110,8 @@ fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
         speed: opt("speed", default.speed)?,
         pick_s: opt("pick_time", default.pick_s)?,
         place_s: opt("place_time", default.place_s)?,
+        table_top: opt("table_top", default.table_top)?,
+        clearance: opt("clearance", default.clearance)?,
     })
 }
 
@@ -197,14 +224,25 @@ fn parse_shape(v: &Value) -> Result<Shape, String> {
 /// `instance_to_json(instance_from_json(instance_to_json(i)))` is byte-identical to
 /// `instance_to_json(i)`. Every pose is written with its theta.
 pub fn instance_to_json(inst: &Instance) -> String {
-    let text = write_instance(inst.name(), inst.workspace(), inst.objects());
+    let heights: Vec<Option<f64>> = (0..inst.len()).map(|i| inst.given_height(i)).collect();
+    let text = write_instance(inst.name(), inst.workspace(), inst.objects(), &heights);
     let robot = *inst.robot();
-    if robot == RobotModel::default_for(&inst.workspace()) {
+    let default = RobotModel::default_for(&inst.workspace());
+    if robot == default {
         return text;
+    }
+    // The table top and the clearance are written only when not the default, so files
+    // written before they existed are written back unchanged.
+    let mut heights = String::new();
+    if robot.table_top != default.table_top {
+        heights.push_str(&format!(", \"table_top\": {}", json::num(robot.table_top)));
+    }
+    if robot.clearance != default.clearance {
+        heights.push_str(&format!(", \"clearance\": {}", json::num(robot.clearance)));
     }
     // The robot goes after the workspace: a line of its own, only when not the default.
     let line = format!(
-        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {} }},\n",
+        "  \"robot\": {{ \"home\": {}, \"speed\": {}, \"pick_time\": {}, \"place_time\": {}{heights} }},\n",
         json::num_array(&[robot.home.0, robot.home.1]),
         json::num(robot.speed),
         json::num(robot.pick_s),
@@ -214,8 +252,14 @@ pub fn instance_to_json(inst: &Instance) -> String {
     format!("{}{line}{}", &text[..at], &text[at..])
 }
 
-/// The writer behind [`instance_to_json`], usable on unvalidated parts.
-pub(crate) fn write_instance(name: Option<&str>, workspace: Workspace, objects: &[ObjectSpec]) -> String {
+/// The writer behind [`instance_to_json`], usable on unvalidated parts; `heights[k]` (when
+/// present) is object k's given height.
+pub(crate) fn write_instance(
+    name: Option<&str>,
+    workspace: Workspace,
+    objects: &[ObjectSpec],
+    heights: &[Option<f64>],
+) -> String {
     let mut out = String::new();
     out.push_str("{\n");
     out.push_str(&format!("  \"format\": {},\n", json::string(INSTANCE_FORMAT)));
@@ -239,8 +283,13 @@ pub(crate) fn write_instance(name: Option<&str>, workspace: Workspace, objects: 
             } else {
                 format!(", \"weight\": {}", json::num(o.weight))
             };
+            // A height only when given (the default depends on the shape: see the model).
+            let height = match heights.get(k).copied().flatten() {
+                Some(h) => format!(", \"height\": {}", json::num(h)),
+                None => String::new(),
+            };
             out.push_str(&format!(
-                "    {{ \"id\": {}, \"shape\": {}, \"start\": {}, \"goal\": {}{weight} }}{sep}\n",
+                "    {{ \"id\": {}, \"shape\": {}, \"start\": {}, \"goal\": {}{weight}{height} }}{sep}\n",
                 o.id,
                 write_shape(&o.shape),
                 pose_array(o.start),
@@ -326,6 +375,44 @@ mod tests {
         }
     }
 
+    #[test]
+    fn heights_and_the_table_are_read_written_and_checked() {
+        let text = WEIGHTED
+            .replace("\"weight\": 2.5", "\"weight\": 2.5, \"height\": 0.75")
+            .replace("\"speed\": 0.25", "\"speed\": 0.25, \"table_top\": 0.7, \"clearance\": 0.2");
+        let inst = instance_from_json(&text).unwrap();
+        assert_eq!((inst.height(0), inst.height(1)), (0.75, 1.0));
+        assert_eq!((inst.given_height(0), inst.given_height(1)), (Some(0.75), None));
+        assert_eq!((inst.robot().table_top, inst.robot().clearance), (0.7, 0.2));
+        let written = instance_to_json(&inst);
+        assert!(
+            written.contains("\"weight\": 2.5, \"height\": 0.75 }")
+                && written.contains("\"table_top\": 0.7, \"clearance\": 0.2 }"),
+            "{written}"
+        );
+        assert_eq!(instance_to_json(&instance_from_json(&written).unwrap()), written);
+        // Without them nothing new is written: old files are written back unchanged.
+        let plain = instance_to_json(&instance_from_json(WEIGHTED).unwrap());
+        assert!(
+            !plain.contains("2.5, \"height\"") && !plain.contains("clearance") && !plain.contains("table_top"),
+            "{plain}"
+        );
+        for (with, says) in [
+            ("\"height\": -1", "object 5: height -1 is invalid: it must be positive and finite"),
+            ("\"height\": \"tall\"", "object 0 (id 5): \"height\" must be a number"),
+            ("\"height\": 1e60", "object 5: height 1e60 is too large"),
+        ] {
+            let e = instance_from_json(&text.replace("\"height\": 0.75", with))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{e}");
+        }
+        let e = instance_from_json(&text.replace("\"clearance\": 0.2", "\"clearance\": 0"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("robot: clearance 0 must be positive"), "{e}");
+    }
+
     fn parts(text: &str) -> Result<Parts, IoError> {
         parse_instance_value(&json::parse(text)?)
     }
@@ -349,11 +436,11 @@ mod tests {
         assert_eq!(p.objects[0].start, Pose::new(869.8, 401.1, 0.0));
         assert_eq!(p.objects[2].id, 7);
         assert!(matches!(p.objects[3].shape, Shape::Polygon { ref points } if points.len() == 5));
-        let once = write_instance(p.name.as_deref(), p.workspace, &p.objects);
+        let once = write_instance(p.name.as_deref(), p.workspace, &p.objects, &[]);
         let again = parts(&once).unwrap();
         assert_eq!(again, p);
         assert_eq!(
-            write_instance(again.name.as_deref(), again.workspace, &again.objects),
+            write_instance(again.name.as_deref(), again.workspace, &again.objects, &[]),
             once
         );
     }

@@ -190,7 +190,7 @@ fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 }
 
 /// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
-/// `place_time`, each optional: `default`'s value when missing); unknown keys are refused.
+/// `place_time`, `table_top`, `clearance`, each optional: `default`'s value when missing); unknown keys are refused.
 fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
     let bad = |m: String| PyValueError::new_err(format!("robot: {m}"));
     let mut r = default;
@@ -212,9 +212,11 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             "speed" => r.speed = number()?,
             "pick_time" => r.pick_s = number()?,
             "place_time" => r.place_s = number()?,
+            "table_top" => r.table_top = number()?,
+            "clearance" => r.clearance = number()?,
             _ => {
                 return Err(bad(format!(
-                    "unknown field {key:?} (expected home, speed, pick_time, place_time)"
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time, table_top, clearance)"
                 )));
             }
         }
@@ -287,13 +289,16 @@ impl PyInstance {
     /// - `weights`: n positive numbers, each object's cost per action for the `weighted`
     ///   objective (default all 1);
     /// - `robot`: a dict of the file format's robot fields, each optional: `home` `(x, y)`,
-    ///   `speed`, `pick_time`, `place_time` (default: home at the middle of the lower edge,
-    ///   speed 0.5, 1 s per pick and per place).
+    ///   `speed`, `pick_time`, `place_time`, `table_top`, `clearance` (default: home at the
+    ///   middle of the lower edge, speed 0.5, 1 s per pick and per place, the table top at 0,
+    ///   a clearance of 0.05 x the workspace's longer side);
+    /// - `heights`: n numbers or `None`s, each object's height (default, `None`: half its
+    ///   footprint's smallest dimension).
     ///
     /// Raises ValueError naming the object and reason (overlap, outside the workspace, a
     /// weight that is not positive, ...) or the robot's field.
     #[staticmethod]
-    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None))]
+    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None, heights = None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn from_arrays(
         workspace: &Bound<'_, PyAny>,
@@ -304,6 +309,7 @@ impl PyInstance {
         name: Option<String>,
         weights: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyDict>>,
+        heights: Option<Vec<Option<f64>>>,
     ) -> PyResult<PyInstance> {
         let workspace = parse_workspace(workspace)?;
         let start = parse_poses(start, "start")?;
@@ -345,11 +351,31 @@ impl PyInstance {
         }
         let invalid = |source| bad_input(trlb_io::IoError::Instance { file: None, source });
         let mut inst = trlb::Instance::new(name, workspace, objects).map_err(invalid)?;
+        if let Some(h) = heights {
+            inst = inst.with_heights(h).map_err(invalid)?;
+        }
         if let Some(d) = robot {
             let model = parse_robot(d, *inst.robot())?;
             inst = inst.with_robot(model).map_err(invalid)?;
         }
         Ok(PyInstance::new(inst))
+    }
+
+    /// This instance with some robot fields replaced: a dict of the file's `robot` fields, as
+    /// `from_arrays` takes (e.g. `{"speed": 500, "pick_time": 0.5}`). Raises ValueError
+    /// naming the field.
+    fn with_robot(&self, robot: &Bound<'_, PyDict>) -> PyResult<PyInstance> {
+        let model = parse_robot(robot, *self.inner.robot())?;
+        let inst = (*self.inner).clone().with_robot(model).map_err(|source| {
+            bad_input(trlb_io::IoError::Instance { file: None, source })
+        })?;
+        Ok(PyInstance::new(inst))
+    }
+
+    /// Per-object heights, in object order (the given ones and the defaults).
+    #[getter]
+    fn heights(&self) -> Vec<f64> {
+        (0..self.inner.len()).map(|i| self.inner.height(i)).collect()
     }
 
     /// The instance as `trlb-instance/1` JSON (exact: reading it back gives the same instance).
@@ -406,7 +432,8 @@ impl PyInstance {
         self.inner.objects().iter().map(|o| o.weight).collect()
     }
 
-    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`.
+    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`,
+    /// `table_top`, `clearance`.
     #[getter]
     fn robot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = self.inner.robot();
@@ -415,6 +442,8 @@ impl PyInstance {
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;
         d.set_item("place_time", r.place_s)?;
+        d.set_item("table_top", r.table_top)?;
+        d.set_item("clearance", r.clearance)?;
         Ok(d)
     }
 

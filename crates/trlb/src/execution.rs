@@ -15,7 +15,10 @@
 
 use crate::model::Instance;
 use crate::plan::Action;
-pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, RobotModel};
+pub use crate::types::{
+    DEFAULT_CLEARANCE_FRACTION, DEFAULT_HEIGHT_FRACTION, DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED,
+    DEFAULT_TABLE_TOP, RobotModel,
+};
 
 /// The execution figures of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -38,7 +41,7 @@ pub struct Execution {
 ///     start: Pose::new(3.0, 4.0, 0.0), goal: Pose::new(7.0, 4.0, 0.0), weight: 1.0 };
 /// let inst = Instance::new(None, Workspace { width: 10.0, height: 10.0 }, vec![o]).unwrap();
 /// let plan = [Action { object: 0, to: Pose::new(7.0, 4.0, 0.0), kind: ActionKind::Goal }];
-/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0 };
+/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0, ..*inst.robot() };
 /// // (0,0) -> (3,4): 5, -> (7,4): 4, -> (0,0): sqrt(65).
 /// assert!((travel(&inst, &plan, &robot) - (9.0 + 65f64.sqrt())).abs() < 1e-12);
 /// ```
@@ -87,7 +90,9 @@ pub fn measure(instance: &Instance, actions: &[Action]) -> Execution {
     }
 }
 
-fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
+/// Execution time from a travel and an action count (the one formula, shared by the
+/// trajectory's timing).
+pub(crate) fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
     travel / robot.speed + actions as f64 * (robot.pick_s + robot.place_s)
 }
 
@@ -226,6 +231,7 @@ mod tests {
             speed: 2.0,
             pick_s: 0.25,
             place_s: 0.0,
+            ..*inst.robot()
         };
         let inst = inst.with_robot(fast).unwrap();
         // From (0,0): 5 to (4,3) instead of 3, and back 4 from (4,5)... sqrt(41).
@@ -265,6 +271,17 @@ mod tests {
                     ..base
                 },
                 "robot: home (inf, 0) must be finite",
+            ),
+            (
+                RobotModel { clearance: 0.0, ..base },
+                "robot: clearance 0 must be positive, finite",
+            ),
+            (
+                RobotModel {
+                    table_top: f64::NAN,
+                    ..base
+                },
+                "robot: table top NaN must be finite",
             ),
         ] {
             let e = inst.clone().with_robot(bad).unwrap_err().to_string();
@@ -330,6 +347,7 @@ mod tests {
             speed: 1e-50,
             pick_s: 1e50,
             place_s: 1e50,
+            ..*inst.robot()
         };
         let inst = inst.with_robot(extreme).unwrap();
         let goal = |object: usize| Action {

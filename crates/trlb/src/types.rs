@@ -180,6 +180,16 @@ pub const DEFAULT_SPEED: f64 = 0.5;
 pub const DEFAULT_PICK_S: f64 = 1.0;
 /// Default duration of one place, seconds.
 pub const DEFAULT_PLACE_S: f64 = 1.0;
+/// Default height of the table top (the plane the objects stand on), length units: 0, so the
+/// table top is the plane z = 0 of the trajectory and the MuJoCo scene.
+pub const DEFAULT_TABLE_TOP: f64 = 0.0;
+/// Default approach clearance as a fraction of the workspace's longer side (30 mm on a 0.6 m
+/// table): far enough above the tallest object that a carried object never grazes one, short
+/// enough that the vertical moves stay a small part of a pick.
+pub const DEFAULT_CLEARANCE_FRACTION: f64 = 0.05;
+/// An object's default height as a fraction of its footprint's smallest dimension (a disc of
+/// radius r stands r high): squat enough to stand stably under gravity whatever its shape.
+pub const DEFAULT_HEIGHT_FRACTION: f64 = 0.5;
 
 /// The robot that executes a plan: where its end effector rests, how fast it moves, how long
 /// a pick and a place take.
@@ -194,17 +204,28 @@ pub struct RobotModel {
     pub pick_s: f64,
     /// Duration of one place, seconds (0 or more).
     pub place_s: f64,
+    /// Height of the table top above the robot's z = 0, length units (finite; the objects
+    /// stand on it). Used by the trajectory and the MuJoCo scene, not by planning.
+    pub table_top: f64,
+    /// Approach clearance, length units (positive): the gripper moves between actions with
+    /// its tool point this far above the tallest object, and carries an object with the
+    /// object's bottom this far above it. Used by the trajectory, not by planning.
+    pub clearance: f64,
 }
 
 impl RobotModel {
     /// The default robot for `workspace`: home at the middle of its lower edge
-    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`], the
+    /// table top at [`DEFAULT_TABLE_TOP`] and a clearance of [`DEFAULT_CLEARANCE_FRACTION`]
+    /// of the workspace's longer side.
     pub fn default_for(workspace: &Workspace) -> RobotModel {
         RobotModel {
             home: (workspace.width / 2.0, 0.0),
             speed: DEFAULT_SPEED,
             pick_s: DEFAULT_PICK_S,
             place_s: DEFAULT_PLACE_S,
+            table_top: DEFAULT_TABLE_TOP,
+            clearance: DEFAULT_CLEARANCE_FRACTION * workspace.width.max(workspace.height),
         }
     }
 
@@ -212,7 +233,8 @@ impl RobotModel {
     /// and finite, or a duration that is negative or not finite; or values whose figures
     /// could overflow: a home coordinate or a duration beyond [`MAX_COORDINATE`] (1e50), a
     /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
-    /// for any plan of fewer than 1e200 actions.
+    /// for any plan of fewer than 1e200 actions. The table top must be finite and the
+    /// clearance positive and finite (both at most 1e50 in magnitude).
     pub fn check(&self) -> Result<(), String> {
         let (x, y) = self.home;
         if !(x.is_finite() && y.is_finite()) {
@@ -254,6 +276,18 @@ impl RobotModel {
                     display_number(v)
                 ));
             }
+        }
+        if !self.table_top.is_finite() || self.table_top.abs() > MAX_COORDINATE {
+            return Err(format!(
+                "table top {} must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                display_number(self.table_top)
+            ));
+        }
+        if !(self.clearance.is_finite() && self.clearance > 0.0 && self.clearance <= MAX_COORDINATE) {
+            return Err(format!(
+                "clearance {} must be positive, finite and at most {MAX_COORDINATE:e}",
+                display_number(self.clearance)
+            ));
         }
         Ok(())
     }

@@ -132,6 +132,33 @@ pub enum InstanceError {
         /// Given weight.
         weight: f64,
     },
+    /// A height that is not positive and finite.
+    #[error("object {id}: height {} is invalid: it must be positive and finite", display_number(*.height))]
+    BadHeight {
+        /// Object id.
+        id: u64,
+        /// Given height.
+        height: f64,
+    },
+    /// A height beyond the coordinate bound.
+    #[error(
+        "object {id}: height {} is too large: heights must be at most {:e}",
+        display_number(*.height), crate::tolerance::MAX_COORDINATE
+    )]
+    HeightTooLarge {
+        /// Object id.
+        id: u64,
+        /// Given height.
+        height: f64,
+    },
+    /// Not one height per object (a caller's list of the wrong length).
+    #[error("{given} heights given for {objects} objects")]
+    HeightCount {
+        /// Heights given.
+        given: usize,
+        /// Objects of the instance.
+        objects: usize,
+    },
     /// The robot model is unusable (see [`RobotModel::check`]).
     #[error("robot: {reason}")]
     BadRobot {
@@ -190,6 +217,9 @@ pub struct Instance {
     robot: RobotModel,
     /// Per object: its start may stand for its goal (see [`Instance::at_target`]).
     start_is_goal: Vec<bool>,
+    /// Per object: the height given by the input, `None` for the default
+    /// ([`Instance::height`]). Empty when no height was given (the common case).
+    heights: Vec<Option<f64>>,
 }
 
 /// `min(workspace part, object part)`, see [`Instance::tolerance`].
@@ -237,6 +267,7 @@ impl Instance {
             index,
             robot: RobotModel::default_for(&workspace),
             start_is_goal: Vec::new(),
+            heights: Vec::new(),
         };
         inst.check_placements()?;
         let start_is_goal = inst.starts_that_are_goals();
@@ -333,6 +364,67 @@ impl Instance {
             .map_err(|reason| InstanceError::BadRobot { reason })?;
         self.robot = robot;
         Ok(self)
+    }
+
+    /// This instance with per-object heights, in object order: `Some(h)` an object's height
+    /// (positive, finite, at most 1e50), `None` its default ([`Instance::height`]). Heights
+    /// do not change planning (objects are lifted over each other); they are the third
+    /// dimension of the trajectory and the MuJoCo scene.
+    ///
+    /// ```
+    /// use trlb::{Instance, ObjectSpec, Pose, Shape, Workspace};
+    /// let o = |id, x| ObjectSpec { id, shape: Shape::Disc { radius: 1.0 },
+    ///     start: Pose::new(x, 2.0, 0.0), goal: Pose::new(x, 2.0, 0.0), weight: 1.0 };
+    /// let inst = Instance::new(None, Workspace { width: 10.0, height: 4.0 }, vec![o(0, 2.0), o(1, 5.0)]).unwrap();
+    /// let inst = inst.with_heights(vec![Some(3.0), None]).unwrap();
+    /// assert_eq!((inst.height(0), inst.height(1)), (3.0, 1.0)); // default: half of 2
+    /// assert_eq!(inst.tallest(), 3.0);
+    /// let err = inst.with_heights(vec![Some(0.0), None]).unwrap_err().to_string();
+    /// assert_eq!(err, "object 0: height 0 is invalid: it must be positive and finite");
+    /// ```
+    pub fn with_heights(mut self, heights: Vec<Option<f64>>) -> Result<Instance, InstanceError> {
+        if heights.len() != self.len() {
+            return Err(InstanceError::HeightCount {
+                given: heights.len(),
+                objects: self.len(),
+            });
+        }
+        for (o, h) in self.objects.iter().zip(&heights) {
+            match *h {
+                Some(height) if !(height.is_finite() && height > 0.0) => {
+                    return Err(InstanceError::BadHeight { id: o.id, height });
+                }
+                Some(height) if height > crate::tolerance::MAX_COORDINATE => {
+                    return Err(InstanceError::HeightTooLarge { id: o.id, height });
+                }
+                _ => {}
+            }
+        }
+        self.heights = if heights.iter().all(Option::is_none) {
+            Vec::new()
+        } else {
+            heights
+        };
+        Ok(self)
+    }
+
+    /// The height object `index` was given, `None` when it has the default.
+    pub fn given_height(&self, index: usize) -> Option<f64> {
+        self.heights.get(index).copied().flatten()
+    }
+
+    /// Object `index`'s height, length units: the given one, else
+    /// [`crate::types::DEFAULT_HEIGHT_FRACTION`] (one half) of its footprint's smallest
+    /// dimension ([`Shape::min_size`]: a disc of radius r stands r high).
+    pub fn height(&self, index: usize) -> f64 {
+        self.given_height(index).unwrap_or_else(|| {
+            crate::types::DEFAULT_HEIGHT_FRACTION * self.objects[index].shape.min_size()
+        })
+    }
+
+    /// The tallest object's height (the approach clearance is measured from it).
+    pub fn tallest(&self) -> f64 {
+        (0..self.len()).map(|i| self.height(i)).fold(0.0, f64::max)
     }
 
     /// The length tolerance of every test on this instance (overlap, excursion, "same

@@ -268,6 +268,8 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            table_top: 0.0,
+            clearance: 1.0,
         };
         let inst = Instance::new(None, ws, objs).unwrap().with_robot(robot).unwrap();
         let scene = Scene::new(&inst);

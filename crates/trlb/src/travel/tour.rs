@@ -618,6 +618,8 @@ mod tests {
             speed: 1.0,
             pick_s: 0.0,
             place_s: 0.0,
+            table_top: 0.0,
+            clearance: 1.0,
         }
     }
 
