@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand};
 use trlb::{Budget, Instance, PlannerConfig};
 
 mod bench;
+mod export;
 mod generate_cmd;
 mod interrupt;
 mod limit;
@@ -137,6 +138,8 @@ enum Command {
     Generate(generate_cmd::GenerateArgs),
     /// Sweep instance sets x planners x seeds in parallel: JSON lines, summary, plots.
     Bench(bench::BenchArgs),
+    /// Write a plan's gripper trajectory (--trajectory, metres) and/or the MuJoCo scene (--mjcf).
+    Export(export::ExportArgs),
 }
 
 /// A failure with its exit code.
@@ -260,6 +263,7 @@ fn run(command: Command) -> Result<(), Failure> {
         }
         Command::Generate(args) => generate_cmd::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Export(args) => export::run(args),
         Command::Render(args) => {
             let summary = render::run(&args).map_err(|e| Failure {
                 code: e.code,

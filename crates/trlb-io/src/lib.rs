@@ -5,6 +5,8 @@
 //! - importers of the published benchmark files: TRLB arrangement pairs
 //!   ([`trlb_pair_from_json`]) and heteTORO instances ([`hetetoro_from_json`]);
 //! - the CLI's `INSTANCE` argument: [`load_instance`];
+//! - a plan's gripper waypoints as `trlb-trajectory/1`: [`trajectory_to_json`]; the MuJoCo
+//!   scene (MJCF) of an instance: [`scene_to_mjcf`];
 //! - the statistics of a run in file form (plan files, bench records, the Python dict):
 //!   [`PlanStats`], [`RunStats`]; `trlb bench` records: [`bench::Record`]; what a sweep
 //!   consists of (sets, seeds, runs, shards, the record of a run): [`sweep`]; its summary
@@ -21,6 +23,8 @@ mod instance;
 mod json;
 pub mod limit;
 mod load;
+mod mjcf;
+mod motion;
 mod plan;
 pub mod shape;
 mod stats;
@@ -32,6 +36,8 @@ pub use error::IoError;
 pub use hetetoro::hetetoro_from_json;
 pub use instance::{INSTANCE_FORMAT, instance_from_json, instance_to_json};
 pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
+pub use mjcf::{ELLIPSE_SIDES, scene_to_mjcf};
+pub use motion::{TRAJECTORY_FORMAT, trajectory_to_json};
 pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
 pub use stats::{ImprovementStat, PlanStats, RunStats};
 pub use trlb_pairs::trlb_pair_from_json;

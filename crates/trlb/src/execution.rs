@@ -273,7 +273,10 @@ mod tests {
                 "robot: home (inf, 0) must be finite",
             ),
             (
-                RobotModel { clearance: 0.0, ..base },
+                RobotModel {
+                    clearance: 0.0,
+                    ..base
+                },
                 "robot: clearance 0 must be positive, finite",
             ),
             (

@@ -38,11 +38,12 @@
 #![deny(missing_docs)]
 
 mod auto;
-// Every module is private; the crate root re-exports the API. Five modules are public as
+// Every module is private; the crate root re-exports the API. Six modules are public as
 // groups of an API of their own (each exposes only that API): `generate` (instance
 // generators), `geometry` (shapes, footprints, overlap tests), `graph` (dependency graphs,
-// SCCs, the lower bound), `primitive` (primitive plans with external buffers) and
-// `execution` (the robot model and a plan's travel and execution time).
+// SCCs, the lower bound), `primitive` (primitive plans with external buffers),
+// `execution` (the robot model and a plan's travel and execution time) and `motion` (a
+// plan's gripper waypoints in metres, timed by the robot model).
 mod baselines;
 mod budget;
 mod buffers;
@@ -56,6 +57,7 @@ pub mod geometry;
 pub mod graph;
 mod inspect;
 mod model;
+pub mod motion;
 mod plan;
 pub mod primitive;
 mod rng;

@@ -10,6 +10,7 @@ mod cli;
 mod common;
 mod corpus;
 mod docs;
+mod export;
 mod generate;
 mod graphs;
 mod large_limits;

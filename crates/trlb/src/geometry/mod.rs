@@ -279,6 +279,21 @@ impl ShapeGeometry {
         self.radius
     }
 
+    /// A polygon's convex parts in the object's frame, each counter-clockwise: the polygon
+    /// itself when convex, the exact partition the kernels use when concave (their union is
+    /// the polygon, their interiors disjoint). Empty for discs, rectangles and ellipses,
+    /// which are not polygons. For exporters (the MuJoCo scene: one convex geom per part).
+    pub fn convex_parts(&self) -> Vec<Vec<[f64; 2]>> {
+        match &self.local {
+            Local::Convex { v, .. } => vec![v.clone()],
+            Local::Concave { v, parts, .. } => parts
+                .iter()
+                .map(|&(a, b)| v[a as usize..b as usize].to_vec())
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// Number of convex parts (1 unless the shape is a concave polygon).
     pub fn num_parts(&self) -> usize {
         match &self.local {
