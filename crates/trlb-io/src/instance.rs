@@ -379,7 +379,10 @@ mod tests {
     fn heights_and_the_table_are_read_written_and_checked() {
         let text = WEIGHTED
             .replace("\"weight\": 2.5", "\"weight\": 2.5, \"height\": 0.75")
-            .replace("\"speed\": 0.25", "\"speed\": 0.25, \"table_top\": 0.7, \"clearance\": 0.2");
+            .replace(
+                "\"speed\": 0.25",
+                "\"speed\": 0.25, \"table_top\": 0.7, \"clearance\": 0.2",
+            );
         let inst = instance_from_json(&text).unwrap();
         assert_eq!((inst.height(0), inst.height(1)), (0.75, 1.0));
         assert_eq!((inst.given_height(0), inst.given_height(1)), (Some(0.75), None));
@@ -394,12 +397,20 @@ mod tests {
         // Without them nothing new is written: old files are written back unchanged.
         let plain = instance_to_json(&instance_from_json(WEIGHTED).unwrap());
         assert!(
-            !plain.contains("2.5, \"height\"") && !plain.contains("clearance") && !plain.contains("table_top"),
+            !plain.contains("2.5, \"height\"")
+                && !plain.contains("clearance")
+                && !plain.contains("table_top"),
             "{plain}"
         );
         for (with, says) in [
-            ("\"height\": -1", "object 5: height -1 is invalid: it must be positive and finite"),
-            ("\"height\": \"tall\"", "object 0 (id 5): \"height\" must be a number"),
+            (
+                "\"height\": -1",
+                "object 5: height -1 is invalid: it must be positive and finite",
+            ),
+            (
+                "\"height\": \"tall\"",
+                "object 0 (id 5): \"height\" must be a number",
+            ),
             ("\"height\": 1e60", "object 5: height 1e60 is too large"),
         ] {
             let e = instance_from_json(&text.replace("\"height\": 0.75", with))

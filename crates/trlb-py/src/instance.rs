@@ -366,9 +366,10 @@ impl PyInstance {
     /// naming the field.
     fn with_robot(&self, robot: &Bound<'_, PyDict>) -> PyResult<PyInstance> {
         let model = parse_robot(robot, *self.inner.robot())?;
-        let inst = (*self.inner).clone().with_robot(model).map_err(|source| {
-            bad_input(trlb_io::IoError::Instance { file: None, source })
-        })?;
+        let inst = (*self.inner)
+            .clone()
+            .with_robot(model)
+            .map_err(|source| bad_input(trlb_io::IoError::Instance { file: None, source }))?;
         Ok(PyInstance::new(inst))
     }
 

@@ -353,6 +353,35 @@ fn render_svg(
     }
 }
 
+/// The plan's gripper trajectory as `trlb-trajectory/1` JSON text (`trlb export
+/// --trajectory`): per action the waypoints approach, descend, grasp, lift, transfer,
+/// descend, release, retreat, in metres (`unit_m` metres per instance unit), timed by the
+/// instance's robot model (the last time is the plan's execution time). `plan` as `check`
+/// takes it; an invalid plan raises `InvalidPlanError`, a bad unit ValueError.
+/// `check=False` skips the validator: the motion of a plan that may collide, for testing what
+/// a simulation catches (`trlb.mujoco.execute(..., check=False)`).
+#[pyfunction]
+#[pyo3(signature = (instance, plan, unit_m = 1.0, *, check = true))]
+fn trajectory(instance: &PyInstance, plan: &Bound<'_, PyAny>, unit_m: f64, check: bool) -> PyResult<String> {
+    let inst = &instance.inner;
+    let actions = actions::actions_from(inst, plan)?;
+    if check {
+        trlb::validate(inst, &actions)
+            .map_err(|v| InvalidPlanError::new_err(format!("invalid plan: {v}")))?;
+    }
+    let tr = trlb::motion::trajectory(inst, &actions, unit_m).map_err(bad_input)?;
+    Ok(trlb_io::trajectory_to_json(inst, &tr, None, None))
+}
+
+/// The instance's MuJoCo scene as MJCF text (`trlb export --mjcf`): the table, every object
+/// a free body `object_<id>` at its start, a mocap body `gripper`, one inactive weld
+/// `grasp_<id>` per object; lengths in metres (`unit_m` metres per instance unit).
+#[pyfunction]
+#[pyo3(signature = (instance, unit_m = 1.0))]
+fn mjcf(instance: &PyInstance, unit_m: f64) -> PyResult<String> {
+    trlb_io::scene_to_mjcf(&instance.inner, unit_m).map_err(bad_input)
+}
+
 /// Fast tabletop rearrangement planning with lazy buffers (TRLB, ICRA 2022), in Rust.
 #[pymodule]
 fn _trlb(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -366,6 +395,8 @@ fn _trlb(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(inspect, m)?)?;
     m.add_function(wrap_pyfunction!(generate, m)?)?;
     m.add_function(wrap_pyfunction!(render_svg, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(mjcf, m)?)?;
     m.add_function(wrap_pyfunction!(_check_time_limit, m)?)?;
     sweep::register(m)?;
     Ok(())

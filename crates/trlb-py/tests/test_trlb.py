@@ -544,3 +544,21 @@ def test_optimal_planner_reports_its_claims():
     assert isinstance(r.stats["candidate_level"], int)
     with pytest.raises(ValueError, match="at most 16 objects; the instance has 17"):
         trlb.solve(trlb.generate("discs:n=17:density=0.3:seed=0"), planner="optimal")
+
+
+def test_heights_and_the_robot_table_are_read_checked_and_kept():
+    inst = trlb.Instance.from_arrays((10, 6), 1.0, [[3, 3, 0], [7, 3, 0]], [[7, 3, 0], [3, 3, 0]], heights=[0.5, None])
+    assert inst.heights == [0.5, 1.0]  # the default: half of the disc's diameter
+    assert '"height": 0.5' in inst.to_json() and inst.to_json().count('"height": ') == 2  # + the workspace's
+    raised = inst.with_robot({"table_top": 0.7, "clearance": 0.2})
+    assert (raised.robot["table_top"], raised.robot["clearance"]) == (0.7, 0.2)
+    assert inst.robot["clearance"] == 0.5  # 5 % of the longer side
+    with pytest.raises(ValueError, match="object 0: height -1 is invalid: it must be positive and finite"):
+        trlb.Instance.from_arrays((10, 6), 1.0, [[3, 3, 0]], [[7, 3, 0]], heights=[-1])
+    with pytest.raises(ValueError, match="robot: clearance 0 must be positive"):
+        inst.with_robot({"clearance": 0})
+    # The trajectory's last time is the plan's execution time.
+    result = trlb.solve(raised)
+    motion = json.loads(trlb.trajectory(raised, result, 0.1))
+    assert motion["execution_time_s"] == result.stats["execution_time_s"] == motion["end"]["t"]
+    assert motion["travel_height_m"] == pytest.approx(0.1 * (0.7 + 1.0 + 0.2))

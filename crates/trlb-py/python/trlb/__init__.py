@@ -26,8 +26,10 @@ from ._trlb import (
     check,
     generate,
     inspect,
+    mjcf,
     render_svg,
     solve,
+    trajectory,
 )
 
 __all__ = [
@@ -39,6 +41,8 @@ __all__ = [
     "check",
     "generate",
     "inspect",
+    "mjcf",
     "render_svg",
     "solve",
+    "trajectory",
 ]

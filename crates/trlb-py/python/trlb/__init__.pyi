@@ -50,12 +50,19 @@ class Instance:
         name: Optional[str] = None,
         weights: Optional[npt.ArrayLike] = None,
         robot: Optional[Mapping[str, Any]] = None,
+        heights: Optional[Sequence[Optional[float]]] = None,
     ) -> "Instance":
         """Builds an instance from ``(n, 3)`` pose arrays ``[x, y, theta]`` (radians), one
         shape for all objects or one per object, and ``(width, height)``; ``weights``: n
         positive numbers (the ``weighted`` objective's cost per action, default 1);
         ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed``, ``pick_time``,
-        ``place_time``. Bad values raise ValueError naming the object or the field."""
+        ``place_time``, ``table_top``, ``clearance``; ``heights``: n heights or ``None`` (the
+        default). Bad values raise ValueError naming the object or the field."""
+    def with_robot(self, robot: Mapping[str, Any]) -> "Instance":
+        """A copy with the given robot fields replaced (ValueError naming a bad field)."""
+    @property
+    def heights(self) -> List[float]:
+        """Per-object heights (given or default), in object order."""
     def to_json(self) -> str:
         """The instance as ``trlb-instance/1`` JSON (reads back to the same instance)."""
     @property
@@ -79,7 +86,8 @@ class Instance:
         """Per-object weights, in object order."""
     @property
     def robot(self) -> Dict[str, Any]:
-        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``."""
+        """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``,
+        ``table_top``, ``clearance``."""
     @property
     def density(self) -> float:
         """Total footprint area over workspace area."""
@@ -125,6 +133,10 @@ def solve(
     or paper notation; ``time_limit`` in seconds; ``first_plan`` stops ``auto`` at its first
     plan. A limit reached is a status, not an exception."""
 
+def trajectory(instance: Instance, plan: PlanLike, unit_m: float = 1.0, *, check: bool = True) -> str:
+    """The plan's gripper waypoints as ``trlb-trajectory/1`` JSON text, in metres."""
+def mjcf(instance: Instance, unit_m: float = 1.0) -> str:
+    """The instance's MuJoCo scene (MJCF text), in metres."""
 def check(instance: Instance, plan: PlanLike) -> Dict[str, Any]:
     """Replays the plan; returns actions, buffers, running_buffer, moved_more_than_once, or
     raises InvalidPlanError naming the first bad action and object."""

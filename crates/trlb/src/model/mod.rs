@@ -417,9 +417,8 @@ impl Instance {
     /// [`crate::types::DEFAULT_HEIGHT_FRACTION`] (one half) of its footprint's smallest
     /// dimension ([`Shape::min_size`]: a disc of radius r stands r high).
     pub fn height(&self, index: usize) -> f64 {
-        self.given_height(index).unwrap_or_else(|| {
-            crate::types::DEFAULT_HEIGHT_FRACTION * self.objects[index].shape.min_size()
-        })
+        self.given_height(index)
+            .unwrap_or_else(|| crate::types::DEFAULT_HEIGHT_FRACTION * self.objects[index].shape.min_size())
     }
 
     /// The tallest object's height (the approach clearance is measured from it).
