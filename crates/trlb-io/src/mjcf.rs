@@ -40,7 +40,7 @@ const TABLE_THICKNESS: f64 = 0.04;
 ///     "workspace": {"width": 10, "height": 4},
 ///     "objects": [{"id": 5, "shape": {"kind": "disc", "radius": 1}, "start": [2, 2], "goal": [8, 2]}]}"#).unwrap();
 /// let xml = trlb_io::scene_to_mjcf(&inst, 0.01).unwrap();
-/// assert!(xml.contains(r#"<body name="object_5" pos="0.02 0.02 0""#), "{xml}");
+/// assert!(xml.contains(r#"<body name="object_5" pos="0.02 0.02 0.0""#), "{xml}");
 /// assert!(xml.contains(r#"<weld name="grasp_5" body1="gripper" body2="object_5" active="false""#));
 /// ```
 pub fn scene_to_mjcf(inst: &Instance, unit_m: f64) -> Result<String, MotionError> {
@@ -90,31 +90,23 @@ pub fn scene_to_mjcf(inst: &Instance, unit_m: f64) -> Result<String, MotionError
         );
         let solid = format!("rgba=\"{rgba}\"");
         match &o.shape {
-            Shape::Disc { radius } => {
+            Shape::Disc { .. } | Shape::Rectangle { .. } => {
+                // MuJoCo's sizes: a cylinder's radius, a box's half sides, then half the height.
+                let (kind, xy) = match o.shape {
+                    Shape::Disc { radius } => ("cylinder", n(m(radius))),
+                    Shape::Rectangle { length, width } => {
+                        ("box", format!("{} {}", n(m(length) / 2.0), n(m(width) / 2.0)))
+                    }
+                    _ => unreachable!("matched above"),
+                };
                 for (out, z, attrs, gname) in [
                     (&mut bodies, hgt, &solid, format!("{name}_0")),
                     (&mut goals, shadow, &ghost, format!("goal_{}_0", o.id)),
                 ] {
                     let _ = writeln!(
                         out,
-                        "      <geom name=\"{gname}\" type=\"cylinder\" pos=\"0 0 {}\" size=\"{} {}\" {attrs}/>",
+                        "      <geom name=\"{gname}\" type=\"{kind}\" pos=\"0 0 {}\" size=\"{xy} {}\" {attrs}/>",
                         n(z / 2.0),
-                        n(m(*radius)),
-                        n(z / 2.0)
-                    );
-                }
-            }
-            Shape::Rectangle { length, width } => {
-                for (out, z, attrs, gname) in [
-                    (&mut bodies, hgt, &solid, format!("{name}_0")),
-                    (&mut goals, shadow, &ghost, format!("goal_{}_0", o.id)),
-                ] {
-                    let _ = writeln!(
-                        out,
-                        "      <geom name=\"{gname}\" type=\"box\" pos=\"0 0 {}\" size=\"{} {} {}\" {attrs}/>",
-                        n(z / 2.0),
-                        n(m(*length) / 2.0),
-                        n(m(*width) / 2.0),
                         n(z / 2.0)
                     );
                 }
