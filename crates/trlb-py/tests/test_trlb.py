@@ -483,8 +483,9 @@ def test_weights_choose_the_object_that_waits():
 
 def test_robot_model_from_a_dict():
     inst = swap(robot={"home": (0, 0), "speed": 2, "pick_time": 0.5})
-    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0}
-    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0}
+    heights = {"table_top": 0.0, "clearance": 0.5}  # the defaults: 5 % of the longer side 10
+    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0, **heights}
+    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0, **heights}
     r = trlb.solve(inst, seed=0)
     t = r.stats["travel"]
     assert abs(r.stats["execution_time_s"] - (t / 2 + 1.5 * len(r))) < 1e-9
