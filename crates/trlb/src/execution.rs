@@ -19,7 +19,8 @@
 use crate::model::Instance;
 use crate::plan::Action;
 pub use crate::types::{
-    DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, DEFAULT_SPEED_M_S, Gripper, Reach, RobotModel,
+    DEFAULT_CLEARANCE_FRACTION, DEFAULT_HEIGHT_FRACTION, DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED,
+    DEFAULT_SPEED_M_S, DEFAULT_TABLE_TOP, Gripper, Reach, RobotModel,
 };
 
 /// The execution figures of a plan.
@@ -95,7 +96,9 @@ pub fn measure(instance: &Instance, actions: &[Action]) -> Execution {
     }
 }
 
-fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
+/// Execution time from a travel and an action count (the one formula, shared by the
+/// trajectory's timing).
+pub(crate) fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
     travel / robot.speed + actions as f64 * (robot.pick_s + robot.place_s)
 }
 
@@ -295,6 +298,20 @@ mod tests {
                     ..base.clone()
                 },
                 "robot: home (inf, 0) must be finite",
+            ),
+            (
+                RobotModel {
+                    clearance: 0.0,
+                    ..base.clone()
+                },
+                "robot: clearance 0 must be positive, finite",
+            ),
+            (
+                RobotModel {
+                    table_top: f64::NAN,
+                    ..base.clone()
+                },
+                "robot: table top NaN must be finite",
             ),
         ] {
             let e = inst.clone().with_robot(bad).unwrap_err().to_string();
