@@ -19,9 +19,10 @@ pub struct ExportArgs {
     /// Write the MuJoCo scene (MJCF: table, objects, mocap gripper, welds) to this file.
     #[arg(long, value_name = "OUT.xml")]
     pub mjcf: Option<PathBuf>,
-    /// Metres per instance length unit (0.001 for an instance in millimetres).
-    #[arg(long, value_name = "M", default_value_t = 1.0, allow_hyphen_values = true)]
-    pub unit_m: f64,
+    /// Metres per instance length unit (0.001 for an instance in millimetres), over the
+    /// instance's unit (its "unit" or --unit); one of them is needed.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub unit_m: Option<f64>,
     /// Folder of heteTORO named shapes.
     #[arg(long)]
     pub shapes: Option<PathBuf>,
@@ -30,11 +31,16 @@ pub struct ExportArgs {
 }
 
 /// Runs `trlb export`: exit 2 for bad input (no output asked for, a trajectory without a
-/// plan, a bad unit), 1 for an invalid plan.
+/// plan, no unit or a bad one, a trajectory without a known speed), 1 for an invalid plan.
 pub fn run(args: ExportArgs) -> Result<(), Failure> {
     if args.trajectory.is_none() && args.mjcf.is_none() {
         return Err(bad_input(
             "export: nothing to write: give --trajectory OUT.json and/or --mjcf OUT.xml",
+        ));
+    }
+    if args.trajectory.is_some() && args.plan.is_none() {
+        return Err(bad_input(
+            "export: --trajectory needs a PLAN file (trlb export INSTANCE PLAN --trajectory OUT.json)",
         ));
     }
     let mut outputs: Vec<(&str, &std::path::Path)> = Vec::new();
@@ -52,22 +58,23 @@ pub fn run(args: ExportArgs) -> Result<(), Failure> {
     }
     let inst = trlb_io::load_instance(&args.instance, args.shapes.as_deref()).map_err(bad_input)?;
     let inst = args.robot.apply(inst)?;
+    let unit_m = metres_per_unit(args.unit_m, &inst)?;
     // The unit is checked before anything is written.
-    trlb::motion::trajectory(&inst, &[], args.unit_m).map_err(bad_input)?;
+    trlb::motion::trajectory(&inst, &[], unit_m).map_err(bad_input)?;
     let trajectory = match (&args.trajectory, &args.plan) {
-        (None, _) => None,
-        (Some(_), None) => {
-            return Err(bad_input(
-                "export: --trajectory needs a PLAN file (trlb export INSTANCE PLAN --trajectory OUT.json)",
-            ));
-        }
         (Some(path), Some(plan)) => {
+            if !inst.execution_time_known() {
+                // The placeholder speed orders plans but is no speed: no invented times.
+                return Err(bad_input(
+                    "export: --trajectory needs the robot's speed to time the motion, and the instance has neither a unit nor a speed: give --unit U (the default speed is then 0.5 m/s) or --speed V",
+                ));
+            }
             let actions = trlb_io::read_plan_file(&inst, plan).map_err(bad_input)?;
             trlb::validate(&inst, &actions).map_err(|v| Failure {
                 code: 1,
                 message: format!("invalid plan: {v}"),
             })?;
-            let tr = trlb::motion::trajectory(&inst, &actions, args.unit_m).map_err(bad_input)?;
+            let tr = trlb::motion::trajectory(&inst, &actions, unit_m).map_err(bad_input)?;
             let text = trlb_io::trajectory_to_json(
                 &inst,
                 &tr,
@@ -76,6 +83,8 @@ pub fn run(args: ExportArgs) -> Result<(), Failure> {
             );
             Some((path, text, tr))
         }
+        // No trajectory asked for (one without a plan was refused above).
+        _ => None,
     };
     if let Some((path, text, tr)) = trajectory {
         out::write(path, &text)?;
@@ -88,14 +97,27 @@ pub fn run(args: ExportArgs) -> Result<(), Failure> {
         ))?;
     }
     if let Some(path) = &args.mjcf {
-        let xml = trlb_io::scene_to_mjcf(&inst, args.unit_m).map_err(bad_input)?;
+        let xml = trlb_io::scene_to_mjcf(&inst, unit_m).map_err(bad_input)?;
         out::write(path, &xml)?;
         out::stdout_line(format_args!(
             "wrote {}: MuJoCo scene of {} objects ({} m per unit)",
             path.display(),
             inst.len(),
-            trlb::display_number(args.unit_m)
+            trlb::display_number(unit_m)
         ))?;
     }
     Ok(())
+}
+
+/// Metres per instance unit: `--unit-m` when given, else the instance's unit (its `unit` or
+/// `--unit`); neither is bad input (no guessed scale: a table in millimetres read as metres
+/// would be a kilometre wide).
+fn metres_per_unit(unit_m: Option<f64>, inst: &trlb::Instance) -> Result<f64, Failure> {
+    match (unit_m, inst.unit()) {
+        (Some(m), _) => Ok(m),
+        (None, Some(u)) => Ok(u.metres()),
+        (None, None) => Err(bad_input(
+            "export: the instance has no unit: give --unit U (m, cm, mm, in or metres per unit) or --unit-m M (metres per unit)",
+        )),
+    }
 }

@@ -84,6 +84,26 @@ fn the_trajectory_ends_at_the_plans_execution_time_and_the_scene_names_every_obj
             2,
             "unit 0 m is invalid",
         ),
+        // No scale is guessed: the demo has no unit.
+        (
+            vec!["export", demo, "--mjcf", &xml],
+            2,
+            "the instance has no unit: give --unit U (m, cm, mm, in or metres per unit) or --unit-m M",
+        ),
+        // --unit-m scales lengths but gives no speed: no time is invented.
+        (
+            vec![
+                "export",
+                demo,
+                &plan_path,
+                "--trajectory",
+                &traj,
+                "--unit-m",
+                "0.01",
+            ],
+            2,
+            "neither a unit nor a speed: give --unit U (the default speed is then 0.5 m/s) or --speed V",
+        ),
     ] {
         let o = trlb(&args);
         assert_eq!(o.status.code(), Some(code), "{args:?}: {}", stderr(&o));
@@ -95,8 +115,45 @@ fn the_trajectory_ends_at_the_plans_execution_time_and_the_scene_names_every_obj
         r#"{"format": "trlb-plan/1", "actions": [{"object": 1, "to": [6.4, 3.0, 0.0]}]}"#,
     )
     .unwrap();
-    let o = trlb(&["export", demo, &bad, "--trajectory", &traj]);
+    let o = trlb(&["export", demo, &bad, "--trajectory", &traj, "--unit", "cm"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("invalid plan: "), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_instances_unit_is_the_default_scale_and_its_default_speed_times_the_motion() {
+    let dir = std::env::temp_dir().join(format!("trlb-e2e-export-unit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let demo = demo_path();
+    let demo = demo.to_str().unwrap();
+    let p = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (plan_path, traj) = (p("plan.json"), p("motion.json"));
+    assert!(
+        trlb(&["solve", demo, "--unit", "cm", "-o", &plan_path])
+            .status
+            .success()
+    );
+    let read =
+        |path: &str| -> Value { serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap() };
+    let export = |extra: &[&str]| {
+        let mut args = vec!["export", demo, &plan_path, "--trajectory", &traj, "--unit", "cm"];
+        args.extend(extra);
+        let o = trlb(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        read(&traj)
+    };
+    let plan = read(&plan_path);
+    let tr = export(&[]);
+    assert_eq!(tr["unit_m"], 0.01);
+    // 0.5 m/s in centimetres, as the plan was solved: the same time bit for bit.
+    assert!(plan["stats"]["execution_time_s"].is_f64());
+    assert_eq!(tr["execution_time_s"], plan["stats"]["execution_time_s"]);
+    // --unit-m overrides the scale only: positions scale, the times stay.
+    let tr_mm = export(&["--unit-m", "0.001"]);
+    assert_eq!(tr_mm["unit_m"], 0.001);
+    assert_eq!(tr_mm["execution_time_s"], tr["execution_time_s"]);
+    let x = |t: &Value| t["start"]["position"][0].as_f64().unwrap();
+    assert!((x(&tr) - 10.0 * x(&tr_mm)).abs() < 1e-12);
     std::fs::remove_dir_all(&dir).ok();
 }
