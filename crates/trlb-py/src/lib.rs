@@ -365,13 +365,19 @@ fn render_svg(
 /// --trajectory`): per action the waypoints approach, descend, grasp, lift, transfer,
 /// descend, release, retreat, in metres (`unit_m` metres per instance unit), timed by the
 /// instance's robot model (the last time is the plan's execution time). `plan` as `check`
-/// takes it; an invalid plan raises `InvalidPlanError`, a bad unit ValueError.
+/// takes it; an invalid plan raises `InvalidPlanError`, a bad unit ValueError, and so does an
+/// instance with neither a unit nor a robot speed (no invented times, as `trlb export`).
 /// `check=False` skips the validator: the motion of a plan that may collide, for testing what
 /// a simulation catches (`trlb.mujoco.execute(..., check=False)`).
 #[pyfunction]
 #[pyo3(signature = (instance, plan, unit_m = 1.0, *, check = true))]
 fn trajectory(instance: &PyInstance, plan: &Bound<'_, PyAny>, unit_m: f64, check: bool) -> PyResult<String> {
     let inst = &instance.inner;
+    if !inst.execution_time_known() {
+        return Err(PyValueError::new_err(
+            "trajectory needs the robot's speed to time the motion, and the instance has neither a unit nor a speed: give it a unit (Instance.with_unit) or a robot speed",
+        ));
+    }
     let actions = actions::actions_from(inst, plan)?;
     if check {
         trlb::validate(inst, &actions)

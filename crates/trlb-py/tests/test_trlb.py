@@ -613,6 +613,9 @@ def test_heights_and_the_robot_table_are_read_checked_and_kept():
     with pytest.raises(ValueError, match="robot: clearance 0 must be positive"):
         inst.with_robot({"clearance": 0})
     # The trajectory's last time is the plan's execution time.
+    with pytest.raises(ValueError, match="neither a unit nor a speed"):
+        trlb.trajectory(raised, trlb.solve(raised), 0.1)
+    raised = raised.with_unit(0.1)  # decimetres: the default speed is 0.5 m/s, a known time
     result = trlb.solve(raised)
     motion = json.loads(trlb.trajectory(raised, result, 0.1))
     assert motion["execution_time_s"] == result.stats["execution_time_s"] == motion["end"]["t"]

@@ -152,7 +152,8 @@ def solve(
     plan. A limit reached is a status, not an exception."""
 
 def trajectory(instance: Instance, plan: PlanLike, unit_m: float = 1.0, *, check: bool = True) -> str:
-    """The plan's gripper waypoints as ``trlb-trajectory/1`` JSON text, in metres."""
+    """The plan's gripper waypoints as ``trlb-trajectory/1`` JSON text, in metres; ValueError
+    when the instance has neither a unit nor a robot speed (no time to give)."""
 def mjcf(instance: Instance, unit_m: float = 1.0) -> str:
     """The instance's MuJoCo scene (MJCF text), in metres."""
 def check(instance: Instance, plan: PlanLike) -> Dict[str, Any]:

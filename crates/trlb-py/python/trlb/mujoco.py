@@ -137,7 +137,8 @@ def execute(
 
     Lengths are scaled by `unit_m` metres per instance unit (default 1), or so that the
     workspace's longer side is `table_m` metres. `speed_m_s` replaces the robot model's speed
-    (metres per second); the pick and place times are the robot model's. With `frames` (a
+    (metres per second); the pick and place times are the robot model's. An instance without a
+    unit takes the scale as its unit, so its default speed is 0.5 m/s. With `frames` (a
     folder) it writes PNG frames of the camera `camera` at `fps` frames per simulated second
     and ``run.gif`` (see `gif`). Raises ValueError for bad input and ``trlb.InvalidPlanError``
     for a plan the validator rejects; ``check=False`` runs such a plan anyway (to see what the
@@ -145,6 +146,9 @@ def execute(
     """
     mj = _require()
     unit = _table_unit(instance, unit_m, table_m)
+    if instance.unit is None:
+        # The scale chosen is the instance's unit: the default speed (0.5 m/s) follows it.
+        instance = instance.with_unit(unit)
     if speed_m_s is not None:
         if not (math.isfinite(speed_m_s) and speed_m_s > 0):
             raise ValueError(f"speed_m_s {speed_m_s!r} must be a positive number of metres per second")
