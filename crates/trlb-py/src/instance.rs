@@ -190,7 +190,8 @@ fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 }
 
 /// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
-/// `place_time`, each optional: `default`'s value when missing); unknown keys are refused.
+/// `place_time`, `base`, `reach`, `gripper`, `table_top`, `clearance`, each optional:
+/// `default`'s value when missing); unknown keys are refused.
 fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
     let bad = |m: String| PyValueError::new_err(format!("robot: {m}"));
     let mut r = default;
@@ -215,9 +216,26 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             }
             "pick_time" => r.pick_s = number()?,
             "place_time" => r.place_s = number()?,
+            "table_top" => r.table_top = number()?,
+            "clearance" => r.clearance = number()?,
+            k if trlb_io::robot::REACH_FIELDS.contains(&k) => {
+                // One reading of the reach fields for files and dicts: the value as JSON.
+                let text: String = v
+                    .py()
+                    .import("json")?
+                    .call_method1("dumps", (&v,))
+                    .and_then(|t| t.extract())
+                    .map_err(|_| {
+                        bad(format!(
+                            "{key:?} must be plain numbers, lists and dicts, got {}",
+                            type_name(&v)
+                        ))
+                    })?;
+                trlb_io::robot::reach_field_text(&mut r, k, &text).map_err(bad)?;
+            }
             _ => {
                 return Err(bad(format!(
-                    "unknown field {key:?} (expected home, speed, pick_time, place_time)"
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time, base, reach, gripper, table_top, clearance)"
                 )));
             }
         }
@@ -333,13 +351,18 @@ impl PyInstance {
     /// - `unit`: the length unit, `"m"`, `"cm"`, `"mm"`, `"in"` or a number of metres per
     ///   unit (default None: no unit, so no execution time from the default speed);
     /// - `robot`: a dict of the file format's robot fields, each optional: `home` `(x, y)`,
-    ///   `speed` (in the unit per second), `pick_time`, `place_time` (default: home at the
-    ///   middle of the lower edge, 0.5 m/s in the unit, 1 s per pick and per place).
+    ///   `speed` (in the unit per second), `pick_time`, `place_time`, `table_top`, `clearance`,
+    ///   `base` `[x, y]`, `reach`, `gripper` as in the file format (default: home at the
+    ///   middle of the lower edge, 0.5 m/s in the unit, 1 s per pick and per place, the
+    ///   table top at 0, a clearance of 0.05 x the workspace's longer side, the whole table
+    ///   reached with a suction gripper);
+    /// - `heights`: n numbers or `None`s, each object's height (default, `None`: half its
+    ///   footprint's smallest dimension).
     ///
     /// Raises ValueError naming the object and reason (overlap, outside the workspace, a
     /// weight that is not positive, ...) or the robot's field.
     #[staticmethod]
-    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None, unit = None))]
+    #[pyo3(signature = (workspace, shapes, start, goal, *, ids = None, name = None, weights = None, robot = None, unit = None, heights = None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn from_arrays(
         workspace: &Bound<'_, PyAny>,
@@ -351,6 +374,7 @@ impl PyInstance {
         weights: Option<&Bound<'_, PyAny>>,
         robot: Option<&Bound<'_, PyDict>>,
         unit: Option<&Bound<'_, PyAny>>,
+        heights: Option<Vec<Option<f64>>>,
     ) -> PyResult<PyInstance> {
         let workspace = parse_workspace(workspace)?;
         let start = parse_poses(start, "start")?;
@@ -394,11 +418,32 @@ impl PyInstance {
         let mut inst = trlb::Instance::new(name, workspace, objects)
             .map_err(invalid)?
             .with_unit(parse_unit(unit)?);
+        if let Some(h) = heights {
+            inst = inst.with_heights(h).map_err(invalid)?;
+        }
         if let Some(d) = robot {
-            let model = parse_robot(d, *inst.robot())?;
+            let model = parse_robot(d, inst.robot().clone())?;
             inst = inst.with_robot(model).map_err(invalid)?;
         }
         Ok(PyInstance::new(inst))
+    }
+
+    /// This instance with some robot fields replaced: a dict of the file's `robot` fields, as
+    /// `from_arrays` takes (e.g. `{"speed": 500, "pick_time": 0.5}`). Raises ValueError
+    /// naming the field.
+    fn with_robot(&self, robot: &Bound<'_, PyDict>) -> PyResult<PyInstance> {
+        let model = parse_robot(robot, self.inner.robot().clone())?;
+        let inst = (*self.inner)
+            .clone()
+            .with_robot(model)
+            .map_err(|source| bad_input(trlb_io::IoError::Instance { file: None, source }))?;
+        Ok(PyInstance::new(inst))
+    }
+
+    /// Per-object heights, in object order (the given ones and the defaults).
+    #[getter]
+    fn heights(&self) -> Vec<f64> {
+        (0..self.inner.len()).map(|i| self.inner.height(i)).collect()
     }
 
     /// The instance as `trlb-instance/1` JSON (exact: reading it back gives the same instance).
@@ -455,15 +500,22 @@ impl PyInstance {
         self.inner.objects().iter().map(|o| o.weight).collect()
     }
 
-    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`.
+    /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`,
+    /// `table_top`, `clearance`, and `base` `[x, y]`, `reach`, `gripper` as in the file format.
     #[getter]
     fn robot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = self.inner.robot();
-        let d = PyDict::new(py);
+        let reach = py
+            .import("json")?
+            .call_method1("loads", (trlb_io::robot::reach_json(r),))?;
+        let d = reach.cast_into::<PyDict>()?;
+        d.set_item("base", r.base)?;
         d.set_item("home", r.home)?;
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;
         d.set_item("place_time", r.place_s)?;
+        d.set_item("table_top", r.table_top)?;
+        d.set_item("clearance", r.clearance)?;
         Ok(d)
     }
 

@@ -481,10 +481,15 @@ def test_weights_choose_the_object_that_waits():
     assert swap().weights == [1.0, 1.0]
 
 
+# The reach fields of the default robot (docs/formats.md, "Reach").
+WHOLE_TABLE = {"base": (5.0, 0.0), "reach": "table", "gripper": {"kind": "suction"}}
+
+
 def test_robot_model_from_a_dict():
     inst = swap(robot={"home": (0, 0), "speed": 2, "pick_time": 0.5})
-    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0}
-    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0}
+    heights = {"table_top": 0.0, "clearance": 0.5}  # the defaults: 5 % of the longer side 10
+    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0, **heights, **WHOLE_TABLE}
+    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0, **heights, **WHOLE_TABLE}
     r = trlb.solve(inst, seed=0)
     t = r.stats["travel"]
     assert abs(r.stats["execution_time_s"] - (t / 2 + 1.5 * len(r))) < 1e-9
@@ -527,12 +532,38 @@ def test_the_unit_gives_the_default_speed_and_without_it_no_time_is_invented():
         ({"robot": {"home": 3}}, 'robot: "home" must be [x, y]'),
         ({"robot": {"sped": 1}}, 'robot: unknown field "sped"'),
         ({"robot": {"speed": "fast"}}, 'robot: "speed" must be a number'),
+        ({"robot": {"base": [0, 0], "reach": {"max": 7}}}, "object 1: start pose (7, 3) is out of the robot's reach by 0.615773"),
+        ({"robot": {"reach": {"min": 3}}}, 'robot: "reach": missing field "max"'),
+        ({"robot": {"reach": {"polygon": [[0, 0], [1, 0]]}}}, '"points" must have at least 3 vertices, got 2'),
+        ({"robot": {"gripper": {"kind": "parallel", "opening": 1.5}}}, "object 0: disc 2 wide at its narrowest is too wide for the parallel gripper's opening 1.5"),
+        ({"robot": {"gripper": "hand"}}, 'robot: "gripper": unknown kind "hand"'),
     ],
 )
 def test_bad_weights_and_robots_are_value_errors(kw, says):
     with pytest.raises(ValueError) as e:
         swap(**kw)
     assert says in str(e.value), str(e.value)
+
+
+def test_a_reach_keeps_every_pose_reachable_and_check_refuses_one_out_of_reach():
+    # The robot at the corner (0, 0) reaches 8 around it: (7, 3) is in, the top right is not.
+    robot = {"base": [0, 0], "reach": {"max": 8}, "gripper": {"kind": "parallel", "opening": 2}}
+    inst = swap(robot=robot)
+    assert inst.robot["reach"] == {"min": 0.0, "max": 8.0}
+    assert inst.robot["gripper"] == {"kind": "parallel", "opening": 2.0}
+    again = trlb.Instance.from_json(inst.to_json())
+    assert again.robot == inst.robot
+    for planner in ("auto", "RBM-SP-BST", "fmRS-BiRRT", "MCTS"):
+        r = trlb.solve(inst, planner=planner, seed=0)
+        assert r.status == "solved", planner
+        assert all(np.hypot(a[1], a[2]) <= 8 + 1e-9 for a in r.actions), (planner, r.actions)
+        trlb.check(inst, r.actions)
+    # The plan through a buffer at (9, 5), valid on the whole table, is out of reach here.
+    plan = [(1, 9.0, 5.0, 0.0, "buffer"), (0, 7.0, 3.0, 0.0, "goal"), (1, 3.0, 3.0, 0.0, "goal")]
+    assert trlb.check(swap(), plan)["buffers"] == 1
+    with pytest.raises(trlb.InvalidPlanError) as e:
+        trlb.check(inst, plan)
+    assert "action 0 (object 1): pose (9, 5) is out of the robot's reach by 2.295630" in str(e.value)
 
 
 def test_ctrl_c_interrupts_a_long_solve_within_half_a_second():
@@ -581,3 +612,24 @@ def test_auto_carries_the_optimal_search_claim():
     assert r.stats["candidate_level"] == 3
     with pytest.raises(ValueError, match="optimal minimises actions, not weighted actions"):
         trlb.solve(inst, planner="optimal@weighted")
+
+
+def test_heights_and_the_robot_table_are_read_checked_and_kept():
+    inst = trlb.Instance.from_arrays((10, 6), 1.0, [[3, 3, 0], [7, 3, 0]], [[7, 3, 0], [3, 3, 0]], heights=[0.5, None])
+    assert inst.heights == [0.5, 1.0]  # the default: half of the disc's diameter
+    assert '"height": 0.5' in inst.to_json() and inst.to_json().count('"height": ') == 2  # + the workspace's
+    raised = inst.with_robot({"table_top": 0.7, "clearance": 0.2})
+    assert (raised.robot["table_top"], raised.robot["clearance"]) == (0.7, 0.2)
+    assert inst.robot["clearance"] == 0.5  # 5 % of the longer side
+    with pytest.raises(ValueError, match="object 0: height -1 is invalid: it must be positive and finite"):
+        trlb.Instance.from_arrays((10, 6), 1.0, [[3, 3, 0]], [[7, 3, 0]], heights=[-1])
+    with pytest.raises(ValueError, match="robot: clearance 0 must be positive"):
+        inst.with_robot({"clearance": 0})
+    # The trajectory's last time is the plan's execution time.
+    with pytest.raises(ValueError, match="neither a unit nor a speed"):
+        trlb.trajectory(raised, trlb.solve(raised), 0.1)
+    raised = raised.with_unit(0.1)  # decimetres: the default speed is 0.5 m/s, a known time
+    result = trlb.solve(raised)
+    motion = json.loads(trlb.trajectory(raised, result, 0.1))
+    assert motion["execution_time_s"] == result.stats["execution_time_s"] == motion["end"]["t"]
+    assert motion["travel_height_m"] == pytest.approx(0.1 * (0.7 + 1.0 + 0.2))

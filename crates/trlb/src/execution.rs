@@ -18,7 +18,10 @@
 
 use crate::model::Instance;
 use crate::plan::Action;
-pub use crate::types::{DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, DEFAULT_SPEED_M_S, RobotModel};
+pub use crate::types::{
+    DEFAULT_CLEARANCE_FRACTION, DEFAULT_HEIGHT_FRACTION, DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED,
+    DEFAULT_SPEED_M_S, DEFAULT_TABLE_TOP, Gripper, Reach, RobotModel,
+};
 
 /// The execution figures of a plan.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -42,7 +45,8 @@ pub struct Execution {
 ///     start: Pose::new(3.0, 4.0, 0.0), goal: Pose::new(7.0, 4.0, 0.0), weight: 1.0 };
 /// let inst = Instance::new(None, Workspace { width: 10.0, height: 10.0 }, vec![o]).unwrap();
 /// let plan = [Action { object: 0, to: Pose::new(7.0, 4.0, 0.0), kind: ActionKind::Goal }];
-/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0, speed_given: true };
+/// let robot = RobotModel { home: (0.0, 0.0), speed: 1.0, pick_s: 0.0, place_s: 0.0, speed_given: true,
+///     ..RobotModel::default_for(&inst.workspace()) };
 /// // (0,0) -> (3,4): 5, -> (7,4): 4, -> (0,0): sqrt(65).
 /// assert!((travel(&inst, &plan, &robot) - (9.0 + 65f64.sqrt())).abs() < 1e-12);
 /// ```
@@ -92,7 +96,9 @@ pub fn measure(instance: &Instance, actions: &[Action]) -> Execution {
     }
 }
 
-fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
+/// Execution time from a travel and an action count (the one formula, shared by the
+/// trajectory's timing).
+pub(crate) fn time_of(travel: f64, actions: usize, robot: &RobotModel) -> f64 {
     travel / robot.speed + actions as f64 * (robot.pick_s + robot.place_s)
 }
 
@@ -242,6 +248,7 @@ mod tests {
             pick_s: 0.25,
             place_s: 0.0,
             speed_given: true,
+            ..inst.robot().clone()
         };
         let inst = inst.with_robot(fast).unwrap();
         // From (0,0): 5 to (4,3) instead of 3, and back 4 from (4,5)... sqrt(41).
@@ -261,33 +268,50 @@ mod tests {
             height: 6.0,
         };
         let inst = Instance::new(None, ws, vec![disc(1, (1.0, 3.0), (7.0, 3.0), 1.0)]).unwrap();
-        let base = *inst.robot();
+        let base = inst.robot().clone();
         for (bad, says) in [
             (
                 RobotModel {
                     speed: 0.0,
                     speed_given: true,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: speed 0 must be positive",
             ),
             (
-                RobotModel { pick_s: -1.0, ..base },
+                RobotModel {
+                    pick_s: -1.0,
+                    ..base.clone()
+                },
                 "robot: pick time -1 must be finite",
             ),
             (
                 RobotModel {
                     place_s: f64::NAN,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: place time NaN",
             ),
             (
                 RobotModel {
                     home: (f64::INFINITY, 0.0),
-                    ..base
+                    ..base.clone()
                 },
                 "robot: home (inf, 0) must be finite",
+            ),
+            (
+                RobotModel {
+                    clearance: 0.0,
+                    ..base.clone()
+                },
+                "robot: clearance 0 must be positive, finite",
+            ),
+            (
+                RobotModel {
+                    table_top: f64::NAN,
+                    ..base.clone()
+                },
+                "robot: table top NaN must be finite",
             ),
         ] {
             let e = inst.clone().with_robot(bad).unwrap_err().to_string();
@@ -298,7 +322,7 @@ mod tests {
             (
                 RobotModel {
                     home: (1e308, 1e308),
-                    ..base
+                    ..base.clone()
                 },
                 "robot: home (1e308, 1e308) is too far: coordinates must be at most 1e50",
             ),
@@ -306,14 +330,14 @@ mod tests {
                 RobotModel {
                     speed: 1e-300,
                     speed_given: true,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: speed 1e-300 is too small: it must be at least 1e-50",
             ),
             (
                 RobotModel {
                     pick_s: 1e308,
-                    ..base
+                    ..base.clone()
                 },
                 "robot: pick time 1e308 is too large: it must be at most 1e50 s",
             ),
@@ -355,6 +379,7 @@ mod tests {
             pick_s: 1e50,
             place_s: 1e50,
             speed_given: true,
+            ..inst.robot().clone()
         };
         let inst = inst.with_robot(extreme).unwrap();
         let goal = |object: usize| Action {

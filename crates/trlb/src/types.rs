@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+pub use crate::reach::{Gripper, Reach};
 use crate::tolerance::{ANGLE_TOLERANCE, MAX_COORDINATE, MIN_SPEED};
 
 /// The rectangle `[0, width] x [0, height]` that every footprint must stay inside.
@@ -150,6 +151,23 @@ impl Shape {
             }
         }
     }
+
+    /// The width of the shape in its narrowest direction: what parallel jaws closing on it
+    /// must span (a disc's diameter, a rectangle's or ellipse's shorter side, the narrowest
+    /// width of a polygon's convex hull: the jaws close on the hull of a concave polygon).
+    ///
+    /// ```
+    /// use trlb::Shape;
+    /// let tri = Shape::Polygon { points: vec![[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]] };
+    /// assert!((tri.narrowest_width() - 2.4).abs() < 1e-12); // the height onto the hypotenuse
+    /// assert_eq!(Shape::Ellipse { length: 4.0, width: 1.0 }.narrowest_width(), 1.0);
+    /// ```
+    pub fn narrowest_width(&self) -> f64 {
+        match self {
+            Shape::Polygon { points } => crate::reach::narrowest_width(points),
+            _ => self.min_size(),
+        }
+    }
 }
 
 /// A length for messages: six decimals, or scientific notation when huge (a footprint
@@ -186,10 +204,20 @@ pub const DEFAULT_SPEED_M_S: f64 = 0.5;
 pub const DEFAULT_PICK_S: f64 = 1.0;
 /// Default duration of one place, seconds.
 pub const DEFAULT_PLACE_S: f64 = 1.0;
+/// Default height of the table top (the plane the objects stand on), length units: 0, so the
+/// table top is the plane z = 0 of the trajectory and the MuJoCo scene.
+pub const DEFAULT_TABLE_TOP: f64 = 0.0;
+/// Default approach clearance as a fraction of the workspace's longer side (30 mm on a 0.6 m
+/// table): far enough above the tallest object that a carried object never grazes one, short
+/// enough that the vertical moves stay a small part of a pick.
+pub const DEFAULT_CLEARANCE_FRACTION: f64 = 0.05;
+/// An object's default height as a fraction of its footprint's smallest dimension (a disc of
+/// radius r stands r high): squat enough to stand stably under gravity whatever its shape.
+pub const DEFAULT_HEIGHT_FRACTION: f64 = 0.5;
 
 /// The robot that executes a plan: where its end effector rests, how fast it moves, how long
-/// a pick and a place take.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// a pick and a place take, where it reaches and what it can grasp.
+#[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
     /// The end effector's home position `(x, y)`, where the tour starts and ends (it may be
     /// outside the workspace: a robot usually stands beside the table).
@@ -204,11 +232,28 @@ pub struct RobotModel {
     /// second; false when it is the default, which the instance derives from its unit
     /// ([`RobotModel::default_speed`]) and re-derives when the unit changes.
     pub speed_given: bool,
+    /// Where the robot stands `(x, y)`: the centre of a [`Reach::Radius`] (it may be outside
+    /// the workspace).
+    pub base: (f64, f64),
+    /// Where the end effector can grasp and release (every pose's reference point must be
+    /// in it); [`Reach::Table`], the default, reaches everything.
+    pub reach: Reach,
+    /// The top-down gripper; [`Gripper::Suction`], the default, picks any object.
+    pub gripper: Gripper,
+    /// Height of the table top above the robot's z = 0, length units (finite; the objects
+    /// stand on it). Used by the trajectory and the MuJoCo scene, not by planning.
+    pub table_top: f64,
+    /// Approach clearance, length units (positive): the gripper moves between actions with
+    /// its tool point this far above the tallest object, and carries an object with the
+    /// object's bottom this far above it. Used by the trajectory, not by planning.
+    pub clearance: f64,
 }
 
 impl RobotModel {
-    /// The default robot for `workspace`: home at the middle of its lower edge
-    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`].
+    /// The default robot for `workspace`: home and base at the middle of its lower edge
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`], reaching
+    /// the whole table with a suction gripper, the table top at [`DEFAULT_TABLE_TOP`] and a
+    /// clearance of [`DEFAULT_CLEARANCE_FRACTION`] of the workspace's longer side.
     pub fn default_for(workspace: &Workspace) -> RobotModel {
         RobotModel {
             home: (workspace.width / 2.0, 0.0),
@@ -216,6 +261,11 @@ impl RobotModel {
             pick_s: DEFAULT_PICK_S,
             place_s: DEFAULT_PLACE_S,
             speed_given: false,
+            base: (workspace.width / 2.0, 0.0),
+            reach: Reach::Table,
+            gripper: Gripper::Suction,
+            table_top: DEFAULT_TABLE_TOP,
+            clearance: DEFAULT_CLEARANCE_FRACTION * workspace.width.max(workspace.height),
         }
     }
 
@@ -226,12 +276,19 @@ impl RobotModel {
         unit.map_or(DEFAULT_SPEED, |u| DEFAULT_SPEED_M_S / u.metres())
     }
 
+    /// How far the point `(x, y)` lies outside the reach (0 when reachable).
+    pub fn out_of_reach_by(&self, x: f64, y: f64) -> f64 {
+        self.reach.out_by(self.base, x, y)
+    }
+
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
     /// and finite, or a duration that is negative or not finite; or values whose figures
     /// could overflow: a home coordinate or a duration beyond [`MAX_COORDINATE`] (1e50), a
     /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
-    /// for any plan of fewer than 1e200 actions.
+    /// for any plan of fewer than 1e200 actions. The table top must be finite and the
+    /// clearance positive and finite (both at most 1e50 in magnitude).
     pub fn check(&self) -> Result<(), String> {
+        self.check_reach()?;
         let (x, y) = self.home;
         if !(x.is_finite() && y.is_finite()) {
             return Err(format!(
@@ -273,7 +330,103 @@ impl RobotModel {
                 ));
             }
         }
+        if !self.table_top.is_finite() || self.table_top.abs() > MAX_COORDINATE {
+            return Err(format!(
+                "table top {} must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                display_number(self.table_top)
+            ));
+        }
+        if !(self.clearance.is_finite() && self.clearance > 0.0 && self.clearance <= MAX_COORDINATE) {
+            return Err(format!(
+                "clearance {} must be positive, finite and at most {MAX_COORDINATE:e}",
+                display_number(self.clearance)
+            ));
+        }
         Ok(())
+    }
+
+    /// The base, reach and gripper part of [`RobotModel::check`]: a finite base within
+    /// [`MAX_COORDINATE`], [`Reach::check`], [`Gripper::check`].
+    fn check_reach(&self) -> Result<(), String> {
+        let (x, y) = self.base;
+        if !(x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= MAX_COORDINATE) {
+            return Err(format!(
+                "base ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                display_number(x),
+                display_number(y)
+            ));
+        }
+        self.reach.check()?;
+        self.gripper.check()
+    }
+}
+
+// The checks of the reach types live here, next to the robot's: they word their numbers
+// with `display_number`, and `reach` stays below `types`.
+impl Reach {
+    /// Why the region is unusable, if it is: non-finite or negative radii, `max < min` or
+    /// `max = 0`, a polygon of fewer than 3 vertices or with a non-finite one; every number at
+    /// most [`MAX_COORDINATE`] in magnitude. (A polygon's simplicity is checked with the
+    /// instance, by the geometry.)
+    pub fn check(&self) -> Result<(), String> {
+        let n = display_number;
+        match self {
+            Reach::Table => Ok(()),
+            Reach::Radius { min, max } => {
+                if !(min.is_finite() && max.is_finite() && *min >= 0.0 && *max > 0.0 && max >= min) {
+                    return Err(format!(
+                        "reach radii {} to {} are invalid: they must be finite, min at least 0 and max positive and at least min",
+                        n(*min),
+                        n(*max)
+                    ));
+                }
+                if *max > MAX_COORDINATE {
+                    return Err(format!(
+                        "reach radius {} is too large: it must be at most {MAX_COORDINATE:e}",
+                        n(*max)
+                    ));
+                }
+                Ok(())
+            }
+            Reach::Polygon { points } => {
+                if points.len() < 3 {
+                    return Err(format!(
+                        "reach polygon has {} vertices; it needs at least 3",
+                        points.len()
+                    ));
+                }
+                if let Some(p) = points.iter().find(|p| {
+                    !(p[0].is_finite() && p[1].is_finite() && p[0].abs().max(p[1].abs()) <= MAX_COORDINATE)
+                }) {
+                    return Err(format!(
+                        "reach polygon vertex ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+                        n(p[0]),
+                        n(p[1])
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Gripper {
+    /// Why the gripper is unusable, if it is: an opening that is not positive and finite, or
+    /// beyond [`MAX_COORDINATE`].
+    pub fn check(&self) -> Result<(), String> {
+        match *self {
+            Gripper::Suction => Ok(()),
+            Gripper::Parallel { opening } => {
+                if opening.is_finite() && opening > 0.0 && opening <= MAX_COORDINATE {
+                    Ok(())
+                } else {
+                    Err(format!(
+                        "gripper opening {} must be positive, finite and at most {MAX_COORDINATE:e}",
+                        display_number(opening)
+                    ))
+                }
+            }
+        }
     }
 }
 

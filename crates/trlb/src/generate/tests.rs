@@ -206,3 +206,20 @@ fn uniform_placement_makes_valid_reproducible_tables_and_refuses_what_it_cannot_
         assert!(bad.parse::<GeneratorSpec>().is_err(), "{bad}");
     }
 }
+
+/// Rejection placement honours a reach as the packer does: every start and goal of a table
+/// made for a robot at a corner lies inside its reach (a draw out of reach is rejected).
+#[test]
+fn uniform_placement_keeps_every_pose_in_reach() {
+    let s = spec("discs:n=20:density=0.2:placement=uniform:seed=4");
+    let mut robot = crate::types::RobotModel::default_for(&s.workspace);
+    robot.base = (0.0, 0.0);
+    robot.reach = crate::reach::Reach::Radius {
+        min: 0.0,
+        max: 0.7 * s.workspace.width.hypot(s.workspace.height),
+    };
+    let inst = crate::generate::generate_for(&s, &robot).unwrap();
+    for o in inst.objects() {
+        assert!(inst.reaches(&o.start) && inst.reaches(&o.goal), "object {}", o.id);
+    }
+}
