@@ -87,6 +87,9 @@ pub const FALLBACK_AFTER_EXPANSIONS: u64 = 2000;
 /// assert_eq!(ours.to_string(), "RBM-SP-BST+fallback");
 /// assert!("RBM-XX-BST".parse::<PlannerConfig>().is_err());
 /// ```
+// `AutoConfig` (its documented tuning fields) makes this enum a few hundred bytes: a config is
+// built once per run and never stored in bulk, so boxing would only add noise to every match.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlannerConfig {
     /// A TRLB planner: a paper name, with or without our extensions.
