@@ -802,12 +802,19 @@ fn dense_start(n: usize, seed: u64) -> (Instance, Vec<Action>) {
 /// Every candidate of the new operators (destroy-and-repair windows by every TRLB member of
 /// the portfolio, buffer re-choice) is a valid plan, shorter than the one it came from, on
 /// generated dense tables; each operator is applied to its own output as long as it pays.
+/// The proptest seed of the dense tables drawn below.
+const SEED_OF_DENSE_CASES: u64 = 3;
+
 #[test]
 fn repair_and_buffer_rechoice_return_only_valid_shorter_plans_on_dense_tables() {
     use super::repair::{greedy, rechoose_buffers, repair};
     use proptest::prelude::*;
+    // A fixed seed: the closing assertion says that both operators pay on some of these
+    // tables, which holds for these draws and need not for every draw (CI once drew two
+    // tables where neither paid).
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
         cases: 2,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(SEED_OF_DENSE_CASES),
         ..ProptestConfig::default()
     });
     let (repaired, rechosen) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
@@ -857,8 +864,13 @@ fn repair_and_buffer_rechoice_return_only_valid_shorter_plans_on_dense_tables() 
             })
         })
         .unwrap();
-    // The operators do find something on these tables (else the test would prove nothing).
-    assert!(repaired.get() + rechosen.get() > 0, "no operator paid");
+    // Both operators do find something on these tables (else the test would prove nothing).
+    assert!(
+        repaired.get() > 0 && rechosen.get() > 0,
+        "repaired {}, re-chosen {}",
+        repaired.get(),
+        rechosen.get()
+    );
 }
 
 /// `auto` on a dense table under expansion and collision-test caps (no clock) is the same
