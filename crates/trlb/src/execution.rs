@@ -19,8 +19,9 @@
 use crate::model::Instance;
 use crate::plan::Action;
 pub use crate::types::{
-    DEFAULT_CLEARANCE_FRACTION, DEFAULT_HEIGHT_FRACTION, DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED,
-    DEFAULT_SPEED_M_S, DEFAULT_TABLE_TOP, Gripper, Reach, RobotModel,
+    Arm, DEFAULT_ARM_SEPARATION_FRACTION, DEFAULT_CLEARANCE_FRACTION, DEFAULT_HEIGHT_FRACTION,
+    DEFAULT_PICK_S, DEFAULT_PLACE_S, DEFAULT_SPEED, DEFAULT_SPEED_M_S, DEFAULT_TABLE_TOP, Gripper, Reach,
+    RobotModel,
 };
 
 /// The execution figures of a plan.

@@ -37,13 +37,15 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod arms;
 mod auto;
-// Every module is private; the crate root re-exports the API. Six modules are public as
+// Every module is private; the crate root re-exports the API. Seven modules are public as
 // groups of an API of their own (each exposes only that API): `generate` (instance
 // generators), `geometry` (shapes, footprints, overlap tests), `graph` (dependency graphs,
 // SCCs, the lower bound), `primitive` (primitive plans with external buffers),
 // `execution` (the robot model and a plan's travel and execution time) and `motion` (a
-// plan's gripper waypoints in metres, timed by the robot model).
+// plan's gripper waypoints in metres, timed by the robot model); `arms` (schedules over
+// several arms, their validator) is the seventh.
 mod baselines;
 mod budget;
 mod buffers;
@@ -77,7 +79,7 @@ pub use config::{
     FALLBACK_AFTER_EXPANSIONS, FIXED_PIPELINE_PLANNER, HighLevel, OPTIMAL_PLANNER, PLANNER_FAMILIES,
     PlannerConfig, SearchEffort, TrlbConfig,
 };
-pub use execution::{Gripper, Objective, Reach, RobotModel};
+pub use execution::{Arm, Gripper, Objective, Reach, RobotModel};
 pub use inspect::{Inspection, inspect};
 pub use model::{Arrangement, Instance, InstanceError, MAX_OBJECTS, ObjectSpec, Side};
 pub use plan::{Action, ActionKind, Improvement, Plan, Stats, peak_rss_bytes};

@@ -154,6 +154,9 @@ pub struct Plan {
     pub actions: Vec<Action>,
     /// Measurements of the planning run.
     pub stats: Stats,
+    /// The actions over the robot's arms, when it has several ([`crate::RobotModel::arms`];
+    /// ours, issue 30); `None` for a single arm.
+    pub schedule: Option<crate::arms::Schedule>,
 }
 
 /// The peak resident set size of this process so far, in bytes: `VmHWM` of

@@ -239,6 +239,7 @@ fn solved(instance: &Instance, mut stats: Stats, best: Best, budget: &Budget) ->
         plan: Some(Plan {
             actions: best.actions,
             stats: stats.clone(),
+            schedule: None,
         }),
         stats,
     }

@@ -247,6 +247,37 @@ pub struct RobotModel {
     /// its tool point this far above the tallest object, and carries an object with the
     /// object's bottom this far above it. Used by the trajectory, not by planning.
     pub clearance: f64,
+    /// The arms (ours, issue 30): empty for today's single arm, described by `home`, `base`,
+    /// `reach`, `speed`, `pick_s` and `place_s` above; otherwise every arm with its own
+    /// (see [`Arm`]), and the single-arm fields `home`, `base` and `reach` are unused.
+    pub arms: Vec<Arm>,
+    /// Smallest distance between two arms' end effectors (planar, tool points) at any time
+    /// of a schedule, length units (0 or more). Used by schedules of several arms only.
+    pub arm_separation: f64,
+}
+
+/// Default smallest distance between two arms' end effectors as a fraction of the
+/// workspace's longer side (30 mm on a 0.6 m table).
+pub const DEFAULT_ARM_SEPARATION_FRACTION: f64 = 0.05;
+
+/// One arm of a robot with several ([`RobotModel::arms`]): where it stands, rests and
+/// reaches, and how fast it works. A field left `None` takes the robot's own value
+/// ([`RobotModel::speed`], [`RobotModel::pick_s`], [`RobotModel::place_s`]), so the default
+/// speed follows the instance's unit as the single arm's does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arm {
+    /// Where the arm stands: the centre of a [`Reach::Radius`].
+    pub base: (f64, f64),
+    /// Where its end effector rests at the start and returns at the end.
+    pub home: (f64, f64),
+    /// Where it grasps and releases.
+    pub reach: Reach,
+    /// Travel speed, length units per second; `None`: the robot's.
+    pub speed: Option<f64>,
+    /// Duration of one pick, seconds; `None`: the robot's.
+    pub pick_s: Option<f64>,
+    /// Duration of one place, seconds; `None`: the robot's.
+    pub place_s: Option<f64>,
 }
 
 impl RobotModel {
@@ -266,6 +297,8 @@ impl RobotModel {
             gripper: Gripper::Suction,
             table_top: DEFAULT_TABLE_TOP,
             clearance: DEFAULT_CLEARANCE_FRACTION * workspace.width.max(workspace.height),
+            arms: Vec::new(),
+            arm_separation: DEFAULT_ARM_SEPARATION_FRACTION * workspace.width.max(workspace.height),
         }
     }
 

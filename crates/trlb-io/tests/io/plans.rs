@@ -58,6 +58,7 @@ fn plan(inst: &Instance) -> Plan {
             }],
         },
         actions,
+        schedule: None,
     }
 }
 
@@ -76,6 +77,7 @@ fn plan_round_trips() {
     let again = Plan {
         actions: back,
         stats: p.stats.clone(),
+        schedule: None,
     };
     assert_eq!(plan_to_json(&inst, &again, Some("every kind")), text);
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -111,6 +113,7 @@ fn empty_plan_and_no_label() {
     let p = Plan {
         actions: vec![],
         stats: Stats::default(),
+        schedule: None,
     };
     let text = plan_to_json(&inst, &p, None);
     assert!(!text.contains("\"instance\""));

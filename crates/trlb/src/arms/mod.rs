@@ -1,0 +1,178 @@
+//! Several arms (ours, issue 30): a plan's actions scheduled over the robot's arms
+//! ([`RobotModel::arms`]), each with its own reach, speed and durations, and the schedule's
+//! validator.
+//!
+//! A [`Schedule`] gives every action of a plan (in the plan's order) the arm that makes it and
+//! its start and end time. The plan's actions stay a valid sequential plan (the validator of
+//! single-arm plans accepts them, every pose within some arm's reach); the schedule says
+//! which of them run at the same time.
+//!
+//! **The motion model** (docs/formats.md, "Several arms", repeats it so that anyone can
+//! recompute a schedule). Every arm's end effector starts at its `home` at time 0. An action
+//! on arm `a` starting at `start`:
+//! 1. the end effector moves in a straight line at the arm's speed from where it is (its
+//!    home, or the place point of its previous action) to the object's position (the pick
+//!    point, the reference point of the pose where the object stands), arriving at `t_pick`;
+//! 2. the pick takes the arm's `pick_s` there; the object stands on the table until
+//!    `t_lift = t_pick + pick_s` and is held (off the table) from then;
+//! 3. the end effector carries it in a straight line to the action's pose (the place
+//!    point), arriving at `t_place`; the object stands at its new pose from `t_place`;
+//! 4. the place takes `place_s`; the action ends at `end = t_place + place_s` (exactly: a
+//!    schedule gives `end`, the validator recomputes it).
+//!
+//! Between two actions an arm waits at its last place point; its actions never overlap in
+//! time. After its last action an arm returns to its home; the **makespan** is the time the
+//! last arm is back home (0 for an empty plan). With one arm and no waits the makespan is the
+//! plan's execution time ([`crate::execution::execution_time`]).
+//!
+//! A **handoff** is an object's move that no single arm can make (one arm reaches its pick
+//! point only, another its place point only): it goes through a buffer pose inside the
+//! overlap of the two reach regions, placed there by the first arm (that action is marked
+//! [`Timing::handoff`]) and picked from there by the second.
+//!
+//! The schedule is **valid** ([`validate_schedule`]) when every pick and place point lies in
+//! its arm's reach; the objects standing on the table never overlap at any time; an object's
+//! actions do not overlap in time and follow the plan's order; an arm's actions do not
+//! overlap in time; every `end` follows from the motion model; and any two arms' end
+//! effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
+//! schedule (the straight-line motions checked exactly, segment pair by segment pair).
+
+use crate::execution::dist;
+use crate::model::Instance;
+use crate::types::{Arm, RobotModel};
+
+/// When and by which arm one action of a plan is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Index of the arm in the robot's arm list ([`RobotModel::arm_list`]).
+    pub arm: usize,
+    /// Time the arm leaves for the pick, seconds from the schedule's start.
+    pub start: f64,
+    /// Time the place ends (see the module's motion model).
+    pub end: f64,
+    /// True when the action is the first half of a handoff: it places its object in the
+    /// overlap of two reach regions for another arm to take it on.
+    pub handoff: bool,
+}
+
+/// How a schedule was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Scheduler {
+    /// The baseline a user would write: each action to an arm that reaches it, in the plan's
+    /// order, an action waiting until every earlier one has ended.
+    Naive,
+    /// List scheduling over the plan's partial order: every action as early as its
+    /// predecessors and an arm allow, on the arm that ends it first, then local search.
+    List,
+}
+
+impl Scheduler {
+    /// The name in plan files and statistics (`naive`, `list`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Scheduler::Naive => "naive",
+            Scheduler::List => "list",
+        }
+    }
+}
+
+/// A plan's actions over the robot's arms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    /// One timing per action of the plan, in the plan's order.
+    pub timing: Vec<Timing>,
+    /// When the last arm is back home, seconds.
+    pub makespan: f64,
+    /// How it was made.
+    pub scheduler: Scheduler,
+}
+
+impl Schedule {
+    /// Number of handoffs (actions marked [`Timing::handoff`]).
+    pub fn handoffs(&self) -> usize {
+        self.timing.iter().filter(|t| t.handoff).count()
+    }
+}
+
+/// One arm's figures as used by a schedule: the arm with the robot's values filled in.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ArmModel {
+    pub home: (f64, f64),
+    pub speed: f64,
+    pub pick_s: f64,
+    pub place_s: f64,
+}
+
+impl ArmModel {
+    /// Arm `arm` of `robot`'s arm list, defaults filled from the robot.
+    pub(crate) fn of(robot: &RobotModel, arm: &Arm) -> ArmModel {
+        ArmModel {
+            home: arm.home,
+            speed: arm.speed.unwrap_or(robot.speed),
+            pick_s: arm.pick_s.unwrap_or(robot.pick_s),
+            place_s: arm.place_s.unwrap_or(robot.place_s),
+        }
+    }
+
+    /// The times of one action (the module's motion model) from the end effector at `from`,
+    /// leaving at `start`, picking at `pick` and placing at `place`.
+    pub(crate) fn step(
+        &self,
+        start: f64,
+        from: (f64, f64),
+        pick: (f64, f64),
+        place: (f64, f64),
+    ) -> StepTimes {
+        let t_pick = start + dist(from, pick) / self.speed;
+        let t_lift = t_pick + self.pick_s;
+        let t_place = t_lift + dist(pick, place) / self.speed;
+        StepTimes {
+            t_pick,
+            t_lift,
+            t_place,
+            end: t_place + self.place_s,
+        }
+    }
+
+    /// Time to return home from `at`.
+    pub(crate) fn home_from(&self, at: (f64, f64)) -> f64 {
+        dist(at, self.home) / self.speed
+    }
+}
+
+/// The event times of one action (see the module's motion model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepTimes {
+    /// The end effector reaches the pick point.
+    pub t_pick: f64,
+    /// The pick ends: the object leaves the table.
+    pub t_lift: f64,
+    /// The end effector reaches the place point: the object stands at its new pose.
+    pub t_place: f64,
+    /// The place ends.
+    pub end: f64,
+}
+
+impl RobotModel {
+    /// The robot's arms: [`RobotModel::arms`], or today's single arm made of the robot's own
+    /// `base`, `home` and `reach` when that list is empty.
+    pub fn arm_list(&self) -> Vec<Arm> {
+        if !self.arms.is_empty() {
+            return self.arms.clone();
+        }
+        vec![Arm {
+            base: self.base,
+            home: self.home,
+            reach: self.reach.clone(),
+            speed: None,
+            pick_s: None,
+            place_s: None,
+        }]
+    }
+}
+
+/// The figures of every arm of `instance`'s robot, in arm order.
+pub(crate) fn arm_models(instance: &Instance) -> Vec<ArmModel> {
+    let robot = instance.robot();
+    robot.arm_list().iter().map(|a| ArmModel::of(robot, a)).collect()
+}
