@@ -37,6 +37,12 @@
 //! effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
 //! schedule (the straight-line motions checked exactly, segment pair by segment pair).
 
+mod schedule;
+mod validate;
+
+pub use schedule::{ScheduleError, schedule};
+pub use validate::{ScheduleSummary, ScheduleViolation, ScheduleViolationReason, validate_schedule};
+
 use crate::execution::dist;
 use crate::model::Instance;
 use crate::types::{Arm, RobotModel};
@@ -175,4 +181,151 @@ impl RobotModel {
 pub(crate) fn arm_models(instance: &Instance) -> Vec<ArmModel> {
     let robot = instance.robot();
     robot.arm_list().iter().map(|a| ArmModel::of(robot, a)).collect()
+}
+
+/// Where one arm's end effector is over time: the waypoints `(t, (x, y))` of its
+/// straight-line, constant-speed motions in time order, from `(0, home)` to its return home;
+/// between two waypoints it moves linearly (or waits, when they share a position).
+pub type ArmPath = Vec<(f64, (f64, f64))>;
+
+/// The end-effector paths of every arm under `schedule` for `actions` (the module's motion
+/// model; the schedule's `end`s are not trusted, each path is recomputed from the starts), and
+/// the time the last arm is home. Positions are the pick and place points of the actions,
+/// where each object stands when its action starts in the plan's order.
+pub(crate) fn arm_paths(
+    instance: &Instance,
+    actions: &[crate::plan::Action],
+    schedule: &Schedule,
+) -> (Vec<ArmPath>, f64) {
+    let models = arm_models(instance);
+    let mut at: Vec<(f64, f64)> = instance
+        .objects()
+        .iter()
+        .map(|o| (o.start.x, o.start.y))
+        .collect();
+    let mut paths: Vec<ArmPath> = models.iter().map(|m| vec![(0.0, m.home)]).collect();
+    let mut order: Vec<usize> = (0..actions.len()).collect();
+    // Stable: an arm's actions in its start order, ties in the plan's order.
+    order.sort_by(|&i, &j| schedule.timing[i].start.total_cmp(&schedule.timing[j].start));
+    let mut pick_of = vec![(0.0, 0.0); actions.len()];
+    for (i, a) in actions.iter().enumerate() {
+        pick_of[i] = at[a.object];
+        at[a.object] = (a.to.x, a.to.y);
+    }
+    for &i in &order {
+        let t = schedule.timing[i];
+        let (Some(m), Some(path)) = (models.get(t.arm), paths.get_mut(t.arm)) else {
+            continue;
+        };
+        let from = path.last().map_or(m.home, |w| w.1);
+        let place = (actions[i].to.x, actions[i].to.y);
+        let s = m.step(t.start, from, pick_of[i], place);
+        path.push((t.start, from));
+        path.push((s.t_pick, pick_of[i]));
+        path.push((s.t_lift, pick_of[i]));
+        path.push((s.t_place, place));
+        path.push((s.end, place));
+    }
+    let mut makespan: f64 = 0.0;
+    if !actions.is_empty() {
+        for (m, path) in models.iter().zip(paths.iter_mut()) {
+            if path.len() > 1 {
+                let (t, at) = *path.last().expect("a waypoint");
+                path.push((t + m.home_from(at), m.home));
+                makespan = makespan.max(t + m.home_from(at));
+            }
+        }
+    }
+    (paths, makespan)
+}
+
+/// Where an arm's end effector is at time `t` on `path` (its home before the first
+/// waypoint's time, its last position after the last).
+pub fn position_at(path: &[(f64, (f64, f64))], t: f64) -> (f64, f64) {
+    let Some(first) = path.first() else {
+        return (f64::NAN, f64::NAN);
+    };
+    if t <= first.0 {
+        return first.1;
+    }
+    for w in path.windows(2) {
+        let ((t0, p0), (t1, p1)) = (w[0], w[1]);
+        if t <= t1 {
+            if t1 <= t0 {
+                return p1;
+            }
+            let s = (t - t0) / (t1 - t0);
+            return (p0.0 + s * (p1.0 - p0.0), p0.1 + s * (p1.1 - p0.1));
+        }
+    }
+    path.last().expect("non-empty").1
+}
+
+/// The smallest distance between two end effectors over the time both paths cover (each
+/// waiting at its last position after its end), and the first time it is reached: the exact
+/// minimum of the distance between two linearly moving points on every interval between
+/// consecutive waypoint times of either path.
+pub fn closest_approach(a: &[(f64, (f64, f64))], b: &[(f64, (f64, f64))]) -> (f64, f64) {
+    let mut times: Vec<f64> = a.iter().chain(b.iter()).map(|w| w.0).collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let mut best = (f64::INFINITY, 0.0);
+    let mut consider = |t: f64| {
+        let (p, q) = (position_at(a, t), position_at(b, t));
+        let d = dist(p, q);
+        if d < best.0 {
+            best = (d, t);
+        }
+    };
+    for w in times.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        consider(t0);
+        // On [t0, t1] both move linearly: the difference is r(s) = r0 + s (r1 - r0).
+        let (p0, q0) = (position_at(a, t0), position_at(b, t0));
+        let (p1, q1) = (position_at(a, t1), position_at(b, t1));
+        let r0 = (p0.0 - q0.0, p0.1 - q0.1);
+        let dr = (p1.0 - q1.0 - r0.0, p1.1 - q1.1 - r0.1);
+        let dd = dr.0 * dr.0 + dr.1 * dr.1;
+        if dd > 0.0 {
+            let s = (-(r0.0 * dr.0 + r0.1 * dr.1) / dd).clamp(0.0, 1.0);
+            consider(t0 + s * (t1 - t0));
+        }
+    }
+    if let Some(&t) = times.last() {
+        consider(t);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact closest approach against a fine time grid on random paths.
+    #[test]
+    fn closest_approach_matches_a_fine_grid() {
+        let mut rng = crate::rng::rng_from_seed(5);
+        use rand::RngExt;
+        for _ in 0..50 {
+            let mut path = |n: usize| -> ArmPath {
+                let mut t = 0.0;
+                (0..n)
+                    .map(|_| {
+                        t += rng.random_range(0.0..2.0);
+                        (t, (rng.random_range(0.0..10.0), rng.random_range(0.0..10.0)))
+                    })
+                    .collect()
+            };
+            let (a, b) = (path(6), path(5));
+            let (d, t) = closest_approach(&a, &b);
+            let end = a.last().unwrap().0.max(b.last().unwrap().0);
+            let grid = (0..=20_000)
+                .map(|k| end * k as f64 / 20_000.0)
+                .map(|t| dist(position_at(&a, t), position_at(&b, t)))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= grid + 1e-12, "exact {d} above the grid's {grid}");
+            assert!(grid - d < 1e-2, "exact {d} far below the grid's {grid}");
+            assert!((dist(position_at(&a, t), position_at(&b, t)) - d).abs() < 1e-9);
+        }
+    }
 }
