@@ -84,7 +84,7 @@ impl<'a> Scene<'a> {
     /// the last draw when none is reachable (the caller's test refuses it).
     pub(crate) fn reachable_draw(&self, mut draw: impl FnMut() -> Pose) -> Pose {
         let mut p = draw();
-        if self.instance.robot().reach.is_table() {
+        if self.instance.robot().reaches_everything() {
             return p;
         }
         for _ in 1..crate::reach::REACH_TRIES {

@@ -309,9 +309,56 @@ impl RobotModel {
         unit.map_or(DEFAULT_SPEED, |u| DEFAULT_SPEED_M_S / u.metres())
     }
 
-    /// How far the point `(x, y)` lies outside the reach (0 when reachable).
+    /// The reach regions of the robot's arms with their bases, in arm order: the single
+    /// arm's `(reach, base)` when [`RobotModel::arms`] is empty, else every arm's (borrowed:
+    /// the planners ask this for every pose they test).
+    pub fn reach_regions(&self) -> impl Iterator<Item = (&Reach, (f64, f64))> {
+        let single = self.arms.is_empty().then_some((&self.reach, self.base));
+        single
+            .into_iter()
+            .chain(self.arms.iter().map(|a| (&a.reach, a.base)))
+    }
+
+    /// True when some arm reaches every point ([`Reach::Table`]): nothing is out of the
+    /// union of the arms' reaches, and the planners skip every reach test (the plans are
+    /// those of a robot without a reach).
+    pub fn reaches_everything(&self) -> bool {
+        self.reach_regions().any(|(r, _)| r.is_table())
+    }
+
+    /// How far the point `(x, y)` lies outside the union of the arms' reaches: the smallest
+    /// distance to one of them (0 when some arm reaches it).
     pub fn out_of_reach_by(&self, x: f64, y: f64) -> f64 {
-        self.reach.out_by(self.base, x, y)
+        self.reach_regions()
+            .map(|(r, base)| r.out_by(base, x, y))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The point of the union of the arms' reaches nearest to `(x, y)` (the point itself
+    /// when reachable): the projection onto the nearest arm's region (the first on ties).
+    pub fn nearest_reachable(&self, x: f64, y: f64) -> (f64, f64) {
+        let mut best: Option<(f64, &Reach, (f64, f64))> = None;
+        for (r, base) in self.reach_regions() {
+            let by = r.out_by(base, x, y);
+            if best.is_none_or(|b| by < b.0) {
+                best = Some((by, r, base));
+            }
+        }
+        best.map_or((x, y), |(_, r, base)| r.project(base, x, y))
+    }
+
+    /// The bounding box `[x_lo, x_hi, y_lo, y_hi]` of the union of the arms' reaches, `None`
+    /// when some arm reaches everything ([`RobotModel::reaches_everything`]).
+    pub fn reach_bounds(&self) -> Option<[f64; 4]> {
+        let mut out: Option<[f64; 4]> = None;
+        for (r, base) in self.reach_regions() {
+            let b = r.bounds(base)?;
+            out = Some(match out {
+                None => b,
+                Some(o) => [o[0].min(b[0]), o[1].max(b[1]), o[2].min(b[2]), o[3].max(b[3])],
+            });
+        }
+        out
     }
 
     /// Why the model is unusable, if it is: a non-finite home, a speed that is not positive
@@ -319,50 +366,16 @@ impl RobotModel {
     /// could overflow: a home coordinate or a duration beyond [`MAX_COORDINATE`] (1e50), a
     /// speed below `MIN_SPEED` (1e-50). Within these bounds travel and execution time stay finite
     /// for any plan of fewer than 1e200 actions. The table top must be finite and the
-    /// clearance positive and finite (both at most 1e50 in magnitude).
+    /// clearance positive and finite (both at most 1e50 in magnitude). Every arm of
+    /// [`RobotModel::arms`] is checked alike (base, home, reach, and its speed and durations
+    /// when given; messages start with `arm K: `), and the arm separation must be finite and
+    /// at least 0.
     pub fn check(&self) -> Result<(), String> {
         self.check_reach()?;
-        let (x, y) = self.home;
-        if !(x.is_finite() && y.is_finite()) {
-            return Err(format!(
-                "home ({}, {}) must be finite",
-                display_number(x),
-                display_number(y)
-            ));
-        }
-        if x.abs().max(y.abs()) > MAX_COORDINATE {
-            return Err(format!(
-                "home ({}, {}) is too far: coordinates must be at most {MAX_COORDINATE:e} in magnitude (travel must stay finite)",
-                display_number(x),
-                display_number(y)
-            ));
-        }
-        if !(self.speed.is_finite() && self.speed > 0.0) {
-            return Err(format!(
-                "speed {} must be positive and finite",
-                display_number(self.speed)
-            ));
-        }
-        if self.speed < MIN_SPEED {
-            return Err(format!(
-                "speed {} is too small: it must be at least {MIN_SPEED:e} (execution time must stay finite)",
-                display_number(self.speed),
-            ));
-        }
-        for (name, v) in [("pick time", self.pick_s), ("place time", self.place_s)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "{name} {} must be finite and at least 0",
-                    display_number(v)
-                ));
-            }
-            if v > MAX_COORDINATE {
-                return Err(format!(
-                    "{name} {} is too large: it must be at most {MAX_COORDINATE:e} s (execution time must stay finite)",
-                    display_number(v)
-                ));
-            }
-        }
+        check_home(self.home)?;
+        check_speed(self.speed)?;
+        check_duration("pick time", self.pick_s)?;
+        check_duration("place time", self.place_s)?;
         if !self.table_top.is_finite() || self.table_top.abs() > MAX_COORDINATE {
             return Err(format!(
                 "table top {} must be finite and at most {MAX_COORDINATE:e} in magnitude",
@@ -375,23 +388,111 @@ impl RobotModel {
                 display_number(self.clearance)
             ));
         }
+        for (k, arm) in self.arms.iter().enumerate() {
+            arm.check().map_err(|m| format!("arm {k}: {m}"))?;
+        }
+        if !(self.arm_separation.is_finite() && self.arm_separation >= 0.0 && self.arm_separation <= MAX_COORDINATE)
+        {
+            return Err(format!(
+                "arm separation {} must be finite, at least 0 and at most {MAX_COORDINATE:e}",
+                display_number(self.arm_separation)
+            ));
+        }
         Ok(())
     }
 
     /// The base, reach and gripper part of [`RobotModel::check`]: a finite base within
     /// [`MAX_COORDINATE`], [`Reach::check`], [`Gripper::check`].
     fn check_reach(&self) -> Result<(), String> {
-        let (x, y) = self.base;
-        if !(x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= MAX_COORDINATE) {
-            return Err(format!(
-                "base ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
-                display_number(x),
-                display_number(y)
-            ));
-        }
+        check_base(self.base)?;
         self.reach.check()?;
         self.gripper.check()
     }
+}
+
+impl Arm {
+    /// Why the arm is unusable, if it is: the single arm's rules of [`RobotModel::check`]
+    /// for its base, home and reach, and for its speed and durations when it gives them.
+    pub fn check(&self) -> Result<(), String> {
+        check_base(self.base)?;
+        self.reach.check()?;
+        check_home(self.home)?;
+        if let Some(v) = self.speed {
+            check_speed(v)?;
+        }
+        if let Some(v) = self.pick_s {
+            check_duration("pick time", v)?;
+        }
+        if let Some(v) = self.place_s {
+            check_duration("place time", v)?;
+        }
+        Ok(())
+    }
+}
+
+/// A base: finite and within [`MAX_COORDINATE`].
+fn check_base((x, y): (f64, f64)) -> Result<(), String> {
+    if !(x.is_finite() && y.is_finite() && x.abs().max(y.abs()) <= MAX_COORDINATE) {
+        return Err(format!(
+            "base ({}, {}) must be finite and at most {MAX_COORDINATE:e} in magnitude",
+            display_number(x),
+            display_number(y)
+        ));
+    }
+    Ok(())
+}
+
+/// A home: finite and within [`MAX_COORDINATE`] (travel must stay finite).
+fn check_home((x, y): (f64, f64)) -> Result<(), String> {
+    if !(x.is_finite() && y.is_finite()) {
+        return Err(format!(
+            "home ({}, {}) must be finite",
+            display_number(x),
+            display_number(y)
+        ));
+    }
+    if x.abs().max(y.abs()) > MAX_COORDINATE {
+        return Err(format!(
+            "home ({}, {}) is too far: coordinates must be at most {MAX_COORDINATE:e} in magnitude (travel must stay finite)",
+            display_number(x),
+            display_number(y)
+        ));
+    }
+    Ok(())
+}
+
+/// A speed: positive, finite, at least `MIN_SPEED`.
+fn check_speed(speed: f64) -> Result<(), String> {
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(format!(
+            "speed {} must be positive and finite",
+            display_number(speed)
+        ));
+    }
+    if speed < MIN_SPEED {
+        return Err(format!(
+            "speed {} is too small: it must be at least {MIN_SPEED:e} (execution time must stay finite)",
+            display_number(speed),
+        ));
+    }
+    Ok(())
+}
+
+/// A pick or place duration `name`: finite, at least 0, at most [`MAX_COORDINATE`].
+fn check_duration(name: &str, v: f64) -> Result<(), String> {
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!(
+            "{name} {} must be finite and at least 0",
+            display_number(v)
+        ));
+    }
+    if v > MAX_COORDINATE {
+        return Err(format!(
+            "{name} {} is too large: it must be at most {MAX_COORDINATE:e} s (execution time must stay finite)",
+            display_number(v)
+        ));
+    }
+    Ok(())
 }
 
 // The checks of the reach types live here, next to the robot's: they word their numbers

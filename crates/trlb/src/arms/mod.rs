@@ -38,9 +38,11 @@
 //! schedule (the straight-line motions checked exactly, segment pair by segment pair).
 
 mod schedule;
+mod setting;
 mod validate;
 
 pub use schedule::{ScheduleError, schedule};
+pub use setting::{two_sided, two_sided_overlap};
 pub use validate::{ScheduleSummary, ScheduleViolation, ScheduleViolationReason, validate_schedule};
 
 use crate::execution::dist;

@@ -228,8 +228,7 @@ fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
     let (x, y) = if scene.reaches(&p) {
         (p.x, p.y)
     } else {
-        let r = inst.robot();
-        r.reach.project(r.base, p.x, p.y)
+        inst.robot().nearest_reachable(p.x, p.y)
     };
     Pose::new(c(x, -x0, ws.width - x1), c(y, -y0, ws.height - y1), p.theta)
 }

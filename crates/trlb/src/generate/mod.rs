@@ -439,7 +439,7 @@ pub fn generate(spec: &GeneratorSpec) -> Result<Instance, GenerateError> {
 }
 
 /// [`generate`] for `robot`: every start and goal pose's reference point (the grasp point)
-/// inside the robot's reach, and the instance carries `robot`. With the default reach it is
+/// inside the robot's reach (with several arms, in some arm's reach), and the instance carries `robot`. With the default reach it is
 /// [`generate`] (the same instances). The density is still over the whole workspace, so the
 /// reach's share of the table packs denser: a spec that packs on the table may not pack in a
 /// small reach ([`GenerateError::PackingFailed`]). An object the gripper cannot grasp is
@@ -461,7 +461,8 @@ pub fn generate_for(spec: &GeneratorSpec, robot: &RobotModel) -> Result<Instance
     robot
         .check()
         .map_err(|m| GenerateError::BadSpec(format!("robot: {m}")))?;
-    let reach = (!robot.reach.is_table()).then_some((&robot.reach, robot.base));
+    // The union of the arms' reaches; `None` when some arm reaches the table (no test).
+    let reach = (!robot.reaches_everything()).then_some(robot);
     let name = spec.to_string();
     let mut rng = rng_from_seed(spec.seed);
     let ws = spec.workspace;
@@ -626,7 +627,7 @@ type Arrangements = (Vec<Shape>, Vec<Pose>, Vec<Pose>);
 /// With a reach only the cells whose centre it reaches are drawn (at least n + 1 of them).
 fn lattice(
     spec: &GeneratorSpec,
-    reach: Option<(&crate::types::Reach, (f64, f64))>,
+    reach: Option<&RobotModel>,
     rng: &mut crate::Rng,
 ) -> Result<Arrangements, String> {
     let n = spec.n;
@@ -656,11 +657,11 @@ fn lattice(
         .collect();
     let cells: Vec<Pose> = match reach {
         None => cells,
-        Some((reach, base)) => {
+        Some(robot) => {
             let slack = 1e-9 * ws.width.max(ws.height);
             let within: Vec<Pose> = cells
                 .into_iter()
-                .filter(|c| reach.out_by(base, c.x, c.y) <= slack)
+                .filter(|c| robot.out_of_reach_by(c.x, c.y) <= slack)
                 .collect();
             if within.len() <= n {
                 return Err(format!(

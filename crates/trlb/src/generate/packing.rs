@@ -20,7 +20,7 @@ use rand::RngExt;
 use crate::geometry::grid::{Grid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
-use crate::reach::Reach;
+use crate::types::RobotModel;
 use crate::rng::Rng;
 
 /// Effort settings of [`pack`].
@@ -79,15 +79,15 @@ const GRID_MIN_OBJECTS: usize = 64;
 /// overlapping, all inside; `None` when `opts.attempts` restarts all failed. `rotate`: whether
 /// orientations are random (uniform in [0, 2 pi)) or 0. Deterministic in `rng`.
 ///
-/// With `reach` (a region and the robot's base) every reference point also lies in the
-/// region: the scatter draws inside its bounding box, and every clamp into the workspace also
+/// With `reach` (the robot, whose arms' reaches are not the whole table) every reference
+/// point also lies in the union of its arms' reaches: the scatter draws inside its bounding box, and every clamp into the workspace also
 /// moves a point out of the region onto its nearest point (the region shrinks with the
 /// compressed workspace, towards the origin as the positions do); an attempt that ends with
 /// a point out of the region fails like one that ends with an overlap.
 pub(crate) fn pack(
     geoms: &[ShapeGeometry],
     ws: Workspace,
-    reach: Option<(&Reach, (f64, f64))>,
+    reach: Option<&RobotModel>,
     rotate: bool,
     rng: &mut Rng,
     opts: PackOptions,
@@ -144,8 +144,8 @@ struct Relaxation<'a> {
     sep: f64,
     /// The true workspace (the compression's last).
     ws: Workspace,
-    /// The region reference points must lie in, and the robot's base.
-    reach: Option<(&'a Reach, (f64, f64))>,
+    /// The robot whose arms' reaches the reference points must lie in.
+    reach: Option<&'a RobotModel>,
 }
 
 impl Relaxation<'_> {
@@ -153,11 +153,11 @@ impl Relaxation<'_> {
     /// workspace scaled by `1 / scale`) and, with a reach, in the reach scaled alike.
     fn confine(&self, p: &mut [f64; 2], e: &[f64; 4], virt: Workspace) {
         clamp(p, e, virt);
-        if let Some((reach, base)) = self.reach {
+        if let Some(robot) = self.reach {
             let k = self.ws.width / virt.width;
             let (x, y) = (p[0] * k, p[1] * k);
-            if reach.out_by(base, x, y) > 0.0 {
-                let (qx, qy) = reach.project(base, x, y);
+            if robot.out_of_reach_by(x, y) > 0.0 {
+                let (qx, qy) = robot.nearest_reachable(x, y);
                 *p = [qx / k, qy / k];
                 clamp(p, e, virt);
             }
@@ -169,11 +169,11 @@ impl Relaxation<'_> {
     /// draws in the reach itself.
     fn scatter(&self, e: &[f64; 4], virt: Workspace, rng: &mut Rng) -> [f64; 2] {
         let mut b = [-e[0], virt.width - e[1], -e[2], virt.height - e[3]];
-        let Some((reach, base)) = self.reach else {
+        let Some(robot) = self.reach else {
             return [rng.random_range(b[0]..=b[1]), rng.random_range(b[2]..=b[3])];
         };
         let k = self.ws.width / virt.width;
-        if let Some(r) = reach.bounds(base) {
+        if let Some(r) = robot.reach_bounds() {
             let c = [
                 b[0].max(r[0] / k),
                 b[1].min(r[1] / k),
@@ -187,7 +187,7 @@ impl Relaxation<'_> {
         let mut p = [0.0; 2];
         for _ in 0..crate::reach::REACH_TRIES {
             p = [rng.random_range(b[0]..=b[1]), rng.random_range(b[2]..=b[3])];
-            if reach.out_by(base, p[0] * k, p[1] * k) == 0.0 {
+            if robot.out_of_reach_by(p[0] * k, p[1] * k) == 0.0 {
                 break;
             }
         }
@@ -196,11 +196,11 @@ impl Relaxation<'_> {
 
     /// Every reference point in the reach, up to rounding (1e-9 of the workspace).
     fn all_reachable(&self, xy: &[[f64; 2]]) -> bool {
-        let Some((reach, base)) = self.reach else {
+        let Some(robot) = self.reach else {
             return true;
         };
         let slack = 1e-9 * self.ws.width.max(self.ws.height);
-        xy.iter().all(|p| reach.out_by(base, p[0], p[1]) <= slack)
+        xy.iter().all(|p| robot.out_of_reach_by(p[0], p[1]) <= slack)
     }
 
     /// A random scatter in the enlarged workspace, compressed step by step to `ws` with

@@ -14,7 +14,7 @@ use rand::RngExt;
 use crate::geometry::grid::Grid;
 use crate::geometry::{Footprint, ShapeGeometry, overlap_depth};
 use crate::model::{Pose, Workspace};
-use crate::reach::Reach;
+use crate::types::RobotModel;
 use crate::rng::Rng;
 
 /// Draws per object before the arrangement restarts (10,000: at density 0.5, 60 equal discs
@@ -25,12 +25,12 @@ pub(crate) const UNIFORM_TRIES: usize = 10_000;
 /// One arrangement of `geoms` in `ws` by rejection placement, within `attempts` restarts;
 /// `None` when every attempt had an object that found no free pose. `sep` is the gap kept
 /// between neighbours (the packer's, so files written with rounding stay overlap-free).
-/// With `reach` (a region and the robot's base) a draw whose reference point the robot does
+/// With `reach` (the robot, whose arms' reaches are not the whole table) a draw whose reference point the robot does
 /// not reach is rejected like an overlapping one. Deterministic in `rng`.
 pub(crate) fn place(
     geoms: &[ShapeGeometry],
     ws: Workspace,
-    reach: Option<(&Reach, (f64, f64))>,
+    reach: Option<&RobotModel>,
     rotate: bool,
     rng: &mut Rng,
     attempts: usize,
@@ -62,7 +62,7 @@ pub(crate) fn place(
                     rng.random_range(-e[2]..=(ws.height - e[3])),
                     theta,
                 );
-                if reach.is_some_and(|(r, base)| r.out_by(base, pose.x, pose.y) > 0.0) {
+                if reach.is_some_and(|r| r.out_of_reach_by(pose.x, pose.y) > 0.0) {
                     return None;
                 }
                 let f = Footprint::new(g, pose);

@@ -417,13 +417,21 @@ impl Instance {
         robot
             .check()
             .map_err(|reason| InstanceError::BadRobot { reason })?;
-        if let crate::types::Reach::Polygon { points } = &robot.reach {
-            ShapeGeometry::new(&Shape::Polygon {
-                points: points.clone(),
-            })
-            .map_err(|e| InstanceError::BadRobot {
-                reason: format!("invalid reach polygon: {e}"),
-            })?;
+        // Each arm's reach polygon must be simple, like a shape (the single arm's unprefixed).
+        let several = !robot.arms.is_empty();
+        for (k, (reach, _)) in robot.reach_regions().enumerate() {
+            if let crate::types::Reach::Polygon { points } = reach {
+                ShapeGeometry::new(&Shape::Polygon {
+                    points: points.clone(),
+                })
+                .map_err(|e| InstanceError::BadRobot {
+                    reason: if several {
+                        format!("arm {k}: invalid reach polygon: {e}")
+                    } else {
+                        format!("invalid reach polygon: {e}")
+                    },
+                })?;
+            }
         }
         self.robot = robot;
         self.check_robot_fits()?;
@@ -469,7 +477,7 @@ impl Instance {
                 }
             }
         }
-        if self.robot.reach.is_table() {
+        if self.robot.reaches_everything() {
             return Ok(());
         }
         for side in [Side::Start, Side::Goal] {
@@ -494,10 +502,11 @@ impl Instance {
     }
 
     /// True when the robot reaches `pose`: its reference point (the grasp point: a disc's,
-    /// rectangle's or ellipse's centre, a polygon's origin) lies in the reach region within
-    /// [`Instance::tolerance`]. Always true with the default [`crate::types::Reach::Table`].
+    /// rectangle's or ellipse's centre, a polygon's origin) lies in the reach region of some
+    /// arm within [`Instance::tolerance`]. Always true with the default
+    /// [`crate::types::Reach::Table`] (or any arm reaching the table).
     pub fn reaches(&self, pose: &Pose) -> bool {
-        self.robot.reach.is_table() || self.robot.out_of_reach_by(pose.x, pose.y) <= self.tol
+        self.robot.reaches_everything() || self.robot.out_of_reach_by(pose.x, pose.y) <= self.tol
     }
 
     /// This instance with per-object heights, in object order: `Some(h)` an object's height
@@ -620,11 +629,12 @@ impl Instance {
     }
 
     /// The box `b` = `[x_lo, x_hi, y_lo, y_hi]` of admissible reference points narrowed to
-    /// the reach's bounding box, so that samplers draw where the robot can reach; `b` itself
-    /// with the default reach or when the two boxes are disjoint (nothing there is reachable:
-    /// the caller's reach test refuses every sample).
+    /// the bounding box of the arms' reaches ([`RobotModel::reach_bounds`]), so that samplers
+    /// draw where the robot can reach; `b` itself when some arm reaches the table or when the
+    /// two boxes are disjoint (nothing there is reachable: the caller's reach test refuses
+    /// every sample).
     pub(crate) fn reach_box(&self, b: [f64; 4]) -> [f64; 4] {
-        let Some(r) = self.robot.reach.bounds(self.robot.base) else {
+        let Some(r) = self.robot.reach_bounds() else {
             return b;
         };
         let c = [b[0].max(r[0]), b[1].min(r[1]), b[2].max(r[2]), b[3].min(r[3])];

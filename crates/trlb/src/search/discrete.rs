@@ -428,7 +428,7 @@ fn candidate_poses(
 /// Drops the candidates the robot does not reach, keeping the search's start and goal poses
 /// `ends` (reachable, as every pose of a plan is: the indices 0 and 1 must stay theirs).
 fn keep_reachable(inst: &Instance, ends: [Pose; 2], c: &mut Vec<Pose>) {
-    if !inst.robot().reach.is_table() {
+    if !inst.robot().reaches_everything() {
         c.retain(|p| ends.contains(p) || inst.reaches(p));
     }
 }
