@@ -92,4 +92,92 @@ mod tests {
         assert!(two_sided(1.0, -0.1).is_err());
         assert_eq!(two_sided_overlap(&Workspace { width: 30.0, height: 10.0 }), None);
     }
+
+    /// The robot of the two-sided setting on a generated table.
+    fn two_sided_robot(o: f64) -> (crate::generate::GeneratorSpec, crate::RobotModel) {
+        let (ws, arms) = two_sided(1000.0, o).unwrap();
+        let mut spec: crate::generate::GeneratorSpec = "discs:n=14:density=0.3:seed=2".parse().unwrap();
+        spec.workspace = ws;
+        let mut robot = crate::RobotModel::default_for(&ws);
+        robot.arms = arms;
+        (spec, robot)
+    }
+
+    /// The reach is the union of the arms' squares: the generator packs in it (at o = 0 the
+    /// squares only meet), the planners keep every pose in it, and a pose out of both is
+    /// refused by the instance and by the validator.
+    #[test]
+    fn the_arms_reach_their_union_in_generation_planning_and_validation() {
+        for o in [0.0, 0.5] {
+            let (spec, robot) = two_sided_robot(o);
+            assert!(!robot.reaches_everything());
+            let inst = crate::generate::generate_for(&spec, &robot).unwrap();
+            let config: crate::PlannerConfig = "auto".parse().unwrap();
+            let budget = crate::Budget::unlimited().with_max_expansions(2000);
+            let plan = crate::solve(&inst, &config, 1, &budget).unwrap().plan.unwrap();
+            let in_some_arm = |x: f64, y: f64| {
+                robot
+                    .arm_list()
+                    .iter()
+                    .any(|a| a.reach.out_by(a.base, x, y) <= inst.tolerance())
+            };
+            assert!(plan.actions.iter().all(|a| in_some_arm(a.to.x, a.to.y)));
+            assert!(inst.objects().iter().all(|o| in_some_arm(o.start.x, o.start.y)));
+        }
+        // A table taller than the arms' squares: a pose above both is out of reach.
+        let (_, robot) = two_sided_robot(0.5);
+        let ws = Workspace { width: 800.0, height: 1200.0 };
+        let o = crate::ObjectSpec {
+            id: 7,
+            shape: crate::Shape::Disc { radius: 50.0 },
+            start: crate::Pose::new(400.0, 300.0, 0.0),
+            goal: crate::Pose::new(400.0, 1100.0, 0.0),
+            weight: 1.0,
+        };
+        let inst = crate::Instance::new(None, ws, vec![o]).unwrap();
+        let e = inst.with_robot(robot.clone()).unwrap_err().to_string();
+        assert_eq!(e, "object 7: goal pose (400, 1100) is out of the robot's reach by 100.000000");
+        // The union's box and nearest point.
+        assert_eq!(robot.reach_bounds(), Some([0.0, 2000.0 / 1.5, 0.0, 1000.0]));
+        assert_eq!(robot.nearest_reachable(790.0, 1100.0), (790.0, 1000.0));
+        assert_eq!(robot.out_of_reach_by(700.0, 500.0), 0.0);
+    }
+
+    /// Every arm is checked like the single arm, its messages prefixed with its index.
+    #[test]
+    fn each_arm_is_checked_and_named() {
+        let (_, robot) = two_sided_robot(0.5);
+        let with = |edit: &dyn Fn(&mut crate::RobotModel)| {
+            let mut r = robot.clone();
+            edit(&mut r);
+            r.check().err()
+        };
+        assert_eq!(with(&|_| {}), None);
+        let e = with(&|r| r.arms[1].home = (f64::NAN, 0.0)).unwrap();
+        assert_eq!(e, "arm 1: home (NaN, 0) must be finite");
+        let e = with(&|r| r.arms[0].speed = Some(0.0)).unwrap();
+        assert_eq!(e, "arm 0: speed 0 must be positive and finite");
+        let e = with(&|r| r.arms[1].place_s = Some(-1.0)).unwrap();
+        assert_eq!(e, "arm 1: place time -1 must be finite and at least 0");
+        let e = with(&|r| r.arms[0].reach = Reach::Radius { min: 2.0, max: 1.0 }).unwrap();
+        assert!(e.starts_with("arm 0: reach radii 2 to 1 are invalid"), "{e}");
+        let e = with(&|r| r.arm_separation = -1.0).unwrap();
+        assert!(e.starts_with("arm separation -1 must be finite, at least 0"), "{e}");
+        // A reach polygon that folds back on itself, named by its arm.
+        let (ws, _) = two_sided(1000.0, 0.5).unwrap();
+        let o = crate::ObjectSpec {
+            id: 7,
+            shape: crate::Shape::Disc { radius: 50.0 },
+            start: crate::Pose::new(100.0, 300.0, 0.0),
+            goal: crate::Pose::new(100.0, 600.0, 0.0),
+            weight: 1.0,
+        };
+        let inst = crate::Instance::new(None, ws, vec![o]).unwrap();
+        let mut r = robot.clone();
+        r.arms[1].reach = Reach::Polygon {
+            points: vec![[200.0, 0.0], [800.0, 1000.0], [800.0, 0.0], [200.0, 1000.0]],
+        };
+        let e = inst.with_robot(r).unwrap_err().to_string();
+        assert!(e.starts_with("robot: arm 1: invalid reach polygon: "), "{e}");
+    }
 }
