@@ -111,10 +111,12 @@ fn parse_heights(top: &Map<String, Value>) -> Result<Vec<Option<f64>>, IoError> 
 }
 
 /// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`,
-/// `table_top`, `clearance`, and the reach fields of [`crate::robot::reach_field`], each
-/// optional (the default's value when missing).
+/// `table_top`, `clearance`, and the reach and arm fields of [`crate::robot::reach_field`],
+/// each optional (the default's value when missing); `arms` with `base` or `reach` is
+/// refused.
 fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
     let r = as_object(v, "\"robot\"")?;
+    crate::robot::check_arms_exclusive(r.keys().map(String::as_str))?;
     let mut reach = default.clone();
     for key in crate::robot::REACH_FIELDS {
         if let Some(x) = r.get(key) {

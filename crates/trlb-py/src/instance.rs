@@ -190,10 +190,13 @@ fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 }
 
 /// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
-/// `place_time`, `base`, `reach`, `gripper`, `table_top`, `clearance`, each optional:
-/// `default`'s value when missing); unknown keys are refused.
+/// `place_time`, `base`, `reach`, `gripper`, `arms`, `arm_separation`, `table_top`,
+/// `clearance`, each optional: `default`'s value when missing); unknown keys are refused, and
+/// `arms` with `base` or `reach`.
 fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
     let bad = |m: String| PyValueError::new_err(format!("robot: {m}"));
+    let keys: Vec<String> = d.keys().iter().filter_map(|k| k.extract().ok()).collect();
+    trlb_io::robot::check_arms_exclusive(keys.iter().map(String::as_str)).map_err(bad)?;
     let mut r = default;
     for (k, v) in d.iter() {
         let key: String = k
@@ -235,7 +238,7 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             }
             _ => {
                 return Err(bad(format!(
-                    "unknown field {key:?} (expected home, speed, pick_time, place_time, base, reach, gripper, table_top, clearance)"
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time, base, reach, gripper, arms, arm_separation, table_top, clearance)"
                 )));
             }
         }
@@ -501,7 +504,9 @@ impl PyInstance {
     }
 
     /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`,
-    /// `table_top`, `clearance`, and `base` `[x, y]`, `reach`, `gripper` as in the file format.
+    /// `table_top`, `clearance`, and `base` `[x, y]`, `reach`, `gripper`, `arm_separation` as
+    /// in the file format; with several arms `arms` (a list of dicts) instead of `base` and
+    /// `reach`.
     #[getter]
     fn robot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = self.inner.robot();
@@ -509,7 +514,10 @@ impl PyInstance {
             .import("json")?
             .call_method1("loads", (trlb_io::robot::reach_json(r),))?;
         let d = reach.cast_into::<PyDict>()?;
-        d.set_item("base", r.base)?;
+        if r.arms.is_empty() {
+            // A tuple like `home` (with several arms each arm has its own base instead).
+            d.set_item("base", r.base)?;
+        }
         d.set_item("home", r.home)?;
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;

@@ -482,7 +482,7 @@ def test_weights_choose_the_object_that_waits():
 
 
 # The reach fields of the default robot (docs/formats.md, "Reach").
-WHOLE_TABLE = {"base": (5.0, 0.0), "reach": "table", "gripper": {"kind": "suction"}}
+WHOLE_TABLE = {"base": (5.0, 0.0), "reach": "table", "gripper": {"kind": "suction"}, "arm_separation": 0.5}
 
 
 def test_robot_model_from_a_dict():
@@ -564,6 +564,28 @@ def test_a_reach_keeps_every_pose_reachable_and_check_refuses_one_out_of_reach()
     with pytest.raises(trlb.InvalidPlanError) as e:
         trlb.check(inst, plan)
     assert "action 0 (object 1): pose (9, 5) is out of the robot's reach by 2.295630" in str(e.value)
+
+
+def test_several_arms_go_through_the_dict_as_through_the_file():
+    # Two arms on the 10 x 6 table, each reaching its half and a strip of 2 in the middle.
+    left = {"base": [0, 3], "reach": {"polygon": [[0, 0], [6, 0], [6, 6], [0, 6]]}}
+    right = {"base": [10, 3], "home": [10, 0], "reach": {"polygon": [[4, 0], [10, 0], [10, 6], [4, 6]]}, "speed": 2}
+    inst = swap(robot={"arms": [left, right], "arm_separation": 1})
+    r = inst.robot
+    assert "base" not in r and "reach" not in r and r["arm_separation"] == 1.0
+    assert r["arms"][1] == {"base": [10.0, 3.0], "home": [10.0, 0.0], "reach": {"polygon": [[4.0, 0.0], [10.0, 0.0], [10.0, 6.0], [4.0, 6.0]]}, "speed": 2.0}
+    assert inst.with_robot(r).robot == r
+    assert trlb.Instance.from_json(inst.to_json()).robot == r
+    with pytest.raises(ValueError) as e:
+        swap(robot={"arms": [left], "reach": "table"})
+    assert 'robot: "reach" cannot go with "arms"' in str(e.value)
+    with pytest.raises(ValueError) as e:
+        swap(robot={"arms": [left, {"reach": "table"}]})
+    assert 'robot: arm 1: missing field "base"' in str(e.value)
+    # Only the left arm: the start (7, 3) is out of its reach.
+    with pytest.raises(ValueError) as e:
+        swap(robot={"arms": [left]})
+    assert "object 1: start pose (7, 3) is out of the robot's reach by 1.000000" in str(e.value)
 
 
 def test_ctrl_c_interrupts_a_long_solve_within_half_a_second():

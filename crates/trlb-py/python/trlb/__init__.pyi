@@ -65,8 +65,10 @@ class Instance:
         positive numbers (the ``weighted`` objective's cost per action, default 1);
         ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed`` (unit per second),
         ``pick_time``, ``place_time``, ``base`` ``[x, y]``, ``reach`` (``"table"``,
-        ``{"min": r, "max": R}`` or ``{"polygon": [[x, y], ...]}``) and ``gripper``
-        (``{"kind": "suction"}`` or ``{"kind": "parallel", "opening": w}``); ``unit``: ``"m"``,
+        ``{"min": r, "max": R}`` or ``{"polygon": [[x, y], ...]}``), ``gripper``
+        (``{"kind": "suction"}`` or ``{"kind": "parallel", "opening": w}``), ``arms`` (a list of
+        ``{"base": [x, y], "home": ..., "reach": ..., "speed": ..., "pick_time": ...,
+        "place_time": ...}``, instead of ``base`` and ``reach``) and ``arm_separation``; ``unit``: ``"m"``,
         ``"cm"``, ``"mm"``, ``"in"`` or metres per unit (default None: no execution time from
         the default speed); ``heights``: n heights or ``None`` (the default). Bad values
         raise ValueError naming the object or the field; so does a start or goal out of
@@ -100,7 +102,8 @@ class Instance:
     @property
     def robot(self) -> Dict[str, Any]:
         """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``,
-        ``table_top``, ``clearance``, ``base``, ``reach`` and ``gripper`` as in the file format."""
+        ``table_top``, ``clearance``, ``base``, ``reach``, ``gripper`` and ``arm_separation`` as
+        in the file format; with several arms ``arms`` instead of ``base`` and ``reach``."""
     @property
     def unit(self) -> Optional[Union[str, float]]:
         """The length unit (``"mm"``, ..., or metres per unit), None when not known."""
