@@ -28,7 +28,9 @@ pub struct GenerateArgs {
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// The robot model written into every instance; with `--reach` every start and goal is
-    /// generated inside the reach.
+    /// generated inside the reach; with `--arms two-sided:o=O` the table is the setting's
+    /// (the spec's height H, width 2H / (1 + O), the density over it) and every pose is in
+    /// some arm's reach.
     #[command(flatten)]
     pub robot: crate::robot::RobotArgs,
 }
@@ -73,9 +75,22 @@ pub fn run(args: GenerateArgs) -> Result<(), Failure> {
     if args.count == 0 {
         return Err(bad_input("--count must be at least 1"));
     }
+    if let Some(setting) = args.robot.arms_setting().map_err(bad_input)? {
+        // The setting's table: the spec's height, the width the overlap gives.
+        let width = setting.width(spec.workspace.height);
+        let default = trlb::generate::DEFAULT_SIDE;
+        if spec.workspace.width != default && spec.workspace.width != width {
+            return Err(bad_input(format!(
+                "--arms {}: the two-sided table's width is 2H / (1 + o) = {}; drop width= from the spec",
+                args.robot.arms.as_deref().unwrap_or_default(),
+                trlb::display_number(width)
+            )));
+        }
+        spec.workspace.width = width;
+    }
     let robot = args
         .robot
-        .model(RobotModel::default_for(&spec.workspace))
+        .model(RobotModel::default_for(&spec.workspace), spec.workspace)
         .map_err(bad_input)?;
     let generate = |s: &GeneratorSpec| generate_for(s, &robot);
     if args.count == 1 {

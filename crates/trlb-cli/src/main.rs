@@ -509,6 +509,31 @@ fn units_line(inst: &Instance) -> String {
     }
 }
 
+/// With several arms, `\narms: 2, each reaching x 0 to 1000, y 0 to 1000; ...` (the box of
+/// each arm's reach) and the separation; empty for a single arm.
+fn arms_line(inst: &Instance) -> String {
+    let robot = inst.robot();
+    if robot.arms.is_empty() {
+        return String::new();
+    }
+    let n = |x: f64| trlb_io::figures::significant(x, 4);
+    let reach: Vec<String> = robot
+        .arms
+        .iter()
+        .enumerate()
+        .map(|(k, a)| match a.reach.bounds(a.base) {
+            None => format!("arm {k} the whole table"),
+            Some(b) => format!("arm {k} x {} to {}, y {} to {}", n(b[0]), n(b[1]), n(b[2]), n(b[3])),
+        })
+        .collect();
+    format!(
+        "\narms: {}, reaching {}; separation {}",
+        robot.arms.len(),
+        reach.join("; "),
+        n(robot.arm_separation)
+    )
+}
+
 fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
     let r = trlb::inspect(inst, budget);
     if json {
@@ -537,7 +562,7 @@ fn inspect_report(inst: &Instance, json: bool, budget: &Budget) -> String {
             r.objects,
             r.moving,
             inst.density(),
-            units_line(inst),
+            units_line(inst) + &arms_line(inst),
             r.edges.len(),
             sizes.len(),
             &sizes[..sizes.len().min(5)],

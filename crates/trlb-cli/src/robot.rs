@@ -29,8 +29,8 @@ impl UnitArg {
 }
 
 /// `--unit U --home X,Y --speed V --pick-time S --place-time S --base X,Y --reach R
-/// --gripper G`: the unit, then each robot flag replaces one field of the instance's robot
-/// model.
+/// --gripper G --arms A`: the unit, then each robot flag replaces one field of the instance's
+/// robot model (`--arms` its arms, for the instance's table).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct RobotArgs {
     #[command(flatten)]
@@ -60,6 +60,75 @@ pub struct RobotArgs {
     /// The gripper: `suction` (picks anything, the default) or `parallel:OPENING`.
     #[arg(long, value_name = "GRIPPER")]
     pub gripper: Option<String>,
+    /// Several arms: `two-sided:o=O` (Gao and Yu's table: an arm on each side edge, each
+    /// reaching an H x H square, the two overlapping in the share O in [0, 1] of the width
+    /// W = 2H / (1 + O)). On a loaded instance its table must have that width.
+    #[arg(long, value_name = "ARMS")]
+    pub arms: Option<String>,
+}
+
+/// A parsed `--arms` value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ArmsSetting {
+    /// `two-sided:o=O`.
+    TwoSided {
+        /// The overlap's share of the width.
+        overlap: f64,
+    },
+}
+
+impl ArmsSetting {
+    /// `two-sided:o=O` (O in [0, 1]).
+    pub fn parse(s: &str) -> Result<ArmsSetting, String> {
+        let bad = |why: &str| format!("--arms {s:?}: {why} (expected two-sided:o=O with O in [0, 1], e.g. two-sided:o=0.5)");
+        let rest = s.trim().strip_prefix("two-sided").ok_or_else(|| bad("unknown setting"))?;
+        let value = rest
+            .strip_prefix(":o=")
+            .ok_or_else(|| bad("the overlap o= is missing"))?;
+        let overlap: f64 = value.trim().parse().map_err(|_| bad("o is not a number"))?;
+        if !(overlap.is_finite() && (0.0..=1.0).contains(&overlap)) {
+            return Err(bad("o must lie in [0, 1]"));
+        }
+        Ok(ArmsSetting::TwoSided { overlap })
+    }
+
+    /// The table width for a table of height `height`: `2H / (1 + O)`.
+    pub fn width(&self, height: f64) -> f64 {
+        match *self {
+            ArmsSetting::TwoSided { overlap } => 2.0 * height / (1.0 + overlap),
+        }
+    }
+
+    /// The arms on `workspace`, which must be this setting's table (its width `2H / (1 + O)`
+    /// within a relative 1e-6; the arms are then placed for the table's exact sides).
+    pub fn arms_for(&self, workspace: &trlb::Workspace) -> Result<Vec<trlb::Arm>, String> {
+        let ArmsSetting::TwoSided { overlap } = *self;
+        let want = self.width(workspace.height);
+        if (workspace.width - want).abs() > 1e-6 * want {
+            return Err(format!(
+                "--arms two-sided:o={overlap}: the table is {} x {}, but the two-sided setting of height {} is {} wide (W = 2H / (1 + o)); generate one with trlb generate SPEC --arms two-sided:o={overlap}",
+                trlb::display_number(workspace.width),
+                trlb::display_number(workspace.height),
+                trlb::display_number(workspace.height),
+                trlb::display_number(want)
+            ));
+        }
+        let o = trlb::arms::two_sided_overlap(workspace).unwrap_or(overlap);
+        let (_, mut arms) = trlb::arms::two_sided(workspace.height, o)?;
+        // The right arm on the table's right edge exactly, whatever the rounding of 2H / W.
+        let w = workspace.width;
+        arms[1].base.0 = w;
+        arms[1].home.0 = w;
+        arms[1].reach = Reach::Polygon {
+            points: vec![
+                [w - workspace.height, 0.0],
+                [w, 0.0],
+                [w, workspace.height],
+                [w - workspace.height, workspace.height],
+            ],
+        };
+        Ok(arms)
+    }
 }
 
 impl RobotArgs {
@@ -77,6 +146,12 @@ impl RobotArgs {
             && self.base.is_none()
             && self.reach.is_none()
             && self.gripper.is_none()
+            && self.arms.is_none()
+    }
+
+    /// The `--arms` setting given, parsed.
+    pub fn arms_setting(&self) -> Result<Option<ArmsSetting>, String> {
+        self.arms.as_deref().map(ArmsSetting::parse).transpose()
     }
 
     /// `inst` in the unit given, with the flags given applied to its robot model; a bad
@@ -86,13 +161,13 @@ impl RobotArgs {
         if self.no_robot_flag() {
             return Ok(inst);
         }
-        let r = self.model(inst.robot().clone()).map_err(bad_input)?;
+        let r = self.model(inst.robot().clone(), inst.workspace()).map_err(bad_input)?;
         inst.with_robot(r).map_err(bad_input)
     }
 
-    /// `r` with the flags given replacing its fields (not checked yet: `Instance::with_robot`
-    /// does).
-    pub fn model(&self, mut r: RobotModel) -> Result<RobotModel, String> {
+    /// `r`, the robot of a table `workspace`, with the flags given replacing its fields (not
+    /// checked yet: `Instance::with_robot` does).
+    pub fn model(&self, mut r: RobotModel, workspace: trlb::Workspace) -> Result<RobotModel, String> {
         if let Some(h) = &self.home {
             r.home = parse_point("--home", h)?;
         }
@@ -110,6 +185,20 @@ impl RobotArgs {
         }
         if let Some(g) = &self.gripper {
             r.gripper = parse_gripper(g)?;
+        }
+        if let Some(setting) = self.arms_setting()? {
+            for (flag, given) in [("--base", self.base.is_some()), ("--reach", self.reach.is_some())] {
+                if given {
+                    return Err(format!(
+                        "{flag} cannot go with --arms: with several arms each arm has its own base and reach"
+                    ));
+                }
+            }
+            r.arms = setting.arms_for(&workspace)?;
+            // The single arm's base and reach are unused with arms: back to the defaults, so
+            // that the instance is written as the file format wants it.
+            let d = RobotModel::default_for(&workspace);
+            (r.base, r.reach) = (d.base, d.reach);
         }
         Ok(r)
     }

@@ -3,6 +3,7 @@
 //! One integration-test binary; modules by subject.
 
 mod anytime;
+mod arms_model;
 mod bad_input;
 mod baselines;
 mod bench;
