@@ -164,7 +164,10 @@ fn arms_that_cross_are_refused_naming_them_and_the_time() {
         } => assert!(distance < 1.0 && time > 17.0, "{v}"),
         _ => panic!("{v}"),
     }
-    assert!(v.to_string().starts_with("arms 0 and 1 come 0."), "{v}");
+    assert_eq!(
+        v.to_string(),
+        "arms 0 and 1 come 0.565622 apart at 20.233288588933018 s, closer than the arm separation 1.000000"
+    );
     // The same schedule passes when the arms may come that close.
     let mut robot = inst.robot().clone();
     robot.arm_separation = 0.0;
