@@ -523,7 +523,13 @@ fn arms_line(inst: &Instance) -> String {
         .enumerate()
         .map(|(k, a)| match a.reach.bounds(a.base) {
             None => format!("arm {k} the whole table"),
-            Some(b) => format!("arm {k} x {} to {}, y {} to {}", n(b[0]), n(b[1]), n(b[2]), n(b[3])),
+            Some(b) => format!(
+                "arm {k} x {} to {}, y {} to {}",
+                n(b[0]),
+                n(b[1]),
+                n(b[2]),
+                n(b[3])
+            ),
         })
         .collect();
     format!(

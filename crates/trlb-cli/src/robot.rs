@@ -80,8 +80,13 @@ pub enum ArmsSetting {
 impl ArmsSetting {
     /// `two-sided:o=O` (O in [0, 1]).
     pub fn parse(s: &str) -> Result<ArmsSetting, String> {
-        let bad = |why: &str| format!("--arms {s:?}: {why} (expected two-sided:o=O with O in [0, 1], e.g. two-sided:o=0.5)");
-        let rest = s.trim().strip_prefix("two-sided").ok_or_else(|| bad("unknown setting"))?;
+        let bad = |why: &str| {
+            format!("--arms {s:?}: {why} (expected two-sided:o=O with O in [0, 1], e.g. two-sided:o=0.5)")
+        };
+        let rest = s
+            .trim()
+            .strip_prefix("two-sided")
+            .ok_or_else(|| bad("unknown setting"))?;
         let value = rest
             .strip_prefix(":o=")
             .ok_or_else(|| bad("the overlap o= is missing"))?;
@@ -161,7 +166,9 @@ impl RobotArgs {
         if self.no_robot_flag() {
             return Ok(inst);
         }
-        let r = self.model(inst.robot().clone(), inst.workspace()).map_err(bad_input)?;
+        let r = self
+            .model(inst.robot().clone(), inst.workspace())
+            .map_err(bad_input)?;
         inst.with_robot(r).map_err(bad_input)
     }
 

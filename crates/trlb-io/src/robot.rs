@@ -128,7 +128,11 @@ fn parse_arm(v: &Value) -> Result<Arm, String> {
     Ok(Arm {
         base,
         home: point("home")?.unwrap_or(base),
-        reach: a.get("reach").map(parse_reach).transpose()?.unwrap_or(Reach::Table),
+        reach: a
+            .get("reach")
+            .map(parse_reach)
+            .transpose()?
+            .unwrap_or(Reach::Table),
         speed: opt("speed")?,
         pick_s: opt("pick_time")?,
         place_s: opt("place_time")?,
@@ -181,7 +185,10 @@ pub(crate) fn reach_fields_json(robot: &RobotModel, workspace: &Workspace) -> St
         out.push_str(&format!(", \"arms\": {}", arms_value(&robot.arms)));
     }
     if robot.arm_separation != d.arm_separation {
-        out.push_str(&format!(", \"arm_separation\": {}", json::num(robot.arm_separation)));
+        out.push_str(&format!(
+            ", \"arm_separation\": {}",
+            json::num(robot.arm_separation)
+        ));
     }
     out
 }
@@ -216,7 +223,11 @@ fn arms_value(arms: &[Arm]) -> String {
             s.push_str(&format!(", \"home\": {}", json::num_array(&[a.home.0, a.home.1])));
         }
         s.push_str(&format!(", \"reach\": {}", reach_value(&a.reach)));
-        for (key, v) in [("speed", a.speed), ("pick_time", a.pick_s), ("place_time", a.place_s)] {
+        for (key, v) in [
+            ("speed", a.speed),
+            ("pick_time", a.pick_s),
+            ("place_time", a.place_s),
+        ] {
             if let Some(v) = v {
                 s.push_str(&format!(", \"{key}\": {}", json::num(v)));
             }
@@ -272,14 +283,20 @@ mod tests {
         let r = inst.robot();
         assert_eq!(r.arms.len(), 2);
         assert_eq!((r.arms[0].home, r.arms[1].home), ((0.0, 2.0), (5.333, 3.0)));
-        assert_eq!((r.arms[1].speed, r.arms[1].pick_s, r.arms[1].place_s), (Some(0.25), Some(2.0), None));
+        assert_eq!(
+            (r.arms[1].speed, r.arms[1].pick_s, r.arms[1].place_s),
+            (Some(0.25), Some(2.0), None)
+        );
         assert_eq!(r.arm_separation, 0.5);
         let text = instance_to_json(&inst);
         assert!(
             text.contains(r#""arms": [{ "base": [0.0, 2.0], "reach": { "polygon": [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]] } }, { "base": [5.333, 2.0], "home": [5.333, 3.0], "#),
             "{text}"
         );
-        assert!(text.contains(r#""speed": 0.25, "pick_time": 2.0 }], "arm_separation": 0.5 }"#), "{text}");
+        assert!(
+            text.contains(r#""speed": 0.25, "pick_time": 2.0 }], "arm_separation": 0.5 }"#),
+            "{text}"
+        );
         assert!(!text.contains(r#""reach": "table""#), "{text}");
         assert_eq!(instance_from_json(&text).unwrap().robot(), inst.robot());
         for (from, to, says) in [
@@ -308,13 +325,21 @@ mod tests {
                 r#""speed": -1"#,
                 "robot: arm 1: speed -1 must be positive and finite",
             ),
-            (r#""speed": 0.25"#, r#""sped": 1"#, r#"robot: arm 1: unknown field "sped""#),
+            (
+                r#""speed": 0.25"#,
+                r#""sped": 1"#,
+                r#"robot: arm 1: unknown field "sped""#,
+            ),
             (
                 r#""arm_separation": 0.5"#,
                 r#""arm_separation": -0.5"#,
                 "robot: arm separation -0.5 must be finite, at least 0",
             ),
-            (r#"[0, 2], "reach""#, r#"[0], "reach""#, r#"robot: arm 0: "base" must be [x, y]"#),
+            (
+                r#"[0, 2], "reach""#,
+                r#"[0], "reach""#,
+                r#"robot: arm 0: "base" must be [x, y]"#,
+            ),
             (
                 "[[0, 0], [4, 0], [4, 4], [0, 4]]",
                 "[[0, 0], [4, 4], [4, 0], [0, 4]]",
@@ -329,7 +354,10 @@ mod tests {
         // The Python dict's form: every field, the arms instead of base and reach.
         let d = super::reach_json(inst.robot());
         assert!(d.starts_with(r#"{ "arms": [{ "base": [0.0, 2.0]"#), "{d}");
-        assert!(d.ends_with(r#""gripper": { "kind": "suction" }, "arm_separation": 0.5 }"#), "{d}");
+        assert!(
+            d.ends_with(r#""gripper": { "kind": "suction" }, "arm_separation": 0.5 }"#),
+            "{d}"
+        );
     }
 
     const CORNER: &str = r#"{"format": "trlb-instance/1", "workspace": {"width": 10, "height": 4},

@@ -391,7 +391,9 @@ impl RobotModel {
         for (k, arm) in self.arms.iter().enumerate() {
             arm.check().map_err(|m| format!("arm {k}: {m}"))?;
         }
-        if !(self.arm_separation.is_finite() && self.arm_separation >= 0.0 && self.arm_separation <= MAX_COORDINATE)
+        if !(self.arm_separation.is_finite()
+            && self.arm_separation >= 0.0
+            && self.arm_separation <= MAX_COORDINATE)
         {
             return Err(format!(
                 "arm separation {} must be finite, at least 0 and at most {MAX_COORDINATE:e}",

@@ -46,7 +46,14 @@ fn generate_arms_two_sided_makes_the_settings_table_and_plans_stay_in_reach() {
         // Every pose of the plan in the left square [0, 1000] or the right one.
         let in_some_arm = |x: f64| x <= 1000.0 + 1e-6 || x >= width - 1000.0 - 1e-6;
         let plan = scratch(&format!("plan-{o}.json"));
-        let s = trlb(&["solve", inst.to_str().unwrap(), "--max-expansions", "300", "-o", plan.to_str().unwrap()]);
+        let s = trlb(&[
+            "solve",
+            inst.to_str().unwrap(),
+            "--max-expansions",
+            "300",
+            "-o",
+            plan.to_str().unwrap(),
+        ]);
         assert!(s.status.success(), "{}", stderr(&s));
         for a in json(&plan)["actions"].as_array().unwrap() {
             assert!(in_some_arm(a["to"][0].as_f64().unwrap()), "o = {o}: {a}");
@@ -56,7 +63,13 @@ fn generate_arms_two_sided_makes_the_settings_table_and_plans_stay_in_reach() {
         let c = trlb(&["convert", inst.to_str().unwrap(), "-o", again.to_str().unwrap()]);
         assert!(c.status.success(), "{}", stderr(&c));
         assert_eq!(json(&again), file);
-        let c = trlb(&["check", inst.to_str().unwrap(), plan.to_str().unwrap(), "--arms", &arms]);
+        let c = trlb(&[
+            "check",
+            inst.to_str().unwrap(),
+            plan.to_str().unwrap(),
+            "--arms",
+            &arms,
+        ]);
         assert!(c.status.success(), "{}", stderr(&c));
     }
     let inspect = trlb(&["inspect", scratch("two-0.5.json").to_str().unwrap()]);
@@ -71,14 +84,37 @@ fn generate_arms_two_sided_makes_the_settings_table_and_plans_stay_in_reach() {
 fn bad_arms_are_exit_2_with_the_reason() {
     let out = scratch("bad.json");
     let two = scratch("two-bad.json");
-    let g = trlb(&["generate", "discs:n=6", "--arms", "two-sided:o=0.5", "-o", two.to_str().unwrap()]);
+    let g = trlb(&[
+        "generate",
+        "discs:n=6",
+        "--arms",
+        "two-sided:o=0.5",
+        "-o",
+        two.to_str().unwrap(),
+    ]);
     assert!(g.status.success(), "{}", stderr(&g));
     for (args, says) in [
-        (vec!["generate", "discs:n=6", "--arms", "two-sided:o=1.5"], "o must lie in [0, 1]"),
-        (vec!["generate", "discs:n=6", "--arms", "three-sided"], "unknown setting"),
-        (vec!["generate", "discs:n=6", "--arms", "two-sided"], "the overlap o= is missing"),
         (
-            vec!["generate", "discs:n=6", "--arms", "two-sided:o=0.5", "--reach", "300"],
+            vec!["generate", "discs:n=6", "--arms", "two-sided:o=1.5"],
+            "o must lie in [0, 1]",
+        ),
+        (
+            vec!["generate", "discs:n=6", "--arms", "three-sided"],
+            "unknown setting",
+        ),
+        (
+            vec!["generate", "discs:n=6", "--arms", "two-sided"],
+            "the overlap o= is missing",
+        ),
+        (
+            vec![
+                "generate",
+                "discs:n=6",
+                "--arms",
+                "two-sided:o=0.5",
+                "--reach",
+                "300",
+            ],
             "--reach cannot go with --arms",
         ),
         (
@@ -86,7 +122,14 @@ fn bad_arms_are_exit_2_with_the_reason() {
             "drop width= from the spec",
         ),
         (
-            vec!["solve", two.to_str().unwrap(), "--arms", "two-sided:o=0.2", "-o", out.to_str().unwrap()],
+            vec![
+                "solve",
+                two.to_str().unwrap(),
+                "--arms",
+                "two-sided:o=0.2",
+                "-o",
+                out.to_str().unwrap(),
+            ],
             "but the two-sided setting of height 1000 is 1666.6666666666667 wide",
         ),
     ] {

@@ -52,10 +52,7 @@ pub fn two_sided(height: f64, overlap: f64) -> Result<(Workspace, Vec<Arm>), Str
         place_s: None,
     };
     Ok((
-        Workspace {
-            width: w,
-            height: h,
-        },
+        Workspace { width: w, height: h },
         vec![
             arm((0.0, h / 2.0), square(0.0, h)),
             arm((w, h / 2.0), square(w - h, w)),
@@ -90,7 +87,13 @@ mod tests {
         assert!(two_sided(0.0, 0.5).is_err());
         assert!(two_sided(f64::NAN, 0.5).is_err());
         assert!(two_sided(1.0, -0.1).is_err());
-        assert_eq!(two_sided_overlap(&Workspace { width: 30.0, height: 10.0 }), None);
+        assert_eq!(
+            two_sided_overlap(&Workspace {
+                width: 30.0,
+                height: 10.0
+            }),
+            None
+        );
     }
 
     /// The robot of the two-sided setting on a generated table.
@@ -126,7 +129,10 @@ mod tests {
         }
         // A table taller than the arms' squares: a pose above both is out of reach.
         let (_, robot) = two_sided_robot(0.5);
-        let ws = Workspace { width: 800.0, height: 1200.0 };
+        let ws = Workspace {
+            width: 800.0,
+            height: 1200.0,
+        };
         let o = crate::ObjectSpec {
             id: 7,
             shape: crate::Shape::Disc { radius: 50.0 },
@@ -136,7 +142,10 @@ mod tests {
         };
         let inst = crate::Instance::new(None, ws, vec![o]).unwrap();
         let e = inst.with_robot(robot.clone()).unwrap_err().to_string();
-        assert_eq!(e, "object 7: goal pose (400, 1100) is out of the robot's reach by 100.000000");
+        assert_eq!(
+            e,
+            "object 7: goal pose (400, 1100) is out of the robot's reach by 100.000000"
+        );
         // The union's box and nearest point.
         assert_eq!(robot.reach_bounds(), Some([0.0, 2000.0 / 1.5, 0.0, 1000.0]));
         assert_eq!(robot.nearest_reachable(790.0, 1100.0), (790.0, 1000.0));
@@ -162,7 +171,10 @@ mod tests {
         let e = with(&|r| r.arms[0].reach = Reach::Radius { min: 2.0, max: 1.0 }).unwrap();
         assert!(e.starts_with("arm 0: reach radii 2 to 1 are invalid"), "{e}");
         let e = with(&|r| r.arm_separation = -1.0).unwrap();
-        assert!(e.starts_with("arm separation -1 must be finite, at least 0"), "{e}");
+        assert!(
+            e.starts_with("arm separation -1 must be finite, at least 0"),
+            "{e}"
+        );
         // A reach polygon that folds back on itself, named by its arm.
         let (ws, _) = two_sided(1000.0, 0.5).unwrap();
         let o = crate::ObjectSpec {

@@ -10,8 +10,8 @@
 //! Cost: O(actions x objects) overlap tests for the table sweep (each placement against the
 //! objects standing then, bounding boxes first) and O(arms^2 x actions) for the separation.
 
-use super::{StepTimes, Timing, arm_models, arm_paths, closest_approach};
 use super::Schedule;
+use super::{StepTimes, Timing, arm_models, arm_paths, closest_approach};
 use crate::geometry::{self, Footprint};
 use crate::model::{Instance, Pose, display_length, display_number};
 use crate::plan::{Action, ActionKind};
@@ -306,7 +306,7 @@ pub fn validate_schedule(
     let mut next = vec![None; actions.len()];
     let mut last_of = vec![None; objs.len()];
     for (k, a) in actions.iter().enumerate().rev() {
-        next[k] = std::mem::replace(&mut last_of[a.object], Some(k));
+        next[k] = last_of[a.object].replace(k);
     }
     for (k, t) in timing.iter().enumerate() {
         let Some(arm) = arms.get(t.arm) else {
@@ -367,17 +367,17 @@ pub fn validate_schedule(
     check_arms_one_at_a_time(timing, &steps, arms.len()).map_err(|(k, r)| fail(k, r))?;
     // An object's actions in the plan's order, each after the previous one ends.
     for k in 0..timing.len() {
-        if let Some(j) = next[k] {
-            if !not_after(steps[k].end, timing[j].start) {
-                return Err(fail(
-                    j,
-                    ScheduleViolationReason::ObjectOrder {
-                        previous: k,
-                        previous_end: steps[k].end,
-                        start: timing[j].start,
-                    },
-                ));
-            }
+        if let Some(j) = next[k]
+            && !not_after(steps[k].end, timing[j].start)
+        {
+            return Err(fail(
+                j,
+                ScheduleViolationReason::ObjectOrder {
+                    previous: k,
+                    previous_end: steps[k].end,
+                    start: timing[j].start,
+                },
+            ));
         }
     }
     sweep_table(instance, actions, &steps, &next).map_err(|(k, r)| fail(k, r))?;
@@ -419,10 +419,10 @@ pub fn validate_schedule(
     }
     // The return home: the last segment of each arm's path that made an action.
     for (a, path) in paths.iter().enumerate() {
-        if let [.., (t0, _), (t1, _)] = path[..] {
-            if actions_per_arm[a] > 0 {
-                busy_s[a] += t1 - t0;
-            }
+        if let [.., (t0, _), (t1, _)] = path[..]
+            && actions_per_arm[a] > 0
+        {
+            busy_s[a] += t1 - t0;
         }
     }
     Ok(ScheduleSummary {
@@ -445,18 +445,18 @@ fn check_arms_one_at_a_time(
     let mut last: Vec<Option<usize>> = vec![None; arms];
     for &k in &order {
         let arm = timing[k].arm;
-        if let Some(j) = last[arm] {
-            if !not_after(steps[j].end, timing[k].start) {
-                return Err((
-                    k,
-                    ScheduleViolationReason::ArmBusy {
-                        arm,
-                        other: j,
-                        until: steps[j].end,
-                        start: timing[k].start,
-                    },
-                ));
-            }
+        if let Some(j) = last[arm]
+            && !not_after(steps[j].end, timing[k].start)
+        {
+            return Err((
+                k,
+                ScheduleViolationReason::ArmBusy {
+                    arm,
+                    other: j,
+                    until: steps[j].end,
+                    start: timing[k].start,
+                },
+            ));
         }
         last[arm] = Some(k);
     }

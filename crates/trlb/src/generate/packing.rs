@@ -20,8 +20,8 @@ use rand::RngExt;
 use crate::geometry::grid::{Grid, boxes_overlap};
 use crate::geometry::{Aabb, Footprint, ShapeGeometry, all_pairs, overlaps, push_out};
 use crate::model::{Pose, Workspace};
-use crate::types::RobotModel;
 use crate::rng::Rng;
+use crate::types::RobotModel;
 
 /// Effort settings of [`pack`].
 #[derive(Debug, Clone, Copy)]

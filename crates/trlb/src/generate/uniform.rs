@@ -14,8 +14,8 @@ use rand::RngExt;
 use crate::geometry::grid::Grid;
 use crate::geometry::{Footprint, ShapeGeometry, overlap_depth};
 use crate::model::{Pose, Workspace};
-use crate::types::RobotModel;
 use crate::rng::Rng;
+use crate::types::RobotModel;
 
 /// Draws per object before the arrangement restarts (10,000: at density 0.5, 60 equal discs
 /// need at most a few hundred; raising it to 100,000 moved the highest density reached by

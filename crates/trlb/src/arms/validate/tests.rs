@@ -243,7 +243,10 @@ fn overlapping_actions_of_one_arm_are_refused() {
     let v = refused(&inst, &actions, &s);
     assert_eq!(v.action, Some(1), "{v}");
     assert!(
-        matches!(v.reason, ScheduleViolationReason::ArmBusy { arm: 0, other: 2, .. }),
+        matches!(
+            v.reason,
+            ScheduleViolationReason::ArmBusy { arm: 0, other: 2, .. }
+        ),
         "{v}"
     );
 }
@@ -256,7 +259,10 @@ fn a_wrong_end_or_makespan_is_refused() {
     s.timing[3].end += 1e-6;
     let v = refused(&inst, &actions, &s);
     assert_eq!(v.action, Some(3));
-    assert!(matches!(v.reason, ScheduleViolationReason::WrongEnd { .. }), "{v}");
+    assert!(
+        matches!(v.reason, ScheduleViolationReason::WrongEnd { .. }),
+        "{v}"
+    );
     assert!(v.to_string().contains("relative tolerance 1e-9"), "{v}");
     // Within the tolerance it passes.
     let mut s = valid(&inst, &actions);
@@ -264,7 +270,10 @@ fn a_wrong_end_or_makespan_is_refused() {
     assert!(validate_schedule(&inst, &actions, &s).is_ok());
     s.makespan += 0.5;
     let v = refused(&inst, &actions, &s);
-    assert!(matches!(v.reason, ScheduleViolationReason::WrongMakespan { .. }), "{v}");
+    assert!(
+        matches!(v.reason, ScheduleViolationReason::WrongMakespan { .. }),
+        "{v}"
+    );
 }
 
 #[test]
@@ -308,7 +317,11 @@ fn the_sequential_plan_and_the_timing_count_come_first() {
     let swapped = vec![actions[1], actions[0], actions[2], actions[3], actions[4]];
     let v = refused(&inst, &swapped, &s);
     assert!(matches!(v.reason, ScheduleViolationReason::Plan(_)), "{v}");
-    assert!(v.to_string().starts_with("the sequential plan is invalid: action 0 (object 3)"), "{v}");
+    assert!(
+        v.to_string()
+            .starts_with("the sequential plan is invalid: action 0 (object 3)"),
+        "{v}"
+    );
     let mut short = s.clone();
     short.timing.pop();
     let v = refused(&inst, &actions, &short);
@@ -376,7 +389,12 @@ fn a_three_arm_schedule_passes() {
     let sum = validate_schedule(&inst, &actions, &s).unwrap();
     assert_eq!(sum.actions_per_arm, vec![2, 2, 1]);
     // Three arms finish sooner than two.
-    assert!(sum.makespan < validate_schedule(&table(false), &actions, &valid(&inst, &actions)).unwrap().makespan);
+    assert!(
+        sum.makespan
+            < validate_schedule(&table(false), &actions, &valid(&inst, &actions))
+                .unwrap()
+                .makespan
+    );
 }
 
 #[test]
