@@ -43,7 +43,9 @@ mod validate;
 
 pub use schedule::{ScheduleError, schedule};
 pub use setting::{two_sided, two_sided_overlap};
-pub use validate::{ScheduleSummary, ScheduleViolation, ScheduleViolationReason, validate_schedule};
+pub use validate::{
+    Point, ScheduleSummary, ScheduleViolation, ScheduleViolationReason, TIME_TOLERANCE, validate_schedule,
+};
 
 use crate::execution::dist;
 use crate::model::Instance;

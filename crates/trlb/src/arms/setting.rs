@@ -133,13 +133,7 @@ mod tests {
             width: 800.0,
             height: 1200.0,
         };
-        let o = crate::ObjectSpec {
-            id: 7,
-            shape: crate::Shape::Disc { radius: 50.0 },
-            start: crate::Pose::new(400.0, 300.0, 0.0),
-            goal: crate::Pose::new(400.0, 1100.0, 0.0),
-            weight: 1.0,
-        };
+        let o = crate::fixtures::disc_of(50.0, 7, (400.0, 300.0), (400.0, 1100.0));
         let inst = crate::Instance::new(None, ws, vec![o]).unwrap();
         let e = inst.with_robot(robot.clone()).unwrap_err().to_string();
         assert_eq!(
@@ -177,13 +171,7 @@ mod tests {
         );
         // A reach polygon that folds back on itself, named by its arm.
         let (ws, _) = two_sided(1000.0, 0.5).unwrap();
-        let o = crate::ObjectSpec {
-            id: 7,
-            shape: crate::Shape::Disc { radius: 50.0 },
-            start: crate::Pose::new(100.0, 300.0, 0.0),
-            goal: crate::Pose::new(100.0, 600.0, 0.0),
-            weight: 1.0,
-        };
+        let o = crate::fixtures::disc_of(50.0, 7, (100.0, 300.0), (100.0, 600.0));
         let inst = crate::Instance::new(None, ws, vec![o]).unwrap();
         let mut r = robot.clone();
         r.arms[1].reach = Reach::Polygon {
