@@ -1,7 +1,9 @@
 //! # trlb-io: the file formats of trlb
 //!
 //! - `trlb-instance/1` instances: [`instance_from_json`], [`instance_to_json`];
-//! - `trlb-plan/1` plans: [`plan_to_json`], [`plan_from_json`], [`read_plan_file`];
+//! - `trlb-plan/1` plans: [`plan_to_json`], [`plan_from_json`], [`read_plan_file`], and their
+//!   schedules over several arms ([`plan_and_schedule_from_json`], [`schedule_from_json`],
+//!   [`read_plan_and_schedule`]);
 //! - importers of the published benchmark files: TRLB arrangement pairs
 //!   ([`trlb_pair_from_json`]) and heteTORO instances ([`hetetoro_from_json`]);
 //! - the CLI's `INSTANCE` argument: [`load_instance`];
@@ -42,7 +44,10 @@ pub use instance::{INSTANCE_FORMAT, instance_from_json, instance_to_json};
 pub use load::{MAX_FILE_BYTES, default_shapes_dir, load_instance, split_pair};
 pub use mjcf::{ELLIPSE_SIDES, scene_to_mjcf};
 pub use motion::{TRAJECTORY_FORMAT, trajectory_to_json};
-pub use plan::{PLAN_FORMAT, plan_from_json, plan_to_json, read_plan_file};
+pub use plan::{
+    PLAN_FORMAT, plan_and_schedule_from_json, plan_from_json, plan_to_json, read_plan_and_schedule,
+    read_plan_file, schedule_from_json,
+};
 pub use stats::{ImprovementStat, PlanStats, RunStats};
 pub use trlb_pairs::trlb_pair_from_json;
 

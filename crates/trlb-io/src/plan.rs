@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use serde_json::Value;
+use serde_json::{Map, Value};
+use trlb::arms::{Schedule, Scheduler, Timing};
 use trlb::{Action, ActionKind, Instance, Plan, Pose};
 
 use crate::IoError;
@@ -21,13 +22,20 @@ pub const PLAN_FORMAT: &str = "trlb-plan/1";
 /// text, and two runs with the same seed and no time cut give files that differ only in the
 /// times (`time_s`, and the `time_s` of each improvement).
 ///
+/// With a schedule ([`Plan::schedule`], a robot with several arms) each action also carries
+/// `arm`, `start` and `end` (and `"handoff": true` on the first half of a handoff), and a
+/// top-level `schedule` object after the actions gives `scheduler`, `makespan`, `handoffs` and
+/// `arms` (the robot's arm count). Without one the file is exactly what it was before
+/// schedules existed.
+///
 /// [`trlb::Stats::peak_rss_bytes`] is not written: it is a high-water mark of the whole
 /// process (in a sweep or a Python session it counts other work too), not a property of the
 /// plan, and it would make same-seed plan files differ on a second line. It is reported by
 /// `trlb solve` on standard error, in `trlb bench` records and in the Python stats dict.
 ///
 /// # Panics
-/// When an action's object index is not an object of `inst`.
+/// When an action's object index is not an object of `inst`, or a schedule does not have
+/// one timing per action.
 pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) -> String {
     let mut out = String::new();
     out.push_str("{\n");
@@ -35,20 +43,42 @@ pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) 
     if let Some(label) = instance_label {
         out.push_str(&format!("  \"instance\": {},\n", json::string(label)));
     }
+    if let Some(s) = &plan.schedule {
+        assert_eq!(s.timing.len(), plan.actions.len(), "one timing per action");
+    }
     if plan.actions.is_empty() {
         out.push_str("  \"actions\": [],\n");
     } else {
         out.push_str("  \"actions\": [\n");
         for (k, a) in plan.actions.iter().enumerate() {
             let sep = if k + 1 < plan.actions.len() { "," } else { "" };
+            let timing = plan.schedule.as_ref().map_or(String::new(), |s| {
+                let t = s.timing[k];
+                format!(
+                    ", \"arm\": {}, \"start\": {}, \"end\": {}{}",
+                    t.arm,
+                    json::num(t.start),
+                    json::num(t.end),
+                    if t.handoff { ", \"handoff\": true" } else { "" }
+                )
+            });
             out.push_str(&format!(
-                "    {{ \"object\": {}, \"to\": {}, \"kind\": {} }}{sep}\n",
+                "    {{ \"object\": {}, \"to\": {}, \"kind\": {}{timing} }}{sep}\n",
                 inst.objects()[a.object].id,
                 pose_array(a.to),
                 json::string(a.kind.as_str())
             ));
         }
         out.push_str("  ],\n");
+    }
+    if let Some(s) = &plan.schedule {
+        out.push_str(&format!(
+            "  \"schedule\": {{ \"scheduler\": {}, \"makespan\": {}, \"handoffs\": {}, \"arms\": {} }},\n",
+            json::string(s.scheduler.as_str()),
+            json::num(s.makespan),
+            s.handoffs(),
+            inst.robot().arm_list().len()
+        ));
     }
     // The stats object as serde_json's pretty printer lays it out, indented one level.
     let stats = serde_json::to_string_pretty(&PlanStats::from(&plan.stats)).expect("statistics serialise");
@@ -65,8 +95,31 @@ pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) 
 /// object's goal pose within the workspace tolerance). Nothing is replayed: whether the plan
 /// is valid is the checker's business. Errors name the action index: an unknown id
 /// ([`IoError::UnknownObject`]), a pose that is not finite numbers ([`IoError::NonFinite`]),
-/// or a bad `kind` / missing field ([`IoError::Format`]).
+/// or a bad `kind` / missing field ([`IoError::Format`]). The schedule's fields, when the file
+/// has them, are read as [`plan_and_schedule_from_json`] reads them (and refused the same way).
 pub fn plan_from_json(inst: &Instance, text: &str) -> Result<Vec<Action>, IoError> {
+    plan_and_schedule_from_json(inst, text).map(|(actions, _)| actions)
+}
+
+/// The schedule of a `trlb-plan/1` text ([`plan_and_schedule_from_json`]): `None` when the
+/// file has none.
+pub fn schedule_from_json(inst: &Instance, text: &str) -> Result<Option<Schedule>, IoError> {
+    plan_and_schedule_from_json(inst, text).map(|(_, schedule)| schedule)
+}
+
+/// The actions of a `trlb-plan/1` text ([`plan_from_json`]) and its schedule: `None` when the
+/// file has no top-level `schedule` object (and then no action may carry `arm`, `start`,
+/// `end` or `handoff`). With one, every action needs `arm` (an index of the robot's arm list,
+/// [`trlb::RobotModel::arm_list`]), `start` and `end` (numbers, seconds); `handoff` is
+/// optional (`false`). The `schedule` object needs `scheduler` (`"naive"` or `"list"`),
+/// `makespan` (a number of seconds), `handoffs` (the number of actions marked `handoff`) and
+/// `arms` (the robot's arm count). Errors ([`IoError::Format`]) name the action and the
+/// field, or the `schedule` object's field. Whether the schedule is valid is
+/// [`trlb::arms::validate_schedule`]'s business.
+pub fn plan_and_schedule_from_json(
+    inst: &Instance,
+    text: &str,
+) -> Result<(Vec<Action>, Option<Schedule>), IoError> {
     let v = json::parse(text)?;
     let top = as_object(&v, "a plan file").map_err(IoError::format)?;
     check_format(top, PLAN_FORMAT)?;
@@ -74,8 +127,13 @@ pub fn plan_from_json(inst: &Instance, text: &str) -> Result<Vec<Action>, IoErro
     let list = list
         .as_array()
         .ok_or_else(|| IoError::format(format!("\"actions\" must be an array, got {}", describe(list))))?;
+    let header = match top.get("schedule") {
+        None => None,
+        Some(s) => Some(schedule_header(inst, s).map_err(|m| IoError::format(format!("\"schedule\": {m}")))?),
+    };
     let tol = inst.workspace().tolerance();
     let mut actions = Vec::with_capacity(list.len());
+    let mut timing = Vec::new();
     for (k, a) in list.iter().enumerate() {
         let err = |m: String| IoError::format(format!("action {k}: {m}"));
         let obj = as_object(a, "an action").map_err(err)?;
@@ -112,8 +170,111 @@ pub fn plan_from_json(inst: &Instance, text: &str) -> Result<Vec<Action>, IoErro
             }
         };
         actions.push(Action { object, to, kind });
+        match &header {
+            Some(h) => timing.push(action_timing(obj, h.arms).map_err(err)?),
+            None => {
+                if let Some(key) = TIMING_KEYS.iter().find(|key| obj.contains_key(**key)) {
+                    return Err(err(format!(
+                        "\"{key}\" is given but the file has no \"schedule\" object"
+                    )));
+                }
+            }
+        }
     }
-    Ok(actions)
+    let Some(h) = header else {
+        return Ok((actions, None));
+    };
+    let marked = timing.iter().filter(|t| t.handoff).count();
+    if marked != h.handoffs {
+        return Err(IoError::format(format!(
+            "\"schedule\": \"handoffs\" is {} but {marked} action(s) are marked \"handoff\"",
+            h.handoffs
+        )));
+    }
+    let schedule = Schedule {
+        timing,
+        makespan: h.makespan,
+        scheduler: h.scheduler,
+    };
+    Ok((actions, Some(schedule)))
+}
+
+/// The per-action fields of a schedule.
+const TIMING_KEYS: [&str; 4] = ["arm", "start", "end", "handoff"];
+
+/// The top-level `schedule` object's fields.
+struct Header {
+    scheduler: Scheduler,
+    makespan: f64,
+    handoffs: usize,
+    arms: usize,
+}
+
+/// The top-level `schedule` object, its `arms` checked against `inst`'s robot.
+fn schedule_header(inst: &Instance, v: &Value) -> Result<Header, String> {
+    let obj = as_object(v, "\"schedule\"")?;
+    let scheduler = match json::string_field(obj, "scheduler")? {
+        "naive" => Scheduler::Naive,
+        "list" => Scheduler::List,
+        other => {
+            return Err(format!(
+                "\"scheduler\" must be \"naive\" or \"list\", got the string {other:?}"
+            ));
+        }
+    };
+    let makespan = json::number_field(obj, "makespan")?;
+    if makespan < 0.0 {
+        return Err(format!("\"makespan\" must be 0 or more, got {makespan}"));
+    }
+    let handoffs = count(obj, "handoffs")?;
+    let arms = count(obj, "arms")?;
+    let robot_arms = inst.robot().arm_list().len();
+    if arms != robot_arms {
+        return Err(format!(
+            "\"arms\" is {arms} but the instance's robot has {robot_arms} arm(s)"
+        ));
+    }
+    Ok(Header {
+        scheduler,
+        makespan,
+        handoffs,
+        arms,
+    })
+}
+
+/// A required non-negative integer field.
+fn count(obj: &Map<String, Value>, key: &str) -> Result<usize, String> {
+    let n = field(obj, key).and_then(|v| json::uint(v, key))?;
+    usize::try_from(n).map_err(|_| format!("\"{key}\" is too large: {n}"))
+}
+
+/// One action's `arm`, `start`, `end` and `handoff`, the arm an index below `arms`.
+fn action_timing(obj: &Map<String, Value>, arms: usize) -> Result<Timing, String> {
+    let arm = count(obj, "arm")?;
+    if arm >= arms {
+        return Err(format!(
+            "\"arm\" is {arm} but the robot has {arms} arm(s) (0..={})",
+            arms - 1
+        ));
+    }
+    let start = json::number_field(obj, "start")?;
+    let end = json::number_field(obj, "end")?;
+    let handoff = match obj.get("handoff") {
+        None => false,
+        Some(Value::Bool(b)) => *b,
+        Some(other) => {
+            return Err(format!(
+                "\"handoff\" must be true or false, got {}",
+                describe(other)
+            ));
+        }
+    };
+    Ok(Timing {
+        arm,
+        start,
+        end,
+        handoff,
+    })
 }
 
 /// A `to` pose: `[x, y, theta]` (or `[x, y]` for a disc) of finite numbers.
@@ -135,6 +296,15 @@ fn pose(v: &Value, disc: bool) -> Result<Pose, String> {
 
 /// Reads a plan file: [`plan_from_json`] on the file's text; errors name the file.
 pub fn read_plan_file(inst: &Instance, path: &Path) -> Result<Vec<Action>, IoError> {
+    read_plan_and_schedule(inst, path).map(|(actions, _)| actions)
+}
+
+/// Reads a plan file and its schedule: [`plan_and_schedule_from_json`] on the file's text
+/// (read once); errors name the file.
+pub fn read_plan_and_schedule(
+    inst: &Instance,
+    path: &Path,
+) -> Result<(Vec<Action>, Option<Schedule>), IoError> {
     let text = crate::load::read_text(path)?;
-    plan_from_json(inst, &text).map_err(|e| e.in_path(path))
+    plan_and_schedule_from_json(inst, &text).map_err(|e| e.in_path(path))
 }

@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 mod sources;
 pub use sources::{Source, corpus, published, sources};
 
+#[path = "../../../../tests/support/two_arms.rs"]
+pub mod two_arms;
+
 /// Sorted entries of a folder (panics with the folder name on error).
 pub fn entries(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)

@@ -1,8 +1,12 @@
 //! trlb-plan/1: writing, reading back, and bad plan files.
 
 use trlb::{Action, ActionKind, Instance, Plan, Pose, Stats};
-use trlb_io::{IoError, instance_from_json, plan_from_json, plan_to_json, read_plan_file};
+use trlb_io::{
+    IoError, instance_from_json, plan_and_schedule_from_json, plan_from_json, plan_to_json,
+    read_plan_and_schedule, read_plan_file, schedule_from_json,
+};
 
+use crate::common::two_arms::{two_arm_actions, two_arm_instance, two_arm_schedule};
 use crate::common::{ALL_KINDS, scratch};
 
 fn instance() -> Instance {
@@ -243,4 +247,153 @@ fn plan_files_name_the_file() {
         "{e}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The two-arm fixture's plan with its schedule.
+fn scheduled_plan(inst: &Instance) -> Plan {
+    Plan {
+        actions: two_arm_actions(inst),
+        stats: Stats::default(),
+        schedule: Some(two_arm_schedule()),
+    }
+}
+
+#[test]
+fn a_schedule_round_trips_through_the_plan_file() {
+    let inst = two_arm_instance();
+    let p = scheduled_plan(&inst);
+    let text = plan_to_json(&inst, &p, Some("two arms"));
+    let s = p.schedule.as_ref().unwrap();
+    // Per action arm, start and end, the handoff marked; the header after the actions.
+    let first = format!(
+        "{{ \"object\": 1, \"to\": [6.0, 1.0, 0.0], \"kind\": \"buffer\", \"arm\": 0, \"start\": 0.0, \"end\": {}, \"handoff\": true }},",
+        s.timing[0].end
+    );
+    assert!(text.contains(&first), "{text}");
+    let second = format!(
+        "{{ \"object\": 2, \"to\": [8.0, 1.0, 0.0], \"kind\": \"goal\", \"arm\": 1, \"start\": 0.0, \"end\": {} }},",
+        s.timing[1].end
+    );
+    assert!(text.contains(&second), "{text}");
+    let header = format!(
+        "  ],\n  \"schedule\": {{ \"scheduler\": \"list\", \"makespan\": {}, \"handoffs\": 1, \"arms\": 2 }},\n  \"stats\": {{",
+        s.makespan
+    );
+    assert!(text.contains(&header), "{text}");
+    let (actions, back) = plan_and_schedule_from_json(&inst, &text).unwrap();
+    assert_eq!(actions, p.actions);
+    assert_eq!(back.as_ref(), Some(s), "bit for bit");
+    assert_eq!(schedule_from_json(&inst, &text).unwrap().as_ref(), Some(s));
+    assert_eq!(plan_from_json(&inst, &text).unwrap(), p.actions);
+    let again = Plan {
+        actions,
+        stats: Stats::default(),
+        schedule: back,
+    };
+    assert_eq!(plan_to_json(&inst, &again, Some("two arms")), text);
+    // From a file, read once.
+    let dir = scratch("scheduled-plan");
+    let path = dir.join("plan.json");
+    std::fs::write(&path, &text).unwrap();
+    assert_eq!(
+        read_plan_and_schedule(&inst, &path).unwrap(),
+        (p.actions.clone(), p.schedule.clone())
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_plan_without_a_schedule_is_written_as_before_and_reads_none() {
+    let inst = instance();
+    let text = plan_to_json(&inst, &plan(&inst), None);
+    for key in ["\"schedule\"", "\"arm\"", "\"start\"", "\"end\"", "\"handoff\""] {
+        assert!(!text.contains(key), "{key} in {text}");
+    }
+    assert_eq!(schedule_from_json(&inst, &text).unwrap(), None);
+    // The two-arm instance's plan without its schedule reads none either.
+    let two = two_arm_instance();
+    let p = Plan {
+        schedule: None,
+        ..scheduled_plan(&two)
+    };
+    assert_eq!(
+        schedule_from_json(&two, &plan_to_json(&two, &p, None)).unwrap(),
+        None
+    );
+}
+
+/// The two-arm plan file with `edit` applied to its JSON value, read back: the error.
+fn schedule_err(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let inst = two_arm_instance();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&plan_to_json(&inst, &scheduled_plan(&inst), None)).unwrap();
+    edit(&mut v);
+    let text = v.to_string();
+    let e = plan_and_schedule_from_json(&inst, &text).expect_err(&text);
+    assert!(matches!(e, IoError::Format { .. }), "{e:?}");
+    // Every reader refuses it alike.
+    assert_eq!(
+        plan_from_json(&inst, &text).unwrap_err().to_string(),
+        e.to_string()
+    );
+    e.to_string()
+}
+
+#[test]
+fn malformed_schedule_fields_are_refused_naming_the_action_and_the_field() {
+    use serde_json::json;
+    let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+        (
+            Box::new(|v| v["actions"][2]["arm"] = json!(2)),
+            "action 2: \"arm\" is 2 but the robot has 2 arm(s) (0..=1)",
+        ),
+        (
+            Box::new(|v| v["actions"][1]["arm"] = json!(-1)),
+            "action 1: \"arm\" must be a non-negative integer, got the number -1",
+        ),
+        (
+            Box::new(|v| v["actions"][3]["start"] = json!("soon")),
+            "action 3: \"start\" must be a number, got the string \"soon\"",
+        ),
+        (
+            Box::new(|v| {
+                v["actions"][0].as_object_mut().unwrap().remove("end");
+            }),
+            "action 0: missing field \"end\"",
+        ),
+        (
+            Box::new(|v| v["actions"][0]["handoff"] = json!(1)),
+            "action 0: \"handoff\" must be true or false, got the number 1",
+        ),
+        (
+            Box::new(|v| v["schedule"]["scheduler"] = json!("magic")),
+            "\"schedule\": \"scheduler\" must be \"naive\" or \"list\", got the string \"magic\"",
+        ),
+        (
+            Box::new(|v| v["schedule"]["makespan"] = json!(-3)),
+            "\"schedule\": \"makespan\" must be 0 or more, got -3",
+        ),
+        (
+            Box::new(|v| v["schedule"]["arms"] = json!(3)),
+            "\"schedule\": \"arms\" is 3 but the instance's robot has 2 arm(s)",
+        ),
+        (
+            Box::new(|v| v["schedule"]["handoffs"] = json!(0)),
+            "\"schedule\": \"handoffs\" is 0 but 1 action(s) are marked \"handoff\"",
+        ),
+        (
+            Box::new(|v| v["schedule"] = json!([])),
+            "\"schedule\": \"schedule\" must be a JSON object, got an array of 0 element(s)",
+        ),
+        (
+            Box::new(|v| {
+                v.as_object_mut().unwrap().remove("schedule");
+            }),
+            "action 0: \"arm\" is given but the file has no \"schedule\" object",
+        ),
+    ];
+    for (edit, want) in cases {
+        let e = schedule_err(edit);
+        assert_eq!(e, want);
+    }
 }
