@@ -8,7 +8,9 @@
 //! - [`snapshot_svg`]: the arrangement after the first `k` actions of a plan;
 //! - [`grid_svg`]: a grid of such snapshots (steps chosen by [`grid_steps`]);
 //! - [`frame_svg`]: one animation frame, an object in the air ([`Moving`]);
-//! - [`State`]: the arrangement during a plan; [`action_label`]: an action in words.
+//! - [`State`]: the arrangement during a plan; [`action_label`]: an action in words;
+//! - [`gantt_svg`]: the Gantt chart of a schedule over several arms (issue 30), each arm in
+//!   its [`arm_colour`].
 //!
 //! Numbers are written with at most 3 decimals ([`num`]), so the same input gives the same
 //! bytes (the CLI's snapshot tests rely on it).
@@ -27,10 +29,12 @@
 #![deny(missing_docs)]
 
 mod digits;
+mod gantt;
 mod number;
 mod state;
 mod svg;
 
+pub use gantt::{arm_colour, gantt_svg};
 pub use number::num;
 pub use state::{
     DEFAULT_PANEL_WIDTH, DEFAULT_WIDTH, MAX_PANELS, State, action_label, default_columns, grid_steps,

@@ -26,7 +26,7 @@ pub enum Labels {
 /// Text made safe for XML content and attributes: markup characters escaped, and the
 /// characters XML 1.0 cannot hold at all (control characters other than tab, newline and
 /// carriage return, and U+FFFE/U+FFFF) dropped, so any instance name gives well-formed SVG.
-fn xml_escape(s: &str) -> String {
+pub(crate) fn xml_escape(s: &str) -> String {
     s.chars()
         .filter(|&c| (c >= ' ' || matches!(c, '\t' | '\n' | '\r')) && !matches!(c, '\u{fffe}' | '\u{ffff}'))
         .collect::<String>()
@@ -580,7 +580,7 @@ fn caption(out: &mut String, labels: Labels, text: &str, numbers: &str, x: f64, 
 }
 
 /// Opens a document `width` x `height` pixels with a white background and the arrowhead.
-fn open(out: &mut String, width: f64, height: f64, title: &str) {
+pub(crate) fn open(out: &mut String, width: f64, height: f64, title: &str) {
     let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{1}" viewBox="0 0 {0} {1}">"#,
