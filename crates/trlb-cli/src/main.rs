@@ -281,10 +281,11 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
-/// `trlb check`: replays the plan file with the independent checker.
+/// `trlb check`: replays the plan file with the independent checker, and its schedule over
+/// the robot's arms, when it has one, with the schedule validator.
 fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Failure> {
     let inst = robot.apply(inst)?;
-    let actions = trlb_io::read_plan_file(&inst, plan).map_err(bad_input)?;
+    let (actions, schedule) = trlb_io::read_plan_and_schedule(&inst, plan).map_err(bad_input)?;
     match trlb::validate(&inst, &actions) {
         Ok(s) => {
             let e = trlb::execution::measure(&inst, &actions);
@@ -295,9 +296,13 @@ fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Fai
                 Some(t) => format!("execution time {} s", trlb::display_number(t)),
                 None => trlb_io::figures::UNKNOWN_TIME.replace("robot time", "execution time"),
             };
+            let schedule = match &schedule {
+                Some(schedule) => check_schedule(&inst, &actions, schedule)?,
+                None => String::new(),
+            };
             out::stdout_line(format_args!(
                 "valid: {} actions, {} to buffers, running buffer {}, objects moved more than once: {:?}\n\
-                 travel {}, {time}, weighted actions {}\n{}",
+                 travel {}, {time}, weighted actions {}\n{}{schedule}",
                 s.actions,
                 s.buffers,
                 s.running_buffer,
@@ -312,6 +317,43 @@ fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Fai
             message: format!("invalid plan: {v}"),
         }),
     }
+}
+
+/// The schedule of a valid plan checked by [`trlb::arms::validate_schedule`], and the
+/// file's makespan against the recomputed one: the lines `trlb check` adds (exact figures;
+/// idle is the makespan less the arm's busy time), or exit 1 with the first violation.
+fn check_schedule(
+    inst: &Instance,
+    actions: &[trlb::Action],
+    schedule: &trlb::arms::Schedule,
+) -> Result<String, Failure> {
+    let invalid = |m: String| Failure {
+        code: 1,
+        message: format!("invalid schedule: {m}"),
+    };
+    let s = trlb::arms::validate_schedule(inst, actions, schedule).map_err(|v| invalid(v.to_string()))?;
+    if (schedule.makespan - s.makespan).abs() > 1e-9 * s.makespan.max(1.0) {
+        return Err(invalid(format!(
+            "the file's makespan {} is not the schedule's, {}",
+            trlb::display_number(schedule.makespan),
+            trlb::display_number(s.makespan)
+        )));
+    }
+    let mut lines = format!(
+        "\nschedule ({}): makespan {} s over {} arms, {} handoffs",
+        schedule.scheduler.as_str(),
+        trlb::display_number(s.makespan),
+        s.actions_per_arm.len(),
+        s.handoffs
+    );
+    for (arm, (n, busy)) in s.actions_per_arm.iter().zip(&s.busy_s).enumerate() {
+        lines.push_str(&format!(
+            "\narm {arm}: {n} actions, busy {} s, idle {} s",
+            trlb::display_number(*busy),
+            trlb::display_number(s.makespan - busy)
+        ));
+    }
+    Ok(lines)
 }
 
 /// `trlb demo`: plans the built-in instance, checks the plan and writes it with an HTML player.
@@ -356,6 +398,7 @@ fn demo(output: &Path, html: Option<PathBuf>) -> Result<(), Failure> {
             &inst,
             &actions,
             stats.as_ref(),
+            None,
             inst.name().unwrap_or("trlb demo"),
         ),
     )?;

@@ -27,6 +27,16 @@ pub fn arm_colour(arm: usize) -> &'static str {
     ARM_COLOURS[arm % ARM_COLOURS.len()]
 }
 
+/// The rows of `schedule`'s Gantt chart: the robot's arms, more when the schedule names an
+/// arm beyond the robot's list (a picture shows what a file says, valid or not).
+pub fn arm_rows(inst: &Instance, schedule: &Schedule) -> usize {
+    schedule
+        .timing
+        .iter()
+        .map(|t| t.arm + 1)
+        .fold(inst.robot().arm_list().len(), usize::max)
+}
+
 /// A time step for about `target` ticks over `0..=end` seconds: 1, 2 or 5 times a power of
 /// ten.
 fn tick_step(end: f64, target: f64) -> f64 {
@@ -127,11 +137,7 @@ pub fn gantt_svg(
     labels: Labels,
 ) -> String {
     assert_eq!(schedule.timing.len(), actions.len(), "one timing per action");
-    let arms = schedule
-        .timing
-        .iter()
-        .map(|t| t.arm + 1)
-        .fold(inst.robot().arm_list().len(), usize::max);
+    let arms = arm_rows(inst, schedule);
     let returns = returns(inst, actions, schedule);
     let end = schedule
         .timing

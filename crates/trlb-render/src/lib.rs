@@ -34,7 +34,7 @@ mod number;
 mod state;
 mod svg;
 
-pub use gantt::{arm_colour, gantt_svg};
+pub use gantt::{arm_colour, arm_rows, gantt_svg};
 pub use number::num;
 pub use state::{
     DEFAULT_PANEL_WIDTH, DEFAULT_WIDTH, MAX_PANELS, State, action_label, default_columns, grid_steps,

@@ -6,11 +6,18 @@
 //! `body[data-step]` and `body[data-playing]`, and `#errors` (every script error caught).
 //! Opened with `#selftest` in the address it plays, pauses and steps by itself and writes
 //! what it saw as JSON into `#test-log`.
+//!
+//! With a schedule over several arms (issue 30) each action is coloured by its arm
+//! ([`trlb_render::arm_colour`]: the action list, the object in flight, a legend `arm 0`,
+//! `arm 1`, ...) and `#gantt-figure` holds the schedule's Gantt chart
+//! ([`trlb_render::gantt_svg`], the picture of `trlb render --gantt`), the current action's
+//! bar highlighted; without one the page looks as it always did.
 
 use serde_json::{Value, json};
+use trlb::arms::Schedule;
 use trlb::{Action, Instance, Shape};
 
-use trlb_render::{Look, action_label};
+use trlb_render::{Labels, Look, action_label, arm_colour, arm_rows, gantt_svg};
 
 const TEMPLATE: &str = include_str!("player.html");
 const SCRIPT: &str = include_str!("player.js");
@@ -32,8 +39,14 @@ fn html_escape(s: &str) -> String {
 }
 
 /// The data the player draws: workspace, objects (shape, poses, colours, label anchor),
-/// actions with their labels, and the plan's `stats` object.
-fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Value {
+/// actions with their labels, the plan's `stats` object, and the schedule (`arms`: the arms'
+/// colours and per action `[arm, start, end, handoff]`; `null` without a schedule).
+fn player_data(
+    inst: &Instance,
+    actions: &[Action],
+    stats: Option<&Value>,
+    schedule: Option<&Schedule>,
+) -> Value {
     let look = Look::new(inst);
     let ws = inst.workspace();
     let pose = |p: trlb::Pose| [p.x, p.y, p.theta];
@@ -66,7 +79,7 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
         .count();
     json!({
         "name": inst.name(),
-        "report": report(inst, actions, stats),
+        "report": report(inst, actions, stats, schedule),
         "workspace": { "width": ws.width, "height": ws.height, "tolerance": inst.tolerance() },
         "labelSize": (0.75 * look.median_radius).min(0.04 * ws.width.max(ws.height)),
         "objects": objects,
@@ -74,6 +87,11 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
         "labels": labels,
         "counted": { "actions": actions.len(), "buffers": buffers },
         "stats": stats.cloned().unwrap_or(Value::Null),
+        "arms": schedule.map_or(Value::Null, |s| json!({
+            "colours": (0..arm_rows(inst, s)).map(arm_colour).collect::<Vec<_>>(),
+            "timing": s.timing.iter().map(|t| json!([t.arm, t.start, t.end, t.handoff])).collect::<Vec<_>>(),
+            "makespan": s.makespan,
+        })),
     })
 }
 
@@ -82,7 +100,7 @@ fn player_data(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Va
 /// chart's points (improvements: seconds, actions) with their labels and the lower bound.
 /// The figures are measured on `actions` with the instance's unit and robot model, so a
 /// plan file's old `execution_time_s` of an instance without a unit is never shown.
-fn report(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Value {
+fn report(inst: &Instance, actions: &[Action], stats: Option<&Value>, schedule: Option<&Schedule>) -> Value {
     use trlb_io::figures::{Headline, duration};
     let stat = |k: &str| stats.and_then(|s| s.get(k));
     let lower_bound = stat("lower_bound").and_then(Value::as_u64).map(|b| b as usize);
@@ -133,8 +151,19 @@ fn report(inst: &Instance, actions: &[Action], stats: Option<&Value>) -> Value {
             "lowerBound": lower_bound,
         })
     };
+    let schedule_line = schedule.map(|s| {
+        let handoffs = s.handoffs();
+        format!(
+            "schedule: makespan {} over {} arms · {handoffs} handoff{} · {} scheduler",
+            duration(s.makespan),
+            arm_rows(inst, s),
+            if handoffs == 1 { "" } else { "s" },
+            s.scheduler.as_str()
+        )
+    });
     json!({
         "headline": headline,
+        "schedule": schedule_line,
         "planning": planning.join(" · "),
         "unit": inst.unit().map(|u| u.to_string()),
         "timeKnown": inst.execution_time_known(),
@@ -182,19 +211,39 @@ fn fill(template: &str, values: &[(&str, &str)]) -> String {
 }
 
 /// The player page for `actions` on `inst` (no actions: the instance alone), with the
-/// plan's `stats` shown in a table.
-pub fn player_html(inst: &Instance, actions: &[Action], stats: Option<&Value>, title: &str) -> String {
-    let data = script_safe_json(&player_data(inst, actions, stats));
+/// plan's `stats` shown in a table and, with a `schedule` (one timing per action), each
+/// action in its arm's colour and the schedule's Gantt chart.
+///
+/// # Panics
+/// When `schedule` does not have one timing per action.
+pub fn player_html(
+    inst: &Instance,
+    actions: &[Action],
+    stats: Option<&Value>,
+    schedule: Option<&Schedule>,
+    title: &str,
+) -> String {
+    let data = script_safe_json(&player_data(inst, actions, stats, schedule));
+    // The chart's text is XML-escaped by gantt_svg, so inline in the page it stays text.
+    let gantt = schedule.map_or(String::new(), |s| gantt_svg(inst, actions, s, 760, Labels::Text));
     fill(
         TEMPLATE,
         &[
             ("TITLE", &html_escape(title)),
             ("STYLE", STYLE),
+            ("GANTT_HIDDEN", if schedule.is_some() { "" } else { " hidden" }),
+            ("GANTT", &gantt),
             ("SCRIPT", SCRIPT),
             ("DATA", &data),
         ],
     )
 }
+
+/// The two-arm fixture of the tests (a directory beside this file would be read for an
+/// inline module's `#[path]`, so it is declared here).
+#[cfg(test)]
+#[path = "../../../../tests/support/two_arms.rs"]
+mod two_arms;
 
 #[cfg(test)]
 mod tests {
@@ -218,7 +267,7 @@ mod tests {
     #[test]
     fn page_is_self_contained_and_data_cannot_close_the_script() {
         let (inst, actions) = one_disc_to_its_goal();
-        let page = player_html(&inst, &actions, None, "t & <x>");
+        let page = player_html(&inst, &actions, None, None, "t & <x>");
         assert!(page.contains("<title>t &amp; &lt;x&gt;</title>"));
         assert_eq!(page.matches("</script>").count(), page.matches("<script").count());
         assert!(!page.contains("{{"), "a placeholder was left");
@@ -234,7 +283,7 @@ mod tests {
         // An old plan file's time of an instance without a unit is not taken.
         let stats = json!({ "lower_bound": 1, "execution_time_s": 31.6, "time_s": 0.004,
             "improvements": [{ "time_s": 0.003, "actions": 1, "by": "auto" }] });
-        let r = report(&inst, &actions, Some(&stats));
+        let r = report(&inst, &actions, Some(&stats), None);
         // Travel: home (5, 0) -> (2, 3) -> (7, 3) -> home: sqrt(18) + 5 + sqrt(13).
         let travel = 18f64.sqrt() + 5.0 + 13f64.sqrt();
         assert_eq!(
@@ -247,7 +296,7 @@ mod tests {
         assert_eq!(r["timeKnown"], false);
         assert_eq!(r["chart"]["labels"][0], "1 actions at 0.003 s by auto");
         let cm = inst.with_unit(Some("cm".parse().unwrap()));
-        let r = report(&cm, &actions, Some(&stats));
+        let r = report(&cm, &actions, Some(&stats), None);
         let time = travel / 50.0 + 2.0;
         assert_eq!(
             r["headline"],
@@ -258,7 +307,7 @@ mod tests {
             )
         );
         assert_eq!(
-            report(&cm, &[], None)["headline"],
+            report(&cm, &[], None, None)["headline"],
             "no plan: the instance alone (1 objects)"
         );
     }
@@ -280,7 +329,7 @@ mod tests {
             let text = INSTANCE.replace(r#""a </script> b""#, &serde_json::to_string(hostile).unwrap());
             let inst = trlb_io::instance_from_json(&text).unwrap();
             let stats = json!({ "planner": hostile, hostile: [hostile] });
-            let page = player_html(&inst, &[], Some(&stats), hostile);
+            let page = player_html(&inst, &[], Some(&stats), None, hostile);
             // An HTML5 parser (as a browser) finds the three scripts, the data whole.
             let doc = Html::parse_document(&page);
             let scripts: Vec<_> = doc.select(&Selector::parse("script").unwrap()).collect();
@@ -290,7 +339,7 @@ mod tests {
                 .next()
                 .unwrap();
             let parsed: Value = serde_json::from_str(&data.text().collect::<String>()).unwrap();
-            assert_eq!(parsed, player_data(&inst, &[], Some(&stats)), "{hostile}");
+            assert_eq!(parsed, player_data(&inst, &[], Some(&stats), None), "{hostile}");
             assert_eq!(
                 scripts[2].text().collect::<String>(),
                 format!("\n{SCRIPT}\n"),
@@ -301,5 +350,59 @@ mod tests {
             let h1 = doc.select(&Selector::parse("h1").unwrap()).next().unwrap();
             assert_eq!(h1.text().collect::<String>(), hostile);
         }
+    }
+
+    use super::two_arms;
+
+    #[test]
+    fn with_a_schedule_the_page_holds_the_gantt_chart_and_the_arms_colours_and_without_none() {
+        use scraper::{Html, Selector};
+        let inst = two_arms::two_arm_instance();
+        let actions = two_arms::two_arm_actions(&inst);
+        let schedule = two_arms::two_arm_schedule();
+        let page = player_html(&inst, &actions, None, Some(&schedule), "two arms");
+        let doc = Html::parse_document(&page);
+        let figure = doc
+            .select(&Selector::parse("figure#gantt-figure").unwrap())
+            .next()
+            .unwrap();
+        assert_eq!(figure.value().attr("hidden"), None);
+        let bars: Vec<_> = figure.select(&Selector::parse("svg rect.bar").unwrap()).collect();
+        assert_eq!(bars.len(), actions.len());
+        for bar in bars {
+            let k: usize = bar.value().attr("data-action").unwrap().parse().unwrap();
+            assert_eq!(bar.value().attr("fill"), Some(arm_colour(schedule.timing[k].arm)));
+        }
+        assert_eq!(
+            figure.select(&Selector::parse("svg rect.row").unwrap()).count(),
+            2
+        );
+        // The data: the arms' colours and every action's timing, the report's schedule line.
+        let data = player_data(&inst, &actions, None, Some(&schedule));
+        assert_eq!(data["arms"]["colours"], json!([arm_colour(0), arm_colour(1)]));
+        assert_eq!(
+            data["arms"]["timing"][3],
+            json!([1, schedule.timing[3].start, schedule.timing[3].end, false])
+        );
+        assert_eq!(data["arms"]["timing"][0][3], json!(true));
+        assert_eq!(
+            data["report"]["schedule"],
+            "schedule: makespan 44 s over 2 arms · 1 handoff · list scheduler"
+        );
+        // Without a schedule: no chart, no arms, the figure hidden.
+        let page = player_html(&inst, &actions, None, None, "two arms");
+        let doc = Html::parse_document(&page);
+        let figure = doc
+            .select(&Selector::parse("figure#gantt-figure").unwrap())
+            .next()
+            .unwrap();
+        assert_eq!(figure.value().attr("hidden"), Some(""));
+        assert_eq!(figure.select(&Selector::parse("svg").unwrap()).count(), 0);
+        assert!(!page.contains("class=\"bar"), "a bar without a schedule");
+        assert_eq!(player_data(&inst, &actions, None, None)["arms"], Value::Null);
+        assert_eq!(
+            player_data(&inst, &actions, None, None)["report"]["schedule"],
+            Value::Null
+        );
     }
 }

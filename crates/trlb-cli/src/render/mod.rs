@@ -7,6 +7,9 @@
 //! - `.png`: the same picture rasterised with resvg.
 //! - `.gif`: the plan animated, each action an object lifting, travelling and landing.
 //! - `.html`: a self-contained player (inline CSS/JS, instance and plan embedded as JSON).
+//! - `--gantt` (`.svg`, `.png`): the Gantt chart of the plan's schedule over several arms
+//!   (`trlb_render::gantt_svg`); the player shows the same chart and colours each action by
+//!   its arm.
 //!
 //! Conventions of every picture (the paper's figures): the current footprint is filled,
 //! the goal footprint is dashed in the same colour, an object sitting at a buffer is drawn
@@ -39,6 +42,10 @@ pub struct RenderArgs {
     /// instead of a grid of steps.
     #[arg(long, value_name = "K")]
     pub step: Option<usize>,
+    /// With a plan that has a schedule (several arms), .svg/.png only: draw the schedule's
+    /// Gantt chart (a row per arm, a bar per action) instead of the arrangement.
+    #[arg(long)]
+    pub gantt: bool,
     /// Columns of the grid of steps (default: about the square root of the panel count).
     #[arg(long)]
     pub columns: Option<usize>,
@@ -151,10 +158,17 @@ pub fn run(args: &RenderArgs) -> Result<String, RenderError> {
         Some(path) => Some(LoadedPlan::read(&inst, path)?),
         None => None,
     };
-    if let Some(p) = &plan
-        && let Err(v) = trlb::validate(&inst, &p.actions)
-    {
-        crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway");
+    if let Some(p) = &plan {
+        match trlb::validate(&inst, &p.actions) {
+            Err(v) => crate::note!("trlb: warning: the plan is not valid ({v}); drawing it anyway"),
+            Ok(_) => {
+                if let Some(s) = &p.schedule
+                    && let Err(v) = trlb::arms::validate_schedule(&inst, &p.actions, s)
+                {
+                    crate::note!("trlb: warning: the schedule is not valid ({v}); drawing it anyway");
+                }
+            }
+        }
     }
     let (bytes, what) = draw(format, &inst, plan.as_ref(), args)?;
     crate::out::write_bytes(&args.output, &bytes).map_err(RenderError::from)?;
@@ -188,6 +202,19 @@ fn check_flags(args: &RenderArgs, format: Format) -> Result<(), RenderError> {
             "--step applies to .svg and .png output only",
         ));
     }
+    if args.gantt && args.plan.is_none() {
+        return Err(RenderError::bad_input("--gantt needs a PLAN file"));
+    }
+    if args.gantt && !matches!(format, Format::Svg | Format::Png) {
+        return Err(RenderError::bad_input(
+            "--gantt applies to .svg and .png output only (the .html player shows the chart by itself)",
+        ));
+    }
+    if args.gantt && args.step.is_some() {
+        return Err(RenderError::bad_input(
+            "--gantt and --step draw different pictures: give one",
+        ));
+    }
     if format == Format::Gif && args.plan.is_none() {
         return Err(RenderError::bad_input(
             "an animated .gif needs a PLAN file (draw the instance alone as .svg or .png)",
@@ -209,14 +236,15 @@ fn draw(
     };
     let drawn = match (format, plan) {
         (Format::Html, _) => {
-            let (actions, stats) = match plan {
-                Some(p) => (&p.actions[..], p.stats.as_ref()),
-                None => (&[][..], None),
+            let (actions, stats, schedule) = match plan {
+                Some(p) => (&p.actions[..], p.stats.as_ref(), p.schedule.as_ref()),
+                None => (&[][..], None, None),
             };
             let title = html_title(inst, &args.instance);
+            let gantt = if schedule.is_some() { ", a Gantt chart" } else { "" };
             (
-                player_html(inst, actions, stats, &title).into_bytes(),
-                format!("HTML player, {} actions", actions.len()),
+                player_html(inst, actions, stats, schedule, &title).into_bytes(),
+                format!("HTML player, {} actions{gantt}", actions.len()),
             )
         }
         (Format::Gif, Some(p)) => gif(inst, p, args)?,
@@ -257,15 +285,18 @@ fn gif(inst: &Instance, p: &LoadedPlan, args: &RenderArgs) -> Result<(Vec<u8>, S
     ))
 }
 
-/// A plan file: its actions and its free-form `stats` object, if any.
+/// A plan file: its actions, its schedule and its free-form `stats` object, if any.
 struct LoadedPlan {
+    path: PathBuf,
     actions: Vec<Action>,
+    schedule: Option<trlb::arms::Schedule>,
     stats: Option<serde_json::Value>,
 }
 
 impl LoadedPlan {
     fn read(inst: &Instance, path: &Path) -> Result<LoadedPlan, RenderError> {
-        let actions = trlb_io::read_plan_file(inst, path).map_err(RenderError::bad_input)?;
+        let (actions, schedule) =
+            trlb_io::read_plan_and_schedule(inst, path).map_err(RenderError::bad_input)?;
         // read_plan_file has parsed the same text, so this only extracts the stats; only from
         // a regular file (a FIFO cannot be read twice, and its first reading is capped).
         let stats = Some(path)
@@ -274,7 +305,12 @@ impl LoadedPlan {
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .and_then(|mut v| v.get_mut("stats").map(serde_json::Value::take))
             .filter(serde_json::Value::is_object);
-        Ok(LoadedPlan { actions, stats })
+        Ok(LoadedPlan {
+            path: path.to_path_buf(),
+            actions,
+            schedule,
+            stats,
+        })
     }
 }
 
@@ -306,6 +342,23 @@ fn picture_svg(
         });
     };
     let n = plan.actions.len();
+    if args.gantt {
+        let Some(schedule) = &plan.schedule else {
+            return Err(RenderError::bad_input(format!(
+                "{}: --gantt needs a plan with a schedule, and this plan file has none (plans for a robot with several arms have one: docs/formats.md, \"Plan\")",
+                plan.path.display()
+            )));
+        };
+        let width = args.width.unwrap_or(DEFAULT_WIDTH);
+        let arms = trlb_render::arm_rows(inst, schedule);
+        return Ok(Picture {
+            svg: svg::gantt_svg(inst, &plan.actions, schedule, width, labels),
+            what: format!(
+                "Gantt chart of {n} actions over {arms} arms, makespan {}",
+                trlb_io::figures::duration(schedule.makespan)
+            ),
+        });
+    }
     if let Some(k) = args.step {
         if k > n {
             return Err(RenderError::bad_input(format!(

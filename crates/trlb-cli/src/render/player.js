@@ -9,6 +9,8 @@
   const TOL = D.workspace.tolerance, ANGLE_TOL = 1e-9;
   const SW = 0.004 * M;
   const n = D.actions.length;
+  // The schedule over several arms (null without one): colours by arm, per action [arm, start, end, handoff].
+  const A = D.arms;
   const $ = (id) => document.getElementById(id);
   const board = $("board"), slider = $("slider"), playBtn = $("play");
 
@@ -84,6 +86,7 @@
       "stroke-linecap": "round", display: "none",
     }));
 
+  const ganttBars = Array.from(document.querySelectorAll("#gantt-figure rect.bar"));
   // The plan: before[k] is the pose that action k's object leaves.
   const before = [];
   {
@@ -121,6 +124,10 @@
       b.goal.setAttribute("display", done ? "none" : "inline");
       b.goalLabel.setAttribute("display", done || flying ? "none" : "inline");
       b.body.setAttribute("class", "body " + (flying ? "moving" : buf ? "buffer" : done ? "at-goal" : "start"));
+      // With a schedule the object in flight is outlined in the colour of the arm moving it.
+      const arm = flying && A ? A.timing[air.k][0] : null;
+      b.shape.setAttribute("stroke", arm === null ? b.o.stroke : A.colours[arm]);
+      b.shape.setAttribute("stroke-width", arm === null ? SW : 3 * SW);
       const lp = worldPoint(p, b.o.anchor);
       b.label.setAttribute("x", lp[0]);
       b.label.setAttribute("y", H - lp[1]);
@@ -137,6 +144,9 @@
     document.body.dataset.step = String(step);
     const items = $("actions").children;
     for (let j = 0; j < items.length; j++) items[j].classList.toggle("current", j === step - 1);
+    // The Gantt chart's bar of the action just made (or in flight).
+    const current = air ? air.k : step - 1;
+    for (const bar of ganttBars) bar.classList.toggle("current", Number(bar.getAttribute("data-action")) === current);
     if (step > 0 && items[step - 1] && items[step - 1].scrollIntoView) items[step - 1].scrollIntoView({ block: "nearest" });
   }
 
@@ -182,7 +192,7 @@
     }
     const a = D.actions[anim.k];
     const f = inFlight(before[anim.k], a.to, t);
-    draw({ object: a.object, pose: f.pose, lift: f.lift, action: a });
+    draw({ object: a.object, pose: f.pose, lift: f.lift, action: a, k: anim.k });
     timer = setTimeout(tick, 30);
   }
   // Jumps to step k, pausing; an action in flight is abandoned (it lands where it started).
@@ -222,6 +232,20 @@
   // the anytime chart, the raw statistics behind "details", and the list of actions.
   const R = D.report;
   $("headline").textContent = R.headline;
+  if (R.schedule) {
+    $("schedule-line").textContent = R.schedule;
+    $("schedule-line").hidden = false;
+  }
+  if (A) {
+    const legend = $("arm-legend");
+    A.colours.forEach((c, a) => {
+      const sw = document.createElement("span");
+      sw.className = "swatch arm";
+      sw.style.background = c;
+      legend.append(sw, " arm " + a);
+    });
+    legend.hidden = false;
+  }
   $("planning").textContent = R.planning;
   const stats = $("stats");
   function row(k, v) {
@@ -289,6 +313,13 @@
     const li = document.createElement("li");
     li.textContent = "object " + D.objects[a.object].id + " to " + a.kind;
     li.className = a.kind;
+    if (A) {
+      const t = A.timing[j];
+      li.textContent += " · arm " + t[0] + (t[3] ? " · handoff" : "");
+      li.classList.add("arm");
+      li.style.borderLeftColor = A.colours[t[0]];
+      li.dataset.arm = String(t[0]);
+    }
     li.addEventListener("click", () => goTo(j + 1));
     list.appendChild(li);
   });
@@ -335,6 +366,9 @@
     }
     out.headline = $("headline").textContent;
     out.chartPoints = $("anytime").querySelectorAll("circle.improvement").length;
+    out.ganttBars = ganttBars.length;
+    out.currentBars = ganttBars.filter((b) => b.classList.contains("current")).map((b) => Number(b.getAttribute("data-action")));
+    out.armLegend = $("arm-legend").hidden ? null : $("arm-legend").textContent.trim();
     out.errors = window.trlbErrors.slice();
     $("test-log").textContent = JSON.stringify(out);
     document.body.dataset.selftest = "done";
