@@ -9,6 +9,9 @@ use trlb::Instance;
 mod sources;
 pub use sources::{Source, corpus, published, say, sources};
 
+#[path = "../../../../tests/support/two_arms.rs"]
+pub mod two_arms;
+
 impl Source {
     /// Loads the TRLB-style pair `(a, b)` of a cell.
     pub fn pair(&self, family: &str, density: f64, n: usize, a: usize, b: usize) -> Instance {

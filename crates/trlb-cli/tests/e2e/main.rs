@@ -23,5 +23,6 @@ mod reach;
 mod render;
 mod robust_cli;
 mod scale;
+mod schedules;
 mod snapshots;
 mod units;

@@ -15,7 +15,7 @@ use serde_json::Value;
 use crate::common::{demo_path, say, stderr, trlb};
 
 /// A fresh folder for one test.
-fn scratch(test: &str) -> PathBuf {
+pub(crate) fn scratch(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("trlb-render-{}-{test}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -27,7 +27,7 @@ fn fixtures() -> PathBuf {
 }
 
 /// The committed demo plan (fixed, so the pictures do not change with the planner).
-fn demo_plan() -> PathBuf {
+pub(crate) fn demo_plan() -> PathBuf {
     fixtures().join("demo-plan.json")
 }
 
@@ -479,7 +479,7 @@ fn demo_also_writes_an_html_player_of_its_plan() {
 /// The Chromium binary: `$TRLB_CHROMIUM`, else `chromium` or `chromium-browser` on PATH.
 /// When there is none, `test` prints one line saying it is skipped, and returns `None`; under
 /// `TRLB_REQUIRE_BROWSER=1` (set by `.ci/run` after installing Chromium) that is a failure.
-fn chromium(test: &str) -> Option<PathBuf> {
+pub(crate) fn chromium(test: &str) -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("TRLB_CHROMIUM") {
         return Some(PathBuf::from(p));
     }
@@ -502,7 +502,7 @@ fn chromium(test: &str) -> Option<PathBuf> {
 }
 
 /// Runs headless Chromium on `url` with `extra` flags; returns its standard output.
-fn run_chromium(browser: &Path, dir: &Path, url: &str, extra: &[&str]) -> String {
+pub(crate) fn run_chromium(browser: &Path, dir: &Path, url: &str, extra: &[&str]) -> String {
     let profile = dir.join(format!("profile-{}", extra.len()));
     let mut cmd = Command::new(browser);
     cmd.args([
@@ -543,7 +543,7 @@ fn run_chromium(browser: &Path, dir: &Path, url: &str, extra: &[&str]) -> String
 }
 
 /// Text content of the element `<tag id="id" ...>` in serialised HTML.
-fn element_text(dom: &str, tag: &str, id: &str) -> Option<String> {
+pub(crate) fn element_text(dom: &str, tag: &str, id: &str) -> Option<String> {
     let at = dom.find(&format!("<{tag} id=\"{id}\""))?;
     let open_end = at + dom[at..].find('>')? + 1;
     let close = open_end + dom[open_end..].find(&format!("</{tag}>"))?;
@@ -672,6 +672,9 @@ fn html_player_plays_and_steps_in_headless_chromium() {
     assert_eq!(check("afterNext"), played + 1);
     assert_eq!(check("afterBack"), played - 1);
     assert_eq!(check("afterSlider"), n);
+    // One arm, no schedule: no Gantt chart and no arm legend (the page as it always was).
+    assert_eq!(log["ganttBars"], 0);
+    assert_eq!(log["armLegend"], Value::Null);
 
     // A screenshot of the page: the requested size, and really drawn (many colours).
     let shot = dir.join("shot.png");
