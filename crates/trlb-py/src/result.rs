@@ -108,6 +108,40 @@ impl PySolveResult {
         stats_dict(py, &self.outcome)
     }
 
+    /// The plan's schedule over the robot's arms (issue 30): `None` without one (a single
+    /// arm, or no plan), else one dict per action, aligned with `actions`: `arm` (index in
+    /// the robot's arm list), `start` and `end` (seconds), `handoff` (true on the first half
+    /// of a handoff) — the per-action fields of the plan file.
+    #[getter]
+    fn schedule<'py>(&self, py: Python<'py>) -> PyResult<Option<Vec<Bound<'py, PyDict>>>> {
+        let Some(schedule) = self.outcome.plan.as_ref().and_then(|p| p.schedule.as_ref()) else {
+            return Ok(None);
+        };
+        schedule
+            .timing
+            .iter()
+            .map(|t| {
+                let d = PyDict::new(py);
+                d.set_item("arm", t.arm)?;
+                d.set_item("start", t.start)?;
+                d.set_item("end", t.end)?;
+                d.set_item("handoff", t.handoff)?;
+                Ok(d)
+            })
+            .collect::<PyResult<Vec<_>>>()
+            .map(Some)
+    }
+
+    /// When the last arm is back home under the schedule, seconds; `None` without a schedule.
+    #[getter]
+    fn makespan(&self) -> Option<f64> {
+        self.outcome
+            .plan
+            .as_ref()
+            .and_then(|p| p.schedule.as_ref())
+            .map(|s| s.makespan)
+    }
+
     /// The instance planned for.
     #[getter]
     fn instance(&self) -> PyInstance {

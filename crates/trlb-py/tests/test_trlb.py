@@ -633,3 +633,44 @@ def test_heights_and_the_robot_table_are_read_checked_and_kept():
     motion = json.loads(trlb.trajectory(raised, result, 0.1))
     assert motion["execution_time_s"] == result.stats["execution_time_s"] == motion["end"]["t"]
     assert motion["travel_height_m"] == pytest.approx(0.1 * (0.7 + 1.0 + 0.2))
+
+
+# ---- schedules over several arms (issue 30) ----
+
+
+def test_a_single_arm_result_has_no_schedule():
+    inst = trlb.Instance.from_arrays((10.0, 6.0), 1.0, [[3, 3, 0], [6, 3, 0]], [[6, 3, 0], [3, 3, 0]])
+    r = trlb.solve(inst, seed=0, time_limit=10.0)
+    assert r.solved and r.schedule is None and r.makespan is None
+    assert "schedule" not in json.loads(r.to_json())
+    unsolved = trlb.Instance.from_arrays((4.0, 2.0), 0.999, [[1, 1, 0], [3, 1, 0]], [[3, 1, 0], [1, 1, 0]])
+    r = trlb.solve(unsolved, planner="RBM-SP-BST", time_limit=0.2)
+    assert not r.solved and r.schedule is None and r.makespan is None
+
+
+@pytest.mark.skip(reason="needs the arms merge (robot.arms in instance files and the schedulers)")
+def test_a_two_arm_result_carries_the_schedule_of_its_plan_file(tmp_path, cli):
+    path = tmp_path / "two-sided.json"
+    subprocess.run(
+        [cli, "generate", "discs:n=10:density=0.2", "--arms", "two-sided:o=0.5", "-o", str(path)],
+        check=True,
+        capture_output=True,
+    )
+    inst = trlb.Instance.from_json(path.read_text())
+    r = trlb.solve(inst, seed=0, time_limit=10.0)
+    assert r.solved
+    schedule = r.schedule
+    assert isinstance(schedule, list) and len(schedule) == len(r.actions)
+    plan = json.loads(r.to_json())
+    for d, a in zip(schedule, plan["actions"]):
+        assert set(d) == {"arm", "start", "end", "handoff"}
+        assert (d["arm"], d["start"], d["end"], d["handoff"]) == (a["arm"], a["start"], a["end"], a.get("handoff", False))
+        assert d["arm"] in (0, 1) and d["end"] > d["start"] >= 0.0
+    assert r.makespan == plan["schedule"]["makespan"]
+    assert r.makespan >= max(d["end"] for d in schedule)
+    # The plan file checks, schedule included, with the CLI.
+    plan_path = tmp_path / "plan.json"
+    plan_path.write_text(r.to_json())
+    out = subprocess.run([cli, "check", str(path), str(plan_path)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "schedule (" in out.stdout

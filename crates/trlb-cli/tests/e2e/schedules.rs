@@ -71,7 +71,11 @@ fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
     });
     let o = trlb(&["check", p(&inst), p(&plan)]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).starts_with("trlb: invalid schedule: action "), "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with("trlb: invalid schedule: action "),
+        "{}",
+        stderr(&o)
+    );
     // A makespan the schedule does not have.
     let (inst, plan) = two_arm_files(&dir, |v| v["schedule"]["makespan"] = json!(30.0));
     let o = trlb(&["check", p(&inst), p(&plan)]);
@@ -176,14 +180,23 @@ fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromiu
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(
         String::from_utf8_lossy(&o.stdout),
-        format!("wrote {} (Gantt chart of 4 actions over 2 arms, makespan 44 s)\n", svg.display())
+        format!(
+            "wrote {} (Gantt chart of 4 actions over 2 arms, makespan 44 s)\n",
+            svg.display()
+        )
     );
     let text = std::fs::read_to_string(&svg).unwrap();
     let a = two_arm_instance();
     // The CLI's picture is the library's.
     assert_eq!(
         text,
-        trlb_render::gantt_svg(&a, &two_arm_actions(&a), &two_arm_schedule(), 800, trlb_render::Labels::Text)
+        trlb_render::gantt_svg(
+            &a,
+            &two_arm_actions(&a),
+            &two_arm_schedule(),
+            800,
+            trlb_render::Labels::Text
+        )
     );
     let png = dir.join("gantt.png");
     let o = trlb(&["render", p(&inst), p(&plan), "--gantt", "-o", p(&png)]);
@@ -194,11 +207,18 @@ fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromiu
     let o = trlb(&["render", p(&inst), p(&plan), "-o", p(&html)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("HTML player, 4 actions, a Gantt chart"));
-    let Some(browser) = chromium("render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium") else {
+    let Some(browser) =
+        chromium("render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium")
+    else {
         return;
     };
     let url = format!("file://{}#selftest", html.display());
-    let dom = run_chromium(&browser, &dir, &url, &["--virtual-time-budget=30000", "--dump-dom"]);
+    let dom = run_chromium(
+        &browser,
+        &dir,
+        &url,
+        &["--virtual-time-budget=30000", "--dump-dom"],
+    );
     assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
     let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap();
     assert_eq!(log["ganttBars"], 4);

@@ -138,6 +138,13 @@ class SolveResult:
         resident set size of the whole process when the run ended, int or None; not written
         to plan files)."""
     @property
+    def schedule(self) -> Optional[List[Dict[str, Any]]]:
+        """None without a schedule (one arm, or no plan); else per action, aligned with
+        ``actions``: ``{"arm": int, "start": float, "end": float, "handoff": bool}``."""
+    @property
+    def makespan(self) -> Optional[float]:
+        """Seconds until the last arm is back home under the schedule; None without one."""
+    @property
     def instance(self) -> Instance: ...
     def to_json(self) -> str:
         """The plan as ``trlb-plan/1`` JSON; ValueError when there is no plan."""
