@@ -88,6 +88,9 @@ fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A change made to a plan file's JSON value.
+type Edit = Box<dyn FnOnce(&mut Value)>;
+
 /// The committed demo plan with a schedule for the demo's single arm, `edit` applied.
 fn demo_with_schedule(dir: &Path, edit: impl FnOnce(&mut Value)) -> PathBuf {
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(demo_plan()).unwrap()).unwrap();
@@ -111,7 +114,7 @@ fn check_and_render_refuse_malformed_schedule_fields_naming_the_action_and_the_f
     let demo = demo_path();
     for (edit, want) in [
         (
-            Box::new(|v: &mut Value| v["actions"][2]["arm"] = json!(1)) as Box<dyn FnOnce(&mut Value)>,
+            Box::new(|v: &mut Value| v["actions"][2]["arm"] = json!(1)) as Edit,
             "action 2: \"arm\" is 1 but the robot has 1 arm(s) (0..=0)",
         ),
         (

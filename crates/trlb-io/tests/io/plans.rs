@@ -322,6 +322,9 @@ fn a_plan_without_a_schedule_is_written_as_before_and_reads_none() {
     );
 }
 
+/// A change made to a plan file's JSON value.
+type Edit = Box<dyn FnOnce(&mut serde_json::Value)>;
+
 /// The two-arm plan file with `edit` applied to its JSON value, read back: the error.
 fn schedule_err(edit: impl FnOnce(&mut serde_json::Value)) -> String {
     let inst = two_arm_instance();
@@ -342,7 +345,7 @@ fn schedule_err(edit: impl FnOnce(&mut serde_json::Value)) -> String {
 #[test]
 fn malformed_schedule_fields_are_refused_naming_the_action_and_the_field() {
     use serde_json::json;
-    let cases: Vec<(Box<dyn FnOnce(&mut serde_json::Value)>, &str)> = vec![
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|v| v["actions"][2]["arm"] = json!(2)),
             "action 2: \"arm\" is 2 but the robot has 2 arm(s) (0..=1)",
