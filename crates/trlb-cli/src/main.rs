@@ -319,26 +319,18 @@ fn check(inst: Instance, plan: &Path, robot: robot::RobotArgs) -> Result<(), Fai
     }
 }
 
-/// The schedule of a valid plan checked by [`trlb::arms::validate_schedule`], and the
-/// file's makespan against the recomputed one: the lines `trlb check` adds (exact figures;
-/// idle is the makespan less the arm's busy time), or exit 1 with the first violation.
+/// The schedule of a valid plan checked by [`trlb::arms::validate_schedule`] (the file's
+/// `end`s and makespan included): the lines `trlb check` adds (exact figures; idle is the
+/// makespan less the arm's busy time), or exit 1 with the first violation.
 fn check_schedule(
     inst: &Instance,
     actions: &[trlb::Action],
     schedule: &trlb::arms::Schedule,
 ) -> Result<String, Failure> {
-    let invalid = |m: String| Failure {
+    let s = trlb::arms::validate_schedule(inst, actions, schedule).map_err(|v| Failure {
         code: 1,
-        message: format!("invalid schedule: {m}"),
-    };
-    let s = trlb::arms::validate_schedule(inst, actions, schedule).map_err(|v| invalid(v.to_string()))?;
-    if (schedule.makespan - s.makespan).abs() > 1e-9 * s.makespan.max(1.0) {
-        return Err(invalid(format!(
-            "the file's makespan {} is not the schedule's, {}",
-            trlb::display_number(schedule.makespan),
-            trlb::display_number(s.makespan)
-        )));
-    }
+        message: format!("invalid schedule: {v}"),
+    })?;
     let mut lines = format!(
         "\nschedule ({}): makespan {} s over {} arms, {} handoffs",
         schedule.scheduler.as_str(),

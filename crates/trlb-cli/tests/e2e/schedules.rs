@@ -81,7 +81,7 @@ fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
     let o = trlb(&["check", p(&inst), p(&plan)]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("invalid schedule: the file's makespan 30 is not the schedule's"),
+        stderr(&o).starts_with("trlb: invalid schedule: ") && stderr(&o).contains("makespan 30"),
         "{}",
         stderr(&o)
     );
