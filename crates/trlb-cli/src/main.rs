@@ -332,11 +332,12 @@ fn check_schedule(
         message: format!("invalid schedule: {v}"),
     })?;
     let mut lines = format!(
-        "\nschedule ({}): makespan {} s over {} arms, {} handoffs",
+        "\nschedule ({}): makespan {} s over {} arms, {} handoff{}",
         schedule.scheduler.as_str(),
         trlb::display_number(s.makespan),
         s.actions_per_arm.len(),
-        s.handoffs
+        s.handoffs,
+        if s.handoffs == 1 { "" } else { "s" }
     );
     for (arm, (n, busy)) in s.actions_per_arm.iter().zip(&s.busy_s).enumerate() {
         lines.push_str(&format!(

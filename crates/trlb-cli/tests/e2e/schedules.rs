@@ -45,13 +45,13 @@ fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
     assert!(out.starts_with("valid: 4 actions, 1 to buffers"), "{out}");
     assert!(
         out.contains(&format!(
-            "\nschedule (list): makespan {} s over 2 arms, 1 handoffs\narm 0: 2 actions, busy ",
+            "\nschedule (list): makespan {} s over 2 arms, 1 handoff\narm 0: 2 actions, busy ",
             trlb::display_number(s.makespan)
         )),
         "{out}"
     );
     assert!(out.contains("\narm 1: 2 actions, busy "), "{out}");
-    // Arm 1 waits 1.4 s before taking object 1 on and is home 8.17 s before the makespan.
+    // Arm 1 waits 1.4 s before taking object 1 on and is home 6.77 s before the makespan.
     let idle1: f64 = out
         .lines()
         .find_map(|l| l.strip_prefix("arm 1: 2 actions, busy "))
@@ -60,7 +60,10 @@ fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
         .unwrap()
         .parse()
         .unwrap();
-    assert!(idle1 > 1.4, "{out}");
+    assert!(
+        (idle1 - (1.4 + s.makespan - (s.timing[3].end + 2.0))).abs() < 1e-9,
+        "{out}"
+    );
 
     // Object 1 taken on before arm 0 has put it down (the end shifted with the start, so only
     // the order is wrong): invalid, exit 1, naming an action.
