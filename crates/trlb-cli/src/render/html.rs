@@ -151,14 +151,21 @@ fn report(inst: &Instance, actions: &[Action], stats: Option<&Value>, schedule: 
             "lowerBound": lower_bound,
         })
     };
+    // A schedule's times need a speed; without a unit or a speed given they come from the
+    // placeholder speed, and the line says so rather than pass them off as the robot's.
     let schedule_line = schedule.map(|s| {
         let handoffs = s.handoffs();
         format!(
-            "schedule: makespan {} over {} arms · {handoffs} handoff{} · {} scheduler",
+            "schedule: makespan {} over {} arms · {handoffs} handoff{} · {} scheduler{}",
             duration(s.makespan),
             arm_rows(inst, s),
             if handoffs == 1 { "" } else { "s" },
-            s.scheduler.as_str()
+            s.scheduler.as_str(),
+            if inst.execution_time_known() {
+                ""
+            } else {
+                " (at the placeholder speed: no unit or speed given)"
+            }
         )
     });
     json!({
@@ -387,6 +394,11 @@ mod tests {
         assert_eq!(data["arms"]["timing"][0][3], json!(true));
         assert_eq!(
             data["report"]["schedule"],
+            "schedule: makespan 44 s over 2 arms · 1 handoff · list scheduler (at the placeholder speed: no unit or speed given)"
+        );
+        let cm = inst.clone().with_unit(Some("cm".parse().unwrap()));
+        assert_eq!(
+            player_data(&cm, &actions, None, Some(&schedule))["report"]["schedule"],
             "schedule: makespan 44 s over 2 arms · 1 handoff · list scheduler"
         );
         // Without a schedule: no chart, no arms, the figure hidden.
