@@ -24,5 +24,6 @@ mod reach;
 mod render;
 mod robust_cli;
 mod scale;
+mod schedules;
 mod snapshots;
 mod units;
