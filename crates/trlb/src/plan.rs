@@ -154,9 +154,62 @@ pub struct Plan {
     pub actions: Vec<Action>,
     /// Measurements of the planning run.
     pub stats: Stats,
-    /// The actions over the robot's arms, when it has several ([`crate::RobotModel::arms`];
+    /// The actions over the robot's arms, when it has several (`RobotModel::arms`;
     /// ours, issue 30); `None` for a single arm.
-    pub schedule: Option<crate::arms::Schedule>,
+    pub schedule: Option<Schedule>,
+}
+
+/// When and by which arm one action of a plan is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Index of the arm in the robot's arm list (`RobotModel::arm_list`).
+    pub arm: usize,
+    /// Time the arm leaves for the pick, seconds from the schedule's start.
+    pub start: f64,
+    /// Time the place ends (see the motion model of `trlb::arms`).
+    pub end: f64,
+    /// True when the action is the first half of a handoff: it places its object in the
+    /// overlap of two reach regions for another arm to take it on.
+    pub handoff: bool,
+}
+
+/// How a schedule was made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Scheduler {
+    /// The baseline a user would write: each action to an arm that reaches it, in the plan's
+    /// order, an action waiting until every earlier one has ended.
+    Naive,
+    /// List scheduling over the plan's partial order: every action as early as its
+    /// predecessors and an arm allow, on the arm that ends it first, then local search.
+    List,
+}
+
+impl Scheduler {
+    /// The name in plan files and statistics (`naive`, `list`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Scheduler::Naive => "naive",
+            Scheduler::List => "list",
+        }
+    }
+}
+
+/// A plan's actions over the robot's arms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    /// One timing per action of the plan, in the plan's order.
+    pub timing: Vec<Timing>,
+    /// When the last arm is back home, seconds.
+    pub makespan: f64,
+    /// How it was made.
+    pub scheduler: Scheduler,
+}
+
+impl Schedule {
+    /// Number of handoffs (actions marked [`Timing::handoff`]).
+    pub fn handoffs(&self) -> usize {
+        self.timing.iter().filter(|t| t.handoff).count()
+    }
 }
 
 /// The peak resident set size of this process so far, in bytes: `VmHWM` of

@@ -34,7 +34,6 @@ fn two_arm_files(dir: &Path, edit: impl FnOnce(&mut Value)) -> (PathBuf, PathBuf
 }
 
 #[test]
-#[ignore = "needs the arms merge"]
 fn check_validates_the_schedule_and_prints_the_makespan_and_each_arm() {
     let dir = scratch("check-schedule");
     let (inst, plan) = two_arm_files(&dir, |_| {});
@@ -177,7 +176,6 @@ fn render_gantt_refuses_what_it_cannot_draw() {
 }
 
 #[test]
-#[ignore = "needs the arms merge"]
 fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium() {
     let dir = scratch("gantt");
     let (inst, plan) = two_arm_files(&dir, |_| {});
