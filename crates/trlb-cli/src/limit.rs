@@ -56,6 +56,7 @@ pub(crate) struct Deadline {
     max_expansions: Option<u64>,
     max_nodes: Option<usize>,
     max_checks: Option<u64>,
+    max_states: Option<u64>,
     first_plan: bool,
 }
 
@@ -68,6 +69,7 @@ impl Deadline {
             max_expansions: None,
             max_nodes: None,
             max_checks: None,
+            max_states: None,
             first_plan: false,
         })
     }
@@ -82,6 +84,12 @@ impl Deadline {
     /// With the `--max-checks` cap (narrow-phase collision tests of the whole run).
     pub(crate) fn with_max_checks(mut self, max_checks: Option<u64>) -> Self {
         self.max_checks = max_checks;
+        self
+    }
+
+    /// With the `--max-states` cap (states of the searches inside local-planner calls).
+    pub(crate) fn with_max_states(mut self, max_states: Option<u64>) -> Self {
+        self.max_states = max_states;
         self
     }
 
@@ -158,6 +166,9 @@ impl Deadline {
         }
         if let Some(cap) = self.max_checks {
             b = b.with_max_checks(cap);
+        }
+        if let Some(cap) = self.max_states {
+            b = b.with_max_states(cap);
         }
         if self.first_plan {
             b = b.with_first_plan_only();

@@ -95,6 +95,10 @@ enum Command {
         /// Cap on narrow-phase collision tests of the whole run (status check_limit).
         #[arg(long)]
         max_checks: Option<u64>,
+        /// Cap on states of the searches inside local-planner calls (RBM's running-buffer
+        /// search, PP's unlabeled search) of the whole run (status state_limit).
+        #[arg(long)]
+        max_states: Option<u64>,
         /// Stop at the first plan (the anytime planner `auto` skips its improvement phase).
         #[arg(long)]
         first_plan: bool,
@@ -229,6 +233,7 @@ fn run(command: Command) -> Result<(), Failure> {
             max_expansions,
             max_tree_nodes,
             max_checks,
+            max_states,
             first_plan,
             objective,
             robot,
@@ -240,6 +245,7 @@ fn run(command: Command) -> Result<(), Failure> {
             let deadline = limit::Deadline::new(time_limit)?
                 .with_caps(max_expansions, max_tree_nodes)
                 .with_max_checks(max_checks)
+                .with_max_states(max_states)
                 .with_first_plan(first_plan);
             if let Some(path) = &output {
                 out::refuse_inputs(path, &out::instance_files(&instance))?;

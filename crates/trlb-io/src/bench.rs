@@ -326,6 +326,7 @@ mod tests {
             "expansion_limit",
             "node_limit",
             "check_limit",
+            "state_limit",
             "cancelled",
             "attempts_exhausted",
             "no_plan_at_resolution",

@@ -42,7 +42,7 @@ impl PySolveResult {
 #[pymethods]
 impl PySolveResult {
     /// `"solved"`, `"time_limit"`, `"expansion_limit"`, `"node_limit"`, `"check_limit"`,
-    /// `"cancelled"`, `"attempts_exhausted"` or `"no_plan_at_resolution"`.
+    /// `"state_limit"`, `"cancelled"`, `"attempts_exhausted"` or `"no_plan_at_resolution"`.
     #[getter]
     fn status(&self) -> &'static str {
         self.outcome.status.as_str()

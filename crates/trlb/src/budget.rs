@@ -1,6 +1,7 @@
 //! The one place that owns every limit of a planning run and the counters behind them:
 //! wall-clock time, cancellation, local-planner calls (expansions), nodes kept by a search
-//! (memory), narrow-phase collision tests and MCTS iterations.
+//! (memory), narrow-phase collision tests, states of the searches inside a local-planner call
+//! (RBM's running-buffer search, PP's unlabeled search) and MCTS iterations.
 //!
 //! The library reads the clock only through a [`Budget`], so a caller (or a test) decides what
 //! time means; a budget without a deadline never expires on time. A [`CancelToken`] given
@@ -9,7 +10,7 @@
 //!
 //! The work done is counted on a meter that every budget derived from the run's shares
 //! (searches count expansions, nodes and iterations on it, the run's scene its collision
-//! tests), so the run's totals are the sum of its parts by construction. Every search asks
+//! tests, the primitive-plan and PP searches their states), so the run's totals are the sum of its parts by construction. Every search asks
 //! [`Budget::check`], one call, and stops on the [`Limit`] it names. Phases and attempts of a
 //! run are derived budgets: [`Budget::share`] (the lower bound's share of the time),
 //! [`Budget::child`] (caps counted from now, never beyond the parent's: `auto`'s attempts,
@@ -57,6 +58,11 @@ pub struct Budget {
     /// Maximum number of narrow-phase collision tests (a deterministic measure of effort:
     /// `auto` gives each attempt one, beside its expansions); `None` for no cap.
     pub max_checks: Option<u64>,
+    /// Maximum number of states of the searches inside a local-planner call: those RBM's
+    /// running-buffer search stores and those PP's unlabeled search explores (the work one
+    /// call may spend without a collision test; `auto` gives each attempt a cap); `None` for
+    /// no cap. A search that reaches it stops as it does at the deadline.
+    pub max_states: Option<u64>,
     /// Stop at the first plan: the anytime planner (`auto`) skips its improvement phase.
     pub first_plan: bool,
     cancel: Option<CancelToken>,
@@ -114,6 +120,7 @@ struct Counters {
     expansions: AtomicU64,
     iterations: AtomicU64,
     checks: AtomicU64,
+    states: AtomicU64,
     nodes: AtomicUsize,
     peak_nodes: AtomicUsize,
 }
@@ -132,6 +139,11 @@ impl Meter {
     /// `k` narrow-phase collision tests.
     pub(crate) fn checks(&self, k: u64) {
         self.0.checks.fetch_add(k, Ordering::Relaxed);
+    }
+
+    /// `k` states of a search inside a local-planner call (RBM's, PP's unlabeled search).
+    pub(crate) fn states(&self, k: u64) {
+        self.0.states.fetch_add(k, Ordering::Relaxed);
     }
 
     /// The nodes a search holds now (0 once its trees are gone).
@@ -153,6 +165,7 @@ impl Meter {
             nodes: c.nodes.load(Ordering::Relaxed),
             iterations: c.iterations.load(Ordering::Relaxed),
             checks: c.checks.load(Ordering::Relaxed),
+            states: c.states.load(Ordering::Relaxed),
         }
     }
 }
@@ -168,6 +181,8 @@ pub struct Work {
     pub iterations: u64,
     /// Narrow-phase collision tests.
     pub checks: u64,
+    /// States of the searches inside local-planner calls (see [`Budget::max_states`]).
+    pub states: u64,
 }
 
 impl Work {
@@ -178,6 +193,7 @@ impl Work {
             nodes: self.nodes,
             iterations: self.iterations - earlier.iterations.min(self.iterations),
             checks: self.checks - earlier.checks.min(self.checks),
+            states: self.states - earlier.states.min(self.states),
         }
     }
 }
@@ -197,6 +213,8 @@ pub enum Limit {
     Iterations,
     /// [`Budget::max_checks`] was reached.
     Checks,
+    /// [`Budget::max_states`] was reached.
+    States,
 }
 
 /// The cap `cap` less what was already `spent` of it.
@@ -222,6 +240,7 @@ impl Budget {
             max_nodes: None,
             max_iterations: None,
             max_checks: None,
+            max_states: None,
             first_plan: false,
             cancel: None,
             meter: Meter::default(),
@@ -301,6 +320,18 @@ impl Budget {
         self
     }
 
+    /// Sets the cap on states of the searches inside local-planner calls
+    /// ([`Budget::max_states`]); a lower cap already set stays.
+    ///
+    /// ```
+    /// let b = trlb::Budget::unlimited().with_max_states(100).with_max_states(500);
+    /// assert_eq!(b.max_states, Some(100));
+    /// ```
+    pub fn with_max_states(mut self, cap: u64) -> Self {
+        self.max_states = lower(self.max_states, cap);
+        self
+    }
+
     /// Asks the anytime planner for its first plan only (`trlb solve --first-plan`).
     pub fn with_first_plan_only(mut self) -> Self {
         self.first_plan = true;
@@ -334,6 +365,7 @@ impl Budget {
             max_expansions: left(self.max_expansions, spent.expansions),
             max_iterations: left(self.max_iterations, spent.iterations),
             max_checks: left(self.max_checks, spent.checks),
+            max_states: left(self.max_states, spent.states),
             origin: self.meter.read(),
             polls: Cell::new(0),
             ..self.clone()
@@ -399,19 +431,54 @@ impl Budget {
             Some(Limit::Iterations)
         } else if reached(self.max_checks, work.checks) {
             Some(Limit::Checks)
+        } else if reached(self.max_states, work.states) {
+            Some(Limit::States)
         } else {
             None
         }
     }
 
-    /// The limits a step may reach midway (cancellation, time, collision tests), for loops
-    /// inside one local-planner call such as buffer allocation.
+    /// The limits a step may reach midway (cancellation, time, collision tests, states), for
+    /// loops inside one local-planner call such as buffer allocation.
     pub(crate) fn midway(&self) -> Option<Limit> {
         if self.expired_precise() {
             return Some(self.expiry());
         }
-        let checks = self.max_checks?;
-        (self.spent().checks >= checks).then_some(Limit::Checks)
+        if self.max_checks.is_none() && self.max_states.is_none() {
+            return None;
+        }
+        let spent = self.spent();
+        let reached = |cap: Option<u64>, n: u64| cap.is_some_and(|cap| n >= cap);
+        if reached(self.max_checks, spent.checks) {
+            Some(Limit::Checks)
+        } else if reached(self.max_states, spent.states) {
+            Some(Limit::States)
+        } else {
+            None
+        }
+    }
+
+    /// Counts `k` states of a search inside a local-planner call on the meter and says
+    /// whether that search must stop now: the deadline passed or the run was cancelled (the
+    /// cheap poll of [`Budget::expired`]), or [`Budget::max_states`] is reached. Under a
+    /// budget without a state cap the answer is that of `expired()`, so the searches of a
+    /// run without caps make the same choices as before they were counted.
+    pub(crate) fn states(&self, k: u64) -> bool {
+        self.meter.states(k);
+        self.expired() || self.states_reached()
+    }
+
+    /// True once the states counted since this budget was made reach [`Budget::max_states`]
+    /// (never without that cap).
+    pub(crate) fn states_reached(&self) -> bool {
+        self.max_states.is_some_and(|cap| {
+            self.meter
+                .0
+                .states
+                .load(Ordering::Relaxed)
+                .saturating_sub(self.origin.states)
+                >= cap
+        })
     }
 
     /// Why an expired budget expired: [`Limit::Cancelled`] when its token was cancelled,
@@ -524,6 +591,7 @@ mod tests {
             nodes,
             iterations,
             checks: 0,
+            states: 0,
         }
     }
 

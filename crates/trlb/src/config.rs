@@ -199,6 +199,14 @@ pub struct AutoConfig {
     pub first_checks: u64,
     /// See [`first_checks`](Self::first_checks).
     pub first_checks_per_object: u64,
+    /// States of the searches inside local-planner calls (RBM's running-buffer search, PP's
+    /// unlabeled search: `Budget::max_states`) an attempt may spend per local-planner call
+    /// it is allowed (2,000: about what the first round's collision tests allow a call,
+    /// (4096 + 64 n) / 4, and as long: an RBM state on a 56-disc component costs about 2 us,
+    /// a collision test 0.3-1.4 us. A PP attempt uses 5-6 states a call on discs at density
+    /// 0.6, n = 60; one RBM-SP-BST attempt of 3 calls there used 480,000 states and 0.98 s
+    /// before the cap, 8,000 and 8 ms with it: `discs:n=60:density=0.6:seed=15`, seed 1).
+    pub states_per_expansion: u64,
     /// The `+fallback` member counts expanded states, far cheaper than a local-planner call:
     /// its cap in a round is this many times the round's expansions (256; not measured).
     pub fallback_states_per_expansion: u64,
@@ -227,6 +235,15 @@ pub struct AutoConfig {
     /// n = 20..100, seed 0, while at 0.5 `auto`'s TBM-led first plans come in 0.5 ms at
     /// n = 60; docs/RESULTS.md "First plans on dense tables" and "`auto`").
     pub dense_density: f64,
+    /// Tables at least [`sparse_density`](Self::sparse_density) dense whose largest
+    /// dependency component (at least [`large_component`](Self::large_component) objects)
+    /// holds this share of the objects get the schedule of the densest tables too (0.9:
+    /// uniform rejection placement at density 0.48, n = 20..100, makes components of
+    /// 0.95-1.0 of the table on average, ours at 0.5 0.81-0.92 and at 0.6 0.91-0.97; on 8
+    /// tables a cell, seed 0, `auto` with that schedule took a median 3.5-6 ms to its first
+    /// plan on the uniform tables at n = 60, 100 against 28-58 ms with TBM's lead first,
+    /// docs/RESULTS.md "First plans on dense tables").
+    pub dense_component_share: f64,
     /// Attempts (fresh seeds) of the rounds' first member per round on tables at least
     /// [`dense_density`](Self::dense_density) dense (3; not tuned: within the first round's
     /// caps a PP attempt plans for a median 10 % of 20 seeds on 20-disc tables at density
@@ -293,6 +310,7 @@ impl Default for AutoConfig {
             first_expansions: 4,
             first_checks: 4096,
             first_checks_per_object: 64,
+            states_per_expansion: 2_000,
             fallback_states_per_expansion: 256,
             sparse_density: 0.4,
             large_component: 24,
@@ -300,6 +318,7 @@ impl Default for AutoConfig {
             lead_checks_per_object: 8192,
             lead_time_share: 0.5,
             dense_density: 0.55,
+            dense_component_share: 0.9,
             dense_seeds: 3,
             weighted_bound_nodes: 20_000,
             window_expansions: 24,

@@ -194,3 +194,39 @@ fn the_collision_test_cap_of_the_cli_is_its_own_limit() {
     };
     assert_eq!(plan(&["--max-checks", "1000000"]), plan(&[]));
 }
+
+/// `--max-states` caps the states of the searches inside local-planner calls (RBM's
+/// running-buffer search here): a cap of one ends RBM-SP-BST on a dense table with
+/// `state_limit` (exit 1, said so), a cap far above what it needs gives the plan of no cap.
+#[test]
+fn the_search_state_cap_of_the_cli_is_its_own_limit() {
+    let dir = std::env::temp_dir().join(format!("trlb-states-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let table = dir.join("dense.json");
+    let table = table.to_str().unwrap();
+    let made = trlb(&["generate", "discs:n=20:density=0.6", "--seed", "3", "-o", table]);
+    assert_eq!(made.status.code(), Some(0), "{}", stderr(&made));
+    let capped = trlb(&["solve", table, "--planner", "RBM-SP-BST", "--max-states", "1"]);
+    assert_eq!(capped.status.code(), Some(1), "{}", stderr(&capped));
+    assert!(
+        stderr(&capped).starts_with("trlb: no plan: no plan found within the search-state limit"),
+        "{}",
+        stderr(&capped)
+    );
+    let plan = |extra: &[&str]| {
+        let mut args = vec![
+            "solve",
+            table,
+            "--planner",
+            "RBM-SP-BST",
+            "--max-expansions",
+            "50",
+        ];
+        args.extend_from_slice(extra);
+        let out = trlb(&args);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_default();
+        (out.status.code(), v["actions"].clone())
+    };
+    assert_eq!(plan(&["--max-states", "1000000000"]), plan(&[]));
+    std::fs::remove_dir_all(&dir).ok();
+}

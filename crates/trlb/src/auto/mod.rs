@@ -10,7 +10,8 @@
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
 //! with larger caps ([`Portfolio::lead`], [`lead_cap`]): its plans there are far shorter than the rounds' first ones.
-//! On the densest tables ([`AutoConfig::dense_density`]) that attempt is slow and a PP attempt
+//! On the densest tables and on entangled ones ([`dense_schedule`]: density, or one dependency
+//! component holding nearly every object) that attempt is slow and a PP attempt
 //! succeeds or not by the luck of its seed: there the rounds give PP several fresh seeds each
 //! ([`Portfolio::first_seeds`]) and the lead's attempt comes right after the first plan, as
 //! the first candidate of the improvement phase.
@@ -181,7 +182,7 @@ impl Portfolio {
             improvers.push(tbm);
         }
         // The weighted lead keeps its place: its first plan is the one the objective wants.
-        let densest = facts.density >= config.dense_density && config.objective != Objective::Weighted;
+        let densest = dense_schedule(facts, config) && config.objective != Objective::Weighted;
         Portfolio {
             lead,
             lead_cap,
@@ -213,6 +214,19 @@ pub(crate) fn lead_cap(facts: &Facts, config: &AutoConfig) -> Option<Effort> {
         expansions: config.lead_expansions,
         checks: config.first_checks + config.lead_checks_per_object * facts.objects as u64,
     })
+}
+
+/// Whether the rounds give PP [`AutoConfig::dense_seeds`] seeds each and the lead's attempt
+/// follows the first plan: on tables at least [`AutoConfig::dense_density`] dense, and on
+/// those where the dependency graph is one entangled whole, a component of at least
+/// [`AutoConfig::large_component`] objects holding [`AutoConfig::dense_component_share`] of
+/// them on a table at least [`AutoConfig::sparse_density`] dense (uniform rejection placement
+/// makes such tables below 0.5, where TBM's lead is as slow as on ours at 0.6).
+pub(crate) fn dense_schedule(facts: &Facts, config: &AutoConfig) -> bool {
+    let entangled = facts.density >= config.sparse_density
+        && facts.largest_component >= config.large_component
+        && facts.largest_component as f64 >= config.dense_component_share * facts.objects as f64;
+    facts.density >= config.dense_density || entangled
 }
 
 /// A BST member with `+near+repair` and `config`'s member effort settings.
@@ -517,7 +531,9 @@ impl Auto<'_, '_> {
         });
         let moves = match moves? {
             Ok(m) => m,
-            Err(Status::ExpansionLimit | Status::CheckLimit) => return Ok(Attempt::Capped),
+            Err(Status::ExpansionLimit | Status::CheckLimit | Status::StateLimit) => {
+                return Ok(Attempt::Capped);
+            }
             Err(s) => return Ok(Attempt::Done(s)),
         };
         match check_moves(self.run.scene.instance, moves, &self.base) {
@@ -550,11 +566,14 @@ impl Auto<'_, '_> {
             None => self.base.clone(),
         };
         // A fresh run for the attempt: a child budget (its caps counted from now, within
-        // what is left of the run's) on the same meter, a seed drawn from the run.
+        // what is left of the run's) on the same meter, a seed drawn from the run. The
+        // searches inside its local-planner calls (RBM's, PP's unlabeled one) get states in
+        // proportion to its calls, so one call cannot spend what the attempt was not given.
         let budget = within
             .child()
             .with_max_expansions(expansions)
-            .with_max_checks(cap.checks);
+            .with_max_checks(cap.checks)
+            .with_max_states(cap.expansions.saturating_mul(self.config.states_per_expansion));
         let mut attempt = self.run.attempt(budget);
         let result = match member {
             Member::Trlb(c) => search::plan(&mut attempt, c, from, to),

@@ -257,6 +257,38 @@ fn the_portfolio_follows_the_facts() {
         &base,
     );
     assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, false));
+    // A table below `dense_density` whose largest component holds nearly every object (what
+    // uniform rejection placement makes at 0.48) gets the densest tables' schedule; one
+    // whose component leaves a tenth of the table out keeps TBM's lead first.
+    let entangled = Facts {
+        density: 0.48,
+        largest_component: 95,
+        ..big_component
+    };
+    assert!(dense_schedule(&entangled, &base) && !dense_schedule(&big_component, &base));
+    let p = Portfolio::new(&entangled, &base);
+    assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, true));
+    let loose = Facts {
+        largest_component: 89,
+        ..entangled
+    };
+    assert!(
+        (
+            Portfolio::new(&loose, &base).first_seeds,
+            dense_schedule(&loose, &base)
+        ) == (1, false)
+    );
+    // Small components never make a table entangled, nor do sparse tables.
+    let small = Facts {
+        objects: 20,
+        largest_component: 20,
+        ..entangled
+    };
+    let sparse_whole = Facts {
+        density: 0.3,
+        ..entangled
+    };
+    assert!(!dense_schedule(&small, &base) && !dense_schedule(&sparse_whole, &base));
     // The weighted lead keeps its place.
     let weighted = AutoConfig {
         objective: Objective::Weighted,
@@ -900,4 +932,53 @@ fn dense_improvement_is_deterministic_under_caps_and_names_its_steps() {
         "{:?}",
         steps(&first)
     );
+}
+
+/// An attempt's caps reach inside its local-planner calls: the states of RBM's
+/// running-buffer search count on the run's meter, and an attempt whose state cap
+/// (`AutoConfig::states_per_expansion` per call) is small returns early with `state_limit`
+/// (`Capped`: a later round may go on). Before, one RBM call on this table's 56-disc
+/// component searched 480,000 states (a second) inside a first-round attempt.
+#[test]
+fn a_capped_attempt_stops_inside_the_primitive_search() {
+    let spec: crate::generate::GeneratorSpec = "discs:n=60:density=0.6:seed=15".parse().unwrap();
+    let inst = crate::generate::generate(&spec).unwrap();
+    let (start, end) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let member = Member::Trlb(trlb_member(&AutoConfig::default(), PrimitiveKind::Rbm, false));
+    let cap = Effort {
+        expansions: 4,
+        checks: u64::MAX,
+    };
+    let attempt = |states_per_expansion: u64| {
+        let scene = Scene::new(&inst);
+        let mut run = Run::new(&scene, &Budget::unlimited(), rng_from_seed(1));
+        let config = AutoConfig {
+            states_per_expansion,
+            ..AutoConfig::default()
+        };
+        let base = run.budget.clone();
+        let mut auto = Auto {
+            run: &mut run,
+            base: base.clone(),
+            config: &config,
+            time_share: None,
+            tried: Vec::new(),
+        };
+        let result = auto
+            .search(&member, &start, &end, cap)
+            .ok()
+            .expect("within the run's budget");
+        let capped = matches!(auto.attempt(&member, &start, &end, cap), Ok(Attempt::Capped));
+        (result.err(), base.spent(), capped)
+    };
+    let (_, free, _) = attempt(u64::MAX / 8);
+    // The search's states are on the meter: far more than a small cap allows.
+    assert!(free.states > 20_000, "{free:?}");
+    let (status, capped, goes_on) = attempt(100);
+    assert_eq!(status, Some(Status::StateLimit));
+    assert!(goes_on, "an attempt on its state cap is Capped");
+    // Both attempts together (the second with a fresh cap) stay near twice the cap, and
+    // the first stopped inside its first local-planner calls.
+    assert!(capped.states <= 2 * (4 * 100 + inst.len() as u64), "{capped:?}");
+    assert!(capped.expansions < free.expansions + 4, "{capped:?} {free:?}");
 }

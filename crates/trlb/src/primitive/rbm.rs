@@ -318,6 +318,8 @@ struct Levels<'c, const W: usize> {
     kids: Kids<W>,
     level: usize,
     jumped: bool,
+    /// States of `visited` already counted on the budget's meter.
+    counted: usize,
 }
 
 /// Level-by-level search (bottleneck Dijkstra with depth-first levels); see the module docs.
@@ -346,24 +348,34 @@ fn bucketed<const W: usize>(
         kids: Vec::new(),
         level: lb,
         jumped: local.len() <= BALL,
+        counted: 0,
     };
-    loop {
+    let plan = 'search: loop {
         while let Some((s, buf, lo)) = search.stack.pop() {
-            if search.visited.len() > max_states || budget.expired() {
+            // The states stored since the last step count on the run's meter, so an attempt's
+            // cap (and the deadline) stops the search as its own cap does.
+            let new = search.visited.len() - search.counted;
+            search.counted = search.visited.len();
+            let stop = budget.states(new as u64);
+            if search.visited.len() > max_states || stop {
                 let level = search.level;
-                return search.greedy(level);
+                break 'search search.greedy(level);
             }
             if let Some(done) = search.maybe_jump(rng, budget) {
-                return done;
+                break 'search done;
             }
             if let Some(done) = search.expand(s, buf, lo, rng) {
-                return done;
+                break 'search done;
             }
         }
         if let Some(done) = search.next_level() {
-            return done;
+            break done;
         }
-    }
+    };
+    budget
+        .meter()
+        .states((search.visited.len() - search.counted) as u64);
+    plan
 }
 
 impl<const W: usize> Levels<'_, W> {
@@ -613,7 +625,7 @@ fn single_level<const W: usize>(
             if visited.contains(&t) || dead.contains(&t) {
                 continue;
             }
-            if visited.len() >= max_states || budget.expired() {
+            if visited.len() >= max_states || budget.states(1) {
                 return SccPlan {
                     states: visited.len(),
                     ..cached

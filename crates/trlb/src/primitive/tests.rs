@@ -309,3 +309,36 @@ fn large_components() {
         assert_eq!(check_primitive_plan(&g, &p.actions), Ok(()));
     }
 }
+
+/// RBM's running-buffer states count on the budget's meter, and a state cap
+/// (`Budget::max_states`) stops the search there with a valid (greedy) plan, as the deadline
+/// does; without a cap the plan is the one an uncounted search makes.
+#[test]
+fn rbm_counts_its_states_on_the_meter_and_stops_at_the_state_cap() {
+    // The first disc-like graph of 56 vertices whose exact search stores many states.
+    let (g, free, states) = (0..256)
+        .find_map(|seed| {
+            let g = disc_graph(56, 1.0, seed);
+            let budget = Budget::unlimited();
+            let mut planner = PrimitivePlanner::new(PrimitiveKind::Rbm, PrimitiveOptions::default());
+            let plan = planner.plan(&g, &mut rng_from_seed(1), &budget);
+            let states = budget.spent().states;
+            (states > 10_000).then_some((g, plan, states))
+        })
+        .expect("a graph whose RBM search stores states");
+    // Counting changes nothing: a search under an unlimited budget makes the plan it made.
+    assert_eq!(free, plan_with(PrimitiveKind::Rbm, &g, 1));
+    for cap in [1, 100, 2_000] {
+        let budget = Budget::unlimited().with_max_states(cap);
+        let mut planner = PrimitivePlanner::new(PrimitiveKind::Rbm, PrimitiveOptions::default());
+        let plan = planner.plan(&g, &mut rng_from_seed(1), &budget);
+        assert_eq!(check_primitive_plan(&g, &plan.actions), Ok(()));
+        let spent = budget.spent().states;
+        // It stops within one expansion's children (at most one per vertex) of the cap.
+        assert!(
+            spent >= cap && spent <= cap + g.len() as u64,
+            "cap {cap}: {spent} of {states}"
+        );
+        assert_eq!(budget.check(g.len()), Some(crate::budget::Limit::States));
+    }
+}

@@ -67,6 +67,9 @@ pub enum Status {
     NodeLimit,
     /// The collision-test cap (`Budget::max_checks`) was reached.
     CheckLimit,
+    /// The cap on states of the searches inside local-planner calls (`Budget::max_states`:
+    /// RBM's running-buffer search, PP's unlabeled search) was reached.
+    StateLimit,
     /// The run was cancelled (`Budget::with_cancel`: Ctrl-C in Python, SIGINT or SIGTERM in
     /// the CLI).
     Cancelled,
@@ -80,12 +83,13 @@ pub enum Status {
 
 impl Status {
     /// Every status, in documentation order.
-    pub const ALL: [Status; 8] = [
+    pub const ALL: [Status; 9] = [
         Status::Solved,
         Status::TimeLimit,
         Status::ExpansionLimit,
         Status::NodeLimit,
         Status::CheckLimit,
+        Status::StateLimit,
         Status::Cancelled,
         Status::AttemptsExhausted,
         Status::NoPlanAtResolution,
@@ -99,6 +103,7 @@ impl Status {
             Status::ExpansionLimit => "expansion_limit",
             Status::NodeLimit => "node_limit",
             Status::CheckLimit => "check_limit",
+            Status::StateLimit => "state_limit",
             Status::Cancelled => "cancelled",
             Status::AttemptsExhausted => "attempts_exhausted",
             Status::NoPlanAtResolution => "no_plan_at_resolution",
@@ -113,6 +118,7 @@ impl Status {
             Status::ExpansionLimit => "no plan found within the expansion limit",
             Status::NodeLimit => "no plan found before the search trees reached their node limit",
             Status::CheckLimit => "no plan found within the collision-test limit",
+            Status::StateLimit => "no plan found within the search-state limit",
             Status::Cancelled => "cancelled before a plan was found",
             Status::AttemptsExhausted => "no plan found in the allowed attempts (one-shot, MCTS iterations)",
             Status::NoPlanAtResolution => {
@@ -131,6 +137,7 @@ impl From<Limit> for Status {
             Limit::Nodes => Status::NodeLimit,
             Limit::Iterations => Status::AttemptsExhausted,
             Limit::Checks => Status::CheckLimit,
+            Limit::States => Status::StateLimit,
         }
     }
 }
@@ -138,7 +145,7 @@ impl From<Limit> for Status {
 /// A name that is not the [`Status::as_str`] of any status.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit, check_limit, cancelled, attempts_exhausted or no_plan_at_resolution)"
+    "unknown status {0:?} (expected solved, time_limit, expansion_limit, node_limit, check_limit, state_limit, cancelled, attempts_exhausted or no_plan_at_resolution)"
 )]
 pub struct UnknownStatus(pub String);
 

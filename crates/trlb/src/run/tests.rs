@@ -44,8 +44,9 @@ fn each_limit_maps_to_its_status_and_names_are_distinct() {
     assert_eq!(Status::from(Limit::Iterations), Status::AttemptsExhausted);
     let names: HashSet<&str> = Status::ALL.iter().map(Status::as_str).collect();
     let sentences: HashSet<&str> = Status::ALL.iter().map(Status::describe).collect();
-    assert_eq!((names.len(), sentences.len()), (8, 8));
+    assert_eq!((names.len(), sentences.len()), (9, 9));
     assert_eq!(Status::from(Limit::Checks), Status::CheckLimit);
+    assert_eq!(Status::from(Limit::States), Status::StateLimit);
     assert_eq!(Status::from(Limit::Cancelled), Status::Cancelled);
 }
 

@@ -80,7 +80,7 @@ pub(super) struct Unlabeled<'a> {
     blockers: Vec<Vec<usize>>,
     /// `blocks[o]`: the slots object `o` blocks (the transpose of `blockers`).
     blocks: Vec<Vec<usize>>,
-    /// The search stops when this expires.
+    /// The search stops when this expires or its state cap is reached.
     budget: &'a Budget,
     /// States the exact search may explore before the greedy order.
     max_states: usize,
@@ -109,6 +109,12 @@ impl<'a> Unlabeled<'a> {
             budget,
             max_states: UNLABELED_MAX_STATES,
         }
+    }
+
+    /// The budget expired, or its cap on inner-search states is reached (the states this
+    /// search explores count on the run's meter).
+    fn stopped(&self) -> bool {
+        self.budget.expired_precise() || self.budget.states_reached()
     }
 
     /// The objects blocking slot g.
@@ -262,7 +268,7 @@ impl<'a> Unlabeled<'a> {
     /// first (the state is then only partly closed).
     fn close(&self, s: &mut State, order: &mut Vec<(usize, Fill)>, log: &mut Vec<Change>) -> bool {
         loop {
-            if self.budget.expired_precise() {
+            if self.stopped() {
                 return false;
             }
             let Some(g) = Self::first_eager(s) else {
@@ -323,7 +329,7 @@ impl<'a> Unlabeled<'a> {
             if self.dfs(&mut s, &mut walk) {
                 return Some(order);
             }
-            if self.budget.expired_precise() {
+            if self.stopped() {
                 return None;
             }
             if budget == 0 {
@@ -337,10 +343,11 @@ impl<'a> Unlabeled<'a> {
         if s.unfilled == 0 {
             return true;
         }
-        if *w.states == 0 || self.budget.expired_precise() || !w.seen.insert(Self::seen_key(s)) {
+        if *w.states == 0 || self.stopped() || !w.seen.insert(Self::seen_key(s)) {
             return false;
         }
         *w.states -= 1;
+        self.budget.meter().states(1);
         let b = s.buffered;
         let mut cands: Vec<(usize, usize)> = (0..s.filled.len())
             .filter(|&g| !s.filled[g])
