@@ -120,8 +120,8 @@ class SolveResult:
 
     @property
     def status(self) -> str:
-        """``solved``, ``time_limit``, ``expansion_limit``, ``node_limit``, ``attempts_exhausted`` or
-        ``no_plan_at_resolution``."""
+        """``solved``, ``time_limit``, ``expansion_limit``, ``node_limit``, ``check_limit``,
+        ``state_limit``, ``cancelled``, ``attempts_exhausted`` or ``no_plan_at_resolution``."""
     @property
     def solved(self) -> bool: ...
     @property
