@@ -2,12 +2,13 @@
 //! (one that is not a single vertex or a simple cycle), solve it as an *unlabeled* problem —
 //! the component's goal poses are interchangeable slots — with the fewest running buffers,
 //! and execute that. Afterwards every object of the component sits on one of the
-//! component's goal slots, so the remaining labeled problem is a permutation: disjoint cycles,
-//! each needing one running buffer.
+//! component's goal slots, or where it stood when it blocks only the slot it was matched
+//! to, so the remaining labeled problem is a permutation: disjoint cycles, each needing one
+//! running buffer.
 //!
 //! Unlabeled model (our own formulation): slots are filled one at a time. Filling slot g
 //! requires vacating every object still at its start that overlaps g (`U[g]`). With `k`
-//! new vacates and `b` objects in buffers, the last vacated object goes straight into g
+//! new vacates and `b` objects in buffers, one vacated object goes straight into g
 //! (peak `b + k - 1`); with `k = 0` an object comes from a buffer (peak `b`) or, when the
 //! buffers are empty, from its start. Filling a slot with `k = 1`, or with `k = 0` from a
 //! non-empty buffer, never raises any later peak (it only grows the vacated set or shrinks
@@ -124,9 +125,14 @@ fn blockers(
 }
 
 /// Solves component `objects` as an unlabeled problem. Returns the slot target (the target
-/// with each object of the component sent to the slot it fills) and the primitive steps
-/// toward it. Labels are chosen to leave as many objects as possible on their own goal.
-/// `sub` is the component's dependency graph from `state`.
+/// with each object of the component sent to the slot it fills, or left where it stands) and
+/// the primitive steps toward it. `sub` is the component's dependency graph from `state`.
+///
+/// An object that fills a slot from where it stands (not from a buffer) and blocks no slot
+/// later in the order is not moved (the paper's "o2 will not move to p^g_1 since it does
+/// not occupy other goal poses", and the authors' code): it stays on the slot it "fills",
+/// which nothing else needs, and the labeled plan then moves it once, straight to its own
+/// goal, instead of once into a slot that is not its own and once more from there.
 fn reduce(
     cx: &mut Context,
     state: &Arrangement,
@@ -139,11 +145,20 @@ fn reduce(
     let order = problem.search(&mut cx.run.rng)?;
 
     let n = objects.len();
+    // The last position in `order` of a slot each object blocks: a filler that blocks no
+    // later slot stays where it stands.
+    let mut last_blocked = vec![0usize; n];
+    for (i, &(g, _)) in order.iter().enumerate() {
+        for &o in problem.blockers(g) {
+            last_blocked[o] = i;
+        }
+    }
+    let mut stays = vec![false; n];
     let mut vacated = vec![false; n];
     let mut pool: Vec<usize> = Vec::new();
     let mut slot_of = vec![usize::MAX; n];
     let mut steps = Vec::new();
-    for (g, fill) in order {
+    for (i, &(g, fill)) in order.iter().enumerate() {
         let mut fresh: Vec<usize> = problem
             .blockers(g)
             .iter()
@@ -155,26 +170,32 @@ fn reduce(
         }
         let filler = match fill {
             Fill::Direct => {
-                // Prefer the object whose own goal this slot is.
-                let k = fresh.iter().position(|&o| o == g).unwrap_or(fresh.len() - 1);
-                let d = fresh.remove(k);
+                // The first new vacate fills the slot, the others go to buffers (the
+                // authors' matching; preferring the slot's own object measured no shorter).
+                let d = fresh.remove(0);
                 for &o in &fresh {
                     steps.push(Step::ToBuffer(objects[o]));
                     pool.push(o);
                 }
-                steps.push(Step::StartToGoal(objects[d]));
+                match last_blocked[d] > i {
+                    true => steps.push(Step::StartToGoal(objects[d])),
+                    false => stays[d] = true,
+                }
                 d
             }
             Fill::FromBuffer => {
                 debug_assert!(fresh.is_empty());
-                let k = pool.iter().position(|&o| o == g).unwrap_or(0);
-                let p = pool.remove(k);
+                // First in, first out.
+                let p = pool.remove(0);
                 steps.push(Step::BufferToGoal(objects[p]));
                 p
             }
             Fill::FromStart(o) => {
                 vacated[o] = true;
-                steps.push(Step::StartToGoal(objects[o]));
+                match last_blocked[o] > i {
+                    true => steps.push(Step::StartToGoal(objects[o])),
+                    false => stays[o] = true,
+                }
                 o
             }
         };
@@ -183,7 +204,60 @@ fn reduce(
     let mut slot_target = target.clone();
     for (k, &o) in objects.iter().enumerate() {
         debug_assert!(slot_of[k] != usize::MAX, "every object fills a slot");
-        slot_target.set(o, target.pose(objects[slot_of[k]]));
+        let pose = match stays[k] {
+            true => state.pose(o),
+            false => target.pose(objects[slot_of[k]]),
+        };
+        slot_target.set(o, pose);
     }
     Some((slot_target, steps))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::budget::Budget;
+    use crate::fixtures::{disc, solve_with};
+    use crate::model::{Instance, Workspace};
+
+    /// Three unit discs a, b, c (ids 0, 1, 2): a's goal overlaps the starts of b and c, and
+    /// the goals of b and c overlap a's start (a complex component: a has two successors).
+    /// The unlabeled reduction fills slot b with a (a still blocks slot c), slot c with b
+    /// (b still blocks slot a), and slot a with c, which blocks no later slot: c stays.
+    fn aside() -> Instance {
+        let ws = Workspace {
+            width: 20.0,
+            height: 20.0,
+        };
+        let objects = vec![
+            disc(0, (10.0, 8.0), (10.0, 13.0)),
+            disc(1, (8.8, 13.8), (8.8, 9.0)),
+            disc(2, (11.2, 13.8), (11.2, 9.0)),
+        ];
+        Instance::new(None, ws, objects).unwrap()
+    }
+
+    #[test]
+    fn an_object_blocking_no_later_slot_stays_where_it_stands() {
+        // Moving c into slot a first (the code before the authors' rule) cost 7 actions on
+        // most seeds (6 when the clean-up merged two moves of one object): c went to slot a
+        // and then on. Left where it stands, c never visits slot a, and the plan has at most
+        // 6 actions (3 cycle moves + 1 buffer visit after a and b took their slots; 5 when b's
+        // two moves merge).
+        let inst = aside();
+        let mut lengths = Vec::new();
+        for planner in ["RBM-SP-OS-PP", "RBM-SP-BST-PP"] {
+            for seed in 0..8 {
+                let out = solve_with(&inst, planner, seed, &Budget::unlimited());
+                let plan = out
+                    .plan
+                    .unwrap_or_else(|| panic!("{planner} seed {seed}: {:?}", out.status));
+                let slot_a = inst.objects()[0].goal;
+                let into_a = plan.actions.iter().any(|a| a.object == 2 && a.to == slot_a);
+                assert!(!into_a, "{planner} seed {seed}: {:?}", plan.actions);
+                lengths.push(plan.actions.len());
+            }
+        }
+        assert!(lengths.iter().all(|&l| l <= 6), "{lengths:?}");
+        assert!(lengths.contains(&5), "{lengths:?}");
+    }
 }
