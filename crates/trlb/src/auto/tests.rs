@@ -632,10 +632,11 @@ fn a_candidate_the_validator_rejects_is_an_error_not_dropped() {
 
 /// On a small table whose improvement steps stall above the optimum, the optimal search gets
 /// the time left and closes the gap (issue 28, item 4): a 10-disc table at density 0.5 where
-/// the steps end at 14 actions and the lower bound, 13, is reached only by that search.
+/// the steps end at 14 actions and the lower bound, 13, is reached only by that search (seed
+/// 4: on seed 6, used before PP left aside objects where they stand, the steps now reach 13).
 #[test]
 fn a_small_table_ends_with_the_optimal_search_plan() {
-    let spec: crate::generate::GeneratorSpec = "discs:n=10:density=0.5:seed=6".parse().unwrap();
+    let spec: crate::generate::GeneratorSpec = "discs:n=10:density=0.5:seed=4".parse().unwrap();
     let inst = crate::generate::generate(&spec).unwrap();
     let with = solve_with(&inst, "auto", 0, &Budget::unlimited());
     let plan = with.plan.expect("solved");
@@ -802,8 +803,9 @@ fn dense_start(n: usize, seed: u64) -> (Instance, Vec<Action>) {
 /// Every candidate of the new operators (destroy-and-repair windows by every TRLB member of
 /// the portfolio, buffer re-choice) is a valid plan, shorter than the one it came from, on
 /// generated dense tables; each operator is applied to its own output as long as it pays.
-/// The proptest seed of the dense tables drawn below.
-const SEED_OF_DENSE_CASES: u64 = 3;
+/// The proptest seed of the dense tables drawn below (5: on seed 3's tables buffer re-choice
+/// found nothing once PP left aside objects where they stand, as the authors' PP does).
+const SEED_OF_DENSE_CASES: u64 = 5;
 
 #[test]
 fn repair_and_buffer_rechoice_return_only_valid_shorter_plans_on_dense_tables() {
