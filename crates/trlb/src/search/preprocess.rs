@@ -2,9 +2,9 @@
 //! (one that is not a single vertex or a simple cycle), solve it as an *unlabeled* problem —
 //! the component's goal poses are interchangeable slots — with the fewest running buffers,
 //! and execute that. Afterwards every object of the component sits on one of the
-//! component's goal slots, or where it stood when it blocks only the slot it was matched
-//! to, so the remaining labeled problem is a permutation: disjoint cycles, each needing one
-//! running buffer.
+//! component's goal slots, or where it stood when it blocks no slot filled after the one it
+//! was matched to, so the remaining labeled problem is a permutation: disjoint cycles, each
+//! needing one running buffer.
 //!
 //! Unlabeled model (our own formulation): slots are filled one at a time. Filling slot g
 //! requires vacating every object still at its start that overlaps g (`U[g]`). With `k`
@@ -130,9 +130,9 @@ fn blockers(
 ///
 /// An object that fills a slot from where it stands (not from a buffer) and blocks no slot
 /// later in the order is not moved (the paper's "o2 will not move to p^g_1 since it does
-/// not occupy other goal poses", and the authors' code): it stays on the slot it "fills",
-/// which nothing else needs, and the labeled plan then moves it once, straight to its own
-/// goal, instead of once into a slot that is not its own and once more from there.
+/// not occupy other goal poses", and the authors' code): the slot it is matched to is needed
+/// by no other object of the reduction, and the labeled plan then moves it once, straight to
+/// its own goal, instead of once into a slot that is not its own and once more from there.
 fn reduce(
     cx: &mut Context,
     state: &Arrangement,
