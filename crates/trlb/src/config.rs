@@ -9,6 +9,7 @@
 //! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals still to be filled |
 //! | `+presample` | OPT first tries one round of sampling, and optimises only when it fails |
 //! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
+//! | `+ppmove` | (with `-PP`) the unlabeled reduction moves every object into the slot it is matched to, also one that blocks no later slot (which the paper's PP leaves where it stands): longer plans, but its start is freed for buffers |
 //! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over, refining them until the budget is spent (`-FB` is read as `+fallback`) |
 //!
 //! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
@@ -129,6 +130,9 @@ pub struct TrlbConfig {
     pub buffer_repair: bool,
     /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
+    /// `+ppmove` (ours, only with `PP`): the reduction moves every matched object into its
+    /// slot, also one that blocks no later slot (the paper's PP leaves it where it stands).
+    pub pp_move: bool,
     /// What the plan is optimised for (`@name` in the name unless `actions`): with `travel`
     /// or `time` the plan gets the travel pass; with `weighted`, TBM buffers a minimum-weight
     /// feedback vertex set (docs/planners.md, "Objectives").
@@ -362,6 +366,7 @@ impl TrlbConfig {
             near_sampling: false,
             buffer_repair: false,
             fallback: false,
+            pp_move: false,
             objective: Objective::Actions,
             effort: SearchEffort::default(),
         }
@@ -420,7 +425,7 @@ impl fmt::Display for PlannerConfig {
                 let pp = if c.preprocess { "-PP" } else { "" };
                 write!(f, "{}-{b}-{s}{pp}", c.primitive)?;
                 let presample = c.buffers == BufferMethod::Optimization { presample: true };
-                let on = [c.near_sampling, presample, c.buffer_repair, c.fallback];
+                let on = [c.near_sampling, presample, c.buffer_repair, c.pp_move, c.fallback];
                 for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
                     write!(f, "+{}", e.as_str())?;
                 }
@@ -440,15 +445,17 @@ enum Extension {
     Near,
     Presample,
     Repair,
+    PpMove,
     Fallback,
 }
 
 impl Extension {
     /// Every extension, in the order names print them.
-    const ALL: [Extension; 4] = [
+    const ALL: [Extension; 5] = [
         Extension::Near,
         Extension::Presample,
         Extension::Repair,
+        Extension::PpMove,
         Extension::Fallback,
     ];
 
@@ -457,6 +464,7 @@ impl Extension {
             Extension::Near => "near",
             Extension::Presample => "presample",
             Extension::Repair => "repair",
+            Extension::PpMove => "ppmove",
             Extension::Fallback => "fallback",
         }
     }
@@ -474,8 +482,8 @@ pub enum ConfigProblem {
     /// An extension given twice (`-FB` counts as `+fallback`).
     #[error("an extension given twice")]
     RepeatedExtension,
-    /// An extension that cannot apply to the planner (`+presample` without OPT, `+near` or
-    /// `+repair` on a baseline, anything on `auto` or `optimal`).
+    /// An extension that cannot apply to the planner (`+presample` without OPT, `+ppmove`
+    /// without PP, `+near` or `+repair` on a baseline, anything on `auto` or `optimal`).
     #[error("an extension that does not apply to this planner")]
     InapplicableExtension,
     /// The part after `@` is no objective.
@@ -490,7 +498,7 @@ pub enum ConfigProblem {
 /// A planner name that does not parse, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +ppmove (-PP), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -563,7 +571,10 @@ impl<'a> RawName<'a> {
             }
             Base::Optimal => PlannerConfig::Optimal(OptimalConfig::default()),
             Base::Baseline(_)
-                if has(Extension::Near) || has(Extension::Repair) || has(Extension::Presample) =>
+                if has(Extension::Near)
+                    || has(Extension::Repair)
+                    || has(Extension::Presample)
+                    || has(Extension::PpMove) =>
             {
                 return Err(ConfigProblem::InapplicableExtension);
             }
@@ -579,8 +590,12 @@ impl<'a> RawName<'a> {
                     };
                     *presample = true;
                 }
+                if has(Extension::PpMove) && !c.preprocess {
+                    return Err(ConfigProblem::InapplicableExtension);
+                }
                 c.near_sampling = has(Extension::Near);
                 c.buffer_repair = has(Extension::Repair);
+                c.pp_move = has(Extension::PpMove);
                 c.fallback = has(Extension::Fallback);
                 PlannerConfig::Trlb(c)
             }
@@ -664,8 +679,13 @@ mod tests {
                                     continue;
                                 }
                                 for r in ["", "+repair"] {
-                                    for fb in ["", "+fallback"] {
-                                        names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{fb}"));
+                                    for m in ["", "+ppmove"] {
+                                        if x.is_empty() && !m.is_empty() {
+                                            continue;
+                                        }
+                                        for fb in ["", "+fallback"] {
+                                            names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{m}{fb}"));
+                                        }
                                     }
                                 }
                             }
@@ -691,7 +711,9 @@ mod tests {
     #[test]
     fn every_name_round_trips() {
         let names = every_name();
-        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4 - 1);
+        // Per TRLB base: 3 buffer variants x near x repair x fallback = 24 names without PP,
+        // twice that (with and without +ppmove) with PP.
+        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 3 * 2 * 2 * (1 + 2) * 2) * 4 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
@@ -775,6 +797,8 @@ mod tests {
             ("RBM-SP-BST+near+near", RepeatedExtension),
             ("RBM-SP-BST+fast", UnknownExtension),
             ("RBM-SP-BST+presample", InapplicableExtension),
+            ("RBM-SP-BST+ppmove", InapplicableExtension),
+            ("fmRS-BiRRT+ppmove", InapplicableExtension),
             ("RBM-SP-BST-FB+fallback", RepeatedExtension),
             ("MCTS+repair", InapplicableExtension),
             ("RBM-SP-BST+", UnknownExtension),

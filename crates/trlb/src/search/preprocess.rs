@@ -153,6 +153,8 @@ fn reduce(
             last_blocked[o] = i;
         }
     }
+    // `+ppmove` (ours) moves every matched object into its slot.
+    let may_stay = !cx.config.pp_move;
     let mut stays = vec![false; n];
     let mut vacated = vec![false; n];
     let mut pool: Vec<usize> = Vec::new();
@@ -177,7 +179,7 @@ fn reduce(
                     steps.push(Step::ToBuffer(objects[o]));
                     pool.push(o);
                 }
-                match last_blocked[d] > i {
+                match last_blocked[d] > i || !may_stay {
                     true => steps.push(Step::StartToGoal(objects[d])),
                     false => stays[d] = true,
                 }
@@ -192,7 +194,7 @@ fn reduce(
             }
             Fill::FromStart(o) => {
                 vacated[o] = true;
-                match last_blocked[o] > i {
+                match last_blocked[o] > i || !may_stay {
                     true => steps.push(Step::StartToGoal(objects[o])),
                     false => stays[o] = true,
                 }
@@ -259,5 +261,15 @@ mod tests {
         }
         assert!(lengths.iter().all(|&l| l <= 6), "{lengths:?}");
         assert!(lengths.contains(&5), "{lengths:?}");
+        // `+ppmove` moves c into slot a first: 7 actions unless the clean-up merges two of
+        // them.
+        let mut longer = 0;
+        for seed in 0..8 {
+            let out = solve_with(&inst, "RBM-SP-OS-PP+ppmove", seed, &Budget::unlimited());
+            let plan = out.plan.expect("solved");
+            assert!(plan.actions.len() >= 6, "{:?}", plan.actions);
+            longer += usize::from(plan.actions.len() == 7);
+        }
+        assert!(longer > 0);
     }
 }
