@@ -9,6 +9,7 @@
 //! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals still to be filled |
 //! | `+presample` | OPT first tries one round of sampling, and optimises only when it fails |
 //! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
+//! | `+small` | TBM buffers a feedback vertex set of least total footprint area (under `@weighted`: area times weight) instead of the fewest objects: on dense tables of mixed sizes the small objects are the ones that fit in the gaps (TBM only) |
 //! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over, refining them until the budget is spent (`-FB` is read as `+fallback`) |
 //!
 //! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
@@ -129,6 +130,9 @@ pub struct TrlbConfig {
     pub buffer_repair: bool,
     /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
+    /// `+small` (ours, TBM only): the set buffered is a feedback vertex set of least total
+    /// footprint area, not of fewest objects (see the module's table).
+    pub small_buffers: bool,
     /// What the plan is optimised for (`@name` in the name unless `actions`): with `travel`
     /// or `time` the plan gets the travel pass; with `weighted`, TBM buffers a minimum-weight
     /// feedback vertex set (docs/planners.md, "Objectives").
@@ -282,6 +286,13 @@ pub struct AutoConfig {
     /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
     /// hundred collision tests a visit).
     pub rebuffer_samples: usize,
+    /// On tables with a lead attempt ([`large_component`](Self::large_component)) whose
+    /// largest footprint area is at least this many times the smallest, TBM `+small` leads
+    /// (1.5: generated `mixed` tables are 2.8-2.9, equal-size ones 1.0; on
+    /// `mixed:n=1000:density=0.5` seeds 0..4 TBM needed 300 local-planner calls to a first
+    /// plan on seed 0 and found none within its lead attempt on any seed, TBM `+small` needs
+    /// 8-30: docs/RESULTS.md "Scaling to 10,000 objects").
+    pub small_lead_area_ratio: f64,
 }
 
 impl Default for AutoConfig {
@@ -315,6 +326,7 @@ impl Default for AutoConfig {
             repair_greedy_restarts: 4,
             repair_greedy_blockers: 8,
             rebuffer_samples: 64,
+            small_lead_area_ratio: 1.5,
         }
     }
 }
@@ -362,6 +374,7 @@ impl TrlbConfig {
             near_sampling: false,
             buffer_repair: false,
             fallback: false,
+            small_buffers: false,
             objective: Objective::Actions,
             effort: SearchEffort::default(),
         }
@@ -420,7 +433,7 @@ impl fmt::Display for PlannerConfig {
                 let pp = if c.preprocess { "-PP" } else { "" };
                 write!(f, "{}-{b}-{s}{pp}", c.primitive)?;
                 let presample = c.buffers == BufferMethod::Optimization { presample: true };
-                let on = [c.near_sampling, presample, c.buffer_repair, c.fallback];
+                let on = [c.near_sampling, presample, c.buffer_repair, c.small_buffers, c.fallback];
                 for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
                     write!(f, "+{}", e.as_str())?;
                 }
@@ -440,15 +453,17 @@ enum Extension {
     Near,
     Presample,
     Repair,
+    Small,
     Fallback,
 }
 
 impl Extension {
     /// Every extension, in the order names print them.
-    const ALL: [Extension; 4] = [
+    const ALL: [Extension; 5] = [
         Extension::Near,
         Extension::Presample,
         Extension::Repair,
+        Extension::Small,
         Extension::Fallback,
     ];
 
@@ -457,6 +472,7 @@ impl Extension {
             Extension::Near => "near",
             Extension::Presample => "presample",
             Extension::Repair => "repair",
+            Extension::Small => "small",
             Extension::Fallback => "fallback",
         }
     }
@@ -474,8 +490,8 @@ pub enum ConfigProblem {
     /// An extension given twice (`-FB` counts as `+fallback`).
     #[error("an extension given twice")]
     RepeatedExtension,
-    /// An extension that cannot apply to the planner (`+presample` without OPT, `+near` or
-    /// `+repair` on a baseline, anything on `auto` or `optimal`).
+    /// An extension that cannot apply to the planner (`+presample` without OPT, `+small`
+    /// without TBM, `+near` or `+repair` on a baseline, anything on `auto` or `optimal`).
     #[error("an extension that does not apply to this planner")]
     InapplicableExtension,
     /// The part after `@` is no objective.
@@ -490,7 +506,7 @@ pub enum ConfigProblem {
 /// A planner name that does not parse, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +small (TBM), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -563,7 +579,10 @@ impl<'a> RawName<'a> {
             }
             Base::Optimal => PlannerConfig::Optimal(OptimalConfig::default()),
             Base::Baseline(_)
-                if has(Extension::Near) || has(Extension::Repair) || has(Extension::Presample) =>
+                if has(Extension::Near)
+                    || has(Extension::Repair)
+                    || has(Extension::Presample)
+                    || has(Extension::Small) =>
             {
                 return Err(ConfigProblem::InapplicableExtension);
             }
@@ -582,6 +601,10 @@ impl<'a> RawName<'a> {
                 c.near_sampling = has(Extension::Near);
                 c.buffer_repair = has(Extension::Repair);
                 c.fallback = has(Extension::Fallback);
+                if has(Extension::Small) && c.primitive != PrimitiveKind::Tbm {
+                    return Err(ConfigProblem::InapplicableExtension);
+                }
+                c.small_buffers = has(Extension::Small);
                 PlannerConfig::Trlb(c)
             }
         };
@@ -664,8 +687,13 @@ mod tests {
                                     continue;
                                 }
                                 for r in ["", "+repair"] {
-                                    for fb in ["", "+fallback"] {
-                                        names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{fb}"));
+                                    for sm in ["", "+small"] {
+                                        if p != "TBM" && !sm.is_empty() {
+                                            continue;
+                                        }
+                                        for fb in ["", "+fallback"] {
+                                            names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{sm}{fb}"));
+                                        }
                                     }
                                 }
                             }
@@ -691,7 +719,8 @@ mod tests {
     #[test]
     fn every_name_round_trips() {
         let names = every_name();
-        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4 - 1);
+        // Four primitive variants: RBM, TBM, TBM+small, RO.
+        assert_eq!(names.len(), (2 + 4 + 4 * 3 * 2 * 2 * 3 * 4) * 4 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
@@ -777,6 +806,9 @@ mod tests {
             ("RBM-SP-BST+presample", InapplicableExtension),
             ("RBM-SP-BST-FB+fallback", RepeatedExtension),
             ("MCTS+repair", InapplicableExtension),
+            ("RBM-SP-BST+small", InapplicableExtension),
+            ("MCTS+small", InapplicableExtension),
+            ("TBM-SP-BST+small+small", RepeatedExtension),
             ("RBM-SP-BST+", UnknownExtension),
             ("auto-FB", InapplicableExtension),
             ("auto@speed", UnknownObjective),

@@ -10,6 +10,9 @@
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
 //! with larger caps ([`Portfolio::lead`], [`lead_cap`]): its plans there are far shorter than the rounds' first ones.
+//! On such tables of mixed sizes that lead is TBM `+small` ([`Portfolio::with_small_lead`]):
+//! it buffers the objects that fit in the gaps, where TBM's set of fewest objects is mostly
+//! large ones (the most constrained vertices are the large objects) that find no buffer.
 //! On the densest tables ([`AutoConfig::dense_density`]) that attempt is slow and a PP attempt
 //! succeeds or not by the luck of its seed: there the rounds give PP several fresh seeds each
 //! ([`Portfolio::first_seeds`]) and the lead's attempt comes right after the first plan, as
@@ -192,6 +195,25 @@ impl Portfolio {
         }
     }
 
+    /// With a lead attempt of its own on a table whose largest footprint area is at least
+    /// [`AutoConfig::small_lead_area_ratio`] times its smallest, TBM `+small` leads (in its
+    /// attempt and last in the rounds), and the plain TBM stays among the improvers. Under
+    /// `weighted` the weighted lead keeps its place.
+    pub(crate) fn with_small_lead(mut self, area_ratio: f64, config: &AutoConfig) -> Portfolio {
+        let mixed = area_ratio >= config.small_lead_area_ratio;
+        if !mixed || self.lead_cap.is_none() || config.objective == Objective::Weighted {
+            return self;
+        }
+        let Some(Member::Trlb(lead)) = &mut self.lead else {
+            return self;
+        };
+        let tbm = Member::Trlb(lead.clone());
+        lead.small_buffers = true;
+        self.improvers = self.lead.iter().chain(&self.others).cloned().collect();
+        self.improvers.push(tbm);
+        self
+    }
+
     /// The members of the rounds, in order: with a lead attempt of its own (before or after
     /// the first plan) the lead comes last (at 10,000 objects even its first-round attempt
     /// takes most of a second).
@@ -213,6 +235,14 @@ pub(crate) fn lead_cap(facts: &Facts, config: &AutoConfig) -> Option<Effort> {
         expansions: config.lead_expansions,
         checks: config.first_checks + config.lead_checks_per_object * facts.objects as u64,
     })
+}
+
+/// The largest footprint area of the run's instance over its smallest (1 for one size).
+fn area_ratio(run: &Run) -> f64 {
+    let inst = run.scene.instance;
+    let areas = (0..inst.len()).map(|o| inst.shape_geometry(o).area());
+    let (lo, hi) = areas.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
+    if lo > 0.0 && lo.is_finite() { hi / lo } else { 1.0 }
 }
 
 /// A BST member with `+near+repair` and `config`'s member effort settings.
@@ -284,7 +314,7 @@ pub(crate) fn plan(
         time_share: None,
         tried: Vec::new(),
     };
-    let portfolio = Portfolio::new(facts, config);
+    let portfolio = Portfolio::new(facts, config).with_small_lead(area_ratio(auto.run), config);
     auto.first_plan(&portfolio, start, goal)
         .and_then(|(best, spent)| match auto.base.first_plan {
             true => Ok((best, spent)),

@@ -628,7 +628,85 @@ pub(crate) fn ellipse_overlaps(a: Part, b: Part, tol: f64) -> bool {
             }
         }
     }
+    // The inscribed polygons hold the ellipses shrunk by cos(pi / 16) (98 %) about their
+    // centres: nearly every pair deeper than a sliver is decided here by the exact polygon
+    // kernels. The margin covers the rounding of the polygon's vertices, so a pair decided
+    // here is one the search below would also find deeper than `tol` (it never under-estimates).
+    let (ia, ib) = (inscribed(a), inscribed(b));
+    if ia.is_some() || ib.is_some() {
+        let pa = ia.as_ref().map_or(a, Inscribed::part);
+        let pb = ib.as_ref().map_or(b, Inscribed::part);
+        let margin = INSCRIBED_MARGIN * (ia.as_ref().map_or(0.0, |p| p.size) + ib.as_ref().map_or(0.0, |p| p.size));
+        if depth_parts(pa, pb, tol + margin).0 > tol + margin {
+            return true;
+        }
+    }
     depth_ellipse(a, b, tol).0 > tol
+}
+
+/// Vertices of [`Inscribed`] polygons.
+const INSCRIBED_VERTICES: usize = 16;
+
+/// `(cos, sin)` of `2 pi k / 16`, `k = 0..16`.
+const UNIT_16: [[f64; 2]; INSCRIBED_VERTICES] = [
+    [1.0, 0.0],
+    [0.9238795325112867, 0.3826834323650898],
+    [0.7071067811865476, 0.7071067811865475],
+    [0.38268343236508984, 0.9238795325112867],
+    [0.0, 1.0],
+    [-0.3826834323650897, 0.9238795325112867],
+    [-0.7071067811865475, 0.7071067811865476],
+    [-0.9238795325112867, 0.3826834323650899],
+    [-1.0, 0.0],
+    [-0.9238795325112868, -0.38268343236508967],
+    [-0.7071067811865477, -0.7071067811865475],
+    [-0.38268343236509034, -0.9238795325112865],
+    [0.0, -1.0],
+    [0.38268343236509, -0.9238795325112866],
+    [0.7071067811865474, -0.7071067811865477],
+    [0.9238795325112865, -0.3826834323650904],
+];
+
+/// Relative rounding allowance of the inscribed-polygon test (of the ellipse's larger
+/// semi-axis; the vertices are exact to a few ulps).
+const INSCRIBED_MARGIN: f64 = 1e-12;
+
+/// The convex 16-gon with its vertices on an ellipse at evenly spaced parameter angles (the
+/// affine image of the regular 16-gon inscribed in the unit circle, so it contains the
+/// ellipse scaled by `cos(pi / 16)` about its centre), CCW with outward normals.
+struct Inscribed {
+    v: [[f64; 2]; INSCRIBED_VERTICES],
+    n: [[f64; 2]; INSCRIBED_VERTICES],
+    /// The ellipse's larger semi-axis.
+    size: f64,
+}
+
+impl Inscribed {
+    fn part(&self) -> Part<'_> {
+        Part::Poly { v: &self.v, n: &self.n }
+    }
+}
+
+/// The inscribed polygon of an ellipse part, `None` for other parts.
+fn inscribed(p: Part) -> Option<Inscribed> {
+    let Part::Ellipse(e) = p else { return None };
+    let ay = [-e.ax[1], e.ax[0]];
+    let mut v = [[0.0; 2]; INSCRIBED_VERTICES];
+    for (k, q) in UNIT_16.iter().enumerate() {
+        let (x, y) = (e.a * q[0], e.b * q[1]);
+        v[k] = [e.c[0] + x * e.ax[0] + y * ay[0], e.c[1] + x * e.ax[1] + y * ay[1]];
+    }
+    let mut n = [[0.0; 2]; INSCRIBED_VERTICES];
+    for k in 0..INSCRIBED_VERTICES {
+        let d = sub(v[(k + 1) % INSCRIBED_VERTICES], v[k]);
+        let l = norm(d);
+        n[k] = [d[1] / l, -d[0] / l];
+    }
+    Some(Inscribed {
+        v,
+        n,
+        size: e.a.max(e.b),
+    })
 }
 
 /// Shapes inside part `p`: an ellipse's inscribed disc and rectangle, else `p` itself.

@@ -595,6 +595,9 @@ pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
         (Body::Disc { c, r }, Body::Rect(rr)) | (Body::Rect(rr), Body::Disc { c, r }) => {
             kernels::depth_disc_rect(*c, *r, rr).0 > tol
         }
+        (Body::Multi { .. }, Body::Ellipse(_)) | (Body::Ellipse(_), Body::Multi { .. }) => {
+            parts_overlap(a, b, tol)
+        }
         _ => match (a.single(), b.single()) {
             (Some(pa), Some(pb)) if pa.is_ellipse() || pb.is_ellipse() => {
                 kernels::ellipse_overlaps(pa, pb, tol)
@@ -602,6 +605,21 @@ pub fn overlaps(a: &Footprint, b: &Footprint, tol: f64) -> bool {
             _ => depth_dir(a, b, tol, tol).0 > tol,
         },
     }
+}
+
+/// [`overlaps`] of a concave polygon and an ellipse: some pair of convex parts whose boxes
+/// allow a depth above `tol` overlaps by more than `tol`, each pair with the ellipse decided
+/// by [`kernels::ellipse_overlaps`] (inclusion first) as a single part would be, instead of
+/// the numerical search `depth_dir` runs for every such pair (the most expensive tests of
+/// buffer sampling on mixed tables). The pairs skipped are those `depth_dir` skips.
+fn parts_overlap(a: &Footprint, b: &Footprint, tol: f64) -> bool {
+    (0..a.num_parts()).any(|i| {
+        let (pa, ba) = a.part(i);
+        (0..b.num_parts()).any(|j| {
+            let (pb, bb) = b.part(j);
+            ba.overlap(&bb) > tol && kernels::ellipse_overlaps(pa, pb, tol)
+        })
+    })
 }
 
 /// Minimum translation moving `b` out of `a`: `Some((depth, u))` when they overlap

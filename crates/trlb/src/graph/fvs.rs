@@ -87,6 +87,7 @@ fn unit(g: &Digraph, budget: &Budget, nodes: u64, max_gap: Option<usize>) -> Fee
         nodes,
         max_gap,
         branch_max_vertices: DENSE_LIMIT,
+        bound_unbranched: true,
     };
     let found = per_component(g, &Unit, budget, effort);
     FeedbackVertexSet {

@@ -177,6 +177,18 @@ pub(super) struct Effort<W> {
     pub max_gap: Option<W>,
     /// Branch and bound only on components of at most this many vertices.
     pub branch_max_vertices: usize,
+    /// Bound the components too large for branch and bound by the cycle packing; `false`
+    /// when only the set is asked (TBM's): their bound is then the lightest vertex, which
+    /// spares the packing, most of the time of a weighted set on a large component (900
+    /// vertices: tens of milliseconds a call, see [`packing_needed`]). The sets are the same.
+    pub bound_unbranched: bool,
+}
+
+/// Whether [`component`] computes the cycle packing of a component of `vertices` vertices
+/// under `effort`: always where branch and bound may run (the packing decides it), elsewhere
+/// only when the bound is asked for ([`Effort::bound_unbranched`]).
+pub(super) fn packing_needed<W>(effort: &Effort<W>, vertices: usize) -> bool {
+    effort.bound_unbranched || vertices <= effort.branch_max_vertices
 }
 
 /// A feedback vertex set found by the kernel, in the labels of the graph it was given.
@@ -248,7 +260,12 @@ fn component<W: Weights>(local: &Digraph, w: &W, budget: &Budget, effort: Effort
         };
     }
     let bg = BitGraph::from_digraph(local);
-    let lower = bg.packing_lower_bound(w, budget);
+    let lower = if packing_needed(&effort, local.len()) {
+        bg.packing_lower_bound(w, budget)
+    } else {
+        // A strongly connected graph of two or more vertices has a cycle.
+        w.lightest(local.len())
+    };
     let mut best = prune_redundant(local, bg.greedy(w, budget), w, budget);
     best.sort_unstable();
     let weight = w.sum(&best);

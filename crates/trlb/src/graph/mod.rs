@@ -22,7 +22,7 @@ pub(crate) use kernel::acyclic_without;
 pub(crate) use parking::tightened;
 pub use scc::{is_monotone, strongly_connected_components};
 pub(crate) use small::small_mfvs_size;
-pub(crate) use weighted::weighted_fvs_with_limit;
+pub(crate) use weighted::{weighted_fvs_set, weighted_fvs_with_limit};
 
 /// The share of the time left that a lower bound (the action bound of `solve`, the weighted
 /// one of `auto@weighted`) may take; without a deadline it is bounded by its own effort cap

@@ -104,10 +104,38 @@ pub(crate) fn weighted_fvs_with_limit(
     budget: &Budget,
     node_limit: u64,
 ) -> WeightedFeedbackVertexSet {
+    weighted(g, weights, budget, node_limit, true)
+}
+
+/// The set of [`weighted_fvs_with_limit`] (the same vertices) without the cycle packing on
+/// components of more than [`WEIGHTED_EXACT_MAX_VERTICES`] vertices, where no branch and
+/// bound runs: their bound is their lightest vertex, so the set is rarely `exact` there.
+/// TBM's weighted sets (`@weighted`, `+small`), which use the vertices only: on a component
+/// of 900 objects the packing took two thirds of the set's time.
+pub(crate) fn weighted_fvs_set(
+    g: &Digraph,
+    weights: &[f64],
+    budget: &Budget,
+    node_limit: u64,
+) -> WeightedFeedbackVertexSet {
+    weighted(g, weights, budget, node_limit, false)
+}
+
+/// The kernel with `Weighted` weights, branch and bound on components of at most
+/// [`WEIGHTED_EXACT_MAX_VERTICES`] vertices, the larger ones bounded by their cycle packing
+/// when `bound_unbranched`.
+fn weighted(
+    g: &Digraph,
+    weights: &[f64],
+    budget: &Budget,
+    node_limit: u64,
+    bound_unbranched: bool,
+) -> WeightedFeedbackVertexSet {
     let effort = Effort {
         nodes: node_limit,
         max_gap: None,
         branch_max_vertices: WEIGHTED_EXACT_MAX_VERTICES,
+        bound_unbranched,
     };
     let found = per_component(g, &Weighted::new(weights), budget, effort);
     let weight = found.vertices.iter().map(|&v| weights[v]).sum();

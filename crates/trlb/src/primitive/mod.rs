@@ -27,7 +27,7 @@ mod tests;
 use crate::budget::Budget;
 use crate::graph::{
     Digraph, WeightsError, feedback_vertex_set_near_greedy, feedback_vertex_set_with_limit,
-    strongly_connected_components, weighted_fvs_with_limit,
+    strongly_connected_components, weighted_fvs_set,
 };
 use crate::rng::Rng;
 use rand::RngExt;
@@ -371,7 +371,7 @@ fn tbm_set(
     match weights {
         Some(w) => {
             let lw: Vec<f64> = comp.iter().map(|&v| w[v]).collect();
-            let f = weighted_fvs_with_limit(local, &lw, budget, nodes.min(WEIGHTED_TBM_NODES));
+            let f = weighted_fvs_set(local, &lw, budget, nodes.min(WEIGHTED_TBM_NODES));
             (f.vertices, f.exact)
         }
         None => {

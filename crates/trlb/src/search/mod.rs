@@ -38,12 +38,22 @@ pub(crate) fn plan(
             max_states: config.effort.primitive_max_states,
         },
     );
-    if config.objective == Objective::Weighted {
-        // `@weighted`: TBM buffers the lightest objects (weights are validated by `Instance`).
-        let weights = run.scene.instance.objects().iter().map(|o| o.weight).collect();
+    let weighted = config.objective == Objective::Weighted;
+    if weighted || config.small_buffers {
+        // `@weighted`: TBM buffers the lightest objects; `+small`: those of least footprint
+        // area (times the weight under both). Weights and shapes are validated by `Instance`
+        // (positive, finite); the product is clamped so that it stays so.
+        let inst = run.scene.instance;
+        let weights = (0..inst.len())
+            .map(|o| {
+                let w = if weighted { inst.objects()[o].weight } else { 1.0 };
+                let a = if config.small_buffers { inst.shape_geometry(o).area() } else { 1.0 };
+                (w * a).clamp(f64::MIN_POSITIVE, f64::MAX)
+            })
+            .collect();
         primitive = primitive
             .with_weights(weights)
-            .expect("instance weights are positive");
+            .expect("clamped weights are positive and finite");
     }
     let mut cx = Context {
         run,
