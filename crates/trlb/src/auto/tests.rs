@@ -901,3 +901,36 @@ fn dense_improvement_is_deterministic_under_caps_and_names_its_steps() {
         steps(&first)
     );
 }
+
+/// On a dense table with a lead attempt and objects of mixed sizes TBM `+small` leads (and
+/// comes last in the rounds), the plain TBM stays an improver; equal sizes, sparse tables and
+/// `weighted` keep their lead.
+#[test]
+fn mixed_sizes_get_the_small_lead() {
+    let base = AutoConfig::default();
+    let f = Facts {
+        objects: 1000,
+        density: 0.5,
+        largest_component: 900,
+    };
+    let lead = |p: &Portfolio| p.lead.as_ref().map(Member::label);
+    let p = Portfolio::new(&f, &base).with_small_lead(2.85, &base);
+    assert_eq!(lead(&p).as_deref(), Some("TBM-SP-BST+near+repair+small"));
+    assert_eq!(
+        p.rounds().last().map(|m| m.label()).as_deref(),
+        Some("TBM-SP-BST+near+repair+small")
+    );
+    let improvers: Vec<String> = p.improvers.iter().map(Member::label).collect();
+    assert!(improvers.contains(&"TBM-SP-BST+near+repair".to_string()), "{improvers:?}");
+    let same = Portfolio::new(&f, &base).with_small_lead(1.0, &base);
+    assert_eq!(lead(&same).as_deref(), Some("TBM-SP-BST+near+repair"));
+    let sparse = Facts { density: 0.3, ..f };
+    let p = Portfolio::new(&sparse, &base).with_small_lead(2.85, &base);
+    assert_eq!(lead(&p).as_deref(), Some("TBM-SP-BST+near+repair"));
+    let weighted = AutoConfig {
+        objective: Objective::Weighted,
+        ..AutoConfig::default()
+    };
+    let p = Portfolio::new(&f, &weighted).with_small_lead(2.85, &weighted);
+    assert_eq!(lead(&p).as_deref(), Some("TBM-SP-BST+near+repair@weighted"));
+}

@@ -937,3 +937,23 @@ proptest! {
         assert_sweep_agrees_after_cleaning(&star);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    /// The shortcuts of pairs with an ellipse (inscribed disc, rectangle and 16-gon; concave
+    /// polygons part by part) decide `overlaps` as the numerical search's depth does.
+    #[test]
+    fn ellipse_shortcuts_decide_as_the_search(l in 0.2f64..4.0, w in 0.2f64..4.0,
+                                              b in prop_oneof![star_strategy(), any_shape()],
+                                              pa in pose_strategy(), pb in pose_strategy(),
+                                              tol in prop_oneof![Just(0.0), Just(1e-3), Just(0.1)]) {
+        let fe = fp(&ellipse(l, w), pa.x, pa.y, pa.theta);
+        let fb = fp(&b, pb.x, pb.y, pb.theta);
+        let m = overlap_depth(&fe, &fb);
+        if (m - tol).abs() > 1e-9 {
+            prop_assert_eq!(overlaps(&fe, &fb, tol), m > tol, "depth {} tol {}", m, tol);
+            prop_assert_eq!(overlaps(&fb, &fe, tol), m > tol, "depth {} tol {}", m, tol);
+        }
+    }
+}

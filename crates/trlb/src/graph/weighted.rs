@@ -197,6 +197,40 @@ pub(crate) mod tests {
         }
     }
 
+    /// Graphs of 65 to 110 vertices with two to three edges a vertex: large components, where
+    /// the set alone skips the cycle packing.
+    fn large_graph_and_weights() -> impl Strategy<Value = (Digraph, Vec<f64>)> {
+        (65usize..=110).prop_flat_map(|n| {
+            (
+                proptest::collection::vec((0..n, 0..n), 2 * n..3 * n),
+                proptest::collection::vec(1u32..=10, n),
+            )
+                .prop_map(move |(pairs, ws)| {
+                    let edges: Vec<(usize, usize)> = pairs.into_iter().filter(|(i, j)| i != j).collect();
+                    (
+                        Digraph::from_edges(n, &edges),
+                        ws.into_iter().map(f64::from).collect(),
+                    )
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// TBM's weighted sets skip the packing on unbranched components: the same vertices,
+        /// a bound that is still valid (at most the full one).
+        #[test]
+        fn the_set_alone_is_the_same_set((g, w) in large_graph_and_weights()) {
+            let full = weighted_fvs_with_limit(&g, &w, &Budget::unlimited(), 100);
+            let set = weighted_fvs_set(&g, &w, &Budget::unlimited(), 100);
+            prop_assert_eq!(&set.vertices, &full.vertices);
+            prop_assert!(is_fvs(&g, &set.vertices));
+            prop_assert!(set.lower_bound <= full.lower_bound + 1e-9);
+            prop_assert!(!set.exact || full.exact);
+        }
+    }
+
     #[test]
     fn unit_weights_give_a_minimum_feedback_vertex_set() {
         // Two 2-cycles through 0 and a 3-cycle 3 -> 4 -> 5 -> 3.

@@ -384,3 +384,26 @@ mod solve_level {
         assert_eq!(out.status, Status::Solved);
     }
 }
+
+/// `+small`: TBM buffers the feedback vertex set of least footprint area. A large disc and a
+/// small one swap places: plain TBM's reductions buffer the large one (the last vertex), with
+/// `+small` the small one goes to a buffer.
+#[test]
+fn small_buffers_the_smaller_object() {
+    let ws = Workspace {
+        width: 20.0,
+        height: 10.0,
+    };
+    let small = crate::fixtures::disc_of(1.0, 0, (5.0, 5.0), (9.0, 5.0));
+    let large = crate::fixtures::disc_of(2.0, 1, (9.0, 5.0), (5.0, 5.0));
+    let inst = Instance::new(None, ws, vec![small, large]).unwrap();
+    let buffered = |planner: &str| {
+        let out = solve_with(&inst, planner, 0, &Budget::unlimited());
+        let plan = out.plan.expect("a plan");
+        assert_eq!(plan.actions.len(), 3, "{planner}");
+        plan.actions[0].object
+    };
+    assert_eq!(buffered("TBM-SP-BST"), 1);
+    assert_eq!(buffered("TBM-SP-BST+small"), 0);
+    assert_eq!(buffered("TBM-SP-BST+near+repair+small"), 0);
+}
