@@ -2,7 +2,7 @@
 //! dependency graph between a current and a target arrangement.
 
 use crate::budget::Meter;
-use crate::geometry::{self, Footprint};
+use crate::geometry::{self, Aabb, Footprint};
 use crate::graph::Digraph;
 use crate::model::{Arrangement, Instance, Pose};
 
@@ -50,7 +50,13 @@ impl<'a> Scene<'a> {
     /// The bounding-box part of [`Scene::overlap`]: false when the boxes are apart by more
     /// than the tolerance (then the footprints cannot overlap). Not counted.
     pub(crate) fn boxes_near(&self, a: &Footprint, b: &Footprint) -> bool {
-        let (p, q) = (a.aabb(), b.aabb());
+        self.aabbs_near(&a.aabb(), &b.aabb())
+    }
+
+    /// [`Scene::boxes_near`] of two boxes (for indexes that keep the boxes apart from the
+    /// footprints).
+    #[inline]
+    pub(crate) fn aabbs_near(&self, p: &Aabb, q: &Aabb) -> bool {
         let t = self.tol;
         !(p.min[0] > q.max[0] + t
             || q.min[0] > p.max[0] + t

@@ -11,8 +11,8 @@
 
 use std::cell::RefCell;
 
-use crate::geometry::Footprint;
 use crate::geometry::grid::Grid;
+use crate::geometry::{Aabb, Footprint};
 use crate::model::{Arrangement, Pose, Workspace};
 use crate::scene::Scene;
 
@@ -41,18 +41,30 @@ pub(crate) fn cell_size(scene: &Scene) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// What a query of [`Obstacles`] reads of each placement it visits before any narrow-phase
+/// test, in one record (a cache line): the footprints themselves are several times larger,
+/// and reading their boxes among thousands of them was a quarter of buffer sampling's time
+/// on `mixed:n=1000:density=0.5`.
+#[derive(Debug, Clone, Copy)]
+struct Meta {
+    /// The footprint's box.
+    aabb: Aabb,
+    object: usize,
+    /// Placement in an object's standing pose (start or goal, as opposed to a buffer left):
+    /// the tick it was placed at, or `None` for a buffer pose.
+    standing_since: Option<Tick>,
+    /// The tick after the last one the placement stood at; placement `k < n` is object `k`'s
+    /// pose at tick 0.
+    death: Tick,
+}
+
 /// The fixed footprints of one allocation walk (see the module documentation).
 #[derive(Debug)]
 pub(crate) struct Obstacles {
     grid: Grid,
     fps: Vec<Footprint>,
-    object: Vec<usize>,
-    /// Placement in an object's standing pose (start or goal, as opposed to a buffer left):
-    /// the tick it was placed at, or `None` for a buffer pose.
-    standing_since: Vec<Option<Tick>>,
-    /// The tick after the last one the placement stood at; placement `k < n` is object `k`'s
-    /// pose at tick 0.
-    death: Vec<Tick>,
+    /// Per placement, what queries test first ([`Meta`]).
+    meta: Vec<Meta>,
     /// Per placement: its serial, increasing and never reused (a placement popped and another
     /// pushed in its place get different serials), so that "placed since serial s" is exact.
     serial: Vec<u64>,
@@ -68,9 +80,7 @@ impl Obstacles {
         let mut o = Obstacles {
             grid: workspace_grid(&scene.instance.workspace(), cell_size(scene), n),
             fps: Vec::with_capacity(n + 16),
-            object: Vec::with_capacity(n + 16),
-            standing_since: Vec::with_capacity(n + 16),
-            death: Vec::with_capacity(n + 16),
+            meta: Vec::with_capacity(n + 16),
             serial: Vec::with_capacity(n + 16),
             next_serial: 0,
             scratch: RefCell::new(Vec::new()),
@@ -84,10 +94,13 @@ impl Obstacles {
     fn push(&mut self, f: Footprint, object: usize, since: Option<Tick>, death: Tick) -> u32 {
         let id = self.fps.len() as u32;
         self.grid.insert(id, &f.aabb());
+        self.meta.push(Meta {
+            aabb: f.aabb(),
+            object,
+            standing_since: since,
+            death,
+        });
         self.fps.push(f);
-        self.object.push(object);
-        self.standing_since.push(since);
-        self.death.push(death);
         self.serial.push(self.next_serial);
         self.next_serial += 1;
         id
@@ -100,7 +113,7 @@ impl Obstacles {
 
     /// Object `o` leaves its pose of tick 0 at tick `t` (buffers born later need not avoid it).
     pub(crate) fn leave(&mut self, o: usize, t: Tick) {
-        self.death[o] = t + 1;
+        self.meta[o].death = t + 1;
     }
 
     /// Object `o` stands at its goal (footprint `f`) from tick `t` on.
@@ -119,9 +132,7 @@ impl Obstacles {
         debug_assert_eq!(id as usize + 1, self.fps.len());
         self.fps.pop().expect("placement to pop");
         self.grid.remove(id);
-        self.object.pop();
-        self.standing_since.pop();
-        self.death.pop();
+        self.meta.pop();
         self.serial.pop();
     }
 
@@ -141,11 +152,10 @@ impl Obstacles {
         if self.fps.len() - first > SHORT_SUFFIX {
             return self.any_near(scene, object, born, f, visit);
         }
+        let b = f.aabb();
         (first..self.fps.len()).any(|k| {
-            self.object[k] != object
-                && self.death[k] > born
-                && scene.boxes_near(&self.fps[k], f)
-                && visit(&self.fps[k])
+            let m = &self.meta[k];
+            m.object != object && m.death > born && scene.aabbs_near(&m.aabb, &b) && visit(&self.fps[k])
         })
     }
 
@@ -164,11 +174,11 @@ impl Obstacles {
         found.clear();
         let b = f.aabb();
         self.grid.near(&b, scene.tol, |id| {
-            let k = id as usize;
-            if self.object[k] != object && self.death[k] > born && scene.boxes_near(&self.fps[k], f) {
+            let m = &self.meta[id as usize];
+            if m.object != object && m.death > born && scene.aabbs_near(&m.aabb, &b) {
                 // Standing since before the buffer's birth: it was in the list by object.
-                let key = match self.standing_since[k] {
-                    Some(s) if s < born => self.object[k] as u64,
+                let key = match m.standing_since {
+                    Some(s) if s < born => m.object as u64,
                     _ => (1u64 << 40) + id as u64,
                 };
                 found.push((key, id));
