@@ -293,6 +293,17 @@ pub struct AutoConfig {
     /// plan on seed 0 and found none within its lead attempt on any seed, TBM `+small` needs
     /// 8-30: docs/RESULTS.md "Scaling to 10,000 objects").
     pub small_lead_area_ratio: f64,
+    /// Share of the time left the small lead's own attempt may take (0.9, against
+    /// [`lead_time_share`](Self::lead_time_share)'s 0.5: on `mixed:n=1000:density=0.5` no
+    /// member of the rounds found a plan within 10 s on any of seeds 0..4, so the time held
+    /// back for them is lost; the small lead there takes 0.6-1.3 s of CPU to its plan).
+    pub small_lead_time_share: f64,
+    /// Local-planner calls of the small lead's own attempt (128, against
+    /// [`lead_expansions`](Self::lead_expansions)' 32; its collision-test cap stays: on
+    /// `mixed:n=1000:density=0.5` seeds 0..4 it needed 7-30 calls with planner seed 0 and
+    /// more than 32 with the seed `auto` drew on seed 1, after which the rounds found nothing
+    /// within 10 s).
+    pub small_lead_expansions: u64,
 }
 
 impl Default for AutoConfig {
@@ -327,6 +338,8 @@ impl Default for AutoConfig {
             repair_greedy_blockers: 8,
             rebuffer_samples: 64,
             small_lead_area_ratio: 1.5,
+            small_lead_time_share: 0.9,
+            small_lead_expansions: 128,
         }
     }
 }
@@ -433,7 +446,13 @@ impl fmt::Display for PlannerConfig {
                 let pp = if c.preprocess { "-PP" } else { "" };
                 write!(f, "{}-{b}-{s}{pp}", c.primitive)?;
                 let presample = c.buffers == BufferMethod::Optimization { presample: true };
-                let on = [c.near_sampling, presample, c.buffer_repair, c.small_buffers, c.fallback];
+                let on = [
+                    c.near_sampling,
+                    presample,
+                    c.buffer_repair,
+                    c.small_buffers,
+                    c.fallback,
+                ];
                 for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
                     write!(f, "+{}", e.as_str())?;
                 }

@@ -143,6 +143,10 @@ pub(crate) struct Portfolio {
     /// The lead's own attempt comes after the first plan (the densest tables), not before
     /// the rounds.
     pub lead_after_first: bool,
+    /// Share of the time left the lead's own attempt may take:
+    /// [`AutoConfig::lead_time_share`], or [`AutoConfig::small_lead_time_share`] for the small
+    /// lead ([`Portfolio::with_small_lead`]).
+    pub lead_time_share: f64,
 }
 
 impl Portfolio {
@@ -192,12 +196,15 @@ impl Portfolio {
             improvers,
             first_seeds: if densest { config.dense_seeds.max(1) } else { 1 },
             lead_after_first: densest && lead_cap.is_some(),
+            lead_time_share: config.lead_time_share,
         }
     }
 
     /// With a lead attempt of its own on a table whose largest footprint area is at least
     /// [`AutoConfig::small_lead_area_ratio`] times its smallest, TBM `+small` leads (in its
-    /// attempt and last in the rounds), and the plain TBM stays among the improvers. Under
+    /// attempt, with [`AutoConfig::small_lead_expansions`] local-planner calls and
+    /// [`AutoConfig::small_lead_time_share`] of the time, and last in the rounds), and the
+    /// plain TBM stays among the improvers. Under
     /// `weighted` the weighted lead keeps its place.
     pub(crate) fn with_small_lead(mut self, area_ratio: f64, config: &AutoConfig) -> Portfolio {
         let mixed = area_ratio >= config.small_lead_area_ratio;
@@ -209,6 +216,11 @@ impl Portfolio {
         };
         let tbm = Member::Trlb(lead.clone());
         lead.small_buffers = true;
+        self.lead_time_share = config.small_lead_time_share;
+        self.lead_cap = self.lead_cap.map(|c| Effort {
+            expansions: c.expansions.max(config.small_lead_expansions),
+            ..c
+        });
         self.improvers = self.lead.iter().chain(&self.others).cloned().collect();
         self.improvers.push(tbm);
         self
@@ -417,7 +429,8 @@ impl Auto<'_, '_> {
             (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first)
         {
             let before = self.base.spent();
-            if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap)? {
+            let share = portfolio.lead_time_share;
+            if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap, share)? {
                 return Ok(self.found(member, actions, summary, before));
             }
         }
@@ -451,15 +464,16 @@ impl Auto<'_, '_> {
         Err(Stop::NoPlan(ended))
     }
 
-    /// The lead's own attempt within `cap` and a share of the time left.
+    /// The lead's own attempt within `cap` and a `share` of the time left.
     fn lead_attempt(
         &mut self,
         member: &Member,
         start: &Arrangement,
         goal: &Arrangement,
         cap: Effort,
+        share: f64,
     ) -> Result<Attempt, Stop> {
-        self.time_share = Some(self.config.lead_time_share);
+        self.time_share = Some(share);
         let attempt = self.attempt(member, start, goal, cap);
         self.time_share = None;
         attempt
@@ -481,7 +495,7 @@ impl Auto<'_, '_> {
         else {
             return Ok(best);
         };
-        let actions = match self.lead_attempt(member, start, goal, cap) {
+        let actions = match self.lead_attempt(member, start, goal, cap, portfolio.lead_time_share) {
             Ok(Attempt::Plan(actions, _)) => actions,
             // A plan the validator rejects is our bug: reported, never dropped.
             Err(e @ Stop::Invalid(..)) => return Err(e),

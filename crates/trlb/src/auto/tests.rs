@@ -921,8 +921,14 @@ fn mixed_sizes_get_the_small_lead() {
         Some("TBM-SP-BST+near+repair+small")
     );
     let improvers: Vec<String> = p.improvers.iter().map(Member::label).collect();
-    assert!(improvers.contains(&"TBM-SP-BST+near+repair".to_string()), "{improvers:?}");
+    assert!(
+        improvers.contains(&"TBM-SP-BST+near+repair".to_string()),
+        "{improvers:?}"
+    );
+    assert_eq!(p.lead_time_share, base.small_lead_time_share);
+    assert_eq!(p.lead_cap.map(|c| c.expansions), Some(base.small_lead_expansions));
     let same = Portfolio::new(&f, &base).with_small_lead(1.0, &base);
+    assert_eq!(same.lead_time_share, base.lead_time_share);
     assert_eq!(lead(&same).as_deref(), Some("TBM-SP-BST+near+repair"));
     let sparse = Facts { density: 0.3, ..f };
     let p = Portfolio::new(&sparse, &base).with_small_lead(2.85, &base);

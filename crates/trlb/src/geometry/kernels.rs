@@ -636,7 +636,8 @@ pub(crate) fn ellipse_overlaps(a: Part, b: Part, tol: f64) -> bool {
     if ia.is_some() || ib.is_some() {
         let pa = ia.as_ref().map_or(a, Inscribed::part);
         let pb = ib.as_ref().map_or(b, Inscribed::part);
-        let margin = INSCRIBED_MARGIN * (ia.as_ref().map_or(0.0, |p| p.size) + ib.as_ref().map_or(0.0, |p| p.size));
+        let margin =
+            INSCRIBED_MARGIN * (ia.as_ref().map_or(0.0, |p| p.size) + ib.as_ref().map_or(0.0, |p| p.size));
         if depth_parts(pa, pb, tol + margin).0 > tol + margin {
             return true;
         }
@@ -683,7 +684,10 @@ struct Inscribed {
 
 impl Inscribed {
     fn part(&self) -> Part<'_> {
-        Part::Poly { v: &self.v, n: &self.n }
+        Part::Poly {
+            v: &self.v,
+            n: &self.n,
+        }
     }
 }
 

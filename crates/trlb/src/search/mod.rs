@@ -47,7 +47,11 @@ pub(crate) fn plan(
         let weights = (0..inst.len())
             .map(|o| {
                 let w = if weighted { inst.objects()[o].weight } else { 1.0 };
-                let a = if config.small_buffers { inst.shape_geometry(o).area() } else { 1.0 };
+                let a = if config.small_buffers {
+                    inst.shape_geometry(o).area()
+                } else {
+                    1.0
+                };
                 (w * a).clamp(f64::MIN_POSITIVE, f64::MAX)
             })
             .collect();
