@@ -9,6 +9,7 @@
 //! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals still to be filled |
 //! | `+presample` | OPT first tries one round of sampling, and optimises only when it fails |
 //! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
+//! | `+small` | TBM buffers a feedback vertex set of least total footprint area (under `@weighted`: area times weight) instead of the fewest objects: on dense tables of mixed sizes the small objects are the ones that fit in the gaps (TBM only) |
 //! | `+ppmove` | (with `-PP`) the unlabeled reduction moves every object into the slot it is matched to, also one that blocks no later slot (which the paper's PP leaves where it stands): longer plans, but its start is freed for buffers |
 //! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over, refining them until the budget is spent (`-FB` is read as `+fallback`) |
 //!
@@ -130,6 +131,9 @@ pub struct TrlbConfig {
     pub buffer_repair: bool,
     /// `+fallback` (ours): the discrete search for instances of at most 12 objects.
     pub fallback: bool,
+    /// `+small` (ours, TBM only): the set buffered is a feedback vertex set of least total
+    /// footprint area, not of fewest objects (see the module's table).
+    pub small_buffers: bool,
     /// `+ppmove` (ours, only with `PP`): the reduction moves every matched object into its
     /// slot, also one that blocks no later slot (the paper's PP leaves it where it stands).
     pub pp_move: bool,
@@ -303,6 +307,24 @@ pub struct AutoConfig {
     /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
     /// hundred collision tests a visit).
     pub rebuffer_samples: usize,
+    /// On tables with a lead attempt ([`large_component`](Self::large_component)) whose
+    /// largest footprint area is at least this many times the smallest, TBM `+small` leads
+    /// (1.5: generated `mixed` tables are 2.8-2.9, equal-size ones 1.0; on
+    /// `mixed:n=1000:density=0.5` seeds 0..4 TBM needed 300 local-planner calls to a first
+    /// plan on seed 0 and found none within its lead attempt on any seed, TBM `+small` needs
+    /// 8-30: docs/RESULTS.md "Scaling to 10,000 objects").
+    pub small_lead_area_ratio: f64,
+    /// Share of the time left the small lead's own attempt may take (0.9, against
+    /// [`lead_time_share`](Self::lead_time_share)'s 0.5: on `mixed:n=1000:density=0.5` no
+    /// member of the rounds found a plan within 10 s on any of seeds 0..4, so the time held
+    /// back for them is lost; the small lead there takes 0.6-1.3 s of CPU to its plan).
+    pub small_lead_time_share: f64,
+    /// Local-planner calls of the small lead's own attempt (128, against
+    /// [`lead_expansions`](Self::lead_expansions)' 32; its collision-test cap stays: on
+    /// `mixed:n=1000:density=0.5` seeds 0..4 it needed 7-30 calls with planner seed 0 and
+    /// more than 32 with the seed `auto` drew on seed 1, after which the rounds found nothing
+    /// within 10 s).
+    pub small_lead_expansions: u64,
 }
 
 impl Default for AutoConfig {
@@ -338,6 +360,9 @@ impl Default for AutoConfig {
             repair_greedy_restarts: 4,
             repair_greedy_blockers: 8,
             rebuffer_samples: 64,
+            small_lead_area_ratio: 1.5,
+            small_lead_time_share: 0.9,
+            small_lead_expansions: 128,
         }
     }
 }
@@ -385,6 +410,7 @@ impl TrlbConfig {
             near_sampling: false,
             buffer_repair: false,
             fallback: false,
+            small_buffers: false,
             pp_move: false,
             objective: Objective::Actions,
             effort: SearchEffort::default(),
@@ -444,7 +470,14 @@ impl fmt::Display for PlannerConfig {
                 let pp = if c.preprocess { "-PP" } else { "" };
                 write!(f, "{}-{b}-{s}{pp}", c.primitive)?;
                 let presample = c.buffers == BufferMethod::Optimization { presample: true };
-                let on = [c.near_sampling, presample, c.buffer_repair, c.pp_move, c.fallback];
+                let on = [
+                    c.near_sampling,
+                    presample,
+                    c.buffer_repair,
+                    c.small_buffers,
+                    c.pp_move,
+                    c.fallback,
+                ];
                 for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
                     write!(f, "+{}", e.as_str())?;
                 }
@@ -464,16 +497,18 @@ enum Extension {
     Near,
     Presample,
     Repair,
+    Small,
     PpMove,
     Fallback,
 }
 
 impl Extension {
     /// Every extension, in the order names print them.
-    const ALL: [Extension; 5] = [
+    const ALL: [Extension; 6] = [
         Extension::Near,
         Extension::Presample,
         Extension::Repair,
+        Extension::Small,
         Extension::PpMove,
         Extension::Fallback,
     ];
@@ -483,6 +518,7 @@ impl Extension {
             Extension::Near => "near",
             Extension::Presample => "presample",
             Extension::Repair => "repair",
+            Extension::Small => "small",
             Extension::PpMove => "ppmove",
             Extension::Fallback => "fallback",
         }
@@ -501,8 +537,9 @@ pub enum ConfigProblem {
     /// An extension given twice (`-FB` counts as `+fallback`).
     #[error("an extension given twice")]
     RepeatedExtension,
-    /// An extension that cannot apply to the planner (`+presample` without OPT, `+ppmove`
-    /// without PP, `+near` or `+repair` on a baseline, anything on `auto` or `optimal`).
+    /// An extension that cannot apply to the planner (`+presample` without OPT, `+small`
+    /// without TBM, `+ppmove` without PP, `+near` or `+repair` on a baseline, anything on
+    /// `auto` or `optimal`).
     #[error("an extension that does not apply to this planner")]
     InapplicableExtension,
     /// The part after `@` is no objective.
@@ -517,7 +554,7 @@ pub enum ConfigProblem {
 /// A planner name that does not parse, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +ppmove (-PP), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +small (TBM), +ppmove (-PP), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -593,6 +630,7 @@ impl<'a> RawName<'a> {
                 if has(Extension::Near)
                     || has(Extension::Repair)
                     || has(Extension::Presample)
+                    || has(Extension::Small)
                     || has(Extension::PpMove) =>
             {
                 return Err(ConfigProblem::InapplicableExtension);
@@ -616,6 +654,10 @@ impl<'a> RawName<'a> {
                 c.buffer_repair = has(Extension::Repair);
                 c.pp_move = has(Extension::PpMove);
                 c.fallback = has(Extension::Fallback);
+                if has(Extension::Small) && c.primitive != PrimitiveKind::Tbm {
+                    return Err(ConfigProblem::InapplicableExtension);
+                }
+                c.small_buffers = has(Extension::Small);
                 PlannerConfig::Trlb(c)
             }
         };
@@ -698,12 +740,17 @@ mod tests {
                                     continue;
                                 }
                                 for r in ["", "+repair"] {
-                                    for m in ["", "+ppmove"] {
-                                        if x.is_empty() && !m.is_empty() {
+                                    for sm in ["", "+small"] {
+                                        if p != "TBM" && !sm.is_empty() {
                                             continue;
                                         }
-                                        for fb in ["", "+fallback"] {
-                                            names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{m}{fb}"));
+                                        for m in ["", "+ppmove"] {
+                                            if x.is_empty() && !m.is_empty() {
+                                                continue;
+                                            }
+                                            for fb in ["", "+fallback"] {
+                                                names.push(format!("{p}-{b}-{s}{x}{n}{pr}{r}{sm}{m}{fb}"));
+                                            }
                                         }
                                     }
                                 }
@@ -730,9 +777,9 @@ mod tests {
     #[test]
     fn every_name_round_trips() {
         let names = every_name();
-        // Per TRLB base: 3 buffer variants x near x repair x fallback = 24 names without PP,
-        // twice that (with and without +ppmove) with PP.
-        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 3 * 2 * 2 * (1 + 2) * 2) * 4 - 1);
+        // Per TRLB base (RBM, TBM, TBM+small, RO; OS, ST, BST): 3 buffer variants x near x
+        // repair x fallback = 24 names without PP, twice that (with and without +ppmove) with PP.
+        assert_eq!(names.len(), (2 + 4 + 4 * 3 * 3 * 2 * 2 * (1 + 2) * 2) * 4 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
@@ -820,6 +867,9 @@ mod tests {
             ("fmRS-BiRRT+ppmove", InapplicableExtension),
             ("RBM-SP-BST-FB+fallback", RepeatedExtension),
             ("MCTS+repair", InapplicableExtension),
+            ("RBM-SP-BST+small", InapplicableExtension),
+            ("MCTS+small", InapplicableExtension),
+            ("TBM-SP-BST+small+small", RepeatedExtension),
             ("RBM-SP-BST+", UnknownExtension),
             ("auto-FB", InapplicableExtension),
             ("auto@speed", UnknownObjective),

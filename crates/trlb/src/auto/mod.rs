@@ -10,6 +10,9 @@
 //! run's generator, so the same instance, seed and expansion budget give the same plan.
 //! On dense tables with a large dependency component TBM first gets one attempt of its own
 //! with larger caps ([`Portfolio::lead`], [`lead_cap`]): its plans there are far shorter than the rounds' first ones.
+//! On such tables of mixed sizes that lead is TBM `+small` ([`Portfolio::with_small_lead`]):
+//! it buffers the objects that fit in the gaps, where TBM's set of fewest objects is mostly
+//! large ones (the most constrained vertices are the large objects) that find no buffer.
 //! On the densest tables and on entangled ones ([`dense_schedule`]: density, or one dependency
 //! component holding nearly every object) that attempt is slow and a PP attempt
 //! succeeds or not by the luck of its seed: there the rounds give PP several fresh seeds each
@@ -141,6 +144,10 @@ pub(crate) struct Portfolio {
     /// The lead's own attempt comes after the first plan (the densest tables), not before
     /// the rounds.
     pub lead_after_first: bool,
+    /// Share of the time left the lead's own attempt may take:
+    /// [`AutoConfig::lead_time_share`], or [`AutoConfig::small_lead_time_share`] for the small
+    /// lead ([`Portfolio::with_small_lead`]).
+    pub lead_time_share: f64,
 }
 
 impl Portfolio {
@@ -190,7 +197,34 @@ impl Portfolio {
             improvers,
             first_seeds: if densest { config.dense_seeds.max(1) } else { 1 },
             lead_after_first: densest && lead_cap.is_some(),
+            lead_time_share: config.lead_time_share,
         }
+    }
+
+    /// With a lead attempt of its own on a table whose largest footprint area is at least
+    /// [`AutoConfig::small_lead_area_ratio`] times its smallest, TBM `+small` leads (in its
+    /// attempt, with [`AutoConfig::small_lead_expansions`] local-planner calls and
+    /// [`AutoConfig::small_lead_time_share`] of the time, and last in the rounds), and the
+    /// plain TBM stays among the improvers. Under
+    /// `weighted` the weighted lead keeps its place.
+    pub(crate) fn with_small_lead(mut self, area_ratio: f64, config: &AutoConfig) -> Portfolio {
+        let mixed = area_ratio >= config.small_lead_area_ratio;
+        if !mixed || self.lead_cap.is_none() || config.objective == Objective::Weighted {
+            return self;
+        }
+        let Some(Member::Trlb(lead)) = &mut self.lead else {
+            return self;
+        };
+        let tbm = Member::Trlb(lead.clone());
+        lead.small_buffers = true;
+        self.lead_time_share = config.small_lead_time_share;
+        self.lead_cap = self.lead_cap.map(|c| Effort {
+            expansions: c.expansions.max(config.small_lead_expansions),
+            ..c
+        });
+        self.improvers = self.lead.iter().chain(&self.others).cloned().collect();
+        self.improvers.push(tbm);
+        self
     }
 
     /// The members of the rounds, in order: with a lead attempt of its own (before or after
@@ -227,6 +261,14 @@ pub(crate) fn dense_schedule(facts: &Facts, config: &AutoConfig) -> bool {
         && facts.largest_component >= config.large_component
         && facts.largest_component as f64 >= config.dense_component_share * facts.objects as f64;
     facts.density >= config.dense_density || entangled
+}
+
+/// The largest footprint area of the run's instance over its smallest (1 for one size).
+fn area_ratio(run: &Run) -> f64 {
+    let inst = run.scene.instance;
+    let areas = (0..inst.len()).map(|o| inst.shape_geometry(o).area());
+    let (lo, hi) = areas.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
+    if lo > 0.0 && lo.is_finite() { hi / lo } else { 1.0 }
 }
 
 /// A BST member with `+near+repair` and `config`'s member effort settings.
@@ -298,7 +340,7 @@ pub(crate) fn plan(
         time_share: None,
         tried: Vec::new(),
     };
-    let portfolio = Portfolio::new(facts, config);
+    let portfolio = Portfolio::new(facts, config).with_small_lead(area_ratio(auto.run), config);
     auto.first_plan(&portfolio, start, goal)
         .and_then(|(best, spent)| match auto.base.first_plan {
             true => Ok((best, spent)),
@@ -401,7 +443,8 @@ impl Auto<'_, '_> {
             (portfolio.lead_cap, &portfolio.lead, portfolio.lead_after_first)
         {
             let before = self.base.spent();
-            if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap)? {
+            let share = portfolio.lead_time_share;
+            if let Attempt::Plan(actions, summary) = self.lead_attempt(member, start, goal, cap, share)? {
                 return Ok(self.found(member, actions, summary, before));
             }
         }
@@ -435,15 +478,16 @@ impl Auto<'_, '_> {
         Err(Stop::NoPlan(ended))
     }
 
-    /// The lead's own attempt within `cap` and a share of the time left.
+    /// The lead's own attempt within `cap` and a `share` of the time left.
     fn lead_attempt(
         &mut self,
         member: &Member,
         start: &Arrangement,
         goal: &Arrangement,
         cap: Effort,
+        share: f64,
     ) -> Result<Attempt, Stop> {
-        self.time_share = Some(self.config.lead_time_share);
+        self.time_share = Some(share);
         let attempt = self.attempt(member, start, goal, cap);
         self.time_share = None;
         attempt
@@ -465,7 +509,7 @@ impl Auto<'_, '_> {
         else {
             return Ok(best);
         };
-        let actions = match self.lead_attempt(member, start, goal, cap) {
+        let actions = match self.lead_attempt(member, start, goal, cap, portfolio.lead_time_share) {
             Ok(Attempt::Plan(actions, _)) => actions,
             // A plan the validator rejects is our bug: reported, never dropped.
             Err(e @ Stop::Invalid(..)) => return Err(e),

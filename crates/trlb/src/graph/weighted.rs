@@ -104,10 +104,38 @@ pub(crate) fn weighted_fvs_with_limit(
     budget: &Budget,
     node_limit: u64,
 ) -> WeightedFeedbackVertexSet {
+    weighted(g, weights, budget, node_limit, true)
+}
+
+/// The set of [`weighted_fvs_with_limit`] (the same vertices) without the cycle packing on
+/// components of more than [`WEIGHTED_EXACT_MAX_VERTICES`] vertices, where no branch and
+/// bound runs: their bound is their lightest vertex, so the set is rarely `exact` there.
+/// TBM's weighted sets (`@weighted`, `+small`), which use the vertices only: on a component
+/// of 900 objects the packing took two thirds of the set's time.
+pub(crate) fn weighted_fvs_set(
+    g: &Digraph,
+    weights: &[f64],
+    budget: &Budget,
+    node_limit: u64,
+) -> WeightedFeedbackVertexSet {
+    weighted(g, weights, budget, node_limit, false)
+}
+
+/// The kernel with `Weighted` weights, branch and bound on components of at most
+/// [`WEIGHTED_EXACT_MAX_VERTICES`] vertices, the larger ones bounded by their cycle packing
+/// when `bound_unbranched`.
+fn weighted(
+    g: &Digraph,
+    weights: &[f64],
+    budget: &Budget,
+    node_limit: u64,
+    bound_unbranched: bool,
+) -> WeightedFeedbackVertexSet {
     let effort = Effort {
         nodes: node_limit,
         max_gap: None,
         branch_max_vertices: WEIGHTED_EXACT_MAX_VERTICES,
+        bound_unbranched,
     };
     let found = per_component(g, &Weighted::new(weights), budget, effort);
     let weight = found.vertices.iter().map(|&v| weights[v]).sum();
@@ -166,6 +194,40 @@ pub(crate) mod tests {
             prop_assert!(f.lower_bound <= best + 1e-9 && best <= f.weight + 1e-9);
             let packed = BitGraph::from_digraph(&g).packing_lower_bound(&Weighted::new(&w), &Budget::unlimited());
             prop_assert!(packed <= best + 1e-9);
+        }
+    }
+
+    /// Graphs of 65 to 110 vertices with two to three edges a vertex: large components, where
+    /// the set alone skips the cycle packing.
+    fn large_graph_and_weights() -> impl Strategy<Value = (Digraph, Vec<f64>)> {
+        (65usize..=110).prop_flat_map(|n| {
+            (
+                proptest::collection::vec((0..n, 0..n), 2 * n..3 * n),
+                proptest::collection::vec(1u32..=10, n),
+            )
+                .prop_map(move |(pairs, ws)| {
+                    let edges: Vec<(usize, usize)> = pairs.into_iter().filter(|(i, j)| i != j).collect();
+                    (
+                        Digraph::from_edges(n, &edges),
+                        ws.into_iter().map(f64::from).collect(),
+                    )
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// TBM's weighted sets skip the packing on unbranched components: the same vertices,
+        /// a bound that is still valid (at most the full one).
+        #[test]
+        fn the_set_alone_is_the_same_set((g, w) in large_graph_and_weights()) {
+            let full = weighted_fvs_with_limit(&g, &w, &Budget::unlimited(), 100);
+            let set = weighted_fvs_set(&g, &w, &Budget::unlimited(), 100);
+            prop_assert_eq!(&set.vertices, &full.vertices);
+            prop_assert!(is_fvs(&g, &set.vertices));
+            prop_assert!(set.lower_bound <= full.lower_bound + 1e-9);
+            prop_assert!(!set.exact || full.exact);
         }
     }
 
