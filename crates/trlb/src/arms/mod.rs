@@ -37,6 +37,8 @@
 //! effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
 //! schedule (the straight-line motions checked exactly, segment pair by segment pair).
 
+mod handoff;
+mod list;
 mod schedule;
 mod validate;
 

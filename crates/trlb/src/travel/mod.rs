@@ -11,7 +11,7 @@
 //! buffer's lifetime (so it is free throughout); reordering and buffer moves alternate until
 //! neither gains. The result is replayed by the validator before it is used.
 
-mod tour;
+pub(crate) mod tour;
 
 use crate::budget::Budget;
 use crate::execution::{Objective, dist};

@@ -102,14 +102,18 @@ impl<'a> Poll<'a> {
     }
 }
 
-/// A plan's actions as stops of a tour and the precedences any reordering keeps.
-pub(super) struct Order {
+/// A plan's actions as stops of a tour and the precedences any reordering keeps (also the
+/// partial order the schedulers of several arms keep, `crate::arms`).
+pub(crate) struct Order {
     /// Where each action picks its object (where the object stands before it).
-    pick: Vec<Point>,
+    pub(crate) pick: Vec<Point>,
     /// Where each action places it.
-    place: Vec<Point>,
+    pub(crate) place: Vec<Point>,
     /// Direct predecessors of each action (earlier actions it does not commute with).
-    pred: Vec<Vec<usize>>,
+    pub(crate) pred: Vec<Vec<usize>>,
+    /// Of `pred`, the earlier actions (of other objects) whose pick-up footprint this action's
+    /// place overlaps: the earlier object must be off the table before this one lands.
+    pub(crate) fills: Vec<Vec<usize>>,
     /// Direct successors.
     succ: Vec<Vec<usize>>,
     /// Each action's component.
@@ -122,7 +126,7 @@ pub(super) struct Order {
 
 impl Order {
     /// The precedences of `actions` (a valid plan) on `scene`.
-    pub(super) fn of(scene: &Scene, actions: &[Action]) -> Order {
+    pub(crate) fn of(scene: &Scene, actions: &[Action]) -> Order {
         let instance = scene.instance;
         let m = actions.len();
         let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
@@ -145,6 +149,16 @@ impl Order {
         let (placed, t2) = all_pairs(&places, scene.tol);
         scene.count(t1 + t2);
         // A place on an earlier action's pick-up footprint: the earlier one goes first.
+        let mut fills = vec![Vec::new(); m];
+        for &(l, e) in &on_pick {
+            if e < l && actions[e].object != actions[l].object {
+                fills[l].push(e);
+            }
+        }
+        for v in fills.iter_mut() {
+            v.sort_unstable();
+            v.dedup();
+        }
         edges.extend(on_pick.into_iter().filter(|&(l, e)| e < l).map(|(l, e)| (e, l)));
         // Two overlapping places: the earlier object must have left before the later comes.
         edges.extend(placed);
@@ -162,6 +176,7 @@ impl Order {
             pick,
             place,
             pred,
+            fills,
             succ,
             component,
             sizes,

@@ -1,0 +1,172 @@
+//! Handoffs (ours, issue 30): a valid sequential plan whose every action one arm can make.
+//!
+//! An action whose pick point (where its object stands) and place point no single arm
+//! reaches becomes two: to a **buffer pose inside the overlap** of an arm reaching the pick
+//! and an arm reaching the place (the first half, marked as the handoff), then from there to
+//! the original pose. The buffer pose is free in the arrangement at that point of the plan:
+//! inside the workspace, within both arms' reach, clear of every object standing then (the
+//! moving object excepted: it is held). Nothing else needs it to stay free, because the next
+//! action of the plan takes the object on at once. Candidates are a grid over the box of the
+//! two reach regions' overlap (within the workspace), tried in order of the detour
+//! `|pick - b| + |b - place|`; a candidate clear of every later place of another object is
+//! preferred (no later action then has to wait for the second arm to clear it, and the arm
+//! that placed it can leave for its next action before the other one arrives). The result is
+//! replayed by [`crate::validate`].
+
+use super::ScheduleError;
+use crate::execution::dist;
+use crate::geometry::Footprint;
+use crate::model::{Instance, Pose};
+use crate::plan::{Action, ActionKind};
+use crate::scene::Scene;
+use crate::types::Arm;
+
+/// Grid points per side of an overlap box at most (so at most this squared candidates).
+const GRID_MAX: usize = 64;
+/// Earlier handoffs whose buffer points a new one keeps away from when it can.
+const RECENT: usize = 4;
+
+/// Whether `arm` reaches the point `p` within the instance's tolerance.
+pub(crate) fn arm_reaches(instance: &Instance, arm: &Arm, p: (f64, f64)) -> bool {
+    arm.reach.out_by(arm.base, p.0, p.1) <= instance.tolerance()
+}
+
+/// The arms (indices) that reach `p`.
+pub(crate) fn reaching(instance: &Instance, arms: &[Arm], p: (f64, f64)) -> Vec<usize> {
+    (0..arms.len()).filter(|&a| arm_reaches(instance, &arms[a], p)).collect()
+}
+
+/// `actions` with a handoff for every move no single arm makes, and per action of the result
+/// whether it is the first half of a handoff. Err names the object whose move has no overlap
+/// or no free buffer pose in it, or a pose no arm reaches.
+pub(crate) fn insert_handoffs(
+    instance: &Instance,
+    actions: &[Action],
+) -> Result<(Vec<Action>, Vec<bool>), ScheduleError> {
+    let arms = instance.robot().arm_list();
+    let scene = Scene::new(instance);
+    let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
+    let (mut out, mut marks) = (Vec::with_capacity(actions.len()), Vec::with_capacity(actions.len()));
+    let mut chosen: Vec<(f64, f64)> = Vec::new();
+    for (k, a) in actions.iter().enumerate() {
+        let from = poses[a.object];
+        let (p, q) = ((from.x, from.y), (a.to.x, a.to.y));
+        let id = instance.objects()[a.object].id;
+        let (at_p, at_q) = (reaching(instance, &arms, p), reaching(instance, &arms, q));
+        if at_p.is_empty() || at_q.is_empty() {
+            let (x, y) = if at_p.is_empty() { p } else { q };
+            return Err(ScheduleError::Unreachable { object: id, x, y });
+        }
+        if !at_p.iter().any(|i| at_q.contains(i)) {
+            let later: Vec<Footprint> = actions[k + 1..]
+                .iter()
+                .filter(|l| l.object != a.object)
+                .map(|l| scene.footprint(l.object, l.to))
+                .collect();
+            let b = buffer_pose(&scene, &arms, &poses, a, p, &at_p, &at_q, &later, &chosen).ok_or(
+                ScheduleError::NoHandoffPose {
+                    object: id,
+                    overlap: at_p
+                        .iter()
+                        .any(|&i| at_q.iter().any(|&j| overlap_box(instance, &arms[i], &arms[j]).is_some())),
+                },
+            )?;
+            chosen.push((b.x, b.y));
+            out.push(Action {
+                object: a.object,
+                to: b,
+                kind: ActionKind::Buffer,
+            });
+            marks.push(true);
+        }
+        out.push(*a);
+        marks.push(false);
+        poses[a.object] = a.to;
+    }
+    if out.len() > actions.len() {
+        crate::validate(instance, &out).map_err(ScheduleError::InvalidPlan)?;
+    }
+    Ok((out, marks))
+}
+
+/// The box where arms `a` and `b` may both reach, within the workspace: the intersection of
+/// their reach regions' boxes (the whole table for [`crate::Reach::Table`]); `None` when
+/// empty.
+fn overlap_box(instance: &Instance, a: &Arm, b: &Arm) -> Option<[f64; 4]> {
+    let ws = instance.workspace();
+    let table = [0.0, ws.width, 0.0, ws.height];
+    let t = instance.tolerance();
+    let clip = |r: Option<[f64; 4]>, c: [f64; 4]| {
+        let r = r.unwrap_or(table);
+        [c[0].max(r[0]), c[1].min(r[1]), c[2].max(r[2]), c[3].min(r[3])]
+    };
+    let c = clip(b.reach.bounds(b.base), clip(a.reach.bounds(a.base), table));
+    (c[0] <= c[1] + t && c[2] <= c[3] + t).then_some(c)
+}
+
+/// A free pose for `action`'s object inside the overlap of an arm of `at_p` and one of
+/// `at_q` (see the module's documentation), the nearest detour first; clear of `later` (the
+/// later places of other objects) when any candidate is.
+#[allow(clippy::too_many_arguments)]
+fn buffer_pose(
+    scene: &Scene,
+    arms: &[Arm],
+    poses: &[Pose],
+    action: &Action,
+    p: (f64, f64),
+    at_p: &[usize],
+    at_q: &[usize],
+    later: &[Footprint],
+    chosen: &[(f64, f64)],
+) -> Option<Pose> {
+    let instance = scene.instance;
+    let q = (action.to.x, action.to.y);
+    let size = {
+        let b = scene.footprint(action.object, action.to).aabb();
+        (b.max[0] - b.min[0]).min(b.max[1] - b.min[1]).max(instance.tolerance())
+    };
+    let mut candidates: Vec<(f64, (f64, f64), usize, usize)> = Vec::new();
+    for &i in at_p {
+        for &j in at_q {
+            let Some(c) = overlap_box(instance, &arms[i], &arms[j]) else {
+                continue;
+            };
+            let axis = |lo: f64, hi: f64| -> Vec<f64> {
+                let hi = hi.max(lo);
+                let steps = (((hi - lo) / (size / 4.0)).ceil() as usize).clamp(1, GRID_MAX - 1);
+                (0..=steps).map(|s| lo + (hi - lo) * s as f64 / steps as f64).collect()
+            };
+            for &x in &axis(c[0], c[1]) {
+                for &y in &axis(c[2], c[3]) {
+                    let b = (x, y);
+                    if arm_reaches(instance, &arms[i], b) && arm_reaches(instance, &arms[j], b) {
+                        candidates.push((dist(p, b) + dist(b, q), b, i, j));
+                    }
+                }
+            }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.0.total_cmp(&b.1.0)).then(a.1.1.total_cmp(&b.1.1)));
+    let sep = instance.robot().arm_separation;
+    let recent = &chosen[chosen.len().saturating_sub(RECENT)..];
+    // (spacing from the recent handoffs' buffer points, clear of later places), best first.
+    const TIERS: [(f64, bool); 5] = [(2.0, true), (1.0, true), (1.0, false), (0.0, true), (0.0, false)];
+    let free = |b: (f64, f64), (spacing, strict): (f64, bool)| -> Option<Pose> {
+        if recent.iter().any(|&c| dist(c, b) < spacing * sep) {
+            return None;
+        }
+        let pose = Pose::new(b.0, b.1, action.to.theta);
+        let f = scene.footprint(action.object, pose);
+        if !scene.inside(&f) || !scene.reaches(&pose) {
+            return None;
+        }
+        let clear = poses
+            .iter()
+            .enumerate()
+            .filter(|&(o, _)| o != action.object)
+            .all(|(o, &at)| !scene.overlap(&f, &scene.footprint(o, at)));
+        let spare = !strict || later.iter().all(|l| !scene.overlap(&f, l));
+        (clear && spare).then_some(pose)
+    };
+    TIERS.into_iter().find_map(|tier| candidates.iter().find_map(|c| free(c.1, tier)))
+}

@@ -1,0 +1,529 @@
+//! The two schedulers over one engine (ours, issue 30): actions committed one at a time, each
+//! at its earliest start on its arm that keeps the plan's partial order and the arms apart.
+//!
+//! **Precedences** (from the motion model of [`super`], on the partial order of the travel
+//! pass, `travel::tour::Order`: an action stays after an earlier one it does not commute
+//! with). For an earlier action `e` and a later `l`:
+//! - same object: `l.start >= e.end` (an object's actions do not overlap in time);
+//! - `l`'s place overlaps `e`'s pick-up footprint (other objects): `l.t_place > e.t_lift` (the
+//!   earlier object is off the table before the later one lands);
+//! - two overlapping places (other objects): nothing directly: the earlier object must leave
+//!   that place by a later action `e'` of its own before `l`, and `e -> e' -> l` orders them
+//!   through the two rules above. So the objects standing on the table never overlap: two
+//!   standing intervals of overlapping poses are ordered by the plan, and the pick of the
+//!   first one's object and the place of the second are ordered by the second rule.
+//!
+//! **Separation.** An arm waits at its last place point between actions and returns home
+//! after its last one. When an action is committed on arm `a`, its path from `a`'s last end
+//! (the wait, the action, then either a wait or the way home) is checked against every other
+//! arm's committed path followed by either of its futures (waiting where it is, or going
+//! home now; only the way home when no action left can use that arm), exactly, segment pair
+//! by segment pair ([`super::closest_approach`] on the paths clipped to the window): whatever
+//! is committed later is checked against what is committed now, so the final paths keep
+//! [`crate::RobotModel::arm_separation`]. The start is the earliest of: the bound from the
+//! precedences and the arm, then the other arms' waypoint times after it, then the time all
+//! other arms are still, that passes.
+//!
+//! **Naive** (the "naive parallelization" of the issue): every action to the arm whose home
+//! is nearest to its pick point among those reaching both its points; each arm makes its
+//! actions in the plan's order; an action waits for its arm, for the end of every earlier
+//! action it does not commute with, and for the separation; the arm heads are committed by
+//! earliest start. When every head is blocked (an arm waits where another must go), the
+//! plan's first action not committed goes to another arm that reaches it and can start it. **List**: the ready actions (every predecessor committed) on every arm
+//! that reaches both points, the pair that ends first committed (ties: earlier start, lower
+//! action, lower arm), with the exact precedences above; then a bounded local search that
+//! moves one action of the arm finishing last to another arm (the whole schedule redone) while
+//! the makespan drops.
+
+use super::handoff::{arm_reaches, reaching};
+use super::{ArmModel, ArmPath, Schedule, ScheduleError, Scheduler, StepTimes, Timing, arm_models, closest_approach};
+use crate::execution::dist;
+use crate::model::Instance;
+use crate::plan::Action;
+use crate::scene::Scene;
+use crate::travel::tour::Order;
+
+type Point = (f64, f64);
+
+/// Start times tried per (action, arm) beyond the precedence bound.
+const MAX_TRIES: usize = 48;
+/// Schedules the local search evaluates at most.
+const MAX_EVALS: usize = 24;
+
+/// A plan's actions as a scheduling problem.
+pub(crate) struct Job {
+    models: Vec<ArmModel>,
+    /// The robot's arm separation.
+    sep: f64,
+    pick: Vec<Point>,
+    place: Vec<Point>,
+    object: Vec<u64>,
+    /// The previous action of the same object.
+    same: Vec<Option<usize>>,
+    /// Earlier actions whose pick-up footprint this action's place overlaps.
+    fills: Vec<Vec<usize>>,
+    /// Every direct predecessor (the partial order).
+    pred: Vec<Vec<usize>>,
+    /// Arms reaching both points.
+    can: Vec<Vec<usize>>,
+    handoff: Vec<bool>,
+    /// A relative margin on times and lengths (rounding never decides a precedence).
+    eps_len: f64,
+}
+
+impl Job {
+    /// The problem of `actions` (a valid plan, every action made by one arm) with `handoff`
+    /// marks; Err names an action no arm can make alone.
+    pub(crate) fn new(instance: &Instance, actions: &[Action], handoff: &[bool]) -> Result<Job, ScheduleError> {
+        let scene = Scene::new(instance);
+        let order = Order::of(&scene, actions);
+        let arms = instance.robot().arm_list();
+        let mut last = vec![None; instance.len()];
+        let mut same = Vec::with_capacity(actions.len());
+        let mut can = Vec::with_capacity(actions.len());
+        for (k, a) in actions.iter().enumerate() {
+            same.push(last[a.object].replace(k));
+            let c: Vec<usize> = reaching(instance, &arms, order.pick[k])
+                .into_iter()
+                .filter(|&i| arm_reaches(instance, &arms[i], order.place[k]))
+                .collect();
+            if c.is_empty() {
+                return Err(ScheduleError::NoArm {
+                    object: instance.objects()[a.object].id,
+                    action: k,
+                });
+            }
+            can.push(c);
+        }
+        Ok(Job {
+            models: arm_models(instance),
+            sep: instance.robot().arm_separation,
+            object: actions.iter().map(|a| instance.objects()[a.object].id).collect(),
+            pick: order.pick,
+            place: order.place,
+            same,
+            fills: order.fills,
+            pred: order.pred,
+            can,
+            handoff: handoff.to_vec(),
+            eps_len: instance.tolerance(),
+        })
+    }
+
+    fn len(&self) -> usize {
+        self.pick.len()
+    }
+}
+
+/// One arm while the schedule is built.
+#[derive(Clone)]
+struct ArmState {
+    /// Committed waypoints, from `(0, home)`.
+    path: ArmPath,
+    /// End of its last action (0 before any).
+    free: f64,
+    /// Where it is then.
+    pos: Point,
+    /// Actions not committed yet that it could make.
+    left: usize,
+    /// Whether it has made an action.
+    used: bool,
+}
+
+/// A committed action.
+#[derive(Clone, Copy)]
+struct Done {
+    arm: usize,
+    start: f64,
+    t: StepTimes,
+}
+
+/// Relative slack added to a time bound so that rounding never turns a strict precedence into
+/// an equality.
+fn slack(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+struct State<'j> {
+    job: &'j Job,
+    arms: Vec<ArmState>,
+    done: Vec<Option<Done>>,
+    /// Per action, the arms whose `left` counts it.
+    counted: Vec<Vec<usize>>,
+}
+
+impl<'j> State<'j> {
+    fn new(job: &'j Job, counted: Vec<Vec<usize>>) -> State<'j> {
+        let mut left = vec![0; job.models.len()];
+        for c in &counted {
+            for &a in c {
+                left[a] += 1;
+            }
+        }
+        State {
+            counted,
+            job,
+            arms: job
+                .models
+                .iter()
+                .zip(left)
+                .map(|(m, left)| ArmState {
+                    path: vec![(0.0, m.home)],
+                    free: 0.0,
+                    pos: m.home,
+                    left,
+                    used: false,
+                })
+                .collect(),
+            done: vec![None; job.len()],
+        }
+    }
+
+    /// The earliest start of action `k` on arm `a` from the precedences (`wait_all`: after
+    /// the end of every predecessor, the naive rule) and the arm, before separation.
+    fn bound(&self, k: usize, a: usize, wait_all: bool) -> f64 {
+        let job = self.job;
+        let m = &job.models[a];
+        let from = self.arms[a].pos;
+        let to_place = dist(from, job.pick[k]) / m.speed + m.pick_s + dist(job.pick[k], job.place[k]) / m.speed;
+        let mut lb = self.arms[a].free;
+        let end_of = |e: usize| self.done[e].expect("a committed predecessor").t.end;
+        if let Some(e) = job.same[k] {
+            lb = lb.max(end_of(e));
+        }
+        if wait_all {
+            for &e in &job.pred[k] {
+                lb = lb.max(end_of(e));
+            }
+        } else {
+            for &e in &job.fills[k] {
+                let lift = self.done[e].expect("a committed predecessor").t.t_lift;
+                lb = lb.max(lift - to_place + slack(lift));
+            }
+        }
+        // Recomputing from the start may round below a bound: nudge until it holds.
+        for _ in 0..4 {
+            let t = m.step(lb, from, job.pick[k], job.place[k]);
+            let short = job.fills[k]
+                .iter()
+                .map(|&e| self.done[e].expect("committed").t.t_lift - t.t_place)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if wait_all || short < 0.0 {
+                break;
+            }
+            lb += short + slack(lb);
+        }
+        lb
+    }
+
+    /// The path of arm `a` from its last end if it makes action `k` at `start`, and its way
+    /// home after it.
+    fn suffix(&self, k: usize, a: usize, start: f64) -> (ArmPath, StepTimes, f64) {
+        let job = self.job;
+        let (st, m) = (&self.arms[a], &job.models[a]);
+        let t = m.step(start, st.pos, job.pick[k], job.place[k]);
+        let path = vec![
+            (st.free, st.pos),
+            (start, st.pos),
+            (t.t_pick, job.pick[k]),
+            (t.t_lift, job.pick[k]),
+            (t.t_place, job.place[k]),
+            (t.end, job.place[k]),
+        ];
+        (path, t, t.end + m.home_from(job.place[k]))
+    }
+
+    /// Whether arm `a` making `k` at `start` keeps its distance to every other arm whatever
+    /// the futures (see the module's documentation).
+    fn separated(&self, k: usize, a: usize, start: f64) -> bool {
+        let job = self.job;
+        if job.sep <= 0.0 {
+            return true;
+        }
+        let (mine, _, home_at) = self.suffix(k, a, start);
+        let t0 = self.arms[a].free;
+        let mut mine_home = mine.clone();
+        mine_home.push((home_at, job.models[a].home));
+        let mut own: Vec<&ArmPath> = vec![&mine_home];
+        if self.arms[a].left > 1 {
+            own.push(&mine);
+        }
+        let need = job.sep + job.eps_len;
+        for (b, other) in self.arms.iter().enumerate() {
+            if b == a {
+                continue;
+            }
+            let known = clip(&other.path, t0);
+            let mut futures = vec![];
+            if other.used {
+                // Going home from its last end (perhaps begun before the window).
+                let way = [
+                    (other.free, other.pos),
+                    (other.free + job.models[b].home_from(other.pos), job.models[b].home),
+                ];
+                let home = if other.free >= t0 {
+                    let mut h = known.clone();
+                    h.push(way[1]);
+                    h
+                } else {
+                    clip(&way, t0)
+                };
+                futures.push(home);
+            }
+            if other.left > 0 || !other.used {
+                futures.push(known);
+            }
+            for f in &futures {
+                for o in &own {
+                    if closest_approach(o, f).0 < need {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// The earliest start of `k` on `a` that keeps the separation, with its times; `None`
+    /// when none of the starts tried does.
+    fn earliest(&self, k: usize, a: usize, wait_all: bool) -> Option<(f64, StepTimes)> {
+        let lb = self.bound(k, a, wait_all);
+        let job = self.job;
+        let m = &job.models[a];
+        let go = |s: f64| m.step(s, self.arms[a].pos, job.pick[k], job.place[k]);
+        if self.separated(k, a, lb) {
+            return Some((lb, go(lb)));
+        }
+        let mut times: Vec<f64> = self
+            .arms
+            .iter()
+            .enumerate()
+            .filter(|&(b, _)| b != a)
+            .flat_map(|(b, o)| {
+                let home = o.free + job.models[b].home_from(o.pos);
+                o.path.iter().map(|w| w.0).chain(std::iter::once(home))
+            })
+            .filter(|&t| t > lb)
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        let still = times.last().copied();
+        times.truncate(MAX_TRIES);
+        times.extend(still);
+        times.into_iter().find(|&s| self.separated(k, a, s)).map(|s| (s, go(s)))
+    }
+
+    fn commit(&mut self, k: usize, a: usize, start: f64, t: StepTimes) {
+        let job = self.job;
+        let st = &mut self.arms[a];
+        st.path.push((start, st.pos));
+        st.path.push((t.t_pick, job.pick[k]));
+        st.path.push((t.t_lift, job.pick[k]));
+        st.path.push((t.t_place, job.place[k]));
+        st.path.push((t.end, job.place[k]));
+        st.free = t.end;
+        st.pos = job.place[k];
+        st.used = true;
+        for &b in &self.counted[k] {
+            self.arms[b].left -= 1;
+        }
+        self.done[k] = Some(Done { arm: a, start, t });
+    }
+
+    fn makespan(&self) -> f64 {
+        self.arms
+            .iter()
+            .zip(&self.job.models)
+            .filter(|(s, _)| s.used)
+            .map(|(s, m)| s.free + m.home_from(s.pos))
+            .fold(0.0, f64::max)
+    }
+
+    fn into_schedule(self, scheduler: Scheduler) -> Schedule {
+        let makespan = self.makespan();
+        let job = self.job;
+        Schedule {
+            timing: self
+                .done
+                .iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    let d = d.expect("every action committed");
+                    Timing {
+                        arm: d.arm,
+                        start: d.start,
+                        end: d.t.end,
+                        handoff: job.handoff[k],
+                    }
+                })
+                .collect(),
+            makespan,
+            scheduler,
+        }
+    }
+}
+
+/// `path` from time `t0` on: its position at `t0`, then its later waypoints.
+fn clip(path: &[(f64, Point)], t0: f64) -> ArmPath {
+    let i = path.partition_point(|w| w.0 <= t0);
+    let mut out = Vec::with_capacity(path.len() - i + 1);
+    out.push((t0, super::position_at(path, t0)));
+    out.extend_from_slice(&path[i..]);
+    out
+}
+
+/// The naive schedule (see the module's documentation).
+pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
+    let m = job.len();
+    let arm_of: Vec<usize> = (0..m)
+        .map(|k| {
+            let p = job.pick[k];
+            *job.can[k]
+                .iter()
+                .min_by(|&&a, &&b| dist(job.models[a].home, p).total_cmp(&dist(job.models[b].home, p)).then(a.cmp(&b)))
+                .expect("an arm")
+        })
+        .collect();
+    let mut queues: Vec<Vec<usize>> = vec![Vec::new(); job.models.len()];
+    for (k, &a) in arm_of.iter().enumerate() {
+        queues[a].push(k);
+    }
+    // Every arm that could make an action counts it: the fallback below may give it to any.
+    let mut state = State::new(job, job.can.clone());
+    let mut head = vec![0; queues.len()];
+    for _ in 0..m {
+        let mut best: Option<(f64, usize, usize, StepTimes)> = None;
+        for (a, q) in queues.iter().enumerate() {
+            let Some(&k) = q.get(head[a]) else { continue };
+            if !job.pred[k].iter().all(|&e| state.done[e].is_some()) {
+                continue;
+            }
+            if let Some((s, t)) = state.earliest(k, a, true)
+                && best.is_none_or(|b| (s, k) < (b.0, b.1))
+            {
+                best = Some((s, k, a, t));
+            }
+        }
+        if best.is_none() {
+            // Every head is blocked by another arm waiting in its way: the first action not
+            // committed (all its predecessors are) goes to another arm that can start it.
+            let k = (0..m).find(|&k| state.done[k].is_none()).expect("an action left");
+            best = job.can[k]
+                .iter()
+                .filter(|&&b| b != arm_of[k])
+                .find_map(|&b| state.earliest(k, b, true).map(|(s, t)| (s, k, b, t)));
+        }
+        let Some((s, k, a, t)) = best else {
+            return Err(stuck(job, &state));
+        };
+        state.commit(k, a, s, t);
+        head[arm_of[k]] += 1;
+    }
+    Ok(state.into_schedule(Scheduler::Naive))
+}
+
+/// The error when no action can be committed: the first uncommitted action's object.
+fn stuck(job: &Job, state: &State) -> ScheduleError {
+    let k = (0..job.len()).find(|&k| state.done[k].is_none()).unwrap_or(0);
+    ScheduleError::NoSafeStart {
+        object: job.object[k],
+        action: k,
+    }
+}
+
+/// List scheduling with `force`d arms (see the module's documentation).
+fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleError> {
+    let m = job.len();
+    let arms_of = |k: usize| -> Vec<usize> { force[k].map_or_else(|| job.can[k].clone(), |a| vec![a]) };
+    let mut state = State::new(job, (0..m).map(arms_of).collect());
+    let mut missing: Vec<usize> = job.pred.iter().map(Vec::len).collect();
+    let mut succ: Vec<Vec<usize>> = vec![Vec::new(); m];
+    for (l, ps) in job.pred.iter().enumerate() {
+        for &e in ps {
+            succ[e].push(l);
+        }
+    }
+    let mut ready: Vec<usize> = (0..m).filter(|&k| missing[k] == 0).collect();
+    for _ in 0..m {
+        // Lower bounds first (no separation), then the exact earliest in that order.
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        for &k in &ready {
+            for a in arms_of(k) {
+                let s = state.bound(k, a, false);
+                let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
+                pairs.push((t.end, k, a));
+            }
+        }
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+        let mut best: Option<(f64, f64, usize, usize, StepTimes)> = None;
+        for &(lb_end, k, a) in &pairs {
+            if best.is_some_and(|b| b.0 < lb_end) {
+                break;
+            }
+            if let Some((s, t)) = state.earliest(k, a, false)
+                && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
+            {
+                best = Some((t.end, s, k, a, t));
+            }
+        }
+        let Some((_, s, k, a, t)) = best else {
+            return Err(stuck(job, &state));
+        };
+        state.commit(k, a, s, t);
+        ready.retain(|&r| r != k);
+        for &l in &succ[k] {
+            missing[l] -= 1;
+            if missing[l] == 0 {
+                ready.push(l);
+            }
+        }
+        ready.sort_unstable();
+    }
+    Ok(state.into_schedule(Scheduler::List))
+}
+
+/// List scheduling, then the local search (see the module's documentation).
+pub(crate) fn list(job: &Job, search: bool) -> Result<Schedule, ScheduleError> {
+    let mut force = vec![None; job.len()];
+    let mut best = list_once(job, &force)?;
+    if !search || job.models.len() < 2 {
+        return Ok(best);
+    }
+    let mut evals = 0;
+    'improve: while evals < MAX_EVALS {
+        // The arm that finishes last; its actions from its last one back.
+        let finish = |s: &Schedule, a: usize| {
+            s.timing
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| t.arm == a)
+                .map(|(k, t)| t.end + job.models[a].home_from(job.place[k]))
+                .fold(0.0, f64::max)
+        };
+        let critical = (0..job.models.len())
+            .max_by(|&a, &b| finish(&best, a).total_cmp(&finish(&best, b)).then(b.cmp(&a)))
+            .expect("an arm");
+        let mut mine: Vec<usize> = (0..job.len())
+            .filter(|&k| best.timing[k].arm == critical && job.can[k].len() > 1)
+            .collect();
+        mine.reverse();
+        for k in mine {
+            for &b in &job.can[k] {
+                if b == critical || evals >= MAX_EVALS {
+                    continue;
+                }
+                evals += 1;
+                let mut trial = force.clone();
+                trial[k] = Some(b);
+                if let Ok(s) = list_once(job, &trial)
+                    && s.makespan < best.makespan * (1.0 - 1e-9)
+                {
+                    (force, best) = (trial, s);
+                    continue 'improve;
+                }
+            }
+        }
+        break;
+    }
+    Ok(best)
+}

@@ -1,0 +1,349 @@
+//! Tests of the handoffs and the schedulers, with a replay check of their own (precedence,
+//! table feasibility, arm overlap, reach and separation from the motion model) beside the
+//! schedule validator's twins.
+
+use super::super::handoff::arm_reaches;
+use super::super::{Schedule, Scheduler, arm_models, arm_paths, closest_approach};
+use super::*;
+use crate::geometry::overlaps;
+use crate::model::{ObjectSpec, Pose};
+use crate::types::{Arm, Reach, RobotModel, Shape, Unit, Workspace};
+use crate::{Budget, PlannerConfig};
+
+/// The two-sided setting of Gao & Yu (IROS 2022) for a table of height `h`: width
+/// `2h / (1 + o)`, arm 0 left reaching `[0, h]^2`, arm 1 right reaching `[w - h, w] x [0, h]`,
+/// bases and homes at the middles of the side edges. (A private copy for these tests: the
+/// library's `arms::two_sided` is another change's.)
+pub(crate) fn two_sided_arms(h: f64, o: f64) -> (Workspace, Vec<Arm>) {
+    let w = 2.0 * h / (1.0 + o);
+    let square = |x0: f64| Reach::Polygon {
+        points: vec![[x0, 0.0], [x0 + h, 0.0], [x0 + h, h], [x0, h]],
+    };
+    let arm = |base: (f64, f64), x0: f64| Arm {
+        base,
+        home: base,
+        reach: square(x0),
+        speed: None,
+        pick_s: None,
+        place_s: None,
+    };
+    (
+        Workspace { width: w, height: h },
+        vec![arm((0.0, h / 2.0), 0.0), arm((w, h / 2.0), w - h)],
+    )
+}
+
+/// `instance` with the robot's `arms`.
+pub(crate) fn with_arms(instance: &Instance, arms: Vec<Arm>) -> Instance {
+    let mut robot = instance.robot().clone();
+    robot.arms = arms;
+    instance.clone().with_robot(robot).expect("a valid robot")
+}
+
+/// A discs instance in the two-sided setting (millimetres, table height 1000) and a plan of
+/// it made for a single arm reaching the whole table.
+pub(crate) fn two_sided(n: usize, density: f64, o: f64, seed: u64) -> (Instance, Instance) {
+    let (ws, arms) = two_sided_arms(1000.0, o);
+    let spec = format!(
+        "discs:n={n}:density={density}:seed={seed}:width={}:height={}",
+        ws.width, ws.height
+    );
+    let single = crate::generate::generate(&spec.parse().expect("a spec"))
+        .expect("generated")
+        .with_unit(Some(Unit::MILLIMETRE));
+    let mut robot = RobotModel::default_for(&ws);
+    robot.home = arms[0].home;
+    let single = single.with_robot(robot).expect("a robot");
+    let two = with_arms(&single, arms);
+    (single, two)
+}
+
+/// A plan of `instance` by RBM-SP-BST (seed 7).
+pub(crate) fn plan_of(instance: &Instance) -> Vec<Action> {
+    let config: PlannerConfig = "RBM-SP-BST".parse().expect("a planner");
+    let out = crate::solve(instance, &config, 7, &Budget::unlimited()).expect("solved");
+    out.plan.expect("a plan").actions
+}
+
+/// The replay check: every rule of the motion model recomputed from the starts.
+pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule) -> Result<(), String> {
+    if s.timing.len() != actions.len() {
+        return Err(format!("{} timings for {} actions", s.timing.len(), actions.len()));
+    }
+    crate::validate(instance, actions).map_err(|v| format!("plan: {v}"))?;
+    let arms = instance.robot().arm_list();
+    let models = arm_models(instance);
+    let tol = instance.tolerance();
+    let rel = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    // Pick points in the plan's order.
+    let mut at: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
+    let mut pick = Vec::new();
+    for a in actions {
+        pick.push(at[a.object]);
+        at[a.object] = a.to;
+    }
+    // Event times per action, arm by arm in start order.
+    let mut order: Vec<usize> = (0..actions.len()).collect();
+    order.sort_by(|&i, &j| s.timing[i].start.total_cmp(&s.timing[j].start));
+    let mut pos: Vec<(f64, f64)> = models.iter().map(|m| m.home).collect();
+    let mut free = vec![0.0f64; models.len()];
+    let mut times = vec![None; actions.len()];
+    for &k in &order {
+        let t = s.timing[k];
+        let m = models.get(t.arm).ok_or(format!("action {k}: no arm {}", t.arm))?;
+        let (p, q) = ((pick[k].x, pick[k].y), (actions[k].to.x, actions[k].to.y));
+        if !arm_reaches(instance, &arms[t.arm], p) || !arm_reaches(instance, &arms[t.arm], q) {
+            return Err(format!("action {k}: arm {} does not reach it", t.arm));
+        }
+        if t.start < free[t.arm] - 1e-9 * free[t.arm].max(1.0) {
+            return Err(format!("action {k}: arm {} busy until {}, starts {}", t.arm, free[t.arm], t.start));
+        }
+        let st = m.step(t.start, pos[t.arm], p, q);
+        if !rel(st.end, t.end) {
+            return Err(format!("action {k}: end {} but the model gives {}", t.end, st.end));
+        }
+        (free[t.arm], pos[t.arm]) = (st.end, q);
+        times[k] = Some(st);
+    }
+    let times: Vec<_> = times.into_iter().map(|t| t.expect("every action")).collect();
+    // Standing intervals: (object, pose, from, to), from the pose's place to the next lift.
+    let mut standing: Vec<(usize, Pose, f64, f64)> = Vec::new();
+    let mut current: Vec<(Pose, f64)> = instance.objects().iter().map(|o| (o.start, f64::NEG_INFINITY)).collect();
+    let mut last_end = vec![f64::NEG_INFINITY; instance.len()];
+    for (k, a) in actions.iter().enumerate() {
+        if s.timing[k].start < last_end[a.object] {
+            return Err(format!("action {k}: starts before the object's previous action ends"));
+        }
+        last_end[a.object] = times[k].end;
+        let (p, since) = current[a.object];
+        standing.push((a.object, p, since, times[k].t_lift));
+        if times[k].t_lift < since {
+            return Err(format!("action {k}: lifts before the object is placed"));
+        }
+        current[a.object] = (a.to, times[k].t_place);
+    }
+    for (o, (p, since)) in current.into_iter().enumerate() {
+        standing.push((o, p, since, f64::INFINITY));
+    }
+    let prints: Vec<_> = standing.iter().map(|&(o, p, _, _)| instance.footprint(o, p)).collect();
+    for i in 0..standing.len() {
+        for j in i + 1..standing.len() {
+            let (a, b) = (standing[i], standing[j]);
+            if a.0 != b.0 && a.2 < b.3 && b.2 < a.3 && overlaps(&prints[i], &prints[j], tol) {
+                return Err(format!(
+                    "objects {} and {} overlap on the table during [{}, {}]",
+                    a.0,
+                    b.0,
+                    a.2.max(b.2),
+                    a.3.min(b.3)
+                ));
+            }
+        }
+    }
+    let (paths, makespan) = arm_paths(instance, actions, s);
+    if !rel(makespan, s.makespan) {
+        return Err(format!("makespan {} but the model gives {makespan}", s.makespan));
+    }
+    let sep = instance.robot().arm_separation;
+    for a in 0..paths.len() {
+        for b in a + 1..paths.len() {
+            let (d, t) = closest_approach(&paths[a], &paths[b]);
+            if d < sep - tol {
+                return Err(format!("arms {a} and {b} {d} apart at {t} (separation {sep})"));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_schedule_passes_the_replay_check_at_every_overlap() {
+    // Under the motion model an arm waits where it placed last: a handoff's first arm must
+    // leave the buffer before the second may take the object on, so a schedule may be
+    // impossible (NoSafeStart) when o < 1; every schedule returned is valid, and at o = 1
+    // the list scheduler schedules every instance here.
+    for o in [0.0, 0.5, 1.0] {
+        for seed in 0..4 {
+            let (single, two) = two_sided(12, 0.3, o, seed);
+            let plan = plan_of(&single);
+            for s in [Scheduler::Naive, Scheduler::List] {
+                match unchecked(&two, &plan, s, true) {
+                    Ok((actions, sched)) => {
+                        replay_check(&two, &actions, &sched).unwrap_or_else(|e| panic!("{s:?} o {o}: {e}"));
+                        assert_eq!(sched.scheduler, s);
+                        if o == 1.0 {
+                            assert_eq!(sched.handoffs(), 0);
+                        }
+                    }
+                    Err(e) => {
+                        assert!(e.is_bad_input(), "{e}");
+                        assert!(o < 1.0 || s == Scheduler::Naive, "{s:?} o {o} seed {seed}: {e}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore = "needs the arms merge"]
+fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
+    for o in [0.0, 0.5, 1.0] {
+        for seed in 0..4 {
+            let (single, two) = two_sided(12, 0.3, o, seed);
+            let plan = plan_of(&single);
+            for s in [Scheduler::Naive, Scheduler::List] {
+                let (actions, sched) = schedule(&two, &plan, s).unwrap_or_else(|e| panic!("{s:?}: {e}"));
+                super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+            }
+        }
+    }
+}
+
+fn disc(id: u64, s: (f64, f64), g: (f64, f64)) -> ObjectSpec {
+    ObjectSpec {
+        id,
+        shape: Shape::Disc { radius: 0.1 },
+        start: Pose::new(s.0, s.1, 0.0),
+        goal: Pose::new(g.0, g.1, 0.0),
+        weight: 1.0,
+    }
+}
+
+/// Two arms reaching disjoint halves (o = 0) and one disc crossing from left to right.
+fn crossing() -> (Instance, Vec<Action>) {
+    let (ws, arms) = two_sided_arms(1.0, 0.0);
+    let single = Instance::new(None, ws, vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))])
+        .expect("valid");
+    let plan = plan_of(&single);
+    (with_arms(&single, arms), plan)
+}
+
+#[test]
+fn an_unavoidable_handoff_is_made_in_the_overlap() {
+    let (two, plan) = crossing();
+    assert_eq!(plan.len(), 2);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let (actions, sched) = unchecked(&two, &plan, s, true).expect("scheduled");
+        replay_check(&two, &actions, &sched).expect("valid");
+        assert_eq!(actions.len(), 3);
+        assert_eq!(sched.handoffs(), 1);
+        let k = sched.timing.iter().position(|t| t.handoff).expect("a handoff");
+        assert_eq!(two.objects()[actions[k].object].id, 4);
+        // The buffer lies on the line both arms reach; the next action of that object takes
+        // it on with the other arm.
+        assert!((actions[k].to.x - 1.0).abs() < 1e-9, "buffer at {:?}", actions[k].to);
+        let next = (k + 1..actions.len()).find(|&j| actions[j].object == actions[k].object).expect("next");
+        assert_ne!(sched.timing[k].arm, sched.timing[next].arm);
+        assert!(sched.timing[next].start >= sched.timing[k].end);
+    }
+}
+
+#[test]
+fn a_move_with_no_overlap_is_refused_naming_the_object() {
+    let (_, plan) = crossing();
+    let (_, mut arms) = two_sided_arms(1.0, 0.0);
+    let ws = Workspace { width: 2.0, height: 1.0 };
+    // Arm 1 now reaches only the right part beyond x = 1.2: no overlap with arm 0.
+    arms[1].reach = Reach::Polygon {
+        points: vec![[1.2, 0.0], [2.0, 0.0], [2.0, 1.0], [1.2, 1.0]],
+    };
+    let single = Instance::new(None, ws, vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))])
+        .expect("valid");
+    let two = with_arms(&single, arms);
+    let e = unchecked(&two, &plan, Scheduler::List, true).expect_err("no overlap");
+    assert_eq!(e, ScheduleError::NoHandoffPose { object: 4, overlap: false });
+    assert!(e.to_string().starts_with("object 4: "), "{e}");
+    assert!(e.is_bad_input());
+}
+
+#[test]
+fn three_arms_share_the_work() {
+    // A 3 x 1 table: arms on the left and right reaching two thirds each, a third one above
+    // the middle reaching the middle third.
+    let ws = Workspace { width: 3.0, height: 1.0 };
+    let poly = |x0: f64, x1: f64| Reach::Polygon {
+        points: vec![[x0, 0.0], [x1, 0.0], [x1, 1.0], [x0, 1.0]],
+    };
+    let arm = |base: (f64, f64), reach| Arm {
+        base,
+        home: base,
+        reach,
+        speed: None,
+        pick_s: None,
+        place_s: None,
+    };
+    let arms = vec![
+        arm((0.0, 0.5), poly(0.0, 2.0)),
+        arm((3.0, 0.5), poly(1.0, 3.0)),
+        arm((1.5, 1.0), poly(1.0, 2.0)),
+    ];
+    let spec = "discs:n=10:density=0.15:seed=3:width=3:height=1";
+    let single = crate::generate::generate(&spec.parse().expect("spec")).expect("generated");
+    let plan = plan_of(&single);
+    let three = with_arms(&single, arms);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let (actions, sched) = unchecked(&three, &plan, s, true).expect("scheduled");
+        replay_check(&three, &actions, &sched).unwrap_or_else(|e| panic!("{s:?}: {e}"));
+        let used: std::collections::BTreeSet<usize> = sched.timing.iter().map(|t| t.arm).collect();
+        assert!(used.len() >= 2, "{s:?} used arms {used:?}");
+    }
+}
+
+#[test]
+fn the_same_plan_gives_the_same_schedule() {
+    let (single, two) = two_sided(15, 0.3, 0.5, 2);
+    let plan = plan_of(&single);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let a = unchecked(&two, &plan, s, true).expect("scheduled");
+        let b = unchecked(&two, &plan, s, true).expect("scheduled");
+        assert_eq!(a, b);
+    }
+}
+
+#[test]
+fn one_arm_without_waits_makes_the_execution_time() {
+    let (single, _) = two_sided(10, 0.3, 1.0, 1);
+    let plan = plan_of(&single);
+    let (actions, sched) = unchecked(&single, &plan, Scheduler::Naive, true).expect("scheduled");
+    replay_check(&single, &actions, &sched).expect("valid");
+    let time = crate::execution::execution_time(&single, &plan, single.robot());
+    assert!((sched.makespan - time).abs() < 1e-9 * time, "{} vs {time}", sched.makespan);
+    // The list schedule may reorder the plan within its partial order: valid all the same.
+    let (actions, sched) = unchecked(&single, &plan, Scheduler::List, true).expect("scheduled");
+    replay_check(&single, &actions, &sched).expect("valid");
+}
+
+#[test]
+#[ignore = "a measurement: prints how often each scheduler is stuck"]
+fn stuck_rates() {
+    for o in [0.0, 0.5, 1.0] {
+        for density in [0.2, 0.3, 0.4] {
+            let mut line = format!("o {o} d {density}:");
+            for n in [10, 20, 40] {
+                let (mut stuck, mut ratio) = ([0; 2], Vec::new());
+                for seed in 0..10 {
+                    let (single, two) = two_sided(n, density, o, seed);
+                    let plan = plan_of(&single);
+                    let r: Vec<_> = [Scheduler::Naive, Scheduler::List]
+                        .into_iter()
+                        .map(|s| unchecked(&two, &plan, s, true))
+                        .collect();
+                    for (i, x) in r.iter().enumerate() {
+                        match x {
+                            Err(_) => stuck[i] += 1,
+                            Ok((a, s)) => replay_check(&two, a, s).expect("valid"),
+                        }
+                    }
+                    if let (Ok(a), Ok(b)) = (&r[0], &r[1]) {
+                        ratio.push(b.1.makespan / a.1.makespan);
+                    }
+                }
+                let mean = ratio.iter().sum::<f64>() / ratio.len().max(1) as f64;
+                line += &format!(" n{n} stuck {:?} list/naive {mean:.3};", stuck);
+            }
+            println!("{line}");
+        }
+    }
+}
+
