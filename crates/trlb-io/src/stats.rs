@@ -80,6 +80,15 @@ pub struct PlanStats {
     /// Every plan that became the run's best, first to last (the anytime curve).
     #[serde(default)]
     pub improvements: Vec<ImprovementStat>,
+    /// The makespan over the robot's arms, seconds (absent for one arm without `@makespan`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub makespan_s: Option<f64>,
+    /// Handoffs the schedule inserted (absent when 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub handoffs: usize,
+    /// The scheduler of the plan's schedule (`list`; absent without a schedule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scheduler: Option<String>,
 }
 
 /// One entry of the improvement trace: `{"time_s":..., "actions":..., "by":"..."}`.
@@ -141,8 +150,16 @@ impl From<&Stats> for PlanStats {
                     by: i.by.clone(),
                 })
                 .collect(),
+            makespan_s: s.makespan_s,
+            handoffs: s.handoffs,
+            scheduler: s.scheduler.clone(),
         }
     }
+}
+
+/// For `skip_serializing_if`: a zero count is left out.
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl PlanStats {
@@ -162,6 +179,9 @@ impl PlanStats {
             execution_time_s: None,
             weighted_actions: None,
             improvements: Vec::new(),
+            makespan_s: None,
+            handoffs: 0,
+            scheduler: None,
             ..self
         }
     }

@@ -122,25 +122,31 @@ pub enum Objective {
     Time,
     /// Smallest weighted action count.
     Weighted,
+    /// Shortest makespan over the robot's arms (ours, issue 30): the list schedule's
+    /// ([`crate::arms::Scheduler::List`], compared without its local search); with one arm
+    /// the execution time.
+    Makespan,
 }
 
 impl Objective {
     /// Every objective, the default first.
-    pub const ALL: [Objective; 4] = [
+    pub const ALL: [Objective; 5] = [
         Objective::Actions,
         Objective::Travel,
         Objective::Time,
         Objective::Weighted,
+        Objective::Makespan,
     ];
 
     /// The name used on the command line and in planner names (`actions`, `travel`, `time`,
-    /// `weighted`).
+    /// `weighted`, `makespan`).
     pub fn as_str(&self) -> &'static str {
         match self {
             Objective::Actions => "actions",
             Objective::Travel => "travel",
             Objective::Time => "time",
             Objective::Weighted => "weighted",
+            Objective::Makespan => "makespan",
         }
     }
 
@@ -152,6 +158,7 @@ impl Objective {
             Objective::Travel => travel(instance, actions, instance.robot()),
             Objective::Time => execution_time(instance, actions, instance.robot()),
             Objective::Weighted => weighted_actions(instance, actions),
+            Objective::Makespan => crate::arms::makespan_of(instance, actions),
         };
         (primary, actions.len())
     }
@@ -159,7 +166,7 @@ impl Objective {
 
 /// A name that is not an objective's.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown objective {0:?} (expected actions, travel, time or weighted)")]
+#[error("unknown objective {0:?} (expected actions, travel, time, weighted or makespan)")]
 pub struct UnknownObjective(pub String);
 
 impl std::str::FromStr for Objective {

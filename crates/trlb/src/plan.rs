@@ -121,6 +121,14 @@ pub struct Stats {
     /// entry has a smaller weighted action count (or the same with fewer actions), perhaps
     /// more actions.
     pub improvements: Vec<Improvement>,
+    /// The plan's makespan over the robot's arms, seconds (ours, issue 30): set when the robot
+    /// has several arms or the objective is `makespan` (with one arm the execution time);
+    /// `None` otherwise.
+    pub makespan_s: Option<f64>,
+    /// Handoffs the schedule inserted (each one action more than the single-arm plan).
+    pub handoffs: usize,
+    /// The scheduler that made [`crate::Plan::schedule`] (`list`), when one did.
+    pub scheduler: Option<String>,
 }
 
 impl Stats {

@@ -54,6 +54,16 @@ pub enum SolveError {
         /// The planner's largest table.
         max: usize,
     },
+    /// The plan cannot be made by the robot's arms (ours, issue 30): a move needing a handoff
+    /// with no free pose in the arms' overlap, or no start keeping the arms apart; bad input
+    /// unless [`crate::arms::ScheduleError::is_bad_input`] says it is a bug.
+    #[error("planner {planner}: the plan cannot be scheduled over the robot's arms: {error}")]
+    Unschedulable {
+        /// Planner name.
+        planner: String,
+        /// Why.
+        error: crate::arms::ScheduleError,
+    },
     /// Bad input for this planner: it optimises execution time (`@time`), which needs the
     /// robot's speed, and the instance has neither a unit (to convert the default 0.5 m/s
     /// into) nor a speed given ([`Instance::execution_time_known`]).
@@ -70,7 +80,11 @@ impl SolveError {
     /// True when the input is at fault (the instance does not suit the planner), false
     /// for trlb's own bug ([`SolveError::InvalidPlan`]).
     pub fn is_bad_input(&self) -> bool {
-        !matches!(self, SolveError::InvalidPlan { .. })
+        match self {
+            SolveError::InvalidPlan { .. } => false,
+            SolveError::Unschedulable { error, .. } => error.is_bad_input(),
+            _ => true,
+        }
     }
 }
 
@@ -98,6 +112,17 @@ pub fn solve(
     seed: u64,
     budget: &Budget,
 ) -> Result<Outcome, SolveError> {
+    // `auto` plans for the makespan when the robot has several arms (its candidates compared
+    // by the scheduled makespan); an objective asked for stays.
+    let several = instance.robot().arm_list().len() > 1;
+    let for_arms;
+    let config = match config {
+        PlannerConfig::Auto(a) if several && a.objective == crate::Objective::Actions => {
+            for_arms = config.clone().with_objective(crate::Objective::Makespan);
+            &for_arms
+        }
+        _ => config,
+    };
     let mut stats = Stats {
         planner: config.name(),
         seed,
@@ -110,7 +135,9 @@ pub fn solve(
             max: search::OPTIMAL_MAX_OBJECTS,
         });
     }
-    if config.objective() == crate::Objective::Time && !instance.execution_time_known() {
+    if matches!(config.objective(), crate::Objective::Time | crate::Objective::Makespan)
+        && !instance.execution_time_known()
+    {
         return Err(SolveError::NeedsSpeed {
             planner: stats.planner,
         });
@@ -218,7 +245,56 @@ pub fn solve(
         stats.candidate_lower_bound = Some(bound);
         stats.optimal_among_candidates = c.optimal && bound == best.summary.actions;
     }
-    Ok(solved(instance, stats, best, budget))
+    scheduled(instance, config, solved(instance, stats, best, budget), budget)
+}
+
+/// A solved run's plan over the robot's arms when it has several (or the objective is
+/// `makespan`): the list schedule (handoffs inserted, the plan re-validated, figures and
+/// certificate recomputed) in [`Plan::schedule`] and the statistics.
+fn scheduled(
+    instance: &Instance,
+    config: &PlannerConfig,
+    mut out: Outcome,
+    budget: &Budget,
+) -> Result<Outcome, SolveError> {
+    let several = instance.robot().arm_list().len() > 1;
+    let Some(plan) = out.plan.as_mut() else {
+        return Ok(out);
+    };
+    if !several && config.objective() != crate::Objective::Makespan {
+        return Ok(out);
+    }
+    let (actions, schedule) = crate::arms::schedule(instance, &plan.actions, crate::arms::Scheduler::List)
+        .map_err(|error| SolveError::Unschedulable {
+            planner: out.stats.planner.clone(),
+            error,
+        })?;
+    let stats = &mut out.stats;
+    if actions.len() != plan.actions.len() {
+        let summary = crate::validate(instance, &actions).map_err(|violation| SolveError::InvalidPlan {
+            planner: format!("{} (handoffs)", stats.planner),
+            seed: stats.seed,
+            violation,
+        })?;
+        stats.actions = summary.actions;
+        stats.buffers = summary.buffers;
+        stats.running_buffer = summary.running_buffer;
+        stats.proven_optimal = stats.actions == stats.lower_bound;
+        let figures = crate::execution::measure(instance, &actions);
+        stats.travel = figures.travel;
+        stats.execution_time_s = figures.time_s;
+        stats.weighted_actions = figures.weighted_actions;
+    }
+    stats.makespan_s = Some(schedule.makespan);
+    stats.handoffs = schedule.handoffs();
+    if several {
+        stats.scheduler = Some(schedule.scheduler.as_str().to_string());
+        plan.schedule = Some(schedule);
+    }
+    stats.time_s = budget.elapsed().as_secs_f64();
+    plan.actions = actions;
+    plan.stats = stats.clone();
+    Ok(out)
 }
 
 /// The outcome of a run that found `best`: its figures and the certificate in `stats`.

@@ -42,6 +42,7 @@ mod list;
 mod schedule;
 mod validate;
 
+pub(crate) use schedule::makespan_of;
 pub use schedule::{ScheduleError, schedule};
 pub use validate::{ScheduleSummary, ScheduleViolation, ScheduleViolationReason, validate_schedule};
 

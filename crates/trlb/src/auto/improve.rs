@@ -278,6 +278,8 @@ pub(super) fn promising(auto: &Auto, candidate: &[Action], incumbent: &[Action])
     match auto.config.objective {
         Objective::Actions => candidate.len() < incumbent.len(),
         Objective::Travel | Objective::Time => candidate.len() <= incumbent.len(),
+        // Under several arms a plan with more actions may have a shorter makespan.
+        Objective::Makespan => true,
         Objective::Weighted => {
             let instance = auto.run.scene.instance;
             let (c, i) = (
@@ -293,7 +295,7 @@ pub(super) fn promising(auto: &Auto, candidate: &[Action], incumbent: &[Action])
 /// under `travel` and `time`: a smaller cost, actions breaking ties).
 fn better(auto: &Auto, candidate: &[Action], incumbent: &[Action]) -> bool {
     match auto.config.objective {
-        o @ (Objective::Travel | Objective::Time) => {
+        o @ (Objective::Travel | Objective::Time | Objective::Makespan) => {
             let instance = auto.run.scene.instance;
             promising(auto, candidate, incumbent) && o.cost(instance, candidate) < o.cost(instance, incumbent)
         }
@@ -339,7 +341,9 @@ fn for_objective(auto: &Auto, candidate: Vec<Action>, best: &[Action]) -> Option
     }
     let scene = &auto.run.scene;
     let shorter = match objective {
-        Objective::Travel | Objective::Time => shorten_tour(scene, &candidate, &|| auto.limit().is_some()),
+        Objective::Travel | Objective::Time | Objective::Makespan => {
+            shorten_tour(scene, &candidate, &|| auto.limit().is_some())
+        }
         _ => None,
     };
     let candidate = shorter.unwrap_or(candidate);

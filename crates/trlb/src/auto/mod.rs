@@ -305,7 +305,7 @@ pub(crate) fn plan(
                 Objective::Weighted => {
                     improve::Bound::Weighted(weighted_bound(auto.run, &auto.base, config, start, goal))
                 }
-                Objective::Travel | Objective::Time => improve::Bound::Unknown,
+                Objective::Travel | Objective::Time | Objective::Makespan => improve::Bound::Unknown,
             };
             if auto.base.first_plan || bound.met(auto.run.scene.instance, &best.actions) {
                 return Ok(best);
@@ -343,7 +343,7 @@ fn weighted_bound(
 /// For an objective with a travel pass, `best` after buffer-visit removal when that is
 /// valid and shorter (recorded in the trace); `best` itself otherwise.
 fn removed_visits_first(auto: &Auto, config: &AutoConfig, mut best: Best) -> Best {
-    if !matches!(config.objective, Objective::Travel | Objective::Time) {
+    if !matches!(config.objective, Objective::Travel | Objective::Time | Objective::Makespan) {
         return best;
     }
     let shorter = improve::polished(auto, best.actions.clone());
