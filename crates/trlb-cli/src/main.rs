@@ -98,8 +98,8 @@ enum Command {
         /// Stop at the first plan (the anytime planner `auto` skips its improvement phase).
         #[arg(long)]
         first_plan: bool,
-        /// What to optimise: actions (default), travel, time or weighted (the planner's
-        /// name gets @OBJECTIVE).
+        /// What to optimise: actions (default), travel, time, weighted or makespan (the
+        /// planner's name gets @OBJECTIVE).
         #[arg(long)]
         objective: Option<String>,
         #[command(flatten)]

@@ -254,6 +254,9 @@ mod tests {
                 actions: 7,
                 by: "RBM-SP-BST".into(),
             }],
+            makespan_s: None,
+            handoffs: 0,
+            scheduler: None,
         }
     }
 

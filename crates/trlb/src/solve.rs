@@ -135,8 +135,10 @@ pub fn solve(
             max: search::OPTIMAL_MAX_OBJECTS,
         });
     }
-    if matches!(config.objective(), crate::Objective::Time | crate::Objective::Makespan)
-        && !instance.execution_time_known()
+    if matches!(
+        config.objective(),
+        crate::Objective::Time | crate::Objective::Makespan
+    ) && !instance.execution_time_known()
     {
         return Err(SolveError::NeedsSpeed {
             planner: stats.planner,

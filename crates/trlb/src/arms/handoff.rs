@@ -33,7 +33,9 @@ pub(crate) fn arm_reaches(instance: &Instance, arm: &Arm, p: (f64, f64)) -> bool
 
 /// The arms (indices) that reach `p`.
 pub(crate) fn reaching(instance: &Instance, arms: &[Arm], p: (f64, f64)) -> Vec<usize> {
-    (0..arms.len()).filter(|&a| arm_reaches(instance, &arms[a], p)).collect()
+    (0..arms.len())
+        .filter(|&a| arm_reaches(instance, &arms[a], p))
+        .collect()
 }
 
 /// `actions` with a handoff for every move no single arm makes, and per action of the result
@@ -46,7 +48,10 @@ pub(crate) fn insert_handoffs(
     let arms = instance.robot().arm_list();
     let scene = Scene::new(instance);
     let mut poses: Vec<Pose> = instance.objects().iter().map(|o| o.start).collect();
-    let (mut out, mut marks) = (Vec::with_capacity(actions.len()), Vec::with_capacity(actions.len()));
+    let (mut out, mut marks) = (
+        Vec::with_capacity(actions.len()),
+        Vec::with_capacity(actions.len()),
+    );
     let mut chosen: Vec<(f64, f64)> = Vec::new();
     for (k, a) in actions.iter().enumerate() {
         let from = poses[a.object];
@@ -66,9 +71,10 @@ pub(crate) fn insert_handoffs(
             let b = buffer_pose(&scene, &arms, &poses, a, p, &at_p, &at_q, &later, &chosen).ok_or(
                 ScheduleError::NoHandoffPose {
                     object: id,
-                    overlap: at_p
-                        .iter()
-                        .any(|&i| at_q.iter().any(|&j| overlap_box(instance, &arms[i], &arms[j]).is_some())),
+                    overlap: at_p.iter().any(|&i| {
+                        at_q.iter()
+                            .any(|&j| overlap_box(instance, &arms[i], &arms[j]).is_some())
+                    }),
                 },
             )?;
             chosen.push((b.x, b.y));
@@ -123,7 +129,9 @@ fn buffer_pose(
     let q = (action.to.x, action.to.y);
     let size = {
         let b = scene.footprint(action.object, action.to).aabb();
-        (b.max[0] - b.min[0]).min(b.max[1] - b.min[1]).max(instance.tolerance())
+        (b.max[0] - b.min[0])
+            .min(b.max[1] - b.min[1])
+            .max(instance.tolerance())
     };
     let mut candidates: Vec<(f64, (f64, f64), usize, usize)> = Vec::new();
     for &i in at_p {
@@ -134,7 +142,9 @@ fn buffer_pose(
             let axis = |lo: f64, hi: f64| -> Vec<f64> {
                 let hi = hi.max(lo);
                 let steps = (((hi - lo) / (size / 4.0)).ceil() as usize).clamp(1, GRID_MAX - 1);
-                (0..=steps).map(|s| lo + (hi - lo) * s as f64 / steps as f64).collect()
+                (0..=steps)
+                    .map(|s| lo + (hi - lo) * s as f64 / steps as f64)
+                    .collect()
             };
             for &x in &axis(c[0], c[1]) {
                 for &y in &axis(c[2], c[3]) {
@@ -146,7 +156,11 @@ fn buffer_pose(
             }
         }
     }
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.0.total_cmp(&b.1.0)).then(a.1.1.total_cmp(&b.1.1)));
+    candidates.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(a.1.0.total_cmp(&b.1.0))
+            .then(a.1.1.total_cmp(&b.1.1))
+    });
     let sep = instance.robot().arm_separation;
     let recent = &chosen[chosen.len().saturating_sub(RECENT)..];
     // (spacing from the recent handoffs' buffer points, clear of later places), best first.
@@ -168,5 +182,7 @@ fn buffer_pose(
         let spare = !strict || later.iter().all(|l| !scene.overlap(&f, l));
         (clear && spare).then_some(pose)
     };
-    TIERS.into_iter().find_map(|tier| candidates.iter().find_map(|c| free(c.1, tier)))
+    TIERS
+        .into_iter()
+        .find_map(|tier| candidates.iter().find_map(|c| free(c.1, tier)))
 }

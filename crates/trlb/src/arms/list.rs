@@ -36,7 +36,9 @@
 //! the makespan drops.
 
 use super::handoff::{arm_reaches, reaching};
-use super::{ArmModel, ArmPath, Schedule, ScheduleError, Scheduler, StepTimes, Timing, arm_models, closest_approach};
+use super::{
+    ArmModel, ArmPath, Schedule, ScheduleError, Scheduler, StepTimes, Timing, arm_models, closest_approach,
+};
 use crate::execution::dist;
 use crate::model::Instance;
 use crate::plan::Action;
@@ -74,7 +76,11 @@ pub(crate) struct Job {
 impl Job {
     /// The problem of `actions` (a valid plan, every action made by one arm) with `handoff`
     /// marks; Err names an action no arm can make alone.
-    pub(crate) fn new(instance: &Instance, actions: &[Action], handoff: &[bool]) -> Result<Job, ScheduleError> {
+    pub(crate) fn new(
+        instance: &Instance,
+        actions: &[Action],
+        handoff: &[bool],
+    ) -> Result<Job, ScheduleError> {
         let scene = Scene::new(instance);
         let order = Order::of(&scene, actions);
         let arms = instance.robot().arm_list();
@@ -185,7 +191,8 @@ impl<'j> State<'j> {
         let job = self.job;
         let m = &job.models[a];
         let from = self.arms[a].pos;
-        let to_place = dist(from, job.pick[k]) / m.speed + m.pick_s + dist(job.pick[k], job.place[k]) / m.speed;
+        let to_place =
+            dist(from, job.pick[k]) / m.speed + m.pick_s + dist(job.pick[k], job.place[k]) / m.speed;
         let mut lb = self.arms[a].free;
         let end_of = |e: usize| self.done[e].expect("a committed predecessor").t.end;
         if let Some(e) = job.same[k] {
@@ -259,7 +266,10 @@ impl<'j> State<'j> {
                 // Going home from its last end (perhaps begun before the window).
                 let way = [
                     (other.free, other.pos),
-                    (other.free + job.models[b].home_from(other.pos), job.models[b].home),
+                    (
+                        other.free + job.models[b].home_from(other.pos),
+                        job.models[b].home,
+                    ),
                 ];
                 let home = if other.free >= t0 {
                     let mut h = known.clone();
@@ -310,7 +320,10 @@ impl<'j> State<'j> {
         let still = times.last().copied();
         times.truncate(MAX_TRIES);
         times.extend(still);
-        times.into_iter().find(|&s| self.separated(k, a, s)).map(|s| (s, go(s)))
+        times
+            .into_iter()
+            .find(|&s| self.separated(k, a, s))
+            .map(|s| (s, go(s)))
     }
 
     fn commit(&mut self, k: usize, a: usize, start: f64, t: StepTimes) {
@@ -380,7 +393,11 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
             let p = job.pick[k];
             *job.can[k]
                 .iter()
-                .min_by(|&&a, &&b| dist(job.models[a].home, p).total_cmp(&dist(job.models[b].home, p)).then(a.cmp(&b)))
+                .min_by(|&&a, &&b| {
+                    dist(job.models[a].home, p)
+                        .total_cmp(&dist(job.models[b].home, p))
+                        .then(a.cmp(&b))
+                })
                 .expect("an arm")
         })
         .collect();

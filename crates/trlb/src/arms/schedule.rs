@@ -64,7 +64,9 @@ impl ScheduleError {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            ScheduleError::Unreachable { .. } | ScheduleError::NoHandoffPose { .. } | ScheduleError::NoSafeStart { .. }
+            ScheduleError::Unreachable { .. }
+                | ScheduleError::NoHandoffPose { .. }
+                | ScheduleError::NoSafeStart { .. }
         )
     }
 }

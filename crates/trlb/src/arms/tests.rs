@@ -68,7 +68,11 @@ pub(crate) fn plan_of(instance: &Instance) -> Vec<Action> {
 /// The replay check: every rule of the motion model recomputed from the starts.
 pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule) -> Result<(), String> {
     if s.timing.len() != actions.len() {
-        return Err(format!("{} timings for {} actions", s.timing.len(), actions.len()));
+        return Err(format!(
+            "{} timings for {} actions",
+            s.timing.len(),
+            actions.len()
+        ));
     }
     crate::validate(instance, actions).map_err(|v| format!("plan: {v}"))?;
     let arms = instance.robot().arm_list();
@@ -96,11 +100,17 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
             return Err(format!("action {k}: arm {} does not reach it", t.arm));
         }
         if t.start < free[t.arm] - 1e-9 * free[t.arm].max(1.0) {
-            return Err(format!("action {k}: arm {} busy until {}, starts {}", t.arm, free[t.arm], t.start));
+            return Err(format!(
+                "action {k}: arm {} busy until {}, starts {}",
+                t.arm, free[t.arm], t.start
+            ));
         }
         let st = m.step(t.start, pos[t.arm], p, q);
         if !rel(st.end, t.end) {
-            return Err(format!("action {k}: end {} but the model gives {}", t.end, st.end));
+            return Err(format!(
+                "action {k}: end {} but the model gives {}",
+                t.end, st.end
+            ));
         }
         (free[t.arm], pos[t.arm]) = (st.end, q);
         times[k] = Some(st);
@@ -108,11 +118,17 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
     let times: Vec<_> = times.into_iter().map(|t| t.expect("every action")).collect();
     // Standing intervals: (object, pose, from, to), from the pose's place to the next lift.
     let mut standing: Vec<(usize, Pose, f64, f64)> = Vec::new();
-    let mut current: Vec<(Pose, f64)> = instance.objects().iter().map(|o| (o.start, f64::NEG_INFINITY)).collect();
+    let mut current: Vec<(Pose, f64)> = instance
+        .objects()
+        .iter()
+        .map(|o| (o.start, f64::NEG_INFINITY))
+        .collect();
     let mut last_end = vec![f64::NEG_INFINITY; instance.len()];
     for (k, a) in actions.iter().enumerate() {
         if s.timing[k].start < last_end[a.object] {
-            return Err(format!("action {k}: starts before the object's previous action ends"));
+            return Err(format!(
+                "action {k}: starts before the object's previous action ends"
+            ));
         }
         last_end[a.object] = times[k].end;
         let (p, since) = current[a.object];
@@ -125,7 +141,10 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
     for (o, (p, since)) in current.into_iter().enumerate() {
         standing.push((o, p, since, f64::INFINITY));
     }
-    let prints: Vec<_> = standing.iter().map(|&(o, p, _, _)| instance.footprint(o, p)).collect();
+    let prints: Vec<_> = standing
+        .iter()
+        .map(|&(o, p, _, _)| instance.footprint(o, p))
+        .collect();
     for i in 0..standing.len() {
         for j in i + 1..standing.len() {
             let (a, b) = (standing[i], standing[j]);
@@ -213,8 +232,12 @@ fn disc(id: u64, s: (f64, f64), g: (f64, f64)) -> ObjectSpec {
 /// Two arms reaching disjoint halves (o = 0) and one disc crossing from left to right.
 fn crossing() -> (Instance, Vec<Action>) {
     let (ws, arms) = two_sided_arms(1.0, 0.0);
-    let single = Instance::new(None, ws, vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))])
-        .expect("valid");
+    let single = Instance::new(
+        None,
+        ws,
+        vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))],
+    )
+    .expect("valid");
     let plan = plan_of(&single);
     (with_arms(&single, arms), plan)
 }
@@ -232,8 +255,14 @@ fn an_unavoidable_handoff_is_made_in_the_overlap() {
         assert_eq!(two.objects()[actions[k].object].id, 4);
         // The buffer lies on the line both arms reach; the next action of that object takes
         // it on with the other arm.
-        assert!((actions[k].to.x - 1.0).abs() < 1e-9, "buffer at {:?}", actions[k].to);
-        let next = (k + 1..actions.len()).find(|&j| actions[j].object == actions[k].object).expect("next");
+        assert!(
+            (actions[k].to.x - 1.0).abs() < 1e-9,
+            "buffer at {:?}",
+            actions[k].to
+        );
+        let next = (k + 1..actions.len())
+            .find(|&j| actions[j].object == actions[k].object)
+            .expect("next");
         assert_ne!(sched.timing[k].arm, sched.timing[next].arm);
         assert!(sched.timing[next].start >= sched.timing[k].end);
     }
@@ -243,16 +272,29 @@ fn an_unavoidable_handoff_is_made_in_the_overlap() {
 fn a_move_with_no_overlap_is_refused_naming_the_object() {
     let (_, plan) = crossing();
     let (_, mut arms) = two_sided_arms(1.0, 0.0);
-    let ws = Workspace { width: 2.0, height: 1.0 };
+    let ws = Workspace {
+        width: 2.0,
+        height: 1.0,
+    };
     // Arm 1 now reaches only the right part beyond x = 1.2: no overlap with arm 0.
     arms[1].reach = Reach::Polygon {
         points: vec![[1.2, 0.0], [2.0, 0.0], [2.0, 1.0], [1.2, 1.0]],
     };
-    let single = Instance::new(None, ws, vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))])
-        .expect("valid");
+    let single = Instance::new(
+        None,
+        ws,
+        vec![disc(4, (0.3, 0.5), (1.7, 0.5)), disc(5, (0.5, 0.2), (0.5, 0.8))],
+    )
+    .expect("valid");
     let two = with_arms(&single, arms);
     let e = unchecked(&two, &plan, Scheduler::List, true).expect_err("no overlap");
-    assert_eq!(e, ScheduleError::NoHandoffPose { object: 4, overlap: false });
+    assert_eq!(
+        e,
+        ScheduleError::NoHandoffPose {
+            object: 4,
+            overlap: false
+        }
+    );
     assert!(e.to_string().starts_with("object 4: "), "{e}");
     assert!(e.is_bad_input());
 }
@@ -261,7 +303,6 @@ fn a_move_with_no_overlap_is_refused_naming_the_object() {
 fn three_arms_share_the_work() {
     // A 3 x 1 table: arms on the left and right reaching two thirds each, a third one above
     // the middle reaching the middle third.
-    let ws = Workspace { width: 3.0, height: 1.0 };
     let poly = |x0: f64, x1: f64| Reach::Polygon {
         points: vec![[x0, 0.0], [x1, 0.0], [x1, 1.0], [x0, 1.0]],
     };
@@ -308,7 +349,11 @@ fn one_arm_without_waits_makes_the_execution_time() {
     let (actions, sched) = unchecked(&single, &plan, Scheduler::Naive, true).expect("scheduled");
     replay_check(&single, &actions, &sched).expect("valid");
     let time = crate::execution::execution_time(&single, &plan, single.robot());
-    assert!((sched.makespan - time).abs() < 1e-9 * time, "{} vs {time}", sched.makespan);
+    assert!(
+        (sched.makespan - time).abs() < 1e-9 * time,
+        "{} vs {time}",
+        sched.makespan
+    );
     // The list schedule may reorder the plan within its partial order: valid all the same.
     let (actions, sched) = unchecked(&single, &plan, Scheduler::List, true).expect("scheduled");
     replay_check(&single, &actions, &sched).expect("valid");
@@ -347,3 +392,82 @@ fn stuck_rates() {
     }
 }
 
+/// The measurement (docs/RESULTS.md, "Several arms"): two arms, o in {0, 0.5, 1},
+/// discs at density 0.2/0.3/0.4, n = 10/20/40/100, instance seeds 0..10 (`TRLB_ARMS_SEEDS`
+/// to change), `auto` with `TRLB_ARMS_LIMIT` seconds (default 1). Per row: instances solved
+/// (a plan and a schedule), mean makespan / naive, at o = 1 the mean makespan / the single-arm
+/// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs.
+/// Every schedule is replayed by the check above.
+#[test]
+#[ignore = "a measurement (minutes): cargo test --release -p trlb --lib arms_measurement -- --ignored --nocapture"]
+fn arms_measurement() {
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let (seeds, limit) = (env("TRLB_ARMS_SEEDS", 10.0) as u64, env("TRLB_ARMS_LIMIT", 1.0));
+    let sizes: Vec<usize> = std::env::var("TRLB_ARMS_N")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.parse().ok()).collect())
+        .unwrap_or(vec![10, 20, 40, 100]);
+    let auto = PlannerConfig::default();
+    println!(
+        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for o in [1.0, 0.5, 0.0] {
+        for density in [0.2, 0.3, 0.4] {
+            for &n in &sizes {
+                let (mut solved, mut vs_naive, mut vs_single, mut plan_s, mut sched_ms, mut handoffs) =
+                    (0, vec![], vec![], vec![], 0.0f64, vec![]);
+                for seed in 0..seeds {
+                    let (single, two) = two_sided(n, density, o, seed);
+                    let budget = Budget::with_time_limit_secs(limit);
+                    let out = match crate::solve(&two, &auto, 7, &budget) {
+                        Ok(out) => out,
+                        Err(e) => {
+                            println!("<!-- o {o} d {density} n {n} seed {seed}: {e} -->");
+                            continue;
+                        }
+                    };
+                    let Some(plan) = out.plan else { continue };
+                    let sched = plan.schedule.as_ref().expect("a schedule");
+                    replay_check(&two, &plan.actions, sched).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+                    solved += 1;
+                    plan_s.push(out.stats.time_s);
+                    handoffs.push(sched.handoffs() as f64);
+                    let t = std::time::Instant::now();
+                    let again = unchecked(&two, &plan.actions, Scheduler::List, true).expect("scheduled");
+                    sched_ms = sched_ms.max(t.elapsed().as_secs_f64() * 1e3);
+                    // The same makespan (the handoffs are in the plan now, so not marked again).
+                    assert_eq!(again.1.makespan, sched.makespan);
+                    match unchecked(&two, &plan.actions, Scheduler::Naive, true) {
+                        Ok((a, naive)) => {
+                            replay_check(&two, &a, &naive).expect("a valid naive schedule");
+                            vs_naive.push(sched.makespan / naive.makespan);
+                        }
+                        Err(e) => println!("<!-- naive o {o} d {density} n {n} seed {seed}: {e} -->"),
+                    }
+                    if o == 1.0 {
+                        let one = crate::solve(&single, &auto, 7, &Budget::with_time_limit_secs(limit))
+                            .expect("solved");
+                        let time = one.stats.execution_time_s.expect("a speed");
+                        vs_single.push(sched.makespan / time);
+                    }
+                }
+                let mean = |v: &[f64]| {
+                    if v.is_empty() {
+                        "-".to_string()
+                    } else {
+                        format!("{:.3}", v.iter().sum::<f64>() / v.len() as f64)
+                    }
+                };
+                println!(
+                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} |",
+                    mean(&vs_naive),
+                    vs_naive.len(),
+                    mean(&vs_single),
+                    mean(&plan_s),
+                    mean(&handoffs)
+                );
+            }
+        }
+    }
+}

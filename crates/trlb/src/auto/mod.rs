@@ -343,7 +343,10 @@ fn weighted_bound(
 /// For an objective with a travel pass, `best` after buffer-visit removal when that is
 /// valid and shorter (recorded in the trace); `best` itself otherwise.
 fn removed_visits_first(auto: &Auto, config: &AutoConfig, mut best: Best) -> Best {
-    if !matches!(config.objective, Objective::Travel | Objective::Time | Objective::Makespan) {
+    if !matches!(
+        config.objective,
+        Objective::Travel | Objective::Time | Objective::Makespan
+    ) {
         return best;
     }
     let shorter = improve::polished(auto, best.actions.clone());
