@@ -691,7 +691,7 @@ mod tests {
     #[test]
     fn every_name_round_trips() {
         let names = every_name();
-        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 4 - 1);
+        assert_eq!(names.len(), (2 + 4 + 3 * 3 * 2 * 2 * 3 * 4) * 5 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);

@@ -124,7 +124,7 @@ pub enum Objective {
     Weighted,
     /// Shortest makespan over the robot's arms (ours, issue 30): the list schedule's
     /// ([`crate::arms::Scheduler::List`], compared without its local search); with one arm
-    /// the execution time.
+    /// the execution time (as `Time`, no schedule made).
     Makespan,
 }
 

@@ -263,7 +263,12 @@ fn scheduled(
     let Some(plan) = out.plan.as_mut() else {
         return Ok(out);
     };
-    if !several && config.objective() != crate::Objective::Makespan {
+    if !several {
+        // One arm: the makespan is the execution time (the motion model without waits).
+        if config.objective() == crate::Objective::Makespan {
+            out.stats.makespan_s = out.stats.execution_time_s;
+            plan.stats.makespan_s = out.stats.execution_time_s;
+        }
         return Ok(out);
     }
     let (actions, schedule) = crate::arms::schedule(instance, &plan.actions, crate::arms::Scheduler::List)

@@ -120,7 +120,7 @@ pub struct BenchArgs {
     /// Folder of heteTORO named shapes.
     #[arg(long)]
     pub shapes: Option<PathBuf>,
-    /// Objective of every planner: actions (default), travel, time or weighted; the planner
+    /// Objective of every planner: actions (default), travel, time, weighted or makespan; the planner
     /// names (the runs' keys) get @OBJECTIVE.
     #[arg(long)]
     pub objective: Option<String>,

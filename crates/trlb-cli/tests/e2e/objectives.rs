@@ -245,3 +245,27 @@ fn the_weighted_objective_buffers_the_light_objects() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(buffered(&json(&path)), vec![1, 2]);
 }
+
+#[test]
+fn the_makespan_objective_on_one_arm_is_the_execution_time() {
+    let demo = demo_path();
+    let path = scratch("makespan.json");
+    let o = trlb(&[
+        "solve",
+        demo.to_str().unwrap(),
+        "--objective",
+        "makespan",
+        "--speed",
+        "5",
+        "--max-expansions",
+        "2000",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let stats = &json(&path)["stats"];
+    assert_eq!(stats["planner"], "auto@makespan", "{stats}");
+    let makespan = stats["makespan_s"].as_f64().expect("a makespan");
+    assert_eq!(Some(makespan), stats["execution_time_s"].as_f64(), "{stats}");
+    assert!(stats.get("scheduler").is_none(), "one arm: no schedule, {stats}");
+}

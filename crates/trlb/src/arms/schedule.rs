@@ -102,7 +102,11 @@ pub(crate) fn unchecked(
 
 /// The makespan the list scheduler (without its local search) gives `actions`: what `auto`
 /// and the travel pass compare under `@makespan`; infinite when the plan cannot be scheduled.
+/// With one arm, the plan's execution time (the makespan of the plan's order without waits).
 pub(crate) fn makespan_of(instance: &Instance, actions: &[Action]) -> f64 {
+    if instance.robot().arm_list().len() < 2 {
+        return crate::execution::execution_time(instance, actions, instance.robot());
+    }
     unchecked(instance, actions, Scheduler::List, false).map_or(f64::INFINITY, |(_, s)| s.makespan)
 }
 

@@ -471,3 +471,26 @@ fn arms_measurement() {
         }
     }
 }
+
+#[test]
+#[ignore = "needs the arms merge"]
+fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
+    let (_, two) = two_sided(12, 0.3, 0.5, 1);
+    let out = crate::solve(
+        &two,
+        &PlannerConfig::default(),
+        7,
+        &Budget::unlimited().with_max_expansions(2000),
+    )
+    .expect("solved");
+    let plan = out.plan.expect("a plan");
+    assert_eq!(out.stats.planner, "auto@makespan");
+    let sched = plan.schedule.as_ref().expect("a schedule");
+    assert_eq!(out.stats.scheduler.as_deref(), Some("list"));
+    assert_eq!(out.stats.makespan_s, Some(sched.makespan));
+    assert_eq!(out.stats.handoffs, sched.handoffs());
+    assert_eq!(out.stats.actions, plan.actions.len());
+    crate::validate(&two, &plan.actions).expect("a valid plan");
+    super::super::validate_schedule(&two, &plan.actions, sched).expect("a valid schedule");
+    replay_check(&two, &plan.actions, sched).expect("valid");
+}
