@@ -37,10 +37,13 @@
 //! effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
 //! schedule (the straight-line motions checked exactly, segment pair by segment pair).
 
+mod handoff;
+mod list;
 mod schedule;
 mod setting;
 mod validate;
 
+pub(crate) use schedule::makespan_of;
 pub use schedule::{ScheduleError, schedule};
 pub use setting::{two_sided, two_sided_overlap};
 pub use validate::{
