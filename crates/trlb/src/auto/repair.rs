@@ -5,6 +5,8 @@
 //! `improve` has the validator replay it before it replaces the incumbent, so a bug here is
 //! a `SolveError`, never a wrong plan.
 
+use std::cmp::Reverse;
+
 use rand::RngExt;
 
 use super::improve::{
@@ -116,9 +118,13 @@ pub(super) fn repair(
 /// A randomised goal-first greedy from `from` to `to` of at most `limit` moves (`None` when
 /// it needs more, or finds no free buffer pose): while some object's target is free it goes
 /// there (objects waiting in a buffer first, then the one whose pose covers the most targets
-/// still to fill); otherwise the object that alone blocks the most targets (ties: the most
-/// blocked, then at random) goes to the free pose covering the fewest targets still to fill,
-/// among the poses objects have left and `rebuffer_samples` sampled ones. Every move is to a
+/// still to fill); otherwise a blocker goes to a free pose, among the poses objects have left
+/// and `rebuffer_samples` sampled ones: blockers taken in order of the targets they alone
+/// block (ties: the most blocked, then at random), the first `repair_greedy_blockers` of
+/// them and more only while none can free a target, the move preferred that frees a target
+/// its mover alone blocked, then whose pose covers the fewest targets still to fill. A move
+/// that frees nothing and leaves as many targets blocked is never made (such moves only
+/// shuffled one object over the target it blocks, at density 0.6, until `limit` ran out). Every move is to a
 /// pose clear of every other object at that moment, so the plan is valid by construction.
 /// Objects at their target in `from` stay (obstacles). Costs about the moves times the
 /// objects near each pose, plus the samples of each buffer move; `limit` bounds the moves
@@ -205,10 +211,21 @@ pub(super) fn greedy(
                     .map(|u| (sole[u], total[u], rng.random_range(0..1u32 << 16), u))
                     .collect();
                 order.sort_unstable_by(|a, b| b.cmp(a));
-                // The first of them with a free pose, the one covering the fewest targets.
-                let mut chosen = None;
-                for &(_, _, _, u) in order.iter().take(auto.config.repair_greedy_blockers.max(1)) {
-                    let mut best: Option<(usize, Pose)> = None;
+                // Among the first of them, the move that frees one of the mover's targets
+                // (those it alone blocks, which its new pose must not cover: a move that
+                // lands on the target it just left frees nothing, and the greedy would move
+                // it again and again), its pose covering the fewest targets still to fill,
+                // then freeing the most; the first such in the order.
+                let mut chosen: Option<(Reverse<bool>, usize, Reverse<usize>, usize, Pose)> = None;
+                for (k, &(s, _, _, u)) in order.iter().enumerate() {
+                    // Beyond the first few, only while no move frees a target.
+                    if k >= auto.config.repair_greedy_blockers.max(1) && chosen.is_some_and(|c| !c.0.0) {
+                        break;
+                    }
+                    let alone: Vec<usize> = match s {
+                        0 => Vec::new(),
+                        _ => (0..n).filter(|&t| left[t] && blockers[t] == [u]).collect(),
+                    };
                     let mut candidates: Vec<Pose> = vacated
                         .iter()
                         .map(|p| Pose::new(p.x, p.y, poses[u].theta))
@@ -221,27 +238,27 @@ pub(super) fn greedy(
                         if !scene.inside(&f) {
                             continue;
                         }
-                        let c = covered(&left, u, &f).len();
-                        if best.is_some_and(|(b, _)| c >= b) || !covering(&here, &poses, u, &f).is_empty() {
+                        let cov = covered(&left, u, &f);
+                        let freed = alone.iter().filter(|t| !cov.contains(t)).count();
+                        // A move that neither frees a target nor leaves fewer blocked is
+                        // no step forward.
+                        if freed == 0 && cov.len() >= total[u] {
                             continue;
                         }
-                        best = Some((c, p));
-                        if c == 0 {
-                            break;
+                        let key = (Reverse(freed > 0), cov.len(), Reverse(freed));
+                        if chosen.is_some_and(|(a, b, c, _, _)| key >= (a, b, c))
+                            || !covering(&here, &poses, u, &f).is_empty()
+                        {
+                            continue;
                         }
+                        chosen = Some((key.0, key.1, key.2, u, p));
                     }
-                    // The blocker whose pose covers the fewest targets (a buffer on a target
-                    // to fill costs a second move later); the first such in the order.
-                    if let Some((c, p)) = best
-                        && chosen.is_none_or(|(b, _, _)| c < b)
-                    {
-                        chosen = Some((c, u, p));
-                        if c == 0 {
-                            break;
-                        }
+                    // A move that frees a target and covers none cannot be beaten.
+                    if chosen.is_some_and(|(a, b, _, _, _)| !a.0 && b == 0) {
+                        break;
                     }
                 }
-                let chosen = chosen.map(|(_, u, p)| (u, p));
+                let chosen = chosen.map(|(_, _, _, u, p)| (u, p));
                 chosen?
             }
         };
