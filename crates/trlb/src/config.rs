@@ -282,6 +282,11 @@ pub struct AutoConfig {
     /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
     /// hundred collision tests a visit).
     pub rebuffer_samples: usize,
+    /// Buffer moves in a row of the repair's greedy that neither free a target nor leave fewer
+    /// blocked, before it gives up (2: with none, the shared D=0.5 n=60 pairs' gap at 1 s went
+    /// from 2.8 % to 3.2 %, with 2 or unbounded it stayed 2.8 %; unbounded, at D=0.6 n=60 such
+    /// moves ran the greedy out of moves on seeds 2, 3, 15: docs/RESULTS.md "Dense tables").
+    pub repair_greedy_idle_moves: usize,
 }
 
 impl Default for AutoConfig {
@@ -315,6 +320,7 @@ impl Default for AutoConfig {
             repair_greedy_restarts: 4,
             repair_greedy_blockers: 8,
             rebuffer_samples: 64,
+            repair_greedy_idle_moves: 2,
         }
     }
 }

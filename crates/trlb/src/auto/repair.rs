@@ -123,8 +123,9 @@ pub(super) fn repair(
 /// block (ties: the most blocked, then at random), the first `repair_greedy_blockers` of
 /// them and more only while none can free a target, the move preferred that frees a target
 /// its mover alone blocked, then whose pose covers the fewest targets still to fill. A move
-/// that frees nothing and leaves as many targets blocked is never made (such moves only
-/// shuffled one object over the target it blocks, at density 0.6, until `limit` ran out). Every move is to a
+/// that frees nothing and leaves as many targets blocked is made at most
+/// `repair_greedy_idle_moves` times in a row (unbounded, such moves shuffled one object over
+/// the target it blocks, at density 0.6, until `limit` ran out). Every move is to a
 /// pose clear of every other object at that moment, so the plan is valid by construction.
 /// Objects at their target in `from` stay (obstacles). Costs about the moves times the
 /// objects near each pose, plus the samples of each buffer move; `limit` bounds the moves
@@ -184,6 +185,8 @@ pub(super) fn greedy(
     let mut vacated: Vec<Pose> = Vec::new();
     let mut moves = Vec::new();
     let mut remaining = left.iter().filter(|&&l| l).count();
+    // Buffer moves in a row that were no step forward (see below).
+    let mut idle = 0usize;
     while remaining > 0 {
         if moves.len() >= limit || auto.limit().is_some() {
             return None;
@@ -216,7 +219,7 @@ pub(super) fn greedy(
                 // lands on the target it just left frees nothing, and the greedy would move
                 // it again and again), its pose covering the fewest targets still to fill,
                 // then freeing the most; the first such in the order.
-                let mut chosen: Option<(Reverse<bool>, usize, Reverse<usize>, usize, Pose)> = None;
+                let mut chosen: Option<(Reverse<bool>, usize, Reverse<usize>, usize, Pose, bool)> = None;
                 for (k, &(s, _, _, u)) in order.iter().enumerate() {
                     // Beyond the first few, only while no move frees a target.
                     if k >= auto.config.repair_greedy_blockers.max(1) && chosen.is_some_and(|c| !c.0.0) {
@@ -241,25 +244,27 @@ pub(super) fn greedy(
                         let cov = covered(&left, u, &f);
                         let freed = alone.iter().filter(|t| !cov.contains(t)).count();
                         // A move that neither frees a target nor leaves fewer blocked is
-                        // no step forward.
-                        if freed == 0 && cov.len() >= total[u] {
+                        // no step forward: allowed only a few times in a row.
+                        let forward = freed > 0 || cov.len() < total[u];
+                        if !forward && idle >= auto.config.repair_greedy_idle_moves {
                             continue;
                         }
                         let key = (Reverse(freed > 0), cov.len(), Reverse(freed));
-                        if chosen.is_some_and(|(a, b, c, _, _)| key >= (a, b, c))
+                        if chosen.is_some_and(|(a, b, c, ..)| key >= (a, b, c))
                             || !covering(&here, &poses, u, &f).is_empty()
                         {
                             continue;
                         }
-                        chosen = Some((key.0, key.1, key.2, u, p));
+                        chosen = Some((key.0, key.1, key.2, u, p, forward));
                     }
                     // A move that frees a target and covers none cannot be beaten.
-                    if chosen.is_some_and(|(a, b, _, _, _)| !a.0 && b == 0) {
+                    if chosen.is_some_and(|(a, b, ..)| !a.0 && b == 0) {
                         break;
                     }
                 }
-                let chosen = chosen.map(|(_, _, _, u, p)| (u, p));
-                chosen?
+                let (_, _, _, u, p, forward) = chosen?;
+                idle = if forward { 0 } else { idle + 1 };
+                (u, p)
             }
         };
         // The move: o leaves poses[o] for to_pose.
