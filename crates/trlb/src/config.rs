@@ -275,8 +275,8 @@ pub struct AutoConfig {
     /// Randomised greedy runs per repair window before its TRLB member (4; not measured on
     /// its own: each run stops once it is no shorter than the stretch).
     pub repair_greedy_restarts: usize,
-    /// Blockers the repair's greedy tries, best first, for a free buffer pose before it gives
-    /// up (8; not measured on its own).
+    /// Blockers the repair's greedy tries, best first, for a free buffer pose; the others only
+    /// when none of these has a move that frees a target (8; not measured on its own).
     pub repair_greedy_blockers: usize,
     /// Poses tried per buffer visit when buffer poses are re-chosen to free goals filled
     /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
