@@ -283,9 +283,10 @@ pub struct AutoConfig {
     /// hundred collision tests a visit).
     pub rebuffer_samples: usize,
     /// Buffer moves in a row of the repair's greedy that neither free a target nor leave fewer
-    /// blocked, before it gives up (2: with none, the shared D=0.5 n=60 pairs' gap at 1 s went
-    /// from 2.8 % to 3.2 %, with 2 or unbounded it stayed 2.8 %; unbounded, at D=0.6 n=60 such
-    /// moves ran the greedy out of moves on seeds 2, 3, 15: docs/RESULTS.md "Dense tables").
+    /// blocked, before it gives up (2: on a draft of the greedy's blocker scan, with none the
+    /// shared D=0.5 n=60 pairs' gap at 1 s went from 2.8 % to 3.2 %, with 2 or unbounded it
+    /// stayed 2.8 %; unbounded in the old greedy, at D=0.6 n=60 such moves ran it out of moves
+    /// on seeds 2, 3, 15: docs/RESULTS.md "Dense tables").
     pub repair_greedy_idle_moves: usize,
 }
 

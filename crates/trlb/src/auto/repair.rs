@@ -219,10 +219,10 @@ pub(super) fn greedy(
                 // lands on the target it just left frees nothing, and the greedy would move
                 // it again and again), its pose covering the fewest targets still to fill,
                 // then freeing the most; the first such in the order.
-                let mut chosen: Option<(Reverse<bool>, usize, Reverse<usize>, usize, Pose, bool)> = None;
+                let mut chosen: Option<BufferMove> = None;
                 for (k, &(s, _, _, u)) in order.iter().enumerate() {
                     // Beyond the first few, only while no move frees a target.
-                    if k >= auto.config.repair_greedy_blockers.max(1) && chosen.is_some_and(|c| !c.0.0) {
+                    if k >= auto.config.repair_greedy_blockers.max(1) && chosen.is_some_and(|c| !c.frees()) {
                         break;
                     }
                     let alone: Vec<usize> = match s {
@@ -250,21 +250,25 @@ pub(super) fn greedy(
                             continue;
                         }
                         let key = (Reverse(freed > 0), cov.len(), Reverse(freed));
-                        if chosen.is_some_and(|(a, b, c, ..)| key >= (a, b, c))
-                            || !covering(&here, &poses, u, &f).is_empty()
+                        if chosen.is_some_and(|c| key >= c.key) || !covering(&here, &poses, u, &f).is_empty()
                         {
                             continue;
                         }
-                        chosen = Some((key.0, key.1, key.2, u, p, forward));
+                        chosen = Some(BufferMove {
+                            key,
+                            object: u,
+                            pose: p,
+                            forward,
+                        });
                     }
                     // A move that frees a target and covers none cannot be beaten.
-                    if chosen.is_some_and(|(a, b, ..)| !a.0 && b == 0) {
+                    if chosen.is_some_and(|c| c.frees() && c.key.1 == 0) {
                         break;
                     }
                 }
-                let (_, _, _, u, p, forward) = chosen?;
-                idle = if forward { 0 } else { idle + 1 };
-                (u, p)
+                let chosen = chosen?;
+                idle = if chosen.forward { 0 } else { idle + 1 };
+                (chosen.object, chosen.pose)
             }
         };
         // The move: o leaves poses[o] for to_pose.
@@ -293,6 +297,25 @@ pub(super) fn greedy(
         }
     }
     Some(moves)
+}
+
+/// A buffer move the greedy considers, ranked by `key` (smallest first).
+#[derive(Clone, Copy)]
+struct BufferMove {
+    /// Whether it frees none of the targets its mover alone blocks (`false` first), the
+    /// targets still to fill its pose covers, and (reversed) how many it frees.
+    key: (Reverse<bool>, usize, Reverse<usize>),
+    object: usize,
+    pose: Pose,
+    /// It frees a target or leaves fewer blocked.
+    forward: bool,
+}
+
+impl BufferMove {
+    /// It frees a target its mover alone blocked.
+    fn frees(&self) -> bool {
+        self.key.0.0
+    }
 }
 
 /// Buffer poses re-chosen to free goals filled later, then buffer-visit removal: at each
