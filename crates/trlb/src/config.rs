@@ -300,8 +300,8 @@ pub struct AutoConfig {
     /// Randomised greedy runs per repair window before its TRLB member (4; not measured on
     /// its own: each run stops once it is no shorter than the stretch).
     pub repair_greedy_restarts: usize,
-    /// Blockers the repair's greedy tries, best first, for a free buffer pose before it gives
-    /// up (8; not measured on its own).
+    /// Blockers the repair's greedy tries, best first, for a free buffer pose; the others only
+    /// when none of these has a move that frees a target (8; not measured on its own).
     pub repair_greedy_blockers: usize,
     /// Poses tried per buffer visit when buffer poses are re-chosen to free goals filled
     /// later, and per buffer move of the repair's greedy (64; not measured on its own: a few
@@ -325,6 +325,12 @@ pub struct AutoConfig {
     /// more than 32 with the seed `auto` drew on seed 1, after which the rounds found nothing
     /// within 10 s).
     pub small_lead_expansions: u64,
+    /// Buffer moves in a row of the repair's greedy that neither free a target nor leave fewer
+    /// blocked, before it gives up (2: on a draft of the greedy's blocker scan, with none the
+    /// shared D=0.5 n=60 pairs' gap at 1 s went from 2.8 % to 3.2 %, with 2 or unbounded it
+    /// stayed 2.8 %; unbounded in the old greedy, at D=0.6 n=60 such moves ran it out of moves
+    /// on seeds 2, 3, 15: docs/RESULTS.md "Dense tables").
+    pub repair_greedy_idle_moves: usize,
 }
 
 impl Default for AutoConfig {
@@ -363,6 +369,7 @@ impl Default for AutoConfig {
             small_lead_area_ratio: 1.5,
             small_lead_time_share: 0.9,
             small_lead_expansions: 128,
+            repair_greedy_idle_moves: 2,
         }
     }
 }
