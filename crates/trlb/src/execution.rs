@@ -123,7 +123,7 @@ pub enum Objective {
     /// Smallest weighted action count.
     Weighted,
     /// Shortest makespan over the robot's arms (ours, issue 30): the list schedule's
-    /// ([`crate::arms::Scheduler::List`], compared without its local search); with one arm
+    /// (`Scheduler::List` of `trlb::arms`, compared without its local search); with one arm
     /// the execution time (as `Time`, no schedule made).
     Makespan,
 }
@@ -148,19 +148,6 @@ impl Objective {
             Objective::Weighted => "weighted",
             Objective::Makespan => "makespan",
         }
-    }
-
-    /// The plan's cost under this objective, lower is better: `(primary, actions)`, compared
-    /// lexicographically (actions break ties).
-    pub fn cost(&self, instance: &Instance, actions: &[Action]) -> (f64, usize) {
-        let primary = match self {
-            Objective::Actions => actions.len() as f64,
-            Objective::Travel => travel(instance, actions, instance.robot()),
-            Objective::Time => execution_time(instance, actions, instance.robot()),
-            Objective::Weighted => weighted_actions(instance, actions),
-            Objective::Makespan => crate::arms::makespan_of(instance, actions),
-        };
-        (primary, actions.len())
     }
 }
 

@@ -61,6 +61,7 @@ mod inspect;
 mod model;
 pub mod motion;
 mod plan;
+mod precedence;
 pub mod primitive;
 mod reach;
 mod rng;

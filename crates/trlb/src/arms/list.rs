@@ -2,7 +2,7 @@
 //! at its earliest start on its arm that keeps the plan's partial order and the arms apart.
 //!
 //! **Precedences** (from the motion model of [`super`], on the partial order of the travel
-//! pass, `travel::tour::Order`: an action stays after an earlier one it does not commute
+//! pass, `precedence::Order`: an action stays after an earlier one it does not commute
 //! with). For an earlier action `e` and a later `l`:
 //! - same object: `l.start >= e.end` (an object's actions do not overlap in time);
 //! - `l`'s place overlaps `e`'s pick-up footprint (other objects): `l.t_place > e.t_lift` (the
@@ -42,8 +42,8 @@ use super::{
 use crate::execution::dist;
 use crate::model::Instance;
 use crate::plan::Action;
+use crate::precedence::Order;
 use crate::scene::Scene;
-use crate::travel::tour::Order;
 
 type Point = (f64, f64);
 

@@ -43,7 +43,6 @@ mod schedule;
 mod setting;
 mod validate;
 
-pub(crate) use schedule::makespan_of;
 pub use schedule::{ScheduleError, schedule};
 pub use setting::{two_sided, two_sided_overlap};
 pub use validate::{

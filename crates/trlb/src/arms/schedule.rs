@@ -4,6 +4,7 @@
 use super::handoff::insert_handoffs;
 use super::list::{Job, list, naive};
 use super::{Schedule, ScheduleViolation, Scheduler};
+use crate::execution::{self, Objective};
 use crate::model::Instance;
 use crate::plan::Action;
 use crate::validate::Violation;
@@ -108,6 +109,25 @@ pub(crate) fn makespan_of(instance: &Instance, actions: &[Action]) -> f64 {
         return crate::execution::execution_time(instance, actions, instance.robot());
     }
     unchecked(instance, actions, Scheduler::List, false).map_or(f64::INFINITY, |(_, s)| s.makespan)
+}
+
+// The objectives' cost lives here, above `execution` (which defines `Objective` and the
+// single-arm figures) and beside the scheduler the makespan needs: `execution` must not
+// depend on `arms`.
+impl Objective {
+    /// The plan's cost under this objective, lower is better: `(primary, actions)`, compared
+    /// lexicographically (actions break ties).
+    pub fn cost(&self, instance: &Instance, actions: &[Action]) -> (f64, usize) {
+        let robot = instance.robot();
+        let primary = match self {
+            Objective::Actions => actions.len() as f64,
+            Objective::Travel => execution::travel(instance, actions, robot),
+            Objective::Time => execution::execution_time(instance, actions, robot),
+            Objective::Weighted => execution::weighted_actions(instance, actions),
+            Objective::Makespan => makespan_of(instance, actions),
+        };
+        (primary, actions.len())
+    }
 }
 
 #[cfg(test)]
