@@ -490,6 +490,7 @@ mod tests {
     use crate::execution::{RobotModel, travel};
     use crate::finish::{Checked, check_actions};
     use crate::model::Instance;
+    use crate::model::Pose;
     use crate::plan::ActionKind;
     use crate::rng::rng_from_seed;
     use crate::types::Shape;
