@@ -87,6 +87,7 @@ pub fn two_arm_schedule() -> Schedule {
         start,
         end,
         handoff,
+        retreat: false,
     };
     Schedule {
         timing: vec![

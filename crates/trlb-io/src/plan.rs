@@ -23,7 +23,8 @@ pub const PLAN_FORMAT: &str = "trlb-plan/1";
 /// times (`time_s`, and the `time_s` of each improvement).
 ///
 /// With a schedule ([`Plan::schedule`], a robot with several arms) each action also carries
-/// `arm`, `start` and `end` (and `"handoff": true` on the first half of a handoff), and a
+/// `arm`, `start` and `end` (and `"handoff": true` on the first half of a handoff,
+/// `"retreat": true` on an action after which the arm returns home), and a
 /// top-level `schedule` object after the actions gives `scheduler`, `makespan`, `handoffs` and
 /// `arms` (the robot's arm count). Without one the file is exactly what it was before
 /// schedules existed.
@@ -55,11 +56,12 @@ pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) 
             let timing = plan.schedule.as_ref().map_or(String::new(), |s| {
                 let t = s.timing[k];
                 format!(
-                    ", \"arm\": {}, \"start\": {}, \"end\": {}{}",
+                    ", \"arm\": {}, \"start\": {}, \"end\": {}{}{}",
                     t.arm,
                     json::num(t.start),
                     json::num(t.end),
-                    if t.handoff { ", \"handoff\": true" } else { "" }
+                    if t.handoff { ", \"handoff\": true" } else { "" },
+                    if t.retreat { ", \"retreat\": true" } else { "" }
                 )
             });
             out.push_str(&format!(
@@ -109,9 +111,9 @@ pub fn schedule_from_json(inst: &Instance, text: &str) -> Result<Option<Schedule
 
 /// The actions of a `trlb-plan/1` text ([`plan_from_json`]) and its schedule: `None` when the
 /// file has no top-level `schedule` object (and then no action may carry `arm`, `start`,
-/// `end` or `handoff`). With one, every action needs `arm` (an index of the robot's arm list,
-/// [`trlb::RobotModel::arm_list`]), `start` and `end` (numbers, seconds); `handoff` is
-/// optional (`false`). The `schedule` object needs `scheduler` (`"naive"` or `"list"`),
+/// `end`, `handoff` or `retreat`). With one, every action needs `arm` (an index of the robot's
+/// arm list, [`trlb::RobotModel::arm_list`]), `start` and `end` (numbers, seconds); `handoff`
+/// and `retreat` are optional (`false`). The `schedule` object needs `scheduler` (`"naive"` or `"list"`),
 /// `makespan` (a number of seconds), `handoffs` (the number of actions marked `handoff`) and
 /// `arms` (the robot's arm count). Errors ([`IoError::Format`]) name the action and the
 /// field, or the `schedule` object's field. Whether the schedule is valid is
@@ -200,7 +202,7 @@ pub fn plan_and_schedule_from_json(
 }
 
 /// The per-action fields of a schedule.
-const TIMING_KEYS: [&str; 4] = ["arm", "start", "end", "handoff"];
+const TIMING_KEYS: [&str; 5] = ["arm", "start", "end", "handoff", "retreat"];
 
 /// The top-level `schedule` object's fields.
 struct Header {
@@ -248,7 +250,7 @@ fn count(obj: &Map<String, Value>, key: &str) -> Result<usize, String> {
     usize::try_from(n).map_err(|_| format!("\"{key}\" is too large: {n}"))
 }
 
-/// One action's `arm`, `start`, `end` and `handoff`, the arm an index below `arms`.
+/// One action's `arm`, `start`, `end`, `handoff` and `retreat`, the arm an index below `arms`.
 fn action_timing(obj: &Map<String, Value>, arms: usize) -> Result<Timing, String> {
     let arm = count(obj, "arm")?;
     if arm >= arms {
@@ -259,21 +261,17 @@ fn action_timing(obj: &Map<String, Value>, arms: usize) -> Result<Timing, String
     }
     let start = json::number_field(obj, "start")?;
     let end = json::number_field(obj, "end")?;
-    let handoff = match obj.get("handoff") {
-        None => false,
-        Some(Value::Bool(b)) => *b,
-        Some(other) => {
-            return Err(format!(
-                "\"handoff\" must be true or false, got {}",
-                describe(other)
-            ));
-        }
+    let flag = |key: &str| match obj.get(key) {
+        None => Ok(false),
+        Some(Value::Bool(b)) => Ok(*b),
+        Some(other) => Err(format!("\"{key}\" must be true or false, got {}", describe(other))),
     };
     Ok(Timing {
         arm,
         start,
         end,
-        handoff,
+        handoff: flag("handoff")?,
+        retreat: flag("retreat")?,
     })
 }
 

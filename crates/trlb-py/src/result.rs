@@ -111,7 +111,8 @@ impl PySolveResult {
     /// The plan's schedule over the robot's arms (issue 30): `None` without one (a single
     /// arm, or no plan), else one dict per action, aligned with `actions`: `arm` (index in
     /// the robot's arm list), `start` and `end` (seconds), `handoff` (true on the first half
-    /// of a handoff) — the per-action fields of the plan file.
+    /// of a handoff), `retreat` (true when the arm returns home after the action) — the
+    /// per-action fields of the plan file.
     #[getter]
     fn schedule<'py>(&self, py: Python<'py>) -> PyResult<Option<Vec<Bound<'py, PyDict>>>> {
         let Some(schedule) = self.outcome.plan.as_ref().and_then(|p| p.schedule.as_ref()) else {
@@ -126,6 +127,7 @@ impl PySolveResult {
                 d.set_item("start", t.start)?;
                 d.set_item("end", t.end)?;
                 d.set_item("handoff", t.handoff)?;
+                d.set_item("retreat", t.retreat)?;
                 Ok(d)
             })
             .collect::<PyResult<Vec<_>>>()

@@ -179,6 +179,11 @@ pub struct Timing {
     /// True when the action is the first half of a handoff: it places its object in the
     /// overlap of two reach regions for another arm to take it on.
     pub handoff: bool,
+    /// True when the arm retreats after this action: it returns to its home (a straight line
+    /// at its speed) and waits there; its next action starts from home, no earlier than this
+    /// action's `end` plus the return time. Set by the schedulers where an arm waiting at its
+    /// place point would block another arm (a handoff's buffer), see `trlb::arms`.
+    pub retreat: bool,
 }
 
 /// How a schedule was made.

@@ -306,10 +306,48 @@ fn a_schedule_round_trips_through_the_plan_file() {
 }
 
 #[test]
+fn a_retreat_is_written_only_where_marked_and_read_back() {
+    let inst = two_arm_instance();
+    let plain = plan_to_json(&inst, &scheduled_plan(&inst), None);
+    assert!(!plain.contains("\"retreat\""), "{plain}");
+    let mut p = scheduled_plan(&inst);
+    p.schedule.as_mut().unwrap().timing[0].retreat = true;
+    let text = plan_to_json(&inst, &p, None);
+    assert!(
+        text.contains("\"handoff\": true, \"retreat\": true }"),
+        "{text}"
+    );
+    assert_eq!(text.matches("\"retreat\"").count(), 1, "{text}");
+    let back = schedule_from_json(&inst, &text).unwrap();
+    assert_eq!(back, p.schedule, "bit for bit");
+    // `false` written by hand reads as absent.
+    let mut v: serde_json::Value = serde_json::from_str(&plain).unwrap();
+    v["actions"][1]["retreat"] = serde_json::json!(false);
+    let s = schedule_from_json(&inst, &v.to_string()).unwrap().unwrap();
+    assert!(s.timing.iter().all(|t| !t.retreat));
+    // Without a schedule the key is refused like the other timing keys.
+    let mut v: serde_json::Value = serde_json::from_str(&plain).unwrap();
+    let top = v.as_object_mut().unwrap();
+    top.remove("schedule");
+    for a in top["actions"].as_array_mut().unwrap() {
+        let a = a.as_object_mut().unwrap();
+        for key in ["arm", "start", "end", "handoff"] {
+            a.remove(key);
+        }
+    }
+    v["actions"][2]["retreat"] = serde_json::json!(true);
+    let e = schedule_from_json(&inst, &v.to_string()).unwrap_err().to_string();
+    assert!(
+        e.contains("action 2: \"retreat\" is given but the file has no \"schedule\" object"),
+        "{e}"
+    );
+}
+
+#[test]
 fn a_plan_without_a_schedule_is_written_as_before_and_reads_none() {
     let inst = instance();
     let text = plan_to_json(&inst, &plan(&inst), None);
-    for key in ["\"schedule\"", "\"arm\"", "\"start\"", "\"end\"", "\"handoff\""] {
+    for key in ["\"schedule\"", "\"arm\"", "\"start\"", "\"end\"", "\"handoff\"", "\"retreat\""] {
         assert!(!text.contains(key), "{key} in {text}");
     }
     assert_eq!(schedule_from_json(&inst, &text).unwrap(), None);
@@ -370,6 +408,10 @@ fn malformed_schedule_fields_are_refused_naming_the_action_and_the_field() {
         (
             Box::new(|v| v["actions"][0]["handoff"] = json!(1)),
             "action 0: \"handoff\" must be true or false, got the number 1",
+        ),
+        (
+            Box::new(|v| v["actions"][0]["retreat"] = json!("yes")),
+            "action 0: \"retreat\" must be true or false, got the string \"yes\"",
         ),
         (
             Box::new(|v| v["schedule"]["scheduler"] = json!("magic")),

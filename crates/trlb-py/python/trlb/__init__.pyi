@@ -143,7 +143,7 @@ class SolveResult:
     @property
     def schedule(self) -> Optional[List[Dict[str, Any]]]:
         """None without a schedule (one arm, or no plan); else per action, aligned with
-        ``actions``: ``{"arm": int, "start": float, "end": float, "handoff": bool}``."""
+        ``actions``: ``{"arm": int, "start": float, "end": float, "handoff": bool, "retreat": bool}``."""
     @property
     def makespan(self) -> Optional[float]:
         """Seconds until the last arm is back home under the schedule; None without one."""

@@ -7,7 +7,8 @@
 //! inside the workspace, within both arms' reach, clear of every object standing then (the
 //! moving object excepted: it is held). Nothing else needs it to stay free, because the next
 //! action of the plan takes the object on at once. Candidates are a grid over the box of the
-//! two reach regions' overlap (within the workspace), tried in order of the detour
+//! two reach regions' overlap (within the workspace; when none is free, a finer grid over the
+//! part of that box where the object fits on the table), tried in order of the detour
 //! `|pick - b| + |b - place|`; a candidate clear of every later place of another object is
 //! preferred (no later action then has to wait for the second arm to clear it, and the arm
 //! that placed it can leave for its next action before the other one arrives). The result is
@@ -125,23 +126,57 @@ fn buffer_pose(
     later: &[Footprint],
     chosen: &[(f64, f64)],
 ) -> Option<Pose> {
+    let first = |fine| {
+        let candidates = candidates(scene, arms, action, p, at_p, at_q, fine);
+        free_candidate(scene, poses, action, later, chosen, &candidates)
+    };
+    first(false).or_else(|| first(true))
+}
+
+/// The candidate buffer points of [`buffer_pose`], the nearest detour first: a grid over each
+/// overlap box with a quarter of the object's size as its step, or (`fine`) over the part of
+/// the box where the object fits on the table with a sixteenth (a free gap narrower than the
+/// coarse step, or at the table's edge, is found).
+fn candidates(
+    scene: &Scene,
+    arms: &[Arm],
+    action: &Action,
+    p: (f64, f64),
+    at_p: &[usize],
+    at_q: &[usize],
+    fine: bool,
+) -> Vec<(f64, (f64, f64), usize, usize)> {
     let instance = scene.instance;
     let q = (action.to.x, action.to.y);
-    let size = {
-        let b = scene.footprint(action.object, action.to).aabb();
-        (b.max[0] - b.min[0])
-            .min(b.max[1] - b.min[1])
-            .max(instance.tolerance())
-    };
+    let b = scene.footprint(action.object, action.to).aabb();
+    let size = (b.max[0] - b.min[0])
+        .min(b.max[1] - b.min[1])
+        .max(instance.tolerance());
+    // How far the footprint reaches beyond its reference point on each side.
+    let (left, right) = (q.0 - b.min[0], b.max[0] - q.0);
+    let (below, above) = (q.1 - b.min[1], b.max[1] - q.1);
+    let ws = instance.workspace();
     let mut candidates: Vec<(f64, (f64, f64), usize, usize)> = Vec::new();
     for &i in at_p {
         for &j in at_q {
-            let Some(c) = overlap_box(instance, &arms[i], &arms[j]) else {
+            let Some(mut c) = overlap_box(instance, &arms[i], &arms[j]) else {
                 continue;
             };
+            if fine {
+                c = [
+                    c[0].max(left),
+                    c[1].min(ws.width - right),
+                    c[2].max(below),
+                    c[3].min(ws.height - above),
+                ];
+                if c[0] > c[1] || c[2] > c[3] {
+                    continue;
+                }
+            }
+            let step = if fine { size / 16.0 } else { size / 4.0 };
             let axis = |lo: f64, hi: f64| -> Vec<f64> {
                 let hi = hi.max(lo);
-                let steps = (((hi - lo) / (size / 4.0)).ceil() as usize).clamp(1, GRID_MAX - 1);
+                let steps = (((hi - lo) / step).ceil() as usize).clamp(1, GRID_MAX - 1);
                 (0..=steps)
                     .map(|s| lo + (hi - lo) * s as f64 / steps as f64)
                     .collect()
@@ -161,6 +196,20 @@ fn buffer_pose(
             .then(a.1.0.total_cmp(&b.1.0))
             .then(a.1.1.total_cmp(&b.1.1))
     });
+    candidates
+}
+
+/// The first of `candidates` free for `action`'s object (see [`buffer_pose`]), by tiers of
+/// spacing from the recent buffer points and clearance of `later`.
+fn free_candidate(
+    scene: &Scene,
+    poses: &[Pose],
+    action: &Action,
+    later: &[Footprint],
+    chosen: &[(f64, f64)],
+    candidates: &[(f64, (f64, f64), usize, usize)],
+) -> Option<Pose> {
+    let instance = scene.instance;
     let sep = instance.robot().arm_separation;
     let recent = &chosen[chosen.len().saturating_sub(RECENT)..];
     // (spacing from the recent handoffs' buffer points, clear of later places), best first.

@@ -119,6 +119,12 @@ impl Job {
     fn len(&self) -> usize {
         self.pick.len()
     }
+
+    /// Whether the arm retreats right after action `k` whoever makes it: a handoff's
+    /// placement (the arm would wait at the buffer, where the other arm must go next).
+    fn retreat(&self, k: usize) -> bool {
+        self.handoff[k]
+    }
 }
 
 /// One arm while the schedule is built.
@@ -134,6 +140,8 @@ struct ArmState {
     left: usize,
     /// Whether it has made an action.
     used: bool,
+    /// Its last committed action.
+    last: Option<usize>,
 }
 
 /// A committed action.
@@ -142,6 +150,8 @@ struct Done {
     arm: usize,
     start: f64,
     t: StepTimes,
+    /// The arm retreats home after it.
+    retreat: bool,
 }
 
 /// Relative slack added to a time bound so that rounding never turns a strict precedence into
@@ -150,6 +160,7 @@ fn slack(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
+#[derive(Clone)]
 struct State<'j> {
     job: &'j Job,
     arms: Vec<ArmState>,
@@ -179,6 +190,7 @@ impl<'j> State<'j> {
                     pos: m.home,
                     left,
                     used: false,
+                    last: None,
                 })
                 .collect(),
             done: vec![None; job.len()],
@@ -241,8 +253,9 @@ impl<'j> State<'j> {
     }
 
     /// Whether arm `a` making `k` at `start` keeps its distance to every other arm whatever
-    /// the futures (see the module's documentation).
-    fn separated(&self, k: usize, a: usize, start: f64) -> bool {
+    /// the futures (see the module's documentation; after a `retreat` its only future is the
+    /// way home).
+    fn separated(&self, k: usize, a: usize, start: f64, retreat: bool) -> bool {
         let job = self.job;
         if job.sep <= 0.0 {
             return true;
@@ -252,7 +265,7 @@ impl<'j> State<'j> {
         let mut mine_home = mine.clone();
         mine_home.push((home_at, job.models[a].home));
         let mut own: Vec<&ArmPath> = vec![&mine_home];
-        if self.arms[a].left > 1 {
+        if self.arms[a].left > 1 && !retreat {
             own.push(&mine);
         }
         let need = job.sep + job.eps_len;
@@ -298,10 +311,11 @@ impl<'j> State<'j> {
     /// when none of the starts tried does.
     fn earliest(&self, k: usize, a: usize, wait_all: bool) -> Option<(f64, StepTimes)> {
         let lb = self.bound(k, a, wait_all);
+        let retreat = self.job.retreat(k);
         let job = self.job;
         let m = &job.models[a];
         let go = |s: f64| m.step(s, self.arms[a].pos, job.pick[k], job.place[k]);
-        if self.separated(k, a, lb) {
+        if self.separated(k, a, lb, retreat) {
             return Some((lb, go(lb)));
         }
         let mut times: Vec<f64> = self
@@ -322,7 +336,7 @@ impl<'j> State<'j> {
         times.extend(still);
         times
             .into_iter()
-            .find(|&s| self.separated(k, a, s))
+            .find(|&s| self.separated(k, a, s, retreat))
             .map(|s| (s, go(s)))
     }
 
@@ -337,10 +351,44 @@ impl<'j> State<'j> {
         st.free = t.end;
         st.pos = job.place[k];
         st.used = true;
+        st.last = Some(k);
         for &b in &self.counted[k] {
             self.arms[b].left -= 1;
         }
-        self.done[k] = Some(Done { arm: a, start, t });
+        self.done[k] = Some(Done {
+            arm: a,
+            start,
+            t,
+            retreat: false,
+        });
+        if job.retreat(k) {
+            self.retreat(a);
+        }
+    }
+
+    /// Sends arm `a` home right after its last action (marked as a retreat): always safe,
+    /// since every path committed after that action was checked against `a` going home from
+    /// its end, and that action's own check covered its way home.
+    fn retreat(&mut self, a: usize) {
+        let m = &self.job.models[a];
+        let st = &mut self.arms[a];
+        let Some(k) = st.last else { return };
+        let back = st.free + m.home_from(st.pos);
+        st.path.push((back, m.home));
+        (st.free, st.pos) = (back, m.home);
+        if let Some(d) = self.done[k].as_mut() {
+            d.retreat = true;
+        }
+    }
+
+    /// The arms that may retreat: used, not home (and not retreated yet), with actions left.
+    fn may_retreat(&self) -> Vec<usize> {
+        (0..self.arms.len())
+            .filter(|&a| {
+                let st = &self.arms[a];
+                st.used && st.left > 0 && self.done[st.last.expect("used")].is_some_and(|d| !d.retreat)
+            })
+            .collect()
     }
 
     fn makespan(&self) -> f64 {
@@ -367,6 +415,7 @@ impl<'j> State<'j> {
                         start: d.start,
                         end: d.t.end,
                         handoff: job.handoff[k],
+                        retreat: d.retreat,
                     }
                 })
                 .collect(),
@@ -409,34 +458,64 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
     let mut state = State::new(job, job.can.clone());
     let mut head = vec![0; queues.len()];
     for _ in 0..m {
-        let mut best: Option<(f64, usize, usize, StepTimes)> = None;
-        for (a, q) in queues.iter().enumerate() {
-            let Some(&k) = q.get(head[a]) else { continue };
-            if !job.pred[k].iter().all(|&e| state.done[e].is_some()) {
-                continue;
+        let pick = |state: &State| {
+            let mut best: Option<(f64, usize, usize, StepTimes)> = None;
+            for (a, q) in queues.iter().enumerate() {
+                let Some(&k) = q.get(head[a]) else { continue };
+                if !job.pred[k].iter().all(|&e| state.done[e].is_some()) {
+                    continue;
+                }
+                if let Some((s, t)) = state.earliest(k, a, true)
+                    && best.is_none_or(|b| (s, k) < (b.0, b.1))
+                {
+                    best = Some((s, k, a, t));
+                }
             }
-            if let Some((s, t)) = state.earliest(k, a, true)
-                && best.is_none_or(|b| (s, k) < (b.0, b.1))
-            {
-                best = Some((s, k, a, t));
+            if best.is_none() {
+                // Every head is blocked by another arm waiting in its way: the first action
+                // not committed (all its predecessors are) goes to another arm that can
+                // start it.
+                let k = (0..m).find(|&k| state.done[k].is_none()).expect("an action left");
+                best = job.can[k]
+                    .iter()
+                    .filter(|&&b| b != arm_of[k])
+                    .find_map(|&b| state.earliest(k, b, true).map(|(s, t)| (s, k, b, t)));
             }
-        }
-        if best.is_none() {
-            // Every head is blocked by another arm waiting in its way: the first action not
-            // committed (all its predecessors are) goes to another arm that can start it.
-            let k = (0..m).find(|&k| state.done[k].is_none()).expect("an action left");
-            best = job.can[k]
-                .iter()
-                .filter(|&&b| b != arm_of[k])
-                .find_map(|&b| state.earliest(k, b, true).map(|(s, t)| (s, k, b, t)));
-        }
-        let Some((s, k, a, t)) = best else {
+            best
+        };
+        let Some((s, k, a, t)) = unstick(&mut state, pick) else {
             return Err(stuck(job, &state));
         };
         state.commit(k, a, s, t);
         head[arm_of[k]] += 1;
     }
     Ok(state.into_schedule(Scheduler::Naive))
+}
+
+/// `pick` on `state`; when it finds nothing (an arm waiting where another must go), the same
+/// after one idle arm's retreat (the arms that may retreat in the order they became idle,
+/// the first that unblocks kept), else after all of theirs. `None` when still stuck.
+fn unstick<'j, T>(state: &mut State<'j>, pick: impl Fn(&State<'j>) -> Option<T>) -> Option<T> {
+    if let Some(x) = pick(state) {
+        return Some(x);
+    }
+    let mut arms = state.may_retreat();
+    arms.sort_by(|&a, &b| state.arms[a].free.total_cmp(&state.arms[b].free).then(a.cmp(&b)));
+    for &b in &arms {
+        let mut trial = state.clone();
+        trial.retreat(b);
+        if let Some(x) = pick(&trial) {
+            *state = trial;
+            return Some(x);
+        }
+    }
+    if arms.len() < 2 {
+        return None;
+    }
+    for &b in &arms {
+        state.retreat(b);
+    }
+    pick(state)
 }
 
 /// The error when no action can be committed: the first uncommitted action's object.
@@ -462,28 +541,31 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
     }
     let mut ready: Vec<usize> = (0..m).filter(|&k| missing[k] == 0).collect();
     for _ in 0..m {
-        // Lower bounds first (no separation), then the exact earliest in that order.
-        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
-        for &k in &ready {
-            for a in arms_of(k) {
-                let s = state.bound(k, a, false);
-                let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
-                pairs.push((t.end, k, a));
+        let pick = |state: &State| {
+            // Lower bounds first (no separation), then the exact earliest in that order.
+            let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+            for &k in &ready {
+                for a in arms_of(k) {
+                    let s = state.bound(k, a, false);
+                    let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
+                    pairs.push((t.end, k, a));
+                }
             }
-        }
-        pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-        let mut best: Option<(f64, f64, usize, usize, StepTimes)> = None;
-        for &(lb_end, k, a) in &pairs {
-            if best.is_some_and(|b| b.0 < lb_end) {
-                break;
+            pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+            let mut best: Option<(f64, f64, usize, usize, StepTimes)> = None;
+            for &(lb_end, k, a) in &pairs {
+                if best.is_some_and(|b| b.0 < lb_end) {
+                    break;
+                }
+                if let Some((s, t)) = state.earliest(k, a, false)
+                    && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
+                {
+                    best = Some((t.end, s, k, a, t));
+                }
             }
-            if let Some((s, t)) = state.earliest(k, a, false)
-                && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
-            {
-                best = Some((t.end, s, k, a, t));
-            }
-        }
-        let Some((_, s, k, a, t)) = best else {
+            best
+        };
+        let Some((_, s, k, a, t)) = unstick(&mut state, pick) else {
             return Err(stuck(job, &state));
         };
         state.commit(k, a, s, t);

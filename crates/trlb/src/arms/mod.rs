@@ -21,8 +21,12 @@
 //!    schedule gives `end`, the validator recomputes it).
 //!
 //! Between two actions an arm waits at its last place point; its actions never overlap in
-//! time. After its last action an arm returns to its home; the **makespan** is the time the
-//! last arm is back home (0 for an empty plan). With one arm and no waits the makespan is the
+//! time. An action marked [`Timing::retreat`] is followed by a **retreat**: the arm returns to
+//! its home in a straight line at its speed right after the place (back at `end` plus the
+//! return time) and waits there; its next action leaves from home, no earlier than that.
+//! (An arm waiting at a handoff's buffer would otherwise keep the other arm from taking the
+//! object on.) After its last action an arm returns to its home; the **makespan** is the time
+//! the last arm is back home (0 for an empty plan). With one arm and no waits the makespan is the
 //! plan's execution time ([`crate::execution::execution_time`]).
 //!
 //! A **handoff** is an object's move that no single arm can make (one arm reaches its pick
@@ -146,7 +150,9 @@ pub(crate) fn arm_models(instance: &Instance) -> Vec<ArmModel> {
 pub type ArmPath = Vec<(f64, (f64, f64))>;
 
 /// The end-effector paths of every arm under `schedule` for `actions` (the module's motion
-/// model; the schedule's `end`s are not trusted, each path is recomputed from the starts), and
+/// model; the schedule's `end`s are not trusted, each path is recomputed from the starts; a
+/// retreat adds the home waypoint right after its action's place, and the arm's next action
+/// leaves from there), and
 /// the time the last arm is home. Positions are the pick and place points of the actions,
 /// where each object stands when its action starts in the plan's order.
 pub(crate) fn arm_paths(
@@ -182,6 +188,9 @@ pub(crate) fn arm_paths(
         path.push((s.t_lift, pick_of[i]));
         path.push((s.t_place, place));
         path.push((s.end, place));
+        if t.retreat {
+            path.push((s.end + m.home_from(place), m.home));
+        }
     }
     let mut makespan: f64 = 0.0;
     if !actions.is_empty() {

@@ -5,6 +5,7 @@
 use super::super::handoff::arm_reaches;
 use super::super::{Schedule, Scheduler, arm_models, arm_paths, closest_approach};
 use super::*;
+use crate::execution::dist;
 use crate::geometry::overlaps;
 use crate::model::{ObjectSpec, Pose};
 use crate::types::{Arm, Reach, RobotModel, Shape, Unit, Workspace};
@@ -112,7 +113,12 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
                 t.end, st.end
             ));
         }
-        (free[t.arm], pos[t.arm]) = (st.end, q);
+        // A retreat: back home before the arm's next action, which leaves from there.
+        (free[t.arm], pos[t.arm]) = if t.retreat {
+            (st.end + dist(q, m.home) / m.speed, m.home)
+        } else {
+            (st.end, q)
+        };
         times[k] = Some(st);
     }
     let times: Vec<_> = times.into_iter().map(|t| t.expect("every action")).collect();
@@ -177,10 +183,10 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
 
 #[test]
 fn every_schedule_passes_the_replay_check_at_every_overlap() {
-    // Under the motion model an arm waits where it placed last: a handoff's first arm must
-    // leave the buffer before the second may take the object on, so a schedule may be
-    // impossible (NoSafeStart) when o < 1; every schedule returned is valid, and at o = 1
-    // the list scheduler schedules every instance here.
+    // Under the motion model an arm waits where it placed last: a handoff's first arm
+    // retreats home from the buffer so that the second may take the object on, so no
+    // schedule is stuck (NoSafeStart); every schedule returned is valid; the only failures
+    // are plans that leave no handoff pose (at o = 0).
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
@@ -194,10 +200,10 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
                             assert_eq!(sched.handoffs(), 0);
                         }
                     }
-                    Err(e) => {
-                        assert!(e.is_bad_input(), "{e}");
-                        assert!(o < 1.0 || s == Scheduler::Naive, "{s:?} o {o} seed {seed}: {e}");
-                    }
+                    Err(e) => assert!(
+                        o == 0.0 && matches!(e, ScheduleError::NoHandoffPose { .. }),
+                        "{s:?} o {o} seed {seed}: {e}"
+                    ),
                 }
             }
         }
@@ -206,16 +212,30 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
 
 #[test]
 fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
+    // Retreats make every plan here schedulable by both schedulers, except where the plan
+    // itself leaves no handoff pose (the same for both: the handoffs come before scheduling):
+    // at o = 0 the reach squares only meet on the line x = 1000, and in seed 1 object 6
+    // crosses when objects 0, 1 and 4 cover all of it.
+    let mut no_pose = Vec::new();
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
             for s in [Scheduler::Naive, Scheduler::List] {
-                let (actions, sched) = schedule(&two, &plan, s).unwrap_or_else(|e| panic!("{s:?}: {e}"));
-                super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+                match schedule(&two, &plan, s) {
+                    Ok((actions, sched)) => {
+                        let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+                        assert_eq!(sum.makespan, sched.makespan);
+                    }
+                    Err(ScheduleError::NoHandoffPose { object, overlap: true }) => {
+                        no_pose.push((o, seed, object))
+                    }
+                    Err(e) => panic!("{s:?} o {o} seed {seed}: {e}"),
+                }
             }
         }
     }
+    assert_eq!(no_pose, vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]);
 }
 
 fn disc(id: u64, s: (f64, f64), g: (f64, f64)) -> ObjectSpec {
@@ -492,3 +512,4 @@ fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
     super::super::validate_schedule(&two, &plan.actions, sched).expect("a valid schedule");
     replay_check(&two, &plan.actions, sched).expect("valid");
 }
+

@@ -30,7 +30,8 @@ pub struct ScheduleSummary {
     pub handoffs: usize,
     /// Per arm, in arm order: the number of its actions.
     pub actions_per_arm: Vec<usize>,
-    /// Per arm: the time it is busy (travelling, picking or placing), seconds.
+    /// Per arm: the time it is busy (travelling, picking or placing; retreats and the
+    /// return home included), seconds.
     pub busy_s: Vec<f64>,
 }
 
@@ -137,6 +138,21 @@ pub enum ScheduleViolationReason {
         /// When this one starts.
         start: f64,
     },
+    /// The action starts while its arm is still on its way home after a retreat.
+    #[error(
+        "starts at {} s on arm {arm}, which retreats home after action {other} until {} s",
+        display_number(*.start), display_number(*.home_at)
+    )]
+    BeforeHome {
+        /// The arm.
+        arm: usize,
+        /// The action after which it retreats.
+        other: usize,
+        /// When it is back home.
+        home_at: f64,
+        /// When this one starts.
+        start: f64,
+    },
     /// The action starts before the object's previous action (in the plan's order) ends.
     #[error(
         "starts at {} s, before action {previous} on the same object ends at {} s",
@@ -236,8 +252,8 @@ fn pick_poses(instance: &Instance, actions: &[Action]) -> Vec<Pose> {
 
 /// The event times of every action (plan order) under `timing` by the motion model: each
 /// arm's actions taken in start order (ties in the plan's order, as [`arm_paths`] does), each
-/// from the place point of the arm's previous one (its home for the first). `timing` must
-/// name existing arms.
+/// from the place point of the arm's previous one (its home for the first, or after a
+/// retreat). `timing` must name existing arms.
 pub(crate) fn step_times(instance: &Instance, actions: &[Action], timing: &[Timing]) -> Vec<StepTimes> {
     let models = arm_models(instance);
     let picks = pick_poses(instance, actions);
@@ -254,8 +270,9 @@ pub(crate) fn step_times(instance: &Instance, actions: &[Action], timing: &[Timi
     for &k in &order {
         let t = timing[k];
         let place = xy(&actions[k].to);
-        steps[k] = models[t.arm].step(t.start, from[t.arm], xy(&picks[k]), place);
-        from[t.arm] = place;
+        let m = &models[t.arm];
+        steps[k] = m.step(t.start, from[t.arm], xy(&picks[k]), place);
+        from[t.arm] = if t.retreat { m.home } else { place };
     }
     steps
 }
@@ -266,7 +283,8 @@ pub(crate) fn step_times(instance: &Instance, actions: &[Action], timing: &[Timi
 /// In this order: the plan passes [`crate::validate`]; one timing per action; per action (in
 /// the plan's order) an existing arm, a finite start at least 0, pick and place points in that
 /// arm's reach, a handoff mark only on a buffer placement whose object's next action is on
-/// another arm; every `end` is the motion model's; an arm's actions do not overlap in time;
+/// another arm; every `end` is the motion model's; an arm's actions do not overlap in time (nor
+/// an action its arm's retreat before it);
 /// an object's actions follow the plan's order without overlapping; the objects standing on
 /// the table never overlap (a sweep over the lift and place events: an object stands at its
 /// old pose until its lift, at its new pose from its place, lifts first at equal times); the
@@ -364,7 +382,15 @@ pub fn validate_schedule(
             ));
         }
     }
-    check_arms_one_at_a_time(timing, &steps, arms.len()).map_err(|(k, r)| fail(k, r))?;
+    let models = arm_models(instance);
+    // When each action's arm is free again: its end, or back home after a retreat.
+    let free: Vec<f64> = (0..timing.len())
+        .map(|k| {
+            let t = timing[k];
+            steps[k].end + if t.retreat { models[t.arm].home_from(xy(&actions[k].to)) } else { 0.0 }
+        })
+        .collect();
+    check_arms_one_at_a_time(timing, &steps, &free, arms.len()).map_err(|(k, r)| fail(k, r))?;
     // An object's actions in the plan's order, each after the previous one ends.
     for k in 0..timing.len() {
         if let Some(j) = next[k]
@@ -413,16 +439,22 @@ pub fn validate_schedule(
     }
     let mut actions_per_arm = vec![0; arms.len()];
     let mut busy_s = vec![0.0; arms.len()];
-    for (t, s) in timing.iter().zip(&steps) {
+    // Each arm's last action (in start order, ties in the plan's order, as the paths).
+    let mut last: Vec<Option<usize>> = vec![None; arms.len()];
+    for (k, t) in timing.iter().enumerate() {
         actions_per_arm[t.arm] += 1;
-        busy_s[t.arm] += s.end - t.start;
+        // The action and the retreat after it, if any.
+        busy_s[t.arm] += free[k] - t.start;
+        if last[t.arm].is_none_or(|j| timing[j].start <= t.start) {
+            last[t.arm] = Some(k);
+        }
     }
-    // The return home: the last segment of each arm's path that made an action.
-    for (a, path) in paths.iter().enumerate() {
-        if let [.., (t0, _), (t1, _)] = path[..]
-            && actions_per_arm[a] > 0
+    // The return home after the last action (nothing left after a retreat).
+    for (a, l) in last.iter().enumerate() {
+        if let Some(k) = *l
+            && !timing[k].retreat
         {
-            busy_s[a] += t1 - t0;
+            busy_s[a] += models[a].home_from(xy(&actions[k].to));
         }
     }
     Ok(ScheduleSummary {
@@ -433,11 +465,13 @@ pub fn validate_schedule(
     })
 }
 
-/// Each arm's actions in start order, each starting once the previous one ended: the first
-/// action that starts too early, with the reason.
+/// Each arm's actions in start order, each starting once the previous one ended (and, after
+/// a retreat, once the arm is back home: `free`): the first action that starts too early,
+/// with the reason.
 fn check_arms_one_at_a_time(
     timing: &[Timing],
     steps: &[StepTimes],
+    free: &[f64],
     arms: usize,
 ) -> Result<(), (usize, ScheduleViolationReason)> {
     let mut order: Vec<usize> = (0..timing.len()).collect();
@@ -454,6 +488,19 @@ fn check_arms_one_at_a_time(
                     arm,
                     other: j,
                     until: steps[j].end,
+                    start: timing[k].start,
+                },
+            ));
+        }
+        if let Some(j) = last[arm]
+            && !not_after(free[j], timing[k].start)
+        {
+            return Err((
+                k,
+                ScheduleViolationReason::BeforeHome {
+                    arm,
+                    other: j,
+                    home_at: free[j],
                     start: timing[k].start,
                 },
             ));

@@ -81,6 +81,7 @@ fn timed(inst: &Instance, actions: &[Action], plan: &[(usize, Start, bool)]) -> 
             start,
             end: 0.0,
             handoff,
+            retreat: false,
         });
         let steps = step_times(inst, &actions[..=k], &timing);
         for (t, s) in timing.iter_mut().zip(&steps) {
