@@ -685,8 +685,9 @@ def test_a_two_arm_result_carries_the_schedule_of_its_plan_file(tmp_path, cli):
     assert isinstance(schedule, list) and len(schedule) == len(r.actions)
     plan = json.loads(r.to_json())
     for d, a in zip(schedule, plan["actions"]):
-        assert set(d) == {"arm", "start", "end", "handoff"}
+        assert set(d) == {"arm", "start", "end", "handoff", "retreat"}
         assert (d["arm"], d["start"], d["end"], d["handoff"]) == (a["arm"], a["start"], a["end"], a.get("handoff", False))
+        assert d["retreat"] == a.get("retreat", False)
         assert d["arm"] in (0, 1) and d["end"] > d["start"] >= 0.0
     assert r.makespan == plan["schedule"]["makespan"]
     assert r.makespan >= max(d["end"] for d in schedule)

@@ -513,3 +513,30 @@ fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
     replay_check(&two, &plan.actions, sched).expect("valid");
 }
 
+
+#[test]
+fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
+    // The handoff's first arm would wait at the buffer on the line x = 1 where the second
+    // arm must pick: it retreats home, and the same schedule without that retreat is refused.
+    let (two, plan) = crossing();
+    assert!(two.robot().arm_separation > 0.0);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let (actions, sched) = schedule(&two, &plan, s).expect("scheduled");
+        replay_check(&two, &actions, &sched).expect("valid");
+        let k = sched.timing.iter().position(|t| t.handoff).expect("a handoff");
+        assert!(sched.timing[k].retreat, "{s:?}: {:?}", sched.timing);
+        assert_eq!(sched.timing.iter().filter(|t| t.retreat).count(), 1);
+        let mut stay = sched.clone();
+        stay.timing[k].retreat = false;
+        let steps = super::super::validate::step_times(&two, &actions, &stay.timing);
+        for (t, st) in stay.timing.iter_mut().zip(&steps) {
+            t.end = st.end;
+        }
+        stay.makespan = arm_paths(&two, &actions, &stay).1;
+        let v = super::super::validate_schedule(&two, &actions, &stay).expect_err("too close");
+        assert!(
+            matches!(v.reason, super::super::ScheduleViolationReason::ArmsTooClose { .. }),
+            "{s:?}: {v}"
+        );
+    }
+}

@@ -414,3 +414,74 @@ fn one_arm_without_waits_takes_the_execution_time() {
     assert!((sum.makespan - t).abs() <= 1e-9 * t, "{} vs {t}", sum.makespan);
     assert!((sum.busy_s[0] - t).abs() <= 1e-9 * t);
 }
+
+/// `s` with every `end` and the makespan recomputed from its starts and marks.
+fn with_ends(inst: &Instance, actions: &[Action], mut s: Schedule) -> Schedule {
+    let steps = step_times(inst, actions, &s.timing);
+    for (t, st) in s.timing.iter_mut().zip(&steps) {
+        t.end = st.end;
+    }
+    s.makespan = arm_paths(inst, actions, &s).1;
+    s
+}
+
+#[test]
+fn a_next_action_before_the_retreat_is_home_is_refused() {
+    let inst = table(false);
+    let actions = plan(&inst);
+    // Arm 0 retreats after A (placed at (2, 8) at 11.606, home (0, 5) 3.606 later); C was
+    // to start when A ends.
+    let mut s = valid(&inst, &actions);
+    s.timing[2].retreat = true;
+    let s = with_ends(&inst, &actions, s);
+    let home_at = s.timing[2].end + 13f64.sqrt();
+    let v = refused(&inst, &actions, &s);
+    assert_eq!((v.action, v.object), (Some(1), Some(3)), "{v}");
+    match v.reason {
+        ScheduleViolationReason::BeforeHome {
+            arm: 0,
+            other: 2,
+            home_at: h,
+            start,
+        } => assert!((h - home_at).abs() < 1e-9 && start < h, "{v}"),
+        _ => panic!("{v}"),
+    }
+    assert!(v.to_string().contains("which retreats home after action 2 until 15.2"), "{v}");
+    // Starting once home, C leaves from home: its end is the motion model's from there, the
+    // schedule passes and the retreat counts as busy time.
+    let mut later = s.clone();
+    later.timing[1].start = home_at;
+    let mut later = with_ends(&inst, &actions, later);
+    later.timing[4].start = later.timing[1].end; // D after C, as before
+    let later = with_ends(&inst, &actions, later);
+    let from_home = home_at + 5.0 + 1.0 + 3.0 + 1.0; // (0, 5) -> (5, 5) -> (8, 5)
+    assert!((later.timing[1].end - from_home).abs() < 1e-9, "{:?}", later.timing[1]);
+    let sum = validate_schedule(&inst, &actions, &later).unwrap();
+    let plain = validate_schedule(&inst, &actions, &with_ends(&inst, &actions, valid(&inst, &actions))).unwrap();
+    // Arm 0's work differs by the retreat and C's first leg: from home (0, 5) instead of
+    // (2, 8) to (5, 5).
+    let leg = 5.0 - 18f64.sqrt();
+    assert!(
+        (sum.busy_s[0] - plain.busy_s[0] - 13f64.sqrt() - leg).abs() < 1e-9,
+        "{:?} vs {:?}",
+        sum.busy_s,
+        plain.busy_s
+    );
+    assert_eq!(sum.busy_s[1], plain.busy_s[1]);
+}
+
+#[test]
+fn a_retreat_after_the_last_action_changes_nothing() {
+    let inst = table(false);
+    let actions = plan(&inst);
+    let s = valid(&inst, &actions);
+    let mut r = s.clone();
+    r.timing[4].retreat = true; // D, arm 0's last
+    let r = with_ends(&inst, &actions, r);
+    let (a, b) = (
+        validate_schedule(&inst, &actions, &s).unwrap(),
+        validate_schedule(&inst, &actions, &r).unwrap(),
+    );
+    assert_eq!(r.makespan, s.makespan);
+    assert!((a.busy_s[0] - b.busy_s[0]).abs() < 1e-9, "{a:?} {b:?}");
+}
