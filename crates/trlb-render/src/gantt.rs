@@ -92,31 +92,40 @@ fn text(
     }
 }
 
-/// Where each arm is after its last action and when it is home again: `(arm, last end,
-/// home time)` for every arm with actions. The motion model of `trlb::arms` (the straight
+/// Each way home: `(arm, from, home time)` after every arm's last action and after every
+/// retreat ([`trlb::arms::Timing::retreat`]). The motion model of `trlb::arms` (the straight
 /// line home at the arm's speed), recomputed here because the picture shows what a schedule
 /// says, valid or not.
 fn returns(inst: &Instance, actions: &[Action], schedule: &Schedule) -> Vec<(usize, f64, f64)> {
     let robot = inst.robot();
     let arms = robot.arm_list();
+    let back = |k: usize, end: f64, at: (f64, f64)| {
+        let arm = &arms[k];
+        let speed = arm.speed.unwrap_or(robot.speed);
+        let d = ((at.0 - arm.home.0).powi(2) + (at.1 - arm.home.1).powi(2)).sqrt();
+        (k, end, end + d / speed)
+    };
     let mut last: Vec<Option<(f64, (f64, f64))>> = vec![None; arms.len()];
+    let mut out = Vec::new();
     for (a, t) in actions.iter().zip(&schedule.timing) {
-        if let Some(slot) = last.get_mut(t.arm)
-            && slot.is_none_or(|(end, _)| t.end >= end)
-        {
-            *slot = Some((t.end, (a.to.x, a.to.y)));
+        if let Some(slot) = last.get_mut(t.arm) {
+            if slot.is_none_or(|(end, _)| t.end >= end) {
+                *slot = Some((t.end, (a.to.x, a.to.y)));
+            }
+            if t.retreat {
+                out.push(back(t.arm, t.end, (a.to.x, a.to.y)));
+            }
         }
     }
-    last.iter()
-        .zip(&arms)
-        .enumerate()
-        .filter_map(|(k, (l, arm))| {
-            let (end, at) = (*l)?;
-            let speed = arm.speed.unwrap_or(robot.speed);
-            let d = ((at.0 - arm.home.0).powi(2) + (at.1 - arm.home.1).powi(2)).sqrt();
-            Some((k, end, end + d / speed))
-        })
-        .collect()
+    for (k, l) in last.iter().enumerate() {
+        if let Some((end, at)) = *l {
+            out.push(back(k, end, at));
+        }
+    }
+    // A retreat after an arm's last action is that arm's way home: drawn once.
+    out.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+    out.dedup();
+    out
 }
 
 /// The Gantt chart of `schedule` (one timing per action of `actions`, the plan on `inst`),
@@ -124,7 +133,7 @@ fn returns(inst: &Instance, actions: &[Action], schedule: &Schedule) -> Vec<(usi
 /// beyond the robot's list), a bar per action from its start to its end in the arm's colour
 /// ([`arm_colour`]) labelled with the object's id, a handoff's bar outlined in black with a
 /// dashed link to the action that takes its object on, the way home after an arm's last
-/// action thin, the idle time as the row's grey between bars, and the makespan dashed over a
+/// action and after each retreat thin, the idle time as the row's grey between bars, and the makespan dashed over a
 /// time axis in seconds. Byte-stable like every picture of this crate.
 ///
 /// # Panics

@@ -136,3 +136,30 @@ fn the_docs_picture_is_current() {
         path.display()
     );
 }
+
+#[test]
+fn a_retreat_draws_its_way_home() {
+    let inst = two_arm_instance();
+    let actions = two_arm_actions(&inst);
+    let mut schedule = two_arm_schedule();
+    // Arm 0 retreats after the handoff (placed at (6, 1), home (0, 3), speed 0.5).
+    schedule.timing[0].retreat = true;
+    let svg = gantt_svg(&inst, &actions, &schedule, 800, Labels::Text);
+    let returns = elements(&svg, "return");
+    assert_eq!(returns.len(), 3, "{svg}");
+    let arm0: Vec<&&str> = returns.iter().filter(|l| attr(l, "data-arm") == "0").collect();
+    assert_eq!(arm0.len(), 2, "{svg}");
+    let scale = (800.0 - 70.0 - 20.0) / schedule.makespan;
+    let (x1, x2): (f64, f64) = (
+        attr(arm0[0], "x1").parse().unwrap(),
+        attr(arm0[0], "x2").parse().unwrap(),
+    );
+    let back = 40f64.sqrt() / 0.5;
+    assert!((x1 - (70.0 + scale * schedule.timing[0].end)).abs() < 2e-3, "{}", arm0[0]);
+    assert!((x2 - x1 - scale * back).abs() < 2e-3, "{}", arm0[0]);
+    // A retreat after the arm's last action is its way home: drawn once.
+    let mut last = two_arm_schedule();
+    last.timing[2].retreat = true;
+    let svg = gantt_svg(&inst, &actions, &last, 800, Labels::Text);
+    assert_eq!(elements(&svg, "return").len(), 2, "{svg}");
+}

@@ -415,7 +415,8 @@ fn stuck_rates() {
 /// discs at density 0.2/0.3/0.4, n = 10/20/40/100, instance seeds 0..10 (`TRLB_ARMS_SEEDS`
 /// to change), `auto` with `TRLB_ARMS_LIMIT` seconds (default 1). Per row: instances solved
 /// (a plan and a schedule), mean makespan / naive, at o = 1 the mean makespan / the single-arm
-/// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs.
+/// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs,
+/// mean retreats.
 /// Every schedule is replayed by the check above.
 #[test]
 #[ignore = "a measurement (minutes): cargo test --release -p trlb --lib arms_measurement -- --ignored --nocapture"]
@@ -428,14 +429,15 @@ fn arms_measurement() {
         .unwrap_or(vec![10, 20, 40, 100]);
     let auto = PlannerConfig::default();
     println!(
-        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs |"
+        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs | retreats |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for o in [1.0, 0.5, 0.0] {
         for density in [0.2, 0.3, 0.4] {
             for &n in &sizes {
                 let (mut solved, mut vs_naive, mut vs_single, mut plan_s, mut sched_ms, mut handoffs) =
                     (0, vec![], vec![], vec![], 0.0f64, vec![]);
+                let mut retreats = vec![];
                 for seed in 0..seeds {
                     let (single, two) = two_sided(n, density, o, seed);
                     let budget = Budget::with_time_limit_secs(limit);
@@ -452,6 +454,7 @@ fn arms_measurement() {
                     solved += 1;
                     plan_s.push(out.stats.time_s);
                     handoffs.push(sched.handoffs() as f64);
+                    retreats.push(sched.timing.iter().filter(|t| t.retreat).count() as f64);
                     let t = std::time::Instant::now();
                     let again = unchecked(&two, &plan.actions, Scheduler::List, true).expect("scheduled");
                     sched_ms = sched_ms.max(t.elapsed().as_secs_f64() * 1e3);
@@ -479,12 +482,13 @@ fn arms_measurement() {
                     }
                 };
                 println!(
-                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} |",
+                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} | {} |",
                     mean(&vs_naive),
                     vs_naive.len(),
                     mean(&vs_single),
                     mean(&plan_s),
-                    mean(&handoffs)
+                    mean(&handoffs),
+                    mean(&retreats)
                 );
             }
         }

@@ -446,7 +446,10 @@ fn a_next_action_before_the_retreat_is_home_is_refused() {
         } => assert!((h - home_at).abs() < 1e-9 && start < h, "{v}"),
         _ => panic!("{v}"),
     }
-    assert!(v.to_string().contains("which retreats home after action 2 until 15.2"), "{v}");
+    assert_eq!(
+        v.to_string(),
+        "action 1 (object 3): starts at 11.606 s on arm 0, which retreats home after action 2 until 15.21110255092798 s"
+    );
     // Starting once home, C leaves from home: its end is the motion model's from there, the
     // schedule passes and the retreat counts as busy time.
     let mut later = s.clone();
