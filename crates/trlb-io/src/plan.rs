@@ -264,7 +264,10 @@ fn action_timing(obj: &Map<String, Value>, arms: usize) -> Result<Timing, String
     let flag = |key: &str| match obj.get(key) {
         None => Ok(false),
         Some(Value::Bool(b)) => Ok(*b),
-        Some(other) => Err(format!("\"{key}\" must be true or false, got {}", describe(other))),
+        Some(other) => Err(format!(
+            "\"{key}\" must be true or false, got {}",
+            describe(other)
+        )),
     };
     Ok(Timing {
         arm,

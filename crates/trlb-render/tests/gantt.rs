@@ -155,7 +155,11 @@ fn a_retreat_draws_its_way_home() {
         attr(arm0[0], "x2").parse().unwrap(),
     );
     let back = 40f64.sqrt() / 0.5;
-    assert!((x1 - (70.0 + scale * schedule.timing[0].end)).abs() < 2e-3, "{}", arm0[0]);
+    assert!(
+        (x1 - (70.0 + scale * schedule.timing[0].end)).abs() < 2e-3,
+        "{}",
+        arm0[0]
+    );
     assert!((x2 - x1 - scale * back).abs() < 2e-3, "{}", arm0[0]);
     // A retreat after the arm's last action is its way home: drawn once.
     let mut last = two_arm_schedule();

@@ -313,10 +313,7 @@ fn a_retreat_is_written_only_where_marked_and_read_back() {
     let mut p = scheduled_plan(&inst);
     p.schedule.as_mut().unwrap().timing[0].retreat = true;
     let text = plan_to_json(&inst, &p, None);
-    assert!(
-        text.contains("\"handoff\": true, \"retreat\": true }"),
-        "{text}"
-    );
+    assert!(text.contains("\"handoff\": true, \"retreat\": true }"), "{text}");
     assert_eq!(text.matches("\"retreat\"").count(), 1, "{text}");
     let back = schedule_from_json(&inst, &text).unwrap();
     assert_eq!(back, p.schedule, "bit for bit");
@@ -347,7 +344,14 @@ fn a_retreat_is_written_only_where_marked_and_read_back() {
 fn a_plan_without_a_schedule_is_written_as_before_and_reads_none() {
     let inst = instance();
     let text = plan_to_json(&inst, &plan(&inst), None);
-    for key in ["\"schedule\"", "\"arm\"", "\"start\"", "\"end\"", "\"handoff\"", "\"retreat\""] {
+    for key in [
+        "\"schedule\"",
+        "\"arm\"",
+        "\"start\"",
+        "\"end\"",
+        "\"handoff\"",
+        "\"retreat\"",
+    ] {
         assert!(!text.contains(key), "{key} in {text}");
     }
     assert_eq!(schedule_from_json(&inst, &text).unwrap(), None);

@@ -24,6 +24,14 @@
 //! precedences and the arm, then the other arms' waypoint times after it, then the time all
 //! other arms are still, that passes.
 //!
+//! **Retreats** ([`super::Timing::retreat`]). An arm retreats home after a move whose
+//! object's next move none of the arms that can make it can make (a handoff's first half):
+//! waiting at the buffer it would keep the other arm from taking the object on. When no
+//! action can start at all (an arm waiting where another must go), an idle arm with actions
+//! left retreats after its last action, the one idle longest first (the first whose retreat
+//! unblocks is kept, else all of them retreat): always safe, since every path committed
+//! after that action was checked against the arm going home from its end.
+//!
 //! **Naive** (the "naive parallelization" of the issue): every action to the arm whose home
 //! is nearest to its pick point among those reaching both its points; each arm makes its
 //! actions in the plan's order; an action waits for its arm, for the end of every earlier
@@ -69,6 +77,8 @@ pub(crate) struct Job {
     /// Arms reaching both points.
     can: Vec<Vec<usize>>,
     handoff: Vec<bool>,
+    /// Per action, whether its arm retreats after it (see [`Job::retreat`]).
+    retreat: Vec<bool>,
     /// A relative margin on times and lengths (rounding never decides a precedence).
     eps_len: f64,
 }
@@ -101,7 +111,16 @@ impl Job {
             }
             can.push(c);
         }
+        // A move whose object's next move no arm making it can make: the object changes arms
+        // there (a handoff, marked or already in the plan).
+        let mut retreat = vec![false; actions.len()];
+        for (l, s) in same.iter().enumerate() {
+            if let Some(k) = *s {
+                retreat[k] = !can[k].iter().any(|a| can[l].contains(a));
+            }
+        }
         Ok(Job {
+            retreat,
             models: arm_models(instance),
             sep: instance.robot().arm_separation,
             object: actions.iter().map(|a| instance.objects()[a.object].id).collect(),
@@ -121,9 +140,11 @@ impl Job {
     }
 
     /// Whether the arm retreats right after action `k` whoever makes it: a handoff's
-    /// placement (the arm would wait at the buffer, where the other arm must go next).
+    /// placement (the arm would wait at the buffer, where the other arm must go next), known
+    /// from the arms that can make the object's next move (none of those that can make `k`),
+    /// so a plan whose handoffs are already in it is scheduled alike.
     fn retreat(&self, k: usize) -> bool {
-        self.handoff[k]
+        self.retreat[k]
     }
 }
 

@@ -227,15 +227,19 @@ fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
                         let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
                         assert_eq!(sum.makespan, sched.makespan);
                     }
-                    Err(ScheduleError::NoHandoffPose { object, overlap: true }) => {
-                        no_pose.push((o, seed, object))
-                    }
+                    Err(ScheduleError::NoHandoffPose {
+                        object,
+                        overlap: true,
+                    }) => no_pose.push((o, seed, object)),
                     Err(e) => panic!("{s:?} o {o} seed {seed}: {e}"),
                 }
             }
         }
     }
-    assert_eq!(no_pose, vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]);
+    assert_eq!(
+        no_pose,
+        vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]
+    );
 }
 
 fn disc(id: u64, s: (f64, f64), g: (f64, f64)) -> ObjectSpec {
@@ -517,7 +521,6 @@ fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
     replay_check(&two, &plan.actions, sched).expect("valid");
 }
 
-
 #[test]
 fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
     // The handoff's first arm would wait at the buffer on the line x = 1 where the second
@@ -539,7 +542,10 @@ fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
         stay.makespan = arm_paths(&two, &actions, &stay).1;
         let v = super::super::validate_schedule(&two, &actions, &stay).expect_err("too close");
         assert!(
-            matches!(v.reason, super::super::ScheduleViolationReason::ArmsTooClose { .. }),
+            matches!(
+                v.reason,
+                super::super::ScheduleViolationReason::ArmsTooClose { .. }
+            ),
             "{s:?}: {v}"
         );
     }

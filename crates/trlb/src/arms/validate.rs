@@ -387,7 +387,12 @@ pub fn validate_schedule(
     let free: Vec<f64> = (0..timing.len())
         .map(|k| {
             let t = timing[k];
-            steps[k].end + if t.retreat { models[t.arm].home_from(xy(&actions[k].to)) } else { 0.0 }
+            steps[k].end
+                + if t.retreat {
+                    models[t.arm].home_from(xy(&actions[k].to))
+                } else {
+                    0.0
+                }
         })
         .collect();
     check_arms_one_at_a_time(timing, &steps, &free, arms.len()).map_err(|(k, r)| fail(k, r))?;

@@ -458,9 +458,18 @@ fn a_next_action_before_the_retreat_is_home_is_refused() {
     later.timing[4].start = later.timing[1].end; // D after C, as before
     let later = with_ends(&inst, &actions, later);
     let from_home = home_at + 5.0 + 1.0 + 3.0 + 1.0; // (0, 5) -> (5, 5) -> (8, 5)
-    assert!((later.timing[1].end - from_home).abs() < 1e-9, "{:?}", later.timing[1]);
+    assert!(
+        (later.timing[1].end - from_home).abs() < 1e-9,
+        "{:?}",
+        later.timing[1]
+    );
     let sum = validate_schedule(&inst, &actions, &later).unwrap();
-    let plain = validate_schedule(&inst, &actions, &with_ends(&inst, &actions, valid(&inst, &actions))).unwrap();
+    let plain = validate_schedule(
+        &inst,
+        &actions,
+        &with_ends(&inst, &actions, valid(&inst, &actions)),
+    )
+    .unwrap();
     // Arm 0's work differs by the retreat and C's first leg: from home (0, 5) instead of
     // (2, 8) to (5, 5).
     let leg = 5.0 - 18f64.sqrt();
