@@ -5,6 +5,7 @@
 use super::super::handoff::arm_reaches;
 use super::super::{Schedule, Scheduler, arm_models, arm_paths, closest_approach};
 use super::*;
+use crate::execution::dist;
 use crate::geometry::overlaps;
 use crate::model::{ObjectSpec, Pose};
 use crate::types::{Arm, Reach, RobotModel, Shape, Unit, Workspace};
@@ -112,7 +113,12 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
                 t.end, st.end
             ));
         }
-        (free[t.arm], pos[t.arm]) = (st.end, q);
+        // A retreat: back home before the arm's next action, which leaves from there.
+        (free[t.arm], pos[t.arm]) = if t.retreat {
+            (st.end + dist(q, m.home) / m.speed, m.home)
+        } else {
+            (st.end, q)
+        };
         times[k] = Some(st);
     }
     let times: Vec<_> = times.into_iter().map(|t| t.expect("every action")).collect();
@@ -177,10 +183,10 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
 
 #[test]
 fn every_schedule_passes_the_replay_check_at_every_overlap() {
-    // Under the motion model an arm waits where it placed last: a handoff's first arm must
-    // leave the buffer before the second may take the object on, so a schedule may be
-    // impossible (NoSafeStart) when o < 1; every schedule returned is valid, and at o = 1
-    // the list scheduler schedules every instance here.
+    // Under the motion model an arm waits where it placed last: a handoff's first arm
+    // retreats home from the buffer so that the second may take the object on, so no
+    // schedule is stuck (NoSafeStart); every schedule returned is valid; the only failures
+    // are plans that leave no handoff pose (at o = 0).
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
@@ -194,10 +200,10 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
                             assert_eq!(sched.handoffs(), 0);
                         }
                     }
-                    Err(e) => {
-                        assert!(e.is_bad_input(), "{e}");
-                        assert!(o < 1.0 || s == Scheduler::Naive, "{s:?} o {o} seed {seed}: {e}");
-                    }
+                    Err(e) => assert!(
+                        o == 0.0 && matches!(e, ScheduleError::NoHandoffPose { .. }),
+                        "{s:?} o {o} seed {seed}: {e}"
+                    ),
                 }
             }
         }
@@ -206,16 +212,34 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
 
 #[test]
 fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
+    // Retreats make every plan here schedulable by both schedulers, except where the plan
+    // itself leaves no handoff pose (the same for both: the handoffs come before scheduling):
+    // at o = 0 the reach squares only meet on the line x = 1000, and in seed 1 object 6
+    // crosses when objects 0, 1 and 4 cover all of it.
+    let mut no_pose = Vec::new();
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
             for s in [Scheduler::Naive, Scheduler::List] {
-                let (actions, sched) = schedule(&two, &plan, s).unwrap_or_else(|e| panic!("{s:?}: {e}"));
-                super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+                match schedule(&two, &plan, s) {
+                    Ok((actions, sched)) => {
+                        let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+                        assert_eq!(sum.makespan, sched.makespan);
+                    }
+                    Err(ScheduleError::NoHandoffPose {
+                        object,
+                        overlap: true,
+                    }) => no_pose.push((o, seed, object)),
+                    Err(e) => panic!("{s:?} o {o} seed {seed}: {e}"),
+                }
             }
         }
     }
+    assert_eq!(
+        no_pose,
+        vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]
+    );
 }
 
 fn disc(id: u64, s: (f64, f64), g: (f64, f64)) -> ObjectSpec {
@@ -395,7 +419,8 @@ fn stuck_rates() {
 /// discs at density 0.2/0.3/0.4, n = 10/20/40/100, instance seeds 0..10 (`TRLB_ARMS_SEEDS`
 /// to change), `auto` with `TRLB_ARMS_LIMIT` seconds (default 1). Per row: instances solved
 /// (a plan and a schedule), mean makespan / naive, at o = 1 the mean makespan / the single-arm
-/// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs.
+/// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs,
+/// mean retreats.
 /// Every schedule is replayed by the check above.
 #[test]
 #[ignore = "a measurement (minutes): cargo test --release -p trlb --lib arms_measurement -- --ignored --nocapture"]
@@ -408,14 +433,15 @@ fn arms_measurement() {
         .unwrap_or(vec![10, 20, 40, 100]);
     let auto = PlannerConfig::default();
     println!(
-        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs |"
+        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs | retreats |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for o in [1.0, 0.5, 0.0] {
         for density in [0.2, 0.3, 0.4] {
             for &n in &sizes {
                 let (mut solved, mut vs_naive, mut vs_single, mut plan_s, mut sched_ms, mut handoffs) =
                     (0, vec![], vec![], vec![], 0.0f64, vec![]);
+                let mut retreats = vec![];
                 for seed in 0..seeds {
                     let (single, two) = two_sided(n, density, o, seed);
                     let budget = Budget::with_time_limit_secs(limit);
@@ -432,6 +458,7 @@ fn arms_measurement() {
                     solved += 1;
                     plan_s.push(out.stats.time_s);
                     handoffs.push(sched.handoffs() as f64);
+                    retreats.push(sched.timing.iter().filter(|t| t.retreat).count() as f64);
                     let t = std::time::Instant::now();
                     let again = unchecked(&two, &plan.actions, Scheduler::List, true).expect("scheduled");
                     sched_ms = sched_ms.max(t.elapsed().as_secs_f64() * 1e3);
@@ -459,12 +486,13 @@ fn arms_measurement() {
                     }
                 };
                 println!(
-                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} |",
+                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} | {} |",
                     mean(&vs_naive),
                     vs_naive.len(),
                     mean(&vs_single),
                     mean(&plan_s),
-                    mean(&handoffs)
+                    mean(&handoffs),
+                    mean(&retreats)
                 );
             }
         }
@@ -491,4 +519,34 @@ fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
     crate::validate(&two, &plan.actions).expect("a valid plan");
     super::super::validate_schedule(&two, &plan.actions, sched).expect("a valid schedule");
     replay_check(&two, &plan.actions, sched).expect("valid");
+}
+
+#[test]
+fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
+    // The handoff's first arm would wait at the buffer on the line x = 1 where the second
+    // arm must pick: it retreats home, and the same schedule without that retreat is refused.
+    let (two, plan) = crossing();
+    assert!(two.robot().arm_separation > 0.0);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let (actions, sched) = schedule(&two, &plan, s).expect("scheduled");
+        replay_check(&two, &actions, &sched).expect("valid");
+        let k = sched.timing.iter().position(|t| t.handoff).expect("a handoff");
+        assert!(sched.timing[k].retreat, "{s:?}: {:?}", sched.timing);
+        assert_eq!(sched.timing.iter().filter(|t| t.retreat).count(), 1);
+        let mut stay = sched.clone();
+        stay.timing[k].retreat = false;
+        let steps = super::super::validate::step_times(&two, &actions, &stay.timing);
+        for (t, st) in stay.timing.iter_mut().zip(&steps) {
+            t.end = st.end;
+        }
+        stay.makespan = arm_paths(&two, &actions, &stay).1;
+        let v = super::super::validate_schedule(&two, &actions, &stay).expect_err("too close");
+        assert!(
+            matches!(
+                v.reason,
+                super::super::ScheduleViolationReason::ArmsTooClose { .. }
+            ),
+            "{s:?}: {v}"
+        );
+    }
 }
