@@ -670,7 +670,6 @@ def test_a_single_arm_result_has_no_schedule():
     assert not r.solved and r.schedule is None and r.makespan is None
 
 
-@pytest.mark.skip(reason="needs the arms merge (robot.arms in instance files and the schedulers)")
 def test_a_two_arm_result_carries_the_schedule_of_its_plan_file(tmp_path, cli):
     path = tmp_path / "two-sided.json"
     subprocess.run(
