@@ -11,27 +11,10 @@ use crate::model::{ObjectSpec, Pose};
 use crate::types::{Arm, Reach, RobotModel, Shape, Unit, Workspace};
 use crate::{Budget, PlannerConfig};
 
-/// The two-sided setting of Gao & Yu (IROS 2022) for a table of height `h`: width
-/// `2h / (1 + o)`, arm 0 left reaching `[0, h]^2`, arm 1 right reaching `[w - h, w] x [0, h]`,
-/// bases and homes at the middles of the side edges. (A private copy for these tests: the
-/// library's `arms::two_sided` is another change's.)
+/// The two-sided setting of Gao & Yu (IROS 2022) for a table of height `h`
+/// ([`crate::arms::two_sided`]).
 pub(crate) fn two_sided_arms(h: f64, o: f64) -> (Workspace, Vec<Arm>) {
-    let w = 2.0 * h / (1.0 + o);
-    let square = |x0: f64| Reach::Polygon {
-        points: vec![[x0, 0.0], [x0 + h, 0.0], [x0 + h, h], [x0, h]],
-    };
-    let arm = |base: (f64, f64), x0: f64| Arm {
-        base,
-        home: base,
-        reach: square(x0),
-        speed: None,
-        pick_s: None,
-        place_s: None,
-    };
-    (
-        Workspace { width: w, height: h },
-        vec![arm((0.0, h / 2.0), 0.0), arm((w, h / 2.0), w - h)],
-    )
+    crate::arms::two_sided(h, o).expect("a valid two-sided setting")
 }
 
 /// `instance` with the robot's `arms`.
