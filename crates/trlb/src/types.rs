@@ -413,6 +413,25 @@ impl RobotModel {
 }
 
 impl Arm {
+    /// An arm standing at `base` with its home there, reaching `reach`, with the robot's
+    /// speed and durations.
+    ///
+    /// ```
+    /// use trlb::{Arm, Reach};
+    /// let a = Arm::at((0.0, 5.0), Reach::Radius { min: 0.0, max: 8.0 });
+    /// assert_eq!((a.home, a.speed), ((0.0, 5.0), None));
+    /// ```
+    pub fn at(base: (f64, f64), reach: Reach) -> Arm {
+        Arm {
+            base,
+            home: base,
+            reach,
+            speed: None,
+            pick_s: None,
+            place_s: None,
+        }
+    }
+
     /// Why the arm is unusable, if it is: the single arm's rules of [`RobotModel::check`]
     /// for its base, home and reach, and for its speed and durations when it gives them.
     pub fn check(&self) -> Result<(), String> {

@@ -127,12 +127,8 @@ impl RobotModel {
             return self.arms.clone();
         }
         vec![Arm {
-            base: self.base,
             home: self.home,
-            reach: self.reach.clone(),
-            speed: None,
-            pick_s: None,
-            place_s: None,
+            ..Arm::at(self.base, self.reach.clone())
         }]
     }
 }

@@ -43,19 +43,11 @@ pub fn two_sided(height: f64, overlap: f64) -> Result<(Workspace, Vec<Arm>), Str
     let square = |x0: f64, x1: f64| Reach::Polygon {
         points: vec![[x0, 0.0], [x1, 0.0], [x1, h], [x0, h]],
     };
-    let arm = |base: (f64, f64), reach: Reach| Arm {
-        base,
-        home: base,
-        reach,
-        speed: None,
-        pick_s: None,
-        place_s: None,
-    };
     Ok((
         Workspace { width: w, height: h },
         vec![
-            arm((0.0, h / 2.0), square(0.0, h)),
-            arm((w, h / 2.0), square(w - h, w)),
+            Arm::at((0.0, h / 2.0), square(0.0, h)),
+            Arm::at((w, h / 2.0), square(w - h, w)),
         ],
     ))
 }

@@ -312,14 +312,7 @@ fn three_arms_share_the_work() {
     let poly = |x0: f64, x1: f64| Reach::Polygon {
         points: vec![[x0, 0.0], [x1, 0.0], [x1, 1.0], [x0, 1.0]],
     };
-    let arm = |base: (f64, f64), reach| Arm {
-        base,
-        home: base,
-        reach,
-        speed: None,
-        pick_s: None,
-        place_s: None,
-    };
+    let arm = Arm::at;
     let arms = vec![
         arm((0.0, 0.5), poly(0.0, 2.0)),
         arm((3.0, 0.5), poly(1.0, 3.0)),

@@ -14,16 +14,12 @@ fn table(extra_arm: bool) -> Instance {
     let (ws, mut arms) = two_sided(10.0, 0.5).unwrap();
     if extra_arm {
         // A third arm above the middle of the table reaching the strip.
-        arms.push(Arm {
-            base: (ws.width / 2.0, 10.0),
-            home: (ws.width / 2.0, 10.0),
-            reach: Reach::Polygon {
+        arms.push(Arm::at(
+            (ws.width / 2.0, 10.0),
+            Reach::Polygon {
                 points: vec![[10.0 / 3.0, 0.0], [10.0, 0.0], [10.0, 10.0], [10.0 / 3.0, 10.0]],
             },
-            speed: None,
-            pick_s: None,
-            place_s: None,
-        });
+        ));
     }
     let objects = vec![
         disc(1, (2.0, 2.0), (2.0, 8.0)),
