@@ -215,15 +215,10 @@ struct Header {
 /// The top-level `schedule` object, its `arms` checked against `inst`'s robot.
 fn schedule_header(inst: &Instance, v: &Value) -> Result<Header, String> {
     let obj = as_object(v, "\"schedule\"")?;
-    let scheduler = match json::string_field(obj, "scheduler")? {
-        "naive" => Scheduler::Naive,
-        "list" => Scheduler::List,
-        other => {
-            return Err(format!(
-                "\"scheduler\" must be \"naive\" or \"list\", got the string {other:?}"
-            ));
-        }
-    };
+    let name = json::string_field(obj, "scheduler")?;
+    let scheduler: Scheduler = name.parse().map_err(|_| {
+        format!("\"scheduler\" must be \"naive\", \"naive-parallel\" or \"list\", got the string {name:?}")
+    })?;
     let makespan = json::number_field(obj, "makespan")?;
     if makespan < 0.0 {
         return Err(format!("\"makespan\" must be 0 or more, got {makespan}"));

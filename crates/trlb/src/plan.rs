@@ -189,21 +189,51 @@ pub struct Timing {
 /// How a schedule was made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Scheduler {
-    /// The baseline a user would write: each action to an arm that reaches it, in the plan's
-    /// order, an action waiting until every earlier one has ended.
+    /// The baseline a user would write, the "naive parallelization": each action to
+    /// the arm whose home is nearest its pick point among those reaching both its points, the
+    /// plan's order kept strictly: an action's pick does not begin before the previous
+    /// action's place has ended (its arm may leave for the pick earlier, and waits for its
+    /// own previous action and the arms' separation).
     Naive,
+    /// A stronger baseline (ours): the arms as [`Scheduler::Naive`] assigns them, each arm's
+    /// actions in the plan's order, but an action waits only for its arm and for the end of
+    /// every earlier action it does not commute with (the plan's partial order), so actions
+    /// of different arms overlap.
+    NaiveParallel,
     /// List scheduling over the plan's partial order: every action as early as its
     /// predecessors and an arm allow, on the arm that ends it first, then local search.
     List,
 }
 
 impl Scheduler {
-    /// The name in plan files and statistics (`naive`, `list`).
+    /// Every scheduler, baselines first.
+    pub const ALL: [Scheduler; 3] = [Scheduler::Naive, Scheduler::NaiveParallel, Scheduler::List];
+
+    /// The name in plan files and statistics (`naive`, `naive-parallel`, `list`).
     pub fn as_str(&self) -> &'static str {
         match self {
             Scheduler::Naive => "naive",
+            Scheduler::NaiveParallel => "naive-parallel",
             Scheduler::List => "list",
         }
+    }
+}
+
+impl std::fmt::Display for Scheduler {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::str::FromStr for Scheduler {
+    type Err = String;
+
+    /// One of the names of [`Scheduler::as_str`].
+    fn from_str(s: &str) -> Result<Scheduler, String> {
+        Scheduler::ALL
+            .into_iter()
+            .find(|x| x.as_str() == s)
+            .ok_or_else(|| format!("unknown scheduler {s:?} (expected naive, naive-parallel or list)"))
     }
 }
 

@@ -419,7 +419,7 @@ fn malformed_schedule_fields_are_refused_naming_the_action_and_the_field() {
         ),
         (
             Box::new(|v| v["schedule"]["scheduler"] = json!("magic")),
-            "\"schedule\": \"scheduler\" must be \"naive\" or \"list\", got the string \"magic\"",
+            "\"schedule\": \"scheduler\" must be \"naive\", \"naive-parallel\" or \"list\", got the string \"magic\"",
         ),
         (
             Box::new(|v| v["schedule"]["makespan"] = json!(-3)),

@@ -1,4 +1,4 @@
-//! The two schedulers over one engine (ours, issue 30): actions committed one at a time, each
+//! The three schedulers over one engine (ours, issue 30): actions committed one at a time, each
 //! at its earliest start on its arm that keeps the plan's partial order and the arms apart.
 //!
 //! **Precedences** (from the motion model of [`super`], on the partial order of the travel
@@ -32,12 +32,21 @@
 //! unblocks is kept, else all of them retreat): always safe, since every path committed
 //! after that action was checked against the arm going home from its end.
 //!
-//! **Naive** (the "naive parallelization" of the issue): every action to the arm whose home
-//! is nearest to its pick point among those reaching both its points; each arm makes its
+//! **Naive** (the "naive parallelization" of the issue: a single-arm plan split by reach and
+//! run in order with waits): every action to the arm whose home is nearest to its pick
+//! point among those reaching both its points (ties: the lower arm); the plan's order is
+//! kept strictly: action `k + 1`'s pick does not begin before action `k`'s place has ended
+//! (its arm may leave for the pick earlier, so that it arrives then; it also waits for its
+//! own previous action, its object's and the separation). When that arm cannot start it
+//! (another waits in its way, even after the retreats below), another arm that reaches it.
+//!
+//! **Naive-parallel** (ours, a stronger baseline): the same arms; each arm makes its
 //! actions in the plan's order; an action waits for its arm, for the end of every earlier
 //! action it does not commute with, and for the separation; the arm heads are committed by
 //! earliest start. When every head is blocked (an arm waits where another must go), the
-//! plan's first action not committed goes to another arm that reaches it and can start it. **List**: the ready actions (every predecessor committed) on every arm
+//! plan's first action not committed goes to another arm that reaches it and can start it.
+//!
+//! **List**: the ready actions (every predecessor committed) on every arm
 //! that reaches both points, the pair that ends first committed (ties: earlier start, lower
 //! action, lower arm), with the exact precedences above; then a bounded local search that
 //! moves one action of the arm finishing last to another arm (the whole schedule redone) while
@@ -175,6 +184,18 @@ struct Done {
     retreat: bool,
 }
 
+/// What an action waits for besides its arm and its object's previous action.
+#[derive(Clone, Copy, PartialEq)]
+enum Wait {
+    /// The exact precedences of the module's documentation (the list scheduler).
+    Commuting,
+    /// The end of every earlier action it does not commute with (`naive-parallel`).
+    Predecessors,
+    /// Its pick begins at this time or later: the end of the plan's previous action
+    /// (`naive`, which keeps the plan's order strictly).
+    Sequence(f64),
+}
+
 /// Relative slack added to a time bound so that rounding never turns a strict precedence into
 /// an equality.
 fn slack(t: f64) -> f64 {
@@ -218,9 +239,9 @@ impl<'j> State<'j> {
         }
     }
 
-    /// The earliest start of action `k` on arm `a` from the precedences (`wait_all`: after
-    /// the end of every predecessor, the naive rule) and the arm, before separation.
-    fn bound(&self, k: usize, a: usize, wait_all: bool) -> f64 {
+    /// The earliest start of action `k` on arm `a` from the precedences (what it waits for:
+    /// `wait`) and the arm, before separation.
+    fn bound(&self, k: usize, a: usize, wait: Wait) -> f64 {
         let job = self.job;
         let m = &job.models[a];
         let from = self.arms[a].pos;
@@ -231,7 +252,11 @@ impl<'j> State<'j> {
         if let Some(e) = job.same[k] {
             lb = lb.max(end_of(e));
         }
-        if wait_all {
+        let wait_all = wait != Wait::Commuting;
+        if let Wait::Sequence(after) = wait {
+            // The arm may leave early: only its arrival at the pick waits.
+            lb = lb.max(after - dist(from, job.pick[k]) / m.speed + slack(after));
+        } else if wait_all {
             for &e in &job.pred[k] {
                 lb = lb.max(end_of(e));
             }
@@ -244,6 +269,13 @@ impl<'j> State<'j> {
         // Recomputing from the start may round below a bound: nudge until it holds.
         for _ in 0..4 {
             let t = m.step(lb, from, job.pick[k], job.place[k]);
+            if let Wait::Sequence(after) = wait {
+                if t.t_pick >= after {
+                    break;
+                }
+                lb += after - t.t_pick + slack(lb);
+                continue;
+            }
             let short = job.fills[k]
                 .iter()
                 .map(|&e| self.done[e].expect("committed").t.t_lift - t.t_place)
@@ -330,8 +362,8 @@ impl<'j> State<'j> {
 
     /// The earliest start of `k` on `a` that keeps the separation, with its times; `None`
     /// when none of the starts tried does.
-    fn earliest(&self, k: usize, a: usize, wait_all: bool) -> Option<(f64, StepTimes)> {
-        let lb = self.bound(k, a, wait_all);
+    fn earliest(&self, k: usize, a: usize, wait: Wait) -> Option<(f64, StepTimes)> {
+        let lb = self.bound(k, a, wait);
         let retreat = self.job.retreat(k);
         let job = self.job;
         let m = &job.models[a];
@@ -455,10 +487,10 @@ fn clip(path: &[(f64, Point)], t0: f64) -> ArmPath {
     out
 }
 
-/// The naive schedule (see the module's documentation).
-pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
-    let m = job.len();
-    let arm_of: Vec<usize> = (0..m)
+/// The naive baselines' arm of every action: the arm whose home is nearest its pick point
+/// among those reaching both its points (ties: the lower arm).
+fn nearest_home_arms(job: &Job) -> Vec<usize> {
+    (0..job.len())
         .map(|k| {
             let p = job.pick[k];
             *job.can[k]
@@ -470,7 +502,42 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
                 })
                 .expect("an arm")
         })
-        .collect();
+        .collect()
+}
+
+/// The naive schedule, the issue's "naive parallelization" (see the module's documentation):
+/// the plan's order kept strictly, each pick after the previous action's place.
+pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
+    let arm_of = nearest_home_arms(job);
+    // Every arm that could make an action counts it: the fallback below may give it to any.
+    let mut state = State::new(job, job.can.clone());
+    let mut after = 0.0;
+    for k in 0..job.len() {
+        let wait = Wait::Sequence(after);
+        let pick = |state: &State| {
+            let on = |a: usize| state.earliest(k, a, wait).map(|(s, t)| (s, a, t));
+            // Its arm blocked by another waiting in its way: another arm that can start it.
+            on(arm_of[k]).or_else(|| {
+                job.can[k]
+                    .iter()
+                    .filter(|&&b| b != arm_of[k])
+                    .find_map(|&b| on(b))
+            })
+        };
+        let Some((s, a, t)) = unstick(&mut state, pick) else {
+            return Err(stuck(job, &state));
+        };
+        state.commit(k, a, s, t);
+        after = t.end;
+    }
+    Ok(state.into_schedule(Scheduler::Naive))
+}
+
+/// The naive-parallel schedule (see the module's documentation): the naive arms, each arm's
+/// actions in the plan's order, an action waiting for the end of its predecessors only.
+pub(crate) fn naive_parallel(job: &Job) -> Result<Schedule, ScheduleError> {
+    let m = job.len();
+    let arm_of = nearest_home_arms(job);
     let mut queues: Vec<Vec<usize>> = vec![Vec::new(); job.models.len()];
     for (k, &a) in arm_of.iter().enumerate() {
         queues[a].push(k);
@@ -486,7 +553,7 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
                 if !job.pred[k].iter().all(|&e| state.done[e].is_some()) {
                     continue;
                 }
-                if let Some((s, t)) = state.earliest(k, a, true)
+                if let Some((s, t)) = state.earliest(k, a, Wait::Predecessors)
                     && best.is_none_or(|b| (s, k) < (b.0, b.1))
                 {
                     best = Some((s, k, a, t));
@@ -497,10 +564,11 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
                 // not committed (all its predecessors are) goes to another arm that can
                 // start it.
                 let k = (0..m).find(|&k| state.done[k].is_none()).expect("an action left");
-                best = job.can[k]
-                    .iter()
-                    .filter(|&&b| b != arm_of[k])
-                    .find_map(|&b| state.earliest(k, b, true).map(|(s, t)| (s, k, b, t)));
+                best = job.can[k].iter().filter(|&&b| b != arm_of[k]).find_map(|&b| {
+                    state
+                        .earliest(k, b, Wait::Predecessors)
+                        .map(|(s, t)| (s, k, b, t))
+                });
             }
             best
         };
@@ -510,7 +578,7 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
         state.commit(k, a, s, t);
         head[arm_of[k]] += 1;
     }
-    Ok(state.into_schedule(Scheduler::Naive))
+    Ok(state.into_schedule(Scheduler::NaiveParallel))
 }
 
 /// `pick` on `state`; when it finds nothing (an arm waiting where another must go), the same
@@ -567,7 +635,7 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
             let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
             for &k in &ready {
                 for a in arms_of(k) {
-                    let s = state.bound(k, a, false);
+                    let s = state.bound(k, a, Wait::Commuting);
                     let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
                     pairs.push((t.end, k, a));
                 }
@@ -578,7 +646,7 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
                 if best.is_some_and(|b| b.0 < lb_end) {
                     break;
                 }
-                if let Some((s, t)) = state.earliest(k, a, false)
+                if let Some((s, t)) = state.earliest(k, a, Wait::Commuting)
                     && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
                 {
                     best = Some((t.end, s, k, a, t));

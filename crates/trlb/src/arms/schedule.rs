@@ -2,7 +2,7 @@
 //! makes a move alone, [`super::handoff`]; the schedulers in [`super::list`]).
 
 use super::handoff::insert_handoffs;
-use super::list::{Job, list, naive};
+use super::list::{Job, list, naive, naive_parallel};
 use super::{Schedule, ScheduleViolation, Scheduler};
 use crate::execution::{self, Objective};
 use crate::model::Instance;
@@ -96,6 +96,7 @@ pub(crate) fn unchecked(
     let job = Job::new(instance, &actions, &marks)?;
     let schedule = match scheduler {
         Scheduler::Naive => naive(&job)?,
+        Scheduler::NaiveParallel => naive_parallel(&job)?,
         Scheduler::List => list(&job, search)?,
     };
     Ok((actions, schedule))

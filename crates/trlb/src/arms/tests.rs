@@ -174,7 +174,7 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
-            for s in [Scheduler::Naive, Scheduler::List] {
+            for s in Scheduler::ALL {
                 match unchecked(&two, &plan, s, true) {
                     Ok((actions, sched)) => {
                         replay_check(&two, &actions, &sched).unwrap_or_else(|e| panic!("{s:?} o {o}: {e}"));
@@ -204,7 +204,7 @@ fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
-            for s in [Scheduler::Naive, Scheduler::List] {
+            for s in Scheduler::ALL {
                 match schedule(&two, &plan, s) {
                     Ok((actions, sched)) => {
                         let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
@@ -219,9 +219,57 @@ fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
             }
         }
     }
-    assert_eq!(
-        no_pose,
-        vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]
+    assert_eq!(no_pose, [[(0.0, 1, 6); 3], [(0.0, 3, 10); 3]].concat());
+}
+
+#[test]
+fn naive_keeps_the_plan_order_strictly_and_naive_parallel_does_not() {
+    // The naive parallelization: action k + 1's pick (its arm's arrival at the pick
+    // point) is never before the end of action k's place; the arm may leave before that.
+    // Naive-parallel overlaps actions of different arms, so it is shorter here.
+    let mut left_early = 0;
+    for o in [0.5, 1.0] {
+        for seed in 0..3 {
+            let (single, two) = two_sided(20, 0.3, o, seed);
+            let plan = plan_of(&single);
+            let (actions, naive) = schedule(&two, &plan, Scheduler::Naive).expect("naive");
+            replay_check(&two, &actions, &naive).expect("valid");
+            let steps = super::super::validate::step_times(&two, &actions, &naive.timing);
+            for k in 1..actions.len() {
+                let before = naive.timing[k - 1].end;
+                assert!(
+                    steps[k].t_pick >= before,
+                    "o {o} seed {seed}: action {k} picks at {} before action {} ends at {before}",
+                    steps[k].t_pick,
+                    k - 1
+                );
+                left_early += usize::from(naive.timing[k].start < before);
+            }
+            assert_eq!(naive.scheduler, Scheduler::Naive);
+            let (_, parallel) = schedule(&two, &plan, Scheduler::NaiveParallel).expect("naive-parallel");
+            assert_eq!(parallel.scheduler, Scheduler::NaiveParallel);
+            assert!(
+                parallel.makespan < naive.makespan,
+                "o {o} seed {seed}: naive-parallel {} naive {}",
+                parallel.makespan,
+                naive.makespan
+            );
+        }
+    }
+    assert!(left_early > 0, "no arm ever left before the previous place ended");
+}
+
+#[test]
+fn schedulers_are_named_both_ways() {
+    for s in Scheduler::ALL {
+        assert_eq!(s.as_str().parse::<Scheduler>(), Ok(s));
+    }
+    assert_eq!(Scheduler::NaiveParallel.to_string(), "naive-parallel");
+    assert!(
+        "parallel"
+            .parse::<Scheduler>()
+            .unwrap_err()
+            .contains("\"parallel\"")
     );
 }
 
@@ -252,7 +300,7 @@ fn crossing() -> (Instance, Vec<Action>) {
 fn an_unavoidable_handoff_is_made_in_the_overlap() {
     let (two, plan) = crossing();
     assert_eq!(plan.len(), 2);
-    for s in [Scheduler::Naive, Scheduler::List] {
+    for s in Scheduler::ALL {
         let (actions, sched) = unchecked(&two, &plan, s, true).expect("scheduled");
         replay_check(&two, &actions, &sched).expect("valid");
         assert_eq!(actions.len(), 3);
@@ -322,7 +370,7 @@ fn three_arms_share_the_work() {
     let single = crate::generate::generate(&spec.parse().expect("spec")).expect("generated");
     let plan = plan_of(&single);
     let three = with_arms(&single, arms);
-    for s in [Scheduler::Naive, Scheduler::List] {
+    for s in Scheduler::ALL {
         let (actions, sched) = unchecked(&three, &plan, s, true).expect("scheduled");
         replay_check(&three, &actions, &sched).unwrap_or_else(|e| panic!("{s:?}: {e}"));
         let used: std::collections::BTreeSet<usize> = sched.timing.iter().map(|t| t.arm).collect();
@@ -334,7 +382,7 @@ fn three_arms_share_the_work() {
 fn the_same_plan_gives_the_same_schedule() {
     let (single, two) = two_sided(15, 0.3, 0.5, 2);
     let plan = plan_of(&single);
-    for s in [Scheduler::Naive, Scheduler::List] {
+    for s in Scheduler::ALL {
         let a = unchecked(&two, &plan, s, true).expect("scheduled");
         let b = unchecked(&two, &plan, s, true).expect("scheduled");
         assert_eq!(a, b);
@@ -503,7 +551,7 @@ fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
     // arm must pick: it retreats home, and the same schedule without that retreat is refused.
     let (two, plan) = crossing();
     assert!(two.robot().arm_separation > 0.0);
-    for s in [Scheduler::Naive, Scheduler::List] {
+    for s in Scheduler::ALL {
         let (actions, sched) = schedule(&two, &plan, s).expect("scheduled");
         replay_check(&two, &actions, &sched).expect("valid");
         let k = sched.timing.iter().position(|t| t.handoff).expect("a handoff");
