@@ -4,6 +4,7 @@
 #   docs/experiments/run.sh [FIGURE...]      FIGURE in: primitive buffers highlevel pp60
 #                                            dense-small extensions large lattice cuboids
 #                                            anytime-1s anytime-10s scaling optimal dense
+#                                            arms
 #                                            (dense = dense_first dense_improve)
 #                                            (default: all)
 #
@@ -103,6 +104,41 @@ dense_improve() { # issue 27 item 2: auto's improvement phase on dense tables, o
     "$out/dense-improve-d05.jsonl" | tee "$out/dense-improve.md"
 }
 
+# `arms` (issue 30): two arms in the two-sided setting (`trlb generate --arms two-sided:o=O`,
+# table height 1000 mm), o in {0, 0.5, 1} x discs at density {0.2, 0.3, 0.4} x n {10, 20, 40,
+# 100}, instance seeds 0..ARMS_SEEDS-1 (default 10); `auto` planning for the makespan (its
+# statistics carry the same plan's makespan under the naive baselines) with ARMS_LIMIT seconds
+# (default 1), planner seed 7; at o = 1 the same instances for one arm (the spec's table
+# without --arms, home at arm 0's) give the single-arm execution time of auto's plan.
+# (instances in ARMS_DIR, default target/arms-instances). arms.py makes the table, written into docs/RESULTS.md's `arms` block with the load average.
+arms() {
+  local name=arms dir="${ARMS_DIR:-$target/arms-instances}" seeds="${ARMS_SEEDS:-10}" sets=() single=()
+  echo "== $name"
+  for o in 1 0.5 0; do for d in 0.2 0.3 0.4; do for n in 10 20 40 100; do
+    local at="$dir/o=$o/d=$d/n=$n"
+    mkdir -p "$(dirname "$at")" "$dir/single/d=$d"
+    [ -d "$at" ] || "$trlb" generate "discs:n=$n:density=$d:height=1000" --arms "two-sided:o=$o" \
+      --count "$seeds" -o "$at"
+    sets+=("$at")
+    if [ "$o" = 1 ]; then
+      at="$dir/single/d=$d/n=$n"
+      [ -d "$at" ] || "$trlb" generate "discs:n=$n:density=$d:height=1000:width=1000" \
+        --count "$seeds" -o "$at"
+      single+=("$at")
+    fi
+  done; done; done
+  local load; load="$(cut -d' ' -f1-3 /proc/loadavg)"
+  local common=(--planners auto --seeds 7 --time-limit "${ARMS_LIMIT:-1}" --unit mm --jobs "$jobs" --resume -q)
+  # Exit 3 is a run recorded as an error (a plan that cannot be scheduled): counted unsolved.
+  "$trlb" bench "${sets[@]}" "${common[@]}" --objective makespan -o "$out/$name.jsonl" > /dev/null || [ $? -eq 3 ]
+  "$trlb" bench "${single[@]}" "${common[@]}" --home 0,500 -o "$out/$name-single.jsonl" > /dev/null || [ $? -eq 3 ]
+  { python3 "$here/arms.py" "$out/$name.jsonl" "$out/$name-single.jsonl"
+    echo
+    echo "Load average when the sweep started: $load (\`/proc/loadavg\`, $(nproc) cores), $jobs jobs."
+  } | tee "$out/$name.md"
+  into_results "$name"
+}
+
 run() {
   case "$1" in
     primitive) bench primitive RBM-SP-BST,TBM-SP-BST,RO-SP-BST $(small) ;;
@@ -142,12 +178,13 @@ run() {
       python3 "$here/gap.py" "$out/optimal.jsonl" | tee "$out/optimal-gap.md" ;;
     dense) dense ;;
     dense_first) dense_first ;;
+    arms) arms ;;
     *) echo "unknown figure $1" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal dense
+  set -- primitive buffers highlevel pp60 dense-small extensions large lattice cuboids anytime-1s anytime-10s scaling optimal dense arms
 fi
 start=$(date +%s)
 for f in "$@"; do run "$f"; done

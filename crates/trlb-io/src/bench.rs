@@ -279,6 +279,8 @@ mod tests {
                     makespan_s: None,
                     handoffs: 0,
                     scheduler: None,
+                    naive_makespan_s: None,
+                    naive_parallel_makespan_s: None,
                 },
                 peak_rss_bytes: Some(12 << 20),
             },

@@ -89,6 +89,13 @@ pub struct PlanStats {
     /// The scheduler of the plan's schedule (`list`; absent without a schedule).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scheduler: Option<String>,
+    /// The same plan's makespan under the naive baseline (`naive`), seconds (absent without
+    /// a schedule, or when that baseline cannot schedule the plan).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub naive_makespan_s: Option<f64>,
+    /// The same under the `naive-parallel` baseline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub naive_parallel_makespan_s: Option<f64>,
 }
 
 /// One entry of the improvement trace: `{"time_s":..., "actions":..., "by":"..."}`.
@@ -153,6 +160,8 @@ impl From<&Stats> for PlanStats {
             makespan_s: s.makespan_s,
             handoffs: s.handoffs,
             scheduler: s.scheduler.clone(),
+            naive_makespan_s: s.naive_makespan_s,
+            naive_parallel_makespan_s: s.naive_parallel_makespan_s,
         }
     }
 }
@@ -182,6 +191,8 @@ impl PlanStats {
             makespan_s: None,
             handoffs: 0,
             scheduler: None,
+            naive_makespan_s: None,
+            naive_parallel_makespan_s: None,
             ..self
         }
     }
@@ -257,6 +268,8 @@ mod tests {
             makespan_s: None,
             handoffs: 0,
             scheduler: None,
+            naive_makespan_s: None,
+            naive_parallel_makespan_s: None,
         }
     }
 

@@ -11,7 +11,9 @@
 //! ([`trlb_render::arm_colour`]: the action list, the object in flight, a legend `arm 0`,
 //! `arm 1`, ...) and `#gantt-figure` holds the schedule's Gantt chart
 //! ([`trlb_render::gantt_svg`], the picture of `trlb render --gantt`), the current action's
-//! bar highlighted; without one the page looks as it always did.
+//! bar highlighted, and each arm's end effector is a ring in its colour: at home, carrying
+//! the object in flight, at its last place point, and on its way home after a retreat (at the
+//! arm's speed relative to the action's own time); without one the page looks as it always did.
 
 use serde_json::{Value, json};
 use trlb::arms::Schedule;
@@ -40,7 +42,8 @@ fn html_escape(s: &str) -> String {
 
 /// The data the player draws: workspace, objects (shape, poses, colours, label anchor),
 /// actions with their labels, the plan's `stats` object, and the schedule (`arms`: the arms'
-/// colours and per action `[arm, start, end, handoff]`; `null` without a schedule).
+/// colours, homes and speeds, per action `[arm, start, end, handoff, retreat]`; `null`
+/// without a schedule: the page then draws no arm).
 fn player_data(
     inst: &Instance,
     actions: &[Action],
@@ -87,11 +90,17 @@ fn player_data(
         "labels": labels,
         "counted": { "actions": actions.len(), "buffers": buffers },
         "stats": stats.cloned().unwrap_or(Value::Null),
-        "arms": schedule.map_or(Value::Null, |s| json!({
-            "colours": (0..arm_rows(inst, s)).map(arm_colour).collect::<Vec<_>>(),
-            "timing": s.timing.iter().map(|t| json!([t.arm, t.start, t.end, t.handoff])).collect::<Vec<_>>(),
-            "makespan": s.makespan,
-        })),
+        "arms": schedule.map_or(Value::Null, |s| {
+            let robot = inst.robot();
+            let arms = robot.arm_list();
+            json!({
+                "colours": (0..arm_rows(inst, s)).map(arm_colour).collect::<Vec<_>>(),
+                "homes": arms.iter().map(|a| [a.home.0, a.home.1]).collect::<Vec<_>>(),
+                "speeds": arms.iter().map(|a| a.speed.unwrap_or(robot.speed)).collect::<Vec<_>>(),
+                "timing": s.timing.iter().map(|t| json!([t.arm, t.start, t.end, t.handoff, t.retreat])).collect::<Vec<_>>(),
+                "makespan": s.makespan,
+            })
+        }),
     })
 }
 

@@ -9,7 +9,8 @@
   const TOL = D.workspace.tolerance, ANGLE_TOL = 1e-9;
   const SW = 0.004 * M;
   const n = D.actions.length;
-  // The schedule over several arms (null without one): colours by arm, per action [arm, start, end, handoff].
+  // The schedule over several arms (null without one): colours, homes and speeds by arm, per
+  // action [arm, start, end, handoff, retreat].
   const A = D.arms;
   const $ = (id) => document.getElementById(id);
   const board = $("board"), slider = $("slider"), playBtn = $("play");
@@ -86,6 +87,50 @@
       "stroke-linecap": "round", display: "none",
     }));
 
+  // The arms' end effectors (with a schedule): a ring in the arm's colour at its home, on the
+  // object it carries, at its last place point, and on its way home after a retreat.
+  const armMarks = A ? A.homes.map((h, a) => {
+    const g = el("g", { class: "arm-mark", "data-arm": a, "pointer-events": "none" }, airLayer);
+    el("circle", { r: 0.014 * M, fill: "none", stroke: A.colours[a], "stroke-width": 2 * SW }, g);
+    el("path", { d: "M" + -0.02 * M + " 0H" + 0.02 * M + "M0 " + -0.02 * M + "V" + 0.02 * M, stroke: A.colours[a], "stroke-width": SW }, g);
+    return g;
+  }) : [];
+  let armPos = [], retreatFrames = 0;
+  // Where the arms are once the first k actions are made (the motion model of trlb::arms):
+  // home at first, then at an action's place point, or home again after its retreat.
+  function armsAt(k) {
+    if (!A) return;
+    armPos = A.homes.map((h) => h.slice());
+    for (let j = 0; j < k; j++) {
+      const t = A.timing[j];
+      if (t[0] < armPos.length) armPos[t[0]] = t[4] ? A.homes[t[0]].slice() : D.actions[j].to.slice(0, 2);
+    }
+  }
+  function drawArms() {
+    armMarks.forEach((g, a) => {
+      const p = armPos[a];
+      g.setAttribute("transform", "translate(" + p[0] + " " + p[1] + ")");
+      g.dataset.x = String(p[0]);
+      g.dataset.y = String(p[1]);
+    });
+  }
+  const lerp = (p, q, u) => [p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1])];
+  // The one place that turns action k into its arm's motion, at the share t of the action's
+  // animation from `from` (where the arm was): to the pick during the lift, then with the
+  // object. Hook for hand-to-hand transfers (a per-action kind in the timing, not written
+  // yet): their two arms would meet here.
+  function armMotion(k, from, pose, t) {
+    return t < 0.2 ? lerp(from, before[k], t / 0.2) : [pose[0], pose[1]];
+  }
+  // A retreat's way home as a share of its action's animation: its time at the arm's speed
+  // over the action's own (start to end); 0 without a retreat.
+  function retreatShare(k) {
+    const t = A && A.timing[k];
+    if (!t || !t[4] || !(t[2] > t[1])) return 0;
+    const p = D.actions[k].to, h = A.homes[t[0]];
+    return Math.hypot(p[0] - h[0], p[1] - h[1]) / A.speeds[t[0]] / (t[2] - t[1]);
+  }
+
   const ganttBars = Array.from(document.querySelectorAll("#gantt-figure rect.bar"));
   // The plan: before[k] is the pose that action k's object leaves.
   const before = [];
@@ -98,6 +143,7 @@
     poses = D.objects.map((o) => o.start);
     atBuffer = D.objects.map(() => false);
     for (let j = 0; j < k; j++) apply(D.actions[j]);
+    armsAt(k);
   }
   function apply(a) {
     poses[a.object] = a.to;
@@ -147,6 +193,7 @@
     // The Gantt chart's bar of the action just made (or in flight).
     const current = air ? air.k : step - 1;
     for (const bar of ganttBars) bar.classList.toggle("current", Number(bar.getAttribute("data-action")) === current);
+    drawArms();
     if (step > 0 && items[step - 1] && items[step - 1].scrollIntoView) items[step - 1].scrollIntoView({ block: "nearest" });
   }
 
@@ -174,24 +221,41 @@
     anim = null;
   }
   function startAction() {
-    anim = { k: step, t0: performance.now() };
+    armsAt(step);
+    // (A file naming an arm the robot does not have is drawn without its ring.)
+    const arm = A && A.timing[step][0] < armPos.length ? A.timing[step][0] : null;
+    anim = { k: step, t0: performance.now(), arm, from: arm === null ? null : armPos[arm].slice(), back: null };
     tick();
   }
   function tick() {
     timer = null;
     if (!anim) return;
     const t = (performance.now() - anim.t0) / (ACTION_MS / speed());
-    if (t >= 1) {
-      anim = null;
+    if (t >= 1 && anim.back === null) {
+      // Landed: the step is made; a retreat then takes the arm home at its speed.
       apply(D.actions[step]);
       step += 1;
+      anim.back = retreatShare(anim.k);
+    }
+    if (anim.back !== null) {
+      const u = anim.back > 0 && anim.arm !== null ? (t - 1) / anim.back : 1;
+      if (u >= 1) {
+        anim = null;
+        armsAt(step);
+        draw(null);
+        if (playing && step < n) startAction();
+        else setPlaying(false);
+        return;
+      }
+      armPos[anim.arm] = lerp(D.actions[anim.k].to, A.homes[anim.arm], u);
+      retreatFrames += 1;
       draw(null);
-      if (playing && step < n) startAction();
-      else setPlaying(false);
+      timer = setTimeout(tick, 30);
       return;
     }
     const a = D.actions[anim.k];
     const f = inFlight(before[anim.k], a.to, t);
+    if (anim.arm !== null) armPos[anim.arm] = armMotion(anim.k, anim.from, f.pose, t);
     draw({ object: a.object, pose: f.pose, lift: f.lift, action: a, k: anim.k });
     timer = setTimeout(tick, 30);
   }
@@ -326,7 +390,8 @@
 
   stateAt(0);
   draw(null);
-  window.trlbPlayer = { get step() { return step; }, get playing() { return playing; }, goTo, n };
+  window.trlbPlayer = { get step() { return step; }, get playing() { return playing; }, goTo, n,
+    get retreatFrames() { return retreatFrames; }, arms: () => armPos.map((p) => p.slice()) };
 
   // Test hook: "#selftest" plays, pauses and steps, then writes what it saw into #test-log.
   async function selfTest() {
@@ -340,7 +405,10 @@
     playBtn.click();
     out.playingAfterClick = playing;
     const t0 = performance.now();
-    while (step < Math.min(2, n) && performance.now() - t0 < 60000) await sleep(20);
+    // "play=K": play K steps (default 2) before pausing.
+    const plays = /play=([0-9]+)/.exec(location.hash);
+    const k = Math.min(plays ? Number(plays[1]) : 2, n);
+    while (step < k && performance.now() - t0 < 60000) await sleep(20);
     playBtn.click();
     out.afterPlay = snap();
     $("next").click();
@@ -369,6 +437,9 @@
     out.ganttBars = ganttBars.length;
     out.currentBars = ganttBars.filter((b) => b.classList.contains("current")).map((b) => Number(b.getAttribute("data-action")));
     out.armLegend = $("arm-legend").hidden ? null : $("arm-legend").textContent.trim();
+    // Frames drawn with an arm on its way home after a retreat, while playing above.
+    out.retreatFrames = retreatFrames;
+    out.armMarks = armMarks.map((g) => [Number(g.dataset.x), Number(g.dataset.y)]);
     out.errors = window.trlbErrors.slice();
     $("test-log").textContent = JSON.stringify(out);
     document.body.dataset.selftest = "done";

@@ -231,3 +231,30 @@ fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromiu
     assert_eq!(log["currentBars"], json!([3]));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_player_takes_an_arm_home_after_a_retreat_in_chromium() {
+    // A retreat after arm 1's last action (valid: it only goes home earlier, as it would):
+    // played through, the arm's ring travels home (frames drawn on the way) and ends there,
+    // while arm 0 stays at its last place point (3, 1).
+    let dir = scratch("retreat-player");
+    let (inst, plan) = two_arm_files(&dir, |v| v["actions"][3]["retreat"] = json!(true));
+    let html = dir.join("player.html");
+    let o = trlb(&["render", p(&inst), p(&plan), "-o", p(&html)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let Some(browser) = chromium("the_player_takes_an_arm_home_after_a_retreat_in_chromium") else {
+        return;
+    };
+    let url = format!("file://{}#selftest;play=4", html.display());
+    let dom = run_chromium(
+        &browser,
+        &dir,
+        &url,
+        &["--virtual-time-budget=60000", "--dump-dom"],
+    );
+    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
+    let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap();
+    assert!(log["retreatFrames"].as_u64().unwrap() > 0, "{log}");
+    assert_eq!(log["armMarks"], json!([[3.0, 1.0], [12.0, 3.0]]));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -63,6 +63,8 @@ fn plan(inst: &Instance) -> Plan {
             makespan_s: None,
             handoffs: 0,
             scheduler: None,
+            naive_makespan_s: None,
+            naive_parallel_makespan_s: None,
         },
         actions,
         schedule: None,

@@ -48,9 +48,13 @@
 //!
 //! **List**: the ready actions (every predecessor committed) on every arm
 //! that reaches both points, the pair that ends first committed (ties: earlier start, lower
-//! action, lower arm), with the exact precedences above; then a bounded local search that
-//! moves one action of the arm finishing last to another arm (the whole schedule redone) while
-//! the makespan drops.
+//! action, lower arm), with the exact precedences above. With the local search (the final
+//! schedule; `@makespan`'s comparisons go without it), the rule runs twice, the second time
+//! with a critical-path priority (a pair's end less 0.3 times the longest chain of
+//! pick-to-place times from the action to the end of the partial order, [`tails`]: what the
+//! other arm waits for goes first), the shorter kept; then a bounded local search that moves
+//! one action of the arm finishing last to another arm (the whole schedule redone) while the
+//! makespan drops, then one that swaps such an action with one of another arm near it in time.
 
 use super::handoff::{arm_reaches, reaching};
 use super::{
@@ -512,17 +516,12 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
     // Every arm that could make an action counts it: the fallback below may give it to any.
     let mut state = State::new(job, job.can.clone());
     let mut after = 0.0;
-    for k in 0..job.len() {
+    for (k, &mine) in arm_of.iter().enumerate() {
         let wait = Wait::Sequence(after);
         let pick = |state: &State| {
             let on = |a: usize| state.earliest(k, a, wait).map(|(s, t)| (s, a, t));
             // Its arm blocked by another waiting in its way: another arm that can start it.
-            on(arm_of[k]).or_else(|| {
-                job.can[k]
-                    .iter()
-                    .filter(|&&b| b != arm_of[k])
-                    .find_map(|&b| on(b))
-            })
+            on(mine).or_else(|| job.can[k].iter().filter(|&&b| b != mine).find_map(|&b| on(b)))
         };
         let Some((s, a, t)) = unstick(&mut state, pick) else {
             return Err(stuck(job, &state));
@@ -616,8 +615,9 @@ fn stuck(job: &Job, state: &State) -> ScheduleError {
     }
 }
 
-/// List scheduling with `force`d arms (see the module's documentation).
-fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleError> {
+/// List scheduling with `force`d arms (see the module's documentation), the pairs compared
+/// by their end less `tail` times the action's [`tails`] (0: the pair that ends first).
+fn list_once(job: &Job, force: &[Option<usize>], tail: f64) -> Result<Schedule, ScheduleError> {
     let m = job.len();
     let arms_of = |k: usize| -> Vec<usize> { force[k].map_or_else(|| job.can[k].clone(), |a| vec![a]) };
     let mut state = State::new(job, (0..m).map(arms_of).collect());
@@ -629,6 +629,12 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
         }
     }
     let mut ready: Vec<usize> = (0..m).filter(|&k| missing[k] == 0).collect();
+    let tails = if tail > 0.0 {
+        tails(job, &succ)
+    } else {
+        vec![0.0; m]
+    };
+    let key = |end: f64, k: usize| end - tail * tails[k];
     for _ in 0..m {
         let pick = |state: &State| {
             // Lower bounds first (no separation), then the exact earliest in that order.
@@ -637,19 +643,21 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
                 for a in arms_of(k) {
                     let s = state.bound(k, a, Wait::Commuting);
                     let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
-                    pairs.push((t.end, k, a));
+                    pairs.push((key(t.end, k), k, a));
                 }
             }
             pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
             let mut best: Option<(f64, f64, usize, usize, StepTimes)> = None;
-            for &(lb_end, k, a) in &pairs {
-                if best.is_some_and(|b| b.0 < lb_end) {
+            // A pair's key is at least its bound's: sorted by the bounds' keys, the first
+            // whose bound exceeds the best found ends the search.
+            for &(lb_key, k, a) in &pairs {
+                if best.is_some_and(|b| b.0 < lb_key) {
                     break;
                 }
                 if let Some((s, t)) = state.earliest(k, a, Wait::Commuting)
-                    && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
+                    && best.is_none_or(|b| (key(t.end, k), s, k, a) < (b.0, b.1, b.2, b.3))
                 {
-                    best = Some((t.end, s, k, a, t));
+                    best = Some((key(t.end, k), s, k, a, t));
                 }
             }
             best
@@ -673,10 +681,10 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
 /// List scheduling, then the local search (see the module's documentation).
 pub(crate) fn list(job: &Job, search: bool) -> Result<Schedule, ScheduleError> {
     let mut force = vec![None; job.len()];
-    let mut best = list_once(job, &force)?;
     if !search || job.models.len() < 2 {
-        return Ok(best);
+        return list_once(job, &force, 0.0);
     }
+    let (mut best, tail) = by_tail(job, &force)?;
     let mut evals = 0;
     'improve: while evals < MAX_EVALS {
         // The arm that finishes last; its actions from its last one back.
@@ -703,7 +711,7 @@ pub(crate) fn list(job: &Job, search: bool) -> Result<Schedule, ScheduleError> {
                 evals += 1;
                 let mut trial = force.clone();
                 trial[k] = Some(b);
-                if let Ok(s) = list_once(job, &trial)
+                if let Ok(s) = list_once(job, &trial, tail)
                     && s.makespan < best.makespan * (1.0 - 1e-9)
                 {
                     (force, best) = (trial, s);
@@ -713,5 +721,103 @@ pub(crate) fn list(job: &Job, search: bool) -> Result<Schedule, ScheduleError> {
         }
         break;
     }
-    Ok(best)
+    Ok(swap_search(job, force, best, tail))
+}
+
+/// Schedules the swap search evaluates at most.
+const MAX_SWAP_EVALS: usize = 12;
+/// Partners tried per action of the arm finishing last: the other arm's actions nearest in
+/// start time.
+const SWAP_PARTNERS: usize = 3;
+
+/// The arm whose way home after its last action ends last under `s` (ties: the lower arm).
+fn critical_arm(job: &Job, s: &Schedule) -> usize {
+    let mut finish = vec![0.0f64; job.models.len()];
+    for (k, t) in s.timing.iter().enumerate() {
+        finish[t.arm] = finish[t.arm].max(t.end + job.models[t.arm].home_from(job.place[k]));
+    }
+    (0..finish.len())
+        .max_by(|&a, &b| finish[a].total_cmp(&finish[b]).then(b.cmp(&a)))
+        .expect("an arm")
+}
+
+/// The list schedule's second local search (ours): where moving one action no longer
+/// shortens it, swap an action of the arm finishing last (from its last back) with one of
+/// another arm near it in time that the first arm can make, the whole schedule redone, while
+/// the makespan drops.
+fn swap_search(job: &Job, mut force: Vec<Option<usize>>, mut best: Schedule, tail: f64) -> Schedule {
+    let mut evals = 0;
+    'improve: while evals < MAX_SWAP_EVALS {
+        let critical = critical_arm(job, &best);
+        let mut mine: Vec<usize> = (0..job.len())
+            .filter(|&k| best.timing[k].arm == critical && job.can[k].len() > 1)
+            .collect();
+        mine.reverse();
+        for k in mine {
+            for &b in job.can[k].iter().filter(|&&b| b != critical) {
+                let mut partners: Vec<usize> = (0..job.len())
+                    .filter(|&j| best.timing[j].arm == b && job.can[j].contains(&critical))
+                    .collect();
+                let at = best.timing[k].start;
+                partners.sort_by(|&i, &j| {
+                    let d = |x: usize| (best.timing[x].start - at).abs();
+                    d(i).total_cmp(&d(j)).then(i.cmp(&j))
+                });
+                for j in partners.into_iter().take(SWAP_PARTNERS) {
+                    if evals >= MAX_SWAP_EVALS {
+                        break 'improve;
+                    }
+                    evals += 1;
+                    let mut trial = force.clone();
+                    (trial[k], trial[j]) = (Some(b), Some(critical));
+                    if let Ok(s) = list_once(job, &trial, tail)
+                        && s.makespan < best.makespan * (1.0 - 1e-9)
+                    {
+                        (force, best) = (trial, s);
+                        continue 'improve;
+                    }
+                }
+            }
+        }
+        break;
+    }
+    best
+}
+
+/// The weights of the critical-path priority tried beside the plain list rule (0).
+const TAIL_WEIGHTS: [f64; 2] = [0.0, 0.3];
+
+/// The list schedule with the best of [`TAIL_WEIGHTS`] (ties: the first), and that weight.
+fn by_tail(job: &Job, force: &[Option<usize>]) -> Result<(Schedule, f64), ScheduleError> {
+    let mut best: Option<(Schedule, f64)> = None;
+    let mut first_error = None;
+    for w in TAIL_WEIGHTS {
+        match list_once(job, force, w) {
+            Ok(s) if best.as_ref().is_none_or(|b| s.makespan < b.0.makespan) => best = Some((s, w)),
+            Ok(_) => {}
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    best.ok_or_else(|| first_error.expect("a schedule or an error"))
+}
+
+/// Per action, the longest chain of actions from it to the end of the plan's partial order
+/// (`succ`: the successors), each counted at its shortest pick-to-place time over the arms
+/// that can make it (its pick, carry and place; the travel to it left out): the critical
+/// path's share still ahead, so that the list rule may prefer what others wait for.
+fn tails(job: &Job, succ: &[Vec<usize>]) -> Vec<f64> {
+    let mut tail = vec![0.0f64; job.len()];
+    for k in (0..job.len()).rev() {
+        let own = job.can[k]
+            .iter()
+            .map(|&a| {
+                let m = &job.models[a];
+                m.pick_s + m.place_s + dist(job.pick[k], job.place[k]) / m.speed
+            })
+            .fold(f64::INFINITY, f64::min);
+        tail[k] = own + succ[k].iter().map(|&l| tail[l]).fold(0.0, f64::max);
+    }
+    tail
 }

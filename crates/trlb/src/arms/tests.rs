@@ -235,15 +235,15 @@ fn naive_keeps_the_plan_order_strictly_and_naive_parallel_does_not() {
             let (actions, naive) = schedule(&two, &plan, Scheduler::Naive).expect("naive");
             replay_check(&two, &actions, &naive).expect("valid");
             let steps = super::super::validate::step_times(&two, &actions, &naive.timing);
-            for k in 1..actions.len() {
-                let before = naive.timing[k - 1].end;
+            for (k, (w, step)) in naive.timing.windows(2).zip(&steps[1..]).enumerate() {
+                let before = w[0].end;
                 assert!(
-                    steps[k].t_pick >= before,
-                    "o {o} seed {seed}: action {k} picks at {} before action {} ends at {before}",
-                    steps[k].t_pick,
-                    k - 1
+                    step.t_pick >= before,
+                    "o {o} seed {seed}: action {} picks at {} before action {k} ends at {before}",
+                    k + 1,
+                    step.t_pick
                 );
-                left_early += usize::from(naive.timing[k].start < before);
+                left_early += usize::from(w[1].start < before);
             }
             assert_eq!(naive.scheduler, Scheduler::Naive);
             let (_, parallel) = schedule(&two, &plan, Scheduler::NaiveParallel).expect("naive-parallel");
@@ -573,4 +573,40 @@ fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
             "{s:?}: {v}"
         );
     }
+}
+
+/// The list scheduler against both baselines on fixed plans (RBM-SP-BST's for one arm, discs
+/// at density 0.3, instance seeds 0..6): mean makespan ratios and the slowest list scheduling
+/// (docs/RESULTS.md, "Several arms": how the critical-path priority was chosen).
+#[test]
+#[ignore = "a measurement: cargo test --release -p trlb --lib list_gains -- --ignored --nocapture"]
+fn list_gains() {
+    let mut line = String::new();
+    for o in [1.0, 0.5, 0.0] {
+        for n in [20, 40, 100] {
+            let (mut r, mut p, mut ms) = (vec![], vec![], 0.0f64);
+            for seed in 0..6 {
+                let (single, two) = two_sided(n, 0.3, o, seed);
+                let plan = plan_of(&single);
+                let Ok((_, l)) = unchecked(&two, &plan, Scheduler::List, true) else {
+                    continue;
+                };
+                let t = std::time::Instant::now();
+                let _ = unchecked(&two, &plan, Scheduler::List, true);
+                ms = ms.max(t.elapsed().as_secs_f64() * 1e3);
+                let (_, nv) = unchecked(&two, &plan, Scheduler::Naive, true).unwrap();
+                let (_, np) = unchecked(&two, &plan, Scheduler::NaiveParallel, true).unwrap();
+                r.push(l.makespan / nv.makespan);
+                p.push(l.makespan / np.makespan);
+            }
+            let m = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+            line += &format!(
+                "o {o} n {n}: /naive {:.4} /par {:.4} ({}) {ms:.1} ms\n",
+                m(&r),
+                m(&p),
+                r.len()
+            );
+        }
+    }
+    println!("{line}");
 }
