@@ -255,6 +255,62 @@ fn the_player_takes_an_arm_home_after_a_retreat_in_chromium() {
     assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
     let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap();
     assert!(log["retreatFrames"].as_u64().unwrap() > 0, "{log}");
-    assert_eq!(log["armMarks"], json!([[3.0, 1.0], [12.0, 3.0]]));
+    assert_eq!(log["armMarks"], json!([[3, 1], [12, 3]]));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bench_records_the_makespan_and_both_naive_baselines_of_two_arm_runs() {
+    // What `docs/experiments/run.sh arms` reads: generated two-sided instances, benched for
+    // the makespan; every solved record has its makespan and the same plan's under both
+    // baselines, the strict naive the longest (it keeps the plan's order).
+    let dir = scratch("bench-arms");
+    let set = dir.join("o=0.5");
+    let o = trlb(&[
+        "generate",
+        "discs:n=12:density=0.3:height=1000",
+        "--arms",
+        "two-sided:o=0.5",
+        "--count",
+        "2",
+        "-o",
+        p(&set),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.join("arms.jsonl");
+    let o = trlb(&[
+        "bench",
+        p(&set),
+        "--planners",
+        "auto",
+        "--objective",
+        "makespan",
+        "--seeds",
+        "7",
+        "--unit",
+        "mm",
+        "--time-limit",
+        "5",
+        "-q",
+        "-o",
+        p(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let records: Vec<Value> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(records.len(), 2);
+    for r in &records {
+        assert_eq!(r["planner"], "auto@makespan", "{r}");
+        assert_eq!(r["scheduler"], "list", "{r}");
+        let (list, naive, parallel) = (
+            r["makespan_s"].as_f64().unwrap(),
+            r["naive_makespan_s"].as_f64().unwrap(),
+            r["naive_parallel_makespan_s"].as_f64().unwrap(),
+        );
+        assert!(list <= parallel && parallel < naive, "{list} {parallel} {naive}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
