@@ -175,6 +175,17 @@ fn render_gantt_refuses_what_it_cannot_draw() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The player `html` opened at `#HASH` in Chromium for `budget_ms` of virtual time: its
+/// self-test log, after asserting no script error; `None` without Chromium (test `test`).
+fn player_log(test: &str, dir: &Path, html: &Path, hash: &str, budget_ms: u32) -> Option<Value> {
+    let browser = chromium(test)?;
+    let url = format!("file://{}#{hash}", html.display());
+    let budget = format!("--virtual-time-budget={budget_ms}");
+    let dom = run_chromium(&browser, dir, &url, &[&budget, "--dump-dom"]);
+    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
+    Some(serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap())
+}
+
 #[test]
 fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium() {
     let dir = scratch("gantt");
@@ -211,20 +222,10 @@ fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromiu
     let o = trlb(&["render", p(&inst), p(&plan), "-o", p(&html)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("HTML player, 4 actions, a Gantt chart"));
-    let Some(browser) =
-        chromium("render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium")
-    else {
+    let test = "render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromium";
+    let Some(log) = player_log(test, &dir, &html, "selftest", 30_000) else {
         return;
     };
-    let url = format!("file://{}#selftest", html.display());
-    let dom = run_chromium(
-        &browser,
-        &dir,
-        &url,
-        &["--virtual-time-budget=30000", "--dump-dom"],
-    );
-    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
-    let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap();
     assert_eq!(log["ganttBars"], 4);
     assert_eq!(log["armLegend"], "arm 0 arm 1");
     // After the slider to the end, the last action's bar is the current one.
@@ -242,18 +243,10 @@ fn the_player_takes_an_arm_home_after_a_retreat_in_chromium() {
     let html = dir.join("player.html");
     let o = trlb(&["render", p(&inst), p(&plan), "-o", p(&html)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let Some(browser) = chromium("the_player_takes_an_arm_home_after_a_retreat_in_chromium") else {
+    let test = "the_player_takes_an_arm_home_after_a_retreat_in_chromium";
+    let Some(log) = player_log(test, &dir, &html, "selftest;play=4", 60_000) else {
         return;
     };
-    let url = format!("file://{}#selftest;play=4", html.display());
-    let dom = run_chromium(
-        &browser,
-        &dir,
-        &url,
-        &["--virtual-time-budget=60000", "--dump-dom"],
-    );
-    assert_eq!(element_text(&dom, "pre", "errors").unwrap().trim(), "");
-    let log: Value = serde_json::from_str(&element_text(&dom, "pre", "test-log").unwrap()).unwrap();
     assert!(log["retreatFrames"].as_u64().unwrap() > 0, "{log}");
     assert_eq!(log["armMarks"], json!([[3, 1], [12, 3]]));
     std::fs::remove_dir_all(&dir).unwrap();
