@@ -267,6 +267,7 @@
     if (k === step + 1) apply(D.actions[step]);
     else if (k !== step) stateAt(k);
     step = k;
+    armsAt(step);
     draw(null);
   }
   function togglePlay() {
