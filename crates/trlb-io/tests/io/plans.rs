@@ -308,6 +308,19 @@ fn a_schedule_round_trips_through_the_plan_file() {
 }
 
 #[test]
+fn every_scheduler_name_round_trips_through_the_plan_file() {
+    let inst = two_arm_instance();
+    for scheduler in trlb::arms::Scheduler::ALL {
+        let mut p = scheduled_plan(&inst);
+        p.schedule.as_mut().unwrap().scheduler = scheduler;
+        let text = plan_to_json(&inst, &p, None);
+        let name = format!("\"scheduler\": \"{}\"", scheduler.as_str());
+        assert!(text.contains(&name), "{text}");
+        assert_eq!(schedule_from_json(&inst, &text).unwrap(), p.schedule);
+    }
+}
+
+#[test]
 fn a_retreat_is_written_only_where_marked_and_read_back() {
     let inst = two_arm_instance();
     let plain = plan_to_json(&inst, &scheduled_plan(&inst), None);
