@@ -298,12 +298,14 @@ fn scheduled(
     // Without a unit or a given speed the schedule's times come from the placeholder speed:
     // they order the actions, but no time is reported.
     stats.makespan_s = Some(schedule.makespan).filter(|_| instance.execution_time_known());
-    // The baselines on the same plan (validated like the schedule), for comparison only.
+    // The baselines on the same plan (validated like the schedule), for comparison only;
+    // like the makespan, not reported without a known speed.
     let baseline = |scheduler| {
-        crate::arms::schedule(instance, &plan.actions, scheduler)
-            .ok()
+        instance
+            .execution_time_known()
+            .then(|| crate::arms::schedule(instance, &plan.actions, scheduler).ok())
+            .flatten()
             .map(|(_, s)| s.makespan)
-            .filter(|_| instance.execution_time_known())
     };
     stats.naive_makespan_s = baseline(crate::arms::Scheduler::Naive);
     stats.naive_parallel_makespan_s = baseline(crate::arms::Scheduler::NaiveParallel);

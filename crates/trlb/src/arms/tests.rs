@@ -539,6 +539,13 @@ fn solve_schedules_the_plan_over_two_arms_and_auto_plans_for_the_makespan() {
     assert_eq!(out.stats.scheduler.as_deref(), Some("list"));
     assert_eq!(out.stats.makespan_s, Some(sched.makespan));
     assert_eq!(out.stats.handoffs, sched.handoffs());
+    // The same plan under both baselines, the strict one the longest.
+    let (naive, parallel) = (out.stats.naive_makespan_s, out.stats.naive_parallel_makespan_s);
+    assert!(
+        naive.unwrap() > parallel.unwrap() && parallel.unwrap() >= sched.makespan,
+        "{naive:?} {parallel:?} {}",
+        sched.makespan
+    );
     assert_eq!(out.stats.actions, plan.actions.len());
     crate::validate(&two, &plan.actions).expect("a valid plan");
     super::super::validate_schedule(&two, &plan.actions, sched).expect("a valid schedule");
