@@ -88,6 +88,25 @@ impl SolveError {
     }
 }
 
+impl PlannerConfig {
+    /// The configuration [`solve`] runs on `instance`: `auto` plans for the makespan
+    /// (`auto@makespan`) when the robot has several arms and its speed is known, its candidates
+    /// compared by the scheduled makespan; every other configuration, and an objective asked
+    /// for, stays. Without a known speed `auto` plans for actions and the plan is still
+    /// scheduled. Its [`PlannerConfig::name`] is the planner the run's statistics name.
+    pub fn for_instance(&self, instance: &Instance) -> std::borrow::Cow<'_, PlannerConfig> {
+        let several = instance.robot().arm_list().len() > 1;
+        match self {
+            PlannerConfig::Auto(a)
+                if several && a.objective == crate::Objective::Actions && instance.execution_time_known() =>
+            {
+                std::borrow::Cow::Owned(self.clone().with_objective(crate::Objective::Makespan))
+            }
+            _ => std::borrow::Cow::Borrowed(self),
+        }
+    }
+}
+
 /// Plans a rearrangement of `instance` with `config`, reproducibly from `seed`, within
 /// `budget` (every limit of the run: time, cancellation, expansions, nodes, collision tests,
 /// iterations; each run counts its work on a fresh meter, so one budget may serve several
@@ -112,20 +131,7 @@ pub fn solve(
     seed: u64,
     budget: &Budget,
 ) -> Result<Outcome, SolveError> {
-    // `auto` plans for the makespan when the robot has several arms and its speed is known
-    // (its candidates compared by the scheduled makespan); an objective asked for stays.
-    // Without a known speed it plans for actions and the plan is still scheduled.
-    let several = instance.robot().arm_list().len() > 1;
-    let for_arms;
-    let config = match config {
-        PlannerConfig::Auto(a)
-            if several && a.objective == crate::Objective::Actions && instance.execution_time_known() =>
-        {
-            for_arms = config.clone().with_objective(crate::Objective::Makespan);
-            &for_arms
-        }
-        _ => config,
-    };
+    let config = &*config.for_instance(instance);
     let mut stats = Stats {
         planner: config.name(),
         seed,

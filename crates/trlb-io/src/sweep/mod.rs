@@ -141,6 +141,7 @@ pub fn runs<'a>(
     let mut seen = HashSet::new();
     for (i, inst) in instances.into_iter().enumerate() {
         for (p, name) in planners.iter().enumerate() {
+            let name = &run_name(inst, name);
             for &seed in seeds {
                 let key = (inst.hash.clone(), name.clone(), seed);
                 let label_key = (inst.label.clone(), name.clone(), seed);
@@ -162,6 +163,17 @@ pub fn runs<'a>(
     }
     out.total = seen.len();
     out
+}
+
+/// The name under which `planner` runs on `inst` and is recorded: the name of the
+/// configuration `trlb::solve` runs there ([`trlb::PlannerConfig::for_instance`]: `auto` on a
+/// table with several arms and a known speed is `auto@makespan`), so a run's key and its
+/// record agree; a name that does not parse stays as given.
+pub fn run_name(inst: &BenchInstance, planner: &str) -> String {
+    match planner.parse::<trlb::PlannerConfig>() {
+        Ok(config) => config.for_instance(&inst.instance).name(),
+        Err(_) => planner.to_string(),
+    }
 }
 
 /// The host name of this machine (`/proc/sys/kernel/hostname`, else `$HOSTNAME`), for
@@ -191,7 +203,8 @@ pub enum RunResult<'a> {
 /// The record of one run of `inst` by `planner` with `seed` under a time limit of `limit`:
 /// the one place where a run becomes a line, for `trlb bench` and the Python runner.
 /// [`SweepError::NotThisRun`] when a planned `result` is of another planner or seed than
-/// named (a record of one run under the key of another would be skipped on resume).
+/// named ([`run_name`]; a record of one run under the key of another would be skipped on
+/// resume).
 pub fn record(
     inst: &BenchInstance,
     planner: &str,
@@ -202,9 +215,10 @@ pub fn record(
 ) -> Result<crate::bench::Record, SweepError> {
     use crate::RunStats;
     use crate::bench::RunStatus;
+    let planner = &run_name(inst, planner);
     let (status, stats, error) = match result {
         RunResult::Planned(out) => {
-            if out.stats.planner != planner || out.stats.seed != seed {
+            if out.stats.planner != *planner || out.stats.seed != seed {
                 return Err(SweepError::NotThisRun {
                     planner: planner.to_string(),
                     seed,
@@ -363,6 +377,34 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    #[test]
+    fn auto_on_two_arms_is_keyed_and_recorded_as_it_runs() {
+        // `auto` on a two-arm table in millimetres runs as `auto@makespan`: the key of the run
+        // and its record name that, so the record is accepted and found again on resume.
+        let (ws, arms) = trlb::arms::two_sided(1000.0, 0.5).unwrap();
+        let spec = format!("discs:n=6:density=0.2:width={}:height={}", ws.width, ws.height);
+        let loaded = load_sets(&[spec], Some(1), None).unwrap();
+        let mut inst = loaded.instances.into_iter().next().unwrap();
+        let mut robot = inst.instance.robot().clone();
+        robot.arms = arms;
+        let two = (*inst.instance).clone().with_unit(Some(trlb::Unit::MILLIMETRE));
+        inst.instance = std::sync::Arc::new(two.with_robot(robot).unwrap());
+        assert_eq!(run_name(&inst, "auto"), "auto@makespan");
+        assert_eq!(run_name(&inst, "RBM-SP-BST"), "RBM-SP-BST");
+        let config: trlb::PlannerConfig = "auto".parse().unwrap();
+        let limit = std::time::Duration::from_secs(5);
+        let budget = trlb::Budget::with_time_limit(limit).with_first_plan_only();
+        let out = trlb::solve(&inst.instance, &config, 0, &budget).unwrap();
+        let r = record(&inst, "auto", 0, limit, RunResult::Planned(&out), None).unwrap();
+        assert_eq!(r.stats.plan.planner, "auto@makespan");
+        let todo = runs([&inst], &["auto".to_string()], &[0], None, &[r]);
+        assert_eq!(
+            (todo.todo.len(), todo.already),
+            (0, 1),
+            "the recorded run is found"
+        );
     }
 
     #[test]
