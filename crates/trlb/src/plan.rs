@@ -2,21 +2,29 @@
 
 use crate::model::Pose;
 
-/// Whether an action places an object at its goal or somewhere temporary.
+/// Whether an action places an object at its goal or somewhere temporary, or hands it
+/// over to another arm in the air.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ActionKind {
     /// A temporary pose inside the workspace.
     Buffer,
     /// The object's goal pose.
     Goal,
+    /// A direct hand-to-hand transfer (ours, issue 30; only in plans over several arms): the
+    /// object is carried to the pose, a transfer point two arms reach, and held there, off
+    /// the table, until another arm takes it over; the plan's next action moves the same
+    /// object (the taker's). The pose never stands on the table, so it needs no free space
+    /// (the validator skips it in collision and containment tests); see `trlb::arms`.
+    Handover,
 }
 
 impl ActionKind {
-    /// The name used in plan files (`buffer` or `goal`).
+    /// The name used in plan files (`buffer`, `goal` or `handover`).
     pub fn as_str(&self) -> &'static str {
         match self {
             ActionKind::Buffer => "buffer",
             ActionKind::Goal => "goal",
+            ActionKind::Handover => "handover",
         }
     }
 }
@@ -29,7 +37,8 @@ pub struct Action {
     pub object: usize,
     /// Pose the object is placed at.
     pub to: Pose,
-    /// `Goal` exactly when `to` is the object's goal pose.
+    /// `Goal` exactly when `to` is the object's goal pose, unless `Handover` (held in the
+    /// air at `to`, whatever the pose).
     pub kind: ActionKind,
 }
 
@@ -177,7 +186,10 @@ pub struct Timing {
     /// Time the place ends (see the motion model of `trlb::arms`).
     pub end: f64,
     /// True when the action is the first half of a handoff: it places its object in the
-    /// overlap of two reach regions for another arm to take it on.
+    /// overlap of two reach regions for another arm to take it on (a buffer placement), or
+    /// holds it there for a direct transfer ([`ActionKind::Handover`], always marked). For a
+    /// transfer, `end` is when the giver lets go: both arms hold the object at the transfer
+    /// point during the robot's `handover_s` before it (see `trlb::arms`).
     pub handoff: bool,
     /// True when the arm retreats after this action: it returns to its home (a straight line
     /// at its speed) and waits there; its next action starts from home, no earlier than this

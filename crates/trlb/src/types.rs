@@ -204,6 +204,10 @@ pub const DEFAULT_SPEED_M_S: f64 = 0.5;
 pub const DEFAULT_PICK_S: f64 = 1.0;
 /// Default duration of one place, seconds.
 pub const DEFAULT_PLACE_S: f64 = 1.0;
+/// Default duration of a direct hand-to-hand transfer between two arms (ours, issue 30),
+/// seconds: the time both end effectors hold the object at the transfer point, as long as
+/// one pick (the taker grasps, the giver lets go).
+pub const DEFAULT_HANDOVER_S: f64 = 1.0;
 /// Default height of the table top (the plane the objects stand on), length units: 0, so the
 /// table top is the plane z = 0 of the trajectory and the MuJoCo scene.
 pub const DEFAULT_TABLE_TOP: f64 = 0.0;
@@ -254,6 +258,10 @@ pub struct RobotModel {
     /// Smallest distance between two arms' end effectors (planar, tool points) at any time
     /// of a schedule, length units (0 or more). Used by schedules of several arms only.
     pub arm_separation: f64,
+    /// Duration of a direct hand-to-hand transfer between two arms, seconds (0 or more; ours,
+    /// issue 30): both arms hold the object at the transfer point this long, the giver lets go
+    /// at its end (see `trlb::arms`). Used by schedules of several arms only.
+    pub handover_s: f64,
 }
 
 /// Default smallest distance between two arms' end effectors as a fraction of the
@@ -282,7 +290,8 @@ pub struct Arm {
 
 impl RobotModel {
     /// The default robot for `workspace`: home and base at the middle of its lower edge
-    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`], reaching
+    /// `(width / 2, 0)`, [`DEFAULT_SPEED`], [`DEFAULT_PICK_S`], [`DEFAULT_PLACE_S`],
+    /// [`DEFAULT_HANDOVER_S`], reaching
     /// the whole table with a suction gripper, the table top at [`DEFAULT_TABLE_TOP`] and a
     /// clearance of [`DEFAULT_CLEARANCE_FRACTION`] of the workspace's longer side.
     pub fn default_for(workspace: &Workspace) -> RobotModel {
@@ -299,6 +308,7 @@ impl RobotModel {
             clearance: DEFAULT_CLEARANCE_FRACTION * workspace.width.max(workspace.height),
             arms: Vec::new(),
             arm_separation: DEFAULT_ARM_SEPARATION_FRACTION * workspace.width.max(workspace.height),
+            handover_s: DEFAULT_HANDOVER_S,
         }
     }
 
@@ -376,6 +386,7 @@ impl RobotModel {
         check_speed(self.speed)?;
         check_duration("pick time", self.pick_s)?;
         check_duration("place time", self.place_s)?;
+        check_duration("handover time", self.handover_s)?;
         if !self.table_top.is_finite() || self.table_top.abs() > MAX_COORDINATE {
             return Err(format!(
                 "table top {} must be finite and at most {MAX_COORDINATE:e} in magnitude",

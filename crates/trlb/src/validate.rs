@@ -59,6 +59,10 @@ pub enum ViolationReason {
         /// The kind written in the plan (the pose is the goal exactly when it is `Buffer`).
         kind: ActionKind,
     },
+    /// A direct transfer ([`ActionKind::Handover`]) whose object the plan's next action does
+    /// not move: a held object must be taken over at once.
+    #[error("is a direct transfer (kind handover) but the plan's next action does not take its object over")]
+    HandoverNotTaken,
     /// Objects not at their goal after the last action.
     #[error("after the last action, objects {} are not at their goal", id_list(.0))]
     NotAtGoal(Vec<u64>),
@@ -143,6 +147,7 @@ fn replay(
         if budget.is_some_and(Budget::expired_precise) {
             return Err(TimedOut);
         }
+        r.next_object = actions.get(k + 1).map(|n| n.object);
         if let Err(v) = r.step(k, a) {
             return Ok(Err(v));
         }
@@ -165,6 +170,8 @@ struct Replay<'a> {
     /// Objects now at neither their start nor their goal, and the most there ever were.
     in_buffer: usize,
     running: usize,
+    /// The object of the action after the one being checked (a held object's taker).
+    next_object: Option<usize>,
 }
 
 impl<'a> Replay<'a> {
@@ -188,6 +195,7 @@ impl<'a> Replay<'a> {
             buffers: 0,
             in_buffer: 0,
             running: 0,
+            next_object: None,
         }
     }
 
@@ -207,14 +215,19 @@ impl<'a> Replay<'a> {
         if !a.to.is_finite() {
             return Err(fail(Some(id), ViolationReason::NonFinite));
         }
+        let held = a.kind == ActionKind::Handover;
+        if held && self.next_object != Some(i) {
+            return Err(fail(Some(id), ViolationReason::HandoverNotTaken));
+        }
         // A disc's angle is irrelevant: at its goal position it is at its goal.
         let at_goal = self.instance.same_pose(i, &a.to, &objs[i].goal);
-        if (a.kind == ActionKind::Goal) != at_goal {
+        if !held && (a.kind == ActionKind::Goal) != at_goal {
             return Err(fail(Some(id), ViolationReason::WrongKind { kind: a.kind }));
         }
         let f = self.instance.footprint(i, a.to);
         let by = geometry::outside_by(&f, &self.instance.workspace());
-        if by > self.tol {
+        // A held object is in the air: it may stick out over the table's edge.
+        if !held && by > self.tol {
             return Err(fail(Some(id), ViolationReason::Outside { by }));
         }
         // Picks happen where an earlier action (or the start, checked with the instance) put
@@ -231,6 +244,12 @@ impl<'a> Replay<'a> {
             ));
         }
         self.grid.remove(i, &self.fps[i].aabb());
+        if held {
+            // Off the table until the next action (the taker's) places it: out of the grid,
+            // its last pose on the table kept for the counts of that place.
+            self.picks[i] += 1;
+            return Ok(());
+        }
         if let Some((other, depth)) = self.first_overlap(&f, k) {
             return Err(fail(Some(id), ViolationReason::Overlap { other, depth }));
         }

@@ -1,9 +1,13 @@
 //! Handoffs (ours, issue 30): a valid sequential plan whose every action one arm can make.
 //!
 //! An action whose pick point (where its object stands) and place point no single arm
-//! reaches becomes two: to a **buffer pose inside the overlap** of an arm reaching the pick
-//! and an arm reaching the place (the first half, marked as the handoff), then from there to
-//! the original pose. The buffer pose is free in the arrangement at that point of the plan:
+//! reaches becomes a chain: the shortest chain of arms over the overlap graph (two arms
+//! linked when their reaches share a point; one link with two arms, more with three or more
+//! arms in a row), and per link an action to a **buffer pose inside the overlap** of the two
+//! arms (marked as the handoff) or, when no such pose is free, a **direct transfer**
+//! ([`crate::ActionKind::Handover`]: the object held in the air at a transfer point both
+//! reach, the shortest detour, taken over by the next action), then the original action
+//! from there. The buffer pose is free in the arrangement at that point of the plan:
 //! inside the workspace, within both arms' reach, clear of every object standing then (the
 //! moving object excepted: it is held). Nothing else needs it to stay free, because the next
 //! action of the plan takes the object on at once. Candidates are a grid over the box of the
@@ -39,12 +43,39 @@ pub(crate) fn reaching(instance: &Instance, arms: &[Arm], p: (f64, f64)) -> Vec<
         .collect()
 }
 
+/// When a handoff goes hand to hand ([`crate::ActionKind::Handover`]) rather than through a
+/// free pose on the table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Transfers {
+    /// Only when the overlap has no free table pose (the default, [`TRANSFERS`]).
+    Fallback,
+    /// Always (every handoff a direct transfer).
+    Always,
+}
+
+/// The policy [`insert_handoffs`] follows (docs/RESULTS.md, "Direct transfers").
+pub(crate) const TRANSFERS: Transfers = Transfers::Fallback;
+
 /// `actions` with a handoff for every move no single arm makes, and per action of the result
-/// whether it is the first half of a handoff. Err names the object whose move has no overlap
-/// or no free buffer pose in it, or a pose no arm reaches.
+/// whether it is the first half of a handoff (see [`insert_handoffs_with`]), by [`TRANSFERS`].
 pub(crate) fn insert_handoffs(
     instance: &Instance,
     actions: &[Action],
+) -> Result<(Vec<Action>, Vec<bool>), ScheduleError> {
+    insert_handoffs_with(instance, actions, TRANSFERS)
+}
+
+/// `actions` with a handoff for every move no single arm makes, and per action of the result
+/// whether it is the first half of a handoff: the shortest chain of arms from one reaching
+/// the pick point to one reaching the place point over the arms' overlap graph (two arms are
+/// linked when some point of the table lies in both reaches), one handoff per link, each
+/// through a free table pose in that overlap or a direct transfer as `transfers` says (a
+/// transfer needs no free pose: it only fails when the chain does not exist). Err names the
+/// object whose move has no chain, or a pose no arm reaches.
+pub(crate) fn insert_handoffs_with(
+    instance: &Instance,
+    actions: &[Action],
+    transfers: Transfers,
 ) -> Result<(Vec<Action>, Vec<bool>), ScheduleError> {
     let arms = instance.robot().arm_list();
     let scene = Scene::new(instance);
@@ -54,6 +85,7 @@ pub(crate) fn insert_handoffs(
         Vec::with_capacity(actions.len()),
     );
     let mut chosen: Vec<(f64, f64)> = Vec::new();
+    let mut links = Links::new(instance, &arms);
     for (k, a) in actions.iter().enumerate() {
         let from = poses[a.object];
         let (p, q) = ((from.x, from.y), (a.to.x, a.to.y));
@@ -64,27 +96,53 @@ pub(crate) fn insert_handoffs(
             return Err(ScheduleError::Unreachable { object: id, x, y });
         }
         if !at_p.iter().any(|i| at_q.contains(i)) {
+            let chain = links.chain(&at_p, &at_q).ok_or(ScheduleError::NoHandoffPose {
+                object: id,
+                overlap: false,
+            })?;
             let later: Vec<Footprint> = actions[k + 1..]
                 .iter()
                 .filter(|l| l.object != a.object)
                 .map(|l| scene.footprint(l.object, l.to))
                 .collect();
-            let b = buffer_pose(&scene, &arms, &poses, a, p, &at_p, &at_q, &later, &chosen).ok_or(
-                ScheduleError::NoHandoffPose {
-                    object: id,
-                    overlap: at_p.iter().any(|&i| {
-                        at_q.iter()
-                            .any(|&j| overlap_box(instance, &arms[i], &arms[j]).is_some())
-                    }),
-                },
-            )?;
-            chosen.push((b.x, b.y));
-            out.push(Action {
-                object: a.object,
-                to: b,
-                kind: ActionKind::Buffer,
-            });
-            marks.push(true);
+            let mut cur = p;
+            for leg in chain.windows(2) {
+                let (giver, taker) = ([leg[0]], [leg[1]]);
+                let table = match transfers {
+                    Transfers::Fallback => {
+                        buffer_pose(&scene, &arms, &poses, a, cur, &giver, &taker, &later, &chosen)
+                    }
+                    Transfers::Always => None,
+                };
+                let step = match table {
+                    Some(b) => {
+                        chosen.push((b.x, b.y));
+                        Action {
+                            object: a.object,
+                            to: b,
+                            kind: ActionKind::Buffer,
+                        }
+                    }
+                    None => {
+                        // In the air: any point both reach, the shortest detour first.
+                        let x = transfer_point(&scene, &arms, a, cur, &giver, &taker).ok_or(
+                            ScheduleError::NoHandoffPose {
+                                object: id,
+                                overlap: true,
+                            },
+                        )?;
+                        Action {
+                            object: a.object,
+                            to: Pose::new(x.0, x.1, a.to.theta),
+                            kind: ActionKind::Handover,
+                        }
+                    }
+                };
+                out.push(step);
+                marks.push(true);
+                poses[a.object] = step.to;
+                cur = (step.to.x, step.to.y);
+            }
         }
         out.push(*a);
         marks.push(false);
@@ -94,6 +152,92 @@ pub(crate) fn insert_handoffs(
         crate::validate(instance, &out).map_err(ScheduleError::InvalidPlan)?;
     }
     Ok((out, marks))
+}
+
+/// Grid points per side of the test whether two arms' reaches share a point.
+const LINK_GRID: usize = 16;
+
+/// The arms' overlap graph, its edges computed when first asked.
+struct Links<'a> {
+    instance: &'a Instance,
+    arms: &'a [Arm],
+    known: Vec<Option<bool>>,
+}
+
+impl<'a> Links<'a> {
+    fn new(instance: &'a Instance, arms: &'a [Arm]) -> Links<'a> {
+        Links {
+            instance,
+            arms,
+            known: vec![None; arms.len() * arms.len()],
+        }
+    }
+
+    /// Whether arms `i` and `j` both reach some point of a grid over their overlap box.
+    fn linked(&mut self, i: usize, j: usize) -> bool {
+        let n = self.arms.len();
+        let (instance, arms) = (self.instance, self.arms);
+        *self.known[i * n + j].get_or_insert_with(|| {
+            let Some(c) = overlap_box(instance, &arms[i], &arms[j]) else {
+                return false;
+            };
+            let at = |lo: f64, hi: f64, s: usize| lo + (hi - lo).max(0.0) * s as f64 / LINK_GRID as f64;
+            (0..=LINK_GRID).any(|sx| {
+                (0..=LINK_GRID).any(|sy| {
+                    let b = (at(c[0], c[1], sx), at(c[2], c[3], sy));
+                    arm_reaches(instance, &arms[i], b) && arm_reaches(instance, &arms[j], b)
+                })
+            })
+        })
+    }
+
+    /// The shortest chain of arms (breadth first, lowest arms first) from one of `from` to
+    /// one of `to`, both ends included; `None` when the graph does not connect them.
+    fn chain(&mut self, from: &[usize], to: &[usize]) -> Option<Vec<usize>> {
+        let n = self.arms.len();
+        let mut prev: Vec<Option<usize>> = vec![None; n];
+        let mut seen = vec![false; n];
+        let mut queue: std::collections::VecDeque<usize> = from.iter().copied().collect();
+        for &a in from {
+            seen[a] = true;
+        }
+        while let Some(a) = queue.pop_front() {
+            if to.contains(&a) {
+                let mut chain = vec![a];
+                while let Some(b) = prev[*chain.last().expect("non-empty")] {
+                    chain.push(b);
+                }
+                chain.reverse();
+                return Some(chain);
+            }
+            for b in 0..n {
+                if !seen[b] && self.linked(a, b) {
+                    seen[b] = true;
+                    prev[b] = Some(a);
+                    queue.push_back(b);
+                }
+            }
+        }
+        None
+    }
+}
+
+/// A transfer point for `action`'s object from `p` between an arm of `at_p` and one of `at_q`:
+/// the candidate of [`candidates`] with the shortest detour (no free space needed: the
+/// object is held in the air), from the coarse grid, else the fine one.
+fn transfer_point(
+    scene: &Scene,
+    arms: &[Arm],
+    action: &Action,
+    p: (f64, f64),
+    at_p: &[usize],
+    at_q: &[usize],
+) -> Option<(f64, f64)> {
+    [false, true].into_iter().find_map(|fine| {
+        candidates(scene, arms, action, p, at_p, at_q, fine)
+            .first()
+            .map(|c| c.1)
+    })
 }
 
 /// The box where arms `a` and `b` may both reach, within the workspace: the intersection of

@@ -46,10 +46,11 @@
 use super::handoff::{arm_reaches, reaching};
 use super::{
     ArmModel, ArmPath, Schedule, ScheduleError, Scheduler, StepTimes, Timing, arm_models, closest_approach,
+    exchange_points,
 };
 use crate::execution::dist;
 use crate::model::Instance;
-use crate::plan::Action;
+use crate::plan::{Action, ActionKind};
 use crate::precedence::Order;
 use crate::scene::Scene;
 
@@ -79,6 +80,17 @@ pub(crate) struct Job {
     handoff: Vec<bool>,
     /// Per action, whether its arm retreats after it (see [`Job::retreat`]).
     retreat: Vec<bool>,
+    /// Per action, whether it is a direct transfer's giver (the next action its taker).
+    held: Vec<bool>,
+    /// Per action, the first action of its group: a run of actions linked by transfers,
+    /// scheduled together (an action alone is its own group).
+    head: Vec<usize>,
+    /// The arms' bases (they give the sides of a transfer's exchange points).
+    bases: Vec<Point>,
+    /// How far from a transfer point each end effector holds the object.
+    exchange_d: f64,
+    /// The robot's handover time.
+    handover_s: f64,
     /// A relative margin on times and lengths (rounding never decides a precedence).
     eps_len: f64,
 }
@@ -119,15 +131,39 @@ impl Job {
                 retreat[k] = !can[k].iter().any(|a| can[l].contains(a));
             }
         }
+        let held: Vec<bool> = (0..actions.len())
+            .map(|k| {
+                actions[k].kind == ActionKind::Handover
+                    && actions.get(k + 1).is_some_and(|n| n.object == actions[k].object)
+            })
+            .collect();
+        let mut head: Vec<usize> = (0..actions.len()).collect();
+        for k in 1..actions.len() {
+            if held[k - 1] {
+                head[k] = head[k - 1];
+            }
+        }
+        // A transfer's place is in the air: it fills no pick-up footprint on the table.
+        let mut fills = order.fills;
+        for (k, f) in fills.iter_mut().enumerate() {
+            if held[k] {
+                f.clear();
+            }
+        }
         Ok(Job {
             retreat,
+            held,
+            head,
+            bases: arms.iter().map(|a| a.base).collect(),
+            exchange_d: super::exchange_offset(instance),
+            handover_s: instance.robot().handover_s,
             models: arm_models(instance),
             sep: instance.robot().arm_separation,
             object: actions.iter().map(|a| instance.objects()[a.object].id).collect(),
             pick: order.pick,
             place: order.place,
             same,
-            fills: order.fills,
+            fills,
             pred: order.pred,
             can,
             handoff: handoff.to_vec(),
@@ -137,6 +173,27 @@ impl Job {
 
     fn len(&self) -> usize {
         self.pick.len()
+    }
+
+    /// The exchange points of a transfer at `x` from arm `giver` to arm `taker`.
+    fn exchange(&self, giver: usize, taker: usize, x: Point) -> (Point, Point) {
+        exchange_points(
+            self.bases[giver],
+            self.bases[taker],
+            x,
+            self.exchange_d,
+            self.eps_len,
+        )
+    }
+
+    /// The actions of `k`'s group (`k` its head): `k`, then while one is a transfer's giver,
+    /// the next.
+    fn group(&self, k: usize) -> std::ops::RangeInclusive<usize> {
+        let mut e = k;
+        while self.held[e] {
+            e += 1;
+        }
+        k..=e
     }
 
     /// Whether the arm retreats right after action `k` whoever makes it: a handoff's
@@ -175,6 +232,17 @@ struct Done {
     retreat: bool,
 }
 
+/// One action as it would be committed: its arm, start, end-effector points and times.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Leg {
+    k: usize,
+    a: usize,
+    start: f64,
+    pick: Point,
+    place: Point,
+    t: StepTimes,
+}
+
 /// Relative slack added to a time bound so that rounding never turns a strict precedence into
 /// an equality.
 fn slack(t: f64) -> f64 {
@@ -186,8 +254,8 @@ struct State<'j> {
     job: &'j Job,
     arms: Vec<ArmState>,
     done: Vec<Option<Done>>,
-    /// Per action, the arms whose `left` counts it.
-    counted: Vec<Vec<usize>>,
+    /// Per action, the arms whose `left` counts it (shared: states are cloned for trials).
+    counted: std::rc::Rc<Vec<Vec<usize>>>,
 }
 
 impl<'j> State<'j> {
@@ -199,7 +267,7 @@ impl<'j> State<'j> {
             }
         }
         State {
-            counted,
+            counted: std::rc::Rc::new(counted),
             job,
             arms: job
                 .models
@@ -256,32 +324,137 @@ impl<'j> State<'j> {
         lb
     }
 
-    /// The path of arm `a` from its last end if it makes action `k` at `start`, and its way
-    /// home after it.
-    fn suffix(&self, k: usize, a: usize, start: f64) -> (ArmPath, StepTimes, f64) {
+    /// Action `k` alone on arm `a` at `start` (the motion model's times).
+    fn leg(&self, k: usize, a: usize, start: f64) -> Leg {
         let job = self.job;
-        let (st, m) = (&self.arms[a], &job.models[a]);
-        let t = m.step(start, st.pos, job.pick[k], job.place[k]);
-        let path = vec![
-            (st.free, st.pos),
-            (start, st.pos),
-            (t.t_pick, job.pick[k]),
-            (t.t_lift, job.pick[k]),
-            (t.t_place, job.place[k]),
-            (t.end, job.place[k]),
-        ];
-        (path, t, t.end + m.home_from(job.place[k]))
+        let (pick, place) = (job.pick[k], job.place[k]);
+        let t = job.models[a].step(start, self.arms[a].pos, pick, place);
+        Leg {
+            k,
+            a,
+            start,
+            pick,
+            place,
+            t,
+        }
     }
 
-    /// Whether arm `a` making `k` at `start` keeps its distance to every other arm whatever
-    /// the futures (see the module's documentation; after a `retreat` its only future is the
-    /// way home).
-    fn separated(&self, k: usize, a: usize, start: f64, retreat: bool) -> bool {
+    /// The earliest start of group member `j` (not its head) on arm `b`: when the arm is free
+    /// and (`wait_all`) every predecessor outside the group has ended.
+    fn member_bound(&self, j: usize, b: usize, wait_all: bool) -> f64 {
+        let job = self.job;
+        let mut lb = self.arms[b].free;
+        if wait_all {
+            for &e in job.pred[j].iter().filter(|&&e| job.head[e] != job.head[j]) {
+                lb = lb.max(self.done[e].expect("a committed predecessor").t.end);
+            }
+        }
+        lb
+    }
+
+    /// The legs of `k`'s group (`k` its head) with the head on arm `a` leaving at `start`,
+    /// before separation: each later member on the first arm that may make it and is not the
+    /// group's yet; each exchange as soon as both arms are there (the taker leaves so as to
+    /// arrive then, or as soon as it can), the giver letting go `handover_s` later; the last
+    /// member's place delayed (by a later exchange) until the objects it fills have left.
+    /// `None` when a member has no arm left.
+    fn group_legs(&self, k: usize, a: usize, start: f64, wait_all: bool) -> Option<Vec<Leg>> {
+        let job = self.job;
+        let members: Vec<usize> = job.group(k).collect();
+        if members.len() == 1 {
+            return Some(vec![self.leg(k, a, start)]);
+        }
+        let mut arms = vec![a];
+        for &j in &members[1..] {
+            let b = *self.counted[j].iter().find(|b| !arms.contains(b))?;
+            arms.push(b);
+        }
+        let h = job.handover_s;
+        // Exchange i (before member i) no earlier than this (the fills of the last place).
+        let mut not_before = vec![f64::NEG_INFINITY; members.len()];
+        'again: for _ in 0..4 {
+            let mut legs: Vec<Leg> = Vec::with_capacity(members.len());
+            for (i, &j) in members.iter().enumerate() {
+                let b = arms[i];
+                let m = &job.models[b];
+                let from = self.arms[b].pos;
+                let place = if job.held[j] {
+                    job.exchange(b, arms[i + 1], job.place[j]).0
+                } else {
+                    job.place[j]
+                };
+                if i == 0 {
+                    let t = m.step(start, from, job.pick[j], place);
+                    legs.push(Leg {
+                        k: j,
+                        a: b,
+                        start,
+                        pick: job.pick[j],
+                        place,
+                        t,
+                    });
+                    continue;
+                }
+                let pick = job.exchange(arms[i - 1], b, job.pick[j]).1;
+                let travel = dist(from, pick) / m.speed;
+                let giver = legs.last_mut().expect("a giver");
+                let x = giver
+                    .t
+                    .t_place
+                    .max(self.member_bound(j, b, wait_all) + travel)
+                    .max(not_before[i]);
+                giver.t.end = x + h;
+                let s = x - travel;
+                let t = m.step_held(s, from, pick, place, Some(x + h), None);
+                legs.push(Leg {
+                    k: j,
+                    a: b,
+                    start: s,
+                    pick,
+                    place,
+                    t,
+                });
+            }
+            let last = legs.last().expect("members");
+            let short = job.fills[last.k]
+                .iter()
+                .map(|&e| self.done[e].expect("committed").t.t_lift - last.t.t_place)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if !wait_all && short >= 0.0 {
+                let i = members.len() - 1;
+                not_before[i] = legs[i - 1].t.end - h + short + slack(last.t.t_place);
+                continue 'again;
+            }
+            return Some(legs);
+        }
+        None
+    }
+
+    /// The path of `leg`'s arm from its last end if it makes the leg, and when it would be
+    /// home after it.
+    fn leg_path(&self, leg: &Leg) -> (ArmPath, f64) {
+        let st = &self.arms[leg.a];
+        let t = leg.t;
+        let path = vec![
+            (st.free, st.pos),
+            (leg.start, st.pos),
+            (t.t_pick, leg.pick),
+            (t.t_lift, leg.pick),
+            (t.t_place, leg.place),
+            (t.end, leg.place),
+        ];
+        (path, t.end + self.job.models[leg.a].home_from(leg.place))
+    }
+
+    /// Whether `leg` keeps its arm's distance to every other arm whatever the futures (see
+    /// the module's documentation; after a `retreat` its only future is the way home).
+    fn separated(&self, leg: &Leg, retreat: bool) -> bool {
         let job = self.job;
         if job.sep <= 0.0 {
             return true;
         }
-        let (mine, _, home_at) = self.suffix(k, a, start);
+        let a = leg.a;
+        let (mine, home_at) = self.leg_path(leg);
         let t0 = self.arms[a].free;
         let mut mine_home = mine.clone();
         mine_home.push((home_at, job.models[a].home));
@@ -328,16 +501,36 @@ impl<'j> State<'j> {
         true
     }
 
-    /// The earliest start of `k` on `a` that keeps the separation, with its times; `None`
-    /// when none of the starts tried does.
-    fn earliest(&self, k: usize, a: usize, wait_all: bool) -> Option<(f64, StepTimes)> {
+    /// Whether every leg of a group keeps the separation, each checked after committing the
+    /// ones before it (on a copy of the state).
+    fn group_separated(&self, legs: &[Leg]) -> bool {
+        if let [leg] = legs {
+            return self.separated(leg, self.job.retreat(leg.k));
+        }
+        let mut trial = self.clone();
+        for leg in legs {
+            if !trial.separated(leg, self.job.retreat(leg.k)) {
+                return false;
+            }
+            trial.commit_leg(leg);
+        }
+        true
+    }
+
+    /// The group of `k` (its head) with the head on `a` as early as the precedences allow,
+    /// before separation: its lower bound ([`State::bound`]).
+    fn lower(&self, k: usize, a: usize, wait_all: bool) -> Option<Vec<Leg>> {
+        self.group_legs(k, a, self.bound(k, a, wait_all), wait_all)
+    }
+
+    /// The earliest legs of `k`'s group (`k` its head, on arm `a`) that keep the separation;
+    /// `None` when none of the head starts tried does.
+    fn earliest(&self, k: usize, a: usize, wait_all: bool) -> Option<Vec<Leg>> {
         let lb = self.bound(k, a, wait_all);
-        let retreat = self.job.retreat(k);
         let job = self.job;
-        let m = &job.models[a];
-        let go = |s: f64| m.step(s, self.arms[a].pos, job.pick[k], job.place[k]);
-        if self.separated(k, a, lb, retreat) {
-            return Some((lb, go(lb)));
+        let first = self.group_legs(k, a, lb, wait_all)?;
+        if self.group_separated(&first) {
+            return Some(first);
         }
         let mut times: Vec<f64> = self
             .arms
@@ -355,36 +548,54 @@ impl<'j> State<'j> {
         let still = times.last().copied();
         times.truncate(MAX_TRIES);
         times.extend(still);
-        times
-            .into_iter()
-            .find(|&s| self.separated(k, a, s, retreat))
-            .map(|s| (s, go(s)))
+        times.into_iter().find_map(|s| {
+            self.group_legs(k, a, s, wait_all)
+                .filter(|legs| self.group_separated(legs))
+        })
     }
 
-    fn commit(&mut self, k: usize, a: usize, start: f64, t: StepTimes) {
-        let job = self.job;
+    /// Commits every leg of a group.
+    fn commit(&mut self, legs: &[Leg]) {
+        for leg in legs {
+            self.commit_leg(leg);
+        }
+    }
+
+    fn commit_leg(&mut self, leg: &Leg) {
+        let (k, a, t) = (leg.k, leg.a, leg.t);
         let st = &mut self.arms[a];
-        st.path.push((start, st.pos));
-        st.path.push((t.t_pick, job.pick[k]));
-        st.path.push((t.t_lift, job.pick[k]));
-        st.path.push((t.t_place, job.place[k]));
-        st.path.push((t.end, job.place[k]));
+        st.path.push((leg.start, st.pos));
+        st.path.push((t.t_pick, leg.pick));
+        st.path.push((t.t_lift, leg.pick));
+        st.path.push((t.t_place, leg.place));
+        st.path.push((t.end, leg.place));
         st.free = t.end;
-        st.pos = job.place[k];
+        st.pos = leg.place;
         st.used = true;
         st.last = Some(k);
-        for &b in &self.counted[k] {
+        for &b in self.counted[k].iter() {
             self.arms[b].left -= 1;
         }
         self.done[k] = Some(Done {
             arm: a,
-            start,
+            start: leg.start,
             t,
             retreat: false,
         });
-        if job.retreat(k) {
+        if self.job.retreat(k) {
             self.retreat(a);
         }
+    }
+
+    /// Whether `k` heads a group whose every predecessor outside it is committed.
+    fn ready(&self, k: usize) -> bool {
+        let job = self.job;
+        job.head[k] == k
+            && job.group(k).all(|j| {
+                job.pred[j]
+                    .iter()
+                    .all(|&e| job.head[e] == k || self.done[e].is_some())
+            })
     }
 
     /// Sends arm `a` home right after its last action (marked as a retreat): always safe,
@@ -478,18 +689,24 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
     // Every arm that could make an action counts it: the fallback below may give it to any.
     let mut state = State::new(job, job.can.clone());
     let mut head = vec![0; queues.len()];
-    for _ in 0..m {
+    while state.done.iter().any(Option::is_none) {
+        // A transfer's taker is committed with its giver's group: skip what is done.
+        for (a, q) in queues.iter().enumerate() {
+            while q.get(head[a]).is_some_and(|&k| state.done[k].is_some()) {
+                head[a] += 1;
+            }
+        }
         let pick = |state: &State| {
-            let mut best: Option<(f64, usize, usize, StepTimes)> = None;
+            let mut best: Option<(f64, usize, Vec<Leg>)> = None;
             for (a, q) in queues.iter().enumerate() {
                 let Some(&k) = q.get(head[a]) else { continue };
-                if !job.pred[k].iter().all(|&e| state.done[e].is_some()) {
+                if !state.ready(k) {
                     continue;
                 }
-                if let Some((s, t)) = state.earliest(k, a, true)
-                    && best.is_none_or(|b| (s, k) < (b.0, b.1))
+                if let Some(legs) = state.earliest(k, a, true)
+                    && best.as_ref().is_none_or(|b| (legs[0].start, k) < (b.0, b.1))
                 {
-                    best = Some((s, k, a, t));
+                    best = Some((legs[0].start, k, legs));
                 }
             }
             if best.is_none() {
@@ -500,15 +717,14 @@ pub(crate) fn naive(job: &Job) -> Result<Schedule, ScheduleError> {
                 best = job.can[k]
                     .iter()
                     .filter(|&&b| b != arm_of[k])
-                    .find_map(|&b| state.earliest(k, b, true).map(|(s, t)| (s, k, b, t)));
+                    .find_map(|&b| state.earliest(k, b, true).map(|legs| (legs[0].start, k, legs)));
             }
             best
         };
-        let Some((s, k, a, t)) = unstick(&mut state, pick) else {
+        let Some((_, _, legs)) = unstick(&mut state, pick) else {
             return Err(stuck(job, &state));
         };
-        state.commit(k, a, s, t);
-        head[arm_of[k]] += 1;
+        state.commit(&legs);
     }
     Ok(state.into_schedule(Scheduler::Naive))
 }
@@ -553,51 +769,69 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
     let m = job.len();
     let arms_of = |k: usize| -> Vec<usize> { force[k].map_or_else(|| job.can[k].clone(), |a| vec![a]) };
     let mut state = State::new(job, (0..m).map(arms_of).collect());
-    let mut missing: Vec<usize> = job.pred.iter().map(Vec::len).collect();
+    // Per action its predecessors outside its group not committed yet; a group is ready when
+    // none of its actions has one.
+    let outside = |l: usize, e: usize| job.head[e] != job.head[l];
+    let mut missing: Vec<usize> = (0..m)
+        .map(|l| job.pred[l].iter().filter(|&&e| outside(l, e)).count())
+        .collect();
     let mut succ: Vec<Vec<usize>> = vec![Vec::new(); m];
     for (l, ps) in job.pred.iter().enumerate() {
-        for &e in ps {
+        for &e in ps.iter().filter(|&&e| outside(l, e)) {
             succ[e].push(l);
         }
     }
-    let mut ready: Vec<usize> = (0..m).filter(|&k| missing[k] == 0).collect();
-    for _ in 0..m {
+    let group_ready = |missing: &[usize], k: usize| job.group(k).all(|j| missing[j] == 0);
+    let mut ready: Vec<usize> = (0..m)
+        .filter(|&k| job.head[k] == k && group_ready(&missing, k))
+        .collect();
+    while !ready.is_empty() {
         let pick = |state: &State| {
             // Lower bounds first (no separation), then the exact earliest in that order.
             let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
             for &k in &ready {
                 for a in arms_of(k) {
-                    let s = state.bound(k, a, false);
-                    let t = job.models[a].step(s, state.arms[a].pos, job.pick[k], job.place[k]);
-                    pairs.push((t.end, k, a));
+                    if let Some(legs) = state.lower(k, a, false) {
+                        pairs.push((legs[0].t.end, k, a));
+                    }
                 }
             }
             pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-            let mut best: Option<(f64, f64, usize, usize, StepTimes)> = None;
+            let mut best: Option<(f64, f64, usize, usize, Vec<Leg>)> = None;
             for &(lb_end, k, a) in &pairs {
-                if best.is_some_and(|b| b.0 < lb_end) {
+                if best.as_ref().is_some_and(|b| b.0 < lb_end) {
                     break;
                 }
-                if let Some((s, t)) = state.earliest(k, a, false)
-                    && best.is_none_or(|b| (t.end, s, k, a) < (b.0, b.1, b.2, b.3))
-                {
-                    best = Some((t.end, s, k, a, t));
+                if let Some(legs) = state.earliest(k, a, false) {
+                    let (end, s) = (legs[0].t.end, legs[0].start);
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| (end, s, k, a) < (b.0, b.1, b.2, b.3))
+                    {
+                        best = Some((end, s, k, a, legs));
+                    }
                 }
             }
             best
         };
-        let Some((_, s, k, a, t)) = unstick(&mut state, pick) else {
+        let Some((_, _, k, _, legs)) = unstick(&mut state, pick) else {
             return Err(stuck(job, &state));
         };
-        state.commit(k, a, s, t);
+        state.commit(&legs);
         ready.retain(|&r| r != k);
-        for &l in &succ[k] {
-            missing[l] -= 1;
-            if missing[l] == 0 {
-                ready.push(l);
+        for j in job.group(k) {
+            for &l in &succ[j] {
+                missing[l] -= 1;
+                let h = job.head[l];
+                if missing[l] == 0 && group_ready(&missing, h) && !ready.contains(&h) {
+                    ready.push(h);
+                }
             }
         }
         ready.sort_unstable();
+    }
+    if state.done.iter().any(Option::is_none) {
+        return Err(stuck(job, &state));
     }
     Ok(state.into_schedule(Scheduler::List))
 }

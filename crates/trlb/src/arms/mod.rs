@@ -30,16 +30,44 @@
 //! plan's execution time ([`crate::execution::execution_time`]).
 //!
 //! A **handoff** is an object's move that no single arm can make (one arm reaches its pick
-//! point only, another its place point only): it goes through a buffer pose inside the
-//! overlap of the two reach regions, placed there by the first arm (that action is marked
-//! [`Timing::handoff`]) and picked from there by the second.
+//! point only, another its place point only). It goes through the overlap of the two reach
+//! regions in one of two ways:
+//! - **through the table**: a buffer pose inside the overlap, placed there by the first arm
+//!   (that action is marked [`Timing::handoff`]) and picked from there by the second;
+//! - **by a direct transfer** (hand to hand): the first arm (the *giver*) carries the object
+//!   to a *transfer point* `x` both arms reach and holds it there, off the table (an action of
+//!   kind [`crate::ActionKind::Handover`] whose pose is the transfer pose, always marked
+//!   [`Timing::handoff`]); the plan's next action is the second arm's (the *taker*), which
+//!   takes the object over there. Both end effectors hold the object at its own side of `x`:
+//!   the giver's tool point at `x - d u`, the taker's at `x + d u`, where `u` is the unit
+//!   vector from the giver's base to the taker's base (`(1, 0)` when the bases coincide) and
+//!   `d` is half of [`RobotModel::arm_separation`] plus the instance's tolerance (so the two
+//!   stay the separation apart, rounding included). The giver moves to the pick point, picks
+//!   (`pick_s`) and carries the object to its exchange point, arriving at `t_place`; it holds
+//!   it there until its action's `end`, which the schedule gives (it is not recomputed). The
+//!   exchange is the interval `[end - handover_s, end]` ([`RobotModel::handover_s`]): the
+//!   giver must be at its exchange point from its start (`t_place <= end - handover_s`) and
+//!   the taker, which leaves at its own `start` for its exchange point (arriving at its
+//!   `t_pick`), too (`t_pick <= end - handover_s`); the taker holds the object from the
+//!   giver's `end` (its `t_lift`) and carries it on from its exchange point as any action
+//!   does (to a pose on the table, or to the next transfer point). The object is off the
+//!   table from the giver's lift to the taker's place, so a transfer needs no free pose.
+//!   The taker's action is the only exception to "an object's actions do not overlap in
+//!   time": it starts before the giver's ends.
+//!
+//! With three or more arms a move may need a **chain** of handoffs (the pick only arm 0
+//! reaches, the place only arm 2, arm 1 between): the shortest path over the arms' overlap
+//! graph, one handoff per edge (the crate's `arms::handoff` step).
 //!
 //! The schedule is **valid** ([`validate_schedule`]) when every pick and place point lies in
-//! its arm's reach; the objects standing on the table never overlap at any time; an object's
-//! actions do not overlap in time and follow the plan's order; an arm's actions do not
-//! overlap in time; every `end` follows from the motion model; and any two arms' end
-//! effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
-//! schedule (the straight-line motions checked exactly, segment pair by segment pair).
+//! its arm's reach (a transfer point in both arms'); the objects standing on the table never
+//! overlap at any time; an object's actions do not overlap in time and follow the plan's
+//! order (but for a transfer's taker, see above); a transfer's giver and taker are two arms,
+//! both at the transfer point for the whole exchange; an arm's actions do not overlap in
+//! time; every `end` follows from the motion model (a giver's is given); and any two arms'
+//! end effectors stay at least [`RobotModel::arm_separation`] apart at every time of the
+//! schedule, transfers included (the straight-line motions checked exactly, segment pair by
+//! segment pair).
 
 mod handoff;
 mod list;
@@ -89,14 +117,29 @@ impl ArmModel {
         pick: (f64, f64),
         place: (f64, f64),
     ) -> StepTimes {
+        self.step_held(start, from, pick, place, None, None)
+    }
+
+    /// [`ArmModel::step`] with the exceptions of a direct transfer: a taker holds the object
+    /// from `release` (the giver's end) instead of after `pick_s`, and a giver lets go at
+    /// `hold_until` instead of after `place_s`.
+    pub(crate) fn step_held(
+        &self,
+        start: f64,
+        from: (f64, f64),
+        pick: (f64, f64),
+        place: (f64, f64),
+        release: Option<f64>,
+        hold_until: Option<f64>,
+    ) -> StepTimes {
         let t_pick = start + dist(from, pick) / self.speed;
-        let t_lift = t_pick + self.pick_s;
+        let t_lift = release.unwrap_or(t_pick + self.pick_s);
         let t_place = t_lift + dist(pick, place) / self.speed;
         StepTimes {
             t_pick,
             t_lift,
             t_place,
-            end: t_place + self.place_s,
+            end: hold_until.unwrap_or(t_place + self.place_s),
         }
     }
 
@@ -133,6 +176,98 @@ impl RobotModel {
     }
 }
 
+/// How far each end effector holds a transferred object from the transfer point: half the
+/// arm separation plus the instance's tolerance (the module's motion model).
+pub(crate) fn exchange_offset(instance: &Instance) -> f64 {
+    instance.robot().arm_separation / 2.0 + instance.tolerance()
+}
+
+/// The tool points of a direct transfer at `x` from the arm based at `giver` to the arm
+/// based at `taker`, `d` from `x` ([`exchange_offset`]): `(giver's, taker's)`, each at its
+/// own side of `x` along the line of the two bases (`(1, 0)` when they are closer than `tol`).
+pub(crate) fn exchange_points(
+    giver: (f64, f64),
+    taker: (f64, f64),
+    x: (f64, f64),
+    d: f64,
+    tol: f64,
+) -> ((f64, f64), (f64, f64)) {
+    let (dx, dy) = (taker.0 - giver.0, taker.1 - giver.1);
+    let len = dx.hypot(dy);
+    let u = if len > tol {
+        (dx / len, dy / len)
+    } else {
+        (1.0, 0.0)
+    };
+    ((x.0 - d * u.0, x.1 - d * u.1), (x.0 + d * u.0, x.1 + d * u.1))
+}
+
+/// A schedule's motion by the module's model: per action (plan order) the end effector's pick
+/// and place points (the object's positions, or a transfer's exchange points) and its event
+/// times. Each arm's actions are taken in start order (ties in the plan's order), each from
+/// the place point of the arm's previous one (its home for the first, or after a retreat); a
+/// transfer's giver ends at its given `end`, and its taker lifts then. `timing` must name
+/// existing arms, one per action.
+pub(crate) struct Motion {
+    /// Where each action's end effector picks.
+    pub pick: Vec<(f64, f64)>,
+    /// Where it places (or, for a transfer's giver, holds the object).
+    pub place: Vec<(f64, f64)>,
+    /// The event times.
+    pub steps: Vec<StepTimes>,
+}
+
+/// The [`Motion`] of `actions` under `timing` on `instance`.
+pub(crate) fn motion(instance: &Instance, actions: &[crate::plan::Action], timing: &[Timing]) -> Motion {
+    let models = arm_models(instance);
+    let arms = instance.robot().arm_list();
+    let mut at: Vec<(f64, f64)> = instance
+        .objects()
+        .iter()
+        .map(|o| (o.start.x, o.start.y))
+        .collect();
+    let n = actions.len();
+    let (mut pick, mut place) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for a in actions {
+        pick.push(at[a.object]);
+        place.push((a.to.x, a.to.y));
+        at[a.object] = (a.to.x, a.to.y);
+    }
+    // A transfer's giver k and its taker k + 1 (the same object's next action).
+    let held = |k: usize| {
+        actions[k].kind == crate::ActionKind::Handover
+            && actions.get(k + 1).is_some_and(|n| n.object == actions[k].object)
+    };
+    let d = exchange_offset(instance);
+    for k in 0..n {
+        if held(k) {
+            let (giver, taker) = (arms[timing[k].arm].base, arms[timing[k + 1].arm].base);
+            let (g, t) = exchange_points(giver, taker, place[k], d, instance.tolerance());
+            place[k] = g;
+            pick[k + 1] = t;
+        }
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| timing[i].start.total_cmp(&timing[j].start));
+    let mut from: Vec<(f64, f64)> = models.iter().map(|m| m.home).collect();
+    let zero = StepTimes {
+        t_pick: 0.0,
+        t_lift: 0.0,
+        t_place: 0.0,
+        end: 0.0,
+    };
+    let mut steps = vec![zero; n];
+    for &k in &order {
+        let t = timing[k];
+        let m = &models[t.arm];
+        let release = (k > 0 && held(k - 1)).then(|| timing[k - 1].end);
+        let hold = held(k).then_some(t.end);
+        steps[k] = m.step_held(t.start, from[t.arm], pick[k], place[k], release, hold);
+        from[t.arm] = if t.retreat { m.home } else { place[k] };
+    }
+    Motion { pick, place, steps }
+}
+
 /// The figures of every arm of `instance`'s robot, in arm order.
 pub(crate) fn arm_models(instance: &Instance) -> Vec<ArmModel> {
     let robot = instance.robot();
@@ -145,46 +280,41 @@ pub(crate) fn arm_models(instance: &Instance) -> Vec<ArmModel> {
 pub type ArmPath = Vec<(f64, (f64, f64))>;
 
 /// The end-effector paths of every arm under `schedule` for `actions` (the module's motion
-/// model; the schedule's `end`s are not trusted, each path is recomputed from the starts; a
+/// model, [`motion`]; the schedule's `end`s are not trusted but a transfer giver's, each path
+/// is recomputed from the starts; a
 /// retreat adds the home waypoint right after its action's place, and the arm's next action
 /// leaves from there), and
 /// the time the last arm is home. Positions are the pick and place points of the actions,
-/// where each object stands when its action starts in the plan's order.
+/// where each object stands when its action starts in the plan's order (a transfer's exchange
+/// points). A schedule naming an arm the robot lacks, or not one timing per action, gives
+/// the arms waiting at home (the validator refuses it first).
 pub(crate) fn arm_paths(
     instance: &Instance,
     actions: &[crate::plan::Action],
     schedule: &Schedule,
 ) -> (Vec<ArmPath>, f64) {
     let models = arm_models(instance);
-    let mut at: Vec<(f64, f64)> = instance
-        .objects()
-        .iter()
-        .map(|o| (o.start.x, o.start.y))
-        .collect();
     let mut paths: Vec<ArmPath> = models.iter().map(|m| vec![(0.0, m.home)]).collect();
+    let timing = &schedule.timing;
+    if timing.len() != actions.len() || timing.iter().any(|t| t.arm >= models.len()) {
+        return (paths, 0.0);
+    }
+    let mo = motion(instance, actions, timing);
     let mut order: Vec<usize> = (0..actions.len()).collect();
     // Stable: an arm's actions in its start order, ties in the plan's order.
-    order.sort_by(|&i, &j| schedule.timing[i].start.total_cmp(&schedule.timing[j].start));
-    let mut pick_of = vec![(0.0, 0.0); actions.len()];
-    for (i, a) in actions.iter().enumerate() {
-        pick_of[i] = at[a.object];
-        at[a.object] = (a.to.x, a.to.y);
-    }
+    order.sort_by(|&i, &j| timing[i].start.total_cmp(&timing[j].start));
     for &i in &order {
-        let t = schedule.timing[i];
-        let (Some(m), Some(path)) = (models.get(t.arm), paths.get_mut(t.arm)) else {
-            continue;
-        };
+        let t = timing[i];
+        let (m, path) = (&models[t.arm], &mut paths[t.arm]);
         let from = path.last().map_or(m.home, |w| w.1);
-        let place = (actions[i].to.x, actions[i].to.y);
-        let s = m.step(t.start, from, pick_of[i], place);
+        let s = mo.steps[i];
         path.push((t.start, from));
-        path.push((s.t_pick, pick_of[i]));
-        path.push((s.t_lift, pick_of[i]));
-        path.push((s.t_place, place));
-        path.push((s.end, place));
+        path.push((s.t_pick, mo.pick[i]));
+        path.push((s.t_lift, mo.pick[i]));
+        path.push((s.t_place, mo.place[i]));
+        path.push((s.end, mo.place[i]));
         if t.retreat {
-            path.push((s.end + m.home_from(place), m.home));
+            path.push((s.end + m.home_from(mo.place[i]), m.home));
         }
     }
     let mut makespan: f64 = 0.0;

@@ -8,6 +8,7 @@ use super::*;
 use crate::execution::dist;
 use crate::geometry::overlaps;
 use crate::model::{ObjectSpec, Pose};
+use crate::plan::ActionKind;
 use crate::types::{Arm, Reach, RobotModel, Shape, Unit, Workspace};
 use crate::{Budget, PlannerConfig};
 
@@ -70,6 +71,36 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
         pick.push(at[a.object]);
         at[a.object] = a.to;
     }
+    // A transfer's giver k (kind handover) and its taker k + 1; their end effectors hold the
+    // object half the separation (plus the tolerance) from the transfer point, each at its
+    // side along the line from the giver's base to the taker's.
+    let held = |k: usize| actions[k].kind == ActionKind::Handover;
+    let handover = instance.robot().handover_s;
+    let xy = |p: &Pose| (p.x, p.y);
+    let mut pick_at: Vec<(f64, f64)> = pick.iter().map(xy).collect();
+    let mut place_at: Vec<(f64, f64)> = actions.iter().map(|a| xy(&a.to)).collect();
+    let d = instance.robot().arm_separation / 2.0 + tol;
+    for k in (0..actions.len()).filter(|&k| held(k)) {
+        let j = k + 1;
+        if j >= actions.len() || actions[j].object != actions[k].object {
+            return Err(format!(
+                "action {k}: a transfer not taken over by the next action"
+            ));
+        }
+        if s.timing[j].arm == s.timing[k].arm {
+            return Err(format!("action {k}: a transfer to its own arm"));
+        }
+        let (g, t) = (arms[s.timing[k].arm].base, arms[s.timing[j].arm].base);
+        let len = dist(g, t);
+        let u = if len > tol {
+            ((t.0 - g.0) / len, (t.1 - g.1) / len)
+        } else {
+            (1.0, 0.0)
+        };
+        let x = place_at[k];
+        place_at[k] = (x.0 - d * u.0, x.1 - d * u.1);
+        pick_at[j] = (x.0 + d * u.0, x.1 + d * u.1);
+    }
     // Event times per action, arm by arm in start order.
     let mut order: Vec<usize> = (0..actions.len()).collect();
     order.sort_by(|&i, &j| s.timing[i].start.total_cmp(&s.timing[j].start));
@@ -89,64 +120,63 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
                 t.arm, free[t.arm], t.start
             ));
         }
-        let st = m.step(t.start, pos[t.arm], p, q);
-        if !rel(st.end, t.end) {
-            return Err(format!(
-                "action {k}: end {} but the model gives {}",
-                t.end, st.end
-            ));
+        let t_pick = t.start + dist(pos[t.arm], pick_at[k]) / m.speed;
+        let t_lift = if k > 0 && held(k - 1) {
+            s.timing[k - 1].end
+        } else {
+            t_pick + m.pick_s
+        };
+        let t_place = t_lift + dist(pick_at[k], place_at[k]) / m.speed;
+        let end = if held(k) { t.end } else { t_place + m.place_s };
+        if !rel(end, t.end) {
+            return Err(format!("action {k}: end {} but the model gives {end}", t.end));
         }
         // A retreat: back home before the arm's next action, which leaves from there.
         (free[t.arm], pos[t.arm]) = if t.retreat {
-            (st.end + dist(q, m.home) / m.speed, m.home)
+            (end + dist(place_at[k], m.home) / m.speed, m.home)
         } else {
-            (st.end, q)
+            (end, place_at[k])
         };
-        times[k] = Some(st);
+        times[k] = Some((t_pick, t_lift, t_place, end));
     }
     let times: Vec<_> = times.into_iter().map(|t| t.expect("every action")).collect();
-    // Standing intervals: (object, pose, from, to), from the pose's place to the next lift.
+    let slack = |t: f64| 1e-9 * t.abs().max(1.0);
+    for k in (0..actions.len()).filter(|&k| held(k)) {
+        let (giver, taker, end) = (times[k].2, times[k + 1].0, times[k].3);
+        if giver + handover > end + slack(end) || taker + handover > end + slack(end) {
+            return Err(format!(
+                "action {k}: the exchange ends at {end} but the giver arrives at {giver} and the taker at {taker} (handover {handover})"
+            ));
+        }
+    }
+    // Standing intervals: (object, pose, from, to), from the pose's place to the next lift;
+    // a transfer's pose stands nowhere.
     let mut standing: Vec<(usize, Pose, f64, f64)> = Vec::new();
-    let mut current: Vec<(Pose, f64)> = instance
+    let mut current: Vec<Option<(Pose, f64)>> = instance
         .objects()
         .iter()
-        .map(|o| (o.start, f64::NEG_INFINITY))
+        .map(|o| Some((o.start, f64::NEG_INFINITY)))
         .collect();
     let mut last_end = vec![f64::NEG_INFINITY; instance.len()];
     for (k, a) in actions.iter().enumerate() {
-        if s.timing[k].start < last_end[a.object] {
+        let taker = k > 0 && held(k - 1);
+        if !taker && s.timing[k].start < last_end[a.object] {
             return Err(format!(
                 "action {k}: starts before the object's previous action ends"
             ));
         }
-        last_end[a.object] = times[k].end;
-        let (p, since) = current[a.object];
-        standing.push((a.object, p, since, times[k].t_lift));
-        if times[k].t_lift < since {
-            return Err(format!("action {k}: lifts before the object is placed"));
-        }
-        current[a.object] = (a.to, times[k].t_place);
-    }
-    for (o, (p, since)) in current.into_iter().enumerate() {
-        standing.push((o, p, since, f64::INFINITY));
-    }
-    let prints: Vec<_> = standing
-        .iter()
-        .map(|&(o, p, _, _)| instance.footprint(o, p))
-        .collect();
-    for i in 0..standing.len() {
-        for j in i + 1..standing.len() {
-            let (a, b) = (standing[i], standing[j]);
-            if a.0 != b.0 && a.2 < b.3 && b.2 < a.3 && overlaps(&prints[i], &prints[j], tol) {
-                return Err(format!(
-                    "objects {} and {} overlap on the table during [{}, {}]",
-                    a.0,
-                    b.0,
-                    a.2.max(b.2),
-                    a.3.min(b.3)
-                ));
+        last_end[a.object] = times[k].3;
+        if let Some((p, since)) = current[a.object] {
+            standing.push((a.object, p, since, times[k].1));
+            if times[k].1 < since {
+                return Err(format!("action {k}: lifts before the object is placed"));
             }
         }
+        current[a.object] = (!held(k)).then_some((a.to, times[k].2));
+    }
+    for (o, c) in current.into_iter().enumerate() {
+        let (p, since) = c.ok_or(format!("object {o} ends in the air"))?;
+        standing.push((o, p, since, f64::INFINITY));
     }
     let (paths, makespan) = arm_paths(instance, actions, s);
     if !rel(makespan, s.makespan) {
@@ -168,25 +198,19 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
 fn every_schedule_passes_the_replay_check_at_every_overlap() {
     // Under the motion model an arm waits where it placed last: a handoff's first arm
     // retreats home from the buffer so that the second may take the object on, so no
-    // schedule is stuck (NoSafeStart); every schedule returned is valid; the only failures
-    // are plans that leave no handoff pose (at o = 0).
+    // schedule is stuck (NoSafeStart); a handoff with no free table pose goes hand to hand
+    // (a direct transfer), so every plan is scheduled, at o = 0 too.
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
             for s in [Scheduler::Naive, Scheduler::List] {
-                match unchecked(&two, &plan, s, true) {
-                    Ok((actions, sched)) => {
-                        replay_check(&two, &actions, &sched).unwrap_or_else(|e| panic!("{s:?} o {o}: {e}"));
-                        assert_eq!(sched.scheduler, s);
-                        if o == 1.0 {
-                            assert_eq!(sched.handoffs(), 0);
-                        }
-                    }
-                    Err(e) => assert!(
-                        o == 0.0 && matches!(e, ScheduleError::NoHandoffPose { .. }),
-                        "{s:?} o {o} seed {seed}: {e}"
-                    ),
+                let (actions, sched) = unchecked(&two, &plan, s, true)
+                    .unwrap_or_else(|e| panic!("{s:?} o {o} seed {seed}: {e}"));
+                replay_check(&two, &actions, &sched).unwrap_or_else(|e| panic!("{s:?} o {o}: {e}"));
+                assert_eq!(sched.scheduler, s);
+                if o == 1.0 {
+                    assert_eq!(sched.handoffs(), 0);
                 }
             }
         }
@@ -195,32 +219,32 @@ fn every_schedule_passes_the_replay_check_at_every_overlap() {
 
 #[test]
 fn every_scheduler_passes_the_schedule_validator_at_every_overlap() {
-    // Retreats make every plan here schedulable by both schedulers, except where the plan
-    // itself leaves no handoff pose (the same for both: the handoffs come before scheduling):
-    // at o = 0 the reach squares only meet on the line x = 1000, and in seed 1 object 6
-    // crosses when objects 0, 1 and 4 cover all of it.
-    let mut no_pose = Vec::new();
+    // Every plan here is scheduled by both schedulers at every overlap. At o = 0 the reach
+    // squares only meet on the line x = 1000, and in seed 1 object 6 crosses when objects 0,
+    // 1 and 4 cover all of it, in seed 3 object 10 likewise: those two handoffs (the same
+    // for both schedulers: the handoffs come before scheduling) go hand to hand.
+    let mut transfers = Vec::new();
     for o in [0.0, 0.5, 1.0] {
         for seed in 0..4 {
             let (single, two) = two_sided(12, 0.3, o, seed);
             let plan = plan_of(&single);
             for s in [Scheduler::Naive, Scheduler::List] {
-                match schedule(&two, &plan, s) {
-                    Ok((actions, sched)) => {
-                        let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
-                        assert_eq!(sum.makespan, sched.makespan);
-                    }
-                    Err(ScheduleError::NoHandoffPose {
-                        object,
-                        overlap: true,
-                    }) => no_pose.push((o, seed, object)),
-                    Err(e) => panic!("{s:?} o {o} seed {seed}: {e}"),
+                let (actions, sched) =
+                    schedule(&two, &plan, s).unwrap_or_else(|e| panic!("{s:?} o {o} seed {seed}: {e}"));
+                let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+                assert_eq!(sum.makespan, sched.makespan);
+                for a in actions.iter().filter(|a| a.kind == ActionKind::Handover) {
+                    transfers.push((o, seed, two.objects()[a.object].id));
                 }
+                assert_eq!(
+                    sum.transfers,
+                    actions.iter().filter(|a| a.kind == ActionKind::Handover).count()
+                );
             }
         }
     }
     assert_eq!(
-        no_pose,
+        transfers,
         vec![(0.0, 1, 6), (0.0, 1, 6), (0.0, 3, 10), (0.0, 3, 10)]
     );
 }

@@ -11,7 +11,7 @@
 //! objects standing then, bounding boxes first) and O(arms^2 x actions) for the separation.
 
 use super::Schedule;
-use super::{StepTimes, Timing, arm_models, arm_paths, closest_approach};
+use super::{StepTimes, Timing, arm_models, arm_paths, closest_approach, motion};
 use crate::geometry::{self, Footprint};
 use crate::model::{Instance, Pose, display_length, display_number};
 use crate::plan::{Action, ActionKind};
@@ -26,8 +26,10 @@ pub const TIME_TOLERANCE: f64 = 1e-9;
 pub struct ScheduleSummary {
     /// When the last arm is back home, seconds (recomputed).
     pub makespan: f64,
-    /// Number of handoffs.
+    /// Number of handoffs (transfers included).
     pub handoffs: usize,
+    /// Of them, the direct transfers ([`ActionKind::Handover`]).
+    pub transfers: usize,
     /// Per arm, in arm order: the number of its actions.
     pub actions_per_arm: Vec<usize>,
     /// Per arm: the time it is busy (travelling, picking or placing; retreats and the
@@ -111,6 +113,43 @@ pub enum ScheduleViolationReason {
         next: usize,
         /// The arm of both.
         arm: usize,
+    },
+    /// A direct transfer ([`ActionKind::Handover`]) not marked as a handoff.
+    #[error("is a direct transfer (kind handover) but is not marked as a handoff")]
+    TransferNotMarked,
+    /// A transfer's giver is not at its exchange point for the whole exchange: it arrives
+    /// less than the handover time before it lets go.
+    #[error(
+        "the giver (arm {arm}) reaches the transfer point at {} s but lets go at {} s: it must hold the object there with the taker for the handover time {} s",
+        display_number(*.arrives), display_number(*.leaves), display_number(*.handover)
+    )]
+    GiverLeavesEarly {
+        /// The giver's arm.
+        arm: usize,
+        /// When it reaches its exchange point.
+        arrives: f64,
+        /// When it lets go (its `end`).
+        leaves: f64,
+        /// The robot's handover time.
+        handover: f64,
+    },
+    /// A transfer's taker (action `taker`) arrives less than the handover time before the
+    /// giver lets go: the giver would leave before the taker holds the object.
+    #[error(
+        "its taker, action {taker} on arm {arm}, reaches the transfer point at {} s, less than the handover time {} s before the giver lets go at {} s",
+        display_number(*.arrives), display_number(*.handover), display_number(*.leaves)
+    )]
+    TakerLate {
+        /// The taker's action.
+        taker: usize,
+        /// The taker's arm.
+        arm: usize,
+        /// When the taker reaches its exchange point.
+        arrives: f64,
+        /// When the giver lets go.
+        leaves: f64,
+        /// The robot's handover time.
+        handover: f64,
     },
     /// The schedule's `end` is not the motion model's.
     #[error(
@@ -235,11 +274,6 @@ fn not_after(a: f64, b: f64) -> bool {
     a <= b || same_time(a, b)
 }
 
-/// `(x, y)` of a pose.
-fn xy(p: &Pose) -> (f64, f64) {
-    (p.x, p.y)
-}
-
 /// Where each action picks its object: the pose the object stands at when the action comes
 /// in the plan's order (its start, or the pose of its previous action).
 fn pick_poses(instance: &Instance, actions: &[Action]) -> Vec<Pose> {
@@ -250,31 +284,11 @@ fn pick_poses(instance: &Instance, actions: &[Action]) -> Vec<Pose> {
         .collect()
 }
 
-/// The event times of every action (plan order) under `timing` by the motion model: each
-/// arm's actions taken in start order (ties in the plan's order, as [`arm_paths`] does), each
-/// from the place point of the arm's previous one (its home for the first, or after a
-/// retreat). `timing` must name existing arms.
+/// The event times of every action (plan order) under `timing` by the motion model
+/// ([`motion`]). `timing` must name existing arms, one per action.
+#[cfg(test)]
 pub(crate) fn step_times(instance: &Instance, actions: &[Action], timing: &[Timing]) -> Vec<StepTimes> {
-    let models = arm_models(instance);
-    let picks = pick_poses(instance, actions);
-    let mut order: Vec<usize> = (0..actions.len()).collect();
-    order.sort_by(|&i, &j| timing[i].start.total_cmp(&timing[j].start));
-    let mut from: Vec<(f64, f64)> = models.iter().map(|m| m.home).collect();
-    let zero = StepTimes {
-        t_pick: 0.0,
-        t_lift: 0.0,
-        t_place: 0.0,
-        end: 0.0,
-    };
-    let mut steps = vec![zero; actions.len()];
-    for &k in &order {
-        let t = timing[k];
-        let place = xy(&actions[k].to);
-        let m = &models[t.arm];
-        steps[k] = m.step(t.start, from[t.arm], xy(&picks[k]), place);
-        from[t.arm] = if t.retreat { m.home } else { place };
-    }
-    steps
+    motion(instance, actions, timing).steps
 }
 
 /// Checks `schedule` for the valid sequential plan `actions` on `instance` (every rule of the
@@ -282,13 +296,17 @@ pub(crate) fn step_times(instance: &Instance, actions: &[Action], timing: &[Timi
 ///
 /// In this order: the plan passes [`crate::validate`]; one timing per action; per action (in
 /// the plan's order) an existing arm, a finite start at least 0, pick and place points in that
-/// arm's reach, a handoff mark only on a buffer placement whose object's next action is on
-/// another arm; every `end` is the motion model's; an arm's actions do not overlap in time (nor
-/// an action its arm's retreat before it);
-/// an object's actions follow the plan's order without overlapping; the objects standing on
+/// arm's reach, a handoff mark only on a buffer placement or a direct transfer (which must
+/// have one) whose object's next action is on another arm; every transfer's giver and taker
+/// at the transfer point for the whole exchange ([`crate::RobotModel::handover_s`] before the
+/// giver's `end`: [`ScheduleViolationReason::GiverLeavesEarly`],
+/// [`ScheduleViolationReason::TakerLate`]); every other `end` is the motion model's; an arm's
+/// actions do not overlap in time (nor an action its arm's retreat before it);
+/// an object's actions follow the plan's order without overlapping (a transfer's taker
+/// excepted); the objects standing on
 /// the table never overlap (a sweep over the lift and place events: an object stands at its
-/// old pose until its lift, at its new pose from its place, lifts first at equal times); the
-/// arms' end effectors stay [`crate::RobotModel::arm_separation`] apart (exactly, on their
+/// old pose until its lift, at its new pose from its place, lifts first at equal times; a
+/// transfer stands nowhere); the arms' end effectors stay [`crate::RobotModel::arm_separation`] apart (exactly, on their
 /// straight-line paths); the makespan is the motion model's.
 pub fn validate_schedule(
     instance: &Instance,
@@ -354,6 +372,9 @@ pub fn validate_schedule(
                 ));
             }
         }
+        if actions[k].kind == ActionKind::Handover && !t.handoff {
+            return Err(fail(k, ScheduleViolationReason::TransferNotMarked));
+        }
         if t.handoff {
             if actions[k].kind == ActionKind::Goal {
                 return Err(fail(k, ScheduleViolationReason::HandoffToGoal));
@@ -370,9 +391,40 @@ pub fn validate_schedule(
             }
         }
     }
-    let steps = step_times(instance, actions, timing);
-    for (k, (t, s)) in timing.iter().zip(&steps).enumerate() {
-        if !same_time(t.end, s.end) {
+    let mo = motion(instance, actions, timing);
+    let steps: &[StepTimes] = &mo.steps;
+    // A transfer's giver k (its end given) and its taker k + 1 (the sequential plan's rule).
+    let held = |k: usize| actions[k].kind == ActionKind::Handover;
+    let handover = instance.robot().handover_s;
+    for k in (0..actions.len()).filter(|&k| held(k)) {
+        let (end, j) = (timing[k].end, k + 1);
+        let (giver, taker) = (steps[k].t_place, steps[j].t_pick);
+        if !(end.is_finite() && not_after(giver + handover, end)) {
+            return Err(fail(
+                k,
+                ScheduleViolationReason::GiverLeavesEarly {
+                    arm: timing[k].arm,
+                    arrives: giver,
+                    leaves: end,
+                    handover,
+                },
+            ));
+        }
+        if !not_after(taker + handover, end) {
+            return Err(fail(
+                k,
+                ScheduleViolationReason::TakerLate {
+                    taker: j,
+                    arm: timing[j].arm,
+                    arrives: taker,
+                    leaves: end,
+                    handover,
+                },
+            ));
+        }
+    }
+    for (k, (t, s)) in timing.iter().zip(steps).enumerate() {
+        if !held(k) && !same_time(t.end, s.end) {
             return Err(fail(
                 k,
                 ScheduleViolationReason::WrongEnd {
@@ -389,16 +441,18 @@ pub fn validate_schedule(
             let t = timing[k];
             steps[k].end
                 + if t.retreat {
-                    models[t.arm].home_from(xy(&actions[k].to))
+                    models[t.arm].home_from(mo.place[k])
                 } else {
                     0.0
                 }
         })
         .collect();
     check_arms_one_at_a_time(timing, &steps, &free, arms.len()).map_err(|(k, r)| fail(k, r))?;
-    // An object's actions in the plan's order, each after the previous one ends.
+    // An object's actions in the plan's order, each after the previous one ends (a
+    // transfer's taker excepted: the exchange rules above order it).
     for k in 0..timing.len() {
         if let Some(j) = next[k]
+            && !held(k)
             && !not_after(steps[k].end, timing[j].start)
         {
             return Err(fail(
@@ -411,7 +465,7 @@ pub fn validate_schedule(
             ));
         }
     }
-    sweep_table(instance, actions, &steps, &next).map_err(|(k, r)| fail(k, r))?;
+    sweep_table(instance, actions, steps, &next).map_err(|(k, r)| fail(k, r))?;
     let (paths, makespan) = arm_paths(instance, actions, schedule);
     let separation = instance.robot().arm_separation;
     for a in 0..paths.len() {
@@ -459,12 +513,13 @@ pub fn validate_schedule(
         if let Some(k) = *l
             && !timing[k].retreat
         {
-            busy_s[a] += models[a].home_from(xy(&actions[k].to));
+            busy_s[a] += models[a].home_from(mo.place[k]);
         }
     }
     Ok(ScheduleSummary {
         makespan,
         handoffs: schedule.handoffs(),
+        transfers: actions.iter().filter(|a| a.kind == ActionKind::Handover).count(),
         actions_per_arm,
         busy_s,
     })
@@ -560,6 +615,13 @@ fn sweep_table(
             l += 1;
         }
         let i = actions[k].object;
+        if actions[k].kind == ActionKind::Handover {
+            // Held in the air: the object stands nowhere until its taker places it.
+            if let Some(j) = next[k] {
+                placed[j] = true;
+            }
+            continue;
+        }
         let f = instance.footprint(i, actions[k].to);
         let hit = standing
             .iter()
