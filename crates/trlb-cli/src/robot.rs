@@ -28,7 +28,7 @@ impl UnitArg {
     }
 }
 
-/// `--unit U --home X,Y --speed V --pick-time S --place-time S --base X,Y --reach R
+/// `--unit U --home X,Y --speed V --pick-time S --place-time S --handover-time S --base X,Y --reach R
 /// --gripper G --arms A`: the unit, then each robot flag replaces one field of the instance's
 /// robot model (`--arms` its arms, for the instance's table).
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -49,6 +49,10 @@ pub struct RobotArgs {
     /// Seconds per place (default 1).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub place_time: Option<f64>,
+    /// Seconds of a direct hand-to-hand transfer between two arms (default 1; several arms
+    /// only).
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub handover_time: Option<f64>,
     /// Where the robot stands X,Y: the centre of a radius reach (default: the instance
     /// file's robot.base, else the middle of the workspace's lower edge).
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
@@ -148,6 +152,7 @@ impl RobotArgs {
             && self.speed.is_none()
             && self.pick_time.is_none()
             && self.place_time.is_none()
+            && self.handover_time.is_none()
             && self.base.is_none()
             && self.reach.is_none()
             && self.gripper.is_none()
@@ -184,6 +189,7 @@ impl RobotArgs {
         }
         r.pick_s = self.pick_time.unwrap_or(r.pick_s);
         r.place_s = self.place_time.unwrap_or(r.place_s);
+        r.handover_s = self.handover_time.unwrap_or(r.handover_s);
         if let Some(b) = &self.base {
             r.base = parse_point("--base", b)?;
         }

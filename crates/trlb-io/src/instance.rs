@@ -111,7 +111,7 @@ fn parse_heights(top: &Map<String, Value>) -> Result<Vec<Option<f64>>, IoError> 
 }
 
 /// The optional `robot` object: `home` `[x, y]`, `speed`, `pick_time`, `place_time`,
-/// `table_top`, `clearance`, and the reach and arm fields of [`crate::robot::reach_field`],
+/// `handover_time` (a direct transfer between two arms), `table_top`, `clearance`, and the reach and arm fields of [`crate::robot::reach_field`],
 /// each optional (the default's value when missing); `arms` with `base` or `reach` is
 /// refused.
 fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
@@ -139,6 +139,7 @@ fn parse_robot(v: &Value, default: RobotModel) -> Result<RobotModel, String> {
         speed: opt("speed", default.speed)?,
         pick_s: opt("pick_time", default.pick_s)?,
         place_s: opt("place_time", default.place_s)?,
+        handover_s: opt("handover_time", default.handover_s)?,
         table_top: opt("table_top", default.table_top)?,
         clearance: opt("clearance", default.clearance)?,
         // A speed in the file is in the instance's unit per second, as given.
@@ -278,9 +279,12 @@ pub fn instance_to_json(inst: &Instance) -> String {
     if defaults_but_speed {
         return text;
     }
-    // The table top and the clearance are written only when not the default, so files
-    // written before they existed are written back unchanged.
+    // The handover time, the table top and the clearance are written only when not the
+    // default, so files written before they existed are written back unchanged.
     let mut heights = String::new();
+    if robot.handover_s != default.handover_s {
+        heights.push_str(&format!(", \"handover_time\": {}", json::num(robot.handover_s)));
+    }
     if robot.table_top != default.table_top {
         heights.push_str(&format!(", \"table_top\": {}", json::num(robot.table_top)));
     }

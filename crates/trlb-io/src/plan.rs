@@ -23,7 +23,8 @@ pub const PLAN_FORMAT: &str = "trlb-plan/1";
 /// times (`time_s`, and the `time_s` of each improvement).
 ///
 /// With a schedule ([`Plan::schedule`], a robot with several arms) each action also carries
-/// `arm`, `start` and `end` (and `"handoff": true` on the first half of a handoff,
+/// `arm`, `start` and `end` (and `"handoff": true` on the first half of a handoff, a direct
+/// transfer's `"kind": "handover"` included,
 /// `"retreat": true` on an action after which the arm returns home), and a
 /// top-level `schedule` object after the actions gives `scheduler`, `makespan`, `handoffs` and
 /// `arms` (the robot's arm count). Without one the file is exactly what it was before
@@ -93,7 +94,8 @@ pub fn plan_to_json(inst: &Instance, plan: &Plan, instance_label: Option<&str>) 
 /// Reads the actions of a `trlb-plan/1` text, resolving object ids to indices of `inst`.
 ///
 /// `stats` and `instance` are ignored (free-form). `to` is `[x, y, theta]` (`[x, y]` is
-/// accepted for a disc). When `kind` is missing it is inferred (`goal` when `to` equals the
+/// accepted for a disc). `kind` is `goal`, `buffer` or `handover` (a direct transfer between
+/// two arms: the object held at `to`, taken over by the next action). When `kind` is missing it is inferred (`goal` when `to` equals the
 /// object's goal pose within the workspace tolerance). Nothing is replayed: whether the plan
 /// is valid is the checker's business. Errors name the action index: an unknown id
 /// ([`IoError::UnknownObject`]), a pose that is not finite numbers ([`IoError::NonFinite`]),
@@ -164,9 +166,10 @@ pub fn plan_and_schedule_from_json(
             }
             Some(Value::String(s)) if s == "goal" => ActionKind::Goal,
             Some(Value::String(s)) if s == "buffer" => ActionKind::Buffer,
+            Some(Value::String(s)) if s == "handover" => ActionKind::Handover,
             Some(other) => {
                 return Err(err(format!(
-                    "\"kind\" must be \"goal\" or \"buffer\", got {}",
+                    "\"kind\" must be \"goal\", \"buffer\" or \"handover\", got {}",
                     describe(other)
                 )));
             }

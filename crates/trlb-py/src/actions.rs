@@ -87,9 +87,10 @@ fn from_array(arr: &PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> PyResult<Vec<Ra
                 None => None,
                 Some(&1.0) => Some(ActionKind::Buffer),
                 Some(&0.0) => Some(ActionKind::Goal),
+                Some(&2.0) => Some(ActionKind::Handover),
                 Some(&b) => {
                     return Err(PyValueError::new_err(format!(
-                        "action {k}: the buffer column must be 1 (buffer) or 0 (goal), got {b}"
+                        "action {k}: the buffer column must be 1 (buffer), 0 (goal) or 2 (handover), got {b}"
                     )));
                 }
             };
@@ -138,9 +139,10 @@ fn from_tuple(k: usize, item: &Bound<'_, PyAny>) -> PyResult<RawAction> {
         Some(v) => match v.extract::<String>().ok().as_deref() {
             Some("goal") => Some(ActionKind::Goal),
             Some("buffer") => Some(ActionKind::Buffer),
+            Some("handover") => Some(ActionKind::Handover),
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "action {k}: \"kind\" must be \"goal\" or \"buffer\", got {}",
+                    "action {k}: \"kind\" must be \"goal\", \"buffer\" or \"handover\", got {}",
                     v.repr().map(|r| r.to_string()).unwrap_or_else(|_| type_name(v))
                 )));
             }

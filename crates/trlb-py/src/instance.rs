@@ -190,7 +190,7 @@ fn parse_weights(v: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 }
 
 /// The robot model from a dict of the file's `robot` fields (`home`, `speed`, `pick_time`,
-/// `place_time`, `base`, `reach`, `gripper`, `arms`, `arm_separation`, `table_top`,
+/// `place_time`, `handover_time`, `base`, `reach`, `gripper`, `arms`, `arm_separation`, `table_top`,
 /// `clearance`, each optional: `default`'s value when missing); unknown keys are refused, and
 /// `arms` with `base` or `reach`.
 fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotModel> {
@@ -219,6 +219,7 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             }
             "pick_time" => r.pick_s = number()?,
             "place_time" => r.place_s = number()?,
+            "handover_time" => r.handover_s = number()?,
             "table_top" => r.table_top = number()?,
             "clearance" => r.clearance = number()?,
             k if trlb_io::robot::REACH_FIELDS.contains(&k) => {
@@ -238,7 +239,7 @@ fn parse_robot(d: &Bound<'_, PyDict>, default: RobotModel) -> PyResult<RobotMode
             }
             _ => {
                 return Err(bad(format!(
-                    "unknown field {key:?} (expected home, speed, pick_time, place_time, base, reach, gripper, arms, arm_separation, table_top, clearance)"
+                    "unknown field {key:?} (expected home, speed, pick_time, place_time, handover_time, base, reach, gripper, arms, arm_separation, table_top, clearance)"
                 )));
             }
         }
@@ -504,7 +505,7 @@ impl PyInstance {
     }
 
     /// The robot model as a dict: `home` `(x, y)`, `speed`, `pick_time`, `place_time`,
-    /// `table_top`, `clearance`, and `base` `[x, y]`, `reach`, `gripper`, `arm_separation` as
+    /// `handover_time`, `table_top`, `clearance`, and `base` `[x, y]`, `reach`, `gripper`, `arm_separation` as
     /// in the file format; with several arms `arms` (a list of dicts) instead of `base` and
     /// `reach`.
     #[getter]
@@ -522,6 +523,7 @@ impl PyInstance {
         d.set_item("speed", r.speed)?;
         d.set_item("pick_time", r.pick_s)?;
         d.set_item("place_time", r.place_s)?;
+        d.set_item("handover_time", r.handover_s)?;
         d.set_item("table_top", r.table_top)?;
         d.set_item("clearance", r.clearance)?;
         Ok(d)

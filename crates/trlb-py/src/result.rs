@@ -60,8 +60,8 @@ impl PySolveResult {
         self.outcome.status.describe().to_string()
     }
 
-    /// The plan's actions as `(object id, x, y, theta, kind)` tuples, kind `"goal"` or
-    /// `"buffer"`; empty when not solved.
+    /// The plan's actions as `(object id, x, y, theta, kind)` tuples, kind `"goal"`,
+    /// `"buffer"` or `"handover"` (a direct transfer between two arms); empty when not solved.
     #[getter]
     fn actions(&self) -> Vec<(u64, f64, f64, f64, &'static str)> {
         self.actions_slice()
@@ -79,7 +79,8 @@ impl PySolveResult {
     }
 
     /// The actions as a `(k, 5)` float64 array: columns object id, x, y, theta, and 1.0 for
-    /// a buffer placement (0.0 for a goal placement). A new array each call.
+    /// a buffer placement (0.0 for a goal placement, 2.0 for a direct transfer). A new array
+    /// each call.
     #[getter]
     fn actions_array<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let acts = self.actions_slice();
@@ -91,7 +92,11 @@ impl PySolveResult {
                     a.to.x,
                     a.to.y,
                     a.to.theta,
-                    if a.kind == ActionKind::Buffer { 1.0 } else { 0.0 },
+                    match a.kind {
+                        ActionKind::Goal => 0.0,
+                        ActionKind::Buffer => 1.0,
+                        ActionKind::Handover => 2.0,
+                    },
                 ]
             })
             .collect();

@@ -488,8 +488,16 @@ WHOLE_TABLE = {"base": (5.0, 0.0), "reach": "table", "gripper": {"kind": "suctio
 def test_robot_model_from_a_dict():
     inst = swap(robot={"home": (0, 0), "speed": 2, "pick_time": 0.5})
     heights = {"table_top": 0.0, "clearance": 0.5}  # the defaults: 5 % of the longer side 10
-    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, "place_time": 1.0, **heights, **WHOLE_TABLE}
-    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, "place_time": 1.0, **heights, **WHOLE_TABLE}
+    times = {"place_time": 1.0, "handover_time": 1.0}  # the defaults
+    assert inst.robot == {"home": (0.0, 0.0), "speed": 2.0, "pick_time": 0.5, **times, **heights, **WHOLE_TABLE}
+    assert swap().robot == {"home": (5.0, 0.0), "speed": 0.5, "pick_time": 1.0, **times, **heights, **WHOLE_TABLE}
+    # The duration of a direct transfer between two arms, read and written like the others.
+    slow = swap(robot={"handover_time": 2.5})
+    assert slow.robot["handover_time"] == 2.5
+    assert '"handover_time": 2.5' in slow.to_json()
+    assert trlb.Instance.from_json(slow.to_json()).robot["handover_time"] == 2.5
+    with pytest.raises(ValueError, match="handover time -1 must be finite and at least 0"):
+        swap(robot={"handover_time": -1})
     r = trlb.solve(inst, seed=0)
     t = r.stats["travel"]
     assert abs(r.stats["execution_time_s"] - (t / 2 + 1.5 * len(r))) < 1e-9

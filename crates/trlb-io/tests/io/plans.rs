@@ -200,7 +200,9 @@ fn garbage_poses_name_the_action() {
 fn bad_plan_structure() {
     let e = plan_err(r#"{"object": 1, "to": [1, 2, 3], "kind": "teleport"}"#).to_string();
     assert!(
-        e.contains("action 0: \"kind\" must be \"goal\" or \"buffer\", got the string \"teleport\""),
+        e.contains(
+            "action 0: \"kind\" must be \"goal\", \"buffer\" or \"handover\", got the string \"teleport\""
+        ),
         "{e}"
     );
     let e = plan_err(r#"{"object": -1, "to": [1, 2, 3], "kind": "goal"}"#).to_string();

@@ -16,7 +16,9 @@ ShapeLike = Union[float, Mapping[str, Any]]
 ``{"kind": "polygon", "points": [[x, y], ...]}``."""
 
 Action = Tuple[int, float, float, float, str]
-"""``(object id, x, y, theta, kind)``, kind ``"goal"`` or ``"buffer"``."""
+"""``(object id, x, y, theta, kind)``, kind ``"goal"``, ``"buffer"`` or ``"handover"`` (a
+direct transfer between two arms: the object held at the pose, taken over by the next
+action)."""
 
 PlanLike = Union["SolveResult", str, Sequence[Sequence[Any]], npt.ArrayLike]
 """A SolveResult, a ``trlb-plan/1`` JSON text, a sequence of ``(object id, x, y, theta[, kind])``
@@ -64,7 +66,8 @@ class Instance:
         shape for all objects or one per object, and ``(width, height)``; ``weights``: n
         positive numbers (the ``weighted`` objective's cost per action, default 1);
         ``robot``: a dict with any of ``home`` ``(x, y)``, ``speed`` (unit per second),
-        ``pick_time``, ``place_time``, ``base`` ``[x, y]``, ``reach`` (``"table"``,
+        ``pick_time``, ``place_time``, ``handover_time`` (a direct transfer between two arms,
+        seconds), ``base`` ``[x, y]``, ``reach`` (``"table"``,
         ``{"min": r, "max": R}`` or ``{"polygon": [[x, y], ...]}``), ``gripper``
         (``{"kind": "suction"}`` or ``{"kind": "parallel", "opening": w}``), ``arms`` (a list of
         ``{"base": [x, y], "home": ..., "reach": ..., "speed": ..., "pick_time": ...,
@@ -102,7 +105,7 @@ class Instance:
     @property
     def robot(self) -> Dict[str, Any]:
         """The robot model: ``home`` ``(x, y)``, ``speed``, ``pick_time``, ``place_time``,
-        ``table_top``, ``clearance``, ``base``, ``reach``, ``gripper`` and ``arm_separation`` as
+        ``handover_time``, ``table_top``, ``clearance``, ``base``, ``reach``, ``gripper`` and ``arm_separation`` as
         in the file format; with several arms ``arms`` instead of ``base`` and ``reach``."""
     @property
     def unit(self) -> Optional[Union[str, float]]:
@@ -132,7 +135,8 @@ class SolveResult:
         """``(object id, x, y, theta, kind)`` tuples; empty when not solved."""
     @property
     def actions_array(self) -> npt.NDArray[np.float64]:
-        """``(k, 5)``: object id, x, y, theta, 1.0 for a buffer placement (0.0 for goal)."""
+        """``(k, 5)``: object id, x, y, theta, 1.0 for a buffer placement (0.0 for goal, 2.0 for
+        a direct transfer)."""
     @property
     def stats(self) -> Dict[str, Any]:
         """planner, seed, time_s, actions, buffers, collision_checks, lower_bound,

@@ -57,15 +57,6 @@ pub(crate) enum Transfers {
 pub(crate) const TRANSFERS: Transfers = Transfers::Fallback;
 
 /// `actions` with a handoff for every move no single arm makes, and per action of the result
-/// whether it is the first half of a handoff (see [`insert_handoffs_with`]), by [`TRANSFERS`].
-pub(crate) fn insert_handoffs(
-    instance: &Instance,
-    actions: &[Action],
-) -> Result<(Vec<Action>, Vec<bool>), ScheduleError> {
-    insert_handoffs_with(instance, actions, TRANSFERS)
-}
-
-/// `actions` with a handoff for every move no single arm makes, and per action of the result
 /// whether it is the first half of a handoff: the shortest chain of arms from one reaching
 /// the pick point to one reaching the place point over the arms' overlap graph (two arms are
 /// linked when some point of the table lies in both reaches), one handoff per link, each

@@ -1,7 +1,7 @@
 //! Schedulers: a valid sequential plan over the robot's arms (handoffs inserted where no arm
 //! makes a move alone, [`super::handoff`]; the schedulers in [`super::list`]).
 
-use super::handoff::insert_handoffs;
+use super::handoff::{TRANSFERS, Transfers, insert_handoffs_with};
 use super::list::{Job, list, naive};
 use super::{Schedule, ScheduleViolation, Scheduler};
 use crate::execution::{self, Objective};
@@ -92,7 +92,19 @@ pub(crate) fn unchecked(
     scheduler: Scheduler,
     search: bool,
 ) -> Result<(Vec<Action>, Schedule), ScheduleError> {
-    let (actions, marks) = insert_handoffs(instance, actions)?;
+    unchecked_with(instance, actions, scheduler, search, TRANSFERS)
+}
+
+/// [`unchecked`] with the handoffs made by `transfers` (the measurement compares the
+/// policies).
+pub(crate) fn unchecked_with(
+    instance: &Instance,
+    actions: &[Action],
+    scheduler: Scheduler,
+    search: bool,
+    transfers: Transfers,
+) -> Result<(Vec<Action>, Schedule), ScheduleError> {
+    let (actions, marks) = insert_handoffs_with(instance, actions, transfers)?;
     let job = Job::new(instance, &actions, &marks)?;
     let schedule = match scheduler {
         Scheduler::Naive => naive(&job)?,

@@ -2,7 +2,7 @@
 //! table feasibility, arm overlap, reach and separation from the motion model) beside the
 //! schedule validator's twins.
 
-use super::super::handoff::arm_reaches;
+use super::super::handoff::{Transfers, arm_reaches};
 use super::super::{Schedule, Scheduler, arm_models, arm_paths, closest_approach};
 use super::*;
 use crate::execution::dist;
@@ -177,6 +177,24 @@ pub(crate) fn replay_check(instance: &Instance, actions: &[Action], s: &Schedule
     for (o, c) in current.into_iter().enumerate() {
         let (p, since) = c.ok_or(format!("object {o} ends in the air"))?;
         standing.push((o, p, since, f64::INFINITY));
+    }
+    let prints: Vec<_> = standing
+        .iter()
+        .map(|&(o, p, _, _)| instance.footprint(o, p))
+        .collect();
+    for i in 0..standing.len() {
+        for j in i + 1..standing.len() {
+            let (a, b) = (standing[i], standing[j]);
+            if a.0 != b.0 && a.2 < b.3 && b.2 < a.3 && overlaps(&prints[i], &prints[j], tol) {
+                return Err(format!(
+                    "objects {} and {} overlap on the table during [{}, {}]",
+                    a.0,
+                    b.0,
+                    a.2.max(b.2),
+                    a.3.min(b.3)
+                ));
+            }
+        }
     }
     let (paths, makespan) = arm_paths(instance, actions, s);
     if !rel(makespan, s.makespan) {
@@ -420,7 +438,9 @@ fn stuck_rates() {
 /// to change), `auto` with `TRLB_ARMS_LIMIT` seconds (default 1). Per row: instances solved
 /// (a plan and a schedule), mean makespan / naive, at o = 1 the mean makespan / the single-arm
 /// execution time of `auto`'s plan, mean planning time, the slowest scheduling, mean handoffs,
-/// mean retreats.
+/// mean retreats, mean direct transfers, and the mean makespan when every handoff of the
+/// same plan (its handoffs taken out) goes hand to hand over the default policy's (transfers
+/// only where no table pose is free).
 /// Every schedule is replayed by the check above.
 #[test]
 #[ignore = "a measurement (minutes): cargo test --release -p trlb --lib arms_measurement -- --ignored --nocapture"]
@@ -433,15 +453,15 @@ fn arms_measurement() {
         .unwrap_or(vec![10, 20, 40, 100]);
     let auto = PlannerConfig::default();
     println!(
-        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs | retreats |"
+        "| o | density | n | solved | makespan / naive | makespan / single arm | planning s | scheduling ms (max) | handoffs | retreats | transfers | all transfers / default |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for o in [1.0, 0.5, 0.0] {
         for density in [0.2, 0.3, 0.4] {
             for &n in &sizes {
                 let (mut solved, mut vs_naive, mut vs_single, mut plan_s, mut sched_ms, mut handoffs) =
                     (0, vec![], vec![], vec![], 0.0f64, vec![]);
-                let mut retreats = vec![];
+                let (mut retreats, mut transfers, mut always) = (vec![], vec![], vec![]);
                 for seed in 0..seeds {
                     let (single, two) = two_sided(n, density, o, seed);
                     let budget = Budget::with_time_limit_secs(limit);
@@ -459,6 +479,23 @@ fn arms_measurement() {
                     plan_s.push(out.stats.time_s);
                     handoffs.push(sched.handoffs() as f64);
                     retreats.push(sched.timing.iter().filter(|t| t.retreat).count() as f64);
+                    transfers.push(
+                        plan.actions
+                            .iter()
+                            .filter(|a| a.kind == ActionKind::Handover)
+                            .count() as f64,
+                    );
+                    // The plan before its handoffs, scheduled under both policies.
+                    let bare: Vec<Action> = (0..plan.actions.len())
+                        .filter(|&k| !sched.timing[k].handoff)
+                        .map(|k| plan.actions[k])
+                        .collect();
+                    let by = |p| unchecked_with(&two, &bare, Scheduler::List, true, p);
+                    if let (Ok((a0, s0)), Ok((a1, s1))) = (by(Transfers::Fallback), by(Transfers::Always)) {
+                        replay_check(&two, &a0, &s0).expect("valid");
+                        replay_check(&two, &a1, &s1).expect("valid");
+                        always.push(s1.makespan / s0.makespan);
+                    }
                     let t = std::time::Instant::now();
                     let again = unchecked(&two, &plan.actions, Scheduler::List, true).expect("scheduled");
                     sched_ms = sched_ms.max(t.elapsed().as_secs_f64() * 1e3);
@@ -486,13 +523,15 @@ fn arms_measurement() {
                     }
                 };
                 println!(
-                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} | {} |",
+                    "| {o} | {density} | {n} | {solved}/{seeds} | {} ({} naive) | {} | {} | {sched_ms:.1} | {} | {} | {} | {} |",
                     mean(&vs_naive),
                     vs_naive.len(),
                     mean(&vs_single),
                     mean(&plan_s),
                     mean(&handoffs),
-                    mean(&retreats)
+                    mean(&retreats),
+                    mean(&transfers),
+                    mean(&always)
                 );
             }
         }
@@ -548,5 +587,175 @@ fn a_handoff_makes_its_arm_retreat_and_without_it_the_arms_come_too_close() {
             ),
             "{s:?}: {v}"
         );
+    }
+}
+
+/// Five discs of radius 0.1 standing at their goals on the line `x`, covering all of it on a
+/// table of height 1: no disc of radius 0.1 centred on the line is free.
+fn wall(x: f64, first_id: u64) -> Vec<ObjectSpec> {
+    (0..5)
+        .map(|i| {
+            let y = 0.1 + 0.2 * i as f64;
+            disc(first_id + i, (x, y), (x, y))
+        })
+        .collect()
+}
+
+/// Two arms reaching disjoint halves (o = 0), the middle line walled off by discs at their
+/// goals, and disc 4 crossing from left to right: no table pose is free for its handoff.
+fn crossing_a_wall() -> (Instance, Vec<Action>) {
+    let (ws, arms) = two_sided_arms(1.0, 0.0);
+    let mut objects = vec![disc(4, (0.3, 0.5), (1.7, 0.5))];
+    objects.extend(wall(1.0, 10));
+    let single = Instance::new(None, ws, objects).expect("valid");
+    let plan = plan_of(&single);
+    (with_arms(&single, arms), plan)
+}
+
+#[test]
+fn a_walled_off_overlap_gets_a_direct_transfer() {
+    let (two, plan) = crossing_a_wall();
+    assert_eq!(plan.len(), 1);
+    for s in [Scheduler::Naive, Scheduler::List] {
+        let (actions, sched) = schedule(&two, &plan, s).expect("scheduled");
+        replay_check(&two, &actions, &sched).expect("valid");
+        let sum = super::super::validate_schedule(&two, &actions, &sched).expect("valid");
+        assert_eq!((sum.handoffs, sum.transfers), (1, 1));
+        assert_eq!(actions.len(), 2);
+        // Held in the air on the middle line (where the wall stands), the grid point of the
+        // shortest detour; the right arm takes it over there and places it.
+        assert_eq!(actions[0].kind, ActionKind::Handover);
+        assert_eq!(actions[0].to.x, 1.0);
+        assert!((actions[0].to.y - 0.5).abs() < 0.05, "{:?}", actions[0].to);
+        assert!(sched.timing[0].handoff);
+        assert_eq!((sched.timing[0].arm, sched.timing[1].arm), (0, 1));
+        // Both there for the exchange, the taker starting before the giver lets go.
+        let steps = super::super::validate::step_times(&two, &actions, &sched.timing);
+        let (end, h) = (sched.timing[0].end, two.robot().handover_s);
+        assert!(steps[0].t_place <= end - h + 1e-9 && steps[1].t_pick <= end - h + 1e-9);
+        assert!(sched.timing[1].start < end);
+        assert_eq!(steps[1].t_lift, end);
+    }
+    // Every handoff a transfer (the other policy) gives the same here: no table pose is free.
+    let all = unchecked_with(&two, &plan, Scheduler::List, true, Transfers::Always).expect("scheduled");
+    assert_eq!(
+        all,
+        unchecked(&two, &plan, Scheduler::List, true).expect("scheduled")
+    );
+    // A longer exchange delays the giver's release by as much, the taker's place too.
+    let mut robot = two.robot().clone();
+    robot.handover_s = 3.0;
+    let slow = two.clone().with_robot(robot).expect("valid");
+    let (_, a) = schedule(&two, &plan, Scheduler::List).expect("scheduled");
+    let (_, b) = schedule(&slow, &plan, Scheduler::List).expect("scheduled");
+    assert!(
+        (b.timing[0].end - a.timing[0].end - 2.0).abs() < 1e-9,
+        "{a:?} {b:?}"
+    );
+    assert!((b.makespan - a.makespan - 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_transfer_the_taker_misses_or_the_giver_leaves_early_is_refused() {
+    use super::super::ScheduleViolationReason as R;
+    let (two, plan) = crossing_a_wall();
+    let (actions, sched) = schedule(&two, &plan, Scheduler::List).expect("scheduled");
+    let check = |s: &Schedule| super::super::validate_schedule(&two, &actions, s);
+    let h = two.robot().handover_s;
+    // The taker leaves 2 s later: it reaches the transfer point after the exchange began.
+    let mut late = sched.clone();
+    late.timing[1].start += 2.0;
+    let v = check(&late).expect_err("the taker is late");
+    assert!(matches!(v.reason, R::TakerLate { taker: 1, arm: 1, .. }), "{v}");
+    assert_eq!((v.action, v.object), (Some(0), Some(4)));
+    let m = v.to_string();
+    assert!(
+        m.starts_with("action 0 (object 4): its taker, action 1 on arm 1, reaches the transfer point at ")
+            && m.contains("less than the handover time 1 s before the giver lets go at "),
+        "{m}"
+    );
+    // The giver lets go half the handover time after it arrives.
+    let steps = super::super::validate::step_times(&two, &actions, &sched.timing);
+    let mut early = sched.clone();
+    early.timing[0].end = steps[0].t_place + h / 2.0;
+    let v = check(&early).expect_err("the giver leaves early");
+    assert!(matches!(v.reason, R::GiverLeavesEarly { arm: 0, .. }), "{v}");
+    assert!(
+        v.to_string()
+            .contains("it must hold the object there with the taker for the handover time 1 s"),
+        "{v}"
+    );
+    // Not marked as a handoff.
+    let mut unmarked = sched.clone();
+    unmarked.timing[0].handoff = false;
+    let v = check(&unmarked).expect_err("unmarked");
+    assert_eq!(v.reason, R::TransferNotMarked);
+    // The untouched schedule passes; a transfer nobody takes over is refused by the
+    // sequential validator.
+    check(&sched).expect("valid");
+    let v = crate::validate(&two, &actions[..1]).expect_err("not taken over");
+    assert_eq!(v.reason, crate::validate::ViolationReason::HandoverNotTaken);
+    assert_eq!(
+        v.to_string(),
+        "action 0 (object 4): is a direct transfer (kind handover) but the plan's next action does not take its object over"
+    );
+}
+
+/// Three arms in a row on a 3 x 1 table: arm 0 reaches `[0, 1]`, arm 1 (above the middle)
+/// `[1, 2]`, arm 2 `[2, 3]`; disc 4 goes from arm 0's part to arm 2's, through arm 1.
+fn three_in_a_row(walls: bool) -> (Instance, Vec<Action>) {
+    let poly = |x0: f64, x1: f64| Reach::Polygon {
+        points: vec![[x0, 0.0], [x1, 0.0], [x1, 1.0], [x0, 1.0]],
+    };
+    let arms = vec![
+        Arm::at((0.0, 0.5), poly(0.0, 1.0)),
+        Arm::at((1.5, 1.0), poly(1.0, 2.0)),
+        Arm::at((3.0, 0.5), poly(2.0, 3.0)),
+    ];
+    let ws = Workspace {
+        width: 3.0,
+        height: 1.0,
+    };
+    let mut objects = vec![disc(4, (0.3, 0.5), (2.7, 0.5)), disc(5, (2.5, 0.2), (0.5, 0.8))];
+    if walls {
+        objects.extend(wall(1.0, 10));
+        objects.extend(wall(2.0, 20));
+    }
+    let single = Instance::new(None, ws, objects).expect("valid");
+    let plan = plan_of(&single);
+    (with_arms(&single, arms), plan)
+}
+
+#[test]
+fn three_arms_in_a_row_chain_two_handoffs() {
+    for walls in [false, true] {
+        let (three, plan) = three_in_a_row(walls);
+        assert_eq!(plan.len(), 2);
+        for s in [Scheduler::Naive, Scheduler::List] {
+            let (actions, sched) =
+                schedule(&three, &plan, s).unwrap_or_else(|e| panic!("{s:?} walls {walls}: {e}"));
+            replay_check(&three, &actions, &sched).unwrap_or_else(|e| panic!("{s:?} walls {walls}: {e}"));
+            let sum = super::super::validate_schedule(&three, &actions, &sched).expect("valid");
+            // Each object crosses both lines: two handoffs each, arm 0 -> 1 -> 2 for disc 4
+            // and 2 -> 1 -> 0 for disc 5; hand to hand exactly when the lines are walled off.
+            assert_eq!((actions.len(), sum.handoffs), (6, 4), "{s:?} walls {walls}");
+            assert_eq!(sum.transfers, if walls { 4 } else { 0 });
+            let arms_of = |id: u64| -> Vec<usize> {
+                (0..actions.len())
+                    .filter(|&k| three.objects()[actions[k].object].id == id)
+                    .map(|k| sched.timing[k].arm)
+                    .collect()
+            };
+            assert_eq!(arms_of(4), vec![0, 1, 2]);
+            assert_eq!(arms_of(5), vec![2, 1, 0]);
+            for (a, t) in actions.iter().zip(&sched.timing) {
+                let kind = if walls {
+                    ActionKind::Handover
+                } else {
+                    ActionKind::Buffer
+                };
+                assert_eq!(t.handoff, a.kind == kind);
+            }
+        }
     }
 }
