@@ -49,7 +49,9 @@ pub(crate) fn reaching(instance: &Instance, arms: &[Arm], p: (f64, f64)) -> Vec<
 pub(crate) enum Transfers {
     /// Only when the overlap has no free table pose (the default, [`TRANSFERS`]).
     Fallback,
-    /// Always (every handoff a direct transfer).
+    /// Always (every handoff a direct transfer): the alternative the measurement compares
+    /// (`arms_measurement` in the tests), not used by the schedulers.
+    #[cfg_attr(not(test), allow(dead_code))]
     Always,
 }
 
