@@ -101,3 +101,24 @@ pub fn two_arm_schedule() -> Schedule {
         scheduler: Scheduler::List,
     }
 }
+
+/// The same objects with object 1 handed over directly (ours, issue 30): held by arm 0 at
+/// the transfer point (6, 3), taken over by arm 1 and placed at its goal, then objects 2 and
+/// 3 to their goals. Its schedule comes from the scheduler (`trlb::arms::schedule`).
+pub fn two_arm_transfer_actions(inst: &Instance) -> Vec<Action> {
+    let goal = |i: usize| Action {
+        object: i,
+        to: inst.objects()[i].goal,
+        kind: ActionKind::Goal,
+    };
+    vec![
+        Action {
+            object: 0,
+            to: Pose::new(6.0, 3.0, 0.0),
+            kind: ActionKind::Handover,
+        },
+        goal(0),
+        goal(1),
+        goal(2),
+    ]
+}

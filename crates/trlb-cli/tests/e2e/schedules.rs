@@ -231,3 +231,44 @@ fn render_draws_the_gantt_chart_and_the_player_colours_actions_by_arm_in_chromiu
     assert_eq!(log["currentBars"], json!([3]));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn check_validates_a_direct_transfer_and_names_a_late_taker() {
+    let dir = scratch("check-transfer");
+    let inst = two_arm_instance();
+    let actions = crate::common::two_arms::two_arm_transfer_actions(&inst);
+    let (actions, schedule) = trlb::arms::schedule(&inst, &actions, trlb::arms::Scheduler::List).unwrap();
+    let plan = Plan {
+        actions,
+        stats: trlb::Stats::default(),
+        schedule: Some(schedule.clone()),
+    };
+    let (inst_path, plan_path) = (dir.join("two-arms.json"), dir.join("transfer-plan.json"));
+    std::fs::write(&inst_path, trlb_io::instance_to_json(&inst)).unwrap();
+    let text = trlb_io::plan_to_json(&inst, &plan, None);
+    assert!(text.contains("\"kind\": \"handover\""), "{text}");
+    std::fs::write(&plan_path, &text).unwrap();
+    let o = trlb(&["check", p(&inst_path), p(&plan_path)]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+    assert!(out.contains(" over 2 arms, 1 handoff\n"), "{out}");
+    // The taker leaves 5 s later: invalid, exit 1, with the reason.
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["actions"][1]["start"] = json!(schedule.timing[1].start + 5.0);
+    std::fs::write(&plan_path, v.to_string()).unwrap();
+    let o = trlb(&["check", p(&inst_path), p(&plan_path)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with(
+            "trlb: invalid schedule: action 0 (object 1): its taker, action 1 on arm 1, reaches the transfer point at "
+        ),
+        "{}",
+        stderr(&o)
+    );
+    // A longer exchange than the schedule's (the robot flag): the giver leaves too early.
+    std::fs::write(&plan_path, &text).unwrap();
+    let o = trlb(&["check", p(&inst_path), p(&plan_path), "--handover-time", "10"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("the handover time 10 s"), "{}", stderr(&o));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

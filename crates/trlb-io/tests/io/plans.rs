@@ -451,3 +451,27 @@ fn malformed_schedule_fields_are_refused_naming_the_action_and_the_field() {
         assert_eq!(e, want);
     }
 }
+
+#[test]
+fn a_direct_transfer_round_trips_through_the_plan_file() {
+    let inst = two_arm_instance();
+    let actions = crate::common::two_arms::two_arm_transfer_actions(&inst);
+    let (actions, schedule) = trlb::arms::schedule(&inst, &actions, trlb::arms::Scheduler::List).unwrap();
+    assert_eq!(actions[0].kind, ActionKind::Handover);
+    assert!(schedule.timing[0].handoff && schedule.timing[0].arm != schedule.timing[1].arm);
+    let p = Plan {
+        actions,
+        stats: Stats::default(),
+        schedule: Some(schedule),
+    };
+    let text = plan_to_json(&inst, &p, None);
+    assert!(
+        text.contains(
+            "{ \"object\": 1, \"to\": [6.0, 3.0, 0.0], \"kind\": \"handover\", \"arm\": 0, \"start\": 0.0, "
+        ),
+        "{text}"
+    );
+    let (back, s) = plan_and_schedule_from_json(&inst, &text).unwrap();
+    assert_eq!((&back, &s), (&p.actions, &p.schedule), "bit for bit");
+    trlb::arms::validate_schedule(&inst, &back, s.as_ref().unwrap()).unwrap();
+}

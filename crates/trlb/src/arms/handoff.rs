@@ -138,7 +138,8 @@ pub(crate) fn insert_handoffs_with(
             }
         }
         out.push(*a);
-        marks.push(false);
+        // A transfer already in the plan is a handoff (its mark is required).
+        marks.push(a.kind == ActionKind::Handover);
         poses[a.object] = a.to;
     }
     if out.len() > actions.len() {

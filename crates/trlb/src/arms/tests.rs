@@ -635,6 +635,9 @@ fn a_walled_off_overlap_gets_a_direct_transfer() {
         assert!(steps[0].t_place <= end - h + 1e-9 && steps[1].t_pick <= end - h + 1e-9);
         assert!(sched.timing[1].start < end);
         assert_eq!(steps[1].t_lift, end);
+        // The plan with its transfer in it is scheduled again alike (the transfer marked).
+        let again = schedule(&two, &actions, s).expect("scheduled again");
+        assert_eq!(again, (actions.clone(), sched.clone()));
     }
     // Every handoff a transfer (the other policy) gives the same here: no table pose is free.
     let all = unchecked_with(&two, &plan, Scheduler::List, true, Transfers::Always).expect("scheduled");
