@@ -239,7 +239,7 @@ def test_bad_plans():
     inst = disc_pair(ids=[10, 11])
     with pytest.raises(ValueError, match=r"action 0: unknown object id 99"):
         trlb.check(inst, [(99, 5, 2, 0)])
-    with pytest.raises(ValueError, match=r'action 1: "kind" must be "goal" or "buffer"'):
+    with pytest.raises(ValueError, match=r'action 1: "kind" must be "goal", "buffer" or "handover"'):
         trlb.check(inst, [(11, 8, 2, 0, "goal"), (10, 5, 2, 0, "table")])
     with pytest.raises(ValueError, match=r"action 0: `to` must be \[x, y, theta\] of finite numbers"):
         trlb.check(inst, [(11, float("inf"), 2, 0)])
