@@ -447,7 +447,7 @@ pub fn validate_schedule(
                 }
         })
         .collect();
-    check_arms_one_at_a_time(timing, &steps, &free, arms.len()).map_err(|(k, r)| fail(k, r))?;
+    check_arms_one_at_a_time(timing, steps, &free, arms.len()).map_err(|(k, r)| fail(k, r))?;
     // An object's actions in the plan's order, each after the previous one ends (a
     // transfer's taker excepted: the exchange rules above order it).
     for k in 0..timing.len() {
