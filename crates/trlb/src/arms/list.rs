@@ -360,10 +360,10 @@ impl<'j> State<'j> {
     /// `None` when a member has no arm left.
     fn group_legs(&self, k: usize, a: usize, start: f64, wait_all: bool) -> Option<Vec<Leg>> {
         let job = self.job;
-        let members: Vec<usize> = job.group(k).collect();
-        if members.len() == 1 {
+        if !job.held[k] {
             return Some(vec![self.leg(k, a, start)]);
         }
+        let members: Vec<usize> = job.group(k).collect();
         let mut arms = vec![a];
         for &j in &members[1..] {
             let b = *self.counted[j].iter().find(|b| !arms.contains(b))?;
@@ -791,8 +791,14 @@ fn list_once(job: &Job, force: &[Option<usize>]) -> Result<Schedule, ScheduleErr
             let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
             for &k in &ready {
                 for a in arms_of(k) {
-                    if let Some(legs) = state.lower(k, a, false) {
-                        pairs.push((legs[0].t.end, k, a));
+                    // An action alone: its times at its bound (no allocation: the hot loop).
+                    let end = if job.held[k] {
+                        state.lower(k, a, false).map(|legs| legs[0].t.end)
+                    } else {
+                        Some(state.leg(k, a, state.bound(k, a, false)).t.end)
+                    };
+                    if let Some(end) = end {
+                        pairs.push((end, k, a));
                     }
                 }
             }
