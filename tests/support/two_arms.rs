@@ -53,11 +53,7 @@ pub fn two_arm_instance() -> Instance {
 /// The plan's four actions: object 1 to the handoff buffer (6, 1), object 2 to its goal,
 /// object 3 to its goal, object 1 from the buffer to its goal.
 pub fn two_arm_actions(inst: &Instance) -> Vec<Action> {
-    let goal = |i: usize| Action {
-        object: i,
-        to: inst.objects()[i].goal,
-        kind: ActionKind::Goal,
-    };
+    let goal = |i: usize| goal_action(inst, i);
     vec![
         Action {
             object: 0,
@@ -106,11 +102,7 @@ pub fn two_arm_schedule() -> Schedule {
 /// the transfer point (6, 3), taken over by arm 1 and placed at its goal, then objects 2 and
 /// 3 to their goals. Its schedule comes from the scheduler (`trlb::arms::schedule`).
 pub fn two_arm_transfer_actions(inst: &Instance) -> Vec<Action> {
-    let goal = |i: usize| Action {
-        object: i,
-        to: inst.objects()[i].goal,
-        kind: ActionKind::Goal,
-    };
+    let goal = |i: usize| goal_action(inst, i);
     vec![
         Action {
             object: 0,
@@ -121,4 +113,13 @@ pub fn two_arm_transfer_actions(inst: &Instance) -> Vec<Action> {
         goal(1),
         goal(2),
     ]
+}
+
+/// Object `i` (an index) to its goal.
+fn goal_action(inst: &Instance, i: usize) -> Action {
+    Action {
+        object: i,
+        to: inst.objects()[i].goal,
+        kind: ActionKind::Goal,
+    }
 }

@@ -117,13 +117,19 @@ pub(crate) fn insert_handoffs_with(
                         }
                     }
                     None => {
-                        // In the air: any point both reach, the shortest detour first.
-                        let x = transfer_point(&scene, &arms, a, cur, &giver, &taker).ok_or(
-                            ScheduleError::NoHandoffPose {
+                        // In the air: any point both reach (no free space needed), the
+                        // shortest detour of the coarse grid, else of the fine one.
+                        let x = [false, true]
+                            .into_iter()
+                            .find_map(|fine| {
+                                candidates(&scene, &arms, a, cur, &giver, &taker, fine)
+                                    .first()
+                                    .map(|c| c.1)
+                            })
+                            .ok_or(ScheduleError::NoHandoffPose {
                                 object: id,
                                 overlap: true,
-                            },
-                        )?;
+                            })?;
                         Action {
                             object: a.object,
                             to: Pose::new(x.0, x.1, a.to.theta),
@@ -214,24 +220,6 @@ impl<'a> Links<'a> {
         }
         None
     }
-}
-
-/// A transfer point for `action`'s object from `p` between an arm of `at_p` and one of `at_q`:
-/// the candidate of [`candidates`] with the shortest detour (no free space needed: the
-/// object is held in the air), from the coarse grid, else the fine one.
-fn transfer_point(
-    scene: &Scene,
-    arms: &[Arm],
-    action: &Action,
-    p: (f64, f64),
-    at_p: &[usize],
-    at_q: &[usize],
-) -> Option<(f64, f64)> {
-    [false, true].into_iter().find_map(|fine| {
-        candidates(scene, arms, action, p, at_p, at_q, fine)
-            .first()
-            .map(|c| c.1)
-    })
 }
 
 /// The box where arms `a` and `b` may both reach, within the workspace: the intersection of
