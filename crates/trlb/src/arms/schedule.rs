@@ -23,8 +23,9 @@ pub enum ScheduleError {
         y: f64,
     },
     /// A move that needs a handoff (no arm reaches both its pick and its place point) and
-    /// has no buffer pose for it: the reach regions of the arms at its two ends do not
-    /// overlap, or no pose inside the overlap is free at that point of the plan.
+    /// has none: no chain of arms whose reach regions overlap joins its two ends
+    /// (`overlap: false`), or (`overlap: true`, a move given no transfer either) no pose
+    /// inside the overlap is free at that point of the plan.
     #[error(
         "object {object}: no single arm reaches both ends of its move and {}",
         if *.overlap { "no pose inside the overlap of the arms' reach is free for a handoff" } else { "the reach regions of the arms at its two ends do not overlap (no handoff possible)" }
