@@ -53,11 +53,7 @@ pub fn two_arm_instance() -> Instance {
 /// The plan's four actions: object 1 to the handoff buffer (6, 1), object 2 to its goal,
 /// object 3 to its goal, object 1 from the buffer to its goal.
 pub fn two_arm_actions(inst: &Instance) -> Vec<Action> {
-    let goal = |i: usize| Action {
-        object: i,
-        to: inst.objects()[i].goal,
-        kind: ActionKind::Goal,
-    };
+    let goal = |i: usize| goal_action(inst, i);
     vec![
         Action {
             object: 0,
@@ -99,5 +95,31 @@ pub fn two_arm_schedule() -> Schedule {
         // Arm 0 is home last, from object 3's goal (3, 1).
         makespan: (e2 + d((3.0, 1.0), home0) / 0.5).max(e3 + d((11.0, 3.0), home1) / 0.5),
         scheduler: Scheduler::List,
+    }
+}
+
+/// The same objects with object 1 handed over directly (ours, issue 30): held by arm 0 at
+/// the transfer point (6, 3), taken over by arm 1 and placed at its goal, then objects 2 and
+/// 3 to their goals. Its schedule comes from the scheduler (`trlb::arms::schedule`).
+pub fn two_arm_transfer_actions(inst: &Instance) -> Vec<Action> {
+    let goal = |i: usize| goal_action(inst, i);
+    vec![
+        Action {
+            object: 0,
+            to: Pose::new(6.0, 3.0, 0.0),
+            kind: ActionKind::Handover,
+        },
+        goal(0),
+        goal(1),
+        goal(2),
+    ]
+}
+
+/// Object `i` (an index) to its goal.
+fn goal_action(inst: &Instance, i: usize) -> Action {
+    Action {
+        object: i,
+        to: inst.objects()[i].goal,
+        kind: ActionKind::Goal,
     }
 }

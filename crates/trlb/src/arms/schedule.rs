@@ -1,7 +1,7 @@
 //! Schedulers: a valid sequential plan over the robot's arms (handoffs inserted where no arm
 //! makes a move alone, [`super::handoff`]; the schedulers in [`super::list`]).
 
-use super::handoff::insert_handoffs;
+use super::handoff::{TRANSFERS, Transfers, insert_handoffs_with};
 use super::list::{Job, list, naive, naive_parallel};
 use super::{Schedule, ScheduleViolation, Scheduler};
 use crate::execution::{self, Objective};
@@ -23,8 +23,9 @@ pub enum ScheduleError {
         y: f64,
     },
     /// A move that needs a handoff (no arm reaches both its pick and its place point) and
-    /// has no buffer pose for it: the reach regions of the arms at its two ends do not
-    /// overlap, or no pose inside the overlap is free at that point of the plan.
+    /// has none: no chain of arms whose reach regions overlap joins its two ends
+    /// (`overlap: false`), or (`overlap: true`, a move given no transfer either) no pose
+    /// inside the overlap is free at that point of the plan.
     #[error(
         "object {object}: no single arm reaches both ends of its move and {}",
         if *.overlap { "no pose inside the overlap of the arms' reach is free for a handoff" } else { "the reach regions of the arms at its two ends do not overlap (no handoff possible)" }
@@ -92,7 +93,19 @@ pub(crate) fn unchecked(
     scheduler: Scheduler,
     search: bool,
 ) -> Result<(Vec<Action>, Schedule), ScheduleError> {
-    let (actions, marks) = insert_handoffs(instance, actions)?;
+    unchecked_with(instance, actions, scheduler, search, TRANSFERS)
+}
+
+/// [`unchecked`] with the handoffs made by `transfers` (the measurement compares the
+/// policies).
+pub(crate) fn unchecked_with(
+    instance: &Instance,
+    actions: &[Action],
+    scheduler: Scheduler,
+    search: bool,
+    transfers: Transfers,
+) -> Result<(Vec<Action>, Schedule), ScheduleError> {
+    let (actions, marks) = insert_handoffs_with(instance, actions, transfers)?;
     let job = Job::new(instance, &actions, &marks)?;
     let schedule = match scheduler {
         Scheduler::Naive => naive(&job)?,
