@@ -11,6 +11,7 @@
 //! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
 //! | `+small` | TBM buffers a feedback vertex set of least total footprint area (under `@weighted`: area times weight) instead of the fewest objects: on dense tables of mixed sizes the small objects are the ones that fit in the gaps (TBM only) |
 //! | `+ppmove` | (with `-PP`) the unlabeled reduction moves every object into the slot it is matched to, also one that blocks no later slot (which the paper's PP leaves where it stands): longer plans, but its start is freed for buffers |
+//! | `+room` | (with `-PP`) where filling a slot vacates several objects, the one with the least free room around it (poses clear of the others and of the slot) fills the slot and the others go to buffers, instead of the first by index: on the densest tables the first often has no buffer pose at all |
 //! | `+fallback` | on instances of at most 12 objects, after [`FALLBACK_AFTER_EXPANSIONS`] local-planner calls without a plan, a discrete best-first search over candidate poses takes over, refining them until the budget is spent (`-FB` is read as `+fallback`) |
 //!
 //! The baselines (`fmRS-BiRRT`, `MCTS`) are a [`Baseline`] of their own, not a TRLB planner.
@@ -137,6 +138,11 @@ pub struct TrlbConfig {
     /// `+ppmove` (ours, only with `PP`): the reduction moves every matched object into its
     /// slot, also one that blocks no later slot (the paper's PP leaves it where it stands).
     pub pp_move: bool,
+    /// `+room` (ours, only with `PP`): where a slot's fill vacates several objects, the one
+    /// with the least room around it fills the slot and the others, with more, go to buffers
+    /// (the paper's PP, like the authors' code, takes the first; on the densest tables that
+    /// one often has no free pose clear of the slot, and the attempt fails there).
+    pub pp_room: bool,
     /// What the plan is optimised for (`@name` in the name unless `actions`): with `travel`
     /// or `time` the plan gets the travel pass; with `weighted`, TBM buffers a minimum-weight
     /// feedback vertex set (docs/planners.md, "Objectives").
@@ -331,6 +337,15 @@ pub struct AutoConfig {
     /// stayed 2.8 %; unbounded in the old greedy, at D=0.6 n=60 such moves ran it out of moves
     /// on seeds 2, 3, 15: docs/RESULTS.md "Dense tables").
     pub repair_greedy_idle_moves: usize,
+    /// On the tables of the dense schedule (see [`dense_seeds`](Self::dense_seeds)) the first
+    /// PP attempt of every round runs with this seed instead of one drawn from the run: PP
+    /// alone with it, cut at the round's caps, so `auto` is never far behind that member run
+    /// alone with its default seed, whatever its own seed (which still draws every other
+    /// attempt). `Some(0)`, PP alone's default: over `discs:n=20..100:density=0.6` seeds
+    /// 0..19 `auto`'s first plans took up to 16-51x PP alone with seed 0 before, where PP's
+    /// seed 0 planned at once and `auto`'s drawn seeds did not (docs/RESULTS.md "First plans
+    /// on dense tables"). `None` draws every seed from the run.
+    pub seed_line: Option<u64>,
 }
 
 impl Default for AutoConfig {
@@ -370,6 +385,7 @@ impl Default for AutoConfig {
             small_lead_time_share: 0.9,
             small_lead_expansions: 128,
             repair_greedy_idle_moves: 2,
+            seed_line: Some(0),
         }
     }
 }
@@ -419,6 +435,7 @@ impl TrlbConfig {
             fallback: false,
             small_buffers: false,
             pp_move: false,
+            pp_room: false,
             objective: Objective::Actions,
             effort: SearchEffort::default(),
         }
@@ -483,6 +500,7 @@ impl fmt::Display for PlannerConfig {
                     c.buffer_repair,
                     c.small_buffers,
                     c.pp_move,
+                    c.pp_room,
                     c.fallback,
                 ];
                 for (e, _) in Extension::ALL.iter().zip(on).filter(|(_, on)| *on) {
@@ -506,17 +524,19 @@ enum Extension {
     Repair,
     Small,
     PpMove,
+    Room,
     Fallback,
 }
 
 impl Extension {
     /// Every extension, in the order names print them.
-    const ALL: [Extension; 6] = [
+    const ALL: [Extension; 7] = [
         Extension::Near,
         Extension::Presample,
         Extension::Repair,
         Extension::Small,
         Extension::PpMove,
+        Extension::Room,
         Extension::Fallback,
     ];
 
@@ -527,6 +547,7 @@ impl Extension {
             Extension::Repair => "repair",
             Extension::Small => "small",
             Extension::PpMove => "ppmove",
+            Extension::Room => "room",
             Extension::Fallback => "fallback",
         }
     }
@@ -545,7 +566,7 @@ pub enum ConfigProblem {
     #[error("an extension given twice")]
     RepeatedExtension,
     /// An extension that cannot apply to the planner (`+presample` without OPT, `+small`
-    /// without TBM, `+ppmove` without PP, `+near` or `+repair` on a baseline, anything on
+    /// without TBM, `+ppmove` or `+room` without PP, `+near` or `+repair` on a baseline, anything on
     /// `auto` or `optimal`).
     #[error("an extension that does not apply to this planner")]
     InapplicableExtension,
@@ -561,7 +582,7 @@ pub enum ConfigProblem {
 /// A planner name that does not parse, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +small (TBM), +ppmove (-PP), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
+    "unknown planner name {name:?} ({problem}): expected PRIMITIVE-BUFFERS-SEARCH[-PP] with PRIMITIVE in RBM|TBM|RO, BUFFERS in SP|OPT, SEARCH in OS|ST|BST (e.g. RBM-SP-BST-PP), or a baseline: fmRS-BiRRT, MCTS, or auto (the default), or optimal; then any of our extensions +near, +presample (OPT), +repair, +small (TBM), +ppmove (-PP), +room (-PP), +fallback (-FB), each once; then optionally @OBJECTIVE with OBJECTIVE in actions|travel|time|weighted"
 )]
 pub struct ConfigError {
     /// The name given.
@@ -638,7 +659,8 @@ impl<'a> RawName<'a> {
                     || has(Extension::Repair)
                     || has(Extension::Presample)
                     || has(Extension::Small)
-                    || has(Extension::PpMove) =>
+                    || has(Extension::PpMove)
+                    || has(Extension::Room) =>
             {
                 return Err(ConfigProblem::InapplicableExtension);
             }
@@ -654,12 +676,13 @@ impl<'a> RawName<'a> {
                     };
                     *presample = true;
                 }
-                if has(Extension::PpMove) && !c.preprocess {
+                if (has(Extension::PpMove) || has(Extension::Room)) && !c.preprocess {
                     return Err(ConfigProblem::InapplicableExtension);
                 }
                 c.near_sampling = has(Extension::Near);
                 c.buffer_repair = has(Extension::Repair);
                 c.pp_move = has(Extension::PpMove);
+                c.pp_room = has(Extension::Room);
                 c.fallback = has(Extension::Fallback);
                 if has(Extension::Small) && c.primitive != PrimitiveKind::Tbm {
                     return Err(ConfigProblem::InapplicableExtension);
@@ -751,7 +774,7 @@ mod tests {
                                         if p != "TBM" && !sm.is_empty() {
                                             continue;
                                         }
-                                        for m in ["", "+ppmove"] {
+                                        for m in ["", "+ppmove", "+room", "+ppmove+room"] {
                                             if x.is_empty() && !m.is_empty() {
                                                 continue;
                                             }

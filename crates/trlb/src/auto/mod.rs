@@ -144,6 +144,10 @@ pub(crate) struct Portfolio {
     /// The lead's own attempt comes after the first plan (the densest tables), not before
     /// the rounds.
     pub lead_after_first: bool,
+    /// On the densest tables, the seed of the first attempt of the rounds' first member (PP)
+    /// in every round ([`AutoConfig::seed_line`]): that member alone with this seed, cut at
+    /// each round's caps; `None`: every attempt draws its seed from the run.
+    pub seed_line: Option<u64>,
     /// Share of the time left the lead's own attempt may take:
     /// [`AutoConfig::lead_time_share`], or [`AutoConfig::small_lead_time_share`] for the small
     /// lead ([`Portfolio::with_small_lead`]).
@@ -197,6 +201,7 @@ impl Portfolio {
             improvers,
             first_seeds: if densest { config.dense_seeds.max(1) } else { 1 },
             lead_after_first: densest && lead_cap.is_some(),
+            seed_line: config.seed_line.filter(|_| densest),
             lead_time_share: config.lead_time_share,
         }
     }
@@ -271,11 +276,13 @@ fn area_ratio(run: &Run) -> f64 {
     if lo > 0.0 && lo.is_finite() { hi / lo } else { 1.0 }
 }
 
-/// A BST member with `+near+repair` and `config`'s member effort settings.
+/// A BST member with `+near+repair` (and `+room` with PP) and `config`'s member effort
+/// settings.
 fn trlb_member(config: &AutoConfig, primitive: PrimitiveKind, preprocess: bool) -> TrlbConfig {
     TrlbConfig {
         near_sampling: true,
         buffer_repair: true,
+        pp_room: preprocess,
         effort: config.members,
         ..TrlbConfig::new(
             primitive,
@@ -303,6 +310,9 @@ pub(crate) struct Tried {
     pub member: String,
     /// The attempt's caps.
     pub cap: Effort,
+    /// The attempt's own seed on the seed line ([`Portfolio::seed_line`]); `None`: drawn
+    /// from the run.
+    pub seed: Option<u64>,
     /// Whether it found the plan.
     pub found: bool,
 }
@@ -316,6 +326,8 @@ pub(crate) struct Auto<'r, 'a> {
     pub config: &'r AutoConfig,
     /// The share of the time left the next attempts may take (the lead attempt); `None`: all.
     time_share: Option<f64>,
+    /// The next attempt's own seed (the seed line); `None`: drawn from the run.
+    seed: Option<u64>,
     /// The first-plan schedule's attempts so far, in order (what the tests of the schedule
     /// read: the seeds are the run's draws, so the same seed and caps give the same list).
     pub tried: Vec<Tried>,
@@ -338,6 +350,7 @@ pub(crate) fn plan(
         base,
         config,
         time_share: None,
+        seed: None,
         tried: Vec::new(),
     };
     let portfolio = Portfolio::new(facts, config).with_small_lead(area_ratio(auto.run), config);
@@ -457,14 +470,18 @@ impl Auto<'_, '_> {
         let mut cap = Effort::first(self.config, self.run.scene.instance.len());
         while alive.iter().any(|&a| a) {
             for (k, member) in rounds.iter().enumerate() {
-                // The first member's attempts of a round each draw a fresh seed.
+                // The first member's attempts of a round each draw a fresh seed; on the
+                // densest tables the first of them is the seed line's.
                 let seeds = if k == 0 { portfolio.first_seeds } else { 1 };
-                for _ in 0..seeds {
+                for i in 0..seeds {
                     if !alive[k] {
                         break;
                     }
                     let before = self.base.spent();
-                    match self.attempt(member, start, goal, cap)? {
+                    self.seed = portfolio.seed_line.filter(|_| k == 0 && i == 0);
+                    let attempt = self.attempt(member, start, goal, cap);
+                    self.seed = None;
+                    match attempt? {
                         Attempt::Plan(actions, summary) => {
                             return Ok(self.found(member, actions, summary, before));
                         }
@@ -574,6 +591,7 @@ impl Auto<'_, '_> {
         self.tried.push(Tried {
             member: member.label(),
             cap,
+            seed: self.seed,
             found,
         });
         let moves = match moves? {
@@ -621,14 +639,21 @@ impl Auto<'_, '_> {
             .with_max_expansions(expansions)
             .with_max_checks(cap.checks)
             .with_max_states(cap.expansions.saturating_mul(self.config.states_per_expansion));
-        let mut attempt = self.run.attempt(budget);
+        // On the seed line the attempt has its own seed and leaves the run's draws alone.
+        let mut attempt = match self.seed {
+            Some(seed) => self.run.attempt_with_seed(budget, seed),
+            None => self.run.attempt(budget),
+        };
         let result = match member {
             Member::Trlb(c) => search::plan(&mut attempt, c, from, to),
             Member::Fallback => search::fallback(&mut attempt, from, to),
         };
         // The attempt's trees are gone.
         attempt.set_nodes(0);
-        self.run.absorb(attempt);
+        match self.seed {
+            Some(_) => self.run.absorb_work(attempt),
+            None => self.run.absorb(attempt),
+        }
         if let Some(s) = self.limit() {
             return Err(Stop::NoPlan(s));
         }

@@ -17,6 +17,7 @@ fn with_auto<T>(inst: &Instance, f: impl FnOnce(&mut Auto) -> T) -> T {
         base: Budget::unlimited(),
         config: &config,
         time_share: None,
+        seed: None,
         tried: Vec::new(),
     };
     f(&mut auto)
@@ -179,7 +180,7 @@ fn the_portfolio_follows_the_facts() {
         names(sparse),
         [
             "TBM-SP-BST+near+repair",
-            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST-PP+near+repair+room",
             "RBM-SP-BST+near+repair"
         ]
     );
@@ -189,7 +190,7 @@ fn the_portfolio_follows_the_facts() {
     };
     assert_eq!(
         names(dense),
-        ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair"]
+        ["RBM-SP-BST-PP+near+repair+room", "RBM-SP-BST+near+repair"]
     );
     let dense_small = Facts {
         objects: 6,
@@ -198,7 +199,11 @@ fn the_portfolio_follows_the_facts() {
     };
     assert_eq!(
         names(dense_small),
-        ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST+near+repair", "fallback"]
+        [
+            "RBM-SP-BST-PP+near+repair+room",
+            "RBM-SP-BST+near+repair",
+            "fallback"
+        ]
     );
     let big_component = Facts {
         largest_component: 50,
@@ -209,7 +214,7 @@ fn the_portfolio_follows_the_facts() {
         names(big_component),
         [
             "TBM-SP-BST+near+repair",
-            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST-PP+near+repair+room",
             "RBM-SP-BST+near+repair"
         ]
     );
@@ -242,7 +247,7 @@ fn the_portfolio_follows_the_facts() {
     assert_eq!(
         rounds,
         [
-            "RBM-SP-BST-PP+near+repair",
+            "RBM-SP-BST-PP+near+repair+room",
             "RBM-SP-BST+near+repair",
             "TBM-SP-BST+near+repair"
         ]
@@ -334,7 +339,7 @@ fn under_weighted_the_weighted_tbm_leads_and_the_unweighted_one_never_runs_first
     };
     let p = Portfolio::new(&f, &base);
     let rounds: Vec<String> = p.rounds().into_iter().map(Member::label).collect();
-    assert_eq!(rounds[0], "RBM-SP-BST-PP+near+repair");
+    assert_eq!(rounds[0], "RBM-SP-BST-PP+near+repair+room");
     assert_eq!(rounds.last().unwrap(), weighted);
 }
 
@@ -546,8 +551,8 @@ fn remove_buffer_visits_plain(auto: &Auto, actions: &[Action]) -> Option<Vec<Act
 fn buffer_visit_removal_over_grids_equals_the_plain_scan() {
     let mut compared = 0;
     for (spec, planner) in [
-        ("discs:n=150:density=0.5", "RBM-SP-BST-PP+near+repair"),
-        ("mixed:n=60:density=0.4", "RBM-SP-BST-PP+near+repair"),
+        ("discs:n=150:density=0.5", "RBM-SP-BST-PP+near+repair+room"),
+        ("mixed:n=60:density=0.4", "RBM-SP-BST-PP+near+repair+room"),
         ("rectangles:n=80:density=0.45", "RO-SP-BST+near+repair"),
     ] {
         for seed in 0..3 {
@@ -724,6 +729,7 @@ fn first_schedule(inst: &Instance, seed: u64, budget: &Budget) -> (Vec<Tried>, O
         base,
         config: &config,
         time_share: None,
+        seed: None,
         tried: Vec::new(),
     };
     let plan = auto
@@ -762,21 +768,24 @@ fn dense_table() -> Instance {
 fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
     let inst = dense_table();
     assert!(inst.density() >= AutoConfig::default().dense_density);
-    let pp = "RBM-SP-BST-PP+near+repair".to_string();
+    let pp = "RBM-SP-BST-PP+near+repair+room".to_string();
     let first = Effort::first(&AutoConfig::default(), inst.len());
-    let attempt = |found| Tried {
+    let attempt = |found, seed| Tried {
         member: pp.clone(),
         cap: first,
+        seed,
         found,
     };
     let mut lucky = None;
     for seed in 0..64 {
         let (tried, plan) = first_schedule(&inst, seed, &Budget::unlimited());
+        // The round opens with the seed line: PP with seed 0, whatever the run's seed.
+        assert_eq!(tried[0].seed, Some(0), "seed {seed}: {tried:?}");
         // Before, the second attempt of the first round was another member's.
         if tried.len() > 1 {
             assert_eq!(tried[1].member, pp, "seed {seed}: {tried:?}");
         }
-        if tried == [attempt(false), attempt(true)] {
+        if tried == [attempt(false, Some(0)), attempt(true, None)] {
             assert!(validate(&inst, &plan.expect("a plan")).is_ok());
             lucky.get_or_insert(seed);
         }
@@ -824,7 +833,7 @@ fn dense_start(n: usize, seed: u64) -> (Instance, Vec<Action>) {
     let inst = crate::generate::generate(&spec).unwrap();
     // PP within a cap (it may search long on some tables), else auto's first plan.
     let capped = Budget::unlimited().with_max_expansions(100);
-    let plan = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &capped)
+    let plan = solve_with(&inst, "RBM-SP-BST-PP+near+repair+room", seed, &capped)
         .plan
         .or_else(|| solve_with(&inst, "auto", seed, &Budget::unlimited().with_first_plan_only()).plan)
         .expect("a first plan of the dense table");
@@ -963,6 +972,7 @@ fn a_capped_attempt_stops_inside_the_primitive_search() {
             base: base.clone(),
             config: &config,
             time_share: None,
+            seed: None,
             tried: Vec::new(),
         };
         let result = auto

@@ -195,6 +195,27 @@ impl<'a> Run<'a> {
         }
     }
 
+    /// A run for one attempt within this one with its own `seed` (not a draw from this run's
+    /// generator): `auto`'s seed line ([`crate::config::AutoConfig::seed_line`]), the attempt
+    /// a member run alone with that seed would make. [`Run::absorb_work`] takes it back and
+    /// leaves this run's generator where it was.
+    pub(crate) fn attempt_with_seed(&self, budget: Budget, seed: u64) -> Run<'a> {
+        Run {
+            scene: self.scene,
+            budget,
+            rng: rng_from_seed(seed),
+            components: (0, 0),
+        }
+    }
+
+    /// Takes back an attempt of [`Run::attempt_with_seed`]: its components, not its generator
+    /// (the run's own draws go on as if it had not been made, so the planner seed keeps
+    /// deciding every other attempt).
+    pub(crate) fn absorb_work(&mut self, attempt: Run<'a>) {
+        self.components.0 += attempt.components.0;
+        self.components.1 += attempt.components.1;
+    }
+
     /// A run for one phase of this one: the same scene, `budget` (a child of this run's),
     /// and this run's generator going on where it is (unlike [`Run::attempt`], no fresh
     /// seed: the draws are those the phase would make in this run). [`Run::absorb`] takes it

@@ -18,8 +18,11 @@
 use super::Context;
 use super::unlabeled::{Fill, Unlabeled};
 use crate::buffers::{Allocation, Step, allocate};
+use crate::geometry::Footprint;
+use crate::geometry::grid::Grid;
 use crate::graph::{Digraph, strongly_connected_components};
-use crate::model::Arrangement;
+use crate::model::{Arrangement, Pose};
+use crate::scene::Scene;
 
 /// The local planner with preprocessing, component by component in dependency order.
 pub(super) fn local_plan_pp(cx: &mut Context, current: &Arrangement, target: &Arrangement) -> Allocation {
@@ -124,6 +127,75 @@ fn blockers(
         .collect()
 }
 
+/// `+room`'s view of the table during a reduction: every object's footprint where it stands
+/// (`None` while in a buffer), behind a grid of their boxes.
+struct Standing {
+    fps: Vec<Option<Footprint>>,
+    grid: Grid,
+}
+
+/// Distances (in bounding radii of the object) and directions of the poses [`Standing::room`]
+/// tries around an object: rings out to two radii, where a buffer beside its start lies.
+const ROOM_RINGS: [f64; 9] = [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0];
+const ROOM_DIRECTIONS: usize = 16;
+
+impl Standing {
+    fn new(scene: &Scene, state: &Arrangement) -> Self {
+        let inst = scene.instance;
+        let fps: Vec<Option<Footprint>> = (0..inst.len())
+            .map(|o| Some(scene.footprint(o, state.pose(o))))
+            .collect();
+        let boxes: Vec<_> = fps.iter().flatten().map(Footprint::aabb).collect();
+        let size = boxes
+            .iter()
+            .map(|b| (b.max[0] - b.min[0]).max(b.max[1] - b.min[1]))
+            .fold(0.0, f64::max);
+        let ws = inst.workspace();
+        let grid = Grid::of_boxes(&boxes, [0.0, 0.0], [ws.width, ws.height], size);
+        Standing { fps, grid }
+    }
+
+    /// Object `o` stands at `fp` now (`None`: in a buffer).
+    fn set(&mut self, o: usize, fp: Option<Footprint>) {
+        let id = o as u32;
+        match (&self.fps[o], &fp) {
+            (Some(_), Some(f)) => self.grid.update(id, &f.aabb()),
+            (None, Some(f)) => self.grid.insert(id, &f.aabb()),
+            (Some(_), None) => self.grid.remove(id),
+            (None, None) => {}
+        }
+        self.fps[o] = fp;
+    }
+
+    /// How many of a fixed pattern of poses around `pose` ([`ROOM_RINGS`] x
+    /// [`ROOM_DIRECTIONS`], no draw from the generator) hold `o` inside the workspace, in
+    /// reach, clear of every other object where it stands and of `avoid` (the slot about to
+    /// be filled, which `o`'s buffer must avoid).
+    fn room(&self, scene: &Scene, o: usize, pose: Pose, avoid: &Footprint) -> usize {
+        let r = scene.instance.shape_geometry(o).bounding_radius();
+        let mut free = 0;
+        for (ring, d) in ROOM_RINGS.iter().enumerate() {
+            for k in 0..ROOM_DIRECTIONS {
+                // Each ring turned by a little, so the rings do not line up.
+                let a = std::f64::consts::TAU * (k as f64 + 0.1 * ring as f64) / ROOM_DIRECTIONS as f64;
+                let p = Pose::new(pose.x + d * r * a.cos(), pose.y + d * r * a.sin(), pose.theta);
+                let f = scene.footprint(o, p);
+                let hit = |b: &Footprint| scene.boxes_near(b, &f) && scene.overlap(b, &f);
+                if !scene.inside(&f) || !scene.reaches(&p) || hit(avoid) {
+                    continue;
+                }
+                let mut blocked = false;
+                self.grid.near(&f.aabb(), 0.0, |j| {
+                    let j = j as usize;
+                    blocked = blocked || (j != o && self.fps[j].as_ref().is_some_and(hit));
+                });
+                free += usize::from(!blocked);
+            }
+        }
+        free
+    }
+}
+
 /// Solves component `objects` as an unlabeled problem. Returns the slot target (the target
 /// with each object of the component sent to the slot it fills, or left where it stands) and
 /// the primitive steps toward it. `sub` is the component's dependency graph from `state`.
@@ -160,6 +232,9 @@ fn reduce(
     let mut pool: Vec<usize> = Vec::new();
     let mut slot_of = vec![usize::MAX; n];
     let mut steps = Vec::new();
+    let scene = cx.run.scene;
+    // `+room`: where every object stands as the steps go (a buffered one nowhere).
+    let mut standing = cx.config.pp_room.then(|| Standing::new(scene, state));
     for (i, &(g, fill)) in order.iter().enumerate() {
         let mut fresh: Vec<usize> = problem
             .blockers(g)
@@ -174,9 +249,22 @@ fn reduce(
             Fill::Direct => {
                 // The first new vacate fills the slot, the others go to buffers (the
                 // authors' matching; preferring the slot's own object measured no shorter).
-                let d = fresh.remove(0);
+                // `+room`: the one with the least room fills the slot (the first on ties).
+                let at = match &standing {
+                    Some(st) if fresh.len() > 1 => {
+                        let slot = scene.footprint(objects[g], target.pose(objects[g]));
+                        let room = |&o: &usize| st.room(scene, objects[o], state.pose(objects[o]), &slot);
+                        let rooms: Vec<usize> = fresh.iter().map(room).collect();
+                        (0..fresh.len()).min_by_key(|&j| rooms[j]).expect("several")
+                    }
+                    _ => 0,
+                };
+                let d = fresh.remove(at);
                 for &o in &fresh {
                     steps.push(Step::ToBuffer(objects[o]));
+                    if let Some(st) = standing.as_mut() {
+                        st.set(objects[o], None);
+                    }
                     pool.push(o);
                 }
                 match last_blocked[d] > i || !may_stay {
@@ -202,6 +290,10 @@ fn reduce(
             }
         };
         slot_of[filler] = g;
+        if let Some(st) = standing.as_mut().filter(|_| !stays[filler]) {
+            let o = objects[filler];
+            st.set(o, Some(scene.footprint(o, target.pose(objects[g]))));
+        }
     }
     let mut slot_target = target.clone();
     for (k, &o) in objects.iter().enumerate() {
