@@ -743,7 +743,11 @@ fn first_schedule(inst: &Instance, seed: u64, budget: &Budget) -> (Vec<Tried>, O
 /// line) and committed as poses, one disc a line (`start x y goal x y`), so that generator
 /// changes cannot change it.
 fn dense_table() -> Instance {
-    let text = include_str!("dense_table.txt");
+    table_of(include_str!("dense_table.txt"))
+}
+
+/// The table of a file in `dense_table.txt`'s form.
+fn table_of(text: &str) -> Instance {
     let mut lines = text.lines();
     let radius: f64 = lines
         .next()
@@ -795,6 +799,24 @@ fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
         lucky.is_some(),
         "no seed whose first PP attempt failed and second planned"
     );
+}
+
+/// PP `+room` (auto's PP member) on a table without a cheap seed for the paper's PP
+/// (`dense_table_4.txt`): within 300 local-planner calls the paper's PP plans with none of
+/// seeds 0..3 (the first vacate by index goes to the slot, the other, with no buffer pose
+/// clear of the slot, to a buffer), `+room` with seed 1 (126 calls).
+#[test]
+fn pp_room_plans_where_the_paper_pp_finds_no_buffer() {
+    let inst = table_of(include_str!("dense_table_4.txt"));
+    let budget = Budget::unlimited()
+        .with_max_expansions(300)
+        .with_first_plan_only();
+    for seed in 0..4 {
+        let out = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &budget);
+        assert!(out.plan.is_none(), "seed {seed}");
+    }
+    let out = solve_with(&inst, "RBM-SP-BST-PP+near+repair+room", 1, &budget);
+    assert!(validate(&inst, &out.plan.expect("+room plans").actions).is_ok());
 }
 
 #[test]

@@ -309,9 +309,48 @@ fn reduce(
 
 #[cfg(test)]
 mod tests {
+    use super::Standing;
     use crate::budget::Budget;
     use crate::fixtures::{disc, solve_with};
-    use crate::model::{Instance, Workspace};
+    use crate::model::{Instance, Side, Workspace};
+    use crate::scene::Scene;
+
+    /// `+room`'s measure: a unit disc ringed by six touching ones has no room at all (every
+    /// direction comes closer to one of them), a lone one in a corner has room, and a slot to
+    /// avoid over the lone one's surroundings takes it away; a disc sent to a buffer stops
+    /// taking room from the others.
+    #[test]
+    fn a_ringed_disc_has_no_room_and_a_lone_one_has() {
+        let ws = Workspace {
+            width: 20.0,
+            height: 20.0,
+        };
+        let mut objects = vec![disc(0, (10.0, 10.0), (10.0, 10.0))];
+        for k in 0..6 {
+            let a = std::f64::consts::TAU * k as f64 / 6.0;
+            let p = (10.0 + 2.0 * a.cos(), 10.0 + 2.0 * a.sin());
+            objects.push(disc(k + 1, p, p));
+        }
+        objects.push(disc(7, (3.0, 3.0), (3.0, 3.0)));
+        let inst = Instance::new(None, ws, objects).unwrap();
+        let scene = Scene::new(&inst);
+        let start = inst.arrangement(Side::Start);
+        let mut st = Standing::new(&scene, &start);
+        let far = scene.footprint(0, crate::model::Pose::new(18.0, 18.0, 0.0));
+        let room = |st: &Standing, o: usize, avoid| st.room(&scene, o, start.pose(o), avoid);
+        assert_eq!(room(&st, 0, &far), 0);
+        let lone = room(&st, 7, &far);
+        assert!(lone > 0);
+        // A slot of radius 1 at the lone disc's own place: the poses near it overlap it.
+        let over = scene.footprint(7, start.pose(7));
+        assert!(room(&st, 7, &over) < lone);
+        // Two neighbours of the ring in buffers: the ringed disc gets the room between them
+        // (one is not enough: the two beside it still come closer in every direction).
+        st.set(1, None);
+        assert_eq!(room(&st, 0, &far), 0);
+        st.set(2, None);
+        assert!(room(&st, 0, &far) > 0);
+    }
 
     /// Three unit discs a, b, c (ids 0, 1, 2): a's goal overlaps the starts of b and c, and
     /// the goals of b and c overlap a's start (a complex component: a has two successors).
