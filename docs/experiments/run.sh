@@ -59,7 +59,7 @@ anytime() { # anytime NAME LIMIT SETS...: auto against the configurations it is 
 # docs/RESULTS.md between the markers `<!-- <table> begin -->` and `<!-- <table> end -->`
 # (into_results). A new table is one more function and one more line in `dense`.
 dense_sets=("discs:n=20,40,60,100:density=0.6" "discs:n=20,40,60,100:density=0.48:placement=uniform")
-dense_members=RBM-SP-BST-PP+near+repair,RBM-SP-BST+near+repair,TBM-SP-BST+near+repair
+dense_members=RBM-SP-BST-PP+near+repair+room,RBM-SP-BST-PP+near+repair,RBM-SP-BST+near+repair,TBM-SP-BST+near+repair
 
 into_results() { # into_results TABLE: RESULTS.md's block of TABLE becomes results/TABLE.md
   python3 - "$root/docs/RESULTS.md" "$1" "$out/$1.md" <<'PY'

@@ -16,7 +16,9 @@
 //! On the densest tables and on entangled ones ([`dense_schedule`]: density, or one dependency
 //! component holding nearly every object) that attempt is slow and a PP attempt
 //! succeeds or not by the luck of its seed: there the rounds give PP several fresh seeds each
-//! ([`Portfolio::first_seeds`]) and the lead's attempt comes right after the first plan, as
+//! ([`Portfolio::first_seeds`]), the first of them with seed 0 whatever the run's seed (the
+//! seed line, [`Portfolio::seed_line`]: PP alone with its default seed, cut at the round's
+//! caps), and the lead's attempt comes right after the first plan, as
 //! the first candidate of the improvement phase.
 //! With the `travel` or `time` objective the first plan gets the travel pass at once
 //! ([`travel::for_objective`]), so the trace holds an optimised plan early.
