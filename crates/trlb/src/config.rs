@@ -346,6 +346,15 @@ pub struct AutoConfig {
     /// seed 0 planned at once and `auto`'s drawn seeds did not (docs/RESULTS.md "First plans
     /// on dense tables"). `None` draws every seed from the run.
     pub seed_line: Option<u64>,
+    /// The seed line's attempt gets this many times the round's caps (see
+    /// [`seed_line`](Self::seed_line)): with doubling restarts the line alone costs up to 3x
+    /// what that member alone needs, and the round's other attempts up to 2 x their number /
+    /// this factor times more (4: over `discs:n=20..100:density=0.6` and uniform 0.48, seeds
+    /// 0..19 x 0..2, `auto`'s collision tests to a first plan were more than 3x its fastest
+    /// member's alone with seed 0 on 83 of 480 runs with 1, 59 with 2, 38 with 4, 35 with 8;
+    /// the total fell 23.9 -> 21.2 M tests with 4, while 8 left a run at n = 20 without a plan
+    /// in 2 s: docs/RESULTS.md "First plans on dense tables").
+    pub seed_line_factor: u64,
 }
 
 impl Default for AutoConfig {
@@ -386,6 +395,7 @@ impl Default for AutoConfig {
             small_lead_expansions: 128,
             repair_greedy_idle_moves: 2,
             seed_line: Some(0),
+            seed_line_factor: 4,
         }
     }
 }

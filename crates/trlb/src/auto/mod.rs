@@ -481,6 +481,10 @@ impl Auto<'_, '_> {
                     }
                     let before = self.base.spent();
                     self.seed = portfolio.seed_line.filter(|_| k == 0 && i == 0);
+                    let cap = match self.seed {
+                        Some(_) => cap.times(self.config.seed_line_factor.max(1)),
+                        None => cap,
+                    };
                     let attempt = self.attempt(member, start, goal, cap);
                     self.seed = None;
                     match attempt? {

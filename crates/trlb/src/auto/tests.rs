@@ -770,13 +770,19 @@ fn table_of(text: &str) -> Instance {
 
 #[test]
 fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
-    let inst = dense_table();
+    // A table where the seed line fails in the first round and a drawn seed plans within the
+    // round's caps (PP `+room` alone: 23 local-planner calls with seed 0, 2 with seed 2).
+    // `dense_table.txt`, the table of this test before the seed line, is one where seed 0
+    // plans within the line's first caps.
+    let inst = table_of(include_str!("dense_table_16.txt"));
     assert!(inst.density() >= AutoConfig::default().dense_density);
     let pp = "RBM-SP-BST-PP+near+repair+room".to_string();
     let first = Effort::first(&AutoConfig::default(), inst.len());
-    let attempt = |found, seed| Tried {
+    // The seed line's attempt has its factor times the round's caps.
+    let line = first.times(AutoConfig::default().seed_line_factor);
+    let attempt = |found, seed: Option<u64>| Tried {
         member: pp.clone(),
-        cap: first,
+        cap: if seed.is_some() { line } else { first },
         seed,
         found,
     };
