@@ -14,6 +14,10 @@
 //! non-empty buffer, never raises any later peak (it only grows the vacated set or shrinks
 //! the buffer), so those fills are applied eagerly; the search (iterative deepening on the
 //! peak, with memory of visited states) branches only on the others.
+//!
+//! `+room` (ours): where a fill vacates several objects, the one with the least room around
+//! it ([`Standing::room`]) fills the slot and the others go to buffers, instead of the first
+//! by index.
 
 use super::Context;
 use super::unlabeled::{Fill, Unlabeled};
@@ -137,6 +141,8 @@ struct Standing {
 /// Distances (in bounding radii of the object) and directions of the poses [`Standing::room`]
 /// tries around an object: rings out to two radii, where a buffer beside its start lies.
 const ROOM_RINGS: [f64; 9] = [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0];
+/// Directions per ring of [`ROOM_RINGS`] (144 poses in all: a few hundred collision tests a
+/// vacate, counted on the run's meter like every other).
 const ROOM_DIRECTIONS: usize = 16;
 
 impl Standing {
