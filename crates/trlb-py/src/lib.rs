@@ -114,7 +114,7 @@ fn grid(inst: &Instance, actions: &[Action], width: Option<u32>) -> String {
 ///
 /// `planner` is `auto` (the default, our anytime planner) or a name in the paper's notation
 /// (`RBM-SP-BST`, `TBM-OPT-ST`, `RO-SP-OS`, suffix `-PP`), with our extensions as `+near`,
-/// `+presample`, `+repair`, `+ppmove` (with `-PP`), `+fallback`; also `fmRS-BiRRT`, `MCTS`); `seed` makes the run
+/// `+presample`, `+repair`, `+ppmove` and `+room` (with `-PP`), `+fallback`; also `fmRS-BiRRT`, `MCTS`); `seed` makes the run
 /// reproducible (same instance, planner and seed: same plan, unless the time limit cuts the
 /// search); `time_limit` is in seconds; `first_plan=True` stops `auto` at its first plan.
 /// The GIL is released while planning, so other Python threads

@@ -818,9 +818,9 @@ mod tests {
     fn every_name_round_trips() {
         let names = every_name();
         // Per TRLB base (RBM, TBM, TBM+small, RO; OS, ST, BST): 3 buffer variants x near x
-        // repair x fallback = 24 names without PP, twice that (with and without +ppmove) with
-        // PP; each with one of five objectives.
-        assert_eq!(names.len(), (2 + 4 + 4 * 3 * 3 * 2 * 2 * (1 + 2) * 2) * 5 - 1);
+        // repair x fallback = 24 names without PP, four times that (with and without +ppmove,
+        // with and without +room) with PP; each with one of five objectives.
+        assert_eq!(names.len(), (2 + 4 + 4 * 3 * 3 * 2 * 2 * (1 + 4) * 2) * 5 - 1);
         for name in names {
             let c: PlannerConfig = name.parse().unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(c.to_string(), name);
