@@ -84,15 +84,19 @@ pub(crate) fn allocate(
                 let end = subproblem_end(steps, t);
                 let (c, live_index) = cons.get_or_insert_with(|| {
                     let cell = index::cell_size(scene);
+                    let mut targets = Targets::new(scene, &state, target);
+                    for (k, s) in steps.iter().enumerate() {
+                        if let Step::StartToGoal(o) | Step::BufferToGoal(o) = *s {
+                            targets.schedule(o, k + 1);
+                        }
+                    }
                     let c = Constraints {
                         obstacles: Obstacles::new(scene, &state),
-                        targets: Targets::new(scene, &state, target),
-                        since: 0,
+                        targets,
                         cell,
                     };
                     (c, LiveIndex::new(scene, cell))
                 });
-                c.since = t + 1;
                 let mut walk = Walk {
                     scene,
                     target,
@@ -192,8 +196,9 @@ impl Walk<'_, '_> {
             let tick = first + k;
             let goal = match step {
                 Step::ToBuffer(o) => {
-                    self.live
-                        .push(LiveBuffer::new(o, tick, [origin.pose(o), self.target.pose(o)]));
+                    let leaves = self.cons.targets.planned(o);
+                    let hints = [origin.pose(o), self.target.pose(o)];
+                    self.live.push(LiveBuffer::new(o, tick, leaves, hints));
                     None
                 }
                 Step::BufferToGoal(o) | Step::StartToGoal(o) => Some(self.goal_filled(o, tick)),

@@ -20,8 +20,8 @@ use crate::scene::Scene;
 /// arrangement the allocation starts from.
 pub(crate) type Tick = usize;
 
-/// A placement that has not left.
-const NEVER: Tick = Tick::MAX;
+/// A placement that has not left (a goal not filled, a tick not planned).
+pub(crate) const NEVER: Tick = Tick::MAX;
 
 /// Placements added since a check up to which [`Obstacles::any_since`] scans one by one
 /// rather than querying the grid.
@@ -329,13 +329,17 @@ impl Occupied for LiveIndex {
     }
 }
 
-/// The goals still to be filled (the `+near` soft constraints), with the tick each is filled.
+/// The goals still to be filled (the `+near` soft constraints), with the tick each is filled
+/// and the tick the primitive plan fills it at.
 #[derive(Debug)]
 pub(crate) struct Targets {
     grid: Grid,
     fps: Vec<Footprint>,
     object: Vec<usize>,
     filled: Vec<Tick>,
+    /// The tick of the plan's step that fills each goal ([`Targets::schedule`]; [`NEVER`]
+    /// when no step of the plan walked does).
+    planned: Vec<Tick>,
     /// Each object's entry (`u32::MAX`: at its target from the start).
     slot: Vec<u32>,
 }
@@ -349,6 +353,7 @@ impl Targets {
             fps: Vec::new(),
             object: Vec::new(),
             filled: Vec::new(),
+            planned: Vec::new(),
             slot: vec![u32::MAX; n],
         };
         for k in 0..n {
@@ -359,26 +364,50 @@ impl Targets {
                 t.fps.push(f);
                 t.object.push(k);
                 t.filled.push(NEVER);
+                t.planned.push(NEVER);
                 t.slot[k] = id;
             }
         }
         t
     }
 
-    /// Object `o` reaches its target at tick `at`.
-    pub(crate) fn fill(&mut self, o: usize, at: Tick) {
-        if let Some(&id) = self.slot.get(o).filter(|&&id| id != u32::MAX) {
-            self.filled[id as usize] = at;
+    fn entry(&self, o: usize) -> Option<usize> {
+        self.slot.get(o).filter(|&&id| id != u32::MAX).map(|&id| id as usize)
+    }
+
+    /// The plan fills object `o`'s target at tick `at`.
+    pub(crate) fn schedule(&mut self, o: usize, at: Tick) {
+        if let Some(k) = self.entry(o) {
+            self.planned[k] = at;
         }
     }
 
-    /// How many targets of objects other than `object`, not yet filled before tick `since`,
-    /// overlap `f` (every candidate is tested, as the list was).
-    pub(crate) fn obstructed(&self, scene: &Scene, object: usize, since: Tick, f: &Footprint) -> usize {
+    /// The tick the plan fills object `o`'s target at ([`NEVER`] when unknown).
+    pub(crate) fn planned(&self, o: usize) -> Tick {
+        self.entry(o).map_or(NEVER, |k| self.planned[k])
+    }
+
+    /// Object `o` reaches its target at tick `at`.
+    pub(crate) fn fill(&mut self, o: usize, at: Tick) {
+        if let Some(k) = self.entry(o) {
+            self.filled[k] = at;
+        }
+    }
+
+    /// How many targets of objects other than `object`, not filled yet and planned to be
+    /// filled before tick `until` (while a buffer leaving at `until` stands), overlap `f`.
+    /// Goals filled later never meet that buffer: counting them (as all goals still to be
+    /// filled were counted) left few candidates with no obstruction on dense tables and
+    /// ranked the others by goals that do not matter.
+    pub(crate) fn obstructed(&self, scene: &Scene, object: usize, until: Tick, f: &Footprint) -> usize {
         let mut count = 0;
         self.grid.near(&f.aabb(), scene.tol, |id| {
             let k = id as usize;
-            if self.object[k] != object && self.filled[k] >= since && scene.overlap(&self.fps[k], f) {
+            if self.object[k] != object
+                && self.filled[k] == NEVER
+                && self.planned[k] < until
+                && scene.overlap(&self.fps[k], f)
+            {
                 count += 1;
             }
         });

@@ -33,6 +33,9 @@ pub(crate) struct LiveBuffer {
     pub object: usize,
     pub pose: Option<Pose>,
     pub born: Tick,
+    /// The tick the plan moves it to its goal at ([`index::NEVER`] when unknown): `+near`
+    /// keeps it off the goals filled before then.
+    pub leaves: Tick,
     /// Poses to sample near first (where the object is and where it is going).
     pub hints: [Pose; 2],
     /// What is known of `pose`: valid only while `pose` and `born` are those it records.
@@ -53,12 +56,13 @@ pub(crate) struct Clear {
 }
 
 impl LiveBuffer {
-    /// A buffer of `object` born at `born`, with no pose yet.
-    pub(crate) fn new(object: usize, born: Tick, hints: [Pose; 2]) -> Self {
+    /// A buffer of `object` born at `born` and leaving at `leaves`, with no pose yet.
+    pub(crate) fn new(object: usize, born: Tick, leaves: Tick, hints: [Pose; 2]) -> Self {
         LiveBuffer {
             object,
             pose: None,
             born,
+            leaves,
             hints,
             clear: None,
         }
@@ -75,16 +79,13 @@ impl LiveBuffer {
 
 /// Everything buffers are tested against during one allocation walk: the fixed footprints
 /// (hard constraints) and the goals still to be filled (soft constraints: among free samples
-/// the one overlapping the fewest of these is preferred, so that a buffer obstructs as few
-/// upcoming placements as possible, the paper's "choose acquired constraints carefully"; a
-/// sample overlapping none is taken at once).
+/// the one overlapping the fewest of those filled while the buffer stands is preferred, so
+/// that a buffer obstructs as few upcoming placements as possible, the paper's "choose
+/// acquired constraints carefully"; a sample overlapping none is taken at once).
 #[derive(Debug)]
 pub(crate) struct Constraints {
     pub obstacles: Obstacles,
     pub targets: Targets,
-    /// Tick at which the current subproblem began: goals filled before it are no longer
-    /// upcoming.
-    pub since: Tick,
     /// Grid cell size for the instance's objects ([`index::cell_size`], computed once).
     pub cell: f64,
 }
@@ -135,9 +136,10 @@ impl Constraints {
         }
     }
 
-    /// How many upcoming placements a buffer of `b` at `f` would obstruct.
+    /// How many placements of its lifetime still to come a buffer of `b` at `f` would
+    /// obstruct (each would force it to a new pose, valid since its birth, or a relocation).
     fn obstruction(&self, scene: &Scene, b: &LiveBuffer, f: &Footprint) -> usize {
-        self.targets.obstructed(scene, b.object, self.since, f)
+        self.targets.obstructed(scene, b.object, b.leaves, f)
     }
 }
 

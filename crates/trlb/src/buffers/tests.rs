@@ -344,7 +344,6 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
     let cons = Constraints {
         obstacles,
         targets: Targets::new(&scene, &start, &inst.arrangement(Side::Goal)),
-        since: 1,
         cell: super::index::cell_size(&scene),
     };
     let buffer = |object, pose| LiveBuffer {
@@ -352,6 +351,7 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
         ..LiveBuffer::new(
             object,
             2,
+            super::index::NEVER,
             [inst.objects()[object].start, inst.objects()[object].goal],
         )
     };
@@ -393,10 +393,9 @@ fn generation_keeps_valid_poses_and_places_the_rest() {
     assert_eq!(live[0].pose, None);
 }
 
-#[test]
-fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
-    // A full-width slab moves from the bottom band to the top band after the swap; the top
-    // band is free while disc 0 is buffered, so only the soft constraint keeps it away.
+/// A full-width slab moving from the bottom band to the top band, and two discs swapping in
+/// the middle: the top band is free while disc 0 is buffered.
+fn slab_table() -> Instance {
     let slab = ObjectSpec {
         id: 2,
         shape: Shape::Rectangle {
@@ -407,7 +406,7 @@ fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
         goal: Pose::new(5.25, 10.5, 0.0),
         weight: 1.0,
     };
-    let inst = Instance::new(
+    Instance::new(
         None,
         Workspace {
             width: 10.5,
@@ -419,10 +418,16 @@ fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
             slab,
         ],
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
+    // The slab's goal is filled after the swap: only the soft constraint keeps disc 0 away.
+    let inst = slab_table();
     let scene = Scene::new(&inst);
     let slab_goal = scene.footprint(2, inst.objects()[2].goal);
-    let steps = [ToBuffer(0), StartToGoal(1), BufferToGoal(0), StartToGoal(2)];
+    let steps = [ToBuffer(0), StartToGoal(1), StartToGoal(2), BufferToGoal(0)];
     let mut plain_obstructs = 0;
     for seed in 0..12 {
         let near = run(&inst, &steps, opts(BufferMethod::Sampling, true, false), seed);
@@ -433,15 +438,80 @@ fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
             "+near (seed {seed}): {:?}",
             near.moves[0]
         );
-        let plain = run(&inst, &steps, opts(BufferMethod::Sampling, false, false), seed);
-        assert!(plain.complete);
-        let f = scene.footprint(0, plain.moves[0].to);
+        // Uniform SP picks the band at first; the slab's fill then moves the buffer: see the
+        // first choice through one generation round.
+        let (cons, mut live) = slab_buffer(&inst, &scene, 4);
+        let mut rng = rng_from_seed(seed);
+        let plain = opts(BufferMethod::Sampling, false, false);
+        assert!(generate(&scene, &cons, &mut live, &plain, &mut rng, &Budget::unlimited()));
+        let f = scene.footprint(0, live[0].pose.expect("placed"));
         plain_obstructs += usize::from(scene.overlap(&f, &slab_goal));
     }
     assert!(
         plain_obstructs > 0,
         "uniform SP never used the top band: the case tests nothing"
     );
+}
+
+/// The constraints at tick 1 of the slab table's walk, the slab's goal planned at tick 3,
+/// and disc 0's buffer, born at 1, leaving at `leaves`.
+fn slab_buffer(inst: &Instance, scene: &Scene, leaves: index::Tick) -> (Constraints, Vec<LiveBuffer>) {
+    let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let mut obstacles = Obstacles::new(scene, &start);
+    obstacles.leave(0, 1);
+    let mut targets = Targets::new(scene, &start, &goal);
+    targets.schedule(1, 2);
+    targets.schedule(2, 3);
+    targets.schedule(0, leaves);
+    let cons = Constraints {
+        obstacles,
+        targets,
+        cell: index::cell_size(scene),
+    };
+    let hints = [start.pose(0), goal.pose(0)];
+    (cons, vec![LiveBuffer::new(0, 1, leaves, hints)])
+}
+
+/// `+near` scores a buffer pose by the goals filled while the buffer stands: one that leaves
+/// before the slab moves may take the band (a free pose obstructing nothing is taken at
+/// once), one that leaves after never does.
+#[test]
+fn near_scoring_counts_only_goals_filled_within_the_buffers_lifetime() {
+    let inst = slab_table();
+    let scene = Scene::new(&inst);
+    let slab_goal = scene.footprint(2, inst.objects()[2].goal);
+    let near = opts(BufferMethod::Sampling, true, false);
+    let mut in_band = [0, 0];
+    for seed in 0..40 {
+        for (k, leaves) in [2, 4].into_iter().enumerate() {
+            let (cons, mut live) = slab_buffer(&inst, &scene, leaves);
+            let mut rng = rng_from_seed(seed);
+            assert!(generate(&scene, &cons, &mut live, &near, &mut rng, &Budget::unlimited()));
+            let f = scene.footprint(0, live[0].pose.expect("placed"));
+            assert_eq!(cons.obstruction(&scene, &live[0], &f), 0, "seed {seed}, leaves {leaves}");
+            in_band[k] += usize::from(scene.overlap(&f, &slab_goal));
+        }
+    }
+    assert_eq!(in_band[1], 0, "a buffer standing while the slab moves avoids its goal");
+    assert!(in_band[0] > 0, "a buffer gone before the slab moves never used the band: {in_band:?}");
+}
+
+/// [`Targets::obstructed`] counts the goals of other objects not filled yet and planned before
+/// the buffer leaves; filled ones and later ones are not counted.
+#[test]
+fn obstruction_counts_goals_planned_before_the_buffer_leaves() {
+    let inst = slab_table();
+    let scene = Scene::new(&inst);
+    let (start, goal) = (inst.arrangement(Side::Start), inst.arrangement(Side::Goal));
+    let mut targets = Targets::new(&scene, &start, &goal);
+    targets.schedule(2, 3);
+    let on_slab_goal = scene.footprint(0, Pose::new(5.0, 10.5, 0.0));
+    assert_eq!(targets.planned(2), 3);
+    assert_eq!(targets.obstructed(&scene, 0, 3, &on_slab_goal), 0, "filled as it leaves");
+    assert_eq!(targets.obstructed(&scene, 0, 4, &on_slab_goal), 1);
+    assert_eq!(targets.obstructed(&scene, 2, 4, &on_slab_goal), 0, "its own goal");
+    targets.fill(2, 3);
+    assert_eq!(targets.obstructed(&scene, 0, 4, &on_slab_goal), 0, "filled: a hard constraint now");
 }
 
 #[test]
