@@ -227,6 +227,21 @@ impl Portfolio {
         self
     }
 
+    /// On a table of several shapes the schedule of the densest tables ([`dense_schedule`]) is
+    /// off: it gives PP seeds because PP's plans there come by the luck of a seed, but PP
+    /// reduces only components of one shape, so on such tables its attempts are RBM-BST's,
+    /// slow at scale. Measured with that schedule against the lead first, density 0.5,
+    /// instance seeds 0..1 (rectangles and mixed shapes have components of 0.88-0.95 of the
+    /// table, so they were "entangled"): 1.2-4.3 s against 0.12-0.25 s to a first plan at
+    /// n = 100, none in 30 s against 0.9-1.9 s at n = 1000 (docs/RESULTS.md "Scaling").
+    pub(crate) fn for_shapes(mut self, one_shape: bool) -> Portfolio {
+        if !one_shape {
+            self.first_seeds = 1;
+            self.lead_after_first = false;
+        }
+        self
+    }
+
     /// The members of the rounds, in order: with a lead attempt of its own (before or after
     /// the first plan) the lead comes last (at 10,000 objects even its first-round attempt
     /// takes most of a second).
@@ -269,6 +284,12 @@ fn area_ratio(run: &Run) -> f64 {
     let areas = (0..inst.len()).map(|o| inst.shape_geometry(o).area());
     let (lo, hi) = areas.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
     if lo > 0.0 && lo.is_finite() { hi / lo } else { 1.0 }
+}
+
+/// Whether every object of the run's instance has the same shape (PP's reduction applies).
+fn one_shape(run: &Run) -> bool {
+    let objects = run.scene.instance.objects();
+    objects.iter().all(|o| o.shape == objects[0].shape)
 }
 
 /// A BST member with `+near+repair` and `config`'s member effort settings.
@@ -340,7 +361,9 @@ pub(crate) fn plan(
         time_share: None,
         tried: Vec::new(),
     };
-    let portfolio = Portfolio::new(facts, config).with_small_lead(area_ratio(auto.run), config);
+    let portfolio = Portfolio::new(facts, config)
+        .with_small_lead(area_ratio(auto.run), config)
+        .for_shapes(one_shape(auto.run));
     auto.first_plan(&portfolio, start, goal)
         .and_then(|(best, spent)| match auto.base.first_plan {
             true => Ok((best, spent)),

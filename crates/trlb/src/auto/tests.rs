@@ -268,6 +268,11 @@ fn the_portfolio_follows_the_facts() {
     assert!(dense_schedule(&entangled, &base) && !dense_schedule(&big_component, &base));
     let p = Portfolio::new(&entangled, &base);
     assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, true));
+    // On a table of several shapes PP reduces nothing: the lead goes first, PP one seed.
+    let p = Portfolio::new(&entangled, &base).for_shapes(false);
+    assert!((p.first_seeds, p.lead_after_first) == (1, false));
+    let p = Portfolio::new(&densest, &base).for_shapes(true);
+    assert!((p.first_seeds, p.lead_after_first) == (base.dense_seeds, true));
     let loose = Facts {
         largest_component: 89,
         ..entangled

@@ -233,11 +233,28 @@ impl Placed {
 pub(crate) trait Occupied {
     /// True when `f` overlaps one of the footprints held ([`Scene::overlap`]).
     fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool;
+    /// Calls `visit` with every footprint held whose box passes [`Scene::boxes_near`] with
+    /// `f`, in the order [`Occupied::any_overlap`] tests them.
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint));
 }
 
 impl Occupied for Placed {
     fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
         Placed::any_overlap(self, scene, f)
+    }
+
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint)) {
+        let (fps, found) = (&self.fps, &mut self.scratch);
+        found.clear();
+        self.grid.near(&f.aabb(), scene.tol, |id| {
+            if scene.boxes_near(&fps[id as usize], f) {
+                found.push(id);
+            }
+        });
+        found.sort_unstable();
+        for &id in found.iter() {
+            visit(&fps[id as usize]);
+        }
     }
 }
 
@@ -327,6 +344,14 @@ impl Occupied for LiveIndex {
         self.scratch = found;
         hit
     }
+
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint)) {
+        let found = self.near(scene, f);
+        for &id in found.iter() {
+            visit(&self.entries[id as usize].as_ref().expect("indexed").1);
+        }
+        self.scratch = found;
+    }
 }
 
 /// The goals still to be filled (the `+near` soft constraints), with the tick each is filled
@@ -372,7 +397,10 @@ impl Targets {
     }
 
     fn entry(&self, o: usize) -> Option<usize> {
-        self.slot.get(o).filter(|&&id| id != u32::MAX).map(|&id| id as usize)
+        self.slot
+            .get(o)
+            .filter(|&&id| id != u32::MAX)
+            .map(|&id| id as usize)
     }
 
     /// The plan fills object `o`'s target at tick `at`.

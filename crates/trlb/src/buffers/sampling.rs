@@ -11,7 +11,11 @@
 //! With `+near` (ours; uniform samples collapse in dense scenes): half of the candidates are
 //! drawn near the object's current pose and its target (where vacated space tends to be),
 //! orientation kept, taken from the target, or uniform; among free samples the one that
-//! obstructs the fewest upcoming placements is taken (one obstructing none at once).
+//! obstructs the fewest goals filled while the buffer stands is taken (one obstructing none
+//! at once). When none of them is free and obstructs nothing, fresh samples *slide*: each
+//! moves by its minimum translations out of what it overlaps for a few steps
+//! ([`SLIDES`], [`SLIDE_STEPS`]), which finds the small gaps of a crowded table that a
+//! random pose almost never hits.
 
 use std::f64::consts::TAU;
 
@@ -157,7 +161,84 @@ fn sample_free(
             break;
         }
     }
+    // `+near` on a crowded table: a free pose is rare among uniform samples (at density 0.5
+    // most draws overlap something), so fresh samples slide out of what they overlap.
+    if opts.near && best.as_ref().is_none_or(|(s, _, _)| *s > 0) {
+        for _ in 0..SLIDES {
+            if budget.expired() {
+                break;
+            }
+            let p = sample_pose(scene, b, opts.near, rng);
+            let Some((p, f)) = slide(scene, cons, b, p, placed) else {
+                continue;
+            };
+            let score = cons.obstruction(scene, b, &f);
+            if best.as_ref().is_none_or(|(s, _, _)| score < *s) {
+                best = Some((score, p, f));
+            }
+            if score == 0 {
+                break;
+            }
+        }
+    }
     best.map(|(_, p, f)| (p, f))
+}
+
+/// Slides `+near` tries for a buffer after its samples found no free pose obstructing no
+/// goal of its lifetime (32: on `rectangles:n=1000:density=0.5` and
+/// `mixed:n=1000:density=0.5`, instance seeds 0..4, TBM's first plans were 23-71 % above the
+/// lower bound without slides, mean 10.1 % with 16, 8.4-9.0 % with 32, 8.3-8.6 % with 64, at
+/// about the same CPU time: each allocation that succeeds saves a local-planner call).
+const SLIDES: usize = 32;
+
+/// Steps of a slide (8; not tuned).
+const SLIDE_STEPS: usize = 8;
+
+/// A pose for `b` reached from `p` by sliding out of what it overlaps: each step moves it by
+/// the sum of its minimum translations out of the footprints it must avoid (its constraints
+/// and `placed`), kept inside the workspace; the first free pose, or `None` after
+/// [`SLIDE_STEPS`] steps.
+fn slide(
+    scene: &Scene,
+    cons: &Constraints,
+    b: &LiveBuffer,
+    mut p: Pose,
+    placed: &mut impl Occupied,
+) -> Option<(Pose, Footprint)> {
+    let margin = crate::tolerance::OPT_MARGIN * scene.tol;
+    for _ in 0..SLIDE_STEPS {
+        let f = scene.footprint(b.object, p);
+        let mut push = [0.0f64; 2];
+        let mut hit = false;
+        let mut add = |a: &Footprint| {
+            if scene.overlap(a, &f) {
+                if let Some((d, u)) = crate::geometry::push_estimate(a, &f) {
+                    push[0] += (d + margin) * u[0];
+                    push[1] += (d + margin) * u[1];
+                }
+                hit = true;
+            }
+        };
+        cons.obstacles.any_near(scene, b.object, b.born, &f, |a| {
+            add(a);
+            false
+        });
+        placed.each_near(scene, &f, &mut add);
+        if !hit {
+            return (scene.inside(&f) && scene.reaches(&p)).then_some((p, f));
+        }
+        p = clamp_inside(scene, b.object, Pose::new(p.x + push[0], p.y + push[1], p.theta));
+    }
+    None
+}
+
+/// The pose moved so that the footprint's extents lie inside the workspace.
+fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
+    let inst = scene.instance;
+    let ws = inst.workspace();
+    let [x0, x1, y0, y1] = inst.shape_geometry(object).extents(p.theta);
+    let c = |v: f64, lo: f64, hi: f64| if lo > hi { (lo + hi) / 2.0 } else { v.clamp(lo, hi) };
+    Pose::new(c(p.x, -x0, ws.width - x1), c(p.y, -y0, ws.height - y1), p.theta)
 }
 
 /// One candidate buffer pose whose footprint is inside the workspace by construction, and

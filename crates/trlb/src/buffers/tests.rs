@@ -443,7 +443,14 @@ fn near_scoring_keeps_buffers_off_goals_still_to_be_filled() {
         let (cons, mut live) = slab_buffer(&inst, &scene, 4);
         let mut rng = rng_from_seed(seed);
         let plain = opts(BufferMethod::Sampling, false, false);
-        assert!(generate(&scene, &cons, &mut live, &plain, &mut rng, &Budget::unlimited()));
+        assert!(generate(
+            &scene,
+            &cons,
+            &mut live,
+            &plain,
+            &mut rng,
+            &Budget::unlimited()
+        ));
         let f = scene.footprint(0, live[0].pose.expect("placed"));
         plain_obstructs += usize::from(scene.overlap(&f, &slab_goal));
     }
@@ -486,14 +493,31 @@ fn near_scoring_counts_only_goals_filled_within_the_buffers_lifetime() {
         for (k, leaves) in [2, 4].into_iter().enumerate() {
             let (cons, mut live) = slab_buffer(&inst, &scene, leaves);
             let mut rng = rng_from_seed(seed);
-            assert!(generate(&scene, &cons, &mut live, &near, &mut rng, &Budget::unlimited()));
+            assert!(generate(
+                &scene,
+                &cons,
+                &mut live,
+                &near,
+                &mut rng,
+                &Budget::unlimited()
+            ));
             let f = scene.footprint(0, live[0].pose.expect("placed"));
-            assert_eq!(cons.obstruction(&scene, &live[0], &f), 0, "seed {seed}, leaves {leaves}");
+            assert_eq!(
+                cons.obstruction(&scene, &live[0], &f),
+                0,
+                "seed {seed}, leaves {leaves}"
+            );
             in_band[k] += usize::from(scene.overlap(&f, &slab_goal));
         }
     }
-    assert_eq!(in_band[1], 0, "a buffer standing while the slab moves avoids its goal");
-    assert!(in_band[0] > 0, "a buffer gone before the slab moves never used the band: {in_band:?}");
+    assert_eq!(
+        in_band[1], 0,
+        "a buffer standing while the slab moves avoids its goal"
+    );
+    assert!(
+        in_band[0] > 0,
+        "a buffer gone before the slab moves never used the band: {in_band:?}"
+    );
 }
 
 /// [`Targets::obstructed`] counts the goals of other objects not filled yet and planned before
@@ -507,11 +531,19 @@ fn obstruction_counts_goals_planned_before_the_buffer_leaves() {
     targets.schedule(2, 3);
     let on_slab_goal = scene.footprint(0, Pose::new(5.0, 10.5, 0.0));
     assert_eq!(targets.planned(2), 3);
-    assert_eq!(targets.obstructed(&scene, 0, 3, &on_slab_goal), 0, "filled as it leaves");
+    assert_eq!(
+        targets.obstructed(&scene, 0, 3, &on_slab_goal),
+        0,
+        "filled as it leaves"
+    );
     assert_eq!(targets.obstructed(&scene, 0, 4, &on_slab_goal), 1);
     assert_eq!(targets.obstructed(&scene, 2, 4, &on_slab_goal), 0, "its own goal");
     targets.fill(2, 3);
-    assert_eq!(targets.obstructed(&scene, 0, 4, &on_slab_goal), 0, "filled: a hard constraint now");
+    assert_eq!(
+        targets.obstructed(&scene, 0, 4, &on_slab_goal),
+        0,
+        "filled: a hard constraint now"
+    );
 }
 
 #[test]

@@ -634,6 +634,33 @@ pub fn push_out(a: &Footprint, b: &Footprint) -> Option<(f64, [f64; 2])> {
     (d > 0.0).then_some((d, u))
 }
 
+/// A cheap stand-in for [`push_out`], for heuristics that re-test what they find with
+/// [`overlaps`] (buffer sampling's slides): an ellipse stands in as its bounding rectangle,
+/// so no numerical search runs (on mixed tables that search was nearly half of a slide's
+/// time) and the push may overshoot contact by at most the gap between the two; other
+/// shapes are pushed exactly as by [`push_out`]. `Some` whenever `a` and `b` overlap.
+pub fn push_estimate(a: &Footprint, b: &Footprint) -> Option<(f64, [f64; 2])> {
+    match (a.bounding_rect(), b.bounding_rect()) {
+        (None, None) => push_out(a, b),
+        (ra, rb) => push_out(ra.as_ref().unwrap_or(a), rb.as_ref().unwrap_or(b)),
+    }
+}
+
+impl Footprint {
+    /// An ellipse's bounding rectangle along its own axes, as a footprint; `None` for other
+    /// shapes.
+    fn bounding_rect(&self) -> Option<Footprint> {
+        let Body::Ellipse(e) = &self.body else {
+            return None;
+        };
+        let r = RectW::new(e.c, e.a, e.b, e.ax[0], e.ax[1]);
+        Some(Footprint {
+            aabb: Aabb::of_points(&r.v),
+            body: Body::Rect(r),
+        })
+    }
+}
+
 /// How far `f` sticks out of the workspace `[0, W] x [0, H]`: the largest excursion of the
 /// footprint beyond any of the four sides (<= 0 when inside; `-m` = margin `m` to the nearest
 /// side). Exact for every shape (the bounding box is tight). O(1).
