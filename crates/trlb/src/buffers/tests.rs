@@ -284,6 +284,22 @@ fn optimisation_finds_a_tight_gap_that_uniform_sampling_misses() {
     );
 }
 
+/// `+near` slides samples out of what they overlap: the gap of 1/6000 of the row that
+/// uniform SP almost never hits (above) is found from any seed.
+#[test]
+fn near_sampling_slides_into_a_tight_gap() {
+    let inst = tight_gap(1e-3);
+    for seed in 0..8 {
+        let a = run(&inst, &SWAP, opts(BufferMethod::Sampling, true, false), seed);
+        assert!(a.complete, "seed {seed}");
+        let x = a.moves[0].to.x;
+        assert!(
+            (5.1 - 1e-6..=5.101 + 1e-6).contains(&x),
+            "the buffer is the gap: {x}"
+        );
+    }
+}
+
 #[test]
 fn a_buffer_still_valid_is_kept_when_a_later_step_does_not_touch_it() {
     // Disc 2 moves far from wherever disc 0 is buffered: the buffer is not re-chosen, so the

@@ -957,3 +957,35 @@ proptest! {
         }
     }
 }
+
+/// [`push_estimate`] (the slides of buffer sampling): `Some` for every overlapping pair of
+/// convex shapes, and the pair is apart after `b` moves along it (an ellipse's stand-in
+/// contains it), exactly [`push_out`] without an ellipse.
+#[test]
+fn push_estimate_separates_pairs_with_ellipses() {
+    let shapes = [disc(1.0), rect(2.5, 0.8), ellipse(3.0, 0.9), ellipse(1.2, 1.0)];
+    let mut rng = crate::rng::rng_from_seed(3);
+    use rand::RngExt;
+    let mut tested = 0;
+    for _ in 0..400 {
+        let (i, j) = (rng.random_range(0..4), rng.random_range(0..4));
+        let a = fp(&shapes[i], 0.0, 0.0, rng.random_range(0.0..TAU));
+        let (x, y, t) = (
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(0.0..TAU),
+        );
+        let b = fp(&shapes[j], x, y, t);
+        if !overlaps(&a, &b, 1e-9) {
+            continue;
+        }
+        tested += 1;
+        let (d, u) = push_estimate(&a, &b).expect("overlapping pairs get a push");
+        let moved = fp(&shapes[j], x + (d + 1e-6) * u[0], y + (d + 1e-6) * u[1], t);
+        assert!(!overlaps(&a, &moved, 1e-9), "{i} {j} at ({x}, {y}, {t})");
+        if i < 2 && j < 2 {
+            assert_eq!(push_out(&a, &b), Some((d, u)));
+        }
+    }
+    assert!(tested > 100, "{tested} overlapping pairs");
+}
