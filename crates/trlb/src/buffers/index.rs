@@ -217,6 +217,15 @@ impl Placed {
 
     /// True when `f` overlaps a placed footprint ([`Scene::overlap`]).
     pub(crate) fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
+        self.gather(scene, f);
+        self.scratch
+            .iter()
+            .any(|&id| scene.overlap(&self.fps[id as usize], f))
+    }
+
+    /// The footprints whose boxes pass [`Scene::boxes_near`] with `f`, in placement order,
+    /// into the scratch vector.
+    fn gather(&mut self, scene: &Scene, f: &Footprint) {
         let (fps, found) = (&self.fps, &mut self.scratch);
         found.clear();
         self.grid.near(&f.aabb(), scene.tol, |id| {
@@ -225,7 +234,6 @@ impl Placed {
             }
         });
         found.sort_unstable();
-        found.iter().any(|&id| scene.overlap(&fps[id as usize], f))
     }
 }
 
@@ -244,16 +252,9 @@ impl Occupied for Placed {
     }
 
     fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint)) {
-        let (fps, found) = (&self.fps, &mut self.scratch);
-        found.clear();
-        self.grid.near(&f.aabb(), scene.tol, |id| {
-            if scene.boxes_near(&fps[id as usize], f) {
-                found.push(id);
-            }
-        });
-        found.sort_unstable();
-        for &id in found.iter() {
-            visit(&fps[id as usize]);
+        self.gather(scene, f);
+        for &id in self.scratch.iter() {
+            visit(&self.fps[id as usize]);
         }
     }
 }

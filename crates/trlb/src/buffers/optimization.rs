@@ -220,7 +220,7 @@ fn best_rotation(
 /// out of the robot's reach, its reference point onto the nearest reachable point first (the
 /// workspace clamp may move it out again where the two regions meet at an angle: the final
 /// check refuses such a result).
-fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
+pub(super) fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
     let inst = scene.instance;
     let ws = inst.workspace();
     let [x0, x1, y0, y1] = inst.shape_geometry(object).extents(p.theta);

@@ -23,6 +23,7 @@ use rand::RngExt;
 use rand::seq::SliceRandom;
 
 use super::index::{LiveIndex, Occupied, Placed};
+use super::optimization::clamp_inside;
 use super::{Constraints, GenerationOptions, LiveBuffer, is_free};
 use crate::budget::Budget;
 use crate::geometry::Footprint;
@@ -196,7 +197,7 @@ const SLIDE_STEPS: usize = 8;
 
 /// A pose for `b` reached from `p` by sliding out of what it overlaps: each step moves it by
 /// the sum of its minimum translations out of the footprints it must avoid (its constraints
-/// and `placed`), kept inside the workspace; the first free pose, or `None` after
+/// and `placed`), kept inside the workspace and the reach as OPT keeps its buffers; the first free pose, or `None` after
 /// [`SLIDE_STEPS`] steps.
 fn slide(
     scene: &Scene,
@@ -230,15 +231,6 @@ fn slide(
         p = clamp_inside(scene, b.object, Pose::new(p.x + push[0], p.y + push[1], p.theta));
     }
     None
-}
-
-/// The pose moved so that the footprint's extents lie inside the workspace.
-fn clamp_inside(scene: &Scene, object: usize, p: Pose) -> Pose {
-    let inst = scene.instance;
-    let ws = inst.workspace();
-    let [x0, x1, y0, y1] = inst.shape_geometry(object).extents(p.theta);
-    let c = |v: f64, lo: f64, hi: f64| if lo > hi { (lo + hi) / 2.0 } else { v.clamp(lo, hi) };
-    Pose::new(c(p.x, -x0, ws.width - x1), c(p.y, -y0, ws.height - y1), p.theta)
 }
 
 /// One candidate buffer pose whose footprint is inside the workspace by construction, and
