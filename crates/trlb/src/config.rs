@@ -6,7 +6,7 @@
 //!
 //! | suffix | extension |
 //! |---|---|
-//! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals still to be filled |
+//! | `+near` | SP draws half its candidate buffer poses near the object's current pose and its target, and among free samples takes the one obstructing the fewest goals filled while the buffer stands; when none is free and obstructs nothing, fresh samples slide out of what they overlap |
 //! | `+presample` | OPT first tries one round of sampling, and optimises only when it fails |
 //! | `+repair` | when a step of the buffer allocation has no feasible buffers, one live buffer may be relocated (a buffer -> buffer move) before the allocation gives up |
 //! | `+small` | TBM buffers a feedback vertex set of least total footprint area (under `@weighted`: area times weight) instead of the fewest objects: on dense tables of mixed sizes the small objects are the ones that fit in the gaps (TBM only) |
