@@ -20,8 +20,8 @@ use crate::scene::Scene;
 /// arrangement the allocation starts from.
 pub(crate) type Tick = usize;
 
-/// A placement that has not left.
-const NEVER: Tick = Tick::MAX;
+/// A placement that has not left (a goal not filled, a tick not planned).
+pub(crate) const NEVER: Tick = Tick::MAX;
 
 /// Placements added since a check up to which [`Obstacles::any_since`] scans one by one
 /// rather than querying the grid.
@@ -217,6 +217,15 @@ impl Placed {
 
     /// True when `f` overlaps a placed footprint ([`Scene::overlap`]).
     pub(crate) fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
+        self.gather(scene, f);
+        self.scratch
+            .iter()
+            .any(|&id| scene.overlap(&self.fps[id as usize], f))
+    }
+
+    /// The footprints whose boxes pass [`Scene::boxes_near`] with `f`, in placement order,
+    /// into the scratch vector.
+    fn gather(&mut self, scene: &Scene, f: &Footprint) {
         let (fps, found) = (&self.fps, &mut self.scratch);
         found.clear();
         self.grid.near(&f.aabb(), scene.tol, |id| {
@@ -225,7 +234,6 @@ impl Placed {
             }
         });
         found.sort_unstable();
-        found.iter().any(|&id| scene.overlap(&fps[id as usize], f))
     }
 }
 
@@ -233,11 +241,21 @@ impl Placed {
 pub(crate) trait Occupied {
     /// True when `f` overlaps one of the footprints held ([`Scene::overlap`]).
     fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool;
+    /// Calls `visit` with every footprint held whose box passes [`Scene::boxes_near`] with
+    /// `f`, in the order [`Occupied::any_overlap`] tests them.
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint));
 }
 
 impl Occupied for Placed {
     fn any_overlap(&mut self, scene: &Scene, f: &Footprint) -> bool {
         Placed::any_overlap(self, scene, f)
+    }
+
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint)) {
+        self.gather(scene, f);
+        for &id in self.scratch.iter() {
+            visit(&self.fps[id as usize]);
+        }
     }
 }
 
@@ -327,15 +345,27 @@ impl Occupied for LiveIndex {
         self.scratch = found;
         hit
     }
+
+    fn each_near(&mut self, scene: &Scene, f: &Footprint, visit: &mut dyn FnMut(&Footprint)) {
+        let found = self.near(scene, f);
+        for &id in found.iter() {
+            visit(&self.entries[id as usize].as_ref().expect("indexed").1);
+        }
+        self.scratch = found;
+    }
 }
 
-/// The goals still to be filled (the `+near` soft constraints), with the tick each is filled.
+/// The goals still to be filled (the `+near` soft constraints), with the tick each is filled
+/// and the tick the primitive plan fills it at.
 #[derive(Debug)]
 pub(crate) struct Targets {
     grid: Grid,
     fps: Vec<Footprint>,
     object: Vec<usize>,
     filled: Vec<Tick>,
+    /// The tick of the plan's step that fills each goal ([`Targets::schedule`]; [`NEVER`]
+    /// when no step of the plan walked does).
+    planned: Vec<Tick>,
     /// Each object's entry (`u32::MAX`: at its target from the start).
     slot: Vec<u32>,
 }
@@ -349,6 +379,7 @@ impl Targets {
             fps: Vec::new(),
             object: Vec::new(),
             filled: Vec::new(),
+            planned: Vec::new(),
             slot: vec![u32::MAX; n],
         };
         for k in 0..n {
@@ -359,26 +390,53 @@ impl Targets {
                 t.fps.push(f);
                 t.object.push(k);
                 t.filled.push(NEVER);
+                t.planned.push(NEVER);
                 t.slot[k] = id;
             }
         }
         t
     }
 
-    /// Object `o` reaches its target at tick `at`.
-    pub(crate) fn fill(&mut self, o: usize, at: Tick) {
-        if let Some(&id) = self.slot.get(o).filter(|&&id| id != u32::MAX) {
-            self.filled[id as usize] = at;
+    fn entry(&self, o: usize) -> Option<usize> {
+        self.slot
+            .get(o)
+            .filter(|&&id| id != u32::MAX)
+            .map(|&id| id as usize)
+    }
+
+    /// The plan fills object `o`'s target at tick `at`.
+    pub(crate) fn schedule(&mut self, o: usize, at: Tick) {
+        if let Some(k) = self.entry(o) {
+            self.planned[k] = at;
         }
     }
 
-    /// How many targets of objects other than `object`, not yet filled before tick `since`,
-    /// overlap `f` (every candidate is tested, as the list was).
-    pub(crate) fn obstructed(&self, scene: &Scene, object: usize, since: Tick, f: &Footprint) -> usize {
+    /// The tick the plan fills object `o`'s target at ([`NEVER`] when unknown).
+    pub(crate) fn planned(&self, o: usize) -> Tick {
+        self.entry(o).map_or(NEVER, |k| self.planned[k])
+    }
+
+    /// Object `o` reaches its target at tick `at`.
+    pub(crate) fn fill(&mut self, o: usize, at: Tick) {
+        if let Some(k) = self.entry(o) {
+            self.filled[k] = at;
+        }
+    }
+
+    /// How many targets of objects other than `object`, not filled yet and planned to be
+    /// filled before tick `until` (while a buffer leaving at `until` stands), overlap `f`.
+    /// Goals filled later never meet that buffer: counting them (as all goals still to be
+    /// filled were counted) left few candidates with no obstruction on dense tables and
+    /// ranked the others by goals that do not matter.
+    pub(crate) fn obstructed(&self, scene: &Scene, object: usize, until: Tick, f: &Footprint) -> usize {
         let mut count = 0;
         self.grid.near(&f.aabb(), scene.tol, |id| {
             let k = id as usize;
-            if self.object[k] != object && self.filled[k] >= since && scene.overlap(&self.fps[k], f) {
+            if self.object[k] != object
+                && self.filled[k] == NEVER
+                && self.planned[k] < until
+                && scene.overlap(&self.fps[k], f)
+            {
                 count += 1;
             }
         });
