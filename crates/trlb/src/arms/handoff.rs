@@ -18,7 +18,7 @@
 //! that placed it can leave for its next action before the other one arrives). The result is
 //! replayed by [`crate::validate`].
 
-use super::ScheduleError;
+use super::{ArmModel, ScheduleError};
 use crate::execution::dist;
 use crate::geometry::Footprint;
 use crate::model::{Instance, Pose};
@@ -118,14 +118,21 @@ pub(crate) fn insert_handoffs_with(
                     }
                     None => {
                         // In the air: any point both reach (no free space needed), the
-                        // shortest detour of the coarse grid, else of the fine one.
-                        let x = [false, true]
+                        // shortest detour of the coarse grid, else of the fine one; on the
+                        // chain's last link one whose release keeps the arms apart first.
+                        let grids: Vec<_> = [false, true]
                             .into_iter()
-                            .find_map(|fine| {
-                                candidates(&scene, &arms, a, cur, &giver, &taker, fine)
-                                    .first()
-                                    .map(|c| c.1)
-                            })
+                            .map(|fine| candidates(&scene, &arms, a, cur, &giver, &taker, fine))
+                            .collect();
+                        let last = leg[1] == *chain.last().expect("a chain");
+                        let apart =
+                            |x: (f64, f64)| !last || release_apart(instance, &arms, leg[0], leg[1], x, q);
+                        let x = grids
+                            .iter()
+                            .flatten()
+                            .map(|c| c.1)
+                            .find(|&x| apart(x))
+                            .or_else(|| grids.iter().flatten().next().map(|c| c.1))
                             .ok_or(ScheduleError::NoHandoffPose {
                                 object: id,
                                 overlap: true,
@@ -152,6 +159,37 @@ pub(crate) fn insert_handoffs_with(
         crate::validate(instance, &out).map_err(ScheduleError::InvalidPlan)?;
     }
     Ok((out, marks))
+}
+
+/// Whether a direct transfer at `x` from arm `giver` to arm `taker`, whose taker carries the
+/// object on to `next`, keeps the two arms apart once the giver lets go: from then the taker
+/// carries from its exchange point to `next` while the giver (a handoff's first half)
+/// retreats home from its own, both at once whatever the schedule's times, so the pair must
+/// stay the separation plus the tolerance apart (what the schedulers require) throughout. A
+/// `next` within the exchange offset of `x` on the taker's side sends the taker back toward
+/// the giver: no start of the transfer would keep the separation (issue 30's "no start
+/// keeps the arms at their separation" on a valid plan).
+pub(crate) fn release_apart(
+    instance: &Instance,
+    arms: &[Arm],
+    giver: usize,
+    taker: usize,
+    x: (f64, f64),
+    next: (f64, f64),
+) -> bool {
+    let robot = instance.robot();
+    if robot.arm_separation <= 0.0 {
+        return true;
+    }
+    let d = super::exchange_offset(instance);
+    let (g, t) = super::exchange_points(arms[giver].base, arms[taker].base, x, d, instance.tolerance());
+    let (mg, mt) = (
+        ArmModel::of(robot, &arms[giver]),
+        ArmModel::of(robot, &arms[taker]),
+    );
+    let giver_path = [(0.0, g), (mg.home_from(g), mg.home)];
+    let taker_path = [(0.0, t), (dist(t, next) / mt.speed, next)];
+    super::closest_approach(&giver_path, &taker_path).0 >= robot.arm_separation + instance.tolerance()
 }
 
 /// Grid points per side of the test whether two arms' reaches share a point.

@@ -853,3 +853,53 @@ fn three_arms_in_a_row_chain_two_handoffs() {
         }
     }
 }
+
+/// Issue 30's "no start keeps the arms at their separation" on a valid plan: at o = 0 every
+/// handoff is a direct transfer on the line x = 1000, and `auto`'s first plan of this
+/// instance (what `trlb generate "discs:n=30:density=0.4:height=1000" --arms two-sided:o=0
+/// --seed 10` writes) moves object 21 to (1035.1, 907.9), 35 past the line: the shortest
+/// detour's transfer point (1000, 909.1) had the taker carry it back toward the giver
+/// retreating from its exchange point, the two closer than the separation after the release
+/// whatever the start, so every scheduler was stuck. The transfer point is now one whose
+/// release keeps them apart.
+#[test]
+fn a_transfer_next_to_its_place_is_scheduled_by_every_scheduler() {
+    let (ws, arms) = two_sided_arms(1000.0, 0.0);
+    let mut spec: crate::generate::GeneratorSpec = "discs:n=30:density=0.4:seed=10".parse().unwrap();
+    spec.workspace = ws;
+    let mut robot = RobotModel::default_for(&ws);
+    robot.arms = arms;
+    let two = crate::generate::generate_for(&spec, &robot)
+        .expect("generated")
+        .with_unit(Some(Unit::MILLIMETRE));
+    for objective in [crate::Objective::Actions, crate::Objective::Makespan] {
+        let config = PlannerConfig::default().with_objective(objective);
+        let budget = Budget::unlimited().with_first_plan_only();
+        let out = crate::solve(&two, &config, 7, &budget).unwrap_or_else(|e| panic!("{objective:?}: {e}"));
+        let plan = out.plan.expect("a plan");
+        for s in Scheduler::ALL {
+            let (actions, sched) =
+                schedule(&two, &plan.actions, s).unwrap_or_else(|e| panic!("{objective:?} {s:?}: {e}"));
+            replay_check(&two, &actions, &sched).unwrap_or_else(|e| panic!("{s:?}: {e}"));
+            assert!(sched.handoffs() > 0, "{s:?}: the plan crosses the line");
+        }
+    }
+}
+
+/// The release test of a transfer point: a place 35 past the line x = 1000 straight ahead of
+/// the point sends the taker back toward the retreating giver (below the separation), one
+/// 200 off to the side does not, nor one far on the taker's side.
+#[test]
+fn a_transfer_point_is_refused_when_its_release_brings_the_arms_together() {
+    let (ws, arms) = two_sided_arms(1000.0, 0.0);
+    let mut robot = RobotModel::default_for(&ws);
+    robot.arms = arms.clone();
+    let inst = Instance::new(None, ws, vec![disc(1, (400.0, 600.0), (1035.0, 908.0))])
+        .expect("an instance")
+        .with_robot(robot)
+        .expect("a robot");
+    let apart = |x, next| super::super::handoff::release_apart(&inst, &arms, 0, 1, x, next);
+    assert!(!apart((1000.0, 909.0), (1035.0, 908.0)));
+    assert!(apart((1000.0, 708.0), (1035.0, 908.0)));
+    assert!(apart((1000.0, 909.0), (1500.0, 908.0)));
+}
