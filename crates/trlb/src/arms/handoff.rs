@@ -6,7 +6,8 @@
 //! arms in a row), and per link an action to a **buffer pose inside the overlap** of the two
 //! arms (marked as the handoff) or, when no such pose is free, a **direct transfer**
 //! ([`crate::ActionKind::Handover`]: the object held in the air at a transfer point both
-//! reach, the shortest detour, taken over by the next action), then the original action
+//! reach, the shortest detour, on the chain's last link the shortest whose release keeps the
+//! arms apart, see `release_apart`, taken over by the next action), then the original action
 //! from there. The buffer pose is free in the arrangement at that point of the plan:
 //! inside the workspace, within both arms' reach, clear of every object standing then (the
 //! moving object excepted: it is held). Nothing else needs it to stay free, because the next
