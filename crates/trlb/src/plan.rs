@@ -139,10 +139,10 @@ pub struct Stats {
     /// The scheduler that made [`crate::Plan::schedule`] (`list`), when one did.
     pub scheduler: Option<String>,
     /// The makespan of the same plan (before handoffs) under the naive baseline
-    /// ([`crate::arms::Scheduler::Naive`]), seconds: set beside `makespan_s` when the robot has
+    /// ([`Scheduler::Naive`]), seconds: set beside `makespan_s` when the robot has
     /// several arms and that baseline schedules the plan; `None` otherwise.
     pub naive_makespan_s: Option<f64>,
-    /// The same under the stronger baseline [`crate::arms::Scheduler::NaiveParallel`].
+    /// The same under the stronger baseline [`Scheduler::NaiveParallel`].
     pub naive_parallel_makespan_s: Option<f64>,
 }
 

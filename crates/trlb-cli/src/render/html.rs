@@ -398,7 +398,7 @@ mod tests {
         assert_eq!(data["arms"]["colours"], json!([arm_colour(0), arm_colour(1)]));
         assert_eq!(
             data["arms"]["timing"][3],
-            json!([1, schedule.timing[3].start, schedule.timing[3].end, false])
+            json!([1, schedule.timing[3].start, schedule.timing[3].end, false, false])
         );
         assert_eq!(data["arms"]["timing"][0][3], json!(true));
         assert_eq!(

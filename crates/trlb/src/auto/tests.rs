@@ -812,22 +812,26 @@ fn on_a_dense_table_a_second_pp_seed_in_the_first_round_gives_the_first_plan() {
     );
 }
 
-/// PP `+room` (auto's PP member) on a table without a cheap seed for the paper's PP
-/// (`dense_table_4.txt`): within 300 local-planner calls the paper's PP plans with none of
-/// seeds 0..3 (the first vacate by index goes to the slot, the other, with no buffer pose
-/// clear of the slot, to a buffer), `+room` with seed 1 (126 calls).
+/// PP and PP `+room` (auto's PP member) on a table that had no cheap seed
+/// (`dense_table_4.txt`, `discs:n=20:density=0.6:seed=4`): before `+near` slid its samples
+/// out of what they overlap, the paper's PP planned there with none of seeds 0..3 within 300
+/// local-planner calls (its buffers found no free pose) and `+room` with seed 1 only; with the
+/// slides both plan with every one of those seeds.
 #[test]
-fn pp_room_plans_where_the_paper_pp_finds_no_buffer() {
+fn pp_and_pp_room_plan_on_a_tight_table_within_300_calls() {
     let inst = table_of(include_str!("dense_table_4.txt"));
     let budget = Budget::unlimited()
         .with_max_expansions(300)
         .with_first_plan_only();
-    for seed in 0..4 {
-        let out = solve_with(&inst, "RBM-SP-BST-PP+near+repair", seed, &budget);
-        assert!(out.plan.is_none(), "seed {seed}");
+    for planner in ["RBM-SP-BST-PP+near+repair", "RBM-SP-BST-PP+near+repair+room"] {
+        for seed in 0..4 {
+            let out = solve_with(&inst, planner, seed, &budget);
+            let plan = out
+                .plan
+                .unwrap_or_else(|| panic!("{planner} seed {seed}: no plan"));
+            assert!(validate(&inst, &plan.actions).is_ok(), "{planner} seed {seed}");
+        }
     }
-    let out = solve_with(&inst, "RBM-SP-BST-PP+near+repair+room", 1, &budget);
-    assert!(validate(&inst, &out.plan.expect("+room plans").actions).is_ok());
 }
 
 #[test]
