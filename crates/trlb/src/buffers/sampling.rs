@@ -195,6 +195,12 @@ const SLIDES: usize = 32;
 /// Steps of a slide (8; not tuned).
 const SLIDE_STEPS: usize = 8;
 
+/// Clearance a slide keeps from what it slides out of, as a fraction of the buffer object's
+/// narrower bounding-box side (0.01: slid poses at contact made MuJoCo executions of the
+/// corpus's `polygons-0.4-n12` touch a neighbour 0.125 mm deep, beyond the simulator check's
+/// 0.1 mm contact tolerance).
+const SLIDE_CLEARANCE: f64 = 0.01;
+
 /// A pose for `b` reached from `p` by sliding out of what it overlaps: each step moves it by
 /// the sum of its minimum translations out of the footprints it must avoid (its constraints
 /// and `placed`), kept inside the workspace and the reach as OPT keeps its buffers; the first free pose, or `None` after
@@ -206,7 +212,11 @@ fn slide(
     mut p: Pose,
     placed: &mut impl Occupied,
 ) -> Option<(Pose, Footprint)> {
-    let margin = crate::tolerance::OPT_MARGIN * scene.tol;
+    // A pose slid to contact is valid but leaves a real gripper no room as it lowers the
+    // object: keep a clearance of a fraction of the object's size.
+    let a = scene.footprint(b.object, p).aabb();
+    let size = (a.max[0] - a.min[0]).min(a.max[1] - a.min[1]);
+    let margin = (crate::tolerance::OPT_MARGIN * scene.tol).max(SLIDE_CLEARANCE * size);
     for _ in 0..SLIDE_STEPS {
         let f = scene.footprint(b.object, p);
         let mut push = [0.0f64; 2];

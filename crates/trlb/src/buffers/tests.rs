@@ -284,17 +284,18 @@ fn optimisation_finds_a_tight_gap_that_uniform_sampling_misses() {
     );
 }
 
-/// `+near` slides samples out of what they overlap: the gap of 1/6000 of the row that
-/// uniform SP almost never hits (above) is found from any seed.
+/// `+near` slides samples out of what they overlap, keeping a clearance of 1 % of the disc's
+/// diameter (`SLIDE_CLEARANCE`): a gap of 1/160 of the row, which uniform samples hit one
+/// time in 160, is found from any seed.
 #[test]
 fn near_sampling_slides_into_a_tight_gap() {
-    let inst = tight_gap(1e-3);
+    let inst = tight_gap(0.05);
     for seed in 0..8 {
         let a = run(&inst, &SWAP, opts(BufferMethod::Sampling, true, false), seed);
         assert!(a.complete, "seed {seed}");
         let x = a.moves[0].to.x;
         assert!(
-            (5.1 - 1e-6..=5.101 + 1e-6).contains(&x),
+            (5.1 - 1e-6..=5.15 + 1e-6).contains(&x),
             "the buffer is the gap: {x}"
         );
     }
